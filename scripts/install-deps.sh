@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs the Debian packages tocsim needs, only those that are missing. Safe to run again.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev libbullet-dev libbullet-extras-dev liburdfdom-dev libtinyxml-dev libyaml-cpp-dev
+  libcli11-dev nlohmann-json3-dev libstb-dev libosmesa6-dev
+  googletest libgtest-dev libbenchmark-dev
+  ffmpeg gnuplot-nox
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "tocsim: installing missing Debian packages: ${missing[*]}" >&2
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+"${sudo_cmd[@]}" apt-get update -qq
+DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2

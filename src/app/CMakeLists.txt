@@ -1,0 +1,6 @@
+add_library(tocsim_app_lib run_pipeline.cpp progress.cpp run_command.cpp)
+target_link_libraries(tocsim_app_lib PUBLIC tocsim_sim tocsim_io CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
+add_executable(tocsim main.cpp)
+target_link_libraries(tocsim PRIVATE tocsim_app_lib)
+# the program lands at build/tocsim
+set_target_properties(tocsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,33 @@
+// tocsim: velocity consensus of torque-limited diff-drive robots, on the paper's ideal model and on
+// rigid bodies. main() parses the command line and runs one subcommand.
+#include <cstdio>
+#include <exception>
+
+#include "app/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "tocsim: time-optimal velocity consensus of torque-limited differential-drive robots.\n"
+      "Runs a world file (YAML) on the paper's ideal model or on Bullet rigid bodies, under the\n"
+      "consensus, timeopt or timeopt-local law, and writes trace.csv and summary.json.\n"
+      "Units are SI throughout (m, s, rad, kg, N m).",
+      "tocsim"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "tocsim 0.1.0");
+  app.footer("Run `tocsim COMMAND --help` for a command's options.\n"
+             "Exit codes: 0 success, 2 bad input (world, URDF, flags), 1 internal failure.");
+  tocsim::app::Action action;
+  tocsim::app::RegisterRun(app, &action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    return action ? action() : 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tocsim: internal error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,87 @@
+// `tocsim run WORLD.yaml`: one run, its trace and summary.
+#include <cstdio>
+#include <memory>
+
+#include "app/commands.h"
+#include "app/run_pipeline.h"
+#include "io/trace_writer.h"
+
+namespace tocsim::app {
+namespace {
+
+struct RunArgs {
+  std::string world;
+  std::string law, engine, out, gain;
+  double duration = 0, dt = 0;
+  std::uint64_t seed = 0;
+  int log_every = 0;
+  bool quiet = false, wheel_inertia = false;
+};
+
+void PrintSummary(const model::RunSummary& s, const std::filesystem::path& dir) {
+  const auto opt = [](const std::optional<double>& v, const char* fmt) {
+    char buf[64];
+    if (!v) return std::string("none");
+    std::snprintf(buf, sizeof(buf), fmt, *v);
+    return std::string(buf);
+  };
+  std::printf("%s  law %s  engine %s  robots %d\n", s.world.c_str(), s.law.c_str(),
+              s.engine.c_str(), s.n_robots);
+  std::printf("  convergence time t_c  %s s\n", opt(s.convergence_time_s, "%.4f").c_str());
+  std::printf("  lower bound T*        %.4f s\n", s.lower_bound_s);
+  std::printf("  t_c / T*              %s\n", opt(s.optimality_ratio, "%.3f").c_str());
+  std::printf("  saturated fraction    %s\n", opt(s.saturated_fraction, "%.3f").c_str());
+  std::printf("  max |tau|             %.4f N m (tau_max %.4f)\n", s.max_abs_torque_Nm,
+              s.tau_max_Nm);
+  std::printf("  final error E         %.3g rad/s (E0 %.4g)\n", s.final_error, s.E0);
+  if (s.has_slip) std::printf("  slip max / rms        %.4g / %.4g m/s\n", s.slip_max_mps, s.slip_rms_mps);
+  std::printf("  outputs               %s/{trace.csv,summary.json}\n", dir.string().c_str());
+}
+
+}  // namespace
+
+void RegisterRun(CLI::App& app, Action* action) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "run",
+      "Run a world and write DIR/trace.csv (one row per robot per logged tick: t,robot,x,y,yaw,v,"
+      "omega,wR,wL,tauR,tauL,alpha,aR,aL in SI units) and DIR/summary.json (convergence time, "
+      "lower bound T*, optimality ratio, saturated fraction, ...).");
+  cmd->add_option("world", args->world, "World file (YAML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--law", args->law, "Override controller.law: consensus | timeopt | timeopt-local");
+  cmd->add_option("--gain", args->gain, "Override controller.gain k: a positive number or auto");
+  cmd->add_option("--engine", args->engine, "ideal (the paper's equations) or bullet (rigid bodies)");
+  cmd->add_option("--out", args->out, "Output folder (default runs/<world name>/)");
+  cmd->add_option("--duration", args->duration, "Override duration (s)")->check(CLI::PositiveNumber);
+  cmd->add_option("--dt", args->dt, "Override the control tick dt (s)")->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", args->seed, "Override noise.seed");
+  cmd->add_option("--log-every", args->log_every, "Write every K-th tick to trace.csv (default 1)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--wheel-inertia", args->wheel_inertia,
+                "Ideal model: add each wheel's spin inertia Iw to c1 (ALGORITHM.md section 1)");
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  cmd->callback([args, cmd, action] {
+    *action = [args, cmd]() -> int {
+      RunOverrides o;
+      if (cmd->count("--law")) o.law = args->law;
+      if (cmd->count("--gain")) o.gain = args->gain;
+      if (cmd->count("--engine")) o.engine = args->engine;
+      if (cmd->count("--duration")) o.duration_s = args->duration;
+      if (cmd->count("--dt")) o.dt_s = args->dt;
+      if (cmd->count("--seed")) o.seed = args->seed;
+      if (cmd->count("--log-every")) o.log_every = args->log_every;
+      if (args->wheel_inertia) o.wheel_inertia = true;
+      auto world = LoadWorldWithOverrides(args->world, o);
+      if (!world) return Report(world.error());
+      RunRequest req;
+      req.out_dir = args->out.empty() ? DefaultOutDir(*world) : std::filesystem::path(args->out);
+      req.quiet = args->quiet;
+      auto summary = RunWorld(*world, req);
+      if (!summary) return Report(summary.error());
+      PrintSummary(*summary, req.out_dir);
+      return 0;
+    };
+  });
+}
+
+}  // namespace tocsim::app

@@ -1,0 +1,102 @@
+#include "app/run_pipeline.h"
+
+#include <cstdio>
+#include <system_error>
+
+#include "app/progress.h"
+#include "io/trace_writer.h"
+#include "io/world_reader.h"
+#include "sim/simulation.h"
+
+namespace tocsim::app {
+
+core::Result<model::World> LoadWorldWithOverrides(const std::string& path,
+                                                  const RunOverrides& o) {
+  auto world = io::LoadWorld(path);
+  if (!world) return world;
+  model::WorldSpec& s = world->spec;
+  if (o.law) {
+    s.controller.law = *o.law;
+    s.controller.plugin_path.clear();
+    s.law_line = 0;
+  }
+  if (o.gain) {
+    if (*o.gain == "auto") {
+      s.controller.gain_auto = true;
+    } else {
+      char* end = nullptr;
+      const double k = std::strtod(o.gain->c_str(), &end);
+      if (end == o.gain->c_str() || *end != '\0' || !(k > 0.0)) {
+        return core::BadInput("", 0, "--gain", "expected a positive number or 'auto', got '" + *o.gain + "'");
+      }
+      s.controller.gain_auto = false;
+      s.controller.gain = k;
+    }
+  }
+  if (o.engine) s.engine = *o.engine;
+  if (o.duration_s) s.duration_s = *o.duration_s;
+  if (o.dt_s) s.dt_s = *o.dt_s;
+  if (o.seed) s.noise.seed = *o.seed;
+  if (o.log_every) {
+    if (*o.log_every < 1) return core::BadInput("", 0, "--log-every", "must be at least 1");
+    s.log_every = *o.log_every;
+  }
+  if (o.wheel_inertia) {
+    s.wheel_inertia = *o.wheel_inertia;
+    world->params.wheel_inertia = *o.wheel_inertia;
+  }
+  if (o.duration_s || o.dt_s) {
+    if (auto st = io::CheckTiming(s, o.dt_s ? "--dt" : "--duration"); !st) return st.error();
+  }
+  return world;
+}
+
+std::filesystem::path DefaultOutDir(const model::World& world) {
+  return std::filesystem::path("runs") / world.spec.name;
+}
+
+int Report(const core::Diagnostic& d) {
+  std::fprintf(stderr, "%s\n", d.ToString().c_str());
+  return d.exit_code();
+}
+
+core::Result<model::RunSummary> RunWorld(const model::World& world, const RunRequest& request) {
+  auto engine = sim::MakeEngine(world, world.spec.engine);
+  if (!engine) return engine.error();
+  auto controller = sim::MakeController(world);
+  if (!controller) return controller.error();
+
+  std::error_code ec;
+  std::filesystem::create_directories(request.out_dir, ec);
+  if (ec) {
+    return core::Internal("cannot create the output folder " + request.out_dir.string() + ": " +
+                          ec.message());
+  }
+  std::unique_ptr<io::TraceWriter> trace;
+  sim::SimOptions options;
+  if (request.write_trace) {
+    trace = std::make_unique<io::TraceWriter>(request.out_dir / "trace.csv", world.spec.log_every,
+                                              world.spec.tick_count(),
+                                              (*engine)->reports_slip());
+    if (!trace->ok()) {
+      return core::Internal("cannot write into " + request.out_dir.string());
+    }
+    options.observers.push_back(trace.get());
+  }
+  for (model::TickObserver* o : request.extra_observers) options.observers.push_back(o);
+  Progress progress("[" + world.spec.name + " " + (*controller)->name() + " " +
+                        (*engine)->name() + "]",
+                    request.quiet);
+  options.progress = [&](double f) { progress.Update(f); };
+
+  auto summary = sim::Simulate(world, **engine, **controller, options);
+  progress.Done();
+  if (!summary) return summary;
+  if (trace) {
+    if (auto s = trace->Commit(); !s) return s.error();
+  }
+  if (auto s = io::WriteRunFolder(request.out_dir, *summary, world); !s) return s.error();
+  return summary;
+}
+
+}  // namespace tocsim::app

@@ -1,0 +1,32 @@
+// `consensus`: the paper's baseline (Fig. 6), alpha = 1 for every robot. With `gain: auto` it is
+// the fair saturated-linear baseline of ALGORITHM.md section 7 (the loop's clamp saturates it).
+#include <algorithm>
+
+#include "control/consensus_law.h"
+#include "control/laws.h"
+
+namespace tocsim::control {
+namespace {
+
+class Consensus final : public Controller {
+ public:
+  explicit Consensus(const ControlSetup& setup) : setup_(setup), C_(setup.params.C()) {}
+  std::string name() const override { return "consensus"; }
+  void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
+               std::span<double> alpha) override {
+    NominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_r, in.qdot_r, tau);
+    std::fill(alpha.begin(), alpha.end(), 1.0);
+  }
+
+ private:
+  ControlSetup setup_;
+  Eigen::Matrix2d C_;
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> MakeConsensus(const ControlSetup& setup) {
+  return std::make_unique<Consensus>(setup);
+}
+
+}  // namespace tocsim::control

@@ -1,0 +1,32 @@
+#include "control/consensus_law.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tocsim::control {
+
+void NominalTorques(const model::Graph& graph, const Eigen::Matrix2d& C, double k,
+                    std::span<const Eigen::Vector2d> q, const Eigen::Vector2d& q_r,
+                    const Eigen::Vector2d& qdot_r, std::span<Eigen::Vector2d> tau0) {
+  const int n = graph.size();
+  for (int i = 0; i < n; ++i) {
+    // pinning term p_i e_i, then the neighbour terms sum (e_i - e_j) = sum (q_i - q_j)
+    const Eigen::Vector2d e_i = q[i] - q_r;
+    Eigen::Vector2d s = graph.pinned(i) ? e_i : Eigen::Vector2d::Zero();
+    for (int j : graph.in_neighbors(i)) s += q[i] - q[j];
+    // desired wheel accelerations u_i (eq. 20), then torques through tau = C qdot (eq. 10)
+    const Eigen::Vector2d u = qdot_r - k * s;
+    tau0[i] = C * u;
+  }
+}
+
+double SaturatingGain(double max_abs_tau0, double tau_max, double alpha_max) {
+  if (!(max_abs_tau0 > 0.0)) return alpha_max;
+  return std::min(tau_max / max_abs_tau0, alpha_max);
+}
+
+Eigen::Vector2d Scaled(double alpha, const Eigen::Vector2d& tau0) {
+  return {tau0[0] == 0.0 ? 0.0 : alpha * tau0[0], tau0[1] == 0.0 ? 0.0 : alpha * tau0[1]};
+}
+
+}  // namespace tocsim::control

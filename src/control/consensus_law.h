@@ -1,0 +1,24 @@
+#pragma once
+/// \file The consensus law of the paper, eq. 20, shared by every built-in controller.
+
+#include <Eigen/Core>
+#include <span>
+
+#include "model/graph.h"
+
+namespace tocsim::control {
+
+/// Nominal torques tau_i^0 = C u_i with u_i = qdot_r - k [p_i e_i + sum_{j in N_i} (e_i - e_j)],
+/// e_i = q_i - q_r (paper eq. 20, ALGORITHM.md section 4). One entry per robot.
+void NominalTorques(const model::Graph& graph, const Eigen::Matrix2d& C, double k,
+                    std::span<const Eigen::Vector2d> q, const Eigen::Vector2d& q_r,
+                    const Eigen::Vector2d& qdot_r, std::span<Eigen::Vector2d> tau0);
+
+/// alpha that puts the largest of |tau0| at tau_max, capped at alpha_max; alpha_max when the
+/// largest is zero (nothing to do).
+double SaturatingGain(double max_abs_tau0, double tau_max, double alpha_max);
+
+/// alpha * tau0, exactly zero where tau0 is zero (so an infinite alpha never makes NaN).
+Eigen::Vector2d Scaled(double alpha, const Eigen::Vector2d& tau0);
+
+}  // namespace tocsim::control

@@ -1,0 +1,42 @@
+// `timeopt`: the paper's time-optimal law (eq. 20 with K_EXT = alpha I, Fig. 7). One global alpha
+// puts the busiest motor of the whole team at tau_max; it needs every robot's torque (centralised).
+#include <algorithm>
+#include <vector>
+
+#include "control/consensus_law.h"
+#include "control/laws.h"
+
+namespace tocsim::control {
+namespace {
+
+class TimeOpt final : public Controller {
+ public:
+  explicit TimeOpt(const ControlSetup& setup)
+      : setup_(setup), C_(setup.params.C()), tau0_(setup.graph->size()) {}
+  std::string name() const override { return "timeopt"; }
+  void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
+               std::span<double> alpha) override {
+    NominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_r, in.qdot_r, tau0_);
+    // scale so the busiest motor of the team sits at tau_max, capped at alpha_max
+    double peak = 0.0;
+    for (const Eigen::Vector2d& t : tau0_) peak = std::max(peak, t.cwiseAbs().maxCoeff());
+    const double a = SaturatingGain(peak, setup_.tau_max_Nm, setup_.alpha_max);
+    for (std::size_t i = 0; i < tau0_.size(); ++i) {
+      tau[i] = Scaled(a, tau0_[i]);
+      alpha[i] = a;
+    }
+  }
+
+ private:
+  ControlSetup setup_;
+  Eigen::Matrix2d C_;
+  std::vector<Eigen::Vector2d> tau0_;
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> MakeTimeOpt(const ControlSetup& setup) {
+  return std::make_unique<TimeOpt>(setup);
+}
+
+}  // namespace tocsim::control

@@ -1,0 +1,40 @@
+// `timeopt-local`: our distributed variant (ALGORITHM.md section 4). Each robot scales its own
+// nominal torque so its own busiest motor sits at tau_max; it needs only its neighbours' speeds.
+// Converges on any graph with a spanning forest rooted at the pinned set: diag(alpha) H is a
+// positive diagonal scaling of a nonsingular M-matrix.
+#include <vector>
+
+#include "control/consensus_law.h"
+#include "control/laws.h"
+
+namespace tocsim::control {
+namespace {
+
+class TimeOptLocal final : public Controller {
+ public:
+  explicit TimeOptLocal(const ControlSetup& setup) : setup_(setup), C_(setup.params.C()) {}
+  std::string name() const override { return "timeopt-local"; }
+  void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
+               std::span<double> alpha) override {
+    NominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_r, in.qdot_r, tau);
+    // per robot: scale so this robot's busiest motor sits at tau_max, capped at alpha_max
+    for (std::size_t i = 0; i < tau.size(); ++i) {
+      const double a =
+          SaturatingGain(tau[i].cwiseAbs().maxCoeff(), setup_.tau_max_Nm, setup_.alpha_max);
+      tau[i] = Scaled(a, tau[i]);
+      alpha[i] = a;
+    }
+  }
+
+ private:
+  ControlSetup setup_;
+  Eigen::Matrix2d C_;
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> MakeTimeOptLocal(const ControlSetup& setup) {
+  return std::make_unique<TimeOptLocal>(setup);
+}
+
+}  // namespace tocsim::control

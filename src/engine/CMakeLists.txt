@@ -1,0 +1,2 @@
+add_library(tocsim_engine_ideal ideal/ideal_engine.cpp)
+target_link_libraries(tocsim_engine_ideal PUBLIC tocsim_model)

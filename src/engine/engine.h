@@ -1,0 +1,36 @@
+#pragma once
+/// \file The engine interface: the ideal model and the rigid-body engine sit behind it, so the
+/// controllers and the tick loop never know which one they drive.
+
+#include <Eigen/Core>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "core/diagnostic.h"
+#include "model/tick_view.h"
+#include "model/world_spec.h"
+
+namespace tocsim::engine {
+
+class Engine {
+ public:
+  virtual ~Engine() = default;
+  /// "ideal", "ideal+Iw" or "bullet".
+  virtual std::string name() const = 0;
+  virtual int size() const = 0;
+  /// The true state of every robot now (one entry per robot).
+  virtual void Sample(std::span<model::RobotSample> out) const = 0;
+  /// Holds the wheel torques tau ([R, L] per robot, N m) over [t, t + dt) and advances by dt.
+  /// Fails with an internal diagnostic naming the robot if the state turns invalid (NaN, flipped,
+  /// airborne), saying what to change.
+  virtual core::Status Step(std::span<const Eigen::Vector2d> tau, double dt_s) = 0;
+  /// True when Sample() fills slip with measured values (rigid-body engines).
+  virtual bool reports_slip() const { return false; }
+};
+
+/// The paper's model (ALGORITHM.md sections 1 and 3): exact zero-order-hold wheel-speed update and
+/// accurate pose integration, with C from world.params (wheel inertia when the world asks).
+std::unique_ptr<Engine> MakeIdealEngine(const model::World& world);
+
+}  // namespace tocsim::engine

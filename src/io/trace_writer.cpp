@@ -1,0 +1,164 @@
+#include "io/trace_writer.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace tocsim::io {
+
+std::string TraceHeader(bool with_slip) {
+  std::string h = "t,robot,x,y,yaw,v,omega,wR,wL,tauR,tauL,alpha,aR,aL";
+  if (with_slip) h += ",slipR,slipL";
+  return h + "\n";
+}
+
+void AppendNumber(std::string* out, double value) {
+  if (std::isnan(value)) {
+    *out += "nan";
+    return;
+  }
+  if (std::isinf(value)) {
+    *out += value > 0 ? "inf" : "-inf";
+    return;
+  }
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof(buf), value);
+  out->append(buf, res.ptr);
+}
+
+TraceWriter::TraceWriter(const std::filesystem::path& path, int log_every, std::int64_t last_tick,
+                         bool with_slip)
+    : file_(path), log_every_(log_every), last_tick_(last_tick), with_slip_(with_slip) {
+  file_.Write(TraceHeader(with_slip_));
+}
+
+void TraceWriter::OnTick(const model::TickView& view) {
+  if (view.k % log_every_ != 0 && view.k != last_tick_) return;
+  for (std::size_t i = 0; i < view.robots.size(); ++i) {
+    const model::RobotSample& r = view.robots[i];
+    const double cols[] = {r.x_m,        r.y_m,        r.yaw_rad,        r.v_mps,
+                           r.omega_radps, r.q[0],      r.q[1],           view.tau[i][0],
+                           view.tau[i][1], view.alpha[i], view.accel[i][0], view.accel[i][1]};
+    AppendNumber(&buffer_, view.t_s);
+    buffer_ += ',';
+    buffer_ += std::to_string(i);
+    for (double c : cols) {
+      buffer_ += ',';
+      AppendNumber(&buffer_, c);
+    }
+    if (with_slip_) {
+      buffer_ += ',';
+      AppendNumber(&buffer_, r.slip_mps[0]);
+      buffer_ += ',';
+      AppendNumber(&buffer_, r.slip_mps[1]);
+    }
+    buffer_ += '\n';
+  }
+  if (buffer_.size() > (1u << 20)) {
+    file_.Write(buffer_);
+    buffer_.clear();
+  }
+  if (view.k == last_tick_) {
+    file_.Write(buffer_);
+    buffer_.clear();
+  }
+}
+
+namespace {
+
+nlohmann::json OptionalNumber(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+// JSON has no infinity: an unbounded alpha_max is written as the string "inf"
+nlohmann::json Number(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (std::isnan(v)) return nullptr;
+  return v;
+}
+
+}  // namespace
+
+std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
+  nlohmann::ordered_json j;
+  j["world"] = s.world;
+  j["engine"] = s.engine;
+  j["law"] = s.law;
+  j["n_robots"] = s.n_robots;
+  j["dt"] = s.dt_s;
+  j["duration"] = s.duration_s;
+  j["ticks"] = s.ticks;
+  j["tau_max"] = s.tau_max_Nm;
+  j["params"] = {{"m", s.m}, {"J", s.J}, {"r", s.r}, {"b", s.b}, {"c1", s.c1}, {"c2", s.c2},
+                 {"Iw", s.Iw}, {"wheel_inertia", s.wheel_inertia}};
+  j["gain"] = Number(s.gain);
+  j["alpha_max"] = Number(s.alpha_max);
+  j["E0"] = s.E0;
+  j["tol"] = world.spec.tol;
+  j["convergence_time"] = OptionalNumber(s.convergence_time_s);
+  j["lower_bound"] = s.lower_bound_s;
+  j["optimality_ratio"] = OptionalNumber(s.optimality_ratio);
+  j["saturated_fraction"] = OptionalNumber(s.saturated_fraction);
+  j["max_abs_torque"] = s.max_abs_torque_Nm;
+  j["final_error"] = s.final_error;
+  j["steady_state"] = {{"from_t", s.steady.from_t_s},
+                       {"speed_error_max_rel", s.steady.speed_error_max_rel},
+                       {"speed_error_rms_rel", s.steady.speed_error_rms_rel},
+                       {"accel_error_max_rel", s.steady.accel_error_max_rel},
+                       {"accel_error_rms_rel", s.steady.accel_error_rms_rel},
+                       {"torque_saturated_fraction", s.steady.torque_saturated_fraction}};
+  j["noise"] = {{"seed", world.spec.noise.seed},
+                {"speed_std", world.spec.noise.speed_std_radps},
+                {"torque_std", world.spec.noise.torque_std_Nm}};
+  if (s.has_slip) j["slip"] = {{"max", s.slip_max_mps}, {"rms", s.slip_rms_mps}};
+  const Eigen::Vector2d q_r = world.ReferenceWheelSpeeds(0.0);
+  j["reference_wheel_speeds"] = {q_r[0], q_r[1]};
+  nlohmann::ordered_json graph;
+  graph["topology"] = world.spec.topology;
+  graph["directed"] = world.spec.directed;
+  graph["pinned"] = world.graph.pinned_list();
+  graph["edge_count"] = world.graph.edge_count();
+  if (world.graph.edge_count() <= 200000) {
+    nlohmann::json edges = nlohmann::json::array();
+    for (const auto& [a, b] : world.graph.edges()) edges.push_back({a, b});
+    graph["edges"] = std::move(edges);
+  }
+  j["graph"] = std::move(graph);
+  j["robot_file"] = "robot.urdf";
+  j["wheel_joints"] = {world.robot.joints[world.robot.left_wheel_joint].name,
+                       world.robot.joints[world.robot.right_wheel_joint].name};
+  return j.dump(2) + "\n";
+}
+
+core::Status WriteRunFolder(const std::filesystem::path& dir, const model::RunSummary& summary,
+                            const model::World& world) {
+  const auto copy = [](const std::string& from, const std::filesystem::path& to) -> core::Status {
+    std::ifstream in(from, std::ios::binary);
+    if (!in) return core::Internal("cannot read " + from + " to copy it into the run folder");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return core::WriteFileAtomically(to, text.str());
+  };
+  if (auto s = copy(world.robot_urdf_path(), dir / "robot.urdf"); !s) return s;
+  // the world, pointing at the copied robot, so `tocsim run DIR/world.yaml` reproduces the run
+  {
+    std::string text;
+    try {
+      YAML::Node root = YAML::LoadFile(world.spec.file);
+      root["robot"] = "robot.urdf";
+      YAML::Emitter out;
+      out << root;
+      text = std::string(out.c_str()) + "\n";
+    } catch (const YAML::Exception& e) {
+      return core::Internal("cannot copy the world " + world.spec.file + ": " + e.what());
+    }
+    if (auto s = core::WriteFileAtomically(dir / "world.yaml", text); !s) return s;
+  }
+  return core::WriteFileAtomically(dir / "summary.json", SummaryJson(summary, world));
+}
+
+}  // namespace tocsim::io

@@ -1,0 +1,48 @@
+#pragma once
+/// \file trace.csv (one row per robot per logged tick) and summary.json, written atomically.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "core/atomic_file.h"
+#include "core/diagnostic.h"
+#include "model/run_summary.h"
+#include "model/tick_view.h"
+#include "model/world_spec.h"
+
+namespace tocsim::io {
+
+/// The trace columns, in order; slip columns only when the engine reports slip.
+std::string TraceHeader(bool with_slip);
+
+/// Writes every `log_every`-th tick (and always the last) as CSV rows, shortest round-trip decimal
+/// numbers, SI units. Nothing appears at `path` until Commit() succeeds.
+class TraceWriter final : public model::TickObserver {
+ public:
+  TraceWriter(const std::filesystem::path& path, int log_every, std::int64_t last_tick,
+              bool with_slip);
+  bool ok() const { return file_.ok(); }
+  void OnTick(const model::TickView& view) override;
+  core::Status Commit() { return file_.Commit(); }
+
+ private:
+  core::AtomicFile file_;
+  int log_every_;
+  std::int64_t last_tick_;
+  bool with_slip_;
+  std::string buffer_;
+};
+
+/// Appends the shortest decimal that reads back as exactly `value` ("inf", "-inf", "nan" too).
+void AppendNumber(std::string* out, double value);
+
+/// summary.json text: the fields of RunSummary, plus the graph and robot file for renders.
+std::string SummaryJson(const model::RunSummary& summary, const model::World& world);
+
+/// Writes summary.json, trace (already committed) companions: a copy of the robot URDF as
+/// robot.urdf and the world text as world.yaml, so a run folder needs nothing else to render.
+core::Status WriteRunFolder(const std::filesystem::path& dir, const model::RunSummary& summary,
+                            const model::World& world);
+
+}  // namespace tocsim::io

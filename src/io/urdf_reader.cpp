@@ -1,0 +1,302 @@
+#include "io/urdf_reader.h"
+
+#include <tinyxml.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <urdf_parser/urdf_parser.h>
+
+namespace tocsim::io {
+namespace {
+
+using core::BadInput;
+using model::Geometry;
+using model::GeometryType;
+using model::JointType;
+
+Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y,
+                                  pose.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return X;
+}
+
+// what tinyxml tells us that urdfdom does not: element lines and <contact> friction
+struct XmlFacts {
+  std::map<std::string, int> link_line, joint_line;
+  std::map<std::string, model::ContactFriction> contact;
+};
+
+std::optional<double> ChildValue(const TiXmlElement* parent, const char* name) {
+  const TiXmlElement* e = parent->FirstChildElement(name);
+  if (e == nullptr) return std::nullopt;
+  double v = 0.0;
+  if (e->QueryDoubleAttribute("value", &v) != TIXML_SUCCESS) return std::nullopt;
+  return v;
+}
+
+core::Result<XmlFacts> ScanXml(const std::string& xml, const std::string& file) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  if (doc.Error()) {
+    return BadInput(file, doc.ErrorRow(), "", std::string("malformed XML: ") + doc.ErrorDesc());
+  }
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (robot == nullptr) return BadInput(file, 1, "", "no <robot> element: not a URDF file");
+  XmlFacts facts;
+  for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const char* name = e->Attribute("name");
+    if (name == nullptr) continue;
+    const std::string tag = e->Value();
+    if (tag == "link") {
+      facts.link_line[name] = e->Row();
+      if (const TiXmlElement* c = e->FirstChildElement("contact")) {
+        model::ContactFriction f;
+        f.lateral = ChildValue(c, "lateral_friction");
+        f.rolling = ChildValue(c, "rolling_friction");
+        f.spinning = ChildValue(c, "spinning_friction");
+        facts.contact[name] = f;
+      }
+    } else if (tag == "joint") {
+      facts.joint_line[name] = e->Row();
+    }
+  }
+  return facts;
+}
+
+core::Result<Geometry> ToGeometry(const urdf::GeometrySharedPtr& g, const std::string& file,
+                                  int line, const std::string& link, const char* what) {
+  Geometry out;
+  if (!g) return BadInput(file, line, "link " + link, std::string(what) + " has no geometry");
+  switch (g->type) {
+    case urdf::Geometry::BOX: {
+      const auto& b = static_cast<const urdf::Box&>(*g);
+      out.type = GeometryType::kBox;
+      out.box_size_m = Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(*g);
+      out.type = GeometryType::kCylinder;
+      out.radius_m = c.radius;
+      out.length_m = c.length;
+      break;
+    }
+    case urdf::Geometry::SPHERE: {
+      out.type = GeometryType::kSphere;
+      out.radius_m = static_cast<const urdf::Sphere&>(*g).radius;
+      break;
+    }
+    default:
+      return BadInput(file, line, "link " + link,
+                      std::string(what) +
+                          " uses a mesh; tocsim supports box, cylinder and sphere geometry "
+                          "(replace the mesh with primitives)");
+  }
+  return out;
+}
+
+bool Contains(const std::string& s, const char* part) { return s.find(part) != std::string::npos; }
+
+}  // namespace
+
+core::Result<model::RobotDescription> ParseUrdf(const std::string& xml,
+                                                const std::string& display_path,
+                                                const std::string& left_joint,
+                                                const std::string& right_joint) {
+  const std::string& file = display_path;
+  auto facts_or = ScanXml(xml, file);
+  if (!facts_or) return facts_or.error();
+  const XmlFacts& facts = *facts_or;
+  const auto link_line = [&](const std::string& n) {
+    auto it = facts.link_line.find(n);
+    return it == facts.link_line.end() ? 0 : it->second;
+  };
+  const auto joint_line = [&](const std::string& n) {
+    auto it = facts.joint_line.find(n);
+    return it == facts.joint_line.end() ? 0 : it->second;
+  };
+
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
+  if (!urdf || !urdf->getRoot()) {
+    return BadInput(file, 0, "",
+                    "urdfdom rejected the robot (its message is printed above): check that every "
+                    "link and joint has a name, joints name existing parent and child links, and "
+                    "the links form one tree");
+  }
+
+  model::RobotDescription robot;
+  robot.name = urdf->getName();
+  robot.file = file;
+
+  // links in tree order (parents first), by depth-first walk from the root
+  std::vector<urdf::LinkConstSharedPtr> order;
+  std::vector<urdf::LinkConstSharedPtr> stack{urdf->getRoot()};
+  while (!stack.empty()) {
+    urdf::LinkConstSharedPtr l = stack.back();
+    stack.pop_back();
+    order.push_back(l);
+    for (auto it = l->child_links.rbegin(); it != l->child_links.rend(); ++it) stack.push_back(*it);
+  }
+
+  for (const auto& ul : order) {
+    model::Link link;
+    link.name = ul->name;
+    link.line = link_line(ul->name);
+    if (ul->inertial) {
+      const urdf::Inertial& in = *ul->inertial;
+      if (!(in.mass > 0.0) || !std::isfinite(in.mass)) {
+        return BadInput(file, link.line, "link " + link.name,
+                        "mass " + std::to_string(in.mass) + " kg: a link's mass must be positive");
+      }
+      link.mass_kg = in.mass;
+      link.X_LI = ToIsometry(in.origin);
+      link.inertia_I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(link.inertia_I);
+      if (eig.eigenvalues().minCoeff() < -1e-12) {
+        return BadInput(file, link.line, "link " + link.name,
+                        "inertia tensor is not positive semi-definite");
+      }
+    }
+    for (const auto& uc : ul->collision_array) {
+      model::Collision c;
+      c.X_LG = ToIsometry(uc->origin);
+      auto g = ToGeometry(uc->geometry, file, link.line, link.name, "<collision>");
+      if (!g) return g.error();
+      c.geometry = *g;
+      link.collisions.push_back(c);
+    }
+    for (const auto& uv : ul->visual_array) {
+      model::Visual v;
+      v.X_LG = ToIsometry(uv->origin);
+      auto g = ToGeometry(uv->geometry, file, link.line, link.name, "<visual>");
+      if (!g) return g.error();
+      v.geometry = *g;
+      urdf::MaterialSharedPtr mat = uv->material;
+      if (!mat && !uv->material_name.empty()) mat = urdf->getMaterial(uv->material_name);
+      if (mat) v.rgba = Eigen::Vector4d(mat->color.r, mat->color.g, mat->color.b, mat->color.a);
+      link.visuals.push_back(v);
+    }
+    if (auto it = facts.contact.find(link.name); it != facts.contact.end()) link.contact = it->second;
+    robot.links.push_back(std::move(link));
+  }
+
+  // joints, indexed by child link; X_BL_zero accumulated down the tree
+  robot.X_BL_zero.assign(robot.links.size(), Eigen::Isometry3d::Identity());
+  for (std::size_t li = 1; li < order.size(); ++li) {
+    const urdf::JointSharedPtr& uj = order[li]->parent_joint;
+    model::Joint j;
+    j.name = uj->name;
+    j.line = joint_line(uj->name);
+    j.parent_link = robot.FindLink(uj->parent_link_name);
+    j.child_link = static_cast<int>(li);
+    j.X_PJ = ToIsometry(uj->parent_to_joint_origin_transform);
+    j.axis_J = Eigen::Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);
+    switch (uj->type) {
+      case urdf::Joint::FIXED: j.type = JointType::kFixed; break;
+      case urdf::Joint::CONTINUOUS: j.type = JointType::kContinuous; break;
+      case urdf::Joint::REVOLUTE: j.type = JointType::kRevolute; break;
+      default:
+        return BadInput(file, j.line, "joint " + j.name,
+                        "only fixed, continuous and revolute joints are supported in a "
+                        "diff-drive robot");
+    }
+    if (j.type != JointType::kFixed) {
+      if (!(j.axis_J.norm() > 1e-9)) {
+        return BadInput(file, j.line, "joint " + j.name, "joint axis is zero");
+      }
+      j.axis_J.normalize();
+      if (robot.links[li].mass_kg <= 0.0) {
+        return BadInput(file, robot.links[li].line, "link " + robot.links[li].name,
+                        "a link on a moving joint needs an <inertial> with a positive mass");
+      }
+    }
+    if (uj->limits) {
+      j.lower = uj->limits->lower;
+      j.upper = uj->limits->upper;
+    }
+    robot.links[li].parent_joint = static_cast<int>(robot.joints.size());
+    robot.X_BL_zero[li] = robot.X_BL_zero[j.parent_link] * j.X_PJ;
+    robot.joints.push_back(j);
+  }
+  if (robot.links[0].mass_kg <= 0.0) {
+    return BadInput(file, robot.links[0].line, "link " + robot.links[0].name,
+                    "the base link needs an <inertial> with a positive mass");
+  }
+
+  // the wheel joints: by the names the world gives, else by "left" / "right" in the name
+  const auto resolve = [&](const std::string& wanted, const char* side,
+                           int* out) -> core::Status {
+    if (!wanted.empty()) {
+      const int k = robot.FindJoint(wanted);
+      if (k < 0) {
+        return BadInput(file, 0, "wheels." + std::string(side) + "_joint",
+                        "the URDF has no joint named '" + wanted + "'");
+      }
+      *out = k;
+    } else {
+      std::vector<int> found;
+      for (std::size_t k = 0; k < robot.joints.size(); ++k) {
+        if (robot.joints[k].type == JointType::kContinuous &&
+            Contains(robot.joints[k].name, side)) {
+          found.push_back(static_cast<int>(k));
+        }
+      }
+      if (found.size() != 1) {
+        return BadInput(file, 0, "",
+                        "cannot find the " + std::string(side) + " wheel joint: expected exactly one "
+                        "continuous joint whose name contains '" + side + "', found " +
+                            std::to_string(found.size()) +
+                            " (name them in the world: wheels: {left_joint: .., right_joint: ..})");
+      }
+      *out = found[0];
+    }
+    const model::Joint& j = robot.joints[*out];
+    if (j.type != JointType::kContinuous && j.type != JointType::kRevolute) {
+      return BadInput(file, j.line, "joint " + j.name, "a wheel joint must be continuous");
+    }
+    return core::Ok{};
+  };
+  if (auto s = resolve(left_joint, "left", &robot.left_wheel_joint); !s) return s.error();
+  if (auto s = resolve(right_joint, "right", &robot.right_wheel_joint); !s) return s.error();
+  if (robot.left_wheel_joint == robot.right_wheel_joint) {
+    return BadInput(file, robot.joints[robot.left_wheel_joint].line, "",
+                    "the left and right wheel joints are the same joint");
+  }
+
+  // forward sign: a rotation +w about axis a (base frame) at radius r above the contact moves
+  // the wheel centre at w (a x z) r, whose forward (+x) part is w a_y r
+  for (int side = 0; side < 2; ++side) {
+    const int k = side == 0 ? robot.left_wheel_joint : robot.right_wheel_joint;
+    const model::Joint& j = robot.joints[k];
+    const Eigen::Vector3d a_B = (robot.X_BL_zero[j.parent_link] * j.X_PJ).linear() * j.axis_J;
+    if (std::abs(a_B.y()) < 0.9) {
+      return BadInput(file, j.line, "joint " + j.name,
+                      "a wheel axis must point sideways (along the base link's y axis); in the base "
+                      "frame it is (" + std::to_string(a_B.x()) + ", " + std::to_string(a_B.y()) +
+                          ", " + std::to_string(a_B.z()) + ")");
+    }
+    (side == 0 ? robot.left_sign : robot.right_sign) = a_B.y() > 0 ? 1.0 : -1.0;
+  }
+  return robot;
+}
+
+core::Result<model::RobotDescription> ReadUrdfFile(const std::string& path,
+                                                   const std::string& display_path,
+                                                   const std::string& left_joint,
+                                                   const std::string& right_joint) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return BadInput(display_path, 0, "", "cannot read the URDF file (missing or unreadable)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseUrdf(text.str(), display_path, left_joint, right_joint);
+}
+
+}  // namespace tocsim::io

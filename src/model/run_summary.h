@@ -1,0 +1,43 @@
+#pragma once
+/// \file What a run measured (ALGORITHM.md section 5); written to summary.json by io.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace tocsim::model {
+
+struct SteadyState {
+  double from_t_s = 0.0;           ///< start of the window (t_c, or the last second)
+  double speed_error_max_rel = 0;  ///< max over window of E(t) / E0
+  double speed_error_rms_rel = 0;  ///< RMS over window of E(t) / E0
+  double accel_error_max_rel = 0;  ///< max |qdot_i - qdot_r| / (initial accel scale)
+  double accel_error_rms_rel = 0;
+  double torque_saturated_fraction = 0;  ///< share of window ticks with some |tau| = tau_max
+};
+
+struct RunSummary {
+  std::string world, engine, law;
+  int n_robots = 0;
+  double dt_s = 0, duration_s = 0, tau_max_Nm = 0;
+  double m = 0, J = 0, r = 0, b = 0, c1 = 0, c2 = 0, Iw = 0;
+  bool wheel_inertia = false;
+  double gain = 1.0;
+  double alpha_max = 0;  ///< +inf for the raw law
+  double E0 = 0;         ///< rad/s
+  std::optional<double> convergence_time_s;
+  double lower_bound_s = 0;
+  std::optional<double> optimality_ratio;
+  std::optional<double> saturated_fraction;
+  double max_abs_torque_Nm = 0;
+  double final_error = 0;  ///< rad/s
+  std::int64_t ticks = 0;
+  SteadyState steady;
+  bool has_noise = false;
+  // rigid-body engine only
+  bool has_slip = false;
+  double slip_max_mps = 0, slip_rms_mps = 0;
+  double wall_time_s = 0;
+};
+
+}  // namespace tocsim::model

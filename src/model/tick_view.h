@@ -1,0 +1,38 @@
+#pragma once
+/// \file One robot's sampled state, and the per-tick view that the loop hands to its observers
+/// (trace writer, video recorder, comparisons).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <span>
+
+namespace tocsim::model {
+
+/// The true state of one robot at a tick, in the world frame (z up).
+struct RobotSample {
+  double x_m = 0.0, y_m = 0.0, yaw_rad = 0.0;
+  double v_mps = 0.0, omega_radps = 0.0;                ///< body velocities
+  Eigen::Vector2d q = Eigen::Vector2d::Zero();          ///< true wheel speeds [wR, wL] (rad/s)
+  Eigen::Vector2d slip_mps = Eigen::Vector2d::Zero();   ///< rim speed minus contact ground speed
+};
+
+/// Everything the loop knows at tick k (t = k dt). Torques are those held over [t, t + dt).
+struct TickView {
+  std::int64_t k = 0;
+  double t_s = 0.0;
+  std::span<const RobotSample> robots;
+  std::span<const Eigen::Vector2d> tau;    ///< applied after the clamp (N m), noise excluded
+  std::span<const double> alpha;
+  std::span<const Eigen::Vector2d> accel;  ///< (q_k - q_{k-1}) / dt (rad/s^2); 0 at k = 0
+  double error = 0.0;                      ///< E(t) on the true speeds (rad/s)
+  bool converged = false;                  ///< E <= tol E0 at this tick (not yet final)
+};
+
+/// Sees every tick of a run, in order. Observers filter for themselves (log_every, frame rate).
+class TickObserver {
+ public:
+  virtual ~TickObserver() = default;
+  virtual void OnTick(const TickView& view) = 0;
+};
+
+}  // namespace tocsim::model

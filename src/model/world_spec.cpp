@@ -1,0 +1,39 @@
+#include "model/world_spec.h"
+
+#include <cmath>
+
+#include "core/check.h"
+
+namespace tocsim::model {
+
+const ReferenceSegment& WorldSpec::ReferenceAt(double t_s) const {
+  TOCSIM_CHECK(!reference.empty());
+  std::size_t k = 0;
+  while (k + 1 < reference.size() && reference[k + 1].t_s <= t_s) ++k;
+  return reference[k];
+}
+
+std::int64_t WorldSpec::tick_count() const {
+  return static_cast<std::int64_t>(std::llround(duration_s / dt_s));
+}
+
+Eigen::Vector2d World::ReferenceWheelSpeeds(double t_s) const {
+  const ReferenceSegment& seg = spec.ReferenceAt(t_s);
+  return params.WheelSpeeds(seg.v_mps, seg.omega_radps);
+}
+
+int RobotDescription::FindLink(const std::string& link_name) const {
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    if (links[i].name == link_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int RobotDescription::FindJoint(const std::string& joint_name) const {
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    if (joints[i].name == joint_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+}  // namespace tocsim::model

@@ -1,0 +1,109 @@
+#pragma once
+/// \file A validated world: what the YAML file says, plus the robot and graph it compiles to.
+/// Read-only once built (the MuJoCo mjModel idea); mutable state lives in the engines.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "model/diff_drive_params.h"
+#include "model/graph.h"
+#include "model/robot_description.h"
+
+namespace tocsim::model {
+
+/// One piece of the leader's piecewise-constant reference, in force from t_s on.
+struct ReferenceSegment {
+  double t_s = 0.0;
+  double v_mps = 0.0;
+  double omega_radps = 0.0;
+};
+
+/// Initial pose and body velocity of one robot.
+struct InitialState {
+  double x_m = 0.0, y_m = 0.0, yaw_rad = 0.0;
+  double v_mps = 0.0, omega_radps = 0.0;
+};
+
+/// The controller block of the world. gain and alpha_max "auto" are resolved by the sim.
+struct ControllerSpec {
+  std::string law = "timeopt";  ///< built-in law name, or "plugin" when plugin_path is set
+  std::string plugin_path;      ///< shared library (resolved against the world file)
+  bool gain_auto = false;
+  double gain = 1.0;            ///< k of eq. 20 when not auto
+  enum class AlphaMax { kAuto, kValue, kInf } alpha_max_mode = AlphaMax::kAuto;
+  double alpha_max_value = 0.0;
+};
+
+struct NoiseSpec {
+  std::uint64_t seed = 1;
+  double speed_std_radps = 0.0;  ///< added to the wheel speeds the controller sees
+  double torque_std_Nm = 0.0;    ///< added to the applied torque after the clamp
+};
+
+/// Ground contact defaults for links whose URDF gives none (rigid-body engine only).
+struct GroundSpec {
+  double friction = 1.0;
+  double rolling_friction = 0.0;
+  double spinning_friction = 0.0;
+  double restitution = 0.0;
+};
+
+/// Rigid-body engine settings (ignored by the ideal engine).
+struct BulletSpec {
+  int solver_iterations = 50;
+  int substeps = 1;             ///< physics steps per control tick (torque held across them)
+  double contact_erp = 0.2;     ///< contact error reduction
+  double max_joint_speed_radps = 1.0e4;
+};
+
+struct WorldSpec {
+  std::string file;        ///< the world file as given (for diagnostics)
+  std::string name;
+  std::string robot_urdf;  ///< path resolved against the world file's folder
+  std::string robot_urdf_as_written;
+  int robot_line = 0;      ///< line of the `robot:` key
+  std::string left_joint, right_joint;  ///< empty: by name (contains "left" / "right")
+  double tau_max_Nm = 1.0;
+  double duration_s = 1.0;
+  double dt_s = 0.001;
+  int log_every = 1;
+  std::vector<ReferenceSegment> reference;  ///< sorted by t_s, first at t = 0
+  ControllerSpec controller;
+  std::vector<InitialState> robots;
+  NoiseSpec noise;
+  double tol = 0.02;             ///< convergence band, fraction of E0
+  bool wheel_inertia = false;    ///< ideal model: add Iw to c1
+  GroundSpec ground;
+  BulletSpec bullet;
+  std::string engine = "ideal";
+  // graph as written, for the summary and renders
+  std::string topology = "complete";
+  bool directed = false;
+  std::vector<Edge> edges;   ///< expanded directed edges {i, j}: j receives i
+  std::vector<int> pinned{0};
+  int graph_line = 0;        ///< line of the `graph:` key (or 0), for reachability errors
+  int law_line = 0;          ///< line of `controller.law`, for unknown-law errors
+
+  /// The reference segment in force at time t.
+  const ReferenceSegment& ReferenceAt(double t_s) const;
+  /// Number of control ticks: round(duration / dt).
+  std::int64_t tick_count() const;
+};
+
+/// Everything a run needs, compiled and checked: the spec, the robot, its parameters, the graph.
+struct World {
+  WorldSpec spec;
+  RobotDescription robot;
+  DiffDriveParams params;
+  Graph graph;
+
+  int n_robots() const { return graph.size(); }
+  const std::string& robot_urdf_path() const { return spec.robot_urdf; }
+  /// q_r at time t (rad/s), from the reference's (v, omega).
+  Eigen::Vector2d ReferenceWheelSpeeds(double t_s) const;
+};
+
+}  // namespace tocsim::model

@@ -1,0 +1,82 @@
+#include "sim/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tocsim::sim {
+
+std::optional<std::int64_t> ConvergenceTick(const std::vector<double>& errors, double tol) {
+  if (errors.empty()) return std::nullopt;
+  const double e0 = errors.front();
+  if (e0 == 0.0) return 0;
+  const double band = tol * e0;
+  // the last tick outside the band; convergence is the tick after it
+  std::int64_t last_out = -1;
+  for (std::int64_t k = static_cast<std::int64_t>(errors.size()) - 1; k >= 0; --k) {
+    if (errors[k] > band) {
+      last_out = k;
+      break;
+    }
+  }
+  if (last_out == static_cast<std::int64_t>(errors.size()) - 1) return std::nullopt;
+  return last_out + 1;
+}
+
+void Metrics::Record(double error, bool saturated, double accel_error, double slip_max,
+                     double slip_sq_mean) {
+  errors_.push_back(error);
+  saturated_.push_back(saturated ? 1 : 0);
+  accel_errors_.push_back(accel_error);
+  slip_max_ = std::max(slip_max_, slip_max);
+  slip_sq_sum_ += slip_sq_mean;
+}
+
+void Metrics::Finish(model::RunSummary* s) const {
+  const std::int64_t n = static_cast<std::int64_t>(errors_.size());
+  s->ticks = n;
+  s->E0 = E0();
+  s->final_error = n > 0 ? errors_.back() : 0.0;
+  const std::optional<std::int64_t> kc = ConvergenceTick(errors_, tol_);
+  s->convergence_time_s.reset();
+  if (kc) s->convergence_time_s = static_cast<double>(*kc) * dt_;
+  if (s->convergence_time_s && s->lower_bound_s > 0.0) {
+    s->optimality_ratio = *s->convergence_time_s / s->lower_bound_s;
+  }
+
+  // saturated fraction: ticks before t_c (all ticks when the run never settles)
+  const std::int64_t before = kc ? *kc : n;
+  if (before > 0) {
+    std::int64_t sat = 0;
+    for (std::int64_t k = 0; k < before; ++k) sat += saturated_[k];
+    s->saturated_fraction = static_cast<double>(sat) / static_cast<double>(before);
+  }
+
+  // steady state: after t_c, or over the last second when not converged
+  const std::int64_t last_second = std::max<std::int64_t>(0, n - static_cast<std::int64_t>(std::llround(1.0 / dt_)));
+  const std::int64_t from = kc ? std::min(*kc, n - 1) : last_second;
+  s->steady.from_t_s = static_cast<double>(from) * dt_;
+  // the acceleration scale is the first tick's largest wheel-acceleration error
+  const double accel_scale = n > 1 ? accel_errors_[1] : 0.0;
+  double e_max = 0, e_sq = 0, a_max = 0, a_sq = 0;
+  std::int64_t sat = 0, count = 0;
+  for (std::int64_t k = std::max<std::int64_t>(from, 1); k < n; ++k, ++count) {
+    const double e = s->E0 > 0 ? errors_[k] / s->E0 : 0.0;
+    const double a = accel_scale > 0 ? accel_errors_[k] / accel_scale : 0.0;
+    e_max = std::max(e_max, e);
+    a_max = std::max(a_max, a);
+    e_sq += e * e;
+    a_sq += a * a;
+    sat += saturated_[k];
+  }
+  if (count > 0) {
+    s->steady.speed_error_max_rel = e_max;
+    s->steady.speed_error_rms_rel = std::sqrt(e_sq / static_cast<double>(count));
+    s->steady.accel_error_max_rel = a_max;
+    s->steady.accel_error_rms_rel = std::sqrt(a_sq / static_cast<double>(count));
+    s->steady.torque_saturated_fraction = static_cast<double>(sat) / static_cast<double>(count);
+  }
+  s->slip_max_mps = slip_max_;
+  s->slip_rms_mps = n > 0 ? std::sqrt(slip_sq_sum_ / static_cast<double>(n)) : 0.0;
+}
+
+}  // namespace tocsim::sim

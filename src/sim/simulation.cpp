@@ -1,0 +1,190 @@
+#include "sim/simulation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "core/check.h"
+#include "sim/metrics.h"
+
+namespace tocsim::sim {
+
+ResolvedGains ResolveGains(const model::World& world) {
+  const model::ControllerSpec& c = world.spec.controller;
+  ResolvedGains g;
+  g.gain = c.gain_auto ? control::NoOvershootGain(world.graph, world.spec.dt_s) : c.gain;
+  switch (c.alpha_max_mode) {
+    case model::ControllerSpec::AlphaMax::kAuto:
+      // alpha_max = 1 / (dt k max_i H_ii): I - dt alpha k H has no overshoot (ALGORITHM.md 4)
+      g.alpha_max = 1.0 / (world.spec.dt_s * g.gain * world.graph.max_H_diag());
+      break;
+    case model::ControllerSpec::AlphaMax::kValue:
+      g.alpha_max = c.alpha_max_value;
+      break;
+    case model::ControllerSpec::AlphaMax::kInf:
+      g.alpha_max = std::numeric_limits<double>::infinity();
+      break;
+  }
+  if (c.law == "consensus") g.alpha_max = 1.0;
+  return g;
+}
+
+core::Result<std::unique_ptr<control::Controller>> MakeController(const model::World& world) {
+  const ResolvedGains g = ResolveGains(world);
+  control::ControlSetup setup;
+  setup.graph = &world.graph;
+  setup.params = world.params;
+  setup.tau_max_Nm = world.spec.tau_max_Nm;
+  setup.dt_s = world.spec.dt_s;
+  setup.gain = g.gain;
+  setup.alpha_max = g.alpha_max;
+  auto c = control::MakeBuiltinController(world.spec.controller.law, setup);
+  if (!c) {
+    core::Diagnostic d = c.error();
+    d.file = world.spec.file;
+    d.line = world.spec.law_line;
+    return d;
+  }
+  return c;
+}
+
+core::Result<std::unique_ptr<engine::Engine>> MakeEngine(const model::World& world,
+                                                         const std::string& name) {
+  if (name == "ideal") return engine::MakeIdealEngine(world);
+  return core::BadInput("", 0, "engine", "unknown engine '" + name + "'; engines: ideal");
+}
+
+double LowerBound(const model::World& world, const Eigen::Matrix2d& C) {
+  const Eigen::Vector2d q_r = world.ReferenceWheelSpeeds(0.0);
+  double worst = 0.0;
+  for (const model::InitialState& s : world.spec.robots) {
+    const Eigen::Vector2d q0 = world.params.WheelSpeeds(s.v_mps, s.omega_radps);
+    worst = std::max(worst, (C * (q_r - q0)).cwiseAbs().maxCoeff());
+  }
+  return worst / world.spec.tau_max_Nm;
+}
+
+core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engine& engine,
+                                         control::Controller& controller,
+                                         const SimOptions& options) {
+  const model::WorldSpec& spec = world.spec;
+  const int n = world.n_robots();
+  TOCSIM_CHECK(engine.size() == n);
+  const double dt = spec.dt_s;
+  const double tau_max = spec.tau_max_Nm;
+  const std::int64_t ticks = spec.tick_count();
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  std::vector<model::RobotSample> state(n);
+  std::vector<Eigen::Vector2d> q_meas(n), q_prev(n), tau(n), tau_applied(n), accel(n);
+  std::vector<double> alpha(n);
+  // noise: one seeded stream, drawn in a fixed order (robot, then R before L)
+  std::mt19937_64 rng(spec.noise.seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const double speed_std = spec.noise.speed_std_radps, torque_std = spec.noise.torque_std_Nm;
+
+  Metrics metrics(dt, tau_max, spec.tol);
+  model::RunSummary summary;
+  summary.lower_bound_s = LowerBound(world, world.params.C());
+  const double saturated_level = tau_max * (1.0 - 1e-9);
+  double E0 = 0.0;
+  const std::int64_t progress_every = std::max<std::int64_t>(1, ticks / 100);
+
+  for (std::int64_t k = 0; k <= ticks; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    // sense: the true state, and the wheel speeds the controller sees (with noise)
+    engine.Sample(state);
+    const Eigen::Vector2d q_r = world.ReferenceWheelSpeeds(t);
+    const Eigen::Vector2d qdot_r = Eigen::Vector2d::Zero();  // piecewise-constant reference
+    for (int i = 0; i < n; ++i) {
+      q_meas[i] = state[i].q;
+      if (speed_std > 0.0) {
+        q_meas[i][0] += speed_std * gauss(rng);
+        q_meas[i][1] += speed_std * gauss(rng);
+      }
+    }
+
+    // control, then the loop's clamp to +-tau_max (eq. 14)
+    controller.Compute(control::TickInput{t, q_meas, q_r, qdot_r}, tau, alpha);
+    bool saturated = false;
+    double max_abs_tau = 0.0;
+    for (int i = 0; i < n; ++i) {
+      tau[i] = tau[i].cwiseMax(-tau_max).cwiseMin(tau_max);
+      if (!std::isfinite(tau[i][0]) || !std::isfinite(tau[i][1])) {
+        return core::Internal("robot " + std::to_string(i) + ": the controller '" +
+                              controller.name() + "' returned a NaN torque at t = " +
+                              std::to_string(t) + " s");
+      }
+      const double a = tau[i].cwiseAbs().maxCoeff();
+      max_abs_tau = std::max(max_abs_tau, a);
+      saturated = saturated || a >= saturated_level;
+    }
+    summary.max_abs_torque_Nm = std::max(summary.max_abs_torque_Nm, max_abs_tau);
+
+    // measure on the true speeds: E, the wheel-acceleration error over the last tick, slip
+    double E = 0.0, accel_err = 0.0, slip_max = 0.0, slip_sq = 0.0;
+    for (int i = 0; i < n; ++i) {
+      E = std::max(E, (state[i].q - q_r).cwiseAbs().maxCoeff());
+      accel[i] = k == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d((state[i].q - q_prev[i]) / dt);
+      accel_err = std::max(accel_err, (accel[i] - qdot_r).cwiseAbs().maxCoeff());
+      slip_max = std::max(slip_max, state[i].slip_mps.cwiseAbs().maxCoeff());
+      slip_sq += state[i].slip_mps.squaredNorm() / (2.0 * n);
+      q_prev[i] = state[i].q;
+    }
+    if (k == 0) E0 = E;
+    metrics.Record(E, saturated, accel_err, slip_max, slip_sq);
+
+    // log: every observer sees every tick
+    const model::TickView view{k, t, state, tau, alpha, accel, E, E <= spec.tol * E0};
+    for (model::TickObserver* o : options.observers) o->OnTick(view);
+
+    if (k == ticks) break;
+    // actuate and step: the torque (plus disturbance) is held over [t, t + dt)
+    for (int i = 0; i < n; ++i) {
+      tau_applied[i] = tau[i];
+      if (torque_std > 0.0) {
+        tau_applied[i][0] += torque_std * gauss(rng);
+        tau_applied[i][1] += torque_std * gauss(rng);
+      }
+    }
+    if (core::Status s = engine.Step(tau_applied, dt); !s) {
+      core::Diagnostic d = s.error();
+      d.message = "at t = " + std::to_string(t + dt) + " s: " + d.message;
+      return d;
+    }
+    if (options.progress && k % progress_every == 0) {
+      options.progress(static_cast<double>(k) / static_cast<double>(ticks));
+    }
+  }
+  if (options.progress) options.progress(1.0);
+
+  // the summary
+  const ResolvedGains g = ResolveGains(world);
+  summary.world = spec.name;
+  summary.engine = engine.name();
+  summary.law = controller.name();
+  summary.n_robots = n;
+  summary.dt_s = dt;
+  summary.duration_s = static_cast<double>(ticks) * dt;
+  summary.tau_max_Nm = tau_max;
+  summary.m = world.params.m_kg;
+  summary.J = world.params.J_kgm2;
+  summary.r = world.params.r_m;
+  summary.b = world.params.b_m;
+  summary.c1 = world.params.c1();
+  summary.c2 = world.params.c2();
+  summary.Iw = world.params.Iw_kgm2;
+  summary.wheel_inertia = world.params.wheel_inertia;
+  summary.gain = g.gain;
+  summary.alpha_max = g.alpha_max;
+  summary.has_noise = speed_std > 0.0 || torque_std > 0.0;
+  summary.has_slip = engine.reports_slip();
+  metrics.Finish(&summary);
+  summary.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return summary;
+}
+
+}  // namespace tocsim::sim

@@ -1,0 +1,48 @@
+#pragma once
+/// \file The tick loop: sense -> control -> clamp -> actuate -> step -> log, and its metrics.
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "control/controller.h"
+#include "core/diagnostic.h"
+#include "engine/engine.h"
+#include "model/run_summary.h"
+#include "model/tick_view.h"
+#include "model/world_spec.h"
+
+namespace tocsim::sim {
+
+/// The gains a run uses once "auto" is resolved (ALGORITHM.md sections 4 and 7).
+struct ResolvedGains {
+  double gain = 1.0;
+  double alpha_max = 1.0;  ///< +inf for `alpha_max: inf`; 1 for the consensus law
+};
+ResolvedGains ResolveGains(const model::World& world);
+
+/// The controller the world asks for (built-in law, or a plugin when controller.plugin is set),
+/// with gains resolved. A diagnostic naming controller.law for an unknown law.
+core::Result<std::unique_ptr<control::Controller>> MakeController(const model::World& world);
+
+/// The engine by name ("ideal" or "bullet"); a diagnostic when it is unknown or fails to build.
+core::Result<std::unique_ptr<engine::Engine>> MakeEngine(const model::World& world,
+                                                         const std::string& name);
+
+struct SimOptions {
+  /// Called now and then with the fraction done (0..1); may be empty.
+  std::function<void(double)> progress;
+  /// See every tick, in order.
+  std::vector<model::TickObserver*> observers;
+};
+
+/// Runs the world for duration / dt ticks on `engine` under `controller` and measures it
+/// (ALGORITHM.md sections 3 and 5). An internal diagnostic if the engine reports an anomaly.
+core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engine& engine,
+                                         control::Controller& controller,
+                                         const SimOptions& options);
+
+/// T* = max_i ||C (q_r - q_i(0))||_inf / tau_max (ALGORITHM.md section 5).
+double LowerBound(const model::World& world, const Eigen::Matrix2d& C);
+
+}  // namespace tocsim::sim
