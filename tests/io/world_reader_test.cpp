@@ -1,0 +1,173 @@
+// World file errors: one test per error class, each checking the message and the line.
+#include "io/world_reader.h"
+
+#include <gtest/gtest.h>
+
+#include "test_util.h"
+
+namespace tocsim::io {
+namespace {
+
+using testing::TempDir;
+
+// a valid three-robot world; tests break one thing at a time
+std::string World(const std::string& extra = "", const std::string& graph = "{topology: complete}") {
+  return "name: t\n"                                          // line 1
+         "robot: robot.urdf\n"                                // line 2
+         "tau_max: 0.5\n"                                     // line 3
+         "duration: 1.0\n"                                    // line 4
+         "dt: 0.001\n"                                        // line 5
+         "reference: {v: 0.3, omega: 0.2}\n"                  // line 6
+         "graph: " + graph + "\n"                             // line 7
+         "robots:\n"                                          // line 8
+         "  - {x: 0, y: 0}\n"                                 // line 9
+         "  - {x: 1, y: 0, v: 0.1}\n"                         // line 10
+         "  - {x: 2, y: 0, omega: 0.5}\n" +                   // line 11
+         extra;
+}
+
+struct Fixture : ::testing::Test {
+  TempDir dir;
+  void SetUp() override { dir.Write("robot.urdf", testing::SimpleUrdf()); }
+  core::Result<model::World> Load(const std::string& text) {
+    return LoadWorld(dir.Write("world.yaml", text));
+  }
+  // the diagnostic must name the world file and the line, and contain `part`
+  void ExpectError(const std::string& text, int line, const std::string& part) {
+    auto w = Load(text);
+    ASSERT_FALSE(w.ok()) << "expected an error containing: " << part;
+    const std::string msg = w.error().ToString();
+    EXPECT_EQ(w.error().exit_code(), 2);
+    EXPECT_NE(msg.find(part), std::string::npos) << msg;
+    EXPECT_EQ(w.error().line, line) << msg;
+    EXPECT_NE(msg.find("world.yaml:" + std::to_string(line) + ": error: "), std::string::npos)
+        << msg;
+  }
+};
+
+TEST_F(Fixture, ValidWorldLoads) {
+  auto w = Load(World());
+  ASSERT_TRUE(w.ok()) << w.error().ToString();
+  EXPECT_EQ(w->n_robots(), 3);
+  EXPECT_EQ(w->graph.edge_count(), 6);
+  EXPECT_DOUBLE_EQ(w->params.b_m, 0.1);
+}
+
+TEST_F(Fixture, MissingKey) {
+  std::string text = World();
+  text.replace(text.find("tau_max: 0.5\n"), 13, "");
+  ExpectError(text, 1, "tau_max: missing required key");
+}
+
+TEST_F(Fixture, UnknownKeyWithDidYouMean) {
+  ExpectError(World("durration: 3\n"), 12, "unknown key (did you mean 'duration'?)");
+}
+
+TEST_F(Fixture, UnknownNestedKey) {
+  ExpectError(World("noise: {seed: 1, sped_std: 0.1}\n"), 12, "noise.sped_std: unknown key (did you mean 'speed_std'?)");
+}
+
+TEST_F(Fixture, WrongType) {
+  std::string text = World();
+  text.replace(text.find("tau_max: 0.5"), 12, "tau_max: [1]");
+  ExpectError(text, 3, "tau_max: expected a finite number");
+}
+
+TEST_F(Fixture, NonPositiveDt) {
+  std::string text = World();
+  text.replace(text.find("dt: 0.001"), 9, "dt: 0");
+  ExpectError(text, 5, "dt: must be positive");
+}
+
+TEST_F(Fixture, NonPositiveDuration) {
+  std::string text = World();
+  text.replace(text.find("duration: 1.0"), 13, "duration: -2");
+  ExpectError(text, 4, "duration: must be positive");
+}
+
+TEST_F(Fixture, NonPositiveTauMax) {
+  std::string text = World();
+  text.replace(text.find("tau_max: 0.5"), 12, "tau_max: 0");
+  ExpectError(text, 3, "tau_max: must be positive");
+}
+
+TEST_F(Fixture, DtLongerThanDuration) {
+  std::string text = World();
+  text.replace(text.find("dt: 0.001"), 9, "dt: 2.5");
+  ExpectError(text, 5, "dt: dt (2.5 s) is longer than duration (1.0 s)");
+}
+
+TEST_F(Fixture, RobotIndexOutOfRange) {
+  ExpectError(World("", "{topology: custom, edges: [[0, 1], [1, 7]]}"), 7,
+              "graph.edges[1][1]: robot 7 does not exist (the world has 3 robots");
+  ExpectError(World("", "{pinned: [3]}"), 7, "graph.pinned[0]: robot 3 does not exist");
+}
+
+TEST_F(Fixture, MissingUrdf) {
+  std::string text = World();
+  text.replace(text.find("robot: robot.urdf"), 17, "robot: nowhere.urdf");
+  ExpectError(text, 2, "robot: cannot read the URDF 'nowhere.urdf'");
+}
+
+TEST_F(Fixture, UrdfWithoutTwoWheelJoints) {
+  std::string urdf = testing::SimpleUrdf();
+  urdf.replace(urdf.find("right_wheel_joint"), 17, "rear_wheel_joint");
+  dir.Write("one_wheel.urdf", urdf);
+  std::string text = World();
+  text.replace(text.find("robot: robot.urdf"), 17, "robot: one_wheel.urdf");
+  auto w = Load(text);
+  ASSERT_FALSE(w.ok());
+  EXPECT_NE(w.error().ToString().find("one_wheel.urdf"), std::string::npos);
+  EXPECT_NE(w.error().ToString().find("cannot find the right wheel joint"), std::string::npos)
+      << w.error().ToString();
+  EXPECT_EQ(w.error().exit_code(), 2);
+}
+
+TEST_F(Fixture, NamedWheelJointMissingPointsAtTheWorld) {
+  ExpectError(World("wheels: {left_joint: left_wheel_joint, right_joint: rightwheel}\n"), 2,
+              "wheels.right_joint: the URDF has no joint named 'rightwheel'");
+}
+
+TEST_F(Fixture, UnreachableRobotsAreNamed) {
+  // a directed path 0 -> 1 with robot 2 cut off: consensus is impossible (Theorem 1)
+  ExpectError(World("", "{topology: path, directed: true, remove: [[1, 2]]}"), 7,
+              "consensus is impossible: robot(s) 2 cannot be reached from a pinned robot");
+}
+
+TEST_F(Fixture, BadChoiceSuggestsTheNearest) {
+  ExpectError(World("", "{topology: rnig}"), 7, "'rnig' is not one of: complete, ring, path, star, custom (did you mean 'ring'?)");
+}
+
+TEST_F(Fixture, YamlSyntaxErrorHasALine) {
+  ExpectError(World("controller: {law: timeopt\n"), 13, "YAML syntax");
+}
+
+TEST_F(Fixture, RemovedUndirectedEdgesGoBothWays) {
+  auto w = Load(World("", "{topology: complete, remove: [[2, 0]]}"));
+  ASSERT_TRUE(w.ok()) << w.error().ToString();
+  EXPECT_EQ(w->graph.edge_count(), 4);
+  for (int j : w->graph.in_neighbors(0)) EXPECT_NE(j, 2);
+  for (int j : w->graph.in_neighbors(2)) EXPECT_NE(j, 0);
+}
+
+TEST_F(Fixture, RobotGridGeneratesSpreadVelocities) {
+  std::string text = World();
+  text = text.substr(0, text.find("robots:")) + "robots: {count: 5, columns: 2, spacing: 0.5, v: [0, 0.4]}\n";
+  auto w = Load(text);
+  ASSERT_TRUE(w.ok()) << w.error().ToString();
+  ASSERT_EQ(w->spec.robots.size(), 5u);
+  EXPECT_DOUBLE_EQ(w->spec.robots[3].x_m, 0.5);
+  EXPECT_DOUBLE_EQ(w->spec.robots[3].y_m, -0.5);
+  EXPECT_DOUBLE_EQ(w->spec.robots[4].v_mps, 0.4);
+  EXPECT_DOUBLE_EQ(w->spec.robots[2].v_mps, 0.2);
+}
+
+TEST_F(Fixture, ReferenceScheduleMustStartAtZeroAndIncrease) {
+  std::string text = World();
+  text.replace(text.find("reference: {v: 0.3, omega: 0.2}"), 31,
+               "reference: [{t: 0, v: 0.1, omega: 0}, {t: 0, v: 0.2, omega: 0}]");
+  ExpectError(text, 6, "reference[1].t: segment times must increase");
+}
+
+}  // namespace
+}  // namespace tocsim::io

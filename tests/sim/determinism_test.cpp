@@ -1,0 +1,61 @@
+// Same world and seed, same trace bytes; and every shipped model and world loads and runs.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "io/world_reader.h"
+#include "sim_fixtures.h"
+
+namespace tocsim::sim {
+namespace {
+
+std::string RunToTrace(const std::string& world_path, const std::filesystem::path& out) {
+  const std::string cmd = std::string(TOCSIM_BINARY) + " run " + world_path + " --quiet --out " +
+                          out.string() + " --duration 0.5 > /dev/null";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  return testing::ReadFile(out / "trace.csv");
+}
+
+TEST(Determinism, SameWorldAndSeedGiveTheSameTraceBytes) {
+  testing::TempDir dir;
+  const std::string world = dir.Write("noisy.yaml", R"(name: noisy
+robot: )" + (testing::SourceDir() / "models/burger/burger.urdf").string() + R"(
+tau_max: 0.05
+duration: 1.0
+dt: 0.001
+reference: {v: 0.2, omega: 0.5}
+controller: {law: timeopt}
+noise: {seed: 42, speed_std: 0.02, torque_std: 0.001}
+robots:
+  - {x: 0, y: 0}
+  - {x: 1, y: 0, v: 0.1, omega: 1.0}
+  - {x: 2, y: 0, v: -0.1, omega: -1.0}
+)");
+  const std::string a = RunToTrace(world, dir.path() / "a");
+  const std::string b = RunToTrace(world, dir.path() / "b");
+  ASSERT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(testing::ReadFile(dir.path() / "a/summary.json"),
+            testing::ReadFile(dir.path() / "b/summary.json"));
+}
+
+TEST(Smoke, EveryShippedWorldLoadsAndRunsBrieflyWithoutNaN) {
+  int worlds = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(testing::SourceDir() / "worlds")) {
+    if (entry.path().extension() != ".yaml") continue;
+    auto w = io::LoadWorld(entry.path().string());
+    ASSERT_TRUE(w.ok()) << w.error().ToString();
+    if (!w->spec.controller.plugin_path.empty()) continue;  // plugins are tested on their own
+    model::World world = *w;
+    world.spec.duration_s = std::min(world.spec.duration_s, 0.2);
+    Recorder rec;
+    const model::RunSummary s = RunIdeal(world, &rec);
+    EXPECT_TRUE(std::isfinite(s.final_error)) << entry.path();
+    ++worlds;
+  }
+  EXPECT_GE(worlds, 1);
+}
+
+}  // namespace
+}  // namespace tocsim::sim
