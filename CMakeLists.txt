@@ -33,8 +33,13 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 add_subdirectory(src)
+add_subdirectory(examples)
+if(TOCSIM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
 
 if(TOCSIM_BUILD_TESTS)
   enable_testing()

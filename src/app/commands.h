@@ -10,5 +10,9 @@ namespace tocsim::app {
 using Action = std::function<int()>;
 
 void RegisterRun(CLI::App& app, Action* action);
+void RegisterCompare(CLI::App& app, Action* action);
+void RegisterPaper(CLI::App& app, Action* action);
+void RegisterPlot(CLI::App& app, Action* action);
+void RegisterRender(CLI::App& app, Action* action);
 
 }  // namespace tocsim::app

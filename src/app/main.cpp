@@ -18,6 +18,10 @@ int main(int argc, char** argv) {
              "Exit codes: 0 success, 2 bad input (world, URDF, flags), 1 internal failure.");
   tocsim::app::Action action;
   tocsim::app::RegisterRun(app, &action);
+  tocsim::app::RegisterCompare(app, &action);
+  tocsim::app::RegisterPaper(app, &action);
+  tocsim::app::RegisterPlot(app, &action);
+  tocsim::app::RegisterRender(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,6 +5,7 @@
 #include "app/commands.h"
 #include "app/run_pipeline.h"
 #include "io/trace_writer.h"
+#include "render/video_recorder.h"
 
 namespace tocsim::app {
 namespace {
@@ -16,6 +17,10 @@ struct RunArgs {
   std::uint64_t seed = 0;
   int log_every = 0;
   bool quiet = false, wheel_inertia = false;
+  // --video: rendered while simulating
+  std::string video, camera = "follow";
+  int width = 1280, height = 720;
+  double fps = 30.0, speed = 1.0;
 };
 
 void PrintSummary(const model::RunSummary& s, const std::filesystem::path& dir) {
@@ -60,6 +65,13 @@ void RegisterRun(CLI::App& app, Action* action) {
   cmd->add_flag("--wheel-inertia", args->wheel_inertia,
                 "Ideal model: add each wheel's spin inertia Iw to c1 (ALGORITHM.md section 1)");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  cmd->add_option("--video", args->video,
+                  "Render while simulating to FILE.mp4 (H.264; .gif gives a GIF)");
+  cmd->add_option("--width", args->width, "Video width in pixels (default 1280)");
+  cmd->add_option("--height", args->height, "Video height in pixels (default 720)");
+  cmd->add_option("--fps", args->fps, "Video frames per second (default 30)");
+  cmd->add_option("--speed", args->speed, "Simulated seconds per video second (default 1)");
+  cmd->add_option("--camera", args->camera, "follow (default) | top | chase");
   cmd->callback([args, cmd, action] {
     *action = [args, cmd]() -> int {
       RunOverrides o;
@@ -76,8 +88,24 @@ void RegisterRun(CLI::App& app, Action* action) {
       RunRequest req;
       req.out_dir = args->out.empty() ? DefaultOutDir(*world) : std::filesystem::path(args->out);
       req.quiet = args->quiet;
+      std::unique_ptr<render::VideoRecorder> recorder;
+      if (!args->video.empty()) {
+        auto camera = render::ParseCameraMode(args->camera);
+        if (!camera) return Report(camera.error());
+        auto r = render::VideoRecorder::Open(
+            *world, args->video, {.width = args->width, .height = args->height},
+            {.fps = args->fps, .speed = args->speed, .camera = *camera});
+        if (!r) return Report(r.error());
+        recorder = std::move(*r);
+        req.extra_observers.push_back(recorder.get());
+      }
       auto summary = RunWorld(*world, req);
       if (!summary) return Report(summary.error());
+      if (recorder) {
+        if (auto s = recorder->Finish(); !s) return Report(s.error());
+        std::printf("  video                 %s (%lld frames)\n", args->video.c_str(),
+                    static_cast<long long>(recorder->frames_written()));
+      }
       PrintSummary(*summary, req.out_dir);
       return 0;
     };

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -41,6 +42,9 @@ class Controller {
   /// gain alpha each robot used. Spans have one entry per robot.
   virtual void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                        std::span<double> alpha) = 0;
+  /// Why the last Compute failed (a plugin's non-zero status), or nothing; the tick loop checks it
+  /// after every Compute and stops the run with an internal error. Built-in laws never fail.
+  virtual std::optional<std::string> failure() const { return std::nullopt; }
 };
 
 /// The built-in law names: consensus, timeopt, timeopt-local.

@@ -105,6 +105,8 @@ std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
   j["saturated_fraction"] = OptionalNumber(s.saturated_fraction);
   j["max_abs_torque"] = s.max_abs_torque_Nm;
   j["final_error"] = s.final_error;
+  j["overshoot"] = s.overshoot_rel;
+  j["max_crossings"] = s.max_crossings;
   j["steady_state"] = {{"from_t", s.steady.from_t_s},
                        {"speed_error_max_rel", s.steady.speed_error_max_rel},
                        {"speed_error_rms_rel", s.steady.speed_error_rms_rel},

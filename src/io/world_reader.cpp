@@ -407,8 +407,10 @@ void ReadController(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) 
   }
   if (node["plugin"]) {
     std::string path;
+    spec->plugin_line = Reader::Line(node["plugin"]);
     if (!rd.String(node["plugin"], "controller.plugin", &path)) return;
-    c.plugin_path = fs::path(path).is_absolute()
+    // a bare name (no '/') stays as written: the loader looks it up (control/plugin_controller.h)
+    c.plugin_path = fs::path(path).is_absolute() || path.find('/') == std::string::npos
                         ? path
                         : (fs::path(spec->file).parent_path() / path).lexically_normal().string();
     c.law = "plugin";

@@ -31,6 +31,12 @@ struct RunSummary {
   std::optional<double> saturated_fraction;
   double max_abs_torque_Nm = 0;
   double final_error = 0;  ///< rad/s
+  /// largest excursion of a wheel-speed error past zero, against its initial sign, over E0
+  /// (0 for a monotone approach; measures the oscillation of paper Fig. 11c)
+  double overshoot_rel = 0;
+  /// most times one wheel's error swung from one side of the tol band to the other (0 or 1 for a
+  /// settling approach, more when it oscillates)
+  int max_crossings = 0;
   std::int64_t ticks = 0;
   SteadyState steady;
   bool has_noise = false;

@@ -30,7 +30,8 @@ struct InitialState {
 /// The controller block of the world. gain and alpha_max "auto" are resolved by the sim.
 struct ControllerSpec {
   std::string law = "timeopt";  ///< built-in law name, or "plugin" when plugin_path is set
-  std::string plugin_path;      ///< shared library (resolved against the world file)
+  std::string plugin_path;      ///< shared library (resolved against the world file), or a bare
+                                ///< plugin name (no '/') that the loader looks up
   bool gain_auto = false;
   double gain = 1.0;            ///< k of eq. 20 when not auto
   enum class AlphaMax { kAuto, kValue, kInf } alpha_max_mode = AlphaMax::kAuto;
@@ -86,6 +87,7 @@ struct WorldSpec {
   std::vector<int> pinned{0};
   int graph_line = 0;        ///< line of the `graph:` key (or 0), for reachability errors
   int law_line = 0;          ///< line of `controller.law`, for unknown-law errors
+  int plugin_line = 0;       ///< line of `controller.plugin`, for plugin loading errors
 
   /// The reference segment in force at time t.
   const ReferenceSegment& ReferenceAt(double t_s) const;

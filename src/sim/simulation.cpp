@@ -3,10 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <optional>
 #include <random>
 
+#include "control/plugin_controller.h"
 #include "core/check.h"
+#include "engine/bullet/bullet_engine.h"
 #include "sim/metrics.h"
 
 namespace tocsim::sim {
@@ -40,11 +44,15 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
   setup.dt_s = world.spec.dt_s;
   setup.gain = g.gain;
   setup.alpha_max = g.alpha_max;
-  auto c = control::MakeBuiltinController(world.spec.controller.law, setup);
+  const bool plugin = !world.spec.controller.plugin_path.empty();
+  auto c = plugin ? control::LoadPluginController(
+                        world.spec.controller.plugin_path,
+                        std::filesystem::path(world.spec.file).parent_path().string(), setup)
+                  : control::MakeBuiltinController(world.spec.controller.law, setup);
   if (!c) {
     core::Diagnostic d = c.error();
     d.file = world.spec.file;
-    d.line = world.spec.law_line;
+    d.line = plugin ? world.spec.plugin_line : world.spec.law_line;
     return d;
   }
   return c;
@@ -53,7 +61,8 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
 core::Result<std::unique_ptr<engine::Engine>> MakeEngine(const model::World& world,
                                                          const std::string& name) {
   if (name == "ideal") return engine::MakeIdealEngine(world);
-  return core::BadInput("", 0, "engine", "unknown engine '" + name + "'; engines: ideal");
+  if (name == "bullet") return engine::MakeBulletEngine(world);
+  return core::BadInput("", 0, "engine", "unknown engine '" + name + "'; engines: ideal, bullet");
 }
 
 double LowerBound(const model::World& world, const Eigen::Matrix2d& C) {
@@ -89,7 +98,10 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
   model::RunSummary summary;
   summary.lower_bound_s = LowerBound(world, world.params.C());
   const double saturated_level = tau_max * (1.0 - 1e-9);
-  double E0 = 0.0;
+  double E0 = 0.0, overshoot = 0.0;
+  std::vector<Eigen::Vector2d> e0_sign(n);
+  std::vector<int> side(2 * n, 0), crossings(2 * n, 0);
+  int max_crossings = 0;
   const std::int64_t progress_every = std::max<std::int64_t>(1, ticks / 100);
 
   for (std::int64_t k = 0; k <= ticks; ++k) {
@@ -108,6 +120,9 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
 
     // control, then the loop's clamp to +-tau_max (eq. 14)
     controller.Compute(control::TickInput{t, q_meas, q_r, qdot_r}, tau, alpha);
+    if (std::optional<std::string> failure = controller.failure()) {
+      return core::Internal("the controller '" + controller.name() + "' failed: " + *failure);
+    }
     bool saturated = false;
     double max_abs_tau = 0.0;
     for (int i = 0; i < n; ++i) {
@@ -133,7 +148,23 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
       slip_sq += state[i].slip_mps.squaredNorm() / (2.0 * n);
       q_prev[i] = state[i].q;
     }
-    if (k == 0) E0 = E;
+    if (k == 0) {
+      E0 = E;
+      for (int i = 0; i < n; ++i) e0_sign[i] = (state[i].q - q_r).cwiseSign();
+    }
+    // overshoot: how far an error component has crossed to the other side of zero; crossings:
+    // how often it swings from one side of the tol band to the other (oscillation)
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector2d e = state[i].q - q_r;
+      overshoot = std::max(overshoot, (-e.cwiseProduct(e0_sign[i])).maxCoeff());
+      for (int w = 0; w < 2; ++w) {
+        const int now = e[w] > spec.tol * E0 ? 1 : (e[w] < -spec.tol * E0 ? -1 : 0);
+        if (now != 0 && side[2 * i + w] != 0 && now != side[2 * i + w]) {
+          max_crossings = std::max(max_crossings, ++crossings[2 * i + w]);
+        }
+        if (now != 0) side[2 * i + w] = now;
+      }
+    }
     metrics.Record(E, saturated, accel_err, slip_max, slip_sq);
 
     // log: every observer sees every tick
@@ -182,6 +213,8 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
   summary.has_noise = speed_std > 0.0 || torque_std > 0.0;
   summary.has_slip = engine.reports_slip();
   metrics.Finish(&summary);
+  summary.overshoot_rel = E0 > 0.0 ? overshoot / E0 : 0.0;
+  summary.max_crossings = max_crossings;
   summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return summary;

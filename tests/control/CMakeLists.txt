@@ -1,3 +1,20 @@
 add_executable(control_test laws_test.cpp)
 target_link_libraries(control_test PRIVATE tocsim_control GTest::gtest_main)
 gtest_discover_tests(control_test)
+
+# plugins: loaded by the real `tocsim run`; a plain-C law from examples/ and a broken plugin built
+# once per failure mode
+foreach(mode WRONG_ABI MISSING_SYMBOL CREATE_FAILS COMPUTE_FAILS)
+  string(TOLOWER ${mode} lower)
+  add_library(broken_plugin_${lower} MODULE ${PROJECT_SOURCE_DIR}/tests/data/control/broken_plugin.c)
+  target_include_directories(broken_plugin_${lower} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(broken_plugin_${lower} PRIVATE BROKEN_${mode})
+  list(APPEND plugin_defs ${mode}_PLUGIN="$<TARGET_FILE:broken_plugin_${lower}>")
+  list(APPEND plugin_targets broken_plugin_${lower})
+endforeach()
+add_executable(control_plugin_test plugin_test.cpp)
+target_link_libraries(control_plugin_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(control_plugin_test PRIVATE ${plugin_defs}
+  TOCSIM_EXE="$<TARGET_FILE:tocsim>" TIMEOPT_LOCAL_C_PLUGIN="$<TARGET_FILE:timeopt_local_c>")
+add_dependencies(control_plugin_test tocsim timeopt_local_c ${plugin_targets})
+gtest_discover_tests(control_plugin_test)

@@ -1,0 +1,132 @@
+// Renderer speed: milliseconds per 1280x720 frame for 6 and 100 robots, and the wall time of the
+// 2-second six-robot world rendered to MP4 (30 fps, --speed 0.25) next to simulating it alone.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "app/run_pipeline.h"
+#include "io/urdf_reader.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+#include "render/video_recorder.h"
+
+namespace {
+
+using namespace tocsim;
+
+const std::string kSource = TOCSIM_SOURCE_DIR;
+
+// n robots on a square grid 0.6 m apart, a ring graph plus the complete graph for six
+render::SceneSetup GridTeam(int n, render::FrameState* frame) {
+  auto robot = io::ReadUrdfFile(kSource + "/models/burger/burger.urdf", "burger.urdf");
+  if (!robot) {
+    std::fprintf(stderr, "%s\n", robot.error().ToString().c_str());
+    std::abort();
+  }
+  render::SceneSetup s;
+  s.robot = *robot;
+  s.n_robots = n;
+  s.pinned = {0};
+  s.title = "bench";
+  s.law = "timeopt";
+  s.tau_max_Nm = 0.05;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i != j && (n <= 6 || j == (i + 1) % n)) s.edges.push_back({i, j});
+    }
+  }
+  const int side = static_cast<int>(std::ceil(std::sqrt(n)));
+  frame->robots.resize(n);
+  frame->trails.resize(n);
+  frame->t_s = 1.0;
+  for (int i = 0; i < n; ++i) {
+    render::RobotPose& p = frame->robots[i];
+    p.x_m = 0.6 * (i % side);
+    p.y_m = 0.6 * (i / side);
+    p.yaw_rad = 0.1 * i;
+    // a curved trail of 60 points behind each robot
+    for (int k = 0; k < 60; ++k) {
+      const double a = 0.02 * k;
+      frame->trails[i].push_back({p.x_m - 0.5 * std::sin(a), p.y_m - 0.5 * (1 - std::cos(a)),
+                                  frame->t_s - 0.03 * k});
+    }
+    std::reverse(frame->trails[i].begin(), frame->trails[i].end());
+  }
+  return s;
+}
+
+void BM_Frame1280x720(benchmark::State& state) {
+  render::FrameState frame;
+  const render::SceneSetup setup = GridTeam(static_cast<int>(state.range(0)), &frame);
+  auto renderer = render::Renderer::Create(setup, {});
+  if (!renderer) {
+    state.SkipWithError(renderer.error().ToString().c_str());
+    return;
+  }
+  const render::Camera cam =
+      render::FrameCamera(render::CameraMode::kFollow, setup, frame, 1280, 720);
+  for (auto _ : state) {
+    const render::Image& image = (*renderer)->Render(frame, cam);
+    benchmark::DoNotOptimize(image.rgb.data());
+  }
+  state.counters["ms_per_frame"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * 1e-3,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_Frame1280x720)->Arg(6)->Arg(100)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
+// the six-robot world simulated alone, and simulated while recording 1280x720 MP4 at 30 fps with
+// speed 0.25 (2 s simulated: 241 frames)
+void SixRobots(benchmark::State& state, bool video) {
+  auto world = app::LoadWorldWithOverrides(kSource + "/worlds/six_robots.yaml", {});
+  if (!world) {
+    state.SkipWithError(world.error().ToString().c_str());
+    return;
+  }
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / "tocsim_render_bench";
+  std::int64_t frames = 0;
+  for (auto _ : state) {
+    app::RunRequest req;
+    req.out_dir = out;
+    req.quiet = true;
+    std::unique_ptr<render::VideoRecorder> rec;
+    if (video) {
+      render::PlaybackSettings playback;
+      playback.speed = 0.25;
+      auto r = render::VideoRecorder::Open(*world, out / "six_robots.mp4", {}, playback);
+      if (!r) {
+        state.SkipWithError(r.error().ToString().c_str());
+        return;
+      }
+      rec = std::move(*r);
+      req.extra_observers.push_back(rec.get());
+    }
+    auto summary = app::RunWorld(*world, req);
+    if (!summary) {
+      state.SkipWithError(summary.error().ToString().c_str());
+      return;
+    }
+    if (rec) {
+      if (auto s = rec->Finish(); !s) {
+        state.SkipWithError(s.error().ToString().c_str());
+        return;
+      }
+      frames = rec->frames_written();
+    }
+  }
+  if (video) state.counters["frames"] = static_cast<double>(frames);
+  std::filesystem::remove_all(out);
+}
+
+void BM_SimulateSixRobots(benchmark::State& state) { SixRobots(state, false); }
+void BM_SimulateAndRenderMp4SixRobots(benchmark::State& state) { SixRobots(state, true); }
+BENCHMARK(BM_SimulateSixRobots)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_SimulateAndRenderMp4SixRobots)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

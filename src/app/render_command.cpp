@@ -1,0 +1,241 @@
+// `tocsim render RUN_DIR`: a finished run's formation as an MP4, a GIF or PNG frames, drawn from
+// the run folder alone (trace.csv, summary.json, robot.urdf).
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "app/commands.h"
+#include "app/progress.h"
+#include "app/run_pipeline.h"
+#include "io/trace_reader.h"
+#include "io/urdf_reader.h"
+#include "render/frame_player.h"
+#include "render/frame_sink.h"
+#include "render/renderer.h"
+
+namespace tocsim::app {
+namespace {
+
+struct RenderArgs {
+  std::string run_dir, out, frames, gif, camera = "follow";
+  int width = 1280, height = 720;
+  double fps = 30.0, speed = 1.0;
+  bool quiet = false;
+};
+
+// what summary.json and robot.urdf say about the team
+struct RunFolder {
+  render::SceneSetup setup;
+  std::optional<double> convergence_time_s;
+  double dt_s = 0.0;
+};
+
+core::Result<RunFolder> ReadRunFolder(const std::filesystem::path& dir) {
+  const std::filesystem::path summary_path = dir / "summary.json";
+  std::ifstream in(summary_path);
+  if (!in) {
+    return core::BadInput(summary_path.string(), 0, "",
+                          "cannot read the run summary (is " + dir.string() +
+                              " a folder written by `tocsim run`?)");
+  }
+  RunFolder f;
+  std::string left, right, robot_file;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    f.setup.title = j.at("world").get<std::string>();
+    f.setup.law = j.at("law").get<std::string>();
+    f.setup.n_robots = j.at("n_robots").get<int>();
+    f.setup.tau_max_Nm = j.at("tau_max").get<double>();
+    f.dt_s = j.at("dt").get<double>();
+    if (!j.at("convergence_time").is_null()) {
+      f.convergence_time_s = j.at("convergence_time").get<double>();
+    }
+    const nlohmann::json& g = j.at("graph");
+    f.setup.pinned = g.at("pinned").get<std::vector<int>>();
+    if (g.contains("edges")) {
+      for (const auto& e : g.at("edges")) f.setup.edges.push_back({e.at(0), e.at(1)});
+    }
+    robot_file = j.at("robot_file").get<std::string>();
+    left = j.at("wheel_joints").at(0).get<std::string>();
+    right = j.at("wheel_joints").at(1).get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    return core::BadInput(summary_path.string(), 0, "", std::string("not a tocsim summary: ") + e.what());
+  }
+  if (f.setup.n_robots < 1) {
+    return core::BadInput(summary_path.string(), 0, "n_robots", "must be at least 1");
+  }
+  for (const auto& [a, b] : f.setup.edges) {
+    if (a < 0 || b < 0 || a >= f.setup.n_robots || b >= f.setup.n_robots) {
+      return core::BadInput(summary_path.string(), 0, "graph.edges",
+                            "edge {" + std::to_string(a) + ", " + std::to_string(b) +
+                                "} names a robot the run does not have");
+    }
+  }
+  const std::filesystem::path urdf = dir / robot_file;
+  auto robot = io::ReadUrdfFile(urdf.string(), urdf.string(), left, right);
+  if (!robot) return robot.error();
+  f.setup.robot = std::move(*robot);
+  return f;
+}
+
+int RenderRun(const RenderArgs& a) {
+  const std::filesystem::path dir = a.run_dir;
+  auto camera = render::ParseCameraMode(a.camera);
+  if (!camera) return Report(camera.error());
+  render::RenderSettings rs;
+  rs.width = a.width;
+  rs.height = a.height;
+  render::PlaybackSettings playback;
+  playback.fps = a.fps;
+  playback.speed = a.speed;
+  playback.camera = *camera;
+  if (auto s = render::CheckPlayback(playback, rs); !s) return Report(s.error());
+
+  // the run folder: a trace first, so that the common mistake gets the plain message
+  const std::filesystem::path trace_path = dir / "trace.csv";
+  if (!std::filesystem::is_directory(dir)) {
+    return Report(core::BadInput(dir.string(), 0, "", "no such run folder"));
+  }
+  if (!std::filesystem::exists(trace_path)) {
+    return Report(core::BadInput(trace_path.string(), 0, "",
+                                 "the run folder has no trace to render (run `tocsim run WORLD "
+                                 "--out " + dir.string() + "` first)"));
+  }
+  auto folder = ReadRunFolder(dir);
+  if (!folder) return Report(folder.error());
+  const render::SceneSetup& setup = folder->setup;
+  const int n = setup.n_robots;
+  auto trace = io::ReadTrace(trace_path);
+  if (!trace) return Report(trace.error());
+  const io::CsvTable& T = *trace;
+  if (T.rows() == 0 || T.rows() % n != 0) {
+    return Report(core::BadInput(trace_path.string(), 0, "",
+                                 std::to_string(T.rows()) + " rows do not make whole ticks of " +
+                                     std::to_string(n) + " robots"));
+  }
+  const auto& t = T.column("t");
+  const auto& robot = T.column("robot");
+  const std::size_t ticks = T.rows() / n;
+  // every tick lists robots 0..n-1 at one time, and time moves forward
+  double max_gap = 0.0;
+  for (std::size_t k = 0; k < ticks; ++k) {
+    for (int i = 0; i < n; ++i) {
+      const std::size_t row = k * n + i;
+      if (robot[row] != i || t[row] != t[k * n]) {
+        return Report(core::BadInput(trace_path.string(), T.line_of_row(row), "",
+                                     "expected robot " + std::to_string(i) + " at t = " +
+                                         std::to_string(t[k * n])));
+      }
+    }
+    if (k > 0) {
+      const double gap = t[k * n] - t[(k - 1) * n];
+      if (!(gap > 0.0)) {
+        return Report(core::BadInput(trace_path.string(), T.line_of_row(k * n), "t",
+                                     "time does not increase"));
+      }
+      max_gap = std::max(max_gap, gap);
+    }
+  }
+  const double interval = render::FrameInterval(playback);
+  if (max_gap > interval * (1.0 + 1e-6)) {
+    char msg[400];
+    std::snprintf(msg, sizeof(msg),
+                  "logged every %.4g s, too coarse for %g fps at --speed %g (a pose every %.4g s); "
+                  "rerun with --log-every %d or less, or render with a lower --fps or higher "
+                  "--speed",
+                  max_gap, a.fps, a.speed, interval,
+                  std::max(1, static_cast<int>(std::floor(interval / folder->dt_s + 1e-9))));
+    return Report(core::BadInput(trace_path.string(), 0, "", msg));
+  }
+
+  // the output
+  std::filesystem::path out_path;
+  std::unique_ptr<render::FrameSink> sink;
+  {
+    core::Result<std::unique_ptr<render::FrameSink>> s = core::Internal("no output");
+    if (!a.frames.empty()) {
+      out_path = a.frames;
+      s = render::OpenPngFrames(out_path);
+    } else {
+      out_path = !a.gif.empty() ? std::filesystem::path(a.gif)
+                 : !a.out.empty() ? std::filesystem::path(a.out)
+                                  : dir / "video.mp4";
+      const render::VideoFormat format =
+          !a.gif.empty() ? render::VideoFormat::kGif : render::FormatForPath(out_path);
+      s = render::OpenVideo(out_path, format, rs.width, rs.height, playback.fps);
+    }
+    if (!s) return Report(s.error());
+    sink = std::move(*s);
+  }
+  auto renderer = render::Renderer::Create(setup, rs);
+  if (!renderer) return Report(renderer.error());
+  render::FramePlayer player(setup, playback, renderer->get(), sink.get());
+
+  const auto& x = T.column("x");
+  const auto& y = T.column("y");
+  const auto& yaw = T.column("yaw");
+  const auto& wR = T.column("wR");
+  const auto& wL = T.column("wL");
+  const auto& tauR = T.column("tauR");
+  const auto& tauL = T.column("tauL");
+  const auto& alpha = T.column("alpha");
+  const double t_end = t[(ticks - 1) * n];
+  Progress progress("[render " + setup.title + "]", a.quiet);
+  render::TeamSample sample;
+  sample.robots.resize(n);
+  sample.tau.resize(n);
+  sample.alpha.resize(n);
+  for (std::size_t k = 0; k < ticks; ++k) {
+    sample.t_s = t[k * n];
+    for (int i = 0; i < n; ++i) {
+      const std::size_t row = k * n + i;
+      model::RobotSample& r = sample.robots[i];
+      r.x_m = x[row];
+      r.y_m = y[row];
+      r.yaw_rad = yaw[row];
+      r.q = {wR[row], wL[row]};
+      sample.tau[i] = {tauR[row], tauL[row]};
+      sample.alpha[i] = alpha[row];
+    }
+    // the summary's convergence time: the team stays in the band from then on
+    sample.converged = folder->convergence_time_s && sample.t_s >= *folder->convergence_time_s;
+    if (auto s = player.Push(sample); !s) return Report(s.error());
+    progress.Update(t_end > 0 ? sample.t_s / t_end : 1.0);
+  }
+  progress.Done();
+  if (auto s = sink->Finish(); !s) return Report(s.error());
+  std::printf("wrote %s (%lld frames, %dx%d, %g fps, speed %g)\n", out_path.string().c_str(),
+              static_cast<long long>(player.frames_written()), rs.width, rs.height, a.fps,
+              a.speed);
+  return 0;
+}
+
+}  // namespace
+
+void RegisterRender(CLI::App& app, Action* action) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "render",
+      "Render a finished run folder (trace.csv, summary.json, robot.urdf) to an H.264 MP4 "
+      "(default RUN_DIR/video.mp4), a GIF or PNG frames. Frames are spaced in simulated time: "
+      "fps frames per video second, speed simulated seconds per video second.");
+  cmd->add_option("run_dir", args->run_dir, "Run folder written by `tocsim run`")->required();
+  auto* out = cmd->add_option("--out", args->out, "Video file (.mp4; .gif gives a GIF)");
+  auto* frames = cmd->add_option("--frames", args->frames, "Folder for frame_00000.png, ...");
+  auto* gif = cmd->add_option("--gif", args->gif, "GIF file (keep it short for READMEs)");
+  out->excludes(frames)->excludes(gif);
+  frames->excludes(gif);
+  cmd->add_option("--width", args->width, "Frame width in pixels (default 1280)");
+  cmd->add_option("--height", args->height, "Frame height in pixels (default 720)");
+  cmd->add_option("--fps", args->fps, "Frames per second of video (default 30)");
+  cmd->add_option("--speed", args->speed,
+                  "Simulated seconds per video second (default 1; 0.25 = four times slower)");
+  cmd->add_option("--camera", args->camera, "follow (whole formation, default) | top | chase");
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  cmd->callback([args, action] { *action = [args]() -> int { return RenderRun(*args); }; });
+}
+
+}  // namespace tocsim::app

@@ -1,0 +1,208 @@
+// Plugin controllers: a law in a shared library, reached through the C ABI of tocsim_plugin.h
+// (dlopen / dlsym), wrapped as a Controller.
+#include "control/plugin_controller.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <type_traits>
+#include <utility>
+
+#include <dlfcn.h>
+
+#include "control/tocsim_plugin.h"
+#include "core/check.h"
+
+#ifndef TOCSIM_PLUGIN_DIR
+#define TOCSIM_PLUGIN_DIR ""
+#endif
+
+namespace tocsim::control {
+namespace {
+
+namespace fs = std::filesystem;
+
+// the graph's CSR arrays go to the plugin without a copy
+static_assert(std::is_same_v<int, std::int32_t>, "the plugin ABI passes the graph's int arrays");
+static_assert(sizeof(unsigned char) == sizeof(std::uint8_t));
+// the wheel speeds of robot i sit at q[2i], q[2i+1]
+static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double));
+
+core::Diagnostic PluginError(const std::string& path, const std::string& what) {
+  return core::BadInput("", 0, "controller.plugin", "'" + path + "': " + what);
+}
+
+/// dlclose on destruction.
+struct LibraryCloser {
+  void operator()(void* lib) const { dlclose(lib); }
+};
+using Library = std::unique_ptr<void, LibraryCloser>;
+
+/// The five entry points of one loaded plugin.
+struct PluginApi {
+  tocsim_plugin_abi_version_fn abi_version = nullptr;
+  tocsim_plugin_name_fn name = nullptr;
+  tocsim_plugin_create_fn create = nullptr;
+  tocsim_plugin_compute_fn compute = nullptr;
+  tocsim_plugin_destroy_fn destroy = nullptr;
+};
+
+template <typename Fn>
+bool Resolve(void* lib, const char* symbol, Fn* fn) {
+  *fn = reinterpret_cast<Fn>(dlsym(lib, symbol));
+  return *fn != nullptr;
+}
+
+class PluginController final : public Controller {
+ public:
+  PluginController(Library lib, const PluginApi& api, void* handle, std::string name,
+                   std::string path, int n)
+      : lib_(std::move(lib)),
+        api_(api),
+        handle_(handle),
+        name_(std::move(name)),
+        path_(std::move(path)),
+        tau_flat_(2 * static_cast<std::size_t>(n)) {}
+  ~PluginController() override { api_.destroy(handle_); }  // before lib_ closes the library
+  PluginController(const PluginController&) = delete;
+  PluginController& operator=(const PluginController&) = delete;
+
+  std::string name() const override { return name_; }
+
+  void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
+               std::span<double> alpha) override {
+    TOCSIM_DCHECK(2 * tau.size() == tau_flat_.size() && alpha.size() == tau.size());
+    TOCSIM_DCHECK(in.q.size() == tau.size());
+    // the tick in the ABI's layout: Eigen::Vector2d is two packed doubles, so q is already flat
+    tocsim_plugin_tick tick{};
+    tick.struct_size = sizeof(tocsim_plugin_tick);
+    tick.t = in.t_s;
+    tick.q = in.q.empty() ? nullptr : in.q.data()->data();
+    tick.q_r[0] = in.q_r[0];
+    tick.q_r[1] = in.q_r[1];
+    tick.qdot_r[0] = in.qdot_r[0];
+    tick.qdot_r[1] = in.qdot_r[1];
+    // the plugin writes into a flat buffer; NaN marks anything it leaves unwritten
+    std::fill(tau_flat_.begin(), tau_flat_.end(), std::numeric_limits<double>::quiet_NaN());
+    const int status = api_.compute(handle_, &tick, tau_flat_.data(), alpha.data());
+    if (status != 0 && !failure_) {
+      failure_ = "the plugin '" + path_ + "' returned status " + std::to_string(status) +
+                 " from tocsim_plugin_compute at t = " + std::to_string(in.t_s) + " s";
+    }
+    for (std::size_t i = 0; i < tau.size(); ++i) {
+      tau[i] = Eigen::Vector2d(tau_flat_[2 * i], tau_flat_[2 * i + 1]);
+    }
+  }
+
+  std::optional<std::string> failure() const override { return failure_; }
+
+ private:
+  Library lib_;
+  PluginApi api_;
+  void* handle_;
+  std::string name_;
+  std::string path_;
+  std::vector<double> tau_flat_;
+  std::optional<std::string> failure_;
+};
+
+}  // namespace
+
+std::string BuiltPluginDir() { return TOCSIM_PLUGIN_DIR; }
+
+std::vector<std::string> PluginCandidates(const std::string& path_or_name,
+                                          const std::string& world_dir) {
+  if (path_or_name.find('/') != std::string::npos) return {path_or_name};
+  const fs::path dir = world_dir.empty() ? fs::path(".") : fs::path(world_dir);
+  const std::string lib_name = "lib" + path_or_name + ".so";
+  std::vector<std::string> out = {(dir / path_or_name).lexically_normal().string(),
+                                  (dir / lib_name).lexically_normal().string()};
+  if (!BuiltPluginDir().empty()) out.push_back((fs::path(BuiltPluginDir()) / lib_name).string());
+  return out;
+}
+
+core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string& path_or_name,
+                                                               const std::string& world_dir,
+                                                               const ControlSetup& setup) {
+  TOCSIM_CHECK(setup.graph != nullptr);
+  // find the library
+  const std::vector<std::string> candidates = PluginCandidates(path_or_name, world_dir);
+  std::string path;
+  for (const std::string& c : candidates) {
+    std::error_code ec;
+    if (fs::is_regular_file(c, ec)) {
+      path = c;
+      break;
+    }
+  }
+  if (path.empty()) {
+    std::string searched;
+    for (const std::string& c : candidates) searched += (searched.empty() ? "" : ", ") + c;
+    return PluginError(path_or_name, candidates.size() == 1
+                                         ? "no such file"
+                                         : "no such plugin (looked for " + searched + ")");
+  }
+
+  // load it; RTLD_LOCAL keeps two plugins' symbols apart
+  dlerror();
+  Library lib(dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL));
+  if (!lib) {
+    const char* why = dlerror();
+    return PluginError(
+        path, std::string("not a loadable shared library (") + (why ? why : "dlopen failed") + ")");
+  }
+  PluginApi api;
+  const std::pair<const char*, bool> symbols[] = {
+      {"tocsim_plugin_abi_version",
+       Resolve(lib.get(), "tocsim_plugin_abi_version", &api.abi_version)},
+      {"tocsim_plugin_name", Resolve(lib.get(), "tocsim_plugin_name", &api.name)},
+      {"tocsim_plugin_create", Resolve(lib.get(), "tocsim_plugin_create", &api.create)},
+      {"tocsim_plugin_compute", Resolve(lib.get(), "tocsim_plugin_compute", &api.compute)},
+      {"tocsim_plugin_destroy", Resolve(lib.get(), "tocsim_plugin_destroy", &api.destroy)},
+  };
+  for (const auto& [symbol, found] : symbols) {
+    if (!found) {
+      return PluginError(path, std::string("missing symbol ") + symbol +
+                                   " (a plugin exports the five functions of tocsim_plugin.h "
+                                   "with C linkage)");
+    }
+  }
+
+  // the ABI version must match exactly: it changes only when a field changes meaning
+  const int version = api.abi_version();
+  if (version != TOCSIM_PLUGIN_ABI_VERSION) {
+    return PluginError(path, "built for plugin ABI version " + std::to_string(version) +
+                                 ", but this tocsim speaks version " +
+                                 std::to_string(TOCSIM_PLUGIN_ABI_VERSION) +
+                                 " (rebuild it against this tocsim_plugin.h)");
+  }
+  const char* raw_name = api.name();
+  const std::string name = raw_name && *raw_name ? raw_name : fs::path(path).stem().string();
+
+  // the setup in the ABI's layout; the graph's arrays outlive the controller
+  const model::Graph& g = *setup.graph;
+  tocsim_plugin_setup s{};
+  s.struct_size = sizeof(tocsim_plugin_setup);
+  s.abi_version = TOCSIM_PLUGIN_ABI_VERSION;
+  s.n = g.size();
+  s.in_ptr = g.in_ptr().data();
+  s.in_idx = g.in_idx().data();
+  s.pinned = g.pinned_flags().data();
+  s.c1 = setup.params.c1();
+  s.c2 = setup.params.c2();
+  s.tau_max = setup.tau_max_Nm;
+  s.dt = setup.dt_s;
+  s.gain = setup.gain;
+  s.alpha_max = setup.alpha_max;
+  void* handle = api.create(&s);
+  if (handle == nullptr) {
+    return PluginError(path, "tocsim_plugin_create returned NULL: the plugin '" + name +
+                                 "' refused this world (" + std::to_string(s.n) + " robots)");
+  }
+  return std::unique_ptr<Controller>(
+      std::make_unique<PluginController>(std::move(lib), api, handle, name, path, s.n));
+}
+
+}  // namespace tocsim::control

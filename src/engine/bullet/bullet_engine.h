@@ -1,0 +1,29 @@
+#pragma once
+/// \file The rigid-body engine: every robot of the world as a Bullet btMultiBody (double precision)
+/// on a static ground plane. No Bullet type appears here; src/engine/bullet/ is the only code that
+/// includes Bullet headers (STYLE.md, modules).
+
+#include <memory>
+#include <optional>
+
+#include "core/diagnostic.h"
+#include "engine/engine.h"
+#include "model/world_spec.h"
+
+namespace tocsim::engine {
+
+/// Builds one btMultiBodyDynamicsWorld from `world`: a ground plane at z = 0, and per robot a
+/// btMultiBody made from world.robot (links, joints, principal-axis inertias, box / cylinder /
+/// sphere collision shapes, per-link friction defaulting from world.spec.ground), resting on the
+/// ground at its initial pose with base and wheel velocities matching its initial (v, omega), so it
+/// starts without slip. Solver settings come from world.spec.bullet.
+/// Fails with a bad-input diagnostic (URDF file and line) for geometry or joints Bullet cannot
+/// model (a mesh, a planar or floating joint).
+core::Result<std::unique_ptr<Engine>> MakeBulletEngine(const model::World& world);
+
+/// Wall time (s) that `engine` has spent inside Bullet's stepSimulation so far, for benchmarks that
+/// separate Bullet's share of a tick from the loop's (controller, clamp, logging). nullopt when
+/// `engine` is not the Bullet engine. The measurement never feeds back into the simulation.
+std::optional<double> BulletStepWallTime(const Engine& engine);
+
+}  // namespace tocsim::engine

@@ -1,0 +1,43 @@
+#pragma once
+/// \file Private to src/plot: one run folder's trace and summary, split by robot for plotting.
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/diagnostic.h"
+
+namespace tocsim::plot {
+
+/// One robot's logged samples, in trace order (SI units: rad/s, rad/s^2, N m, m/s).
+struct RobotSeries {
+  std::vector<double> t_s, wR, wL, aR, aL, tauR, tauL, slipR, slipL;
+};
+
+/// A run folder read for plotting; read-only once loaded.
+struct RunData {
+  std::filesystem::path dir;
+  std::string world, law, engine;
+  int n_robots = 0;
+  double tau_max_Nm = 0;
+  double E0 = 0;                             ///< rad/s, from summary.json
+  double tol = 0;                            ///< convergence band as a fraction of E0
+  double lower_bound_s = 0;                  ///< T*
+  std::optional<double> convergence_time_s;  ///< t_c; none when not converged
+  std::array<double, 2> q_r{};               ///< reference wheel speeds (right, left), rad/s
+  bool has_slip = false;
+  std::vector<RobotSeries> robots;  ///< indexed by robot
+  /// E(t) = max_i max(|wR_i - q_rR|, |wL_i - q_rL|) at each logged time (ALGORITHM.md section 5).
+  std::vector<double> error_t_s, error;
+};
+
+/// Reads `dir/trace.csv` and `dir/summary.json`. Bad input naming file and line on a malformed
+/// trace (robot ids outside 0..n_robots-1, a tick missing some robot) or a summary lacking a field.
+core::Result<RunData> LoadRun(const std::filesystem::path& dir);
+
+/// Drops the samples after t_max_s (keeping at least two per series) so plots show the manoeuvre.
+void TrimToTime(RunData* run, double t_max_s);
+
+}  // namespace tocsim::plot

@@ -1,0 +1,218 @@
+#include "render/frame_sink.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "core/atomic_file.h"
+
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#include <stb/stb_image_write.h>
+
+namespace tocsim::render {
+namespace {
+
+std::filesystem::path TempSibling(const std::filesystem::path& path) {
+  std::filesystem::path tmp = path;
+  tmp += ".tmp." + std::to_string(::getpid());
+  return tmp;
+}
+
+// single-quoted for /bin/sh
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+core::Result<std::string> EncodePng(const Image& image) {
+  std::string bytes;
+  const auto append = [](void* ctx, void* data, int size) {
+    static_cast<std::string*>(ctx)->append(static_cast<const char*>(data), size);
+  };
+  if (stbi_write_png_to_func(append, &bytes, image.width, image.height, 3, image.rgb.data(),
+                             image.width * 3) == 0) {
+    return core::Internal("cannot encode a " + std::to_string(image.width) + "x" +
+                          std::to_string(image.height) + " PNG");
+  }
+  return bytes;
+}
+
+class PngFrames final : public FrameSink {
+ public:
+  PngFrames(std::filesystem::path dir, std::filesystem::path tmp)
+      : dir_(std::move(dir)), tmp_(std::move(tmp)) {}
+  ~PngFrames() override {
+    std::error_code ec;
+    if (!finished_) std::filesystem::remove_all(tmp_, ec);
+  }
+
+  core::Status Write(const Image& frame) override {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%05d.png", count_++);
+    auto png = EncodePng(frame);
+    if (!png) return png.error();
+    std::FILE* f = std::fopen((tmp_ / name).c_str(), "wb");
+    if (f == nullptr) return core::Internal("cannot write " + (tmp_ / name).string());
+    const bool ok = std::fwrite(png->data(), 1, png->size(), f) == png->size();
+    if (std::fclose(f) != 0 || !ok) return core::Internal("cannot write " + (tmp_ / name).string());
+    return core::Ok{};
+  }
+
+  core::Status Finish() override {
+    std::error_code ec;
+    std::filesystem::create_directories(dir_, ec);
+    if (ec) return core::Internal("cannot create " + dir_.string() + ": " + ec.message());
+    // stale frames of an earlier, longer render would join this one
+    for (const auto& e : std::filesystem::directory_iterator(dir_, ec)) {
+      const std::string n = e.path().filename().string();
+      if (n.rfind("frame_", 0) == 0 && e.path().extension() == ".png") {
+        std::filesystem::remove(e.path(), ec);
+      }
+    }
+    for (const auto& e : std::filesystem::directory_iterator(tmp_, ec)) {
+      std::filesystem::rename(e.path(), dir_ / e.path().filename(), ec);
+      if (ec) return core::Internal("cannot move frames into " + dir_.string() + ": " + ec.message());
+    }
+    std::filesystem::remove_all(tmp_, ec);
+    finished_ = true;
+    return core::Ok{};
+  }
+
+ private:
+  std::filesystem::path dir_, tmp_;
+  int count_ = 0;
+  bool finished_ = false;
+};
+
+class FfmpegPipe final : public FrameSink {
+ public:
+  FfmpegPipe(std::FILE* pipe, std::filesystem::path path, std::filesystem::path tmp, int w, int h)
+      : pipe_(pipe), path_(std::move(path)), tmp_(std::move(tmp)), width_(w), height_(h) {
+    // a dying ffmpeg must give us a write error, not kill the process
+    old_sigpipe_ = std::signal(SIGPIPE, SIG_IGN);
+  }
+  ~FfmpegPipe() override {
+    if (pipe_ != nullptr) pclose(pipe_);
+    std::signal(SIGPIPE, old_sigpipe_);
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+  }
+
+  core::Status Write(const Image& frame) override {
+    if (frame.width != width_ || frame.height != height_) {
+      return core::Internal("video frame size changed");
+    }
+    if (std::fwrite(frame.rgb.data(), 1, frame.rgb.size(), pipe_) != frame.rgb.size()) {
+      return core::Internal("ffmpeg stopped reading frames for " + path_.string() +
+                            " (see its message above)");
+    }
+    return core::Ok{};
+  }
+
+  core::Status Finish() override {
+    const int status = pclose(pipe_);
+    pipe_ = nullptr;
+    if (status != 0) {
+      return core::Internal("ffmpeg failed to encode " + path_.string() + " (exit status " +
+                            std::to_string(WEXITSTATUS(status)) + ", see its message above)");
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp_, path_, ec);
+    if (ec) return core::Internal("cannot move the video into " + path_.string() + ": " + ec.message());
+    return core::Ok{};
+  }
+
+ private:
+  std::FILE* pipe_;
+  std::filesystem::path path_, tmp_;
+  int width_, height_;
+  void (*old_sigpipe_)(int) = SIG_DFL;
+};
+
+}  // namespace
+
+VideoFormat FormatForPath(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".gif" ? VideoFormat::kGif : VideoFormat::kMp4;
+}
+
+std::optional<std::filesystem::path> FindOnPath(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return std::nullopt;
+  std::string all = path;
+  std::size_t start = 0;
+  while (start <= all.size()) {
+    const std::size_t end = std::min(all.find(':', start), all.size());
+    const std::string dir = all.substr(start, end - start);
+    const std::filesystem::path candidate = std::filesystem::path(dir.empty() ? "." : dir) / program;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+    start = end + 1;
+  }
+  return std::nullopt;
+}
+
+core::Status WritePng(const std::filesystem::path& path, const Image& image) {
+  auto png = EncodePng(image);
+  if (!png) return png.error();
+  return core::WriteFileAtomically(path, *png);
+}
+
+core::Result<std::unique_ptr<FrameSink>> OpenPngFrames(const std::filesystem::path& dir) {
+  const std::filesystem::path tmp = TempSibling(dir);
+  std::error_code ec;
+  std::filesystem::remove_all(tmp, ec);
+  std::filesystem::create_directories(tmp, ec);
+  if (ec) return core::Internal("cannot create " + tmp.string() + ": " + ec.message());
+  return std::unique_ptr<FrameSink>(new PngFrames(dir, tmp));
+}
+
+core::Result<std::unique_ptr<FrameSink>> OpenVideo(const std::filesystem::path& path,
+                                                   VideoFormat format, int width, int height,
+                                                   double fps) {
+  if (format == VideoFormat::kMp4 && (width % 2 != 0 || height % 2 != 0)) {
+    return core::BadInput("", 0, "--width/--height",
+                          "H.264 in yuv420p needs an even width and height, got " +
+                              std::to_string(width) + "x" + std::to_string(height));
+  }
+  const auto ffmpeg = FindOnPath("ffmpeg");
+  if (!ffmpeg) {
+    return core::Internal("cannot write " + path.string() +
+                          ": ffmpeg is not on PATH; install the Debian package ffmpeg "
+                          "(sudo apt-get install ffmpeg)");
+  }
+  if (path.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(path.parent_path(), ec);
+  }
+  const std::filesystem::path tmp = TempSibling(path);
+  char input[160];
+  std::snprintf(input, sizeof(input),
+                " -hide_banner -loglevel error -nostdin -y -f rawvideo -pix_fmt rgb24 "
+                "-video_size %dx%d -framerate %.17g -i pipe:0",
+                width, height, fps);
+  std::string cmd = Quote(ffmpeg->string()) + input;
+  if (format == VideoFormat::kMp4) {
+    cmd += " -c:v libx264 -preset medium -crf 20 -pix_fmt yuv420p -movflags +faststart -f mp4 ";
+  } else {
+    cmd +=
+        " -vf \"split[a][b];[a]palettegen=stats_mode=diff[p];[b][p]paletteuse=dither=bayer:"
+        "bayer_scale=3\" -loop 0 -f gif ";
+  }
+  cmd += Quote(tmp.string());
+  std::FILE* pipe = popen(cmd.c_str(), "w");
+  if (pipe == nullptr) return core::Internal("cannot start ffmpeg: " + cmd);
+  return std::unique_ptr<FrameSink>(new FfmpegPipe(pipe, path, tmp, width, height));
+}
+
+}  // namespace tocsim::render

@@ -1,0 +1,228 @@
+// External controller plugins through `tocsim run`: a plain-C law loaded by dlopen runs a world
+// under the torque limit, converges, and matches the built-in law it re-implements; every way a
+// plugin can be wrong gives a diagnostic with the world file and the line of controller.plugin.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// the plugin does the built-in's arithmetic in the same order (and the build never contracts
+// to FMA), so its trace should agree to the last bit; allow a few ulps of slack for libm
+constexpr double kSameLawRelTol = 1e-12;
+// the clamp is exact, so a torque never exceeds tau_max by more than rounding in the trace text
+constexpr double kTorqueSlackNm = 1e-12;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string err;
+  fs::path out;
+};
+
+fs::path TempDir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("tocsim_plugin_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// runs the real program: `tocsim run WORLD --out DIR -q ARGS`, stderr captured
+RunResult TocsimRun(const fs::path& world, const fs::path& dir, const std::string& args = "") {
+  RunResult r;
+  r.out = dir / "out";
+  fs::create_directories(dir);
+  const fs::path err = dir / "stderr.txt";
+  const std::string cmd = std::string("'") + TOCSIM_EXE + "' run '" + world.string() + "' --out '" +
+                          r.out.string() + "' -q " + args + " > /dev/null 2> '" + err.string() +
+                          "'";
+  const int status = std::system(cmd.c_str());
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = ReadText(err);
+  return r;
+}
+
+// a small world; `controller` is the whole controller line, which sits on line 8
+fs::path WriteWorld(const fs::path& dir, const std::string& controller,
+                    const std::string& topology = "path") {
+  const fs::path p = dir / "world.yaml";
+  std::ofstream(p) << "name: plugin-test\n"
+                   << "robot: " << TOCSIM_SOURCE_DIR << "/models/burger/burger.urdf\n"
+                   << "tau_max: 0.05\n"
+                   << "duration: 2.0\n"
+                   << "dt: 0.001\n"
+                   << "reference: {v: 0.2, omega: 0.5}\n"
+                   << "graph: {topology: " << topology << ", pinned: [0]}\n"
+                   << controller << "\n"
+                   << "noise: {seed: 3, speed_std: 0.01}\n"
+                   << "robots:\n"
+                   << "  - {x: 0.0, y: 0.0, v: 0.00, omega: 0.0}\n"
+                   << "  - {x: -0.5, y: 0.5, v: 0.05, omega: 1.0}\n"
+                   << "  - {x: -0.5, y: -0.5, v: 0.10, omega: -1.0}\n"
+                   << "  - {x: -1.0, y: 1.0, v: 0.22, omega: -0.5}\n";
+  return p;
+}
+constexpr int kControllerLine = 8;
+
+std::string Plugin(const char* path) { return std::string("controller: {plugin: ") + path + "}"; }
+
+struct Trace {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  int col(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return static_cast<int>(i);
+    }
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+
+Trace ReadTrace(const fs::path& p) {
+  Trace t;
+  std::ifstream in(p);
+  std::string line, cell;
+  std::getline(in, line);
+  std::stringstream h(line);
+  while (std::getline(h, cell, ',')) t.header.push_back(cell);
+  while (std::getline(in, line)) {
+    std::stringstream s(line);
+    std::vector<double> row;
+    while (std::getline(s, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+nlohmann::json ReadSummary(const fs::path& out) {
+  return nlohmann::json::parse(ReadText(out / "summary.json"));
+}
+
+TEST(PluginController, CLawRunsUnderTheLimitConvergesAndMatchesBuiltinTimeOptLocal) {
+  const fs::path dir = TempDir("match");
+  const fs::path world = WriteWorld(dir, Plugin(TIMEOPT_LOCAL_C_PLUGIN));
+  const RunResult plugin = TocsimRun(world, dir / "plugin");
+  ASSERT_EQ(plugin.exit_code, 0) << plugin.err;
+  // --law replaces the plugin with the built-in law, on the very same world and noise seed
+  const RunResult builtin = TocsimRun(world, dir / "builtin", "--law timeopt-local");
+  ASSERT_EQ(builtin.exit_code, 0) << builtin.err;
+
+  const nlohmann::json s = ReadSummary(plugin.out);
+  EXPECT_EQ(s["law"], "timeopt-local-c");
+  const double tau_max = s["tau_max"];
+  ASSERT_FALSE(s["convergence_time"].is_null()) << "the plugin's run did not converge";
+  EXPECT_EQ(s["convergence_time"], ReadSummary(builtin.out)["convergence_time"]);
+
+  const Trace a = ReadTrace(plugin.out / "trace.csv");
+  const Trace b = ReadTrace(builtin.out / "trace.csv");
+  ASSERT_EQ(a.header, b.header);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  ASSERT_EQ(a.rows.size() % 4, 0u);
+  ASSERT_GE(a.rows.size(), 4u * 2000u);  // every tick logged
+  const int tauR = a.col("tauR"), tauL = a.col("tauL"), alpha = a.col("alpha");
+  int saturated_rows = 0;
+  for (std::size_t r = 0; r < a.rows.size(); ++r) {
+    // the limit holds on every tick, for every robot
+    ASSERT_LE(std::abs(a.rows[r][tauR]), tau_max + kTorqueSlackNm) << "row " << r;
+    ASSERT_LE(std::abs(a.rows[r][tauL]), tau_max + kTorqueSlackNm) << "row " << r;
+    // timeopt-local: while alpha is below its cap, the robot's busiest motor sits at tau_max
+    const double busiest = std::max(std::abs(a.rows[r][tauR]), std::abs(a.rows[r][tauL]));
+    if (busiest >= tau_max * (1.0 - 1e-9)) ++saturated_rows;
+    // the same law: every column equal
+    for (std::size_t c = 0; c < a.header.size(); ++c) {
+      const double x = a.rows[r][c], y = b.rows[r][c];
+      ASSERT_LE(std::abs(x - y), kSameLawRelTol * std::max(1.0, std::abs(y)))
+          << a.header[c] << " at row " << r;
+    }
+    ASSERT_GT(a.rows[r][alpha], 0.0);
+  }
+  EXPECT_GT(saturated_rows, 0) << "the law never used the full torque";
+  // converged: the last tick's error is inside the band
+  EXPECT_LE(s["final_error"].get<double>(), s["tol"].get<double>() * s["E0"].get<double>());
+}
+
+TEST(PluginController, ExampleWorldFindsThePluginByNameAndConverges) {
+  const fs::path dir = TempDir("example");
+  const RunResult r = TocsimRun(fs::path(TOCSIM_SOURCE_DIR) / "worlds/plugin_example.yaml", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json s = ReadSummary(r.out);
+  EXPECT_EQ(s["law"], "timeopt-local-c");
+  EXPECT_FALSE(s["convergence_time"].is_null());
+  EXPECT_LE(s["max_abs_torque"].get<double>(), s["tau_max"].get<double>());
+}
+
+// a bad plugin: exit code 2 and `world.yaml:8: error: controller.plugin: ...what...`
+void ExpectRejected(const std::string& name, const std::string& controller,
+                    const std::string& what) {
+  const fs::path dir = TempDir(name);
+  const fs::path world = WriteWorld(dir, controller);
+  const RunResult r = TocsimRun(world, dir);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(world.string() + ":" + std::to_string(kControllerLine) +
+                       ": error: controller.plugin: "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
+}
+
+TEST(PluginController, MissingFileIsBadInputWithFileAndLine) {
+  ExpectRejected("missing", Plugin("plugins/libnothere.so"),
+                 "plugins/libnothere.so': no such file");
+}
+
+TEST(PluginController, MissingBareNameListsWhereItLooked) {
+  ExpectRejected("missing_name", Plugin("nothere"), "libnothere.so");
+}
+
+TEST(PluginController, NonLibraryIsRejected) {
+  // the URDF is a file, but not a shared library
+  ExpectRejected("not_lib",
+                 Plugin((std::string(TOCSIM_SOURCE_DIR) + "/models/burger/burger.urdf").c_str()),
+                 "not a loadable shared library");
+}
+
+TEST(PluginController, WrongAbiVersionIsRejected) {
+  ExpectRejected("wrong_abi", Plugin(WRONG_ABI_PLUGIN),
+                 "built for plugin ABI version 2, but this tocsim speaks version 1");
+}
+
+TEST(PluginController, MissingSymbolIsRejected) {
+  ExpectRejected("missing_symbol", Plugin(MISSING_SYMBOL_PLUGIN),
+                 "missing symbol tocsim_plugin_compute");
+}
+
+TEST(PluginController, CreateReturningNullIsRejected) {
+  ExpectRejected("create_fails", Plugin(CREATE_FAILS_PLUGIN), "tocsim_plugin_create returned NULL");
+}
+
+TEST(PluginController, NonZeroComputeStatusStopsTheRunAsInternalError) {
+  const fs::path dir = TempDir("compute_fails");
+  const RunResult r = TocsimRun(WriteWorld(dir, Plugin(COMPUTE_FAILS_PLUGIN)), dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("returned status 7 from tocsim_plugin_compute at t = 0.01"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
+}
+
+}  // namespace

@@ -1,0 +1,48 @@
+/* A deliberately broken plugin for tests/control/plugin_test.cpp, built once per failure mode:
+ *   BROKEN_WRONG_ABI       reports ABI version TOCSIM_PLUGIN_ABI_VERSION + 1
+ *   BROKEN_MISSING_SYMBOL  does not export tocsim_plugin_compute
+ *   BROKEN_CREATE_FAILS    tocsim_plugin_create returns NULL
+ *   BROKEN_COMPUTE_FAILS   zero torques, then status 7 from t = 0.01 s on */
+#include <stdlib.h>
+
+#include "control/tocsim_plugin.h"
+
+typedef struct {
+  int n;
+} State;
+
+TOCSIM_PLUGIN_EXPORT int tocsim_plugin_abi_version(void) {
+#ifdef BROKEN_WRONG_ABI
+  return TOCSIM_PLUGIN_ABI_VERSION + 1;
+#else
+  return TOCSIM_PLUGIN_ABI_VERSION;
+#endif
+}
+
+TOCSIM_PLUGIN_EXPORT const char* tocsim_plugin_name(void) { return "broken"; }
+
+TOCSIM_PLUGIN_EXPORT void* tocsim_plugin_create(const tocsim_plugin_setup* setup) {
+  State* s;
+#ifdef BROKEN_CREATE_FAILS
+  (void)setup;
+  return NULL;
+#endif
+  s = (State*)malloc(sizeof(State));
+  if (s != NULL) s->n = setup->n;
+  return s;
+}
+
+#ifndef BROKEN_MISSING_SYMBOL
+TOCSIM_PLUGIN_EXPORT int tocsim_plugin_compute(void* handle, const tocsim_plugin_tick* tick,
+                                               double* tau, double* alpha) {
+  const State* s = (const State*)handle;
+  int i;
+  for (i = 0; i < s->n; ++i) {
+    tau[2 * i] = tau[2 * i + 1] = 0.0;
+    alpha[i] = 1.0;
+  }
+  return tick->t >= 0.01 ? 7 : 0;
+}
+#endif
+
+TOCSIM_PLUGIN_EXPORT void tocsim_plugin_destroy(void* handle) { free(handle); }

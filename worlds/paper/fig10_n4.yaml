@@ -1,0 +1,15 @@
+# Figure 10: 4 robots, complete graph (every robot talks to every other).
+name: fig10-n4
+robot: ../../models/burger/burger.urdf
+tau_max: 0.05               # N m per wheel (TurtleBot3 class; traction limit ~0.14 N m)
+duration: 3.0               # s (the paper plots 2 s)
+dt: 0.001                   # s
+reference: {v: 0.2, omega: 0.5}   # the leader's (m/s, rad/s)
+controller: {law: timeopt, gain: 1.0, alpha_max: auto}
+convergence: {tol: 0.02}
+graph: {topology: complete, pinned: [0]}
+robots:                     # initial (v, omega) differ; all start heading +x
+  - {x: 0.0,  y: 0.0,  v: 0.00, omega: 0.0}
+  - {x: -0.5, y: 0.5,  v: 0.05, omega: 1.0}
+  - {x: -0.5, y: -0.5, v: 0.10, omega: -1.0}
+  - {x: -1.0, y: 1.0,  v: 0.15, omega: 0.5}
