@@ -1,13 +1,13 @@
 // Bullet engine speed: robot-ticks per second for 1, 10, 100 and 1000 robots on a grid, running
 // the whole tick loop (timeopt law, clamp, metrics, trace.csv of every tick), and the share of the
 // wall time spent outside Bullet's own stepSimulation (issue 3 asks for under 5 % at 100 robots).
-#include <benchmark/benchmark.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
+
+#include <benchmark/benchmark.h>
 
 #include "engine/bullet/bullet_engine.h"
 #include "io/trace_writer.h"
@@ -25,7 +25,8 @@ model::World GridWorld(int n, int ticks) {
       std::to_string(ticks * 0.001) +
       "\nreference: {v: 0.2, omega: 0.3}\ncontroller: {law: timeopt}\n"
       "graph: {topology: ring, pinned: [0]}\nengine: bullet\n"
-      "robots: {count: " + std::to_string(n) + ", spacing: 0.6, v: [0.0, 0.2], omega: [-0.5, 0.5]}\n";
+      "robots: {count: " +
+      std::to_string(n) + ", spacing: 0.6, v: [0.0, 0.2], omega: [-0.5, 0.5]}\n";
   auto w = io::LoadWorldFromText(yaml, std::string(TOCSIM_SOURCE_DIR) + "/bench.yaml");
   if (!w) {
     std::fprintf(stderr, "%s\n", w.error().ToString().c_str());
@@ -39,8 +40,8 @@ void BM_BulletTickLoop(benchmark::State& state) {
   const int ticks = static_cast<int>(state.range(1));
   const bool with_trace = state.range(2) != 0;
   const model::World world = GridWorld(n, ticks);
-  const std::filesystem::path trace_path =
-      std::filesystem::temp_directory_path() / ("tocsim_bullet_bench_" + std::to_string(n) + ".csv");
+  const std::filesystem::path trace_path = std::filesystem::temp_directory_path() /
+                                           ("tocsim_bullet_bench_" + std::to_string(n) + ".csv");
   double total_s = 0.0, bullet_s = 0.0;
   std::unique_ptr<engine::Engine> engine;
   for (auto _ : state) {
@@ -71,7 +72,8 @@ void BM_BulletTickLoop(benchmark::State& state) {
   }
   engine.reset();
   std::filesystem::remove(trace_path);
-  const double robot_ticks = static_cast<double>(n) * ticks * static_cast<double>(state.iterations());
+  const double robot_ticks =
+      static_cast<double>(n) * ticks * static_cast<double>(state.iterations());
   state.counters["robot_ticks_per_s"] = robot_ticks / total_s;
   state.counters["outside_bullet_share"] = 1.0 - bullet_s / total_s;
   state.counters["robots"] = n;

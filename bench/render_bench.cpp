@@ -1,12 +1,12 @@
 // Renderer speed: milliseconds per 1280x720 frame for 6 and 100 robots, and the wall time of the
 // 2-second six-robot world rendered to MP4 (30 fps, --speed 0.25) next to simulating it alone.
-#include <benchmark/benchmark.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+
+#include <benchmark/benchmark.h>
 
 #include "app/run_pipeline.h"
 #include "io/urdf_reader.h"
@@ -51,18 +51,21 @@ render::SceneSetup GridTeam(int n, render::FrameState* frame) {
     // a curved trail of 60 points behind each robot
     for (int k = 0; k < 60; ++k) {
       const double a = 0.02 * k;
-      frame->trails[i].push_back({p.x_m - 0.5 * std::sin(a), p.y_m - 0.5 * (1 - std::cos(a)),
-                                  frame->t_s - 0.03 * k});
+      frame->trails[i].push_back(
+          {p.x_m - 0.5 * std::sin(a), p.y_m - 0.5 * (1 - std::cos(a)), frame->t_s - 0.03 * k});
     }
     std::reverse(frame->trails[i].begin(), frame->trails[i].end());
   }
   return s;
 }
 
+// range(0): robots; range(1): MSAA samples (4 is what the commands use)
 void BM_Frame1280x720(benchmark::State& state) {
   render::FrameState frame;
   const render::SceneSetup setup = GridTeam(static_cast<int>(state.range(0)), &frame);
-  auto renderer = render::Renderer::Create(setup, {});
+  render::RenderSettings rs;
+  rs.msaa_samples = static_cast<int>(state.range(1));
+  auto renderer = render::Renderer::Create(setup, rs);
   if (!renderer) {
     state.SkipWithError(renderer.error().ToString().c_str());
     return;
@@ -73,11 +76,16 @@ void BM_Frame1280x720(benchmark::State& state) {
     const render::Image& image = (*renderer)->Render(frame, cam);
     benchmark::DoNotOptimize(image.rgb.data());
   }
-  state.counters["ms_per_frame"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * 1e-3,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_Frame1280x720)->Arg(6)->Arg(100)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+// llvmpipe rasterises on worker threads: wall time is the measure
+BENCHMARK(BM_Frame1280x720)
+    ->Args({6, 4})
+    ->Args({100, 4})
+    ->Args({6, 0})
+    ->Args({100, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
 
 // the six-robot world simulated alone, and simulated while recording 1280x720 MP4 at 30 fps with
 // speed 0.25 (2 s simulated: 241 frames)
@@ -124,8 +132,11 @@ void SixRobots(benchmark::State& state, bool video) {
 
 void BM_SimulateSixRobots(benchmark::State& state) { SixRobots(state, false); }
 void BM_SimulateAndRenderMp4SixRobots(benchmark::State& state) { SixRobots(state, true); }
-BENCHMARK(BM_SimulateSixRobots)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_SimulateAndRenderMp4SixRobots)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_SimulateSixRobots)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_SimulateAndRenderMp4SixRobots)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 }  // namespace
 

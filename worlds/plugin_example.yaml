@@ -4,7 +4,7 @@
 # examples/plugins/README.md); `cmake --build build` puts it there.
 name: plugin-example
 robot: ../models/burger/burger.urdf
-tau_max: 0.05          # N m per wheel, well below the traction limit (~0.14 N m)
+tau_max: 0.02          # N m per wheel, below where the wheels slip on Bullet (~0.045 N m)
 duration: 3.0          # s
 dt: 0.001              # s
 reference: {v: 0.2, omega: 0.5}

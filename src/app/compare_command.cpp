@@ -1,13 +1,14 @@
-// `tocsim compare WORLD.yaml`: the same world and law on the ideal model, the ideal model with wheel
-// spin inertia, and Bullet; how far apart they end up (issue 3, part 5).
+// `tocsim compare WORLD.yaml`: the same world and law on the ideal model, the ideal model with
+// wheel spin inertia, and Bullet; how far apart they end up (issue 3, part 5).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "app/commands.h"
 #include "app/run_pipeline.h"
@@ -135,8 +136,8 @@ int RunCompare(const CompareArgs& args, const RunOverrides& o) {
     bool wheel_inertia;
   };
   const bool world_iw = base->params.wheel_inertia;
-  const Variant variants[3] = {{"ideal", "ideal", false}, {"ideal_iw", "ideal", true},
-                               {"bullet", "bullet", world_iw}};
+  const Variant variants[3] = {
+      {"ideal", "ideal", false}, {"ideal_iw", "ideal", true}, {"bullet", "bullet", world_iw}};
   Recorder recorders[3];
   model::RunSummary summaries[3];
   for (int v = 0; v < 3; ++v) {
@@ -195,8 +196,9 @@ int RunCompare(const CompareArgs& args, const RunOverrides& o) {
     return std::string(buf);
   };
   std::printf("%s  law %s  robots %d\n", si.world.c_str(), si.law.c_str(), si.n_robots);
-  std::printf("  t_c ideal / ideal+Iw / bullet   %s / %s / %s s\n", opt(si.convergence_time_s).c_str(),
-              opt(siw.convergence_time_s).c_str(), opt(sb.convergence_time_s).c_str());
+  std::printf("  t_c ideal / ideal+Iw / bullet   %s / %s / %s s\n",
+              opt(si.convergence_time_s).c_str(), opt(siw.convergence_time_s).c_str(),
+              opt(sb.convergence_time_s).c_str());
   std::printf("  bullet / ideal, / ideal+Iw      %s, %s\n",
               opt(Ratio(sb.convergence_time_s, si.convergence_time_s)).c_str(),
               opt(Ratio(sb.convergence_time_s, siw.convergence_time_s)).c_str());
@@ -205,8 +207,9 @@ int RunCompare(const CompareArgs& args, const RunOverrides& o) {
   std::printf("  pose divergence max             %.4g m (vs ideal+Iw)\n", vs_ideal_iw.pose_max_m);
   std::printf("  slip max / rms                  %.4g / %.4g m/s\n", sb.slip_max_mps,
               sb.slip_rms_mps);
-  std::printf("  outputs                         %s/{compare.json,compare.csv,ideal/,ideal_iw/,bullet/}\n",
-              out.string().c_str());
+  std::printf(
+      "  outputs                         %s/{compare.json,compare.csv,ideal/,ideal_iw/,bullet/}\n",
+      out.string().c_str());
   return 0;
 }
 
@@ -224,8 +227,10 @@ void RegisterCompare(CLI::App& app, Action* action) {
       "in rad/s and x, y in m of each engine side by side, and Bullet's slipR, slipL in m/s).");
   cmd->add_option("world", args->world, "World file (YAML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "Output folder (default runs/<world name>-compare/)");
-  cmd->add_option("--law", args->law, "Override controller.law: consensus | timeopt | timeopt-local");
-  cmd->add_option("--duration", args->duration, "Override duration (s)")->check(CLI::PositiveNumber);
+  cmd->add_option("--law", args->law,
+                  "Override controller.law: consensus | timeopt | timeopt-local");
+  cmd->add_option("--duration", args->duration, "Override duration (s)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--dt", args->dt, "Override the control tick dt (s)")->check(CLI::PositiveNumber);
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   cmd->callback([args, cmd, action] {

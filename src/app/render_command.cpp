@@ -4,8 +4,9 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include "app/commands.h"
 #include "app/progress.h"
@@ -37,9 +38,9 @@ core::Result<RunFolder> ReadRunFolder(const std::filesystem::path& dir) {
   const std::filesystem::path summary_path = dir / "summary.json";
   std::ifstream in(summary_path);
   if (!in) {
-    return core::BadInput(summary_path.string(), 0, "",
-                          "cannot read the run summary (is " + dir.string() +
-                              " a folder written by `tocsim run`?)");
+    return core::BadInput(
+        summary_path.string(), 0, "",
+        "cannot read the run summary (is " + dir.string() + " a folder written by `tocsim run`?)");
   }
   RunFolder f;
   std::string left, right, robot_file;
@@ -62,7 +63,8 @@ core::Result<RunFolder> ReadRunFolder(const std::filesystem::path& dir) {
     left = j.at("wheel_joints").at(0).get<std::string>();
     right = j.at("wheel_joints").at(1).get<std::string>();
   } catch (const nlohmann::json::exception& e) {
-    return core::BadInput(summary_path.string(), 0, "", std::string("not a tocsim summary: ") + e.what());
+    return core::BadInput(summary_path.string(), 0, "",
+                          std::string("not a tocsim summary: ") + e.what());
   }
   if (f.setup.n_robots < 1) {
     return core::BadInput(summary_path.string(), 0, "n_robots", "must be at least 1");
@@ -102,7 +104,8 @@ int RenderRun(const RenderArgs& a) {
   if (!std::filesystem::exists(trace_path)) {
     return Report(core::BadInput(trace_path.string(), 0, "",
                                  "the run folder has no trace to render (run `tocsim run WORLD "
-                                 "--out " + dir.string() + "` first)"));
+                                 "--out " +
+                                     dir.string() + "` first)"));
   }
   auto folder = ReadRunFolder(dir);
   if (!folder) return Report(folder.error());
@@ -125,9 +128,9 @@ int RenderRun(const RenderArgs& a) {
     for (int i = 0; i < n; ++i) {
       const std::size_t row = k * n + i;
       if (robot[row] != i || t[row] != t[k * n]) {
-        return Report(core::BadInput(trace_path.string(), T.line_of_row(row), "",
-                                     "expected robot " + std::to_string(i) + " at t = " +
-                                         std::to_string(t[k * n])));
+        return Report(core::BadInput(
+            trace_path.string(), T.line_of_row(row), "",
+            "expected robot " + std::to_string(i) + " at t = " + std::to_string(t[k * n])));
       }
     }
     if (k > 0) {
@@ -160,7 +163,7 @@ int RenderRun(const RenderArgs& a) {
       out_path = a.frames;
       s = render::OpenPngFrames(out_path);
     } else {
-      out_path = !a.gif.empty() ? std::filesystem::path(a.gif)
+      out_path = !a.gif.empty()   ? std::filesystem::path(a.gif)
                  : !a.out.empty() ? std::filesystem::path(a.out)
                                   : dir / "video.mp4";
       const render::VideoFormat format =
@@ -208,8 +211,7 @@ int RenderRun(const RenderArgs& a) {
   progress.Done();
   if (auto s = sink->Finish(); !s) return Report(s.error());
   std::printf("wrote %s (%lld frames, %dx%d, %g fps, speed %g)\n", out_path.string().c_str(),
-              static_cast<long long>(player.frames_written()), rs.width, rs.height, a.fps,
-              a.speed);
+              static_cast<long long>(player.frames_written()), rs.width, rs.height, a.fps, a.speed);
   return 0;
 }
 

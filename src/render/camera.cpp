@@ -1,8 +1,9 @@
 #include "render/camera.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+
+#include <Eigen/Geometry>
 
 namespace tocsim::render {
 namespace {
@@ -11,7 +12,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kFovDeg = 40.0;            // vertical field of view of every mode
 constexpr double kFollowAzimuthDeg = 30.0;  // follow: looking along +x turned 30 deg towards +y
 constexpr double kFollowElevationDeg = 38.0;
-constexpr double kMinHalfSpan_m = 0.6;      // never frame less than a 1.2 m wide patch
+constexpr double kMinHalfSpan_m = 0.6;  // never frame less than a 1.2 m wide patch
 
 double Rad(double deg) { return deg * kPi / 180.0; }
 
@@ -91,8 +92,9 @@ Camera FrameCamera(CameraMode mode, const SceneSetup& setup, const FrameState& f
   const Eigen::Vector3d target(centre.x(), centre.y(), 0.0);
   switch (mode) {
     case CameraMode::kTop: {
-      // high enough that both half spans fit their half field of view
-      const double h = std::max(half.x() / tan_h, half.y() / tan_v);
+      // high enough that both half spans fit 85% of their half field of view
+      const double h = std::max(half.x() / tan_h, half.y() / tan_v) / 0.85 +
+                       ComputeExtent(setup.robot).top_m;
       return LookAt(target + Eigen::Vector3d(0, 0, h), target, Eigen::Vector3d::UnitY(), kFovDeg,
                     width, height, std::max(0.02, 0.05 * h), 4.0 * h + 50.0);
     }
@@ -122,7 +124,8 @@ Camera FrameCamera(CameraMode mode, const SceneSetup& setup, const FrameState& f
       const Eigen::Vector3d p(centre.x() + ((k & 1) ? half.x() : -half.x()),
                               centre.y() + ((k & 2) ? half.y() : -half.y()), (k & 4) ? top : 0.0);
       const auto px = c.Project(p);
-      if (!px || std::abs(px->x() / width - 0.5) > 0.45 || std::abs(px->y() / height - 0.5) > 0.45) {
+      if (!px || std::abs(px->x() / width - 0.5) > 0.45 ||
+          std::abs(px->y() / height - 0.5) > 0.45) {
         return false;
       }
     }

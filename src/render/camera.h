@@ -1,9 +1,10 @@
 #pragma once
 /// \file The camera: a pinhole with view and projection matrices, and the three framing modes.
 
-#include <Eigen/Core>
 #include <optional>
 #include <string>
+
+#include <Eigen/Core>
 
 #include "core/diagnostic.h"
 #include "render/scene.h"

@@ -2,9 +2,10 @@
 /// \file Turns a run's samples (logged ticks, or live ticks) into frames at a fixed rate of
 /// simulated time, interpolating poses between samples, and hands each frame to a sink.
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "core/diagnostic.h"
 #include "model/tick_view.h"

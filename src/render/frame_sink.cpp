@@ -1,8 +1,5 @@
 #include "render/frame_sink.h"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
 #include <csignal>
@@ -11,6 +8,9 @@
 #include <string>
 #include <system_error>
 #include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "core/atomic_file.h"
 
@@ -81,7 +81,8 @@ class PngFrames final : public FrameSink {
     }
     for (const auto& e : std::filesystem::directory_iterator(tmp_, ec)) {
       std::filesystem::rename(e.path(), dir_ / e.path().filename(), ec);
-      if (ec) return core::Internal("cannot move frames into " + dir_.string() + ": " + ec.message());
+      if (ec)
+        return core::Internal("cannot move frames into " + dir_.string() + ": " + ec.message());
     }
     std::filesystem::remove_all(tmp_, ec);
     finished_ = true;
@@ -128,7 +129,8 @@ class FfmpegPipe final : public FrameSink {
     }
     std::error_code ec;
     std::filesystem::rename(tmp_, path_, ec);
-    if (ec) return core::Internal("cannot move the video into " + path_.string() + ": " + ec.message());
+    if (ec)
+      return core::Internal("cannot move the video into " + path_.string() + ": " + ec.message());
     return core::Ok{};
   }
 
@@ -155,7 +157,8 @@ std::optional<std::filesystem::path> FindOnPath(const std::string& program) {
   while (start <= all.size()) {
     const std::size_t end = std::min(all.find(':', start), all.size());
     const std::string dir = all.substr(start, end - start);
-    const std::filesystem::path candidate = std::filesystem::path(dir.empty() ? "." : dir) / program;
+    const std::filesystem::path candidate =
+        std::filesystem::path(dir.empty() ? "." : dir) / program;
     if (::access(candidate.c_str(), X_OK) == 0) return candidate;
     start = end + 1;
   }

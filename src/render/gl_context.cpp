@@ -1,10 +1,10 @@
 #include "render/gl_context.h"
 
-#include <GL/osmesa.h>
-
 #include <cstdio>
 #include <string>
 #include <vector>
+
+#include <GL/osmesa.h>
 
 namespace tocsim::render {
 
@@ -46,10 +46,10 @@ core::Result<std::unique_ptr<GlContext>> GlContext::Create(int width, int height
                           std::to_string(height) + " buffer");
   }
   // load every entry point by name
-#define TOCSIM_GL_LOAD(type, member, name)                                             \
-  ctx->gl_.member = reinterpret_cast<type>(OSMesaGetProcAddress(name));                \
-  if (ctx->gl_.member == nullptr) {                                                    \
-    return core::Internal(std::string("OSMesa has no OpenGL entry point ") + name);    \
+#define TOCSIM_GL_LOAD(type, member, name)                                          \
+  ctx->gl_.member = reinterpret_cast<type>(OSMesaGetProcAddress(name));             \
+  if (ctx->gl_.member == nullptr) {                                                 \
+    return core::Internal(std::string("OSMesa has no OpenGL entry point ") + name); \
   }
   TOCSIM_GL_FUNCTIONS(TOCSIM_GL_LOAD)
 #undef TOCSIM_GL_LOAD

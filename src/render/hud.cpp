@@ -1,8 +1,8 @@
 #include "render/hud.h"
 
-#include <stb/stb_easy_font.h>
-
 #include <vector>
+
+#include <stb/stb_easy_font.h>
 
 namespace tocsim::render {
 
@@ -20,8 +20,8 @@ float AppendText(const std::string& text, float x_px, float y_px, float scale, c
   for (int q = 0; q < n; ++q) {
     const Vertex* v = &quads[4 * q];
     for (int k : {0, 1, 2, 0, 2, 3}) {
-      out->insert(out->end(), {x_px + scale * v[k].x, y_px + scale * v[k].y, 0.0f, rgba[0],
-                               rgba[1], rgba[2], rgba[3]});
+      out->insert(out->end(), {x_px + scale * v[k].x, y_px + scale * v[k].y, 0.0f, rgba[0], rgba[1],
+                               rgba[2], rgba[3]});
     }
   }
   return scale * static_cast<float>(stb_easy_font_width(copy.data()));

@@ -1,7 +1,8 @@
 #include "render/mesh.h"
 
-#include <Eigen/Core>
 #include <cmath>
+
+#include <Eigen/Core>
 
 namespace tocsim::render {
 namespace {
@@ -18,9 +19,9 @@ MeshData UnitBox() {
   MeshData m;
   // for each face: its normal and two in-plane axes (u x v = n, so triangles wind outward)
   const Eigen::Vector3f faces[6][3] = {
-      {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}},  {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
-      {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}},  {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
-      {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},  {{0, 0, -1}, {0, 1, 0}, {1, 0, 0}}};
+      {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
+      {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}}, {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
+      {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, -1}, {0, 1, 0}, {1, 0, 0}}};
   for (const auto& f : faces) {
     const Eigen::Vector3f c = 0.5f * f[0], u = 0.5f * f[1], v = 0.5f * f[2];
     const Eigen::Vector3f p00 = c - u - v, p10 = c + u - v, p11 = c + u + v, p01 = c - u + v;

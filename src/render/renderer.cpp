@@ -1,6 +1,5 @@
 #include "render/renderer.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +7,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "core/check.h"
 #include "render/gl_context.h"
@@ -151,9 +152,9 @@ void AppendDisc(const Eigen::Vector2d& c, double r_in, double r_out, double z,
                 const Eigen::Vector4f& inner, const Eigen::Vector4f& outer, int segments,
                 std::vector<float>* out) {
   const auto put = [&](double r, double a, const Eigen::Vector4f& col) {
-    out->insert(out->end(),
-                {static_cast<float>(c.x() + r * std::cos(a)), static_cast<float>(c.y() + r * std::sin(a)),
-                 static_cast<float>(z), col[0], col[1], col[2], col[3]});
+    out->insert(out->end(), {static_cast<float>(c.x() + r * std::cos(a)),
+                             static_cast<float>(c.y() + r * std::sin(a)), static_cast<float>(z),
+                             col[0], col[1], col[2], col[3]});
   };
   for (int i = 0; i < segments; ++i) {
     const double a0 = 2 * kPi * i / segments, a1 = 2 * kPi * (i + 1) / segments;
@@ -181,6 +182,7 @@ struct Renderer::Impl {
   RobotExtent extent;
   std::vector<std::pair<int, int>> drawn_edges;  // unordered pairs, i < j
   GLuint mesh_prog = 0, ground_prog = 0, color_prog = 0;
+  GLint u_model = -1, u_normal = -1, u_color = -1, u_unlit = -1;  // mesh_prog's, set per draw
   GpuMesh box, cylinder, sphere;
   GLuint dyn_vao = 0, dyn_vbo = 0;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0, resolve_fbo = 0, resolve_color = 0;
@@ -200,8 +202,8 @@ struct Renderer::Impl {
       if (!ok) {
         char log[2048] = {0};
         gl().GetShaderInfoLog(s, sizeof(log), nullptr, log);
-        return core::Internal(std::string("render: the ") + what + " shader does not compile: " +
-                              log);
+        return core::Internal(std::string("render: the ") + what +
+                              " shader does not compile: " + log);
       }
       return s;
     };
@@ -258,11 +260,11 @@ struct Renderer::Impl {
                 bool unlit) {
     const Eigen::Matrix4f m = ToFloat(model);
     const Eigen::Matrix3f normal = model.block<3, 3>(0, 0).inverse().transpose().cast<float>();
-    gl().UniformMatrix4fv(gl().GetUniformLocation(mesh_prog, "u_model"), 1, GL_FALSE, m.data());
-    gl().UniformMatrix3fv(gl().GetUniformLocation(mesh_prog, "u_normal"), 1, GL_FALSE,
+    gl().UniformMatrix4fv(u_model, 1, GL_FALSE, m.data());
+    gl().UniformMatrix3fv(u_normal, 1, GL_FALSE,
                           normal.data());
-    gl().Uniform4fv(gl().GetUniformLocation(mesh_prog, "u_color"), 1, rgba.data());
-    gl().Uniform1f(gl().GetUniformLocation(mesh_prog, "u_unlit"), unlit ? 1.0f : 0.0f);
+    gl().Uniform4fv(u_color, 1, rgba.data());
+    gl().Uniform1f(u_unlit, unlit ? 1.0f : 0.0f);
     gl().BindVertexArray(mesh.vao);
     gl().DrawArrays(GL_TRIANGLES, 0, mesh.count);
   }
@@ -328,6 +330,10 @@ core::Result<std::unique_ptr<Renderer>> Renderer::Create(const SceneSetup& setup
   d.mesh_prog = *mesh;
   d.ground_prog = *ground;
   d.color_prog = *color;
+  d.u_model = gl.GetUniformLocation(d.mesh_prog, "u_model");
+  d.u_normal = gl.GetUniformLocation(d.mesh_prog, "u_normal");
+  d.u_color = gl.GetUniformLocation(d.mesh_prog, "u_color");
+  d.u_unlit = gl.GetUniformLocation(d.mesh_prog, "u_unlit");
 
   d.box = d.Upload(UnitBox());
   d.cylinder = d.Upload(UnitCylinder(40));
@@ -414,7 +420,8 @@ const Image& Renderer::Render(const FrameState& frame, const Camera& cam) {
   d.scratch.clear();
   // ribbon widths: at least about 1.5 pixels at the formation's distance
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (int i = 0; i < n; ++i) centre += Eigen::Vector3d(frame.robots[i].x_m, frame.robots[i].y_m, 0);
+  for (int i = 0; i < n; ++i)
+    centre += Eigen::Vector3d(frame.robots[i].x_m, frame.robots[i].y_m, 0);
   if (n > 0) centre /= n;
   const double px_m = 2.0 * (cam.p_WE - centre).norm() / (cam.proj(1, 1) * H);
   const double line_w = std::max(0.1 * ext.radius_m, 1.5 * px_m);
@@ -439,8 +446,9 @@ const Image& Renderer::Render(const FrameState& frame, const Camera& cam) {
   for (const auto& [a, b] : d.drawn_edges) {
     if (a >= n || b >= n) continue;
     const Eigen::Vector4f c(0.22f, 0.27f, 0.38f, 0.6f);
-    AppendRibbon({{frame.robots[a].x_m, frame.robots[a].y_m}, {frame.robots[b].x_m, frame.robots[b].y_m}},
-                 {c, c}, 0.8 * line_w, 0.003, &d.scratch);
+    AppendRibbon(
+        {{frame.robots[a].x_m, frame.robots[a].y_m}, {frame.robots[b].x_m, frame.robots[b].y_m}},
+        {c, c}, 0.8 * line_w, 0.003, &d.scratch);
   }
   for (int p : d.setup.pinned) {
     if (p < 0 || p >= n) continue;
@@ -515,14 +523,15 @@ const Image& Renderer::Render(const FrameState& frame, const Camera& cam) {
     gl.Disable(GL_DEPTH_TEST);
     gl.Enable(GL_BLEND);
     const float scale = std::max(1.0f, std::round(H / 360.0f));
-    std::string alpha = frame.alpha_min == frame.alpha_max
-                            ? Format("%.3g", frame.alpha_min)
-                            : Format("%.3g", frame.alpha_min) + ".." + Format("%.3g", frame.alpha_max);
-    const double tau_ratio = d.setup.tau_max_Nm > 0 ? frame.max_abs_tau_Nm / d.setup.tau_max_Nm : 0.0;
+    std::string alpha =
+        frame.alpha_min == frame.alpha_max
+            ? Format("%.3g", frame.alpha_min)
+            : Format("%.3g", frame.alpha_min) + ".." + Format("%.3g", frame.alpha_max);
+    const double tau_ratio =
+        d.setup.tau_max_Nm > 0 ? frame.max_abs_tau_Nm / d.setup.tau_max_Nm : 0.0;
     const std::vector<std::string> lines = {
         d.setup.title + "  " + std::to_string(d.setup.n_robots) + " robots",
-        "t = " + Format("%.3f", frame.t_s) + " s",
-        "law " + d.setup.law + "   alpha " + alpha,
+        "t = " + Format("%.3f", frame.t_s) + " s", "law " + d.setup.law + "   alpha " + alpha,
         "max|tau| / tau_max " + Format("%.3f", tau_ratio),
         std::string("converged: ") + (frame.converged ? "yes" : "no")};
     const float pad = 6.0f * scale, lh = TextLineHeight(scale);
@@ -533,7 +542,8 @@ const Image& Renderer::Render(const FrameState& frame, const Camera& cam) {
     for (std::size_t k = 0; k < lines.size(); ++k) {
       width = std::max(width, AppendText(lines[k], 2 * pad, 2 * pad + lh * k, scale, white, &text));
     }
-    const float x0 = pad, y0 = pad, x1 = 3 * pad + width, y1 = 3 * pad + lh * lines.size() - 3 * scale;
+    const float x0 = pad, y0 = pad, x1 = 3 * pad + width,
+                y1 = 3 * pad + lh * lines.size() - 3 * scale;
     for (const auto& [x, y] : std::initializer_list<std::pair<float, float>>{
              {x0, y0}, {x1, y0}, {x1, y1}, {x0, y0}, {x1, y1}, {x0, y1}}) {
       d.scratch.insert(d.scratch.end(), {x, y, 0.0f, 0.08f, 0.10f, 0.14f, 0.6f});

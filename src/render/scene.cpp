@@ -1,19 +1,19 @@
 #include "render/scene.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include <Eigen/Geometry>
 
 namespace tocsim::render {
 
 Eigen::Vector3f RobotColor(int i) {
   // ten well-separated hues (the "tab10" palette), cycled
   static const float kPalette[10][3] = {
-      {0.89f, 0.10f, 0.11f}, {1.00f, 0.50f, 0.00f}, {0.17f, 0.63f, 0.17f},
-      {0.58f, 0.40f, 0.74f}, {0.09f, 0.75f, 0.81f}, {0.97f, 0.51f, 0.75f},
-      {0.74f, 0.74f, 0.13f}, {0.55f, 0.34f, 0.29f}, {0.12f, 0.47f, 0.71f},
-      {0.50f, 0.50f, 0.50f}};
+      {0.89f, 0.10f, 0.11f}, {1.00f, 0.50f, 0.00f}, {0.17f, 0.63f, 0.17f}, {0.58f, 0.40f, 0.74f},
+      {0.09f, 0.75f, 0.81f}, {0.97f, 0.51f, 0.75f}, {0.74f, 0.74f, 0.13f}, {0.55f, 0.34f, 0.29f},
+      {0.12f, 0.47f, 0.71f}, {0.50f, 0.50f, 0.50f}};
   const float* c = kPalette[((i % 10) + 10) % 10];
   return {c[0], c[1], c[2]};
 }

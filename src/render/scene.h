@@ -2,9 +2,10 @@
 /// \file What the renderer draws: the team's fixed setup and the state shown in one frame.
 /// World frame W is the simulation's: x, y on the ground, z up, metres.
 
-#include <Eigen/Core>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "model/graph.h"
 #include "model/robot_description.h"
@@ -37,14 +38,14 @@ struct TrailPoint {
 
 /// The state shown in one frame.
 struct FrameState {
-  double t_s = 0.0;               ///< simulated time
-  std::vector<RobotPose> robots;  ///< one per robot of the setup
+  double t_s = 0.0;                             ///< simulated time
+  std::vector<RobotPose> robots;                ///< one per robot of the setup
   std::vector<std::vector<TrailPoint>> trails;  ///< per robot, oldest first (may be empty)
-  double trail_s = 2.0;           ///< trail points older than this (simulated s) are invisible
-  double alpha_min = 0.0;         ///< smallest and largest torque scale alpha over the team
+  double trail_s = 2.0;    ///< trail points older than this (simulated s) are invisible
+  double alpha_min = 0.0;  ///< smallest and largest torque scale alpha over the team
   double alpha_max = 0.0;
-  double max_abs_tau_Nm = 0.0;    ///< busiest motor of the team at this instant
-  bool converged = false;         ///< the team is within the convergence band
+  double max_abs_tau_Nm = 0.0;  ///< busiest motor of the team at this instant
+  bool converged = false;       ///< the team is within the convergence band
 };
 
 /// The identity colour of robot i (RGB in [0, 1]), drawn on its top marker and its trail.

@@ -16,9 +16,10 @@ SceneSetup SetupFromWorld(const model::World& world) {
   return s;
 }
 
-core::Result<std::unique_ptr<VideoRecorder>> VideoRecorder::Open(
-    const model::World& world, const std::filesystem::path& path, const RenderSettings& render,
-    const PlaybackSettings& playback) {
+core::Result<std::unique_ptr<VideoRecorder>> VideoRecorder::Open(const model::World& world,
+                                                                 const std::filesystem::path& path,
+                                                                 const RenderSettings& render,
+                                                                 const PlaybackSettings& playback) {
   if (auto s = CheckPlayback(playback, render); !s) return s.error();
   std::unique_ptr<VideoRecorder> rec(new VideoRecorder());
   const SceneSetup setup = SetupFromWorld(world);
@@ -28,8 +29,8 @@ core::Result<std::unique_ptr<VideoRecorder>> VideoRecorder::Open(
   auto sink = OpenVideo(path, FormatForPath(path), render.width, render.height, playback.fps);
   if (!sink) return sink.error();
   rec->sink_ = std::move(*sink);
-  rec->player_ = std::make_unique<FramePlayer>(setup, playback, rec->renderer_.get(),
-                                               rec->sink_.get());
+  rec->player_ =
+      std::make_unique<FramePlayer>(setup, playback, rec->renderer_.get(), rec->sink_.get());
   return rec;
 }
 

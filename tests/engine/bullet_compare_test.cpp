@@ -1,9 +1,9 @@
 // Bullet against the paper's model on the paper-like world, and `tocsim compare` end to end.
-#include <gtest/gtest.h>
-
 #include <cstdlib>
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "io/world_reader.h"
 #include "sim/simulation.h"
@@ -16,8 +16,7 @@ namespace {
 constexpr double kConvergenceRelTol = 0.05;
 /// burger's traction limit under forward acceleration: its centre of mass is 9 cm up and 3 cm
 /// behind the axle, so accelerating shifts load to the caster and the wheels slip from about
-/// 0.045 N m (not mu m g r / 2 = 0.14 N m). 0.02 N m keeps well below; the world's own 0.05 N m
-/// is at the limit and slips.
+/// 0.045 N m (not mu m g r / 2 = 0.14 N m). 0.02 N m, the paper worlds' value, keeps well below.
 constexpr double kBelowTraction_Nm = 0.02;
 /// Far above the traction limit: the ideal model converges in T* ~ 1/tau_max, Bullet cannot.
 constexpr double kAboveTraction_Nm = 0.5;
@@ -32,10 +31,10 @@ model::RunSummary RunOn(model::World w, const std::string& engine) {
 }
 
 TEST(BulletVsIdeal, PaperWorldConvergesWithinFivePercentOfTheModelWithWheelInertia) {
-  auto w = io::LoadWorld((testing::SourceDir() / "worlds" / "six_robots.yaml").string());
+  auto w = io::LoadWorld((testing::SourceDir() / "worlds" / "paper" / "fig6_8_six_robots.yaml").string());
   ASSERT_TRUE(w) << w.error().ToString();
   ASSERT_EQ(w->spec.controller.law, "timeopt");
-  w->spec.tau_max_Nm = kBelowTraction_Nm;
+  ASSERT_LE(w->spec.tau_max_Nm, kBelowTraction_Nm);
   // the same controller (it knows Iw) on both plants
   w->spec.wheel_inertia = true;
   w->params.wheel_inertia = true;
@@ -52,7 +51,7 @@ TEST(BulletVsIdeal, PaperWorldConvergesWithinFivePercentOfTheModelWithWheelInert
 TEST(CompareCommand, TorqueAboveTractionShowsSlipAndSlowerConvergence) {
   testing::TempDir dir;
   std::string yaml = testing::ReadFile(testing::SourceDir() / "worlds" / "six_robots.yaml");
-  const std::string key = "tau_max: 0.05";
+  const std::string key = "tau_max: 0.02";
   const auto at = yaml.find(key);
   ASSERT_NE(at, std::string::npos);
   yaml.replace(at, key.size(), "tau_max: " + std::to_string(kAboveTraction_Nm));

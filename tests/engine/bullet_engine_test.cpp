@@ -1,13 +1,14 @@
 // The Bullet engine against closed forms (issue 3): straight-line and spin-in-place accelerations
 // with wheel inertia, rest, rolling, loading of the shipped robots, anomalies and determinism.
-#include <gtest/gtest.h>
+#include "engine/bullet/bullet_engine.h"
 
 #include <cmath>
 #include <numbers>
 #include <string>
 #include <vector>
 
-#include "engine/bullet/bullet_engine.h"
+#include <gtest/gtest.h>
+
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"
@@ -74,7 +75,8 @@ struct Case {
   const char* urdf;
   double tau_Nm;  // well below the traction limit of the robot under load transfer
 };
-const Case kRobots[] = {{"../models/burger/burger.urdf", 0.01}, {"../models/pioneer/pioneer.urdf", 0.3}};
+const Case kRobots[] = {{"../models/burger/burger.urdf", 0.01},
+                        {"../models/pioneer/pioneer.urdf", 0.3}};
 
 TEST(BulletEngine, EqualTorquesAccelerateAsTheClosedFormWithWheelInertia) {
   for (const Case& c : kRobots) {
@@ -107,7 +109,8 @@ TEST(BulletEngine, OppositeTorquesSpinInPlaceAsTheClosedForm) {
     const model::RobotSample s = Drive(*e, c.tau_Nm, -c.tau_Nm, 50, 0.001);
     // omega' = 2 b tau / (r (J + 2 Iw b^2 / r^2)) (issue 3)
     const double b = p.b_m, r = p.r_m;
-    const double expected = 2.0 * b * c.tau_Nm / (r * (p.J_kgm2 + 2.0 * p.Iw_kgm2 * b * b / (r * r)));
+    const double expected =
+        2.0 * b * c.tau_Nm / (r * (p.J_kgm2 + 2.0 * p.Iw_kgm2 * b * b / (r * r)));
     const double measured = s.omega_radps / T;
     RecordProperty(std::string("yaw_accel_rel_error_") + w.robot.name,
                    std::to_string((measured / expected - 1.0) * 1e6) + " ppm");
@@ -202,10 +205,13 @@ const char* kUrdfHead = R"(<?xml version="1.0"?>
 
 std::string Wheel(const std::string& side, const std::string& geometry, const std::string& mass) {
   const std::string y = side == "left" ? "0.1" : "-0.1";
-  return "  <joint name=\"" + side + "_wheel_joint\" type=\"continuous\">\n    <parent link=\"base_link\"/><child link=\"" +
-         side + "_wheel\"/>\n    <origin xyz=\"0 " + y + " 0\" rpy=\"-1.5707963267948966 0 0\"/><axis xyz=\"0 0 1\"/>\n  </joint>\n" +
+  return "  <joint name=\"" + side +
+         "_wheel_joint\" type=\"continuous\">\n    <parent link=\"base_link\"/><child link=\"" +
+         side + "_wheel\"/>\n    <origin xyz=\"0 " + y +
+         " 0\" rpy=\"-1.5707963267948966 0 0\"/><axis xyz=\"0 0 1\"/>\n  </joint>\n" +
          "  <link name=\"" + side + "_wheel\">\n    <inertial><mass value=\"" + mass +
-         "\"/><inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" izz=\"1e-4\"/></inertial>\n" +
+         "\"/><inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" "
+         "izz=\"1e-4\"/></inertial>\n" +
          "    <collision><geometry>" + geometry + "</geometry></collision>\n  </link>\n";
 }
 const char* kCylinder = "<cylinder radius=\"0.05\" length=\"0.02\"/>";
@@ -223,9 +229,9 @@ TEST(BulletEngineLoading, MissingWheelJointNamesTheFile) {
 
 TEST(BulletEngineLoading, MeshNamesTheLinkAndLine) {
   testing::TempDir dir;
-  const std::string path = BadUrdfWorld(
-      dir, std::string(kUrdfHead) + Wheel("left", kCylinder, "0.1") +
-               Wheel("right", "<mesh filename=\"wheel.stl\"/>", "0.1") + "</robot>\n");
+  const std::string path =
+      BadUrdfWorld(dir, std::string(kUrdfHead) + Wheel("left", kCylinder, "0.1") +
+                            Wheel("right", "<mesh filename=\"wheel.stl\"/>", "0.1") + "</robot>\n");
   auto w = io::LoadWorld(path);
   ASSERT_FALSE(w);
   const std::string msg = w.error().ToString();

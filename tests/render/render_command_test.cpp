@@ -1,10 +1,6 @@
 // `tocsim render` and `tocsim run --video` end to end: frame counts and sizes checked with
 // ffprobe and stb_image, and the errors for a folder without a trace, a too coarse trace and a
 // missing ffmpeg.
-#include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,11 +8,19 @@
 #include <sstream>
 #include <string>
 
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "render/frame_player.h"
 
+// third-party code: its own warnings are not ours
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #define STB_IMAGE_STATIC
 #define STB_IMAGE_IMPLEMENTATION
 #include <stb/stb_image.h>
+#pragma GCC diagnostic pop
 
 namespace tocsim::render {
 namespace {
@@ -45,9 +49,10 @@ class RenderCommand : public ::testing::Test {
                         ("tocsim_render_test_" + std::to_string(::getpid())));
     fs::create_directories(*dir_);
     // half a second of the six-robot world, every tick logged
-    const Outcome run = Shell(kExe + " run " + kSource + "/worlds/six_robots.yaml --duration 0.5 -q --out " +
-                                  (*dir_ / "run").string(),
-                              *dir_ / "run.log");
+    const Outcome run =
+        Shell(kExe + " run " + kSource + "/worlds/six_robots.yaml --duration 0.5 -q --out " +
+                  (*dir_ / "run").string(),
+              *dir_ / "run.log");
     ASSERT_EQ(run.exit_code, 0) << run.output;
   }
   static void TearDownTestSuite() {
@@ -60,10 +65,11 @@ fs::path* RenderCommand::dir_ = nullptr;
 
 // "codec,width,height,pix_fmt,frames" of the first video stream
 std::string Probe(const fs::path& video, const fs::path& log) {
-  const Outcome o = Shell("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-                          "stream=codec_name,width,height,pix_fmt,nb_read_frames -of csv=p=0 '" +
-                              video.string() + "'",
-                          log);
+  const Outcome o = Shell(
+      "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+      "stream=codec_name,width,height,pix_fmt,nb_read_frames -of csv=p=0 '" +
+          video.string() + "'",
+      log);
   EXPECT_EQ(o.exit_code, 0) << o.output;
   std::string s = o.output;
   while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
@@ -105,8 +111,8 @@ TEST_F(RenderCommand, Mp4HasTheExpectedFramesAndSize) {
 
 TEST_F(RenderCommand, GifIsWritten) {
   const fs::path gif = *dir_ / "short.gif";
-  const Outcome o = Shell(kExe + " render " + (*dir_ / "run").string() + " --gif " +
-                              gif.string() + " --width 160 --height 90 --fps 10 -q",
+  const Outcome o = Shell(kExe + " render " + (*dir_ / "run").string() + " --gif " + gif.string() +
+                              " --width 160 --height 90 --fps 10 -q",
                           *dir_ / "gif.log");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_EQ(Probe(gif, *dir_ / "probe_gif.log"), "gif,160,90,bgra,6");
@@ -114,10 +120,11 @@ TEST_F(RenderCommand, GifIsWritten) {
 
 TEST_F(RenderCommand, VideoWhileSimulatingHasTheExpectedFrames) {
   const fs::path video = *dir_ / "live.mp4";
-  const Outcome o = Shell(kExe + " run " + kSource + "/worlds/six_robots.yaml --duration 0.3 -q --out " +
-                              (*dir_ / "live").string() + " --video " + video.string() +
-                              " --width 160 --height 90 --fps 10 --camera top",
-                          *dir_ / "live.log");
+  const Outcome o =
+      Shell(kExe + " run " + kSource + "/worlds/six_robots.yaml --duration 0.3 -q --out " +
+                (*dir_ / "live").string() + " --video " + video.string() +
+                " --width 160 --height 90 --fps 10 --camera top",
+            *dir_ / "live.log");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_EQ(Probe(video, *dir_ / "probe_live.log"), "h264,160,90,yuv420p,4");
 }
@@ -125,9 +132,9 @@ TEST_F(RenderCommand, VideoWhileSimulatingHasTheExpectedFrames) {
 TEST_F(RenderCommand, AFolderWithoutATraceIsBadInput) {
   const fs::path empty = *dir_ / "no_trace";
   fs::create_directories(empty);
-  const Outcome o = Shell(kExe + " render " + empty.string() + " --frames " +
-                              (*dir_ / "unused").string(),
-                          *dir_ / "notrace.log");
+  const Outcome o =
+      Shell(kExe + " render " + empty.string() + " --frames " + (*dir_ / "unused").string(),
+            *dir_ / "notrace.log");
   EXPECT_EQ(o.exit_code, 2);
   EXPECT_NE(o.output.find("no_trace/trace.csv: error: the run folder has no trace"),
             std::string::npos)
@@ -136,13 +143,14 @@ TEST_F(RenderCommand, AFolderWithoutATraceIsBadInput) {
 }
 
 TEST_F(RenderCommand, ATraceCoarserThanTheFramesIsBadInput) {
-  const Outcome run = Shell(kExe + " run " + kSource + "/worlds/six_robots.yaml --duration 0.5 -q " +
-                                "--log-every 100 --out " + (*dir_ / "coarse").string(),
-                            *dir_ / "coarse_run.log");
+  const Outcome run =
+      Shell(kExe + " run " + kSource + "/worlds/six_robots.yaml --duration 0.5 -q " +
+                "--log-every 100 --out " + (*dir_ / "coarse").string(),
+            *dir_ / "coarse_run.log");
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  const Outcome o = Shell(kExe + " render " + (*dir_ / "coarse").string() + " --out " +
-                              (*dir_ / "coarse.mp4").string(),
-                          *dir_ / "coarse.log");
+  const Outcome o = Shell(
+      kExe + " render " + (*dir_ / "coarse").string() + " --out " + (*dir_ / "coarse.mp4").string(),
+      *dir_ / "coarse.log");
   EXPECT_EQ(o.exit_code, 2);
   EXPECT_NE(o.output.find("logged every 0.1 s, too coarse for 30 fps"), std::string::npos)
       << o.output;

@@ -1,12 +1,12 @@
 // The renderer against oracles: the camera's own projection says where each robot's marker must
 // appear, a robot outside the view changes no pixel, and a known scene matches its committed
 // reference image.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "io/urdf_reader.h"
 #include "render/camera.h"
@@ -14,9 +14,13 @@
 #include "render/renderer.h"
 #include "render/scene.h"
 
+// third-party code: its own warnings are not ours
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #define STB_IMAGE_STATIC
 #define STB_IMAGE_IMPLEMENTATION
 #include <stb/stb_image.h>
+#pragma GCC diagnostic pop
 
 namespace tocsim::render {
 namespace {
@@ -85,8 +89,8 @@ const std::vector<RobotPose> kPoses = {
     {0.0, 0.0, 0.0}, {1.0, 0.5, 0.8}, {-0.8, 0.6, -2.0}, {0.4, -0.7, 3.0}};
 
 TEST(Camera, ProjectsTheTargetToTheImageCentre) {
-  const Camera c = LookAt({3, -2, 2}, {0.5, 0.25, 0}, Eigen::Vector3d::UnitZ(), 40, 640, 360,
-                          0.1, 100);
+  const Camera c =
+      LookAt({3, -2, 2}, {0.5, 0.25, 0}, Eigen::Vector3d::UnitZ(), 40, 640, 360, 0.1, 100);
   const auto p = c.Project({0.5, 0.25, 0});
   ASSERT_TRUE(p);
   EXPECT_NEAR(p->x(), 320.0, 1e-9);
@@ -139,8 +143,8 @@ TEST(Renderer, EachRobotsMarkerIsWhereTheCameraProjectsIt) {
 }
 
 TEST(Renderer, ARobotOutsideTheViewDrawsNothing) {
-  const Camera cam = LookAt({-2, -2, 2}, {0, 0, 0}, Eigen::Vector3d::UnitZ(), 40, 320, 180, 0.05,
-                            200);
+  const Camera cam =
+      LookAt({-2, -2, 2}, {0, 0, 0}, Eigen::Vector3d::UnitZ(), 40, 320, 180, 0.05, 200);
   SceneSetup none = Team(1);
   none.n_robots = 0;
   auto empty_renderer = MakeRenderer(none, 320, 180, /*hud=*/false);

@@ -1,7 +1,7 @@
 # Figure 10: 3 robots, complete graph (every robot talks to every other).
 name: fig10-n3
 robot: ../../models/burger/burger.urdf
-tau_max: 0.05               # N m per wheel (TurtleBot3 class; traction limit ~0.14 N m)
+tau_max: 0.02               # N m per wheel: below where the burger's wheels start to slip on Bullet (~0.045 N m, weight shifts onto the caster)
 duration: 3.0               # s (the paper plots 2 s)
 dt: 0.001                   # s
 reference: {v: 0.2, omega: 0.5}   # the leader's (m/s, rad/s)

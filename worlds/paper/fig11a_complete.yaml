@@ -1,7 +1,7 @@
 # Figure 11a: six robots, fully interconnected.
 name: fig11a-complete
 robot: ../../models/burger/burger.urdf
-tau_max: 0.05               # N m per wheel (TurtleBot3 class; traction limit ~0.14 N m)
+tau_max: 0.02               # N m per wheel: below where the burger's wheels start to slip on Bullet (~0.045 N m, weight shifts onto the caster)
 duration: 3.0               # s (the paper plots 2 s)
 dt: 0.001                   # s
 reference: {v: 0.2, omega: 0.5}   # the leader's (m/s, rad/s)

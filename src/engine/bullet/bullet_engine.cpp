@@ -6,7 +6,10 @@
 // principal-axis frame at a link's centre of mass (what Bullet calls the link frame), G a shape.
 #include "engine/bullet/bullet_engine.h"
 
-#include <btBulletDynamicsCommon.h>
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <vector>
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
@@ -15,10 +18,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <chrono>
-#include <cmath>
-#include <string>
-#include <vector>
+#include <btBulletDynamicsCommon.h>
 
 #include "core/check.h"
 #include "engine/bullet/round_plane_collision.h"
@@ -125,11 +125,11 @@ class BulletEngine final : public Engine {
   model::DiffDriveParams params_;
   model::BulletSpec bullet_;
   model::GroundSpec ground_spec_;
-  std::vector<PrincipalInertia> inertia_;            // per URDF link
+  std::vector<PrincipalInertia> inertia_;                  // per URDF link
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;  // children, then compounds
-  std::vector<btCompoundShape*> link_shape_;          // per URDF link, null when none
-  Eigen::Vector3d p_BR_ = Eigen::Vector3d::Zero();    // right wheel centre in B
-  Eigen::Vector3d p_BL_ = Eigen::Vector3d::Zero();    // left wheel centre in B
+  std::vector<btCompoundShape*> link_shape_;               // per URDF link, null when none
+  Eigen::Vector3d p_BR_ = Eigen::Vector3d::Zero();         // right wheel centre in B
+  Eigen::Vector3d p_BL_ = Eigen::Vector3d::Zero();         // left wheel centre in B
   double rest_height_m_ = 0.0;
 
   btDefaultCollisionConfiguration collision_config_;
@@ -225,8 +225,8 @@ RobotHandles BulletEngine::BuildRobot(const model::InitialState& s) {
                        parent_com_to_pivot, pivot_to_com);
         break;
       case model::JointType::kPrismatic:
-        mb->setupPrismatic(k - 1, mass, ToBt(child.moments_kgm2), parent_index,
-                           rot_parent_to_this, axis, parent_com_to_pivot, pivot_to_com, true);
+        mb->setupPrismatic(k - 1, mass, ToBt(child.moments_kgm2), parent_index, rot_parent_to_this,
+                           axis, parent_com_to_pivot, pivot_to_com, true);
         break;
       case model::JointType::kContinuous:
       case model::JointType::kRevolute:
@@ -299,7 +299,8 @@ RobotHandles BulletEngine::BuildRobot(const model::InitialState& s) {
     if (j.type == model::JointType::kRevolute && j.lower < j.upper &&
         robot_.links[k].parent_joint != robot_.left_wheel_joint &&
         robot_.links[k].parent_joint != robot_.right_wheel_joint) {
-      auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), k - 1, j.lower, j.upper);
+      auto limit =
+          std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), k - 1, j.lower, j.upper);
       world_.addMultiBodyConstraint(limit.get());
       limits_.push_back(std::move(limit));
     }
@@ -424,17 +425,17 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
 core::Status BulletEngine::CheckRobot(int i) const {
   const btMultiBody& mb = *robots_[i].body;
   const std::string who = "robot " + std::to_string(i) + " (link " + robot_.links[0].name + ")";
-  bool finite = std::isfinite(mb.getBasePos().length2()) &&
-                std::isfinite(mb.getBaseVel().length2()) &&
-                std::isfinite(mb.getBaseOmega().length2()) &&
-                std::isfinite(mb.getWorldToBaseRot().length2());
+  bool finite =
+      std::isfinite(mb.getBasePos().length2()) && std::isfinite(mb.getBaseVel().length2()) &&
+      std::isfinite(mb.getBaseOmega().length2()) && std::isfinite(mb.getWorldToBaseRot().length2());
   for (int k = 0; k < mb.getNumLinks() && finite; ++k) {
     if (mb.getLink(k).m_jointType == btMultibodyLink::eFixed) continue;
     finite = std::isfinite(mb.getJointVel(k)) && std::isfinite(mb.getJointPos(k));
   }
   if (!finite) {
-    return core::Internal(who + ": the rigid-body state became NaN or infinite (use a smaller dt "
-                                "or more bullet.substeps, or a lower tau_max)");
+    return core::Internal(who +
+                          ": the rigid-body state became NaN or infinite (use a smaller dt "
+                          "or more bullet.substeps, or a lower tau_max)");
   }
   const Eigen::Isometry3d X_WB = BasePose(mb);
   const double tilt_deg =

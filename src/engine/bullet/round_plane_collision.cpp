@@ -1,5 +1,8 @@
 #include "engine/bullet/round_plane_collision.h"
 
+#include <algorithm>
+#include <initializer_list>
+
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
 #include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
@@ -7,8 +10,6 @@
 #include <BulletCollision/CollisionShapes/btSphereShape.h>
 #include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
-#include <algorithm>
-#include <initializer_list>
 
 namespace tocsim::engine {
 namespace {
@@ -26,7 +27,8 @@ RoundPlaneCollision::RoundPlaneCollision(const btCollisionAlgorithmConstructionI
     : btCollisionAlgorithm(ci), swapped_(swapped) {
   const btCollisionObjectWrapper* round = swapped ? body1 : body0;
   const btCollisionObjectWrapper* plane = swapped ? body0 : body1;
-  manifold_ = m_dispatcher->getNewManifold(round->getCollisionObject(), plane->getCollisionObject());
+  manifold_ =
+      m_dispatcher->getNewManifold(round->getCollisionObject(), plane->getCollisionObject());
 }
 
 RoundPlaneCollision::~RoundPlaneCollision() {
@@ -83,8 +85,8 @@ void RoundPlaneCollision::processCollision(const btCollisionObjectWrapper* body0
       const btVector3 p2 = c_W + half[up] * a_W + radius * down;
       const btScalar d1 = n_W.dot(p1 - p_W0), d2 = n_W.dot(p2 - p_W0);
       const btScalar tol = kFlatTilt * btScalar(2) * half[up];
-      const btScalar t = std::clamp(btScalar(0.5) + (d1 - d2) / (btScalar(2) * tol), btScalar(0),
-                                    btScalar(1));
+      const btScalar t =
+          std::clamp(btScalar(0.5) + (d1 - d2) / (btScalar(2) * tol), btScalar(0), btScalar(1));
       add(p1 + t * (p2 - p1));
     } else {
       // standing on an end cap: four points on that cap's rim

@@ -7,9 +7,10 @@
 /// line is ambiguous (either rim edge), so the two wheels of one robot can touch at different ends
 /// of their contact lines and the robot yaws under equal torques; and the cached points turn with
 /// the wheel between steps, lag behind the true contact and roll a resting robot slowly away. This
-/// algorithm computes the contact afresh every step, in closed form: the two ends of a lying
-/// cylinder's contact line (the lowest rim point of each end cap), four rim points of a standing
-/// one, or a sphere's lowest point.
+/// algorithm computes the contact afresh every step, in closed form: one point for a lying
+/// cylinder, the middle of its contact line (a thin wheel, the paper's model, no scrubbing torque
+/// when the robot turns; it slides to the lower end as the wheel tilts), four rim points for a
+/// standing one, and a sphere's lowest point.
 
 #include <BulletCollision/BroadphaseCollision/btCollisionAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btCollisionCreateFunc.h>
@@ -26,8 +27,9 @@ class RoundPlaneCollision final : public btCollisionAlgorithm {
                       bool swapped);
   ~RoundPlaneCollision() override;
 
-  void processCollision(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
-                        const btDispatcherInfo& info, btManifoldResult* result) override;
+  void processCollision(const btCollisionObjectWrapper* body0,
+                        const btCollisionObjectWrapper* body1, const btDispatcherInfo& info,
+                        btManifoldResult* result) override;
   btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&,
                                  btManifoldResult*) override {
     return btScalar(1.0);  // no continuous collision detection
