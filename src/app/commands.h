@@ -2,12 +2,40 @@
 /// \file The subcommands of `tocsim`; each file registers one with the CLI11 app.
 
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdlib>
 #include <functional>
+#include <string>
 
 namespace tocsim::app {
 
 /// A registered subcommand sets `action` to the function that runs it and returns the exit code.
 using Action = std::function<int()>;
+
+/// A CLI11 check that a flag's value is a positive finite number, with a short message.
+inline CLI::Validator Positive() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0') return "'" + text + "' is not a number";
+        if (!(v > 0.0) || !std::isfinite(v)) return "must be a positive number, got " + text;
+        return "";
+      },
+      "POSITIVE");
+}
+
+/// A CLI11 check that a flag's value is a non-negative integer (no wrap-around of -1).
+inline CLI::Validator NonNegativeInteger() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
+          return "must be a non-negative integer, got '" + text + "'";
+        }
+        return "";
+      },
+      "UINT");
+}
 
 void RegisterRun(CLI::App& app, Action* action);
 void RegisterCompare(CLI::App& app, Action* action);

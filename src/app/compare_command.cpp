@@ -230,8 +230,8 @@ void RegisterCompare(CLI::App& app, Action* action) {
   cmd->add_option("--law", args->law,
                   "Override controller.law: consensus | timeopt | timeopt-local");
   cmd->add_option("--duration", args->duration, "Override duration (s)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--dt", args->dt, "Override the control tick dt (s)")->check(CLI::PositiveNumber);
+      ->check(Positive());
+  cmd->add_option("--dt", args->dt, "Override the control tick dt (s)")->check(Positive());
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   cmd->callback([args, cmd, action] {
     *action = [args, cmd]() -> int {

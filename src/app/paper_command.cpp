@@ -183,9 +183,14 @@ std::string Claims(const std::vector<Row>& rows) {
     const Row* r3 = Find(rows, "fig10-n3", "timeopt");
     const Row* r6 = Find(rows, "fig10-n6", "timeopt");
     if (r3 && r6) {
-      c << ". T* goes from " << Fmt(r3->s.lower_bound_s, "%.4f s") << " (n = 3) to "
-        << Fmt(r6->s.lower_bound_s, "%.4f s")
-        << " (n = 6), so the growth is the law's own: t_c / T* goes from "
+      if (std::abs(r3->s.lower_bound_s - r6->s.lower_bound_s) < 1e-12) {
+        c << ". T* is the same for every n (" << Fmt(r3->s.lower_bound_s, "%.4f s")
+          << ": the robot furthest from the reference is among the first three)";
+      } else {
+        c << ". T* goes from " << Fmt(r3->s.lower_bound_s, "%.4f s") << " (n = 3) to "
+          << Fmt(r6->s.lower_bound_s, "%.4f s") << " (n = 6)";
+      }
+      c << ", so the growth is the law's own: t_c / T* goes from "
         << Fmt(r3->s.optimality_ratio, "%.2f") << " to " << Fmt(r6->s.optimality_ratio, "%.2f")
         << ". With one global alpha, the busiest motor of the team sets the pace and every other "
            "robot moves slower than it could; in a complete graph each robot's torque also mixes "
@@ -405,7 +410,7 @@ void RegisterPaper(CLI::App& app, Action* action) {
   cmd->add_option("--runs", args->runs, "Folder for the run outputs (default runs/paper)");
   cmd->add_option("--max-duration", args->max_duration,
                   "Longest simulated time (s) for a law that has not converged (default 120)")
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   cmd->add_flag("--no-plots", args->no_plots, "Skip the gnuplot pictures");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   cmd->callback([args, action] { *action = [args] { return RunPaper(*args); }; });

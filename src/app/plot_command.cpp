@@ -53,7 +53,7 @@ void RegisterPlot(CLI::App& app, Action* action) {
   cmd->add_option("--out", args->out, "Output folder (default DIR/plots/)");
   cmd->add_option("--size", args->size, "PNG size in pixels, WIDTHxHEIGHT (default 1000x600)");
   cmd->add_option("--tmax", args->t_max, "Plot time series up to this simulated time (s)")
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   cmd->add_flag("-q,--quiet", args->quiet, "Do not print the PNG paths");
   cmd->callback([args, action, cmd] {
     *action = [args, cmd]() -> int {

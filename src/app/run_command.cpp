@@ -23,24 +23,35 @@ struct RunArgs {
   double fps = 30.0, speed = 1.0;
 };
 
+// slip above this (m/s) is worth a warning: rolling without slip keeps it near 1e-4 m/s
+constexpr double kSlipWarning_mps = 0.01;
+
 void PrintSummary(const model::RunSummary& s, const std::filesystem::path& dir) {
   const auto opt = [](const std::optional<double>& v, const char* fmt) {
     char buf[64];
-    if (!v) return std::string("none");
+    if (!v) return std::string("not converged");
     std::snprintf(buf, sizeof(buf), fmt, *v);
     return std::string(buf);
   };
   std::printf("%s  law %s  engine %s  robots %d\n", s.world.c_str(), s.law.c_str(),
               s.engine.c_str(), s.n_robots);
-  std::printf("  convergence time t_c  %s s\n", opt(s.convergence_time_s, "%.4f").c_str());
+  std::printf("  convergence time t_c  %s\n", opt(s.convergence_time_s, "%.4f s").c_str());
   std::printf("  lower bound T*        %.4f s\n", s.lower_bound_s);
-  std::printf("  t_c / T*              %s\n", opt(s.optimality_ratio, "%.3f").c_str());
+  std::printf("  t_c / T*              %s\n", s.optimality_ratio ? opt(s.optimality_ratio, "%.3f").c_str() : "-");
   std::printf("  saturated fraction    %s\n", opt(s.saturated_fraction, "%.3f").c_str());
   std::printf("  max |tau|             %.4f N m (tau_max %.4f)\n", s.max_abs_torque_Nm,
               s.tau_max_Nm);
   std::printf("  final error E         %.3g rad/s (E0 %.4g)\n", s.final_error, s.E0);
   if (s.has_slip) std::printf("  slip max / rms        %.4g / %.4g m/s\n", s.slip_max_mps, s.slip_rms_mps);
   std::printf("  outputs               %s/{trace.csv,summary.json}\n", dir.string().c_str());
+  // rigid bodies: a slipping wheel means the torque is above what friction transmits
+  if (s.has_slip && s.slip_max_mps > kSlipWarning_mps) {
+    std::fprintf(stderr,
+                 "warning: wheels slipped by up to %.3g m/s: tau_max (%.3g N m) is above what "
+                 "friction can transmit, so the paper's no-slip model does not hold; lower tau_max "
+                 "or raise ground.friction\n",
+                 s.slip_max_mps, s.tau_max_Nm);
+  }
 }
 
 }  // namespace
@@ -57,11 +68,11 @@ void RegisterRun(CLI::App& app, Action* action) {
   cmd->add_option("--gain", args->gain, "Override controller.gain k: a positive number or auto");
   cmd->add_option("--engine", args->engine, "ideal (the paper's equations) or bullet (rigid bodies)");
   cmd->add_option("--out", args->out, "Output folder (default runs/<world name>/)");
-  cmd->add_option("--duration", args->duration, "Override duration (s)")->check(CLI::PositiveNumber);
-  cmd->add_option("--dt", args->dt, "Override the control tick dt (s)")->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", args->seed, "Override noise.seed");
+  cmd->add_option("--duration", args->duration, "Override duration (s)")->check(Positive());
+  cmd->add_option("--dt", args->dt, "Override the control tick dt (s)")->check(Positive());
+  cmd->add_option("--seed", args->seed, "Override noise.seed")->check(NonNegativeInteger());
   cmd->add_option("--log-every", args->log_every, "Write every K-th tick to trace.csv (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   cmd->add_flag("--wheel-inertia", args->wheel_inertia,
                 "Ideal model: add each wheel's spin inertia Iw to c1 (ALGORITHM.md section 1)");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");

@@ -1,9 +1,11 @@
 #include "app/run_pipeline.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <system_error>
 
 #include "app/progress.h"
+#include "control/controller.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"
@@ -16,6 +18,12 @@ core::Result<model::World> LoadWorldWithOverrides(const std::string& path,
   if (!world) return world;
   model::WorldSpec& s = world->spec;
   if (o.law) {
+    const auto laws = control::BuiltinLaws();
+    if (std::find(laws.begin(), laws.end(), *o.law) == laws.end()) {
+      return core::BadInput("", 0, "--law",
+                            "unknown law '" + *o.law + "'; built-in laws: consensus, timeopt, "
+                            "timeopt-local");
+    }
     s.controller.law = *o.law;
     s.controller.plugin_path.clear();
     s.law_line = 0;
@@ -33,7 +41,12 @@ core::Result<model::World> LoadWorldWithOverrides(const std::string& path,
       s.controller.gain = k;
     }
   }
-  if (o.engine) s.engine = *o.engine;
+  if (o.engine) {
+    if (*o.engine != "ideal" && *o.engine != "bullet") {
+      return core::BadInput("", 0, "--engine", "unknown engine '" + *o.engine + "'; engines: ideal, bullet");
+    }
+    s.engine = *o.engine;
+  }
   if (o.duration_s) s.duration_s = *o.duration_s;
   if (o.dt_s) s.dt_s = *o.dt_s;
   if (o.seed) s.noise.seed = *o.seed;
@@ -72,6 +85,8 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
     return core::Internal("cannot create the output folder " + request.out_dir.string() + ": " +
                           ec.message());
   }
+  // a failed run must not leave an older run's summary looking current
+  std::filesystem::remove(request.out_dir / "summary.json", ec);
   std::unique_ptr<io::TraceWriter> trace;
   sim::SimOptions options;
   if (request.write_trace) {

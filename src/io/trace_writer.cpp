@@ -150,8 +150,17 @@ core::Status WriteRunFolder(const std::filesystem::path& dir, const model::RunSu
   {
     std::string text;
     try {
-      YAML::Node root = YAML::LoadFile(world.spec.file);
+      YAML::Node root = YAML::Load(world.spec.source_text);
       root["robot"] = "robot.urdf";
+      // a plugin named by a relative path is kept by the path it was found at
+      if (!world.spec.controller.plugin_path.empty() && root["controller"] &&
+          root["controller"]["plugin"]) {
+        const std::filesystem::path plugin(world.spec.controller.plugin_path);
+        root["controller"]["plugin"] =
+            plugin.is_absolute() || plugin.string().find('/') == std::string::npos
+                ? plugin.string()
+                : std::filesystem::absolute(plugin).lexically_normal().string();
+      }
       YAML::Emitter out;
       out << root;
       text = std::string(out.c_str()) + "\n";

@@ -19,6 +19,10 @@ using core::BadInput;
 using core::Diagnostic;
 namespace fs = std::filesystem;
 
+// limits that keep a run within memory: the metrics keep ~20 bytes per tick, a graph 4 bytes per edge
+constexpr double kMaxTicks = 1e8;
+constexpr double kMaxEdges = 5e7;
+
 int EditDistance(const std::string& a, const std::string& b) {
   std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
@@ -76,8 +80,14 @@ class Reader {
       Fail(map, path.empty() ? "world" : path, "expected a map of keys");
       return false;
     }
+    std::vector<std::string> seen;
     for (auto it = map.begin(); it != map.end(); ++it) {
       const std::string key = it->first.Scalar();
+      if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+        Fail(it->first, Dotted(path, key), "duplicate key (YAML keeps only one of them)");
+        return false;
+      }
+      seen.push_back(key);
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         Fail(it->first, Dotted(path, key),
              "unknown key" + DidYouMean(key, allowed) + "; allowed here: " + Join(allowed));
@@ -134,6 +144,19 @@ class Reader {
       return false;
     }
     *out = v;
+    return true;
+  }
+
+  // an integer in [lo, hi]
+  bool IntegerIn(const YAML::Node& n, const std::string& key, long long lo, long long hi, int* out) {
+    long long v = 0;
+    if (!Integer(n, key, &v)) return false;
+    if (v < lo || v > hi) {
+      Fail(n, key, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) +
+                       ", got " + std::to_string(v));
+      return false;
+    }
+    *out = static_cast<int>(v);
     return true;
   }
 
@@ -368,6 +391,14 @@ void ReadGraph(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   // expand the topology into directed edges {i, j}: j receives i
   std::vector<model::Edge> edges;
   const std::string& t = spec->topology;
+  if (t == "complete" && static_cast<double>(n) * (n - 1) > kMaxEdges) {
+    rd.FailAt(spec->graph_line > 0 ? spec->graph_line : spec->robots_line, "graph.topology",
+              "a complete graph of " + std::to_string(n) + " robots has " +
+                  std::to_string(static_cast<double>(n) * (n - 1)) +
+                  " edges, more than the " + std::to_string(static_cast<long long>(kMaxEdges)) +
+                  " allowed; use ring, path, star or custom for large teams");
+    return;
+  }
   if (t == "complete") {
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
@@ -441,9 +472,12 @@ void ReadController(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) 
           return;
         }
       }
-      if (rd.Positive(a, "controller.alpha_max", &c.alpha_max_value)) {
-        // a cap below 1 would weaken the law below the paper's (alpha >= 1)
+      double v = 0.0;
+      if (!a.IsScalar() || !YAML::convert<double>::decode(a, v) || !(v > 0.0)) {
+        rd.Fail(a, "controller.alpha_max", "expected auto, inf or a positive number, got '" + Reader::Text(a) + "'");
+        return;
       }
+      c.alpha_max_value = v;
     }
   }
 }
@@ -462,6 +496,7 @@ core::Result<model::WorldSpec> ParseWorldSpec(const std::string& yaml_text,
   Reader rd(file);
   model::WorldSpec spec;
   spec.file = file;
+  spec.source_text = yaml_text;
   if (!root.IsMap()) return BadInput(file, 1, "", "a world file must be a YAML map of keys");
   const std::vector<std::string> top = {
       "name",  "robot",      "wheels",      "tau_max", "duration", "dt",     "log_every",
@@ -472,7 +507,13 @@ core::Result<model::WorldSpec> ParseWorldSpec(const std::string& yaml_text,
   }
 
   spec.name = fs::path(file).stem().string();
-  if (root["name"]) rd.String(root["name"], "name", &spec.name);
+  if (root["name"] && rd.String(root["name"], "name", &spec.name)) {
+    // the name becomes a folder under runs/: it must not climb out of it
+    if (spec.name.find('/') != std::string::npos || spec.name.find('\\') != std::string::npos ||
+        spec.name == "." || spec.name == "..") {
+      rd.Fail(root["name"], "name", "'" + spec.name + "' is used as a folder name: no '/', '\\', '.' or '..'");
+    }
+  }
   {
     std::string robot;
     spec.robot_line = Reader::Line(root["robot"]);
@@ -497,14 +538,17 @@ core::Result<model::WorldSpec> ParseWorldSpec(const std::string& yaml_text,
             "dt (" + root["dt"].Scalar() + " s) is longer than duration (" +
                 root["duration"].Scalar() + " s)");
   }
+  if (!rd.failed() && spec.duration_s / spec.dt_s > kMaxTicks) {
+    rd.Fail(root["dt"], "dt",
+            "duration / dt is " + std::to_string(spec.duration_s / spec.dt_s) +
+                " ticks; at most " + std::to_string(static_cast<long long>(kMaxTicks)) +
+                " are allowed (use a longer dt or a shorter duration)");
+  }
   if (const YAML::Node le = root["log_every"]) {
-    long long k = 1;
-    if (rd.Integer(le, "log_every", &k)) {
-      if (k < 1) rd.Fail(le, "log_every", "must be at least 1");
-      spec.log_every = static_cast<int>(k);
-    }
+    rd.IntegerIn(le, "log_every", 1, 1000000000, &spec.log_every);
   }
   if (!rd.failed()) ReadReference(rd, root["reference"], &spec);
+  spec.robots_line = Reader::Line(root["robots"]);
   if (!rd.failed()) ReadRobots(rd, root["robots"], &spec);
   if (!rd.failed()) ReadController(rd, root["controller"], &spec);
   if (!rd.failed()) ReadGraph(rd, root["graph"], &spec);
@@ -553,15 +597,11 @@ core::Result<model::WorldSpec> ParseWorldSpec(const std::string& yaml_text,
   if (const YAML::Node bt = root["bullet"]; bt && !rd.failed()) {
     if (rd.Keys(bt, "bullet", {"solver_iterations", "substeps", "contact_erp", "max_joint_speed"},
                 {})) {
-      long long it = 0;
-      if (bt["solver_iterations"] && rd.Integer(bt["solver_iterations"], "bullet.solver_iterations", &it)) {
-        if (it < 1) rd.Fail(bt["solver_iterations"], "bullet.solver_iterations", "must be at least 1");
-        spec.bullet.solver_iterations = static_cast<int>(it);
+      if (bt["solver_iterations"]) {
+        rd.IntegerIn(bt["solver_iterations"], "bullet.solver_iterations", 1, 10000,
+                     &spec.bullet.solver_iterations);
       }
-      if (bt["substeps"] && rd.Integer(bt["substeps"], "bullet.substeps", &it)) {
-        if (it < 1) rd.Fail(bt["substeps"], "bullet.substeps", "must be at least 1");
-        spec.bullet.substeps = static_cast<int>(it);
-      }
+      if (bt["substeps"]) rd.IntegerIn(bt["substeps"], "bullet.substeps", 1, 1000, &spec.bullet.substeps);
       if (bt["contact_erp"]) rd.Positive(bt["contact_erp"], "bullet.contact_erp", &spec.bullet.contact_erp);
       if (bt["max_joint_speed"]) {
         rd.Positive(bt["max_joint_speed"], "bullet.max_joint_speed", &spec.bullet.max_joint_speed_radps);
@@ -578,6 +618,11 @@ core::Status CheckTiming(const model::WorldSpec& spec, const std::string& flag) 
   }
   if (!(spec.duration_s > 0.0) || !std::isfinite(spec.duration_s)) {
     return BadInput("", 0, flag, "duration must be positive");
+  }
+  if (spec.duration_s / spec.dt_s > kMaxTicks) {
+    return BadInput("", 0, flag,
+                    "duration / dt is more than " + std::to_string(static_cast<long long>(kMaxTicks)) +
+                        " ticks; use a longer dt or a shorter duration");
   }
   if (spec.dt_s > spec.duration_s) {
     return BadInput("", 0, flag,
@@ -598,8 +643,8 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text,
   // the robot: the URDF path is relative to the world file
   if (!fs::is_regular_file(s.robot_urdf)) {
     return BadInput(s.file, s.robot_line, "robot",
-                    "cannot read the URDF '" + s.robot_urdf_as_written + "' (looked for " +
-                        s.robot_urdf + ")");
+                    "the URDF '" + s.robot_urdf_as_written + "' does not exist or is not a file" +
+                        (s.robot_urdf != s.robot_urdf_as_written ? " (looked for " + s.robot_urdf + ")" : std::string()));
   }
   auto robot = ReadUrdfFile(s.robot_urdf, s.robot_urdf, s.left_joint, s.right_joint);
   if (!robot) {

@@ -87,6 +87,8 @@ struct WorldSpec {
   std::vector<int> pinned{0};
   int graph_line = 0;        ///< line of the `graph:` key (or 0), for reachability errors
   int law_line = 0;          ///< line of `controller.law`, for unknown-law errors
+  int robots_line = 0;       ///< line of `robots:`
+  std::string source_text;   ///< the YAML as read, so a run folder keeps the world that ran
   int plugin_line = 0;       ///< line of `controller.plugin`, for plugin loading errors
 
   /// The reference segment in force at time t.

@@ -183,6 +183,17 @@ core::Result<std::unique_ptr<FrameSink>> OpenPngFrames(const std::filesystem::pa
 core::Result<std::unique_ptr<FrameSink>> OpenVideo(const std::filesystem::path& path,
                                                    VideoFormat format, int width, int height,
                                                    double fps) {
+  {
+    std::string ext = path.extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const char* want = format == VideoFormat::kGif ? ".gif" : ".mp4";
+    if (ext != want) {
+      return core::BadInput("", 0, path.string(),
+                            std::string("a ") + (format == VideoFormat::kGif ? "GIF" : "video") +
+                                " file must end in " + want + " (the output is " +
+                                (format == VideoFormat::kGif ? "a GIF" : "H.264 in MP4") + ")");
+    }
+  }
   if (format == VideoFormat::kMp4 && (width % 2 != 0 || height % 2 != 0)) {
     return core::BadInput("", 0, "--width/--height",
                           "H.264 in yuv420p needs an even width and height, got " +

@@ -33,7 +33,7 @@ void Metrics::Record(double error, bool saturated, double accel_error, double sl
 
 void Metrics::Finish(model::RunSummary* s) const {
   const std::int64_t n = static_cast<std::int64_t>(errors_.size());
-  s->ticks = n;
+  s->ticks = n > 0 ? n - 1 : 0;  // control steps; the run has one more sample than steps
   s->E0 = E0();
   s->final_error = n > 0 ? errors_.back() : 0.0;
   const std::optional<std::int64_t> kc = ConvergenceTick(errors_, tol_);
@@ -43,8 +43,9 @@ void Metrics::Finish(model::RunSummary* s) const {
     s->optimality_ratio = *s->convergence_time_s / s->lower_bound_s;
   }
 
-  // saturated fraction: ticks before t_c (all ticks when the run never settles)
-  const std::int64_t before = kc ? *kc : n;
+  // saturated fraction: ticks before t_c (all applied ticks when the run never settles; the last
+  // sample's torque is never applied)
+  const std::int64_t before = kc ? *kc : n - 1;
   if (before > 0) {
     std::int64_t sat = 0;
     for (std::int64_t k = 0; k < before; ++k) sat += saturated_[k];

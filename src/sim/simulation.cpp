@@ -22,7 +22,7 @@ ResolvedGains ResolveGains(const model::World& world) {
   switch (c.alpha_max_mode) {
     case model::ControllerSpec::AlphaMax::kAuto:
       // alpha_max = 1 / (dt k max_i H_ii): I - dt alpha k H has no overshoot (ALGORITHM.md 4)
-      g.alpha_max = 1.0 / (world.spec.dt_s * g.gain * world.graph.max_H_diag());
+      g.alpha_max = control::NoOvershootGain(world.graph, world.spec.dt_s) / g.gain;
       break;
     case model::ControllerSpec::AlphaMax::kValue:
       g.alpha_max = c.alpha_max_value;
@@ -136,7 +136,7 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
       max_abs_tau = std::max(max_abs_tau, a);
       saturated = saturated || a >= saturated_level;
     }
-    summary.max_abs_torque_Nm = std::max(summary.max_abs_torque_Nm, max_abs_tau);
+    if (k < ticks) summary.max_abs_torque_Nm = std::max(summary.max_abs_torque_Nm, max_abs_tau);
 
     // measure on the true speeds: E, the wheel-acceleration error over the last tick, slip
     double E = 0.0, accel_err = 0.0, slip_max = 0.0, slip_sq = 0.0;

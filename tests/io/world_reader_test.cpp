@@ -106,7 +106,7 @@ TEST_F(Fixture, RobotIndexOutOfRange) {
 TEST_F(Fixture, MissingUrdf) {
   std::string text = World();
   text.replace(text.find("robot: robot.urdf"), 17, "robot: nowhere.urdf");
-  ExpectError(text, 2, "robot: cannot read the URDF 'nowhere.urdf'");
+  ExpectError(text, 2, "robot: the URDF 'nowhere.urdf' does not exist");
 }
 
 TEST_F(Fixture, UrdfWithoutTwoWheelJoints) {

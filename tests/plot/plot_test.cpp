@@ -109,7 +109,8 @@ TEST_F(PlotTest, ErrorCurveFromTheTraceMatchesTheSimulatorsConvergenceTime) {
     ASSERT_EQ(std::sscanf(line.c_str(), "%lf %lf", &t, &e), 2) << line;
     points.emplace_back(t, e);
   }
-  ASSERT_EQ(points.size(), static_cast<std::size_t>(summary.ticks));
+  // one sample per tick plus the final state: ticks + 1 rows
+  ASSERT_EQ(points.size(), static_cast<std::size_t>(summary.ticks) + 1);
   // the first row is E0 / E0 on the true initial speeds; one rounding of the division allowed
   EXPECT_NEAR(points.front().second, 1.0, 1e-15);
   double t_c = points.front().first;

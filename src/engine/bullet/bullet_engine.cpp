@@ -424,7 +424,8 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
 
 core::Status BulletEngine::CheckRobot(int i) const {
   const btMultiBody& mb = *robots_[i].body;
-  const std::string who = "robot " + std::to_string(i) + " (link " + robot_.links[0].name + ")";
+  // the name is built on the failure path only: this runs for every robot on every tick
+  const auto who = [&] { return "robot " + std::to_string(i) + " (link " + robot_.links[0].name + ")"; };
   bool finite =
       std::isfinite(mb.getBasePos().length2()) && std::isfinite(mb.getBaseVel().length2()) &&
       std::isfinite(mb.getBaseOmega().length2()) && std::isfinite(mb.getWorldToBaseRot().length2());
@@ -433,7 +434,7 @@ core::Status BulletEngine::CheckRobot(int i) const {
     finite = std::isfinite(mb.getJointVel(k)) && std::isfinite(mb.getJointPos(k));
   }
   if (!finite) {
-    return core::Internal(who +
+    return core::Internal(who() +
                           ": the rigid-body state became NaN or infinite (use a smaller dt "
                           "or more bullet.substeps, or a lower tau_max)");
   }
@@ -441,13 +442,13 @@ core::Status BulletEngine::CheckRobot(int i) const {
   const double tilt_deg =
       std::acos(std::clamp(X_WB.linear()(2, 2), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
   if (tilt_deg > kMaxTilt_deg) {
-    return core::Internal(who + ": tipped over (tilt " + std::to_string(tilt_deg) + " deg > " +
+    return core::Internal(who() + ": tipped over (tilt " + std::to_string(tilt_deg) + " deg > " +
                           std::to_string(kMaxTilt_deg) +
                           " deg); lower tau_max, or give the wheels more friction");
   }
   const double z = X_WB.translation().z();
   if (std::abs(z - rest_height_m_) > kMaxHeightError_r * params_.r_m) {
-    return core::Internal(who + ": left the ground (base height " + std::to_string(z) +
+    return core::Internal(who() + ": left the ground (base height " + std::to_string(z) +
                           " m, at rest " + std::to_string(rest_height_m_) +
                           " m); use a smaller dt or more bullet.substeps, a lower tau_max, or "
                           "more friction");
