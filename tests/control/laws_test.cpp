@@ -50,12 +50,15 @@ TEST(TimeOpt, BusiestMotorOfTheTeamSitsAtTauMax) {
   std::vector<Eigen::Vector2d> tau(3);
   std::vector<double> alpha(3);
   (*c)->Compute(TickInput{0.0, q, {2.0, 2.0}, {0.0, 0.0}}, tau, alpha);
-  double peak = 0.0;
+  // tau = alpha tau0 with alpha = tau_max / max_j ||tau0_j||_inf, the same for every robot
+  std::vector<Eigen::Vector2d> tau0(3);
+  NominalTorques(g, s.params.C(), s.gain, q, {2.0, 2.0}, {0.0, 0.0}, tau0);
+  double peak0 = 0.0;
+  for (const auto& t : tau0) peak0 = std::max(peak0, t.cwiseAbs().maxCoeff());
   for (int i = 0; i < 3; ++i) {
-    peak = std::max(peak, tau[i].cwiseAbs().maxCoeff());
-    EXPECT_EQ(alpha[i], alpha[0]);  // one global alpha
+    EXPECT_DOUBLE_EQ(alpha[i], s.tau_max_Nm / peak0);
+    EXPECT_TRUE(tau[i].isApprox(alpha[i] * tau0[i], kTol)) << i;
   }
-  EXPECT_NEAR(peak, s.tau_max_Nm, kTol);
 }
 
 TEST(TimeOptLocal, EachRobotsBusiestMotorSitsAtTauMax) {
@@ -67,7 +70,14 @@ TEST(TimeOptLocal, EachRobotsBusiestMotorSitsAtTauMax) {
   std::vector<Eigen::Vector2d> tau(3);
   std::vector<double> alpha(3);
   (*c)->Compute(TickInput{0.0, q, {2.0, 2.0}, {0.0, 0.0}}, tau, alpha);
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(tau[i].cwiseAbs().maxCoeff(), s.tau_max_Nm, kTol);
+  // per robot: tau_i = alpha_i tau0_i with alpha_i = tau_max / ||tau0_i||_inf
+  std::vector<Eigen::Vector2d> tau0(3);
+  NominalTorques(g, s.params.C(), s.gain, q, {2.0, 2.0}, {0.0, 0.0}, tau0);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_DOUBLE_EQ(alpha[i], s.tau_max_Nm / tau0[i].cwiseAbs().maxCoeff());
+    EXPECT_TRUE(tau[i].isApprox(alpha[i] * tau0[i], kTol)) << i;
+    EXPECT_NEAR(tau[i].cwiseAbs().maxCoeff(), s.tau_max_Nm, kTol);
+  }
   EXPECT_NE(alpha[1], alpha[2]);
 }
 

@@ -162,6 +162,33 @@ TEST_F(Fixture, RobotGridGeneratesSpreadVelocities) {
   EXPECT_DOUBLE_EQ(w->spec.robots[2].v_mps, 0.2);
 }
 
+TEST_F(Fixture, DuplicateKey) {
+  ExpectError(World("dt: 0.002\n"), 12, "dt: duplicate key");
+}
+
+TEST_F(Fixture, IntegerOutOfRange) {
+  // 2^32 would wrap to 0 in an int and divide by zero in the trace writer
+  ExpectError(World("log_every: 4294967296\n"), 12, "log_every: must be between 1 and");
+}
+
+TEST_F(Fixture, TooManyTicks) {
+  std::string text = World();
+  text.replace(text.find("dt: 0.001"), 9, "dt: 1e-300");
+  ExpectError(text, 5, "dt: duration / dt is");
+}
+
+TEST_F(Fixture, CompleteGraphTooLargeForMemory) {
+  std::string text = World();
+  text = text.substr(0, text.find("robots:")) + "robots: {count: 20000}\n";
+  ExpectError(text, 7, "a complete graph of 20000 robots");
+}
+
+TEST_F(Fixture, NameCannotLeaveTheRunsFolder) {
+  std::string text = World();
+  text.replace(text.find("name: t"), 7, "name: ../../x");
+  ExpectError(text, 1, "name: '../../x' is used as a folder name");
+}
+
 TEST_F(Fixture, ReferenceScheduleMustStartAtZeroAndIncrease) {
   std::string text = World();
   text.replace(text.find("reference: {v: 0.3, omega: 0.2}"), 31,

@@ -1,6 +1,7 @@
 // Same world and seed, same trace bytes; and every shipped model and world loads and runs.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 
@@ -10,9 +11,10 @@
 namespace tocsim::sim {
 namespace {
 
-std::string RunToTrace(const std::string& world_path, const std::filesystem::path& out) {
+std::string RunToTrace(const std::string& world_path, const std::filesystem::path& out,
+                       const std::string& duration = "0.5") {
   const std::string cmd = std::string(TOCSIM_BINARY) + " run " + world_path + " --quiet --out " +
-                          out.string() + " --duration 0.5 > /dev/null";
+                          out.string() + " --duration " + duration + " > /dev/null";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   return testing::ReadFile(out / "trace.csv");
 }
@@ -38,6 +40,28 @@ robots:
   EXPECT_EQ(a, b);
   EXPECT_EQ(testing::ReadFile(dir.path() / "a/summary.json"),
             testing::ReadFile(dir.path() / "b/summary.json"));
+}
+
+// FNV-1a, 64 bits
+std::uint64_t Fnv1a(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+TEST(Determinism, GoldenHashOfThePaperNoiseWorld) {
+  // the figure-9 world (noise on) for 0.3 s: any change to the law, the ZOH update, the noise
+  // stream or its draw order, or the trace format changes these bytes. If a change is meant to,
+  // re-pin the hash and say why in the commit.
+  constexpr std::uint64_t kGolden = 0x53636e432bd285bull;
+  testing::TempDir dir;
+  const std::string trace =
+      RunToTrace((testing::SourceDir() / "worlds/paper/fig9_noise.yaml").string(), dir.path() / "g",
+                 "0.3");
+  EXPECT_EQ(Fnv1a(trace), kGolden) << "trace of " << trace.size() << " bytes";
 }
 
 TEST(Smoke, EveryShippedWorldLoadsAndRunsBrieflyWithoutNaN) {

@@ -71,10 +71,13 @@ struct Recorder : model::TickObserver {
 inline model::RunSummary RunIdeal(const model::World& w, Recorder* rec) {
   auto engine = MakeEngine(w, "ideal");
   auto controller = MakeController(w);
+  EXPECT_TRUE(engine.ok() && controller.ok());
+  if (!engine || !controller) return {};
   SimOptions opt;
   if (rec) opt.observers.push_back(rec);
   auto s = Simulate(w, **engine, **controller, opt);
-  return *s;
+  EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().ToString());
+  return s.ok() ? *s : model::RunSummary{};
 }
 
 }  // namespace tocsim::sim
