@@ -119,6 +119,13 @@ std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
   if (s.has_slip) j["slip"] = {{"max", s.slip_max_mps}, {"rms", s.slip_rms_mps}};
   const Eigen::Vector2d q_r = world.ReferenceWheelSpeeds(0.0);
   j["reference_wheel_speeds"] = {q_r[0], q_r[1]};
+  // the whole piecewise-constant schedule, so tools can compute E(t) after each step
+  nlohmann::json schedule = nlohmann::json::array();
+  for (const model::ReferenceSegment& seg : world.spec.reference) {
+    const Eigen::Vector2d q = world.params.WheelSpeeds(seg.v_mps, seg.omega_radps);
+    schedule.push_back({{"t", seg.t_s}, {"wR", q[0]}, {"wL", q[1]}});
+  }
+  j["reference_schedule"] = std::move(schedule);
   nlohmann::ordered_json graph;
   graph["topology"] = world.spec.topology;
   graph["directed"] = world.spec.directed;

@@ -75,6 +75,16 @@ core::Status ReadSummary(const std::filesystem::path& path, RunData* run) {
                           "must be a list of two numbers (right, left wheel, rad/s)");
   }
   run->q_r = {(*q)[0].get<double>(), (*q)[1].get<double>()};
+  if (j.contains("reference_schedule") && j.at("reference_schedule").is_array()) {
+    for (const json& seg : j.at("reference_schedule")) {
+      if (!seg.is_object() || !seg.contains("t") || !seg.contains("wR") || !seg.contains("wL") ||
+          !seg.at("t").is_number() || !seg.at("wR").is_number() || !seg.at("wL").is_number()) {
+        return core::BadInput(file, 0, "reference_schedule", "each entry needs numbers t, wR, wL");
+      }
+      run->schedule.push_back(
+          {seg.at("t").get<double>(), seg.at("wR").get<double>(), seg.at("wL").get<double>()});
+    }
+  }
   return core::Ok{};
 }
 
@@ -128,7 +138,8 @@ core::Result<RunData> LoadRun(const std::filesystem::path& dir) {
         s.slipR.push_back(slipR[row]);
         s.slipL.push_back(slipL[row]);
       }
-      e = std::max({e, std::abs(wR[row] - run.q_r[0]), std::abs(wL[row] - run.q_r[1])});
+      const std::array<double, 2> q_r = run.ReferenceAt(tick_t);
+      e = std::max({e, std::abs(wR[row] - q_r[0]), std::abs(wL[row] - q_r[1])});
     }
     if (count != run.n_robots) {
       return core::BadInput(tr.file(), tr.line_of_row(row - 1), "",
@@ -159,6 +170,14 @@ void TrimToTime(RunData* run, double t_max_s) {
   const std::size_t k = keep(run->error_t_s);
   run->error_t_s.resize(k);
   run->error.resize(std::min(run->error.size(), k));
+}
+
+std::array<double, 2> RunData::ReferenceAt(double t_s) const {
+  std::array<double, 2> q = q_r;
+  for (const auto& seg : schedule) {
+    if (seg[0] <= t_s) q = {seg[1], seg[2]};
+  }
+  return q;
 }
 
 }  // namespace tocsim::plot
