@@ -89,6 +89,35 @@ BENCHMARK(BM_BulletTickLoop)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 
+// the baseline measured in the same run: the same worlds on the ideal engine, no trace, so the
+// ratio of the two robot_ticks_per_s counters is the price of rigid bodies
+void BM_IdealTickLoop(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int ticks = static_cast<int>(state.range(1));
+  const model::World world = GridWorld(n, ticks);
+  double total_s = 0.0;
+  for (auto _ : state) {
+    auto engine = sim::MakeEngine(world, "ideal");
+    auto controller = sim::MakeController(world);
+    auto summary = sim::Simulate(world, **engine, **controller, {});
+    if (!summary) {
+      state.SkipWithError(summary.error().ToString().c_str());
+      return;
+    }
+    total_s += summary->wall_time_s;
+  }
+  state.counters["robot_ticks_per_s"] =
+      static_cast<double>(n) * ticks * static_cast<double>(state.iterations()) / total_s;
+  state.counters["robots"] = n;
+}
+BENCHMARK(BM_IdealTickLoop)
+    ->Args({1, 4000})
+    ->Args({10, 1000})
+    ->Args({100, 200})
+    ->Args({1000, 20})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(0.5);
+
 }  // namespace
 
 BENCHMARK_MAIN();
