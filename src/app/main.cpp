@@ -1,9 +1,18 @@
 // tocsim: velocity consensus of torque-limited diff-drive robots, on the paper's ideal model and on
 // rigid bodies. main() parses the command line and runs one subcommand.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 
 #include "app/commands.h"
+#include "app/run_pipeline.h"
+
+namespace {
+
+// Ctrl-C and kill: let the running simulation stop at its next tick so temporary files go away
+extern "C" void OnSignal(int) { tocsim::app::g_interrupted.store(true); }
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -16,6 +25,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "tocsim 0.1.0");
   app.footer("Run `tocsim COMMAND --help` for a command's options.\n"
              "Exit codes: 0 success, 2 bad input (world, URDF, flags), 1 internal failure.");
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
   tocsim::app::Action action;
   tocsim::app::RegisterRun(app, &action);
   tocsim::app::RegisterCompare(app, &action);

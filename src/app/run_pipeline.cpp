@@ -64,6 +64,8 @@ core::Result<model::World> LoadWorldWithOverrides(const std::string& path,
   return world;
 }
 
+std::atomic<bool> g_interrupted{false};
+
 std::filesystem::path DefaultOutDir(const model::World& world) {
   return std::filesystem::path("runs") / world.spec.name;
 }
@@ -103,6 +105,7 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
                         (*engine)->name() + "]",
                     request.quiet);
   options.progress = [&](double f) { progress.Update(f); };
+  options.stop = &g_interrupted;
 
   auto summary = sim::Simulate(world, **engine, **controller, options);
   progress.Done();

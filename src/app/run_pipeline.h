@@ -1,6 +1,7 @@
 #pragma once
 /// \file One run from a world file to its output folder; shared by run, compare and paper.
 
+#include <atomic>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -38,6 +39,9 @@ struct RunRequest {
 
 /// Runs the world and writes trace.csv, summary.json, robot.urdf and world.yaml into out_dir.
 core::Result<model::RunSummary> RunWorld(const model::World& world, const RunRequest& request);
+
+/// Set by SIGINT / SIGTERM (installed by main); runs stop at the next tick and leave no output.
+extern std::atomic<bool> g_interrupted;
 
 /// Prints a diagnostic to stderr and returns its exit code.
 int Report(const core::Diagnostic& d);

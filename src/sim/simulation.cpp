@@ -185,6 +185,10 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
       d.message = "at t = " + std::to_string(t + dt) + " s: " + d.message;
       return d;
     }
+    if (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) {
+      return core::Internal("interrupted at t = " + std::to_string(t + dt) +
+                            " s; no output was written");
+    }
     if (options.progress && k % progress_every == 0) {
       options.progress(static_cast<double>(k) / static_cast<double>(ticks));
     }

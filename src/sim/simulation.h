@@ -1,6 +1,7 @@
 #pragma once
 /// \file The tick loop: sense -> control -> clamp -> actuate -> step -> log, and its metrics.
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -34,6 +35,8 @@ struct SimOptions {
   std::function<void(double)> progress;
   /// See every tick, in order.
   std::vector<model::TickObserver*> observers;
+  /// When set and true, the run stops at the next tick with an internal diagnostic (Ctrl-C).
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// Runs the world for duration / dt ticks on `engine` under `controller` and measures it

@@ -1,6 +1,8 @@
 // Same world and seed, same trace bytes; and every shipped model and world loads and runs.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -62,6 +64,34 @@ TEST(Determinism, GoldenHashOfThePaperNoiseWorld) {
       RunToTrace((testing::SourceDir() / "worlds/paper/fig9_noise.yaml").string(), dir.path() / "g",
                  "0.3");
   EXPECT_EQ(Fnv1a(trace), kGolden) << "trace of " << trace.size() << " bytes";
+}
+
+TEST(Interrupt, SigtermStopsTheRunAndLeavesNoFiles) {
+  testing::TempDir dir;
+  const std::string world = dir.Write("long.yaml", R"(name: long
+robot: )" + (testing::SourceDir() / "models/burger/burger.urdf").string() + R"(
+tau_max: 0.02
+duration: 100000
+dt: 0.001
+reference: {v: 0.2, omega: 0.5}
+graph: {topology: ring}
+robots: {count: 200, v: [0, 0.2]}
+)");
+  const std::filesystem::path out = dir.path() / "out";
+  // a run of hours, sent SIGTERM after a second: exit 1 and an empty folder
+  const std::string cmd = "timeout --preserve-status -s TERM 1 " + std::string(TOCSIM_BINARY) + " run " + world +
+                          " -q --out " + out.string() + " > /dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  int files = 0;
+  if (std::filesystem::exists(out)) {
+    for (const auto& e : std::filesystem::directory_iterator(out)) {
+      ADD_FAILURE() << "left behind: " << e.path();
+      ++files;
+    }
+  }
+  EXPECT_EQ(files, 0);
 }
 
 TEST(Smoke, EveryShippedWorldLoadsAndRunsBrieflyWithoutNaN) {
