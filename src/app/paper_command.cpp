@@ -32,11 +32,13 @@ struct LawCase {
   const char* label;
   const char* law;
   bool gain_auto;
+  const char* alpha_max;
 };
-constexpr LawCase kLaws[] = {{"consensus", "consensus", false},
-                             {"saturated-linear", "consensus", true},
-                             {"timeopt", "timeopt", false},
-                             {"timeopt-local", "timeopt-local", false}};
+constexpr LawCase kLaws[] = {{"consensus", "consensus", false, "auto"},
+                             {"saturated-linear", "consensus", true, "auto"},
+                             {"timeopt", "timeopt", false, "auto"},
+                             {"timeopt-raw", "timeopt", false, "inf"},
+                             {"timeopt-local", "timeopt-local", false, "auto"}};
 
 struct Row {
   std::string world, file, label;
@@ -58,6 +60,7 @@ core::Result<Row> RunCase(const fs::path& world_file, const LawCase& law, const 
   RunOverrides o;
   o.law = law.law;
   o.gain = law.gain_auto ? "auto" : "1";
+  o.alpha_max = law.alpha_max;
   for (int attempt = 0;; ++attempt) {
     auto world = LoadWorldWithOverrides(world_file.string(), o);
     if (!world) return world.error();
@@ -92,7 +95,7 @@ std::optional<double> Tc(const std::vector<Row>& rows, const std::string& world,
 
 std::string Ratio(const std::optional<double>& a, const std::optional<double>& b) {
   if (!a || !b || *b <= 0) return "n/a";
-  return Fmt(*a / *b, "%.1fx");
+  return Fmt(*a / *b, *a / *b < 10 ? "%.2fx" : "%.0fx");
 }
 
 std::string Table(const std::vector<Row>& rows) {
@@ -146,6 +149,19 @@ std::string Claims(const std::vector<Row>& rows) {
            "sampled law's no-overshoot limit, ALGORITHM.md section 4), then the law is linear. "
            "Without the cap the law chatters at tau_max forever (see the tests).\n";
     }
+    if (const Row* raw = Find(rows, "fig6-8", "timeopt-raw")) {
+      c << "- **The cap's price.** The raw law (alpha_max = inf, `timeopt-raw`) sits at tau_max on "
+        << Fmt(100.0 * raw->s.saturated_fraction.value_or(0.0), "%.0f%%")
+        << " of the ticks before t_c, as the paper claims, and converges in "
+        << Fmt(raw->s.convergence_time_s, "%.3f s") << " (t_c / T* = "
+        << Fmt(raw->s.optimality_ratio, "%.2f")
+        << "), against " << Fmt(tc("fig6-8", "timeopt"), "%.3f s")
+        << " with the cap; but it never settles: its wheel speeds chatter by up to "
+           "dt tau_max / (c1 - |c2|) and its torques flip between +-tau_max on every tick "
+           "forever (final error "
+        << Fmt(raw->s.final_error, "%.3g rad/s") << "). The cap trades that speed for a law "
+           "that comes to rest.\n";
+    }
   }
   // figure 9
   if (const Row* r = Find(rows, "fig9-noise", "timeopt")) {
@@ -162,7 +178,7 @@ std::string Claims(const std::vector<Row>& rows) {
       << Fmt(100 * st.torque_saturated_fraction, "%.0f%%") << " of those ticks. Speed claim "
       << (speed_ok ? "holds" : "does not hold") << ", acceleration claim "
       << (accel_ok ? "holds" : "does not hold")
-      << (accel_ok ? "." : " for the peak: the capped law (alpha_max = 1 / (dt k max H)) passes "
+      << (accel_ok ? "." : ": the capped law (alpha_max = 1 / (dt k max H)) passes "
                            "measurement noise through at a gain of about 1/dt, so the wheel "
                            "acceleration is as noisy as the speed measurement divided by dt.")
       << " (noise: speed_std 0.02 rad/s, torque_std 0.0005 N m; the paper gives no noise level.)\n";
@@ -377,7 +393,8 @@ int RunPaper(const PaperArgs& args) {
      << "Laws: `consensus` is the paper's baseline (alpha = 1, k = 1); `saturated-linear` is "
         "`consensus` with the largest no-overshoot gain k = 1 / (dt max H_ii), clamped per motor "
         "(the fair baseline of ALGORITHM.md section 7); `timeopt` is the paper's law with "
-        "alpha_max = auto; `timeopt-local` is our distributed variant.\n\n"
+        "alpha_max = auto; `timeopt-raw` the same law uncapped (alpha_max = inf, it chatters); "
+        "`timeopt-local` is our distributed variant.\n\n"
      << "T* is the lower bound no controller can beat under the torque limit; t_c / T* is how far "
         "a law is from it. `saturated` is the share of ticks before t_c with some motor at "
         "tau_max; `overshoot` is the largest excursion of a wheel-speed error past zero, in % of "
@@ -403,7 +420,7 @@ void RegisterPaper(CLI::App& app, Action* action) {
   CLI::App* cmd = app.add_subcommand(
       "paper",
       "Run the paper's experiments (worlds/paper: figures 6-11) under consensus, the "
-      "saturated-linear baseline, timeopt and timeopt-local; print the result table and write "
+      "saturated-linear baseline, timeopt (capped and raw) and timeopt-local; print the table and write "
       "renders/paper/results.md with the paper's claims next to our numbers, plus plots.");
   cmd->add_option("--worlds", args->worlds, "Folder of world files (default worlds/paper)");
   cmd->add_option("--out", args->out, "Folder for results.md and plots (default renders/paper)");

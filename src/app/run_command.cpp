@@ -12,7 +12,7 @@ namespace {
 
 struct RunArgs {
   std::string world;
-  std::string law, engine, out, gain;
+  std::string law, engine, out, gain, alpha_max;
   double duration = 0, dt = 0;
   std::uint64_t seed = 0;
   int log_every = 0;
@@ -66,6 +66,8 @@ void RegisterRun(CLI::App& app, Action* action) {
   cmd->add_option("world", args->world, "World file (YAML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--law", args->law, "Override controller.law: consensus | timeopt | timeopt-local");
   cmd->add_option("--gain", args->gain, "Override controller.gain k: a positive number or auto");
+  cmd->add_option("--alpha-max", args->alpha_max,
+                  "Override controller.alpha_max: auto (no-overshoot cap), inf (the raw law) or a number");
   cmd->add_option("--engine", args->engine, "ideal (the paper's equations) or bullet (rigid bodies)");
   cmd->add_option("--out", args->out, "Output folder (default runs/<world name>/)");
   cmd->add_option("--duration", args->duration, "Override duration (s)")->check(Positive());
@@ -88,6 +90,7 @@ void RegisterRun(CLI::App& app, Action* action) {
       RunOverrides o;
       if (cmd->count("--law")) o.law = args->law;
       if (cmd->count("--gain")) o.gain = args->gain;
+      if (cmd->count("--alpha-max")) o.alpha_max = args->alpha_max;
       if (cmd->count("--engine")) o.engine = args->engine;
       if (cmd->count("--duration")) o.duration_s = args->duration;
       if (cmd->count("--dt")) o.dt_s = args->dt;

@@ -1,6 +1,7 @@
 #include "app/run_pipeline.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <system_error>
 
@@ -39,6 +40,23 @@ core::Result<model::World> LoadWorldWithOverrides(const std::string& path,
       }
       s.controller.gain_auto = false;
       s.controller.gain = k;
+    }
+  }
+  if (o.alpha_max) {
+    model::ControllerSpec& c = s.controller;
+    if (*o.alpha_max == "auto") {
+      c.alpha_max_mode = model::ControllerSpec::AlphaMax::kAuto;
+    } else if (*o.alpha_max == "inf") {
+      c.alpha_max_mode = model::ControllerSpec::AlphaMax::kInf;
+    } else {
+      char* end = nullptr;
+      const double a = std::strtod(o.alpha_max->c_str(), &end);
+      if (end == o.alpha_max->c_str() || *end != '\0' || !(a > 0.0) || !std::isfinite(a)) {
+        return core::BadInput("", 0, "--alpha-max",
+                              "expected auto, inf or a positive number, got '" + *o.alpha_max + "'");
+      }
+      c.alpha_max_mode = model::ControllerSpec::AlphaMax::kValue;
+      c.alpha_max_value = a;
     }
   }
   if (o.engine) {

@@ -18,6 +18,7 @@ namespace tocsim::app {
 struct RunOverrides {
   std::optional<std::string> law;
   std::optional<std::string> gain;  ///< a number or "auto"
+  std::optional<std::string> alpha_max;  ///< "auto", "inf" or a positive number
   std::optional<std::string> engine;
   std::optional<double> duration_s;
   std::optional<double> dt_s;
