@@ -1,0 +1,61 @@
+// The command line's own mistakes: exit code 2 and a message that names the flag.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <string>
+
+#include "test_util.h"
+
+namespace tocsim::app {
+namespace {
+
+struct Outcome {
+  int exit_code = -1;
+  std::string output;
+};
+
+Outcome RunTocsim(const std::string& args) {
+  const std::string cmd = std::string(TOCSIM_BINARY) + " " + args + " 2>&1";
+  Outcome o;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  char buf[4096];
+  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) o.output += buf;
+  const int status = pclose(pipe);
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+std::string World() { return (testing::SourceDir() / "worlds/six_robots.yaml").string(); }
+
+void ExpectBadFlag(const std::string& args, const std::string& part) {
+  testing::TempDir dir;
+  const Outcome o = RunTocsim("run " + World() + " -q --out " + (dir.path() / "out").string() + " " + args);
+  EXPECT_EQ(o.exit_code, 2) << args << "\n" << o.output;
+  EXPECT_NE(o.output.find(part), std::string::npos) << args << "\n" << o.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out" / "summary.json"));
+}
+
+TEST(Cli, UnknownLawNamesTheFlag) { ExpectBadFlag("--law fastest", "--law: unknown law 'fastest'"); }
+TEST(Cli, UnknownEngineNamesTheFlag) { ExpectBadFlag("--engine ode", "--engine: unknown engine 'ode'"); }
+TEST(Cli, BadAlphaMax) { ExpectBadFlag("--alpha-max huge", "--alpha-max: expected auto, inf or a positive number"); }
+TEST(Cli, NegativeDt) { ExpectBadFlag("--dt -1", "must be a positive number"); }
+TEST(Cli, NotANumber) { ExpectBadFlag("--duration abc", "'abc' is not a number"); }
+TEST(Cli, NegativeSeed) { ExpectBadFlag("--seed -1", "must be a non-negative integer"); }
+TEST(Cli, DtLongerThanDuration) { ExpectBadFlag("--dt 3", "is longer than duration"); }
+
+TEST(Cli, EveryCommandHasHelp) {
+  for (const char* cmd : {"", "run", "compare", "render", "plot", "paper"}) {
+    const Outcome o = RunTocsim(std::string(cmd) + " --help");
+    EXPECT_EQ(o.exit_code, 0) << cmd;
+    EXPECT_NE(o.output.find("Usage"), std::string::npos) << cmd;
+  }
+}
+
+TEST(Cli, MissingWorldFileIsBadInput) {
+  const Outcome o = RunTocsim("run /nonexistent/world.yaml");
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+}
+
+}  // namespace
+}  // namespace tocsim::app
