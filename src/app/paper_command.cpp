@@ -107,18 +107,14 @@ std::string Table(const std::vector<Row>& rows) {
     t << "| " << r.world << " | " << r.s.n_robots << " | " << r.edges << " | " << r.label << " | "
       << Fmt(r.s.convergence_time_s, "%.3f", ("n.c. (" + Fmt(r.s.duration_s, "%.0f") + " s)").c_str())
       << " | " << Fmt(r.s.lower_bound_s, "%.4f") << " | " << Fmt(r.s.optimality_ratio, "%.2f", "-")
-      << " | " << Fmt(r.s.saturated_fraction, "%.0f%%", "-").c_str() << " | "
+      << " | "
+      << Fmt(r.s.saturated_fraction ? std::optional<double>(100.0 * *r.s.saturated_fraction)
+                                    : std::nullopt,
+             "%.0f%%", "-")
+      << " | "
       << Fmt(100.0 * r.s.overshoot_rel, "%.1f%%") << " | " << r.s.max_crossings << " |\n";
   }
   return t.str();
-}
-
-// percentages in the table: the saturated fraction is stored as a fraction
-std::vector<Row> AsPercent(std::vector<Row> rows) {
-  for (Row& r : rows) {
-    if (r.s.saturated_fraction) r.s.saturated_fraction = 100.0 * *r.s.saturated_fraction;
-  }
-  return rows;
 }
 
 std::string Claims(const std::vector<Row>& rows) {
@@ -381,7 +377,7 @@ int RunPaper(const PaperArgs& args) {
   }
 
   // the report
-  const std::string table = Table(AsPercent(rows));
+  const std::string table = Table(rows);
   std::ostringstream md;
   md << "# The paper's experiments, reproduced\n\n"
      << "Made by `tocsim paper` (`scripts/paper.sh`) on the ideal model: TurtleBot3-Burger-class "
