@@ -15,6 +15,13 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+# ccache, when the machine has it: rebuilds in other checkouts of the tree reuse the objects
+find_program(TOCSIM_CCACHE ccache)
+if(TOCSIM_CCACHE)
+  set(CMAKE_C_COMPILER_LAUNCHER ${TOCSIM_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${TOCSIM_CCACHE})
+endif()
+
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(TOCSIM_WARNINGS_AS_ERRORS)
   add_compile_options(-Werror)
