@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian packages tocsim needs, only those that are missing. Safe to run again.
+#   --slurm  also the Slurm daemons and munge, for scripts/slurm-local.sh and scripts/test-slurm.sh
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -8,6 +9,12 @@ packages=(
   googletest libgtest-dev libbenchmark-dev
   ffmpeg gnuplot-nox
 )
+if [ "${1:-}" = --slurm ]; then
+  packages+=(slurm-wlm slurm-client munge)
+elif [ $# -gt 0 ]; then
+  echo "install-deps.sh: error: unknown option $1 (the only option is --slurm)" >&2
+  exit 2
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
