@@ -1,0 +1,437 @@
+#include "app/slurm_backend.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <thread>
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "core/atomic_file.h"
+
+namespace tocsim::app {
+namespace {
+
+// the text quoted for a POSIX shell: single quotes, with ' written as '\''
+std::string ShellQuote(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+bool AllDigits(std::string_view text) {
+  return !text.empty() && std::all_of(text.begin(), text.end(),
+                                      [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// the number in `text`, or -1 when it is not a plain non-negative integer
+long long ToInt(std::string_view text) {
+  long long value = -1;
+  if (!AllDigits(text)) return -1;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return ec == std::errc() && end == text.data() + text.size() ? value : -1;
+}
+
+std::vector<std::string_view> Split(std::string_view text, char sep) {
+  std::vector<std::string_view> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t at = text.find(sep, start);
+    parts.push_back(text.substr(start, at == std::string_view::npos ? at : at - start));
+    if (at == std::string_view::npos) return parts;
+    start = at + 1;
+  }
+}
+
+std::string_view Trim(std::string_view text) {
+  while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
+  while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r')) {
+    text.remove_suffix(1);
+  }
+  return text;
+}
+
+// squeue states after which a task runs no more; COMPLETED is the only good one
+bool IsEnded(std::string_view state) {
+  for (const char* s : {"COMPLETED", "FAILED", "CANCELLED", "TIMEOUT", "NODE_FAIL", "PREEMPTED",
+                        "BOOT_FAIL", "DEADLINE", "OUT_OF_MEMORY", "REVOKED"}) {
+    if (state == s) return true;
+  }
+  return false;
+}
+
+// pending reasons (and held states) that no amount of waiting resolves without a person
+bool NeverStarts(std::string_view state, std::string_view reason) {
+  if (state == "REQUEUE_HOLD" || state == "SPECIAL_EXIT" || state == "RESV_DEL_HOLD") return true;
+  if (state != "PENDING") return false;
+  for (const char* r : {"DependencyNeverSatisfied", "JobHeldAdmin", "JobHeldUser", "BadConstraints",
+                        "InvalidAccount", "InvalidQOS", "PartitionTimeLimit", "PartitionNodeLimit"}) {
+    if (reason == r) return true;
+  }
+  return reason.find("held") != std::string_view::npos;  // "launch failed requeued held"
+}
+
+std::string FormatProgress(const ArrayProgress& p, std::size_t total, double elapsed_s) {
+  char line[160];
+  std::snprintf(line, sizeof(line),
+                "slurm: %zu/%zu tasks done, %zu failed, %zu running, %zu pending (%.0f s)",
+                p.completed + p.failed, total, p.failed, p.running, p.pending, elapsed_s);
+  return line;
+}
+
+}  // namespace
+
+std::string CheckTimeLimit(const std::string& text) {
+  std::string_view rest = text;
+  const std::size_t dash = rest.find('-');
+  if (dash != std::string_view::npos) {
+    if (ToInt(rest.substr(0, dash)) < 0) return "the days before '-' must be a number";
+    rest.remove_prefix(dash + 1);
+  }
+  const std::vector<std::string_view> parts = Split(rest, ':');
+  if (parts.size() != 3) return "expected HH:MM:SS (or D-HH:MM:SS), got '" + text + "'";
+  for (std::size_t i = 0; i < 3; ++i) {
+    const long long v = ToInt(parts[i]);
+    if (v < 0 || (i > 0 && (v > 59 || parts[i].size() != 2))) {
+      return "expected HH:MM:SS (or D-HH:MM:SS) with minutes and seconds 00-59, got '" + text + "'";
+    }
+  }
+  if (text == "00:00:00" || text == "0:00:00") return "a time limit must be longer than zero";
+  return "";
+}
+
+std::string CheckSbatchArg(const std::string& arg) {
+  if (arg.size() < 2 || arg[0] != '-') {
+    return "expected one sbatch option such as --mem=2G or --account=proj, got '" + arg + "'";
+  }
+  if (arg.find_first_of("\n\r") != std::string::npos) return "an sbatch option cannot span lines";
+  for (const char* owned : {"--array", "-a", "--parsable", "--wrap", "--output", "-o"}) {
+    const std::string prefix = owned;
+    if (arg == prefix || arg.rfind(prefix + "=", 0) == 0 ||
+        (prefix.size() == 2 && arg.rfind(prefix, 0) == 0)) {
+      return "'" + arg + "' is set by tocsim itself (" + prefix + ")";
+    }
+  }
+  return "";
+}
+
+void AddSlurmFlags(CLI::App& sweep, SlurmOptions* options) {
+  const auto time_check = CLI::Validator(CheckTimeLimit, "HH:MM:SS");
+  const auto arg_check = CLI::Validator(CheckSbatchArg, "SBATCH-OPTION");
+  sweep.add_option("--partition", options->partition, "slurm: the partition (queue) to submit to")
+      ->check(CLI::Validator(
+          [](std::string& p) {
+            return p.empty() || p.find_first_of(" \t\n,") != std::string::npos
+                       ? std::string("expected one partition name, got '" + p + "'")
+                       : std::string();
+          },
+          "NAME"));
+  sweep.add_option("--time", options->time_limit, "slurm: time limit of each task, HH:MM:SS")
+      ->check(time_check);
+  sweep.add_option("--max-parallel", options->max_parallel,
+                   "slurm: at most this many tasks run at once (the array's %M)")
+      ->check(CLI::PositiveNumber);
+  sweep.add_option("--sbatch-arg", options->sbatch_args,
+                   "slurm: one more sbatch option, such as --mem=2G (repeatable)")
+      ->check(arg_check)
+      ->allow_extra_args(false);
+  sweep.add_flag("--no-wait", [options](std::int64_t) { options->wait = false; },
+                 "slurm: return once the array is submitted; gather later with --gather DIR");
+  sweep.add_option("--wait-timeout", options->wait_timeout_s,
+                   "slurm: stop waiting after this many seconds (the jobs go on); default 86400")
+      ->check(CLI::PositiveNumber);
+}
+
+std::filesystem::path SlurmDir(const std::filesystem::path& sweep_dir) { return sweep_dir / "slurm"; }
+
+std::string TaskMap(const std::vector<std::size_t>& runs) {
+  std::string text;
+  for (const std::size_t run : runs) text += std::to_string(run) + "\n";
+  return text;
+}
+
+std::string ArrayScript(const ArrayJob& job, const SlurmOptions& options, std::size_t array_size) {
+  const std::filesystem::path dir = SlurmDir(job.sweep_dir);
+  std::string array = "0-" + std::to_string(array_size - 1);
+  if (options.max_parallel > 0) array += "%" + std::to_string(options.max_parallel);
+  std::string s = "#!/bin/bash\n";
+  s += "# Written by `tocsim sweep --backend slurm`: one array task per run not yet done.\n";
+  s += "# Resubmit by hand with: sbatch " + ShellQuote((dir / "array.sbatch").string()) + "\n";
+  s += "#SBATCH --job-name=" + job.name + "\n";
+  s += "#SBATCH --array=" + array + "\n";
+  s += "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n";
+  s += "#SBATCH --output=" + (dir / "logs" / "%A_%a.out").string() + "\n";
+  if (!options.partition.empty()) s += "#SBATCH --partition=" + options.partition + "\n";
+  if (!options.time_limit.empty()) s += "#SBATCH --time=" + options.time_limit + "\n";
+  for (const std::string& arg : options.sbatch_args) s += "#SBATCH " + arg + "\n";
+  s += "set -euo pipefail\n";
+  s += "# line offset + SLURM_ARRAY_TASK_ID of the task map (0-based) is this task's run number\n";
+  s += "offset=${1:-0}\n";
+  s += "run=$(sed -n \"$((offset + SLURM_ARRAY_TASK_ID + 1))p\" " +
+       ShellQuote((dir / "tasks.txt").string()) + ")\n";
+  s += "[ -n \"$run\" ] || { echo \"no run for task $SLURM_ARRAY_TASK_ID\" >&2; exit 2; }\n";
+  s += "exec " + ShellQuote(job.tocsim.string()) + " sweep " + ShellQuote(job.sweep_dir.string()) +
+       " --task \"$run\"\n";
+  return s;
+}
+
+std::vector<ArrayChunk> SplitIntoArrays(std::size_t task_count, std::size_t max_array_size) {
+  std::vector<ArrayChunk> chunks;
+  const std::size_t size = std::max<std::size_t>(max_array_size, 1);
+  for (std::size_t offset = 0; offset < task_count; offset += size) {
+    chunks.push_back({offset, std::min(size, task_count - offset)});
+  }
+  return chunks;
+}
+
+std::vector<std::string> SbatchCommand(const std::filesystem::path& script, const ArrayChunk& chunk,
+                                       const SlurmOptions& options, const std::string& after_job) {
+  std::string array = "--array=0-" + std::to_string(chunk.count - 1);
+  if (options.max_parallel > 0) array += "%" + std::to_string(options.max_parallel);
+  std::vector<std::string> argv = {"sbatch", "--parsable", array};
+  if (!after_job.empty()) argv.push_back("--dependency=afterany:" + after_job);
+  argv.push_back(script.string());
+  argv.push_back(std::to_string(chunk.offset));
+  return argv;
+}
+
+core::Result<std::string> ParseJobId(std::string_view sbatch_output) {
+  // the last non-empty line: sbatch may print warnings first
+  std::string_view last;
+  for (const std::string_view line : Split(sbatch_output, '\n')) {
+    if (!Trim(line).empty()) last = Trim(line);
+  }
+  const std::string_view id = last.substr(0, last.find(';'));
+  if (!AllDigits(id)) {
+    return core::Internal("sbatch --parsable printed no job id: '" + std::string(last) + "'");
+  }
+  return std::string(id);
+}
+
+std::size_t ParseMaxArraySize(std::string_view scontrol_output, std::size_t fallback) {
+  for (const std::string_view line : Split(scontrol_output, '\n')) {
+    const std::size_t eq = line.find('=');
+    if (eq == std::string_view::npos || Trim(line.substr(0, eq)) != "MaxArraySize") continue;
+    const long long v = ToInt(Trim(line.substr(eq + 1)));
+    if (v > 0) return static_cast<std::size_t>(v);
+  }
+  return fallback;
+}
+
+std::size_t TasksInJobId(std::string_view job_id) {
+  const std::size_t open = job_id.find('[');
+  if (open == std::string_view::npos) return 1;
+  std::string_view ranges = job_id.substr(open + 1);
+  ranges = ranges.substr(0, ranges.find_first_of("%]"));
+  std::size_t count = 0;
+  for (const std::string_view range : Split(ranges, ',')) {
+    const std::size_t dash = range.find('-');
+    const long long lo = ToInt(range.substr(0, dash));
+    const long long hi = dash == std::string_view::npos ? lo : ToInt(range.substr(dash + 1));
+    if (lo >= 0 && hi >= lo) count += static_cast<std::size_t>(hi - lo + 1);
+  }
+  return std::max<std::size_t>(count, 1);
+}
+
+ArrayProgress ParseSqueue(std::string_view squeue_output) {
+  ArrayProgress p;
+  for (const std::string_view raw : Split(squeue_output, '\n')) {
+    const std::vector<std::string_view> f = Split(Trim(raw), '|');
+    if (f.size() < 2) continue;
+    const std::string_view state = Trim(f[1]);
+    const std::string_view reason = f.size() > 2 ? Trim(f[2]) : std::string_view();
+    const std::size_t n = TasksInJobId(Trim(f[0]));
+    if (state == "COMPLETED") {
+      p.completed += n;
+    } else if (IsEnded(state)) {
+      p.failed += n;
+    } else if (state == "PENDING") {
+      p.pending += n;
+    } else {
+      p.running += n;
+    }
+    if (NeverStarts(state, reason)) {
+      p.stuck.push_back(std::string(Trim(f[0])) + ": " + std::string(state) + " (" +
+                        std::string(reason) + ")");
+    }
+  }
+  return p;
+}
+
+bool OnPath(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return false;
+  for (const std::string_view dir : Split(path, ':')) {
+    const std::filesystem::path candidate = std::filesystem::path(dir.empty() ? "." : dir) / program;
+    if (access(candidate.c_str(), X_OK) == 0 && !std::filesystem::is_directory(candidate)) return true;
+  }
+  return false;
+}
+
+ProgramOutput RunProgramCaptured(const std::vector<std::string>& argv_text) {
+  ProgramOutput result;
+  std::vector<std::string> args = argv_text;
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int fds[2];
+  if (pipe(fds) != 0) return result;
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    return result;
+  }
+  if (pid == 0) {
+    // child: only async-signal-safe calls until exec
+    dup2(fds[1], STDOUT_FILENO);
+    dup2(fds[1], STDERR_FILENO);
+    close(fds[0]);
+    close(fds[1]);
+    const int null_in = open("/dev/null", O_RDONLY);
+    if (null_in >= 0) dup2(null_in, STDIN_FILENO);
+    execvp(argv[0], argv.data());
+    _exit(127);
+  }
+  close(fds[1]);
+  char buf[4096];
+  while (true) {
+    const ssize_t got = read(fds[0], buf, sizeof(buf));
+    if (got > 0) {
+      result.output.append(buf, static_cast<std::size_t>(got));
+    } else if (got == 0 || errno != EINTR) {
+      break;
+    }
+  }
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return result;
+  }
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+core::Result<std::vector<std::string>> SubmitArray(const ArrayJob& job,
+                                                   const std::vector<std::size_t>& runs,
+                                                   const SlurmOptions& options) {
+  const std::filesystem::path dir = SlurmDir(job.sweep_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir / "logs", ec);
+  if (ec) return core::Internal("cannot create " + (dir / "logs").string() + ": " + ec.message());
+  const std::vector<ArrayChunk> chunks = SplitIntoArrays(runs.size(), job.max_array_size);
+  const std::size_t largest = chunks.empty() ? 1 : chunks.front().count;
+  for (const auto& [name, text] :
+       {std::pair{"tasks.txt", TaskMap(runs)}, std::pair{"array.sbatch", ArrayScript(job, options, largest)}}) {
+    if (core::Status s = core::WriteFileAtomically(dir / name, text); !s) return s.error();
+  }
+  std::vector<std::string> job_ids;
+  for (const ArrayChunk& chunk : chunks) {
+    const std::string after = job_ids.empty() ? std::string() : job_ids.back();
+    const ProgramOutput out =
+        RunProgramCaptured(SbatchCommand(dir / "array.sbatch", chunk, options, after));
+    if (out.exit_code != 0) {
+      core::Diagnostic d = core::BadInput("", 0, "--backend slurm",
+                                          "sbatch refused the job array: " + std::string(Trim(out.output)));
+      if (!job_ids.empty()) d.message += " (arrays already submitted: " + job_ids.front() + "...)";
+      return d;
+    }
+    core::Result<std::string> id = ParseJobId(out.output);
+    if (!id) return id.error();
+    job_ids.push_back(*id);
+  }
+  std::string ids_text;
+  for (const std::string& id : job_ids) ids_text += id + "\n";
+  if (core::Status s = core::WriteFileAtomically(dir / "job_ids.txt", ids_text); !s) return s.error();
+  return job_ids;
+}
+
+namespace {
+
+// the tasks of one array, polled; false when squeue could not be asked (not a purged job)
+bool PollArray(const std::string& job_id, ArrayProgress* progress, bool* gone, std::string* error) {
+  const ProgramOutput out = RunProgramCaptured(
+      {"squeue", "--noheader", "--states=all", "--jobs=" + job_id, "--format=%i|%T|%r"});
+  // a finished array the controller has already purged: squeue no longer knows its id
+  *gone = out.exit_code != 0 && out.output.find("Invalid job id") != std::string::npos;
+  if (out.exit_code != 0 && !*gone) {
+    *error = std::string(Trim(out.output));
+    return false;
+  }
+  if (!*gone) *progress = ParseSqueue(out.output);
+  return true;
+}
+
+ArrayProgress Sum(const std::vector<ArrayProgress>& parts) {
+  ArrayProgress total;
+  for (const ArrayProgress& p : parts) {
+    total.pending += p.pending;
+    total.running += p.running;
+    total.completed += p.completed;
+    total.failed += p.failed;
+    total.stuck.insert(total.stuck.end(), p.stuck.begin(), p.stuck.end());
+  }
+  return total;
+}
+
+}  // namespace
+
+core::Result<ArrayProgress> WaitForArrays(const std::vector<std::string>& job_ids,
+                                          std::size_t task_count, const SlurmOptions& options,
+                                          bool quiet) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<ArrayProgress> last(job_ids.size());
+  std::vector<bool> ended(job_ids.size(), false);
+  double interval_s = 0.5;  // grows to 10 s, so a long array costs the controller little
+  int failures_in_a_row = 0;
+  while (true) {
+    // poll each array still going; an ended (or purged) one keeps its last counts
+    std::string error;
+    for (std::size_t i = 0; i < job_ids.size(); ++i) {
+      if (ended[i]) continue;
+      bool gone = false;
+      if (!PollArray(job_ids[i], &last[i], &gone, &error)) continue;
+      if (gone) {
+        last[i].completed += last[i].pending + last[i].running;  // ended unseen: the gather tells
+        last[i].pending = last[i].running = 0;
+      }
+      ended[i] = gone || (last[i].pending == 0 && last[i].running == 0);
+    }
+    failures_in_a_row = error.empty() ? 0 : failures_in_a_row + 1;
+    const ArrayProgress progress = Sum(last);
+    const double elapsed_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!quiet) std::fprintf(stderr, "\r%s   ", FormatProgress(progress, task_count, elapsed_s).c_str());
+    const bool all_ended = std::all_of(ended.begin(), ended.end(), [](bool e) { return e; });
+    if (all_ended || !progress.stuck.empty()) {
+      if (!quiet) std::fprintf(stderr, "\n");
+      return progress;
+    }
+    if (failures_in_a_row >= 10) {
+      if (!quiet) std::fprintf(stderr, "\n");
+      return core::Internal("squeue keeps failing: " + error);
+    }
+    if (elapsed_s > options.wait_timeout_s) {
+      if (!quiet) std::fprintf(stderr, "\n");
+      return core::Internal("gave up waiting after " + std::to_string(static_cast<long>(elapsed_s)) +
+                            " s (--wait-timeout); the jobs go on (" + job_ids.front() + "...)");
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(interval_s));
+    interval_s = std::min(interval_s * 1.5, 10.0);
+  }
+}
+
+}  // namespace tocsim::app

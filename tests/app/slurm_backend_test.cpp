@@ -1,0 +1,167 @@
+// The Slurm backend's text in and out of Slurm, without a cluster: the array script (run through
+// bash with a fake tocsim, as a Slurm task would run it), sbatch's command line, squeue's states.
+#include "app/slurm_backend.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "test_util.h"
+
+namespace tocsim::app {
+namespace {
+
+ArrayJob Job(const std::filesystem::path& dir) {
+  return ArrayJob{"tocsim-study", "/opt/tocsim bin/tocsim", dir, 1001};
+}
+
+TEST(SlurmScript, ArrayLineCoversEveryTaskWithTheThrottle) {
+  SlurmOptions options;
+  options.max_parallel = 3;
+  const std::string s = ArrayScript(Job("/shared/sw"), options, 7);
+  EXPECT_NE(s.find("#SBATCH --array=0-6%3\n"), std::string::npos) << s;
+  EXPECT_EQ(s.rfind("#!/bin/bash\n", 0), 0u) << "sbatch needs the interpreter line first";
+  options.max_parallel = 0;
+  EXPECT_NE(ArrayScript(Job("/shared/sw"), options, 7).find("#SBATCH --array=0-6\n"),
+            std::string::npos);
+}
+
+TEST(SlurmScript, FlagsBecomeDirectivesBeforeTheFirstCommand) {
+  SlurmOptions options;
+  options.partition = "short";
+  options.time_limit = "00:10:00";
+  options.sbatch_args = {"--mem=2G", "--account=proj"};
+  const std::string s = ArrayScript(Job("/shared/sw"), options, 2);
+  const std::size_t first_command = s.find("set -euo pipefail");
+  for (const char* line : {"#SBATCH --partition=short\n", "#SBATCH --time=00:10:00\n",
+                           "#SBATCH --mem=2G\n", "#SBATCH --account=proj\n",
+                           "#SBATCH --output=/shared/sw/slurm/logs/%A_%a.out\n"}) {
+    const std::size_t at = s.find(line);
+    ASSERT_NE(at, std::string::npos) << line << s;
+    EXPECT_LT(at, first_command) << "sbatch stops reading #SBATCH at the first command: " << line;
+  }
+}
+
+// the script as a task runs it: bash, SLURM_ARRAY_TASK_ID set, the offset as its argument; the
+// "tocsim" it runs prints its arguments, so the test sees which run each index maps to
+TEST(SlurmScript, EachIndexRunsItsRunFromTheTaskMap) {
+  testing::TempDir dir;
+  const std::string fake = dir.Write("bin/tocsim", "#!/bin/sh\necho \"$@\"\n");
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  ArrayJob job{"tocsim-study", fake, dir.path() / "sweep dir", 1001};
+  dir.Write("sweep dir/slurm/tasks.txt", TaskMap({3, 5, 8, 13}));
+  const std::string script = dir.Write("sweep dir/slurm/array.sbatch", ArrayScript(job, {}, 2));
+  auto run_index = [&](int index, int offset) {
+    const std::string out = (dir.path() / "out.txt").string();
+    const std::string cmd = "SLURM_ARRAY_TASK_ID=" + std::to_string(index) + " bash '" + script +
+                            "' " + std::to_string(offset) + " > '" + out + "' 2>&1";
+    const int status = std::system(cmd.c_str());
+    return std::pair{status, testing::ReadFile(out)};
+  };
+  const std::string prefix = "sweep " + (dir.path() / "sweep dir").string() + " --task ";
+  EXPECT_EQ(run_index(0, 0).second, prefix + "3\n");
+  EXPECT_EQ(run_index(1, 0).second, prefix + "5\n");
+  EXPECT_EQ(run_index(1, 2).second, prefix + "13\n") << "the second array starts at line 2";
+  EXPECT_NE(run_index(2, 2).first, 0) << "an index past the map fails instead of running run 0";
+}
+
+TEST(SlurmScript, TaskMapHasOneRunPerLine) { EXPECT_EQ(TaskMap({0, 2, 10}), "0\n2\n10\n"); }
+
+TEST(SlurmSubmit, BigSweepsAreChainedArraysWithinMaxArraySize) {
+  const std::vector<ArrayChunk> chunks = SplitIntoArrays(2500, 1000);
+  ASSERT_EQ(chunks.size(), 3u);
+  EXPECT_EQ(chunks[2].offset, 2000u);
+  EXPECT_EQ(chunks[2].count, 500u);
+  EXPECT_EQ(SplitIntoArrays(1000, 1000).size(), 1u);
+  EXPECT_TRUE(SplitIntoArrays(0, 1000).empty());
+}
+
+TEST(SlurmSubmit, LaterArraysWaitForAnyEndNotForSuccess) {
+  SlurmOptions options;
+  options.max_parallel = 4;
+  const auto argv = SbatchCommand("/s/array.sbatch", {1000, 20}, options, "77");
+  const std::vector<std::string> expected = {"sbatch", "--parsable", "--array=0-19%4",
+                                             "--dependency=afterany:77", "/s/array.sbatch", "1000"};
+  EXPECT_EQ(argv, expected);
+}
+
+TEST(SlurmSubmit, JobIdFromParsableOutput) {
+  EXPECT_EQ(ParseJobId("123\n").value(), "123");
+  EXPECT_EQ(ParseJobId("sbatch: warning: something\n4567;cluster2\n").value(), "4567");
+  EXPECT_FALSE(ParseJobId("sbatch: error: Batch job submission failed\n").ok());
+  EXPECT_FALSE(ParseJobId("").ok());
+}
+
+TEST(SlurmSubmit, MaxArraySizeFromTheConfig) {
+  EXPECT_EQ(ParseMaxArraySize("MaxArrayCount = 10\nMaxArraySize            = 40001\n", 1001), 40001u);
+  EXPECT_EQ(ParseMaxArraySize("ClusterName = x\n", 1001), 1001u);
+}
+
+TEST(SlurmQueue, CountsCompressedPendingTasks) {
+  EXPECT_EQ(TasksInJobId("5_3"), 1u);
+  EXPECT_EQ(TasksInJobId("5_[0-3%2]"), 4u);
+  EXPECT_EQ(TasksInJobId("5_[4-9,12]"), 7u);
+  EXPECT_EQ(TasksInJobId("88"), 1u);
+}
+
+TEST(SlurmQueue, StatesOfAMixedArray) {
+  const ArrayProgress p = ParseSqueue(
+      "5_[6-9%2]|PENDING|JobArrayTaskLimit\n5_5|RUNNING|None\n5_1|COMPLETED|None\n"
+      "5_0|COMPLETED|None\n5_2|FAILED|NonZeroExitCode\n5_3|TIMEOUT|TimeLimit\n5_4|COMPLETING|None\n");
+  EXPECT_EQ(p.pending, 4u);
+  EXPECT_EQ(p.running, 2u);
+  EXPECT_EQ(p.completed, 2u);
+  EXPECT_EQ(p.failed, 2u);
+  EXPECT_TRUE(p.stuck.empty());
+  EXPECT_FALSE(p.finished());
+}
+
+TEST(SlurmQueue, FailedTasksEndTheWait) {
+  const ArrayProgress p = ParseSqueue("7_0|FAILED|NonZeroExitCode\n7_1|COMPLETED|None\n");
+  EXPECT_TRUE(p.finished()) << "a failed task must not keep the wait going";
+  EXPECT_EQ(p.failed, 1u);
+}
+
+TEST(SlurmQueue, TasksThatWillNeverStartEndTheWait) {
+  for (const char* line : {"9_[0-3]|PENDING|DependencyNeverSatisfied",
+                           "9_[0-3]|PENDING|JobHeldAdmin", "9_1|PENDING|launch failed requeued held",
+                           "9_1|REQUEUE_HOLD|None"}) {
+    const ArrayProgress p = ParseSqueue(line);
+    EXPECT_TRUE(p.finished()) << line;
+    ASSERT_EQ(p.stuck.size(), 1u) << line;
+    EXPECT_EQ(p.stuck[0].rfind("9_", 0), 0u) << p.stuck[0];
+  }
+  EXPECT_FALSE(ParseSqueue("9_[0-3]|PENDING|Priority\n").finished());
+}
+
+TEST(SlurmFlags, TimeLimits) {
+  for (const char* ok : {"00:10:00", "12:00:00", "100:00:00", "2-00:30:00"}) {
+    EXPECT_EQ(CheckTimeLimit(ok), "") << ok;
+  }
+  for (const char* bad : {"10", "10:00", "00:60:00", "1:2:3", "x-01:00:00", "00:00:00", "-1:00:00"}) {
+    EXPECT_NE(CheckTimeLimit(bad), "") << bad;
+  }
+}
+
+TEST(SlurmFlags, SbatchArgsAreOptionsTocsimDoesNotOwn) {
+  EXPECT_EQ(CheckSbatchArg("--mem=2G"), "");
+  EXPECT_EQ(CheckSbatchArg("--qos=debug"), "");
+  EXPECT_NE(CheckSbatchArg("mem=2G"), "");
+  EXPECT_NE(CheckSbatchArg("--array=0-3"), "");
+  EXPECT_NE(CheckSbatchArg("-a0-3"), "");
+  EXPECT_NE(CheckSbatchArg("--output=x"), "");
+  EXPECT_NE(CheckSbatchArg("--mem=2G\n#SBATCH --array=1"), "");
+}
+
+TEST(SlurmProcess, CapturesOutputAndExitCode) {
+  const ProgramOutput out = RunProgramCaptured({"sh", "-c", "echo hi; echo err >&2; exit 3"});
+  EXPECT_EQ(out.exit_code, 3);
+  EXPECT_EQ(out.output, "hi\nerr\n");
+  EXPECT_EQ(RunProgramCaptured({"/nonexistent/program"}).exit_code, 127);
+  EXPECT_TRUE(OnPath("sh"));
+  EXPECT_FALSE(OnPath("tocsim-no-such-program"));
+}
+
+}  // namespace
+}  // namespace tocsim::app
