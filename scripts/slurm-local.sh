@@ -91,6 +91,8 @@ MpiDefault=none
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 SchedulerType=sched/backfill
+# start queued array tasks within ~1 s of a free CPU instead of the default ~3 s cadence
+SchedulerParameters=sched_min_interval=100000,batch_sched_delay=0
 JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 JobCompType=jobcomp/none

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The test command: installs missing packages, builds, and runs every test through ctest.
+# The test command: installs missing packages, builds, and runs every test through ctest except
+# the Slurm cluster tests (label `slurm`: scripts/test-slurm.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh
-ctest --test-dir build --output-on-failure -j2 --timeout 300
+ctest --test-dir build --output-on-failure -j2 --timeout 300 -LE slurm
