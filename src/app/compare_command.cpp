@@ -14,6 +14,7 @@
 #include "app/run_pipeline.h"
 #include "core/atomic_file.h"
 #include "io/trace_writer.h"
+#include "io/world_reader.h"
 
 namespace tocsim::app {
 namespace {
@@ -22,6 +23,7 @@ struct CompareArgs {
   std::string world, law, out;
   double duration = 0, dt = 0;
   bool quiet = false;
+  std::vector<std::string> set;
 };
 
 /// One engine's per-tick state of every robot: wheel speeds, position and slip.
@@ -141,15 +143,18 @@ int RunCompare(const CompareArgs& args, const RunOverrides& o) {
   Recorder recorders[3];
   model::RunSummary summaries[3];
   for (int v = 0; v < 3; ++v) {
-    model::World world = *base;
-    world.spec.engine = variants[v].engine;
-    world.spec.wheel_inertia = variants[v].wheel_inertia;
-    world.params.wheel_inertia = variants[v].wheel_inertia;
+    // each variant is read with its engine as an override, so its world.yaml is the world that ran
+    auto patches = ToWorldOverrides(o);
+    if (!patches) return Report(patches.error());
+    patches->emplace_back("engine", variants[v].engine);
+    patches->emplace_back("model.wheel_inertia", variants[v].wheel_inertia ? "true" : "false");
+    auto world = io::LoadWorld(args.world, *patches);
+    if (!world) return Report(world.error());
     RunRequest req;
     req.out_dir = out / variants[v].folder;
     req.quiet = args.quiet;
     req.extra_observers.push_back(&recorders[v]);
-    auto summary = RunWorld(world, req);
+    auto summary = RunWorld(*world, req);
     if (!summary) return Report(summary.error());
     summaries[v] = *summary;
   }
@@ -232,10 +237,12 @@ void RegisterCompare(CLI::App& app, Action* action) {
   cmd->add_option("--duration", args->duration, "Override duration (s)")
       ->check(Positive());
   cmd->add_option("--dt", args->dt, "Override the control tick dt (s)")->check(Positive());
+  AddSetOption(cmd, &args->set);
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   cmd->callback([args, cmd, action] {
     *action = [args, cmd]() -> int {
       RunOverrides o;
+      o.set = args->set;
       if (cmd->count("--law")) o.law = args->law;
       if (cmd->count("--duration")) o.duration_s = args->duration;
       if (cmd->count("--dt")) o.dt_s = args->dt;

@@ -17,6 +17,7 @@ struct RunArgs {
   std::uint64_t seed = 0;
   int log_every = 0;
   bool quiet = false, wheel_inertia = false;
+  std::vector<std::string> set;
   // --video: rendered while simulating
   std::string video, camera = "follow";
   int width = 1280, height = 720;
@@ -77,6 +78,7 @@ void RegisterRun(CLI::App& app, Action* action) {
       ->check(Positive());
   cmd->add_flag("--wheel-inertia", args->wheel_inertia,
                 "Ideal model: add each wheel's spin inertia Iw to c1 (ALGORITHM.md section 1)");
+  AddSetOption(cmd, &args->set);
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   cmd->add_option("--video", args->video,
                   "Render while simulating to FILE.mp4 (H.264; .gif gives a GIF)");
@@ -97,6 +99,7 @@ void RegisterRun(CLI::App& app, Action* action) {
       if (cmd->count("--seed")) o.seed = args->seed;
       if (cmd->count("--log-every")) o.log_every = args->log_every;
       if (args->wheel_inertia) o.wheel_inertia = true;
+      o.set = args->set;
       auto world = LoadWorldWithOverrides(args->world, o);
       if (!world) return Report(world.error());
       RunRequest req;

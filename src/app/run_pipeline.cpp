@@ -1,85 +1,81 @@
 #include "app/run_pipeline.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <system_error>
 
 #include "app/progress.h"
-#include "control/controller.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"
 
 namespace tocsim::app {
 
-core::Result<model::World> LoadWorldWithOverrides(const std::string& path,
-                                                  const RunOverrides& o) {
-  auto world = io::LoadWorld(path);
-  if (!world) return world;
-  model::WorldSpec& s = world->spec;
-  if (o.law) {
-    const auto laws = control::BuiltinLaws();
-    if (std::find(laws.begin(), laws.end(), *o.law) == laws.end()) {
-      return core::BadInput("", 0, "--law",
-                            "unknown law '" + *o.law + "'; built-in laws: consensus, timeopt, "
-                            "timeopt-local");
+namespace {
+
+// the shortest text that reads back as the same double, so world.yaml shows 0.1, not 0.1000...01
+std::string ShortestText(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+// a spelled flag: errors about its key name the flag, as they did before --set existed
+model::WorldOverride Spelled(const char* flag, const char* key, std::string value) {
+  model::WorldOverride o;
+  o.key = key;
+  o.value = std::move(value);
+  o.origin_key = flag;
+  return o;
+}
+
+}  // namespace
+
+core::Result<model::WorldOverrides> ToWorldOverrides(const RunOverrides& r) {
+  model::WorldOverrides out;
+  if (r.law) {
+    // a law given on the command line replaces a plugin named in the file
+    model::WorldOverride drop = Spelled("--law", "controller.plugin", "");
+    drop.erase = true;
+    out.push_back(drop);
+    out.push_back(Spelled("--law", "controller.law", *r.law));
+  }
+  if (r.gain) out.push_back(Spelled("--gain", "controller.gain", *r.gain));
+  if (r.alpha_max) out.push_back(Spelled("--alpha-max", "controller.alpha_max", *r.alpha_max));
+  if (r.engine) out.push_back(Spelled("--engine", "engine", *r.engine));
+  if (r.duration_s) out.push_back(Spelled("--duration", "duration", ShortestText(*r.duration_s)));
+  if (r.dt_s) out.push_back(Spelled("--dt", "dt", ShortestText(*r.dt_s)));
+  if (r.seed) out.push_back(Spelled("--seed", "noise.seed", std::to_string(*r.seed)));
+  if (r.log_every) out.push_back(Spelled("--log-every", "log_every", std::to_string(*r.log_every)));
+  if (r.wheel_inertia) {
+    out.push_back(Spelled("--wheel-inertia", "model.wheel_inertia", *r.wheel_inertia ? "true" : "false"));
+  }
+  for (const std::string& kv : r.set) {
+    const std::size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      return core::BadInput("--set " + kv, 0, "",
+                            "expected KEY=VALUE, such as --set tau_max=0.1 or --set 'graph.pinned=[0, 2]'");
     }
-    s.controller.law = *o.law;
-    s.controller.plugin_path.clear();
-    s.law_line = 0;
+    out.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
   }
-  if (o.gain) {
-    if (*o.gain == "auto") {
-      s.controller.gain_auto = true;
-    } else {
-      char* end = nullptr;
-      const double k = std::strtod(o.gain->c_str(), &end);
-      if (end == o.gain->c_str() || *end != '\0' || !(k > 0.0)) {
-        return core::BadInput("", 0, "--gain", "expected a positive number or 'auto', got '" + *o.gain + "'");
-      }
-      s.controller.gain_auto = false;
-      s.controller.gain = k;
-    }
-  }
-  if (o.alpha_max) {
-    model::ControllerSpec& c = s.controller;
-    if (*o.alpha_max == "auto") {
-      c.alpha_max_mode = model::ControllerSpec::AlphaMax::kAuto;
-    } else if (*o.alpha_max == "inf") {
-      c.alpha_max_mode = model::ControllerSpec::AlphaMax::kInf;
-    } else {
-      char* end = nullptr;
-      const double a = std::strtod(o.alpha_max->c_str(), &end);
-      if (end == o.alpha_max->c_str() || *end != '\0' || !(a > 0.0) || !std::isfinite(a)) {
-        return core::BadInput("", 0, "--alpha-max",
-                              "expected auto, inf or a positive number, got '" + *o.alpha_max + "'");
-      }
-      c.alpha_max_mode = model::ControllerSpec::AlphaMax::kValue;
-      c.alpha_max_value = a;
-    }
-  }
-  if (o.engine) {
-    if (*o.engine != "ideal" && *o.engine != "bullet") {
-      return core::BadInput("", 0, "--engine", "unknown engine '" + *o.engine + "'; engines: ideal, bullet");
-    }
-    s.engine = *o.engine;
-  }
-  if (o.duration_s) s.duration_s = *o.duration_s;
-  if (o.dt_s) s.dt_s = *o.dt_s;
-  if (o.seed) s.noise.seed = *o.seed;
-  if (o.log_every) {
-    if (*o.log_every < 1) return core::BadInput("", 0, "--log-every", "must be at least 1");
-    s.log_every = *o.log_every;
-  }
-  if (o.wheel_inertia) {
-    s.wheel_inertia = *o.wheel_inertia;
-    world->params.wheel_inertia = *o.wheel_inertia;
-  }
-  if (o.duration_s || o.dt_s) {
-    if (auto st = io::CheckTiming(s, o.dt_s ? "--dt" : "--duration"); !st) return st.error();
-  }
-  return world;
+  return out;
+}
+
+core::Result<model::World> LoadWorldWithOverrides(const std::string& path, const RunOverrides& o) {
+  auto patches = ToWorldOverrides(o);
+  if (!patches) return patches.error();
+  return io::LoadWorld(path, *patches);
+}
+
+void AddSetOption(CLI::App* cmd, std::vector<std::string>* set) {
+  cmd->add_option("--set", *set,
+                  "Override a world key before the world is checked: KEY=VALUE, KEY a dotted path "
+                  "(tau_max, graph.topology, robots[2].x), VALUE read as YAML ('graph.pinned=[0, 2]'); "
+                  "repeatable, applied in order after the other flags")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
 std::atomic<bool> g_interrupted{false};

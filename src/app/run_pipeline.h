@@ -1,7 +1,9 @@
 #pragma once
 /// \file One run from a world file to its output folder; shared by run, compare and paper.
 
+#include <CLI/CLI.hpp>
 #include <atomic>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -14,22 +16,31 @@
 
 namespace tocsim::app {
 
-/// Command-line overrides of the world's own settings; unset ones keep the world's value.
+/// Command-line overrides of the world's own settings; unset ones keep the world's value. Each
+/// spelled flag is a spelling of `--set` (ToWorldOverrides), checked by the world reader.
 struct RunOverrides {
-  std::optional<std::string> law;
-  std::optional<std::string> gain;  ///< a number or "auto"
-  std::optional<std::string> alpha_max;  ///< "auto", "inf" or a positive number
-  std::optional<std::string> engine;
-  std::optional<double> duration_s;
-  std::optional<double> dt_s;
-  std::optional<std::uint64_t> seed;
-  std::optional<int> log_every;
-  std::optional<bool> wheel_inertia;
+  std::optional<std::string> law;        ///< --law: controller.law (drops controller.plugin)
+  std::optional<std::string> gain;       ///< --gain: controller.gain, a number or "auto"
+  std::optional<std::string> alpha_max;  ///< --alpha-max: "auto", "inf" or a positive number
+  std::optional<std::string> engine;     ///< --engine
+  std::optional<double> duration_s;      ///< --duration
+  std::optional<double> dt_s;            ///< --dt
+  std::optional<std::uint64_t> seed;     ///< --seed: noise.seed
+  std::optional<int> log_every;          ///< --log-every
+  std::optional<bool> wheel_inertia;     ///< --wheel-inertia: model.wheel_inertia
+  std::vector<std::string> set;          ///< --set KEY=VALUE, in order, after the flags above
 };
 
-/// Reads the world and applies the overrides (checked like the file's own values).
+/// The overrides as patches of the world's YAML: the spelled flags first, then each --set. Fails
+/// (bad input) on a --set without '='.
+core::Result<model::WorldOverrides> ToWorldOverrides(const RunOverrides& overrides);
+
+/// Reads the world with the overrides applied before it is checked (io::LoadWorld).
 core::Result<model::World> LoadWorldWithOverrides(const std::string& path,
                                                   const RunOverrides& overrides);
+
+/// Adds `--set KEY=VALUE` (repeatable) to a command that reads a world.
+void AddSetOption(CLI::App* cmd, std::vector<std::string>* set);
 
 struct RunRequest {
   std::filesystem::path out_dir;  ///< created if missing

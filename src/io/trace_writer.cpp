@@ -159,6 +159,8 @@ core::Status WriteRunFolder(const std::filesystem::path& dir, const model::RunSu
     try {
       YAML::Node root = YAML::Load(world.spec.source_text);
       root["robot"] = "robot.urdf";
+      // the run's name, which would otherwise become the stem of the copy ("world")
+      if (!root["name"]) root["name"] = world.spec.name;
       // a plugin named by a relative path is kept by the path it was found at
       if (!world.spec.controller.plugin_path.empty() && root["controller"] &&
           root["controller"]["plugin"]) {

@@ -482,10 +482,116 @@ void ReadController(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) 
   }
 }
 
+// one step of a dotted key: a map key or a list index
+struct KeyStep {
+  std::string name;
+  long long index = -1;  ///< >= 0: a list index
+};
+
+// `graph.pinned`, `robots[2].x` -> steps; nullopt when malformed
+std::optional<std::vector<KeyStep>> SplitKey(const std::string& key) {
+  std::vector<KeyStep> steps;
+  std::size_t i = 0;
+  while (i < key.size()) {
+    if (key[i] == '[') {
+      const std::size_t close = key.find(']', i);
+      if (close == std::string::npos || close == i + 1 || steps.empty()) return std::nullopt;
+      const std::string digits = key.substr(i + 1, close - i - 1);
+      if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) {
+        return std::nullopt;
+      }
+      steps.push_back({"", std::stoll(digits)});
+      i = close + 1;
+      if (i < key.size() && key[i] != '.' && key[i] != '[') return std::nullopt;
+      if (i < key.size() && key[i] == '.') ++i;
+      continue;
+    }
+    const std::size_t end = key.find_first_of(".[", i);
+    const std::string name = key.substr(i, end == std::string::npos ? std::string::npos : end - i);
+    if (name.empty()) return std::nullopt;
+    steps.push_back({name, -1});
+    i = end == std::string::npos ? key.size() : end;
+    if (i < key.size() && key[i] == '.') {
+      ++i;
+      if (i == key.size()) return std::nullopt;
+    }
+  }
+  if (steps.empty()) return std::nullopt;
+  return steps;
+}
+
+std::string Describe(const YAML::Node& n) {
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a map";
+  return "a single value";
+}
+
+// sets (or erases) one dotted key in the YAML tree; maps on the way are created when missing
+core::Status ApplyOverride(YAML::Node root, const model::WorldOverride& o) {
+  const auto fail = [&](const std::string& msg) -> core::Status {
+    return model::Relocate(BadInput("", 0, o.key, msg), {o});
+  };
+  const auto steps = SplitKey(o.key);
+  if (!steps) return fail("not a key path (expected names joined by '.', such as graph.topology or robots[2].x)");
+  YAML::Node value;
+  if (!o.erase) {
+    try {
+      value = YAML::Load(o.value);
+    } catch (const YAML::Exception& e) {
+      return fail("the value is not valid YAML: " + e.msg);
+    }
+  }
+  YAML::Node cur = root;
+  std::string walked;
+  for (std::size_t k = 0; k < steps->size(); ++k) {
+    const KeyStep& step = (*steps)[k];
+    const bool last = k + 1 == steps->size();
+    YAML::Node next;
+    if (step.index >= 0) {
+      if (!cur.IsSequence()) {
+        return fail(walked + " is " + Describe(cur) + " in the world, not a list");
+      }
+      if (static_cast<std::size_t>(step.index) >= cur.size()) {
+        return fail("index " + std::to_string(step.index) + " is past the end of " + walked +
+                    " (" + std::to_string(cur.size()) + " items)");
+      }
+      walked += "[" + std::to_string(step.index) + "]";
+      if (last && o.erase) return cur.remove(static_cast<std::size_t>(step.index)), core::Ok{};
+      if (last) {
+        cur[static_cast<std::size_t>(step.index)] = value;
+        return core::Ok{};
+      }
+      next.reset(cur[static_cast<std::size_t>(step.index)]);
+    } else {
+      if (cur.IsSequence() || cur.IsScalar()) {
+        return fail(walked + " is " + Describe(cur) + " in the world, so it has no key '" +
+                    step.name + "'; set " + walked + " as a whole");
+      }
+      walked += (walked.empty() ? "" : ".") + step.name;
+      // erasing what is not there is done already (and must not create the maps on the way)
+      if (o.erase && (!cur.IsMap() || !static_cast<const YAML::Node&>(cur)[step.name])) {
+        return core::Ok{};
+      }
+      if (last && o.erase) return cur.remove(step.name), core::Ok{};
+      if (last) {
+        cur[step.name] = value;
+        return core::Ok{};
+      }
+      next.reset(cur[step.name]);
+    }
+    cur.reset(next);
+  }
+  return core::Ok{};
+}
+
+core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::string& source,
+                                             const std::string& file);
+
 }  // namespace
 
 core::Result<model::WorldSpec> ParseWorldSpec(const std::string& yaml_text,
-                                              const std::string& file) {
+                                              const std::string& file,
+                                              const model::WorldOverrides& overrides) {
   YAML::Node root;
   // yaml-cpp reports syntax errors by exception; turn them into a diagnostic here, at the boundary
   try {
@@ -493,10 +599,28 @@ core::Result<model::WorldSpec> ParseWorldSpec(const std::string& yaml_text,
   } catch (const YAML::Exception& e) {
     return BadInput(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "YAML syntax: " + e.msg);
   }
+  if (overrides.empty()) return ReadWorldTree(root, yaml_text, file);
+  if (!root.IsMap()) return BadInput(file, 1, "", "a world file must be a YAML map of keys");
+  for (const model::WorldOverride& o : overrides) {
+    if (auto s = ApplyOverride(root, o); !s) return s.error();
+  }
+  // the text that runs is the patched tree; its nodes keep the file's lines for the reader
+  YAML::Emitter out;
+  out << root;
+  auto spec = ReadWorldTree(root, std::string(out.c_str()) + "\n", file);
+  if (!spec) return model::Relocate(spec.error(), overrides);
+  spec->overrides = overrides;
+  return spec;
+}
+
+namespace {
+
+core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::string& source,
+                                             const std::string& file) {
   Reader rd(file);
   model::WorldSpec spec;
   spec.file = file;
-  spec.source_text = yaml_text;
+  spec.source_text = source;
   if (!root.IsMap()) return BadInput(file, 1, "", "a world file must be a YAML map of keys");
   const std::vector<std::string> top = {
       "name",  "robot",      "wheels",      "tau_max", "duration", "dt",     "log_every",
@@ -578,7 +702,13 @@ core::Result<model::WorldSpec> ParseWorldSpec(const std::string& yaml_text,
     }
   }
   if (root["engine"] && !rd.failed()) {
-    rd.Choice(root["engine"], "engine", {"ideal", "bullet"}, &spec.engine);
+    const std::vector<std::string> engines = {"ideal", "bullet"};
+    if (rd.String(root["engine"], "engine", &spec.engine) &&
+        std::find(engines.begin(), engines.end(), spec.engine) == engines.end()) {
+      rd.Fail(root["engine"], "engine",
+              "unknown engine '" + spec.engine + "'; engines: " + Join(engines) +
+                  DidYouMean(spec.engine, engines));
+    }
   }
   if (const YAML::Node g = root["ground"]; g && !rd.failed()) {
     if (rd.Keys(g, "ground", {"friction", "rolling_friction", "spinning_friction", "restitution"},
@@ -612,29 +742,11 @@ core::Result<model::WorldSpec> ParseWorldSpec(const std::string& yaml_text,
   return spec;
 }
 
-core::Status CheckTiming(const model::WorldSpec& spec, const std::string& flag) {
-  if (!(spec.dt_s > 0.0) || !std::isfinite(spec.dt_s)) {
-    return BadInput("", 0, flag, "dt must be positive");
-  }
-  if (!(spec.duration_s > 0.0) || !std::isfinite(spec.duration_s)) {
-    return BadInput("", 0, flag, "duration must be positive");
-  }
-  if (spec.duration_s / spec.dt_s > kMaxTicks) {
-    return BadInput("", 0, flag,
-                    "duration / dt is more than " + std::to_string(static_cast<long long>(kMaxTicks)) +
-                        " ticks; use a longer dt or a shorter duration");
-  }
-  if (spec.dt_s > spec.duration_s) {
-    return BadInput("", 0, flag,
-                    "dt (" + std::to_string(spec.dt_s) + " s) is longer than duration (" +
-                        std::to_string(spec.duration_s) + " s)");
-  }
-  return core::Ok{};
-}
+}  // namespace
 
-core::Result<model::World> LoadWorldFromText(const std::string& yaml_text,
-                                             const std::string& path) {
-  auto spec = ParseWorldSpec(yaml_text, path);
+core::Result<model::World> LoadWorldFromText(const std::string& yaml_text, const std::string& path,
+                                             const model::WorldOverrides& overrides) {
+  auto spec = ParseWorldSpec(yaml_text, path, overrides);
   if (!spec) return spec.error();
   model::World world;
   world.spec = std::move(spec.value());
@@ -642,9 +754,10 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text,
 
   // the robot: the URDF path is relative to the world file
   if (!fs::is_regular_file(s.robot_urdf)) {
-    return BadInput(s.file, s.robot_line, "robot",
+    return model::Relocate(BadInput(s.file, s.robot_line, "robot",
                     "the URDF '" + s.robot_urdf_as_written + "' does not exist or is not a file" +
-                        (s.robot_urdf != s.robot_urdf_as_written ? " (looked for " + s.robot_urdf + ")" : std::string()));
+                        (s.robot_urdf != s.robot_urdf_as_written ? " (looked for " + s.robot_urdf + ")" : std::string())),
+                           s.overrides);
   }
   auto robot = ReadUrdfFile(s.robot_urdf, s.robot_urdf, s.left_joint, s.right_joint);
   if (!robot) {
@@ -655,7 +768,7 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text,
       d.file = s.file;
       d.line = s.robot_line;
     }
-    return d;
+    return model::Relocate(d, s.overrides);
   }
   world.robot = std::move(robot.value());
   auto params = model::DeriveParams(world.robot);
@@ -672,19 +785,22 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text,
       list += (k ? ", " : "") + std::to_string(unreachable[k]);
     }
     if (unreachable.size() > 20) list += ", ... (" + std::to_string(unreachable.size()) + " in all)";
-    return BadInput(s.file, s.graph_line, "graph",
-                    "consensus is impossible: robot(s) " + list +
-                        " cannot be reached from a pinned robot; add edges or pin them");
+    return model::Relocate(
+        BadInput(s.file, s.graph_line, "graph",
+                 "consensus is impossible: robot(s) " + list +
+                     " cannot be reached from a pinned robot; add edges or pin them"),
+        s.overrides);
   }
   return world;
 }
 
-core::Result<model::World> LoadWorld(const std::string& path) {
+core::Result<model::World> LoadWorld(const std::string& path,
+                                     const model::WorldOverrides& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return BadInput(path, 0, "", "cannot read the world file (missing or unreadable)");
   std::ostringstream text;
   text << in.rdbuf();
-  return LoadWorldFromText(text.str(), path);
+  return LoadWorldFromText(text.str(), path, overrides);
 }
 
 }  // namespace tocsim::io

@@ -11,6 +11,7 @@
 #include "model/diff_drive_params.h"
 #include "model/graph.h"
 #include "model/robot_description.h"
+#include "model/world_override.h"
 
 namespace tocsim::model {
 
@@ -88,8 +89,9 @@ struct WorldSpec {
   int graph_line = 0;        ///< line of the `graph:` key (or 0), for reachability errors
   int law_line = 0;          ///< line of `controller.law`, for unknown-law errors
   int robots_line = 0;       ///< line of `robots:`
-  std::string source_text;   ///< the YAML as read, so a run folder keeps the world that ran
+  std::string source_text;   ///< the YAML that ran (overrides applied), kept in the run folder
   int plugin_line = 0;       ///< line of `controller.plugin`, for plugin loading errors
+  WorldOverrides overrides;  ///< applied to the file before it was read, for later diagnostics
 
   /// The reference segment in force at time t.
   const ReferenceSegment& ReferenceAt(double t_s) const;

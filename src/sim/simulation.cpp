@@ -53,7 +53,7 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
     core::Diagnostic d = c.error();
     d.file = world.spec.file;
     d.line = plugin ? world.spec.plugin_line : world.spec.law_line;
-    return d;
+    return model::Relocate(d, world.spec.overrides);
   }
   return c;
 }
