@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "app/commands.h"
 #include "core/atomic_file.h"
 
 namespace tocsim::app {
@@ -84,6 +85,16 @@ bool NeverStarts(std::string_view state, std::string_view reason) {
   return reason.find("held") != std::string_view::npos;  // "launch failed requeued held"
 }
 
+CLI::Validator PositiveInteger() {
+  return CLI::Validator(
+      [](const std::string& text) -> std::string {
+        return ToInt(text) > 0 && ToInt(text) <= 1000000
+                   ? std::string()
+                   : "must be a positive integer, got '" + text + "'";
+      },
+      "N");
+}
+
 std::string FormatProgress(const ArrayProgress& p, std::size_t total, double elapsed_s) {
   char line[160];
   std::snprintf(line, sizeof(line),
@@ -143,7 +154,7 @@ void AddSlurmFlags(CLI::App& sweep, SlurmOptions* options) {
       ->check(time_check);
   sweep.add_option("--max-parallel", options->max_parallel,
                    "slurm: at most this many tasks run at once (the array's %M)")
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveInteger());
   sweep.add_option("--sbatch-arg", options->sbatch_args,
                    "slurm: one more sbatch option, such as --mem=2G (repeatable)")
       ->check(arg_check)
@@ -152,7 +163,7 @@ void AddSlurmFlags(CLI::App& sweep, SlurmOptions* options) {
                  "slurm: return once the array is submitted; gather later with --gather DIR");
   sweep.add_option("--wait-timeout", options->wait_timeout_s,
                    "slurm: stop waiting after this many seconds (the jobs go on); default 86400")
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
 }
 
 std::filesystem::path SlurmDir(const std::filesystem::path& sweep_dir) { return sweep_dir / "slurm"; }
@@ -432,6 +443,73 @@ core::Result<ArrayProgress> WaitForArrays(const std::vector<std::string>& job_id
     std::this_thread::sleep_for(std::chrono::duration<double>(interval_s));
     interval_s = std::min(interval_s * 1.5, 10.0);
   }
+}
+
+namespace {
+
+// the absolute path of the running tocsim: the array tasks run this same binary
+std::filesystem::path ThisBinary() {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::path("tocsim") : self;
+}
+
+std::size_t ClusterMaxArraySize() {
+  const ProgramOutput out = RunProgramCaptured({"scontrol", "show", "config"});
+  return ParseMaxArraySize(out.exit_code == 0 ? out.output : "", 1001);
+}
+
+int Fail(const core::Diagnostic& d) {
+  std::fprintf(stderr, "tocsim sweep: %s\n", d.ToString().c_str());
+  return d.exit_code();
+}
+
+}  // namespace
+
+int RunOnSlurm(const SlurmSweep& sweep, const SlurmOptions& options, bool quiet,
+               const std::function<int()>& gather) {
+  if (!OnPath("sbatch")) {
+    return Fail(core::BadInput("", 0, "--backend slurm",
+                               "sbatch is not on PATH: run on a Slurm login node, or start a "
+                               "cluster here with scripts/slurm-local.sh start STATE_DIR"));
+  }
+  if (sweep.pending_runs.empty()) {
+    if (!quiet) std::fprintf(stderr, "slurm: all %zu runs are done; nothing to submit\n", sweep.total_runs);
+    return gather();
+  }
+  const ArrayJob job{"tocsim-" + sweep.name, ThisBinary(), std::filesystem::absolute(sweep.dir),
+                     ClusterMaxArraySize()};
+  const core::Result<std::vector<std::string>> ids = SubmitArray(job, sweep.pending_runs, options);
+  if (!ids) return Fail(ids.error());
+  const std::vector<std::string>& job_ids = ids.value();
+  if (!quiet || !options.wait) {
+    std::fprintf(stderr, "slurm: submitted %zu of %zu runs as job %s%s (script %s)\n",
+                 sweep.pending_runs.size(), sweep.total_runs, job_ids.front().c_str(),
+                 job_ids.size() > 1 ? " and the arrays chained after it" : "",
+                 (SlurmDir(job.sweep_dir) / "array.sbatch").c_str());
+  }
+  if (!options.wait) {
+    std::fprintf(stderr, "slurm: when it is done: tocsim sweep --gather %s\n", job.sweep_dir.c_str());
+    return 0;
+  }
+  const core::Result<ArrayProgress> progress =
+      WaitForArrays(job_ids, sweep.pending_runs.size(), options, quiet);
+  if (!progress) {
+    Fail(progress.error());
+    std::fprintf(stderr, "slurm: gather what has finished with: tocsim sweep --gather %s\n",
+                 job.sweep_dir.c_str());
+    return 1;
+  }
+  for (const std::string& stuck : progress->stuck) {
+    std::fprintf(stderr, "tocsim sweep: error: slurm task %s will not start; cancel it with "
+                 "scancel, fix the cause and run the sweep again\n", stuck.c_str());
+  }
+  if (progress->failed > 0) {
+    std::fprintf(stderr, "slurm: %zu tasks failed; their logs: %s\n", progress->failed,
+                 (SlurmDir(job.sweep_dir) / "logs").c_str());
+  }
+  const int gathered = gather();
+  return progress->stuck.empty() ? gathered : std::max(gathered, 1);
 }
 
 }  // namespace tocsim::app

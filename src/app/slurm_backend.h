@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -116,5 +117,20 @@ core::Result<std::vector<std::string>> SubmitArray(const ArrayJob& job,
 core::Result<ArrayProgress> WaitForArrays(const std::vector<std::string>& job_ids,
                                           std::size_t task_count, const SlurmOptions& options,
                                           bool quiet);
+
+/// A sweep as its Slurm backend sees it.
+struct SlurmSweep {
+  std::string name;                       ///< the sweep's name (the job is `tocsim-<name>`)
+  std::filesystem::path dir;              ///< the sweep's output folder; must be on a shared fs
+  std::size_t total_runs = 0;             ///< runs in the sweep
+  std::vector<std::size_t> pending_runs;  ///< run numbers not yet done, ascending
+};
+
+/// `tocsim sweep --backend slurm`: submits the pending runs as job arrays, waits for them and then
+/// calls `gather` (also when nothing was pending). Returns the exit code: gather's when the arrays
+/// finished, 0 right after submitting with --no-wait, 2 for bad input (no sbatch on PATH, sbatch
+/// refused the job; nothing submitted), 1 when the wait failed or timed out (the jobs go on).
+int RunOnSlurm(const SlurmSweep& sweep, const SlurmOptions& options, bool quiet,
+               const std::function<int()>& gather);
 
 }  // namespace tocsim::app

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 
@@ -152,6 +153,50 @@ TEST(SlurmFlags, SbatchArgsAreOptionsTocsimDoesNotOwn) {
   EXPECT_NE(CheckSbatchArg("-a0-3"), "");
   EXPECT_NE(CheckSbatchArg("--output=x"), "");
   EXPECT_NE(CheckSbatchArg("--mem=2G\n#SBATCH --array=1"), "");
+}
+
+// parses `args` as the flags of a sweep command; the error text, or "" when they parse
+std::string ParseFlags(std::vector<std::string> args, SlurmOptions* options) {
+  CLI::App sweep("sweep");
+  AddSlurmFlags(sweep, options);
+  std::reverse(args.begin(), args.end());  // CLI11 takes the arguments last first
+  try {
+    sweep.parse(args);
+  } catch (const CLI::ParseError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SlurmFlags, ParseFromTheCommandLine) {
+  SlurmOptions o;
+  EXPECT_EQ(ParseFlags({"--partition", "short", "--time", "01:30:00", "--max-parallel", "8",
+                        "--sbatch-arg=--mem=2G", "--sbatch-arg=--qos=debug", "--no-wait",
+                        "--wait-timeout", "600"},
+                       &o),
+            "");
+  EXPECT_EQ(o.partition, "short");
+  EXPECT_EQ(o.time_limit, "01:30:00");
+  EXPECT_EQ(o.max_parallel, 8);
+  EXPECT_EQ(o.sbatch_args, (std::vector<std::string>{"--mem=2G", "--qos=debug"}));
+  EXPECT_FALSE(o.wait);
+  EXPECT_EQ(o.wait_timeout_s, 600.0);
+}
+
+TEST(SlurmFlags, MalformedValuesNameTheFlag) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--time", "90"}, "--time: expected HH:MM:SS"},
+      {{"--max-parallel", "0"}, "--max-parallel: must be a positive integer, got '0'"},
+      {{"--max-parallel", "two"}, "--max-parallel: must be a positive integer, got 'two'"},
+      {{"--sbatch-arg=mem=2G"}, "--sbatch-arg: expected one sbatch option"},
+      {{"--sbatch-arg=--array=1-3"}, "--sbatch-arg: '--array=1-3' is set by tocsim"},
+      {{"--partition", "a b"}, "--partition: expected one partition name"},
+      {{"--wait-timeout", "-5"}, "--wait-timeout: must be a positive number"}};
+  for (const auto& [args, message] : cases) {
+    SlurmOptions o;
+    const std::string error = ParseFlags(args, &o);
+    EXPECT_NE(error.find(message), std::string::npos) << args[0] << ": " << error;
+  }
 }
 
 TEST(SlurmProcess, CapturesOutputAndExitCode) {
