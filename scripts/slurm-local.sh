@@ -8,8 +8,9 @@
 # Daemons: munged, slurmctld and slurmd from Debian's `munge` and `slurm-wlm` (scripts/install-deps.sh
 # --slurm installs them). Config, keys, state, logs and pid files all live under STATE_DIR; no systemd,
 # nothing in /etc is touched, and the daemons talk over 127.0.0.1 only. The daemons run as the calling
-# user (root on CI); jobs run as that user too. Ports: TOCSIM_SLURM_PORT (default 6817) for slurmctld,
-# the next one for slurmd. `start` on a running cluster only prints the environment again.
+# user (root on CI); jobs run as that user too. Ports: TOCSIM_SLURM_PORT for slurmctld and the next
+# one for slurmd (default: a free pair chosen from STATE_DIR's name, so clusters in different folders
+# can run side by side). `start` on a running cluster only prints the environment again.
 set -euo pipefail
 
 usage() {
@@ -58,13 +59,33 @@ write_munge_key() {
   chmod 0600 "$state/munge/munge.key"
 }
 
+# true when something on this machine listens on TCP port $1
+port_in_use() {
+  (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null
+}
+
+# two free neighbouring ports, starting from a place that depends on STATE_DIR, so clusters of
+# different folders (several checkouts testing at once) do not fight over one port
+free_port_pair() {
+  local port
+  port=$((20000 + ($(cksum <<<"$state" | cut -d' ' -f1) % 10000) * 2))
+  for _ in $(seq 1 100); do
+    if ! port_in_use "$port" && ! port_in_use $((port + 1)); then
+      echo "$port"
+      return 0
+    fi
+    port=$((port + 2))
+  done
+  die "no two free neighbouring TCP ports found from $port; set TOCSIM_SLURM_PORT"
+}
+
 # slurm.conf for this machine: its real hostname, CPUs and memory, as slurmd itself detects them
 write_slurm_conf() {
   local node_line user host port
   node_line=$(slurmd -C | grep '^NodeName=')
   host=$(sed 's/^NodeName=\([^ ]*\).*/\1/' <<<"$node_line")
   user=$(id -un)
-  port=${TOCSIM_SLURM_PORT:-6817}
+  port=${TOCSIM_SLURM_PORT:-$(free_port_pair)}
   : >"$state/plugstack.conf"
   cat >"$state/slurm.conf" <<EOF
 # written by scripts/slurm-local.sh: a one-node cluster on 127.0.0.1

@@ -445,14 +445,13 @@ core::Result<ArrayProgress> WaitForArrays(const std::vector<std::string>& job_id
   }
 }
 
-namespace {
-
-// the absolute path of the running tocsim: the array tasks run this same binary
 std::filesystem::path ThisBinary() {
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
   return ec ? std::filesystem::path("tocsim") : self;
 }
+
+namespace {
 
 std::size_t ClusterMaxArraySize() {
   const ProgramOutput out = RunProgramCaptured({"scontrol", "show", "config"});
@@ -477,7 +476,7 @@ int RunOnSlurm(const SlurmSweep& sweep, const SlurmOptions& options, bool quiet,
     if (!quiet) std::fprintf(stderr, "slurm: all %zu runs are done; nothing to submit\n", sweep.total_runs);
     return gather();
   }
-  const ArrayJob job{"tocsim-" + sweep.name, ThisBinary(), std::filesystem::absolute(sweep.dir),
+  const ArrayJob job{"tocsim-" + sweep.name, sweep.tocsim, std::filesystem::absolute(sweep.dir),
                      ClusterMaxArraySize()};
   const core::Result<std::vector<std::string>> ids = SubmitArray(job, sweep.pending_runs, options);
   if (!ids) return Fail(ids.error());

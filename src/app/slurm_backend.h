@@ -118,12 +118,16 @@ core::Result<ArrayProgress> WaitForArrays(const std::vector<std::string>& job_id
                                           std::size_t task_count, const SlurmOptions& options,
                                           bool quiet);
 
+/// The absolute path of the running program (/proc/self/exe).
+std::filesystem::path ThisBinary();
+
 /// A sweep as its Slurm backend sees it.
 struct SlurmSweep {
   std::string name;                       ///< the sweep's name (the job is `tocsim-<name>`)
   std::filesystem::path dir;              ///< the sweep's output folder; must be on a shared fs
   std::size_t total_runs = 0;             ///< runs in the sweep
   std::vector<std::size_t> pending_runs;  ///< run numbers not yet done, ascending
+  std::filesystem::path tocsim = ThisBinary();  ///< the binary the tasks run (shared fs too)
 };
 
 /// `tocsim sweep --backend slurm`: submits the pending runs as job arrays, waits for them and then

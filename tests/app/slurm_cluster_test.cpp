@@ -91,5 +91,39 @@ TEST_F(SlurmCluster, ARefusedSubmissionIsBadInputNamingSbatch) {
   EXPECT_NE(ids.error().message.find("partition"), std::string::npos) << ids.error().message;
 }
 
+// RunOnSlurm: submits what is pending, waits, then gathers; --no-wait returns before the gather
+TEST_F(SlurmCluster, RunOnSlurmGathersOnceTheArrayEnded) {
+  SlurmSweep sweep{"t", job_.sweep_dir, 4, {0, 1, 3}, job_.tocsim};
+  int gathers = 0;
+  std::set<std::string> ran_at_gather;
+  auto gather = [&] {
+    ++gathers;
+    ran_at_gather = Ran();
+    return 7;
+  };
+  EXPECT_EQ(RunOnSlurm(sweep, options_, true, gather), 7) << "the gather's exit code";
+  EXPECT_EQ(gathers, 1);
+  EXPECT_EQ(ran_at_gather, (std::set<std::string>{"0", "1", "3"}));
+
+  sweep.pending_runs = {};
+  EXPECT_EQ(RunOnSlurm(sweep, options_, true, gather), 7) << "nothing pending: only the gather";
+  EXPECT_EQ(gathers, 2);
+
+  options_.wait = false;
+  sweep.pending_runs = {2};
+  EXPECT_EQ(RunOnSlurm(sweep, options_, true, gather), 0);
+  EXPECT_EQ(gathers, 2) << "--no-wait does not gather";
+}
+
+TEST_F(SlurmCluster, RunOnSlurmWithoutSbatchIsBadInputAndSubmitsNothing) {
+  const std::string path = std::getenv("PATH");
+  setenv("PATH", (dir_.path() / "empty").c_str(), 1);
+  SlurmSweep sweep{"t", job_.sweep_dir, 1, {0}, job_.tocsim};
+  const int code = RunOnSlurm(sweep, options_, true, [] { return 0; });
+  setenv("PATH", path.c_str(), 1);
+  EXPECT_EQ(code, 2);
+  EXPECT_FALSE(std::filesystem::exists(job_.sweep_dir / "slurm"));
+}
+
 }  // namespace
 }  // namespace tocsim::app
