@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "tocsim: time-optimal velocity consensus of torque-limited differential-drive robots.\n"
       "Runs a world file (YAML) on the paper's ideal model or on Bullet rigid bodies, under the\n"
-      "consensus, timeopt or timeopt-local law, and writes trace.csv and summary.json.\n"
+      "consensus, timeopt, timeopt-local or relay law, and writes trace.csv and summary.json.\n"
       "Units are SI throughout (m, s, rad, kg, N m).",
       "tocsim"};
   app.require_subcommand(1);

@@ -65,7 +65,8 @@ void RegisterRun(CLI::App& app, Action* action) {
       "omega,wR,wL,tauR,tauL,alpha,aR,aL in SI units) and DIR/summary.json (convergence time, "
       "lower bound T*, optimality ratio, saturated fraction, ...).");
   cmd->add_option("world", args->world, "World file (YAML)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--law", args->law, "Override controller.law: consensus | timeopt | timeopt-local");
+  cmd->add_option("--law", args->law,
+                  "Override controller.law: consensus | timeopt | timeopt-local | relay");
   cmd->add_option("--gain", args->gain, "Override controller.gain k: a positive number or auto");
   cmd->add_option("--alpha-max", args->alpha_max,
                   "Override controller.alpha_max: auto (no-overshoot cap), inf (the raw law) or a number");

@@ -23,7 +23,12 @@ struct ControlSetup {
   double dt_s = 0.001;
   double gain = 1.0;       ///< k of eq. 20, resolved (never "auto" here)
   double alpha_max = 1.0;  ///< resolved cap on alpha; +inf for the raw law
+  double speed_std_radps = 0.0;  ///< the world's measurement noise on wheel speeds (1 sigma)
+  double torque_std_Nm = 0.0;    ///< the world's torque disturbance (1 sigma)
 };
+
+/// The most doubles a law may put in one robot's message.
+inline constexpr int kMaxMessageSize = 64;
 
 /// What the controller sees at tick t.
 struct TickInput {
@@ -31,6 +36,14 @@ struct TickInput {
   std::span<const Eigen::Vector2d> q;  ///< measured [wR, wL] of every robot (rad/s), noise included
   Eigen::Vector2d q_r = Eigen::Vector2d::Zero();     ///< reference wheel speeds (rad/s)
   Eigen::Vector2d qdot_r = Eigen::Vector2d::Zero();  ///< reference wheel accelerations (rad/s^2)
+  /// Messages heard this tick (ALGORITHM.md section 8), sent by the in-neighbours at the previous
+  /// tick: robot i's s-th in-neighbour (graph->in_neighbors(i)[s]) at offset
+  /// (in_ptr[i] + s) * message_size(), message_size() doubles each; NaN where nothing was sent
+  /// (always at tick 0). Empty when message_size() is 0.
+  std::span<const double> inbox;
+  /// Where robot i writes what it broadcasts to its out-neighbours this tick: message_size()
+  /// doubles at offset i * message_size(), NaN-filled before Compute. Empty when message_size() is 0.
+  std::span<double> outbox;
 };
 
 class Controller {
@@ -45,9 +58,17 @@ class Controller {
   /// Why the last Compute failed (a plugin's non-zero status), or nothing; the tick loop checks it
   /// after every Compute and stops the run with an internal error. Built-in laws never fail.
   virtual std::optional<std::string> failure() const { return std::nullopt; }
+  /// Doubles in the message each robot broadcasts every tick, 0 .. kMaxMessageSize; 0 (no
+  /// messages) unless the law talks. Fixed for the controller's life.
+  virtual int message_size() const { return 0; }
 };
 
-/// The built-in law names: consensus, timeopt, timeopt-local.
+/// Moves every robot's message from `outbox` (n * size) to its out-neighbours' slots in `inbox`
+/// (graph.edge_count() * size), the layout of TickInput: what the tick loop does between ticks.
+void DeliverMessages(const model::Graph& graph, int size, std::span<const double> outbox,
+                     std::span<double> inbox);
+
+/// The built-in law names: consensus, timeopt, timeopt-local, relay.
 std::vector<std::string> BuiltinLaws();
 
 /// Makes the built-in law `law`; a bad-input diagnostic for an unknown name.

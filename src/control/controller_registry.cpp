@@ -6,7 +6,9 @@
 
 namespace tocsim::control {
 
-std::vector<std::string> BuiltinLaws() { return {"consensus", "timeopt", "timeopt-local"}; }
+std::vector<std::string> BuiltinLaws() {
+  return {"consensus", "timeopt", "timeopt-local", "relay"};
+}
 
 core::Result<std::unique_ptr<Controller>> MakeBuiltinController(const std::string& law,
                                                                 const ControlSetup& setup) {
@@ -14,9 +16,22 @@ core::Result<std::unique_ptr<Controller>> MakeBuiltinController(const std::strin
   if (law == "consensus") return MakeConsensus(setup);
   if (law == "timeopt") return MakeTimeOpt(setup);
   if (law == "timeopt-local") return MakeTimeOptLocal(setup);
+  if (law == "relay") return MakeRelay(setup);
   return core::BadInput("", 0, "controller.law",
                         "unknown law '" + law + "'; built-in laws: consensus, timeopt, "
-                        "timeopt-local (or controller: {plugin: path/to/lib.so})");
+                        "timeopt-local, relay (or controller: {plugin: path/to/lib.so})");
+}
+
+void DeliverMessages(const model::Graph& graph, int size, std::span<const double> outbox,
+                     std::span<double> inbox) {
+  TOCSIM_CHECK(outbox.size() == static_cast<std::size_t>(graph.size() * size));
+  TOCSIM_CHECK(inbox.size() == static_cast<std::size_t>(graph.edge_count() * size));
+  // slot e of the CSR holds what robot in_idx[e] sent
+  const std::vector<int>& from = graph.in_idx();
+  for (std::size_t e = 0; e < from.size(); ++e) {
+    const auto src = outbox.subspan(static_cast<std::size_t>(from[e] * size), size);
+    std::copy(src.begin(), src.end(), inbox.begin() + static_cast<std::ptrdiff_t>(e * size));
+  }
 }
 
 double NoOvershootGain(const model::Graph& graph, double dt_s) {

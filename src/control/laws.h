@@ -10,5 +10,6 @@ namespace tocsim::control {
 std::unique_ptr<Controller> MakeConsensus(const ControlSetup& setup);
 std::unique_ptr<Controller> MakeTimeOpt(const ControlSetup& setup);
 std::unique_ptr<Controller> MakeTimeOptLocal(const ControlSetup& setup);
+std::unique_ptr<Controller> MakeRelay(const ControlSetup& setup);
 
 }  // namespace tocsim::control

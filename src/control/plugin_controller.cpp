@@ -27,6 +27,7 @@ namespace fs = std::filesystem;
 // the graph's CSR arrays go to the plugin without a copy
 static_assert(std::is_same_v<int, std::int32_t>, "the plugin ABI passes the graph's int arrays");
 static_assert(sizeof(unsigned char) == sizeof(std::uint8_t));
+static_assert(TOCSIM_PLUGIN_MAX_MESSAGE == kMaxMessageSize);
 // the wheel speeds of robot i sit at q[2i], q[2i+1]
 static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double));
 
@@ -40,13 +41,14 @@ struct LibraryCloser {
 };
 using Library = std::unique_ptr<void, LibraryCloser>;
 
-/// The five entry points of one loaded plugin.
+/// The entry points of one loaded plugin: five required, later revisions optional.
 struct PluginApi {
   tocsim_plugin_abi_version_fn abi_version = nullptr;
   tocsim_plugin_name_fn name = nullptr;
   tocsim_plugin_create_fn create = nullptr;
   tocsim_plugin_compute_fn compute = nullptr;
   tocsim_plugin_destroy_fn destroy = nullptr;
+  tocsim_plugin_message_size_fn message_size = nullptr;  ///< optional (revision 1)
 };
 
 template <typename Fn>
@@ -58,18 +60,20 @@ bool Resolve(void* lib, const char* symbol, Fn* fn) {
 class PluginController final : public Controller {
  public:
   PluginController(Library lib, const PluginApi& api, void* handle, std::string name,
-                   std::string path, int n)
+                   std::string path, int n, int message_size)
       : lib_(std::move(lib)),
         api_(api),
         handle_(handle),
         name_(std::move(name)),
         path_(std::move(path)),
-        tau_flat_(2 * static_cast<std::size_t>(n)) {}
+        tau_flat_(2 * static_cast<std::size_t>(n)),
+        message_size_(message_size) {}
   ~PluginController() override { api_.destroy(handle_); }  // before lib_ closes the library
   PluginController(const PluginController&) = delete;
   PluginController& operator=(const PluginController&) = delete;
 
   std::string name() const override { return name_; }
+  int message_size() const override { return message_size_; }
 
   void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override {
@@ -84,6 +88,9 @@ class PluginController final : public Controller {
     tick.q_r[1] = in.q_r[1];
     tick.qdot_r[0] = in.qdot_r[0];
     tick.qdot_r[1] = in.qdot_r[1];
+    tick.message_size = message_size_;
+    tick.inbox = message_size_ > 0 ? in.inbox.data() : nullptr;
+    tick.outbox = message_size_ > 0 ? in.outbox.data() : nullptr;
     // the plugin writes into a flat buffer; NaN marks anything it leaves unwritten
     std::fill(tau_flat_.begin(), tau_flat_.end(), std::numeric_limits<double>::quiet_NaN());
     const int status = api_.compute(handle_, &tick, tau_flat_.data(), alpha.data());
@@ -105,6 +112,7 @@ class PluginController final : public Controller {
   std::string name_;
   std::string path_;
   std::vector<double> tau_flat_;
+  int message_size_;
   std::optional<std::string> failure_;
 };
 
@@ -178,6 +186,8 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
                                  std::to_string(TOCSIM_PLUGIN_ABI_VERSION) +
                                  " (rebuild it against this tocsim_plugin.h)");
   }
+  // optional entry points of later revisions
+  Resolve(lib.get(), "tocsim_plugin_message_size", &api.message_size);
   const char* raw_name = api.name();
   const std::string name = raw_name && *raw_name ? raw_name : fs::path(path).stem().string();
 
@@ -201,8 +211,16 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
     return PluginError(path, "tocsim_plugin_create returned NULL: the plugin '" + name +
                                  "' refused this world (" + std::to_string(s.n) + " robots)");
   }
-  return std::unique_ptr<Controller>(
-      std::make_unique<PluginController>(std::move(lib), api, handle, name, path, s.n));
+  // messages (revision 1): a size out of range rejects the library
+  const int message_size = api.message_size ? api.message_size(handle) : 0;
+  if (message_size < 0 || message_size > TOCSIM_PLUGIN_MAX_MESSAGE) {
+    api.destroy(handle);
+    return PluginError(path, "tocsim_plugin_message_size returned " +
+                                 std::to_string(message_size) + " (allowed: 0 to " +
+                                 std::to_string(TOCSIM_PLUGIN_MAX_MESSAGE) + " doubles)");
+  }
+  return std::unique_ptr<Controller>(std::make_unique<PluginController>(
+      std::move(lib), api, handle, name, path, s.n, message_size));
 }
 
 }  // namespace tocsim::control

@@ -18,6 +18,13 @@
  * it): a plugin reads a field only when struct_size covers it, so a newer host still runs an older
  * plugin, and a plugin can require a minimum size by returning NULL from create.
  *
+ * Messages (revision 1, ALGORITHM.md section 8). A law that talks exports a sixth, optional
+ * function, tocsim_plugin_message_size(); the host calls it once after create and, when it returns
+ * m > 0, gives every tick an inbox and an outbox (the fields after qdot_r in tocsim_plugin_tick,
+ * present when tick->struct_size covers them). What robot i writes to its outbox at tick k reaches
+ * its out-neighbours' inboxes at tick k + 1; nothing else is shared. A plugin without the function
+ * (every plugin built before revision 1) sends nothing and runs as before.
+ *
  * The setup struct itself is valid only during create (copy what you need); the arrays it points
  * to stay valid until destroy returns. A tick and its arrays are valid only during that compute
  * call. The plugin owns nothing the host passes in. The torques the plugin returns are
@@ -29,6 +36,10 @@
 
 /* The ABI this header describes. */
 #define TOCSIM_PLUGIN_ABI_VERSION 1
+/* Append-only additions within version 1: 1 = messages between robots. */
+#define TOCSIM_PLUGIN_ABI_REVISION 1
+/* The most doubles in one robot's message. */
+#define TOCSIM_PLUGIN_MAX_MESSAGE 64
 
 #if defined(_WIN32)
 #define TOCSIM_PLUGIN_EXPORT __declspec(dllexport)
@@ -67,6 +78,15 @@ typedef struct tocsim_plugin_tick {
   const double* q;      /* 2n measured wheel speeds (rad/s), noise included: wR0, wL0, wR1, ... */
   double q_r[2];        /* reference wheel speeds [wR, wL] (rad/s) */
   double qdot_r[2];     /* reference wheel accelerations [wR, wL] (rad/s^2) */
+  /* revision 1: messages (read only when struct_size covers them; NULL and 0 when the plugin
+   * declared no messages). */
+  int32_t message_size; /* m: doubles per message, as tocsim_plugin_message_size returned */
+  uint32_t reserved1;   /* 0 */
+  /* in_ptr[n] * m doubles: at (in_ptr[i] + s) * m, what in_idx[in_ptr[i] + s] sent to robot i at
+   * the previous tick; NaN where nothing was sent (always at t = 0). */
+  const double* inbox;
+  /* n * m doubles, NaN-filled: robot i writes its message for this tick at i * m. */
+  double* outbox;
 } tocsim_plugin_tick;
 
 /* Returns TOCSIM_PLUGIN_ABI_VERSION as the plugin was compiled against. */
@@ -91,12 +111,18 @@ TOCSIM_PLUGIN_EXPORT int tocsim_plugin_compute(void* handle, const tocsim_plugin
 /* Frees what create made. Called exactly once per successful create. */
 TOCSIM_PLUGIN_EXPORT void tocsim_plugin_destroy(void* handle);
 
-/* The same five functions as pointer types, for the host. */
+/* Optional (revision 1): the doubles in each robot's message, 0 .. TOCSIM_PLUGIN_MAX_MESSAGE, fixed
+ * for the run; called once after create. Missing: 0, no messages. Out of range: the host rejects
+ * the library. */
+TOCSIM_PLUGIN_EXPORT int tocsim_plugin_message_size(void* handle);
+
+/* The same functions as pointer types, for the host. */
 typedef int (*tocsim_plugin_abi_version_fn)(void);
 typedef const char* (*tocsim_plugin_name_fn)(void);
 typedef void* (*tocsim_plugin_create_fn)(const tocsim_plugin_setup*);
 typedef int (*tocsim_plugin_compute_fn)(void*, const tocsim_plugin_tick*, double*, double*);
 typedef void (*tocsim_plugin_destroy_fn)(void*);
+typedef int (*tocsim_plugin_message_size_fn)(void*);
 
 #ifdef __cplusplus
 } /* extern "C" */

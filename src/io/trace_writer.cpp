@@ -107,6 +107,9 @@ std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
   j["final_error"] = s.final_error;
   j["overshoot"] = s.overshoot_rel;
   j["max_crossings"] = s.max_crossings;
+  j["max_hops"] = s.max_hops;
+  j["relay_bound"] = s.relay_bound_s;
+  j["reversals"] = s.reversals;
   j["steady_state"] = {{"from_t", s.steady.from_t_s},
                        {"speed_error_max_rel", s.steady.speed_error_max_rel},
                        {"speed_error_rms_rel", s.steady.speed_error_rms_rel},

@@ -50,7 +50,7 @@ std::vector<Edge> Graph::edges() const {
   return out;
 }
 
-std::vector<int> Graph::UnreachableFromPinned() const {
+std::vector<int> Graph::HopsFromPinned() const {
   // out-adjacency from the in-neighbour lists, then a breadth-first search from the pinned set
   std::vector<int> out_ptr(n_ + 1, 0), out_idx(in_idx_.size());
   for (int i : in_idx_) ++out_ptr[i + 1];
@@ -59,10 +59,10 @@ std::vector<int> Graph::UnreachableFromPinned() const {
   for (int j = 0; j < n_; ++j) {
     for (int i : in_neighbors(j)) out_idx[fill[i]++] = j;
   }
-  std::vector<unsigned char> seen(n_, 0);
+  std::vector<int> hops(n_, -1);
   std::deque<int> queue;
   for (int p : pinned_) {
-    seen[p] = 1;
+    hops[p] = 0;
     queue.push_back(p);
   }
   while (!queue.empty()) {
@@ -70,15 +70,26 @@ std::vector<int> Graph::UnreachableFromPinned() const {
     queue.pop_front();
     for (int k = out_ptr[i]; k < out_ptr[i + 1]; ++k) {
       const int j = out_idx[k];
-      if (!seen[j]) {
-        seen[j] = 1;
+      if (hops[j] < 0) {
+        hops[j] = hops[i] + 1;
         queue.push_back(j);
       }
     }
   }
+  return hops;
+}
+
+int Graph::max_hops() const {
+  int worst = 0;
+  for (int h : HopsFromPinned()) worst = std::max(worst, h);
+  return worst;
+}
+
+std::vector<int> Graph::UnreachableFromPinned() const {
+  const std::vector<int> hops = HopsFromPinned();
   std::vector<int> unreachable;
   for (int i = 0; i < n_; ++i) {
-    if (!seen[i]) unreachable.push_back(i);
+    if (hops[i] < 0) unreachable.push_back(i);
   }
   return unreachable;
 }

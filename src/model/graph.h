@@ -32,6 +32,11 @@ class Graph {
   int edge_count() const { return static_cast<int>(in_idx_.size()); }
   /// Robots not reachable from any pinned robot (consensus is then impossible), ascending.
   std::vector<int> UnreachableFromPinned() const;
+  /// Hop distance of every robot from the nearest pinned robot along directed edges (0 for a
+  /// pinned robot, -1 when unreachable): how many ticks a relayed message needs to reach it.
+  std::vector<int> HopsFromPinned() const;
+  /// d_max = the largest finite entry of HopsFromPinned() (0 for an empty or all-pinned team).
+  int max_hops() const;
 
   /// CSR arrays, for plugins: in_ptr has n+1 entries.
   const std::vector<int>& in_ptr() const { return in_ptr_; }

@@ -37,6 +37,13 @@ struct RunSummary {
   /// most times one wheel's error swung from one side of the tol band to the other (0 or 1 for a
   /// settling approach, more when it oscillates)
   int max_crossings = 0;
+  /// d_max: the most hops from a pinned robot to any robot (ALGORITHM.md section 8)
+  int max_hops = 0;
+  /// T* + d_max dt: no law whose information moves one hop per tick lands sooner in the worst case
+  double relay_bound_s = 0;
+  /// ticks after t_c (or in the last second when the run never settles) on which some wheel's
+  /// torque changes sign with |tau| >= tau_max / 2 on both sides: chatter
+  std::int64_t reversals = 0;
   std::int64_t ticks = 0;
   SteadyState steady;
   bool has_noise = false;

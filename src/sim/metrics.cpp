@@ -58,6 +58,11 @@ void Metrics::Finish(model::RunSummary* s) const {
   s->steady.from_t_s = static_cast<double>(from) * dt_;
   // the acceleration scale is the first tick's largest wheel-acceleration error
   const double accel_scale = n > 1 ? accel_errors_[1] : 0.0;
+  // reversals: torque sign flips strictly after the window starts (both ticks inside it)
+  s->reversals = 0;
+  for (std::size_t k = static_cast<std::size_t>(from) + 1; k < reversed_.size(); ++k) {
+    s->reversals += reversed_[k];
+  }
   double e_max = 0, e_sq = 0, a_max = 0, a_sq = 0;
   std::int64_t sat = 0, count = 0;
   for (std::int64_t k = std::max<std::int64_t>(from, 1); k < n; ++k, ++count) {

@@ -18,7 +18,11 @@ class Metrics {
   /// wheel-acceleration error |qdot_i - qdot_r| (rad/s^2; ignored at k = 0), the largest slip.
   void Record(double error, bool saturated, double accel_error, double slip_max, double slip_sq_mean);
 
-  /// Fills convergence_time, saturated_fraction, final_error, steady-state and slip fields.
+  /// Records whether some wheel's torque reversed (chatter) between the previous tick and this one;
+  /// call once per tick, alongside Record.
+  void RecordReversal(bool reversed) { reversed_.push_back(reversed ? 1 : 0); }
+
+  /// Fills convergence_time, saturated_fraction, final_error, steady-state, reversal and slip fields.
   void Finish(model::RunSummary* summary) const;
 
   double E0() const { return errors_.empty() ? 0.0 : errors_.front(); }
@@ -28,6 +32,7 @@ class Metrics {
   std::vector<double> errors_;
   std::vector<double> accel_errors_;
   std::vector<unsigned char> saturated_;
+  std::vector<unsigned char> reversed_;
   double slip_max_ = 0.0, slip_sq_sum_ = 0.0;
 };
 

@@ -44,6 +44,8 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
   setup.dt_s = world.spec.dt_s;
   setup.gain = g.gain;
   setup.alpha_max = g.alpha_max;
+  setup.speed_std_radps = world.spec.noise.speed_std_radps;
+  setup.torque_std_Nm = world.spec.noise.torque_std_Nm;
   const bool plugin = !world.spec.controller.plugin_path.empty();
   auto c = plugin ? control::LoadPluginController(
                         world.spec.controller.plugin_path,
@@ -103,6 +105,13 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
   std::vector<int> side(2 * n, 0), crossings(2 * n, 0);
   int max_crossings = 0;
   const std::int64_t progress_every = std::max<std::int64_t>(1, ticks / 100);
+  // messages: what robots broadcast at tick k is heard at tick k + 1 (ALGORITHM.md section 8)
+  const int msg = controller.message_size();
+  TOCSIM_CHECK(msg >= 0 && msg <= control::kMaxMessageSize);
+  constexpr double kNothing = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> inbox(static_cast<std::size_t>(world.graph.edge_count() * msg), kNothing);
+  std::vector<double> outbox(static_cast<std::size_t>(n * msg));
+  std::vector<Eigen::Vector2d> tau_prev(n, Eigen::Vector2d::Zero());
 
   for (std::int64_t k = 0; k <= ticks; ++k) {
     const double t = static_cast<double>(k) * dt;
@@ -119,10 +128,12 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
     }
 
     // control, then the loop's clamp to +-tau_max (eq. 14)
-    controller.Compute(control::TickInput{t, q_meas, q_r, qdot_r}, tau, alpha);
+    std::fill(outbox.begin(), outbox.end(), kNothing);
+    controller.Compute(control::TickInput{t, q_meas, q_r, qdot_r, inbox, outbox}, tau, alpha);
     if (std::optional<std::string> failure = controller.failure()) {
       return core::Internal("the controller '" + controller.name() + "' failed: " + *failure);
     }
+    if (msg > 0) control::DeliverMessages(world.graph, msg, outbox, inbox);
     bool saturated = false;
     double max_abs_tau = 0.0;
     for (int i = 0; i < n; ++i) {
@@ -137,6 +148,17 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
       saturated = saturated || a >= saturated_level;
     }
     if (k < ticks) summary.max_abs_torque_Nm = std::max(summary.max_abs_torque_Nm, max_abs_tau);
+    // chatter: some wheel's torque flips sign between two applied ticks, |tau| >= tau_max / 2 both
+    bool reversed = false;
+    for (int i = 0; i < n && k > 0 && k < ticks; ++i) {
+      for (int w = 0; w < 2; ++w) {
+        reversed = reversed || (tau[i][w] * tau_prev[i][w] < 0.0 &&
+                                std::min(std::abs(tau[i][w]), std::abs(tau_prev[i][w])) >=
+                                    0.5 * tau_max);
+      }
+    }
+    std::copy(tau.begin(), tau.end(), tau_prev.begin());
+    metrics.RecordReversal(reversed);
 
     // measure on the true speeds: E, the wheel-acceleration error over the last tick, slip
     double E = 0.0, accel_err = 0.0, slip_max = 0.0, slip_sq = 0.0;
@@ -219,6 +241,8 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
   metrics.Finish(&summary);
   summary.overshoot_rel = E0 > 0.0 ? overshoot / E0 : 0.0;
   summary.max_crossings = max_crossings;
+  summary.max_hops = world.graph.max_hops();
+  summary.relay_bound_s = summary.lower_bound_s + summary.max_hops * dt;
   summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return summary;

@@ -1,10 +1,10 @@
-add_executable(control_test laws_test.cpp)
+add_executable(control_test laws_test.cpp relay_test.cpp)
 target_link_libraries(control_test PRIVATE tocsim_control GTest::gtest_main)
 gtest_discover_tests(control_test)
 
 # plugins: loaded by the real `tocsim run`; a plain-C law from examples/ and a broken plugin built
 # once per failure mode
-foreach(mode WRONG_ABI MISSING_SYMBOL CREATE_FAILS COMPUTE_FAILS)
+foreach(mode WRONG_ABI MISSING_SYMBOL CREATE_FAILS COMPUTE_FAILS HUGE_MESSAGE)
   string(TOLOWER ${mode} lower)
   add_library(broken_plugin_${lower} MODULE ${PROJECT_SOURCE_DIR}/tests/data/control/broken_plugin.c)
   target_include_directories(broken_plugin_${lower} PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -12,6 +12,14 @@ foreach(mode WRONG_ABI MISSING_SYMBOL CREATE_FAILS COMPUTE_FAILS)
   list(APPEND plugin_defs ${mode}_PLUGIN="$<TARGET_FILE:broken_plugin_${lower}>")
   list(APPEND plugin_targets broken_plugin_${lower})
 endforeach()
+add_library(relay_plugin MODULE ${PROJECT_SOURCE_DIR}/tests/data/control/relay_plugin.c)
+target_include_directories(relay_plugin PRIVATE ${PROJECT_SOURCE_DIR}/src)
+find_library(MATH_LIBRARY m)
+if(MATH_LIBRARY)
+  target_link_libraries(relay_plugin PRIVATE ${MATH_LIBRARY})
+endif()
+list(APPEND plugin_defs RELAY_PLUGIN="$<TARGET_FILE:relay_plugin>")
+list(APPEND plugin_targets relay_plugin)
 add_executable(control_plugin_test plugin_test.cpp)
 target_link_libraries(control_plugin_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(control_plugin_test PRIVATE ${plugin_defs}

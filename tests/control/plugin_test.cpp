@@ -225,4 +225,38 @@ TEST(PluginController, NonZeroComputeStatusStopsTheRunAsInternalError) {
   EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
 }
 
+TEST(PluginController, MessagesTravelOneHopPerTickAlongADirectedPath) {
+  // five robots on the directed path 0 -> 1 -> 2 -> 3 -> 4; the plugin relays the tick number
+  const fs::path dir = TempDir("messages");
+  const fs::path world = dir / "world.yaml";
+  std::ofstream(world) << "name: relay-plugin\n"
+                       << "robot: " << TOCSIM_SOURCE_DIR << "/models/burger/burger.urdf\n"
+                       << "tau_max: 0.05\nduration: 0.02\ndt: 0.001\n"
+                       << "reference: {v: 0.2, omega: 0.5}\n"
+                       << "graph: {topology: custom, directed: true, pinned: [0], "
+                       << "edges: [[0, 1], [1, 2], [2, 3], [3, 4]]}\n"
+                       << Plugin(RELAY_PLUGIN) << "\nrobots:\n";
+  for (int i = 0; i < 5; ++i) std::ofstream(world, std::ios::app) << "  - {x: " << -i << ", y: 0, v: 0, omega: 0}\n";
+  const RunResult r = TocsimRun(world, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Trace t = ReadTrace(r.out / "trace.csv");
+  const int c_t = t.col("t"), c_robot = t.col("robot"), c_alpha = t.col("alpha");
+  int checked = 0;
+  for (const auto& row : t.rows) {
+    const long k = std::lround(row[c_t] / 0.001);
+    const long i = std::lround(row[c_robot]);
+    // robot i hears tick k - i at tick k: one tick per hop, nothing before the first arrives
+    EXPECT_EQ(row[c_alpha], k >= i ? static_cast<double>(k - i) : -1.0) << "robot " << i << " k " << k;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 5 * 21);
+}
+
+TEST(PluginController, MessageSizeOutOfRangeIsRejected) {
+  // the old example plugin has no tocsim_plugin_message_size and keeps running (tests above);
+  // the host refuses more than TOCSIM_PLUGIN_MAX_MESSAGE doubles
+  ExpectRejected("message_too_big", Plugin(HUGE_MESSAGE_PLUGIN),
+                 "tocsim_plugin_message_size returned 65");
+}
+
 }  // namespace

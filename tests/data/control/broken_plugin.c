@@ -2,7 +2,8 @@
  *   BROKEN_WRONG_ABI       reports ABI version TOCSIM_PLUGIN_ABI_VERSION + 1
  *   BROKEN_MISSING_SYMBOL  does not export tocsim_plugin_compute
  *   BROKEN_CREATE_FAILS    tocsim_plugin_create returns NULL
- *   BROKEN_COMPUTE_FAILS   zero torques, then status 7 from t = 0.01 s on */
+ *   BROKEN_COMPUTE_FAILS   zero torques, then status 7 from t = 0.01 s on
+ *   BROKEN_HUGE_MESSAGE    asks for messages of TOCSIM_PLUGIN_MAX_MESSAGE + 1 doubles */
 #include <stdlib.h>
 
 #include "control/tocsim_plugin.h"
@@ -42,6 +43,13 @@ TOCSIM_PLUGIN_EXPORT int tocsim_plugin_compute(void* handle, const tocsim_plugin
     alpha[i] = 1.0;
   }
   return tick->t >= 0.01 ? 7 : 0;
+}
+#endif
+
+#ifdef BROKEN_HUGE_MESSAGE
+TOCSIM_PLUGIN_EXPORT int tocsim_plugin_message_size(void* handle) {
+  (void)handle;
+  return TOCSIM_PLUGIN_MAX_MESSAGE + 1;
 }
 #endif
 

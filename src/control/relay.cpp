@@ -1,0 +1,133 @@
+// `relay`: a law at the physical limit (ALGORITHM.md section 8). Each robot relays the reference
+// one hop per tick through messages, estimates its own wheel speeds (a Kalman predictor driven by
+// the commanded torque when there is measurement noise) and drives them to the relayed reference
+// in minimum time: the busiest wheel at tau_max on a straight line in q, then one deadbeat tick
+// that lands exactly at a tick boundary.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "control/laws.h"
+#include "core/check.h"
+
+namespace tocsim::control {
+namespace {
+
+// a message: the relayed reference r_i (2 doubles), then the hop count h_i
+constexpr int kMessage = 3;
+
+/// One robot's memory.
+struct RelayRobot {
+  Eigen::Vector2d r = Eigen::Vector2d::Zero();  ///< relayed reference wheel speeds (rad/s)
+  int h = 0;                                    ///< hops from a pinned robot; H_CAP = invalid
+  Eigen::Vector2d q_hat = Eigen::Vector2d::Zero();  ///< own wheel-speed estimate (rad/s)
+  Eigen::Vector2d P = Eigen::Vector2d::Zero();      ///< its variance per wheel ((rad/s)^2)
+  bool sensed = false;                              ///< false until the first measurement
+};
+
+class Relay final : public Controller {
+ public:
+  explicit Relay(const ControlSetup& setup)
+      : setup_(setup),
+        C_(setup.params.C()),
+        Cinv_(setup.params.Cinv()),
+        h_cap_(setup.graph->size()),
+        robots_(static_cast<std::size_t>(setup.graph->size())) {
+    for (RelayRobot& r : robots_) r.h = h_cap_;
+    // process noise per wheel: one tick of the torque disturbance (at least 1e-3 tau_max, the
+    // model's own uncertainty) through C^-1
+    const double w = setup.dt_s * std::max(setup.torque_std_Nm, 1e-3 * setup.tau_max_Nm);
+    for (int c = 0; c < 2; ++c) Q_[c] = w * w * Cinv_.row(c).squaredNorm();
+    R_ = setup.speed_std_radps * setup.speed_std_radps;
+  }
+
+  std::string name() const override { return "relay"; }
+  int message_size() const override { return kMessage; }
+
+  void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
+               std::span<double> alpha) override {
+    TOCSIM_DCHECK(in.outbox.size() == robots_.size() * kMessage);
+    for (int i = 0; i < static_cast<int>(robots_.size()); ++i) {
+      RelayRobot& rb = robots_[static_cast<std::size_t>(i)];
+      UpdateRelay(i, in, &rb);
+      in.outbox[3 * i] = rb.r[0];
+      in.outbox[3 * i + 1] = rb.r[1];
+      in.outbox[3 * i + 2] = rb.h;
+      Estimate(in.q[static_cast<std::size_t>(i)], &rb);
+      // drive: nothing before the reference has arrived
+      double a = 1.0;
+      tau[i] = rb.h == h_cap_ ? Eigen::Vector2d::Zero() : Drive(rb, &a);
+      tau[i] = tau[i].cwiseMax(-setup_.tau_max_Nm).cwiseMin(setup_.tau_max_Nm);
+      alpha[i] = a;
+      // predict the next tick's speed from the torque just chosen (ZOH, ALGORITHM.md section 3)
+      rb.q_hat += setup_.dt_s * Cinv_ * tau[i];
+    }
+  }
+
+ private:
+  // step 1: pinned robots read q_r; the others copy the in-neighbour with the fewest hops
+  void UpdateRelay(int i, const TickInput& in, RelayRobot* rb) const {
+    if (setup_.graph->pinned(i)) {
+      rb->r = in.q_r;
+      rb->h = 0;
+      return;
+    }
+    const int first = setup_.graph->in_ptr()[static_cast<std::size_t>(i)];
+    const auto neighbours = setup_.graph->in_neighbors(i);
+    double best_h = h_cap_;
+    int best = -1;
+    for (std::size_t s = 0; s < neighbours.size(); ++s) {
+      const double h = in.inbox[(first + s) * kMessage + 2];  // NaN: nothing heard yet
+      if (h < best_h) {  // strict: the lowest index wins a tie (in-neighbours ascend)
+        best_h = h;
+        best = static_cast<int>(first + s);
+      }
+    }
+    if (best >= 0 && best_h + 1 < h_cap_) {
+      rb->r = Eigen::Vector2d(in.inbox[best * kMessage], in.inbox[best * kMessage + 1]);
+      rb->h = static_cast<int>(best_h) + 1;
+    } else {
+      rb->h = h_cap_;
+    }
+  }
+
+  // step 2: q_hat = y without noise; with it, a per-wheel Kalman update against y
+  void Estimate(const Eigen::Vector2d& y, RelayRobot* rb) const {
+    if (R_ == 0.0 || !rb->sensed) {
+      rb->q_hat = y;
+      rb->P = Eigen::Vector2d::Constant(R_);
+      rb->sensed = true;
+      return;
+    }
+    for (int c = 0; c < 2; ++c) {
+      const double Pm = rb->P[c] + Q_[c];
+      const double L = Pm / (Pm + R_);
+      rb->q_hat[c] += L * (y[c] - rb->q_hat[c]);
+      rb->P[c] = (1.0 - L) * Pm;
+    }
+  }
+
+  // step 3: the busiest wheel at tau_max on a straight line toward r; the last tick deadbeat
+  Eigen::Vector2d Drive(const RelayRobot& rb, double* share) const {
+    const Eigen::Vector2d e = C_ * (rb.r - rb.q_hat);
+    const double x = e.cwiseAbs().maxCoeff() / (setup_.tau_max_Nm * setup_.dt_s);
+    if (x == 0.0) return Eigen::Vector2d::Zero();
+    *share = 1.0 / std::max(x, 1.0);
+    return e / (std::max(x, 1.0) * setup_.dt_s);
+  }
+
+  ControlSetup setup_;
+  Eigen::Matrix2d C_, Cinv_;
+  int h_cap_;
+  Eigen::Vector2d Q_ = Eigen::Vector2d::Zero();
+  double R_ = 0.0;
+  std::vector<RelayRobot> robots_;
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> MakeRelay(const ControlSetup& setup) {
+  return std::make_unique<Relay>(setup);
+}
+
+}  // namespace tocsim::control

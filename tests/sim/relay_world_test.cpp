@@ -1,0 +1,246 @@
+// The `relay` law through the tick loop (ALGORITHM.md section 8): it lands within one tick of the
+// relay bound T* + d_max dt on the paper's worlds and on random worlds, never exceeds tau_max, is
+// still after landing, never lets E grow; with noise its filter keeps it from chattering; after a
+// reference step it re-converges at the bound from the state at the switch.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <random>
+
+#include "io/world_reader.h"
+#include "sim/simulation.h"
+#include "sim_fixtures.h"
+
+namespace tocsim::sim {
+namespace {
+
+// E counts as zero below this share of E0: the deadbeat tick lands up to rounding of q and C^-1
+constexpr double kLanded = 1e-12;
+// tau after landing is e / dt with e rounding-sized
+constexpr double kStill = 1e-12;
+// the clamp's output may exceed tau_max by round-off only
+constexpr double kTorqueSlack = 1e-12;
+
+/// Records E and every torque, on every tick.
+struct TorqueRecorder : model::TickObserver {
+  std::vector<double> error;
+  std::vector<std::vector<Eigen::Vector2d>> tau, q;
+  void OnTick(const model::TickView& v) override {
+    error.push_back(v.error);
+    tau.emplace_back(v.tau.begin(), v.tau.end());
+    std::vector<Eigen::Vector2d> qs;
+    for (const auto& r : v.robots) qs.push_back(r.q);
+    q.push_back(std::move(qs));
+  }
+  double max_tau(std::size_t k) const {
+    double m = 0.0;
+    for (const auto& t : tau[k]) m = std::max(m, t.cwiseAbs().maxCoeff());
+    return m;
+  }
+};
+
+model::RunSummary RunRelay(const model::World& w, model::TickObserver* obs,
+                      std::unique_ptr<control::Controller> law = nullptr) {
+  auto engine = MakeEngine(w, "ideal");
+  if (!law) {
+    auto made = MakeController(w);
+    EXPECT_TRUE(made.ok());
+    if (!made) return {};
+    law = std::move(*made);
+  }
+  EXPECT_TRUE(engine.ok());
+  SimOptions opt;
+  if (obs) opt.observers.push_back(obs);
+  auto s = Simulate(w, **engine, *law, opt);
+  EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().ToString());
+  return s.ok() ? *s : model::RunSummary{};
+}
+
+// the first tick from which E stays at zero (up to rounding) to the end of the run
+std::size_t LandingTick(const std::vector<double>& error) {
+  std::size_t k = error.size();
+  while (k > 0 && error[k - 1] <= kLanded * error.front()) --k;
+  return k;
+}
+
+// the invariants of section 8 on a noiseless ideal run; `what` names the world in failures
+void ExpectLandsWithinTheRelayBound(const model::World& w, const std::string& what) {
+  TorqueRecorder rec;
+  const model::RunSummary s = RunRelay(w, &rec);
+  const double dt = w.spec.dt_s, tau_max = w.spec.tau_max_Nm;
+  EXPECT_EQ(s.max_hops, w.graph.max_hops());
+  EXPECT_DOUBLE_EQ(s.relay_bound_s, s.lower_bound_s + s.max_hops * dt);
+  const std::size_t land = LandingTick(rec.error);
+  ASSERT_LT(land, rec.error.size()) << what << ": never lands";
+  const double t_land = static_cast<double>(land) * dt;
+  EXPECT_LE(t_land, s.relay_bound_s + dt + 1e-12) << what;
+  EXPECT_GE(t_land, s.lower_bound_s - 1e-12) << what;
+  EXPECT_LE(s.max_abs_torque_Nm, tau_max + kTorqueSlack) << what;
+  for (std::size_t k = 0; k < rec.error.size(); ++k) {
+    if (k >= land) {
+      EXPECT_LE(rec.max_tau(k), kStill * tau_max) << what << " tick " << k;
+    }
+    if (k > 0) {
+      EXPECT_LE(rec.error[k], rec.error[k - 1] + 1e-12 * rec.error.front()) << what << " tick " << k;
+    }
+  }
+  EXPECT_EQ(s.reversals, 0) << what;
+}
+
+TEST(RelayWorld, LandsWithinOneTickOfTheRelayBoundOnEveryPaperWorld) {
+  int worlds = 0;
+  for (const auto& f : std::filesystem::directory_iterator(testing::SourceDir() / "worlds/paper")) {
+    auto w = io::LoadWorld(f.path().string());
+    ASSERT_TRUE(w.ok()) << f.path();
+    w->spec.controller.law = "relay";
+    w->spec.noise.speed_std_radps = w->spec.noise.torque_std_Nm = 0.0;
+    w->spec.duration_s = 0.5;
+    ExpectLandsWithinTheRelayBound(*w, f.path().filename().string());
+    // the busiest motor is at tau_max exactly before the deadbeat tick
+    const model::RunSummary s = RunRelay(*w, nullptr);
+    EXPECT_DOUBLE_EQ(s.max_abs_torque_Nm, w->spec.tau_max_Nm);
+    ASSERT_TRUE(s.optimality_ratio.has_value());
+    EXPECT_LE(*s.optimality_ratio, 1.0) << f.path();
+    ++worlds;
+  }
+  EXPECT_GE(worlds, 9);
+}
+
+// a random world: random directed or undirected graph over a spanning forest from a random pinned
+// set, random initial speeds, tau_max and dt
+model::World RandomRelayWorld(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n = 1 + static_cast<int>(u(rng) * 8);
+  const bool directed = u(rng) < 0.5;
+  std::vector<int> pinned = {static_cast<int>(u(rng) * n)};
+  for (int i = 0; i < n; ++i)
+    if (i != pinned[0] && u(rng) < 0.2) pinned.push_back(i);
+  // a random tree grown from the pinned robots, then extra edges
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), rng);
+  std::vector<model::Edge> edges;
+  std::vector<int> reached(pinned);
+  for (int j : order) {
+    if (std::find(reached.begin(), reached.end(), j) != reached.end()) continue;
+    edges.emplace_back(reached[static_cast<std::size_t>(u(rng) * reached.size())], j);
+    reached.push_back(j);
+  }
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (i != j && u(rng) < 0.15) edges.emplace_back(i, j);
+  if (!directed) {
+    const std::size_t m = edges.size();
+    for (std::size_t e = 0; e < m; ++e) edges.emplace_back(edges[e].second, edges[e].first);
+  }
+  std::vector<std::pair<double, double>> vw;
+  for (int i = 0; i < n; ++i) vw.emplace_back(-0.3 + 0.9 * u(rng), -2.0 + 4.0 * u(rng));
+  const double tau_max = 0.02 + 0.3 * u(rng);
+  const double dt = std::array<double, 4>{0.0005, 0.001, 0.002, 0.005}[static_cast<int>(u(rng) * 4)];
+  model::World w = MakeWorld(edges, pinned, vw, "relay", tau_max, dt, 1.0);
+  w.spec.reference = {{0.0, -0.2 + 0.6 * u(rng), -1.0 + 2.0 * u(rng)}};
+  // long enough to land and then sit still for a while
+  const double bound = LowerBound(w, w.params.C()) + (w.graph.max_hops() + 1) * dt;
+  w.spec.duration_s = std::ceil((bound + 30 * dt) / dt) * dt;
+  return w;
+}
+
+TEST(RelayWorld, LandsWithinOneTickOfTheRelayBoundOn300RandomWorlds) {
+  std::mt19937_64 rng(2026);
+  for (int trial = 0; trial < 300; ++trial) {
+    const model::World w = RandomRelayWorld(rng);
+    ExpectLandsWithinTheRelayBound(w, "trial " + std::to_string(trial) + " (" +
+                                          std::to_string(w.n_robots()) + " robots)");
+    if (HasFailure()) break;  // one world's report is enough
+  }
+}
+
+model::World PaperWorld(const std::string& name) {
+  auto w = io::LoadWorld((testing::SourceDir() / "worlds/paper" / name).string());
+  EXPECT_TRUE(w.ok()) << name;
+  w->spec.controller.law = "relay";
+  return *w;
+}
+
+TEST(RelayWorld, WithNoiseItConvergesByTStarAndNeverChattersOver20Seeds) {
+  model::World w = PaperWorld("fig9_noise.yaml");
+  w.spec.duration_s = 1.0;
+  const double tau_max = w.spec.tau_max_Nm, band = w.spec.tol;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    w.spec.noise.seed = seed;
+    TorqueRecorder rec;
+    const model::RunSummary s = RunRelay(w, &rec);
+    ASSERT_TRUE(s.optimality_ratio.has_value()) << "seed " << seed;
+    EXPECT_LE(*s.optimality_ratio, 1.0) << "seed " << seed;
+    EXPECT_EQ(s.reversals, 0) << "seed " << seed;
+    // after the relay bound (every robot has landed once) E stays under a fifth of the band and
+    // the torque is a small correction: rms under 3 % of tau_max
+    const std::size_t kc = static_cast<std::size_t>(std::llround(*s.convergence_time_s / w.spec.dt_s));
+    const std::size_t kl = static_cast<std::size_t>(std::ceil(s.relay_bound_s / w.spec.dt_s)) + 1;
+    double e_max = 0.0, tau_sq = 0.0;
+    std::size_t count = 0;
+    for (std::size_t k = kc; k + 1 < rec.error.size(); ++k) {
+      if (k < kl) continue;
+      e_max = std::max(e_max, rec.error[k]);
+      for (const auto& t : rec.tau[k]) tau_sq += t.squaredNorm(), count += 2;
+    }
+    EXPECT_LT(e_max, 0.2 * band * s.E0) << "seed " << seed;
+    std::printf("seed %d: t_c/T* %.4f  steady E/band %.3f  tau rms/tau_max %.4f\n",
+                static_cast<int>(seed), *s.optimality_ratio, e_max / (band * s.E0),
+                std::sqrt(tau_sq / static_cast<double>(count)) / tau_max);
+    EXPECT_LT(std::sqrt(tau_sq / static_cast<double>(count)), 0.03 * tau_max) << "seed " << seed;
+  }
+}
+
+TEST(RelayWorld, TheKalmanFilterIsWhatKeepsItFromChattering) {
+  // the same noisy world, the same law told there is no noise: q_hat = y, and the deadbeat tick
+  // answers every noise sample with a torque of up to C 2 sigma / dt, far above tau_max / 2
+  model::World w = PaperWorld("fig9_noise.yaml");  // 3 s, 6 robots
+  model::World told_quiet = w;
+  told_quiet.spec.noise.speed_std_radps = told_quiet.spec.noise.torque_std_Nm = 0.0;
+  auto law = MakeController(told_quiet);
+  ASSERT_TRUE(law.ok());
+  const model::RunSummary unfiltered = RunRelay(w, nullptr, std::move(*law));
+  const model::RunSummary filtered = RunRelay(w, nullptr);
+  EXPECT_EQ(filtered.reversals, 0);
+  std::printf("reversals: %lld unfiltered, %lld filtered\n",
+              static_cast<long long>(unfiltered.reversals), static_cast<long long>(filtered.reversals));
+  EXPECT_GT(unfiltered.reversals, 1000);
+}
+
+TEST(RelayWorld, AfterAReferenceStepItReconvergesWithin102PercentOfTheNewBound) {
+  model::World w = PaperWorld("fig6_8_six_robots.yaml");
+  w.spec.noise.speed_std_radps = w.spec.noise.torque_std_Nm = 0.0;
+  const double t_step = 0.5;
+  w.spec.duration_s = 1.2;
+  w.spec.reference = {{0.0, 0.2, 0.5}, {t_step, -0.1, -0.8}};
+  TorqueRecorder rec;
+  RunRelay(w, &rec);
+  const double dt = w.spec.dt_s;
+  const std::size_t ks = static_cast<std::size_t>(std::llround(t_step / dt));
+  // T*' from the state at the switch, against the new reference
+  const Eigen::Matrix2d C = w.params.C();
+  const Eigen::Vector2d q_r = w.ReferenceWheelSpeeds(t_step);
+  double worst = 0.0;
+  for (const Eigen::Vector2d& q : rec.q[ks]) worst = std::max(worst, (C * (q_r - q)).cwiseAbs().maxCoeff());
+  const double t_star = worst / w.spec.tau_max_Nm;
+  // re-convergence: from the switch, the first tick after which E <= tol E(t_step) for good
+  const double band = w.spec.tol * rec.error[ks];
+  std::size_t k = rec.error.size();
+  while (k > ks && rec.error[k - 1] <= band) --k;
+  ASSERT_LT(k, rec.error.size());
+  const double t_again = static_cast<double>(k - ks) * dt;
+  EXPECT_GT(t_star, 0.1);  // a real step, not a nudge
+  std::printf("reference step: T*' %.4f s, re-converged in %.4f s = %.4f T*'\n", t_star, t_again,
+              t_again / t_star);
+  EXPECT_LE(t_again, 1.02 * t_star) << "T*' " << t_star;
+  EXPECT_GE(t_again, 0.95 * t_star);
+}
+
+}  // namespace
+}  // namespace tocsim::sim
