@@ -49,7 +49,7 @@ TEST(TimeOpt, BusiestMotorOfTheTeamSitsAtTauMax) {
   const std::vector<Eigen::Vector2d> q = {{0.0, 0.0}, {3.0, -1.0}, {0.5, 8.0}};
   std::vector<Eigen::Vector2d> tau(3);
   std::vector<double> alpha(3);
-  (*c)->Compute(TickInput{0.0, q, {2.0, 2.0}, {0.0, 0.0}}, tau, alpha);
+  (*c)->Compute(TickInput{0.0, q, {2.0, 2.0}, {0.0, 0.0}, {}, {}}, tau, alpha);
   // tau = alpha tau0 with alpha = tau_max / max_j ||tau0_j||_inf, the same for every robot
   std::vector<Eigen::Vector2d> tau0(3);
   NominalTorques(g, s.params.C(), s.gain, q, {2.0, 2.0}, {0.0, 0.0}, tau0);
@@ -69,7 +69,7 @@ TEST(TimeOptLocal, EachRobotsBusiestMotorSitsAtTauMax) {
   const std::vector<Eigen::Vector2d> q = {{0.0, 0.0}, {3.0, -1.0}, {3.5, -1.2}};
   std::vector<Eigen::Vector2d> tau(3);
   std::vector<double> alpha(3);
-  (*c)->Compute(TickInput{0.0, q, {2.0, 2.0}, {0.0, 0.0}}, tau, alpha);
+  (*c)->Compute(TickInput{0.0, q, {2.0, 2.0}, {0.0, 0.0}, {}, {}}, tau, alpha);
   // per robot: tau_i = alpha_i tau0_i with alpha_i = tau_max / ||tau0_i||_inf
   std::vector<Eigen::Vector2d> tau0(3);
   NominalTorques(g, s.params.C(), s.gain, q, {2.0, 2.0}, {0.0, 0.0}, tau0);
@@ -90,7 +90,7 @@ TEST(TimeOpt, CapTakesOverNearConsensusAndZeroErrorGivesZeroTorque) {
   const std::vector<Eigen::Vector2d> q = {{2.0, 2.0}, {2.0, 2.0}};
   std::vector<Eigen::Vector2d> tau(2);
   std::vector<double> alpha(2);
-  (*c)->Compute(TickInput{0.0, q, {2.0, 2.0}, {0.0, 0.0}}, tau, alpha);
+  (*c)->Compute(TickInput{0.0, q, {2.0, 2.0}, {0.0, 0.0}, {}, {}}, tau, alpha);
   EXPECT_EQ(tau[0], Eigen::Vector2d::Zero());
   EXPECT_EQ(tau[1], Eigen::Vector2d::Zero());
   EXPECT_TRUE(std::isinf(alpha[0]));
@@ -99,7 +99,7 @@ TEST(TimeOpt, CapTakesOverNearConsensusAndZeroErrorGivesZeroTorque) {
   const ControlSetup capped = MakeSetup(g, 0.5, 10.0);
   auto c2 = MakeBuiltinController("timeopt", capped);
   const std::vector<Eigen::Vector2d> q2 = {{2.0, 2.001}, {2.0, 2.0}};
-  (*c2)->Compute(TickInput{0.0, q2, {2.0, 2.0}, {0.0, 0.0}}, tau, alpha);
+  (*c2)->Compute(TickInput{0.0, q2, {2.0, 2.0}, {0.0, 0.0}, {}, {}}, tau, alpha);
   EXPECT_EQ(alpha[0], 10.0);
   EXPECT_LT(tau[0].cwiseAbs().maxCoeff(), 0.5);
 }
