@@ -25,6 +25,7 @@ struct ControlSetup {
   double alpha_max = 1.0;  ///< resolved cap on alpha; +inf for the raw law
   double speed_std_radps = 0.0;  ///< the world's measurement noise on wheel speeds (1 sigma)
   double torque_std_Nm = 0.0;    ///< the world's torque disturbance (1 sigma)
+  bool slip_backoff = true;      ///< relay: learn a traction limit (ALGORITHM.md 8, step 4)
 };
 
 /// The most doubles a law may put in one robot's message.

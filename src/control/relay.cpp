@@ -16,6 +16,16 @@ namespace {
 // a message: the relayed reference r_i (2 doubles), then the hop count h_i
 constexpr int kMessage = 3;
 
+// slip back-off (step 4): a wheel "did not respond as C predicts" when its measured speed change
+// misses dt C^-1 tau by more than kSlipRel of the prediction plus kSlipAbs of a full tick at
+// tau_max plus 6 sigma of the noise; its torque limit then drops to kBackOff of the torque that
+// slipped (never below kFloor tau_max), and rises by kRise tau_max per tick while it responds
+constexpr double kSlipRel = 0.5;
+constexpr double kSlipAbs = 0.05;
+constexpr double kBackOff = 0.8;
+constexpr double kFloor = 0.02;
+constexpr double kRise = 0.005;
+
 /// One robot's memory.
 struct RelayRobot {
   Eigen::Vector2d r = Eigen::Vector2d::Zero();  ///< relayed reference wheel speeds (rad/s)
@@ -23,6 +33,9 @@ struct RelayRobot {
   Eigen::Vector2d q_hat = Eigen::Vector2d::Zero();  ///< own wheel-speed estimate (rad/s)
   Eigen::Vector2d P = Eigen::Vector2d::Zero();      ///< its variance per wheel ((rad/s)^2)
   bool sensed = false;                              ///< false until the first measurement
+  Eigen::Vector2d y_prev = Eigen::Vector2d::Zero();    ///< last tick's measured speeds (rad/s)
+  Eigen::Vector2d tau_prev = Eigen::Vector2d::Zero();  ///< last tick's torque (N m)
+  Eigen::Vector2d limit = Eigen::Vector2d::Zero();     ///< learned traction limit (N m)
 };
 
 class Relay final : public Controller {
@@ -33,12 +46,22 @@ class Relay final : public Controller {
         Cinv_(setup.params.Cinv()),
         h_cap_(setup.graph->size()),
         robots_(static_cast<std::size_t>(setup.graph->size())) {
-    for (RelayRobot& r : robots_) r.h = h_cap_;
+    for (RelayRobot& r : robots_) {
+      r.h = h_cap_;
+      r.limit = Eigen::Vector2d::Constant(setup.tau_max_Nm);
+    }
     // process noise per wheel: one tick of the torque disturbance (at least 1e-3 tau_max, the
     // model's own uncertainty) through C^-1
     const double w = setup.dt_s * std::max(setup.torque_std_Nm, 1e-3 * setup.tau_max_Nm);
     for (int c = 0; c < 2; ++c) Q_[c] = w * w * Cinv_.row(c).squaredNorm();
     R_ = setup.speed_std_radps * setup.speed_std_radps;
+    // what a wheel's speed change may miss the prediction by without counting as slip
+    for (int c = 0; c < 2; ++c) {
+      const double gain = Cinv_.row(c).cwiseAbs().sum();
+      slip_margin_[c] = kSlipAbs * setup.dt_s * setup.tau_max_Nm * gain +
+                        6.0 * std::sqrt(2.0) * setup.speed_std_radps +
+                        6.0 * setup.dt_s * setup.torque_std_Nm * gain;
+    }
   }
 
   std::string name() const override { return "relay"; }
@@ -53,7 +76,9 @@ class Relay final : public Controller {
       in.outbox[3 * i] = rb.r[0];
       in.outbox[3 * i + 1] = rb.r[1];
       in.outbox[3 * i + 2] = rb.h;
-      Estimate(in.q[static_cast<std::size_t>(i)], &rb);
+      const Eigen::Vector2d& y = in.q[static_cast<std::size_t>(i)];
+      LearnTraction(y, &rb);
+      Estimate(y, &rb);
       // drive: nothing before the reference has arrived
       double a = 1.0;
       tau[i] = rb.h == h_cap_ ? Eigen::Vector2d::Zero() : Drive(rb, &a);
@@ -61,6 +86,8 @@ class Relay final : public Controller {
       alpha[i] = a;
       // predict the next tick's speed from the torque just chosen (ZOH, ALGORITHM.md section 3)
       rb.q_hat += setup_.dt_s * Cinv_ * tau[i];
+      rb.y_prev = y;
+      rb.tau_prev = tau[i];
     }
   }
 
@@ -107,10 +134,29 @@ class Relay final : public Controller {
     }
   }
 
-  // step 3: the busiest wheel at tau_max on a straight line toward r; the last tick deadbeat
+  // step 4: compare the last tick's measured speed change with what C predicts for the torque
+  // applied; a wheel that missed it slips (its effective inertia is not C's): back its limit off
+  // below the torque that slipped, so it grips again; while it responds, let the limit rise
+  void LearnTraction(const Eigen::Vector2d& y, RelayRobot* rb) const {
+    if (!rb->sensed || !setup_.slip_backoff) return;
+    const Eigen::Vector2d predicted = setup_.dt_s * Cinv_ * rb->tau_prev;
+    const Eigen::Vector2d measured = y - rb->y_prev;
+    for (int c = 0; c < 2; ++c) {
+      const double miss = std::abs(measured[c] - predicted[c]);
+      if (miss > kSlipRel * std::abs(predicted[c]) + slip_margin_[c]) {
+        rb->limit[c] = std::max(kFloor * setup_.tau_max_Nm,
+                                std::min(rb->limit[c], kBackOff * std::abs(rb->tau_prev[c])));
+      } else {
+        rb->limit[c] = std::min(setup_.tau_max_Nm, rb->limit[c] + kRise * setup_.tau_max_Nm);
+      }
+    }
+  }
+
+  // step 3: the busiest wheel (against its limit) at the limit on a straight line toward r; the
+  // last tick deadbeat
   Eigen::Vector2d Drive(const RelayRobot& rb, double* share) const {
     const Eigen::Vector2d e = C_ * (rb.r - rb.q_hat);
-    const double x = e.cwiseAbs().maxCoeff() / (setup_.tau_max_Nm * setup_.dt_s);
+    const double x = e.cwiseAbs().cwiseQuotient(rb.limit).maxCoeff() / setup_.dt_s;
     if (x == 0.0) return Eigen::Vector2d::Zero();
     *share = 1.0 / std::max(x, 1.0);
     return e / (std::max(x, 1.0) * setup_.dt_s);
@@ -121,6 +167,7 @@ class Relay final : public Controller {
   int h_cap_;
   Eigen::Vector2d Q_ = Eigen::Vector2d::Zero();
   double R_ = 0.0;
+  Eigen::Vector2d slip_margin_ = Eigen::Vector2d::Zero();  ///< rad/s per tick
   std::vector<RelayRobot> robots_;
 };
 

@@ -198,18 +198,27 @@ TEST(RelayWorld, WithNoiseItConvergesByTStarAndNeverChattersOver20Seeds) {
 }
 
 TEST(RelayWorld, TheKalmanFilterIsWhatKeepsItFromChattering) {
-  // the same noisy world, the same law told there is no noise: q_hat = y, and the deadbeat tick
-  // answers every noise sample with a torque of up to C 2 sigma / dt, far above tau_max / 2
-  model::World w = PaperWorld("fig9_noise.yaml");  // 3 s, 6 robots
-  model::World told_quiet = w;
-  told_quiet.spec.noise.speed_std_radps = told_quiet.spec.noise.torque_std_Nm = 0.0;
-  auto law = MakeController(told_quiet);
-  ASSERT_TRUE(law.ok());
-  const model::RunSummary unfiltered = RunRelay(w, nullptr, std::move(*law));
-  const model::RunSummary filtered = RunRelay(w, nullptr);
-  EXPECT_EQ(filtered.reversals, 0);
+  // the same noisy world, the same law told there is no noise (q_hat = y) and without the slip
+  // back-off (which would read the noise as slip): the deadbeat tick answers every noise sample
+  // with a torque of up to C 2 sigma / dt, far above tau_max / 2
+  const model::World w = PaperWorld("fig9_noise.yaml");  // 3 s, 6 robots
+  control::ControlSetup setup;
+  setup.graph = &w.graph;
+  setup.params = w.params;
+  setup.tau_max_Nm = w.spec.tau_max_Nm;
+  setup.dt_s = w.spec.dt_s;
+  setup.speed_std_radps = w.spec.noise.speed_std_radps;
+  setup.torque_std_Nm = w.spec.noise.torque_std_Nm;
+  setup.slip_backoff = false;
+  auto filtered_law = control::MakeBuiltinController("relay", setup);
+  setup.speed_std_radps = setup.torque_std_Nm = 0.0;
+  auto unfiltered_law = control::MakeBuiltinController("relay", setup);
+  ASSERT_TRUE(filtered_law.ok() && unfiltered_law.ok());
+  const model::RunSummary unfiltered = RunRelay(w, nullptr, std::move(*unfiltered_law));
+  const model::RunSummary filtered = RunRelay(w, nullptr, std::move(*filtered_law));
   std::printf("reversals: %lld unfiltered, %lld filtered\n",
               static_cast<long long>(unfiltered.reversals), static_cast<long long>(filtered.reversals));
+  EXPECT_EQ(filtered.reversals, 0);
   EXPECT_GT(unfiltered.reversals, 1000);
 }
 
@@ -240,6 +249,47 @@ TEST(RelayWorld, AfterAReferenceStepItReconvergesWithin102PercentOfTheNewBound) 
               t_again / t_star);
   EXPECT_LE(t_again, 1.02 * t_star) << "T*' " << t_star;
   EXPECT_GE(t_again, 0.95 * t_star);
+}
+
+TEST(RelayWorld, SlippingPioneerOnBulletConvergesWithoutChatterWhereThePaperLawChatters) {
+  auto w = io::LoadWorld((testing::SourceDir() / "worlds/pioneer_slip.yaml").string());
+  ASSERT_TRUE(w.ok());
+  w->spec.duration_s = 0.6;
+  auto run = [&](const std::string& law) {
+    w->spec.controller.law = law;
+    auto engine = MakeEngine(*w, "bullet");
+    auto controller = MakeController(*w);
+    EXPECT_TRUE(engine.ok() && controller.ok());
+    auto s = Simulate(*w, **engine, **controller, SimOptions{});
+    EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().ToString());
+    return s.ok() ? *s : model::RunSummary{};
+  };
+  const model::RunSummary relay = run("relay");
+  const model::RunSummary paper = run("timeopt");
+  std::printf("pioneer slip, Bullet: relay t_c %s s (T* %.4f s), reversals %lld, slip max %.3f m/s;"
+              " timeopt t_c %s, reversals %lld, final E %.3f of E0\n",
+              relay.convergence_time_s ? std::to_string(*relay.convergence_time_s).c_str() : "none",
+              relay.lower_bound_s, static_cast<long long>(relay.reversals), relay.slip_max_mps,
+              paper.convergence_time_s ? std::to_string(*paper.convergence_time_s).c_str() : "none",
+              static_cast<long long>(paper.reversals), paper.final_error / paper.E0);
+  RecordProperty("timeopt_reversals", std::to_string(paper.reversals));
+  // the wheels do slip (the case is real), relay settles and stays quiet
+  EXPECT_GT(relay.slip_max_mps, 0.1);
+  ASSERT_TRUE(relay.convergence_time_s.has_value());
+  EXPECT_EQ(relay.reversals, 0);
+  EXPECT_LT(relay.final_error, 1e-3 * relay.E0);
+  // the paper's law on the same world: chatter at +-tau_max on most ticks, no convergence
+  EXPECT_FALSE(paper.convergence_time_s.has_value());
+  EXPECT_GT(paper.reversals, 100);
+}
+
+TEST(RelayWorld, SlipBackOffNeverTriggersOnTheIdealModel) {
+  // the ideal model responds exactly as C predicts: relay must stay at the full tau_max there,
+  // also with noise (the slip margin sits 6 sigma above it)
+  model::World w = PaperWorld("fig9_noise.yaml");
+  const model::RunSummary s = RunRelay(w, nullptr);
+  EXPECT_DOUBLE_EQ(s.max_abs_torque_Nm, w.spec.tau_max_Nm);
+  EXPECT_EQ(s.saturated_fraction.value_or(0.0), 1.0);
 }
 
 }  // namespace
