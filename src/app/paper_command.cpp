@@ -38,7 +38,8 @@ constexpr LawCase kLaws[] = {{"consensus", "consensus", false, "auto"},
                              {"saturated-linear", "consensus", true, "auto"},
                              {"timeopt", "timeopt", false, "auto"},
                              {"timeopt-raw", "timeopt", false, "inf"},
-                             {"timeopt-local", "timeopt-local", false, "auto"}};
+                             {"timeopt-local", "timeopt-local", false, "auto"},
+                             {"relay", "relay", false, "auto"}};
 
 struct Row {
   std::string world, file, label;
@@ -240,6 +241,114 @@ std::string Claims(const std::vector<Row>& rows) {
 }
 
 // the rigid-body paragraph: does the paper's law hold up on Bullet?
+// one run of `law` on `world_file` with the given overrides, into runs/paper/relay/<tag>
+core::Result<model::RunSummary> RunExtra(const fs::path& world_file, RunOverrides o,
+                                         const std::string& tag, const PaperArgs& args) {
+  auto world = LoadWorldWithOverrides(world_file.string(), o);
+  if (!world) return world.error();
+  RunRequest req;
+  req.out_dir = fs::path(args.runs) / "relay" / tag;
+  req.quiet = args.quiet;
+  if (!args.quiet) std::fprintf(stderr, "[paper] %s: %s\n", world_file.filename().c_str(), tag.c_str());
+  return RunWorld(*world, req);
+}
+
+/// What `relay` adds (ALGORITHM.md section 8): the paper worlds against the paper's law, T* and
+/// the relay bound; noise over seeds; Bullet, also where the wheels slip.
+struct RelayStudy {
+  struct Seeds {
+    std::string law;
+    int runs = 0, converged = 0;
+    double worst_ratio = 0.0, mean_ratio = 0.0;
+    std::int64_t reversals = 0;
+  };
+  std::vector<Seeds> noise;
+  std::vector<std::pair<std::string, model::RunSummary>> bullet;  // "world / law", summary
+};
+
+core::Result<RelayStudy> RunRelayStudy(const std::vector<fs::path>& files, const PaperArgs& args) {
+  RelayStudy study;
+  // noise: the fig9 world over 20 seeds
+  const auto fig9 = std::find_if(files.begin(), files.end(), [](const fs::path& p) {
+    return p.filename().string().rfind("fig9", 0) == 0;
+  });
+  for (const char* law : {"timeopt", "relay"}) {
+    if (fig9 == files.end()) break;
+    RelayStudy::Seeds st;
+    st.law = law;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      RunOverrides o;
+      o.law = law;
+      o.seed = seed;
+      auto s = RunExtra(*fig9, o, std::string("fig9-seeds/") + law + "/" + std::to_string(seed), args);
+      if (!s) return s.error();
+      ++st.runs;
+      st.reversals += s->reversals;
+      if (!s->optimality_ratio) continue;
+      ++st.converged;
+      st.worst_ratio = std::max(st.worst_ratio, *s->optimality_ratio);
+      st.mean_ratio += *s->optimality_ratio / 20.0;
+    }
+    study.noise.push_back(st);
+  }
+  // Bullet: figures 6-8, and the slipping pioneer next to worlds/paper
+  std::vector<fs::path> rigid_worlds = {files.front()};
+  const fs::path slip = fs::path(args.worlds).parent_path() / "pioneer_slip.yaml";
+  if (fs::exists(slip)) rigid_worlds.push_back(slip);
+  for (const fs::path& f : rigid_worlds) {
+    for (const char* law : {"timeopt", "relay"}) {
+      RunOverrides o;
+      o.law = law;
+      o.engine = "bullet";
+      auto s = RunExtra(f, o, "bullet/" + f.stem().string() + "/" + law, args);
+      if (!s) return s.error();
+      study.bullet.emplace_back(s->world + " / " + law, *s);
+    }
+  }
+  return study;
+}
+
+std::string RelaySection(const std::vector<Row>& rows, const RelayStudy& study) {
+  std::ostringstream r;
+  r << "## relay: a law at the physical limit\n\n"
+    << "`relay` (ALGORITHM.md section 8) passes the reference on one hop per tick in messages and "
+       "drives each robot straight to it in minimum time, the last tick deadbeat. No law whose "
+       "information moves one hop per tick can land every robot before the relay bound T* + d_max "
+       "dt (d_max: most hops from a pinned robot); relay lands within one tick of it.\n\n"
+    << "| world | T* (s) | d_max | relay bound (s) | timeopt t_c / T* | relay t_c / T* | relay "
+       "reversals | timeopt reversals |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const Row& rl : rows) {
+    if (rl.label != std::string("relay")) continue;
+    const Row* to = Find(rows, rl.world, "timeopt");
+    r << "| " << rl.world << " | " << Fmt(rl.s.lower_bound_s, "%.4f") << " | " << rl.s.max_hops
+      << " | " << Fmt(rl.s.relay_bound_s, "%.4f") << " | "
+      << (to ? Fmt(to->s.optimality_ratio, "%.3f") : "-") << " | "
+      << Fmt(rl.s.optimality_ratio, "%.3f") << " | " << rl.s.reversals << " | "
+      << (to ? std::to_string(to->s.reversals) : "-") << " |\n";
+  }
+  if (!study.noise.empty()) {
+    r << "\nWith noise (the fig9 world, seeds 1-20):\n\n| law | converged | mean t_c / T* | worst "
+         "t_c / T* | reversals after t_c (all seeds) |\n|---|---:|---:|---:|---:|\n";
+    for (const auto& st : study.noise) {
+      r << "| " << st.law << " | " << st.converged << " / " << st.runs << " | "
+        << Fmt(st.mean_ratio * 20.0 / std::max(1, st.converged), "%.3f") << " | "
+        << Fmt(st.worst_ratio, "%.3f") << " | " << st.reversals << " |\n";
+    }
+  }
+  if (!study.bullet.empty()) {
+    r << "\nOn Bullet (`pioneer-slip`: one pioneer at tau_max 9 N m, whose wheels slip from the "
+         "first tick):\n\n| world / law | t_c (s) | T* (s) | reversals | final E / E0 | slip max "
+         "(m/s) |\n|---|---:|---:|---:|---:|---:|\n";
+    for (const auto& [name, s] : study.bullet) {
+      r << "| " << name << " | " << Fmt(s.convergence_time_s, "%.3f") << " | "
+        << Fmt(s.lower_bound_s, "%.4f") << " | " << s.reversals << " | "
+        << Fmt(s.E0 > 0 ? s.final_error / s.E0 : 0.0, "%.2g") << " | "
+        << Fmt(s.slip_max_mps, "%.2g") << " |\n";
+    }
+  }
+  return r.str();
+}
+
 std::string RigidBodies(const std::vector<Row>& rigid) {
   const auto tc = [&](const char* tag) { return Tc(rigid, rigid.empty() ? "" : rigid[0].world, tag); };
   const Row* bullet = rigid.size() == 3 ? &rigid[2] : nullptr;
@@ -313,6 +422,9 @@ int RunPaper(const PaperArgs& args) {
     rigid.push_back(Row{world->spec.name, files.front().filename().string(), tag, *s,
                         world->graph.edge_count()});
   }
+
+  auto study = RunRelayStudy(files, args);
+  if (!study) return Report(study.error());
 
   fs::create_directories(args.out, ec);
   if (ec) return Report(core::Internal("cannot create " + args.out + ": " + ec.message()));
@@ -390,13 +502,13 @@ int RunPaper(const PaperArgs& args) {
         "`consensus` with the largest no-overshoot gain k = 1 / (dt max H_ii), clamped per motor "
         "(the fair baseline of ALGORITHM.md section 7); `timeopt` is the paper's law with "
         "alpha_max = auto; `timeopt-raw` the same law uncapped (alpha_max = inf, it chatters); "
-        "`timeopt-local` is our distributed variant.\n\n"
+        "`timeopt-local` is our distributed variant; `relay` the law at the limit (below).\n\n"
      << "T* is the lower bound no controller can beat under the torque limit; t_c / T* is how far "
         "a law is from it. `saturated` is the share of ticks before t_c with some motor at "
         "tau_max; `overshoot` is the largest excursion of a wheel-speed error past zero, in % of "
         "E0.\n\n"
      << table << "\n"
-     << Claims(rows) << "\n" << RigidBodies(rigid);
+     << Claims(rows) << "\n" << RigidBodies(rigid) << "\n" << RelaySection(rows, *study);
   if (!pictures.empty()) {
     md << "\n## Pictures\n\n";
     for (const auto& p : pictures) md << "- [" << p << "](" << p << ")\n";
@@ -404,7 +516,8 @@ int RunPaper(const PaperArgs& args) {
   }
   const fs::path report = fs::path(args.out) / "results.md";
   if (auto s = core::WriteFileAtomically(report, md.str()); !s) return Report(s.error());
-  std::printf("%s\n%s\n%s", table.c_str(), Claims(rows).c_str(), RigidBodies(rigid).c_str());
+  std::printf("%s\n%s\n%s\n%s", table.c_str(), Claims(rows).c_str(), RigidBodies(rigid).c_str(),
+              RelaySection(rows, *study).c_str());
   std::printf("\nwrote %s\n", report.string().c_str());
   return 0;
 }
@@ -416,7 +529,7 @@ void RegisterPaper(CLI::App& app, Action* action) {
   CLI::App* cmd = app.add_subcommand(
       "paper",
       "Run the paper's experiments (worlds/paper: figures 6-11) under consensus, the "
-      "saturated-linear baseline, timeopt (capped and raw) and timeopt-local; print the table and write "
+      "saturated-linear baseline, timeopt (capped and raw), timeopt-local and relay; print the table and write "
       "renders/paper/results.md with the paper's claims next to our numbers, plus plots.");
   cmd->add_option("--worlds", args->worlds, "Folder of world files (default worlds/paper)");
   cmd->add_option("--out", args->out, "Folder for results.md and plots (default renders/paper)");

@@ -142,8 +142,10 @@ class Relay final : public Controller {
     const Eigen::Vector2d predicted = setup_.dt_s * Cinv_ * rb->tau_prev;
     const Eigen::Vector2d measured = y - rb->y_prev;
     for (int c = 0; c < 2; ++c) {
-      const double miss = std::abs(measured[c] - predicted[c]);
-      if (miss > kSlipRel * std::abs(predicted[c]) + slip_margin_[c]) {
+      // slip makes a wheel answer more than C predicts, in the direction of its torque; less
+      // (load, the rigid body's own coupling) is not slip
+      const double excess = (measured[c] - predicted[c]) * (rb->tau_prev[c] < 0.0 ? -1.0 : 1.0);
+      if (rb->tau_prev[c] != 0.0 && excess > kSlipRel * std::abs(predicted[c]) + slip_margin_[c]) {
         rb->limit[c] = std::max(kFloor * setup_.tau_max_Nm,
                                 std::min(rb->limit[c], kBackOff * std::abs(rb->tau_prev[c])));
       } else {
