@@ -8,6 +8,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libstb-dev libosmesa6-dev
   googletest libgtest-dev libbenchmark-dev
   ffmpeg gnuplot-nox
+  python3-dev python3-numpy python3-pytest pybind11-dev dpkg-dev
 )
 if [ "${1:-}" = --slurm ]; then
   packages+=(slurm-wlm slurm-client munge)

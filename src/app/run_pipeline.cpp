@@ -89,10 +89,37 @@ int Report(const core::Diagnostic& d) {
   return d.exit_code();
 }
 
+namespace {
+
+// the caller's engine, or the world's (owned by *own)
+core::Result<engine::Engine*> EngineFor(const model::World& world, engine::Engine* given,
+                                        std::unique_ptr<engine::Engine>* own) {
+  if (given != nullptr) return given;
+  auto made = sim::MakeEngine(world, world.spec.engine);
+  if (!made) return made.error();
+  *own = std::move(*made);
+  return own->get();
+}
+
+// the caller's controller, or the world's law (owned by *own)
+core::Result<control::Controller*> ControllerFor(const model::World& world,
+                                                 control::Controller* given,
+                                                 std::unique_ptr<control::Controller>* own) {
+  if (given != nullptr) return given;
+  auto made = sim::MakeController(world);
+  if (!made) return made.error();
+  *own = std::move(*made);
+  return own->get();
+}
+
+}  // namespace
+
 core::Result<model::RunSummary> RunWorld(const model::World& world, const RunRequest& request) {
-  auto engine = sim::MakeEngine(world, world.spec.engine);
+  std::unique_ptr<engine::Engine> own_engine;
+  std::unique_ptr<control::Controller> own_controller;
+  auto engine = EngineFor(world, request.engine, &own_engine);
   if (!engine) return engine.error();
-  auto controller = sim::MakeController(world);
+  auto controller = ControllerFor(world, request.controller, &own_controller);
   if (!controller) return controller.error();
 
   std::error_code ec;

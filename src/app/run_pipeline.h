@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "control/controller.h"
 #include "core/diagnostic.h"
+#include "engine/engine.h"
 #include "model/run_summary.h"
 #include "model/tick_view.h"
 #include "model/world_spec.h"
@@ -47,6 +49,9 @@ struct RunRequest {
   bool write_trace = true;
   bool quiet = false;
   std::vector<model::TickObserver*> extra_observers;  ///< video recorder, comparisons
+  /// When set, used instead of the world's law / engine (the C++ and Python APIs); not owned.
+  control::Controller* controller = nullptr;
+  engine::Engine* engine = nullptr;
 };
 
 /// Runs the world and writes trace.csv, summary.json, robot.urdf and world.yaml into out_dir.

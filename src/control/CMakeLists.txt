@@ -5,3 +5,13 @@ target_link_libraries(tocsim_control PUBLIC tocsim_model PRIVATE ${CMAKE_DL_LIBS
 # puts examples/plugins
 set_source_files_properties(plugin_controller.cpp PROPERTIES COMPILE_DEFINITIONS
                             TOCSIM_PLUGIN_DIR="${PROJECT_BINARY_DIR}/plugins")
+
+# tocsim::plugin_api: the plugin ABI header alone (a plugin links nothing of tocsim). In the build
+# tree and once installed it is included as <tocsim/tocsim_plugin.h>.
+configure_file(tocsim_plugin.h ${PROJECT_BINARY_DIR}/include/tocsim/tocsim_plugin.h COPYONLY)
+add_library(tocsim_plugin_api INTERFACE)
+add_library(tocsim::plugin_api ALIAS tocsim_plugin_api)
+set_target_properties(tocsim_plugin_api PROPERTIES EXPORT_NAME plugin_api)
+target_include_directories(tocsim_plugin_api INTERFACE
+                           $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

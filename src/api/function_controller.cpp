@@ -1,0 +1,111 @@
+#include "api/function_controller.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/check.h"
+
+namespace tocsim::api {
+
+namespace {
+
+// Eigen's 2-vectors as the API's flat [wR0, wL0, wR1, ...]
+void Flatten(std::span<const Eigen::Vector2d> from, std::vector<double>* to) {
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    (*to)[2 * i] = from[i][0];
+    (*to)[2 * i + 1] = from[i][1];
+  }
+}
+
+void Unflatten(const std::vector<double>& from, std::span<Eigen::Vector2d> to) {
+  for (std::size_t i = 0; i < to.size(); ++i) to[i] = {from[2 * i], from[2 * i + 1]};
+}
+
+}  // namespace
+
+std::optional<std::string> NonFiniteTorque(std::span<const double> tau, std::int64_t tick,
+                                           double t_s) {
+  for (std::size_t c = 0; c < tau.size(); ++c) {
+    if (std::isfinite(tau[c])) continue;
+    char text[160];
+    std::snprintf(text, sizeof text, "tick %lld (t = %g s), robot %zu: the controller returned %s = %g",
+                  static_cast<long long>(tick), t_s, c / 2, c % 2 == 0 ? "tauR" : "tauL", tau[c]);
+    return std::string(text) + " (torques must be finite)";
+  }
+  return std::nullopt;
+}
+
+FunctionController::FunctionController(ControlFn fn, std::string name, int n_robots, double dt_s)
+    : fn_(std::move(fn)), name_(std::move(name)), dt_s_(dt_s), q_(2 * n_robots),
+      tau_(2 * n_robots), alpha_(n_robots) {}
+
+void FunctionController::Compute(const control::TickInput& in, std::span<Eigen::Vector2d> tau,
+                                 std::span<double> alpha) {
+  TOCSIM_CHECK(tau.size() * 2 == tau_.size());
+  const auto tick = static_cast<std::int64_t>(std::llround(in.t_s / dt_s_));
+  Flatten(in.q, &q_);
+  std::fill(tau_.begin(), tau_.end(), 0.0);
+  std::fill(alpha_.begin(), alpha_.end(), 1.0);
+  const TickInput input{tick, in.t_s, q_, {in.q_r[0], in.q_r[1]}, {in.qdot_r[0], in.qdot_r[1]}};
+  try {
+    fn_(input, tau_, alpha_);
+  } catch (const std::exception& e) {
+    thrown_ = std::current_exception();
+    failure_ = "tick " + std::to_string(tick) + ": " + e.what();
+  } catch (...) {
+    thrown_ = std::current_exception();
+    failure_ = "tick " + std::to_string(tick) + ": an exception was thrown";
+  }
+  if (!failure_) failure_ = NonFiniteTorque(tau_, tick, in.t_s);
+  Unflatten(tau_, tau);
+  std::copy(alpha_.begin(), alpha_.end(), alpha.begin());
+}
+
+HandoverController::HandoverController(std::string name, int n_robots)
+    : name_(std::move(name)), q_(2 * n_robots), tau_(2 * n_robots), alpha_(n_robots) {}
+
+void HandoverController::Compute(const control::TickInput& in, std::span<Eigen::Vector2d> tau,
+                                 std::span<double> alpha) {
+  std::unique_lock lock(mutex_);
+  ++tick_;
+  t_s_ = in.t_s;
+  Flatten(in.q, &q_);
+  waiting_ = true;
+  given_ = false;
+  cv_.notify_all();
+  cv_.wait(lock, [&] { return given_ || cancelled_; });
+  waiting_ = false;
+  if (cancelled_) {
+    failure_ = "the simulation was closed at tick " + std::to_string(tick_);
+    std::fill(tau_.begin(), tau_.end(), 0.0);
+  }
+  Unflatten(tau_, tau);
+  std::copy(alpha_.begin(), alpha_.end(), alpha.begin());
+}
+
+bool HandoverController::AwaitTick(std::unique_lock<std::mutex>& lock, const bool& finished) {
+  cv_.wait(lock, [&] { return waiting_ || finished; });
+  return waiting_;
+}
+
+void HandoverController::Give(std::span<const double> tau, std::span<const double> alpha) {
+  std::lock_guard lock(mutex_);
+  TOCSIM_CHECK(waiting_ && tau.size() == tau_.size());
+  std::copy(tau.begin(), tau.end(), tau_.begin());
+  if (alpha.empty()) {
+    std::fill(alpha_.begin(), alpha_.end(), 1.0);
+  } else {
+    std::copy(alpha.begin(), alpha.end(), alpha_.begin());
+  }
+  given_ = true;
+  waiting_ = false;
+  cv_.notify_all();
+}
+
+void HandoverController::Cancel() {
+  std::lock_guard lock(mutex_);
+  cancelled_ = true;
+  cv_.notify_all();
+}
+
+}  // namespace tocsim::api

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The Debian package: `cpack -G DEB` makes tocsim_<version>_amd64.deb whose Depends come from
+# dpkg-shlibdeps; unpacked into a temporary root (dpkg -x), its tocsim runs.
+# Usage: deb_test.sh BUILD_DIR VERSION
+set -euo pipefail
+build=$(realpath "$1")
+version=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "deb_test: $*" >&2; exit 1; }
+
+(cd "$tmp" && cpack -G DEB --config "$build/CPackConfig.cmake" -B "$tmp/out" >/dev/null)
+deb=$tmp/out/tocsim_${version}_amd64.deb
+[ -f "$deb" ] || fail "no $deb; made: $(ls "$tmp/out")"
+depends=$(dpkg-deb -f "$deb" Depends)
+# libraries the program links dynamically must be named, with versions
+for lib in libc6 libstdc++6 libyaml-cpp liburdfdom-model libosmesa6; do
+  grep -q "$lib" <<<"$depends" || fail "Depends lacks $lib: $depends"
+done
+grep -q "(>= " <<<"$depends" || fail "Depends has no versions: $depends"
+dpkg -x "$deb" "$tmp/root"
+"$tmp/root/usr/bin/tocsim" --help | grep -q "run" || fail "tocsim --help from the package failed"
+[ -f "$tmp/root/usr/include/tocsim/tocsim.h" ] || fail "the package has no include/tocsim/tocsim.h"
+echo "deb_test: ok ($depends)"
