@@ -31,3 +31,9 @@ file(RELATIVE_PATH TOCSIM_PYTHON_TO_LIB /${TOCSIM_PYTHON_INSTALL_DIR}/tocsim /${
 set_target_properties(_tocsim PROPERTIES INSTALL_RPATH "$ORIGIN/${TOCSIM_PYTHON_TO_LIB}")
 install(TARGETS _tocsim LIBRARY DESTINATION ${TOCSIM_PYTHON_INSTALL_DIR}/tocsim)
 install(FILES ${TOCSIM_PYTHON_SOURCES} DESTINATION ${TOCSIM_PYTHON_INSTALL_DIR}/tocsim)
+
+# the .deb's module is built for this Python's ABI and imports numpy
+math(EXPR TOCSIM_PYTHON_NEXT_MINOR "${Python_VERSION_MINOR} + 1")
+set(TOCSIM_PYTHON_DEB_DEPENDS
+    "python3 (>= ${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}), python3 (<< ${Python_VERSION_MAJOR}.${TOCSIM_PYTHON_NEXT_MINOR}), python3-numpy"
+    PARENT_SCOPE)

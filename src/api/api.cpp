@@ -5,9 +5,9 @@
 #include "api/api_internal.h"
 #include "api/function_controller.h"
 #include "api/trace_recorder.h"
-#include "api/world_settings.h"
 #include "app/run_pipeline.h"
 #include "io/trace_reader.h"
+#include "io/world_reader.h"
 #include "io/trace_writer.h"
 #include "sim/simulation.h"
 
@@ -27,7 +27,13 @@ const std::vector<double>& Trace::column(const std::string& name) const {
 }
 
 World World::Load(const std::filesystem::path& path, const Settings& settings) {
-  auto world = api::LoadWorldWithSettings(path.string(), settings);
+  model::WorldOverrides overrides;
+  for (const auto& [key, value] : settings) {
+    // an error about a setting names the world file (line 0) and the key
+    overrides.emplace_back(key, value);
+    overrides.back().origin = path.string();
+  }
+  auto world = io::LoadWorld(path.string(), overrides);
   if (!world) throw api::ToError(world.error());
   return World(std::make_shared<const Impl>(Impl{std::move(*world)}));
 }

@@ -14,11 +14,20 @@ deb=$tmp/out/tocsim_${version}_amd64.deb
 [ -f "$deb" ] || fail "no $deb; made: $(ls "$tmp/out")"
 depends=$(dpkg-deb -f "$deb" Depends)
 # libraries the program links dynamically must be named, with versions
-for lib in libc6 libstdc++6 libyaml-cpp liburdfdom-model libosmesa6; do
+for lib in libc6 libstdc++6 libyaml-cpp liburdfdom-model libosmesa6 python3-numpy; do
   grep -q "$lib" <<<"$depends" || fail "Depends lacks $lib: $depends"
 done
 grep -q "(>= " <<<"$depends" || fail "Depends has no versions: $depends"
 dpkg -x "$deb" "$tmp/root"
 "$tmp/root/usr/bin/tocsim" --help | grep -q "run" || fail "tocsim --help from the package failed"
 [ -f "$tmp/root/usr/include/tocsim/tocsim.h" ] || fail "the package has no include/tocsim/tocsim.h"
+# the Python module from the unpacked tree finds the package's libtocsim, not the build's
+module=$(find "$tmp/root/usr/lib/python3/dist-packages/tocsim" -name '_tocsim*.so')
+[ -n "$module" ] || fail "the package has no Python module"
+PYTHONPATH=$tmp/root/usr/lib/python3/dist-packages /usr/bin/python3 -c "
+import tocsim, sys
+sys.exit(0 if tocsim._tocsim.__file__.startswith('$tmp/root/') else 1)" ||
+  fail "the packaged Python module does not import"
+ldd "$module" | grep -q "$tmp/root/usr/lib/.*/libtocsim.so.0" ||
+  fail "the packaged module does not use the packaged libtocsim: $(ldd "$module" | grep tocsim)"
 echo "deb_test: ok ($depends)"
