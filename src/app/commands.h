@@ -42,5 +42,6 @@ void RegisterCompare(CLI::App& app, Action* action);
 void RegisterPaper(CLI::App& app, Action* action);
 void RegisterPlot(CLI::App& app, Action* action);
 void RegisterRender(CLI::App& app, Action* action);
+void RegisterSweep(CLI::App& app, Action* action);
 
 }  // namespace tocsim::app

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   tocsim::app::RegisterPaper(app, &action);
   tocsim::app::RegisterPlot(app, &action);
   tocsim::app::RegisterRender(app, &action);
+  tocsim::app::RegisterSweep(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,3 +1,3 @@
-add_library(tocsim_core diagnostic.cpp atomic_file.cpp)
+add_library(tocsim_core diagnostic.cpp atomic_file.cpp text.cpp)
 target_include_directories(tocsim_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tocsim_core PUBLIC Eigen3::Eigen)

@@ -1,2 +1,2 @@
-add_library(tocsim_io urdf_reader.cpp world_reader.cpp trace_writer.cpp trace_reader.cpp)
+add_library(tocsim_io urdf_reader.cpp world_reader.cpp sweep_reader.cpp trace_writer.cpp trace_reader.cpp)
 target_link_libraries(tocsim_io PUBLIC tocsim_model PRIVATE PkgConfig::URDFDOM yaml-cpp tinyxml nlohmann_json::nlohmann_json)

@@ -146,6 +146,31 @@ std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
   return j.dump(2) + "\n";
 }
 
+core::Result<std::string> RunFolderWorldYaml(const model::World& world) {
+  std::string text;
+  try {
+    YAML::Node root = YAML::Load(world.spec.source_text);
+    root["robot"] = "robot.urdf";
+    // the run's name, which would otherwise become the stem of the copy ("world")
+    if (!root["name"]) root["name"] = world.spec.name;
+    // a plugin named by a relative path is kept by the path it was found at
+    if (!world.spec.controller.plugin_path.empty() && root["controller"] &&
+        root["controller"]["plugin"]) {
+      const std::filesystem::path plugin(world.spec.controller.plugin_path);
+      root["controller"]["plugin"] =
+          plugin.is_absolute() || plugin.string().find('/') == std::string::npos
+              ? plugin.string()
+              : std::filesystem::absolute(plugin).lexically_normal().string();
+    }
+    YAML::Emitter out;
+    out << root;
+    text = std::string(out.c_str()) + "\n";
+  } catch (const YAML::Exception& e) {
+    return core::Internal("cannot copy the world " + world.spec.file + ": " + e.what());
+  }
+  return text;
+}
+
 core::Status WriteRunFolder(const std::filesystem::path& dir, const model::RunSummary& summary,
                             const model::World& world) {
   const auto copy = [](const std::string& from, const std::filesystem::path& to) -> core::Status {
@@ -158,28 +183,9 @@ core::Status WriteRunFolder(const std::filesystem::path& dir, const model::RunSu
   if (auto s = copy(world.robot_urdf_path(), dir / "robot.urdf"); !s) return s;
   // the world, pointing at the copied robot, so `tocsim run DIR/world.yaml` reproduces the run
   {
-    std::string text;
-    try {
-      YAML::Node root = YAML::Load(world.spec.source_text);
-      root["robot"] = "robot.urdf";
-      // the run's name, which would otherwise become the stem of the copy ("world")
-      if (!root["name"]) root["name"] = world.spec.name;
-      // a plugin named by a relative path is kept by the path it was found at
-      if (!world.spec.controller.plugin_path.empty() && root["controller"] &&
-          root["controller"]["plugin"]) {
-        const std::filesystem::path plugin(world.spec.controller.plugin_path);
-        root["controller"]["plugin"] =
-            plugin.is_absolute() || plugin.string().find('/') == std::string::npos
-                ? plugin.string()
-                : std::filesystem::absolute(plugin).lexically_normal().string();
-      }
-      YAML::Emitter out;
-      out << root;
-      text = std::string(out.c_str()) + "\n";
-    } catch (const YAML::Exception& e) {
-      return core::Internal("cannot copy the world " + world.spec.file + ": " + e.what());
-    }
-    if (auto s = core::WriteFileAtomically(dir / "world.yaml", text); !s) return s;
+    auto text = RunFolderWorldYaml(world);
+    if (!text) return text.error();
+    if (auto s = core::WriteFileAtomically(dir / "world.yaml", *text); !s) return s;
   }
   return core::WriteFileAtomically(dir / "summary.json", SummaryJson(summary, world));
 }

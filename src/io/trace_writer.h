@@ -40,6 +40,9 @@ void AppendNumber(std::string* out, double value);
 /// summary.json text: the fields of RunSummary, plus the graph and robot file for renders.
 std::string SummaryJson(const model::RunSummary& summary, const model::World& world);
 
+/// The run folder's world.yaml: the world that ran, pointing at the copied robot.urdf.
+core::Result<std::string> RunFolderWorldYaml(const model::World& world);
+
 /// Writes summary.json, trace (already committed) companions: a copy of the robot URDF as
 /// robot.urdf and the world text as world.yaml, so a run folder needs nothing else to render.
 core::Status WriteRunFolder(const std::filesystem::path& dir, const model::RunSummary& summary,

@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/text.h"
 #include "io/urdf_reader.h"
 
 namespace tocsim::io {
@@ -23,31 +24,7 @@ namespace fs = std::filesystem;
 constexpr double kMaxTicks = 1e8;
 constexpr double kMaxEdges = 5e7;
 
-int EditDistance(const std::string& a, const std::string& b) {
-  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = static_cast<int>(i);
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-std::string DidYouMean(const std::string& word, const std::vector<std::string>& options) {
-  std::string best;
-  int best_d = 3;
-  for (const auto& o : options) {
-    const int d = EditDistance(word, o);
-    if (d < best_d) {
-      best_d = d;
-      best = o;
-    }
-  }
-  return best.empty() ? "" : " (did you mean '" + best + "'?)";
-}
+using core::DidYouMean;
 
 std::string Join(const std::vector<std::string>& items) {
   std::string out;
@@ -792,6 +769,15 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text, const
         s.overrides);
   }
   return world;
+}
+
+core::Result<model::WorldSpec> ReadWorldSpecFile(const std::string& path,
+                                                 const model::WorldOverrides& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return BadInput(path, 0, "", "cannot read the world file (missing or unreadable)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseWorldSpec(text.str(), path, overrides);
 }
 
 core::Result<model::World> LoadWorld(const std::string& path,

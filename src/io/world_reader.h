@@ -17,6 +17,10 @@ namespace tocsim::io {
 core::Result<model::WorldSpec> ParseWorldSpec(const std::string& yaml_text, const std::string& file,
                                               const model::WorldOverrides& overrides = {});
 
+/// ParseWorldSpec on the text of the file at `path`.
+core::Result<model::WorldSpec> ReadWorldSpecFile(const std::string& path,
+                                                 const model::WorldOverrides& overrides = {});
+
 /// Reads the world file with the overrides applied (see ParseWorldSpec), its URDF, derives the
 /// robot parameters and builds the graph; fails when some robot cannot be reached from a pinned
 /// robot. Example: `LoadWorld("worlds/six_robots.yaml", {{"tau_max", "0.1"}, {"graph.pinned",

@@ -580,4 +580,41 @@ core::Result<std::filesystem::path> WriteBarChart(const std::vector<BarRow>& row
   return Render(f, out_dir, options);
 }
 
+core::Result<std::filesystem::path> WriteErrorBarPlot(const std::vector<ErrorBarSeries>& series,
+                                                      const LinePlotLabels& labels,
+                                                      const std::filesystem::path& png_path,
+                                                      const PlotOptions& options) {
+  TOCSIM_CHECK(png_path.extension() == ".png");
+  // one data block per series: x, y, half-width (0 when there is none)
+  Figure f;
+  f.name = png_path.stem().string();
+  const std::string data_name = f.name + ".dat";
+  std::string data = "# x y ci_half_width (one block per series)\n";
+  for (const ErrorBarSeries& s : series) {
+    data += "# " + s.label + "\n";
+    for (const ErrorBarPoint& p : s.points) {
+      data += Num(p.x) + " " + Num(p.y) + " " + Num(p.half_width.value_or(0.0)) + "\n";
+    }
+    data += "\n\n";
+  }
+  f.data_files.push_back({data_name, data});
+  std::string& b = f.body;
+  b += LineStyles();
+  b += "set title " + Quote(labels.title) + " noenhanced\n";
+  b += "set xlabel " + Quote(labels.x_label) + " noenhanced\n";
+  b += "set ylabel " + Quote(labels.y_label) + " noenhanced\n";
+  b += "set grid\nset key outside right top\nset offsets graph 0.05, graph 0.05, 0, 0\n";
+  b += "plot ";
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const std::string lc = std::to_string(static_cast<int>(k) % 10 + 1);
+    b += std::string(k ? ", \\\n     " : "") + (k == 0 ? Quote(data_name) : std::string("''")) +
+         " index " + std::to_string(k) + " using 1:2:3 with yerrorlines lc " + lc + " pt 7 title " +
+         Quote(series[k].label) + " noenhanced";
+  }
+  b += "\n";
+  const std::filesystem::path out_dir =
+      png_path.parent_path().empty() ? std::filesystem::path(".") : png_path.parent_path();
+  return Render(f, out_dir, options);
+}
+
 }  // namespace tocsim::plot

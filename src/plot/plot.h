@@ -67,4 +67,33 @@ core::Result<std::filesystem::path> WriteBarChart(const std::vector<BarRow>& row
                                                   const std::filesystem::path& png_path,
                                                   const PlotOptions& options);
 
+/// One point of a line with error bars: y over a group of runs and its confidence half-width.
+struct ErrorBarPoint {
+  double x = 0;
+  double y = 0;
+  std::optional<double> half_width;  ///< none: no bar (a single run)
+};
+
+/// One line of an error-bar plot.
+struct ErrorBarSeries {
+  std::string label;
+  std::vector<ErrorBarPoint> points;  ///< drawn in order
+};
+
+/// Titles of an error-bar plot.
+struct LinePlotLabels {
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+};
+
+/// Draws lines with points and error bars, one colour per series (a sweep's convergence time
+/// against one axis, one line per value of the other axes). Writes `png_path` atomically, and
+/// the script and data to `png_path.parent_path()/gnuplot/`. Precondition: some series has a
+/// point. Errors as PlotFolder.
+core::Result<std::filesystem::path> WriteErrorBarPlot(const std::vector<ErrorBarSeries>& series,
+                                                      const LinePlotLabels& labels,
+                                                      const std::filesystem::path& png_path,
+                                                      const PlotOptions& options);
+
 }  // namespace tocsim::plot

@@ -4,6 +4,13 @@ target_compile_definitions(app_test PRIVATE TOCSIM_BINARY="$<TARGET_FILE:tocsim>
 add_dependencies(app_test tocsim)
 gtest_discover_tests(app_test)
 
+add_executable(sweep_test sweep_test.cpp)
+target_link_libraries(sweep_test PRIVATE tocsim_app_lib GTest::gtest_main)
+target_compile_definitions(sweep_test PRIVATE TOCSIM_BINARY="$<TARGET_FILE:tocsim>"
+  COMPUTE_FAILS_PLUGIN="$<TARGET_FILE:broken_plugin_compute_fails>")
+add_dependencies(sweep_test tocsim broken_plugin_compute_fails)
+gtest_discover_tests(sweep_test)
+
 add_executable(slurm_backend_test slurm_backend_test.cpp)
 target_link_libraries(slurm_backend_test PRIVATE tocsim_app_lib GTest::gtest_main)
 gtest_discover_tests(slurm_backend_test)

@@ -1,0 +1,119 @@
+// `tocsim sweep`: a study of many runs from a sweep file, its tasks and its gather (sweep.h).
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include "app/commands.h"
+#include "app/run_pipeline.h"
+#include "app/sweep.h"
+#include "core/atomic_file.h"
+
+namespace tocsim::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SweepArgs {
+  std::string target, out, backend = "local", gather;
+  int jobs = 0;
+  std::uint64_t task = 0;
+  bool force = false, quiet = false, no_plots = false;
+};
+
+int DefaultJobs() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
+
+// prints what the gather found and returns the sweep's exit code: 1 when some run failed
+int ReportGather(const fs::path& dir, const GatherResult& g, bool quiet) {
+  if (!quiet) {
+    std::printf("%s/{sweep.csv,sweep.md,timing.csv,plots/}: %llu ok, %llu failed", dir.string().c_str(),
+                static_cast<unsigned long long>(g.ok), static_cast<unsigned long long>(g.failed));
+    if (g.missing) std::printf(", %llu not finished", static_cast<unsigned long long>(g.missing));
+    std::printf("\n");
+  }
+  if (g.failed) {
+    std::fprintf(stderr, "error: %llu of %llu runs failed; their messages are in %s/sweep.csv\n",
+                 static_cast<unsigned long long>(g.failed),
+                 static_cast<unsigned long long>(g.ok + g.failed + g.missing), dir.string().c_str());
+    return 1;
+  }
+  return 0;
+}
+
+int RunSweep(const SweepArgs& args) {
+  if (args.backend != "local" && args.backend != "slurm") {
+    return Report(core::BadInput("", 0, "--backend", "unknown backend '" + args.backend + "'; backends: local, slurm"));
+  }
+  // read and check everything before anything is written
+  auto spec = io::ReadSweepFile(args.target);
+  if (!spec) return Report(spec.error());
+  if (auto s = ValidateSweep(*spec); !s) return Report(s.error());
+  SweepLaunch launch;
+  launch.dir = args.out.empty() ? fs::path("sweeps") / spec->name : fs::path(args.out);
+  launch.spec = *spec;
+  launch.jobs = args.jobs > 0 ? args.jobs : DefaultJobs();
+  launch.quiet = args.quiet;
+  std::error_code ec;
+  fs::create_directories(launch.dir / "runs", ec);
+  if (ec) return Report(core::Internal("cannot create " + launch.dir.string() + ": " + ec.message()));
+  if (auto s = core::WriteFileAtomically(launch.dir / "sweep.json", io::SweepJson(*spec)); !s) return Report(s.error());
+  launch.runs = PendingRuns(launch.dir, *spec, args.force);
+  if (!args.quiet) {
+    std::fprintf(stderr, "[%s] %llu runs, %llu done already, %zu to run%s\n", spec->name.c_str(),
+                 static_cast<unsigned long long>(spec->run_count()),
+                 static_cast<unsigned long long>(spec->run_count() - launch.runs.size()), launch.runs.size(),
+                 args.backend == "local" ? (" on " + std::to_string(launch.jobs) + " processes").c_str() : " on Slurm");
+  }
+  if (auto s = args.backend == "slurm" ? RunSlurm(launch) : RunLocal(launch); !s) {
+    // what finished is kept and gathered; the next start goes on from there
+    (void)GatherSweep(launch.dir, false, true);
+    return Report(s.error());
+  }
+  auto g = GatherSweep(launch.dir, !args.no_plots, args.quiet);
+  if (!g) return Report(g.error());
+  return ReportGather(launch.dir, *g, args.quiet);
+}
+
+}  // namespace
+
+void RegisterSweep(CLI::App& app, Action* action) {
+  auto args = std::make_shared<SweepArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep",
+      "Run a study: the cartesian product of a sweep file's axes (dotted world keys, as in --set) "
+      "times its seeds, each run an ordinary run folder DIR/runs/NNNN/, then DIR/sweep.csv (one row "
+      "per run), DIR/sweep.md (mean and 95 % Student-t interval per point), DIR/timing.csv and "
+      "DIR/plots/. Runs already done are skipped, so an interrupted sweep goes on where it stopped.\n"
+      "  tocsim sweep SWEEP.yaml [--out DIR] [-j N] [--backend local|slurm] [--force]\n"
+      "  tocsim sweep DIR --task I     run exactly run I of a resolved sweep folder\n"
+      "  tocsim sweep --gather DIR     aggregate the runs that have finished");
+  cmd->add_option("target", args->target, "The sweep file (YAML), or with --task the sweep folder");
+  cmd->add_option("--out", args->out, "Output folder (default sweeps/<name>/)");
+  cmd->add_option("-j,--jobs", args->jobs, "Runs at once on this machine (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--backend", args->backend, "local (default) or slurm");
+  cmd->add_flag("--force", args->force, "Run every run again, done or not");
+  cmd->add_option("--task", args->task, "Run exactly run I of the sweep folder given as target")
+      ->check(NonNegativeInteger());
+  cmd->add_option("--gather", args->gather, "Aggregate the finished runs of this sweep folder");
+  cmd->add_flag("--no-plots", args->no_plots, "Skip plots/");
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  cmd->callback([args, cmd, action] {
+    *action = [args, cmd]() -> int {
+      if (cmd->count("--gather")) {
+        if (!args->target.empty() || cmd->count("--task")) {
+          return Report(core::BadInput("", 0, "--gather", "takes the sweep folder alone (no SWEEP.yaml, no --task)"));
+        }
+        auto g = GatherSweep(args->gather, !args->no_plots, args->quiet);
+        if (!g) return Report(g.error());
+        return ReportGather(args->gather, *g, args->quiet);
+      }
+      if (args->target.empty()) {
+        return Report(core::BadInput("", 0, "sweep", "give a sweep file, DIR --task I, or --gather DIR"));
+      }
+      if (cmd->count("--task")) return RunSweepTask(args->target, args->task);
+      return RunSweep(*args);
+    };
+  });
+}
+
+}  // namespace tocsim::app

@@ -1,0 +1,284 @@
+// `tocsim sweep --gather DIR`: sweep.csv, timing.csv, sweep.md and plots/ from the run folders
+// of a sweep, whichever backend made them (sweep.h).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/student_t.h"
+#include "app/sweep.h"
+#include "core/atomic_file.h"
+#include "io/trace_writer.h"
+#include "io/world_reader.h"
+#include "plot/plot.h"
+
+namespace tocsim::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// the summary's scalars in sweep.csv, in column order; slip_max is slip.max
+constexpr const char* kColumns[] = {"convergence_time",   "lower_bound",    "optimality_ratio",
+                                    "saturated_fraction", "max_abs_torque", "final_error",
+                                    "slip_max"};
+
+struct RunRow {
+  enum class Status { kOk, kFailed, kMissing } status = Status::kMissing;
+  std::vector<std::optional<double>> values;  ///< per kColumns
+  std::string message;
+  std::optional<double> wall_s;
+};
+
+std::optional<double> Field(const nlohmann::json& j, const char* name) {
+  const nlohmann::json* v = nullptr;
+  if (std::string(name) == "slip_max") {
+    if (j.contains("slip") && j["slip"].contains("max")) v = &j["slip"]["max"];
+  } else if (j.contains(name)) {
+    v = &j[name];
+  }
+  if (v == nullptr || !v->is_number()) return std::nullopt;
+  return v->get<double>();
+}
+
+RunRow ReadRun(const fs::path& folder) {
+  RunRow row;
+  if (std::ifstream t(folder / "timing.json"); t) {
+    try {
+      row.wall_s = nlohmann::json::parse(t).at("wall_s").get<double>();
+    } catch (const std::exception&) {
+    }
+  }
+  if (std::ifstream in(folder / "summary.json"); in) {
+    try {
+      const nlohmann::json j = nlohmann::json::parse(in);
+      for (const char* c : kColumns) row.values.push_back(Field(j, c));
+      row.status = RunRow::Status::kOk;
+      return row;
+    } catch (const std::exception&) {
+      row.values.clear();
+    }
+  }
+  if (std::ifstream in(folder / "error.txt"); in) {
+    std::getline(in, row.message);
+    row.status = RunRow::Status::kFailed;
+  }
+  return row;
+}
+
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string Number(const std::optional<double>& v) {
+  std::string out;
+  if (v) io::AppendNumber(&out, *v);
+  return out;
+}
+
+// the seed a run used: the sweep's, an axis's, or the base world's own (from its summary)
+std::string SeedOf(const io::SweepSpec& spec, const io::SweepRun& r, const fs::path& folder) {
+  if (!spec.seeds.empty()) return std::to_string(spec.seeds[r.seed_index]);
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    if (spec.axes[a].key == "noise.seed") return spec.axes[a].values[r.value_index[a]];
+  }
+  if (std::ifstream in(folder / "summary.json"); in) {
+    try {
+      return std::to_string(nlohmann::json::parse(in).at("noise").at("seed").get<std::uint64_t>());
+    } catch (const std::exception&) {
+    }
+  }
+  // a failed run: the seed its world says
+  auto spec_of_run = io::ReadWorldSpecFile(spec.world, io::RunOverrides(spec, r.run));
+  return spec_of_run ? std::to_string(spec_of_run->noise.seed) : "";
+}
+
+std::string SweepCsv(const io::SweepSpec& spec, const fs::path& dir, const std::vector<RunRow>& rows) {
+  std::string out = "run";
+  for (const io::SweepAxis& a : spec.axes) out += "," + CsvField(a.key);
+  out += ",seed,status";
+  for (const char* c : kColumns) out += std::string(",") + c;
+  out += ",message\n";
+  for (std::uint64_t run = 0; run < rows.size(); ++run) {
+    const RunRow& row = rows[run];
+    if (row.status == RunRow::Status::kMissing) continue;
+    const io::SweepRun r = io::DecomposeRun(spec, run);
+    out += std::to_string(run);
+    for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+      out += ',';
+      out += CsvField(spec.axes[a].values[r.value_index[a]]);
+    }
+    out += "," + SeedOf(spec, r, RunFolder(dir, spec, run));
+    out += row.status == RunRow::Status::kOk ? ",ok" : ",failed";
+    for (std::size_t c = 0; c < std::size(kColumns); ++c) {
+      out += ',';
+      if (row.status == RunRow::Status::kOk) out += Number(row.values[c]);
+    }
+    out += "," + CsvField(row.message) + "\n";
+  }
+  return out;
+}
+
+std::string TimingCsv(const std::vector<RunRow>& rows) {
+  std::string out = "run,status,wall_s\n";
+  for (std::size_t run = 0; run < rows.size(); ++run) {
+    if (rows[run].status == RunRow::Status::kMissing) continue;
+    out += std::to_string(run) + (rows[run].status == RunRow::Status::kOk ? ",ok," : ",failed,") +
+           Number(rows[run].wall_s) + "\n";
+  }
+  return out;
+}
+
+// the runs of one point (all axes) over its seeds
+struct PointStats {
+  int runs = 0, failed = 0, converged = 0;
+  std::vector<double> t_c, ratio;
+};
+
+std::vector<PointStats> Points(const io::SweepSpec& spec, const std::vector<RunRow>& rows) {
+  std::vector<PointStats> points(spec.point_count());
+  for (std::uint64_t run = 0; run < rows.size(); ++run) {
+    const RunRow& row = rows[run];
+    if (row.status == RunRow::Status::kMissing) continue;
+    PointStats& p = points[run / spec.seeds_per_point()];
+    ++p.runs;
+    if (row.status == RunRow::Status::kFailed) {
+      ++p.failed;
+      continue;
+    }
+    if (row.values[0]) {
+      ++p.converged;
+      p.t_c.push_back(*row.values[0]);
+      if (row.values[2]) p.ratio.push_back(*row.values[2]);
+    }
+  }
+  return points;
+}
+
+std::string MeanCell(const std::vector<double>& v, bool ci) {
+  if (v.empty()) return "-";
+  const MeanCi m = MeanWithCi(v);
+  char buf[64];
+  if (!ci) {
+    std::snprintf(buf, sizeof(buf), "%.4g", m.mean);
+  } else if (m.half_width) {
+    std::snprintf(buf, sizeof(buf), "+-%.2g", *m.half_width);
+  } else {
+    return "-";
+  }
+  return buf;
+}
+
+std::string SweepMd(const io::SweepSpec& spec, const std::vector<PointStats>& points, const GatherResult& g) {
+  std::string md = "# Sweep " + spec.name + "\n\n";
+  md += "Base world `" + spec.world + "`; " + std::to_string(spec.run_count()) + " runs (" +
+        std::to_string(spec.point_count()) + " points x " + std::to_string(spec.seeds_per_point()) +
+        " seeds): " + std::to_string(g.ok) + " ok, " + std::to_string(g.failed) + " failed" +
+        (g.missing ? ", " + std::to_string(g.missing) + " not finished" : std::string()) + ".\n\n";
+  md += "Mean over the converged runs of each point; the interval is the 95 % Student-t confidence\n"
+        "interval of the mean (none for a single run).\n\n|";
+  for (const io::SweepAxis& a : spec.axes) md += " " + a.key + " |";
+  md += " runs | failed | converged | t_c (s) | t_c 95 % CI | t_c / T* | t_c / T* 95 % CI |\n|";
+  for (std::size_t k = 0; k < spec.axes.size() + 7; ++k) md += "---|";
+  md += "\n";
+  for (std::uint64_t point = 0; point < points.size(); ++point) {
+    const io::SweepRun r = io::DecomposeRun(spec, point * spec.seeds_per_point());
+    const PointStats& p = points[point];
+    md += "|";
+    for (std::size_t a = 0; a < spec.axes.size(); ++a) md += " " + spec.axes[a].values[r.value_index[a]] + " |";
+    md += " " + std::to_string(p.runs) + " | " + std::to_string(p.failed) + " | " + std::to_string(p.converged) +
+          " | " + MeanCell(p.t_c, false) + " | " + MeanCell(p.t_c, true) + " | " + MeanCell(p.ratio, false) +
+          " | " + MeanCell(p.ratio, true) + " |\n";
+  }
+  return md;
+}
+
+std::optional<double> NumericValue(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::string FileStem(const std::string& key) {
+  std::string out = "convergence_time_vs_";
+  for (const char c : key) out += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
+  return out;
+}
+
+// convergence time against each numeric axis, one line per combination of the other axes
+std::vector<fs::path> Plots(const io::SweepSpec& spec, const std::vector<PointStats>& points,
+                            const fs::path& dir, bool quiet) {
+  std::vector<fs::path> pngs;
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    const io::SweepAxis& axis = spec.axes[a];
+    std::vector<double> xs;
+    for (const std::string& v : axis.values) {
+      if (auto x = NumericValue(v)) xs.push_back(*x);
+    }
+    if (xs.size() != axis.values.size() || xs.size() < 2) continue;
+    std::map<std::vector<std::size_t>, plot::ErrorBarSeries> lines;
+    for (std::uint64_t point = 0; point < points.size(); ++point) {
+      const io::SweepRun r = io::DecomposeRun(spec, point * spec.seeds_per_point());
+      std::vector<std::size_t> others = r.value_index;
+      others.erase(others.begin() + static_cast<std::ptrdiff_t>(a));
+      plot::ErrorBarSeries& s = lines[others];
+      if (s.label.empty()) {
+        for (std::size_t b = 0; b < spec.axes.size(); ++b) {
+          if (b == a) continue;
+          s.label += (s.label.empty() ? "" : ", ") + spec.axes[b].key + " = " + spec.axes[b].values[r.value_index[b]];
+        }
+        if (s.label.empty()) s.label = "convergence time";
+      }
+      if (points[point].t_c.empty()) continue;
+      const MeanCi m = MeanWithCi(points[point].t_c);
+      s.points.push_back({xs[r.value_index[a]], m.mean, m.half_width});
+    }
+    std::vector<plot::ErrorBarSeries> series;
+    for (auto& [key, s] : lines) {
+      std::sort(s.points.begin(), s.points.end(), [](const auto& p, const auto& q) { return p.x < q.x; });
+      if (!s.points.empty()) series.push_back(std::move(s));
+    }
+    if (series.empty()) continue;
+    const plot::LinePlotLabels labels{spec.name + ": convergence time vs " + axis.key +
+                                          (spec.seeds_per_point() > 1 ? " (mean, 95 % CI over seeds)" : ""),
+                                      axis.key, "convergence time t_c (s)"};
+    auto png = plot::WriteErrorBarPlot(series, labels, dir / "plots" / (FileStem(axis.key) + ".png"), plot::PlotOptions{});
+    if (!png) {
+      if (!quiet) std::fprintf(stderr, "warning: no plot of %s: %s\n", axis.key.c_str(), png.error().ToString().c_str());
+      continue;
+    }
+    pngs.push_back(*png);
+  }
+  return pngs;
+}
+
+}  // namespace
+
+core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool quiet) {
+  auto spec = io::ReadSweepJson(dir / "sweep.json");
+  if (!spec) return spec.error();
+  std::vector<RunRow> rows;
+  GatherResult g;
+  for (std::uint64_t run = 0; run < spec->run_count(); ++run) {
+    rows.push_back(ReadRun(RunFolder(dir, *spec, run)));
+    switch (rows.back().status) {
+      case RunRow::Status::kOk: ++g.ok; break;
+      case RunRow::Status::kFailed: ++g.failed; break;
+      case RunRow::Status::kMissing: ++g.missing; break;
+    }
+  }
+  if (auto s = core::WriteFileAtomically(dir / "sweep.csv", SweepCsv(*spec, dir, rows)); !s) return s.error();
+  if (auto s = core::WriteFileAtomically(dir / "timing.csv", TimingCsv(rows)); !s) return s.error();
+  const std::vector<PointStats> points = Points(*spec, rows);
+  if (auto s = core::WriteFileAtomically(dir / "sweep.md", SweepMd(*spec, points, g)); !s) return s.error();
+  if (plots) Plots(*spec, points, dir, quiet);
+  return g;
+}
+
+}  // namespace tocsim::app

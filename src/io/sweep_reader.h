@@ -1,0 +1,67 @@
+#pragma once
+/// \file Sweep files (YAML): a base world and axes of world keys whose cartesian product, times
+/// the noise seeds, is the list of runs of a study. Also the resolved sweep (`DIR/sweep.json`)
+/// that tells a task which point its run is.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/diagnostic.h"
+#include "model/world_override.h"
+
+namespace tocsim::io {
+
+/// The largest sweep accepted (runs, seeds included).
+constexpr std::uint64_t kMaxSweepRuns = 1000000;
+
+/// One axis: a dotted world key and its values.
+struct SweepAxis {
+  std::string key;                  ///< dotted world key, as in `--set`
+  std::vector<std::string> values;  ///< each value as YAML text (a scalar or a flow list / map)
+  std::vector<int> lines;           ///< line of each value in the sweep file (0 when unknown)
+};
+
+/// A checked sweep file.
+struct SweepSpec {
+  std::string file;   ///< the sweep file as given (for diagnostics)
+  std::string name;   ///< `name:`, default the file name without .yaml
+  std::string world;  ///< the base world, resolved against the sweep file's folder
+  std::vector<SweepAxis> axes;       ///< in file order; the last one varies fastest
+  std::vector<std::uint64_t> seeds;  ///< noise.seed values, fastest of all; empty: the world's own
+  int seeds_line = 0;
+
+  /// Points (axis combinations) times max(1, seeds).
+  std::uint64_t run_count() const;
+  std::uint64_t point_count() const;
+  std::uint64_t seeds_per_point() const { return seeds.empty() ? 1 : seeds.size(); }
+};
+
+/// Which value of each axis, and which seed, a run is.
+struct SweepRun {
+  std::uint64_t run = 0;
+  std::uint64_t point = 0;              ///< run / seeds_per_point
+  std::vector<std::size_t> value_index; ///< per axis
+  std::size_t seed_index = 0;           ///< into seeds (0 when there are none)
+};
+
+/// Reads and checks a sweep file: `file:line: error: key: what is wrong` (exit 2) for unknown
+/// keys (did-you-mean), empty axes, bad seeds, a missing world file or more than kMaxSweepRuns.
+/// Does not read the world.
+core::Result<SweepSpec> ReadSweepFile(const std::string& path);
+core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::string& file);
+
+/// Run `run` (< run_count()) decomposed: axes in file order, the last axis fastest, seed fastest.
+SweepRun DecomposeRun(const SweepSpec& spec, std::uint64_t run);
+
+/// The world overrides of a run: each axis's value, then noise.seed. A diagnostic about one of them
+/// reads `sweep.yaml:7: error: axes.tau_max[2]: tau_max: must be positive, got -1`.
+model::WorldOverrides RunOverrides(const SweepSpec& spec, std::uint64_t run);
+
+/// The resolved sweep as JSON (paths absolute), for DIR/sweep.json.
+std::string SweepJson(const SweepSpec& spec);
+/// Reads DIR/sweep.json back; bad input naming the file when it is missing or malformed.
+core::Result<SweepSpec> ReadSweepJson(const std::filesystem::path& path);
+
+}  // namespace tocsim::io

@@ -1,0 +1,181 @@
+// `tocsim sweep` end to end on the ideal engine with short runs: validation before anything is
+// written, identical sweep.csv for -j 1 and -j 2, resume after an interruption, failed runs as rows.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "app/student_t.h"
+#include "test_util.h"
+
+namespace tocsim::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+int RunTocsim(const std::string& args, std::string* output = nullptr) {
+  const std::string cmd = std::string(TOCSIM_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  char buf[4096];
+  std::string out;
+  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) out += buf;
+  const int status = pclose(pipe);
+  if (output) *output = out;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string World() { return (testing::SourceDir() / "worlds/six_robots.yaml").string(); }
+
+// 8 runs of 0.2 s simulated: 2 tau_max x 2 laws x 2 seeds, with speed noise so seeds differ
+std::string SweepText() {
+  return "name: t\n"
+         "world: " + World() + "\n"
+         "axes:\n"
+         "  tau_max: [0.02, 0.05]\n"
+         "  controller.law: [timeopt, timeopt-local]\n"
+         "  duration: [0.2]\n"
+         "  noise.speed_std: [0.02]\n"
+         "seeds: 2\n";
+}
+
+std::size_t RunFolders(const fs::path& runs) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(runs)) n += e.path().filename().string()[0] != '.';
+  return n;
+}
+
+bool AnyHidden(const fs::path& runs) {
+  for (const auto& e : fs::directory_iterator(runs)) {
+    if (e.path().filename().string()[0] == '.') return true;
+  }
+  return false;
+}
+
+TEST(Sweep, OneAndTwoProcessesGiveTheSameCsv) {
+  testing::TempDir dir;
+  const std::string sweep = dir.Write("s.yaml", SweepText());
+  std::string out;
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots -j 1 --out " + (dir.path() / "a").string(), &out), 0) << out;
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots -j 2 --out " + (dir.path() / "b").string(), &out), 0) << out;
+  const std::string a = testing::ReadFile(dir.path() / "a/sweep.csv");
+  EXPECT_EQ(a, testing::ReadFile(dir.path() / "b/sweep.csv"));
+  // header plus one row per run, numbered in order; the seeds give different noise
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 9);
+  EXPECT_EQ(a.rfind("run,tau_max,controller.law,duration,noise.speed_std,seed,status,convergence_time,", 0), 0u) << a;
+  EXPECT_NE(a.find("\n7,0.05,timeopt-local,0.2,0.02,2,ok,"), std::string::npos) << a;
+  EXPECT_EQ(RunFolders(dir.path() / "a/runs"), 8u);
+  EXPECT_TRUE(fs::exists(dir.path() / "a/runs/0007/trace.csv"));
+  EXPECT_NE(testing::ReadFile(dir.path() / "a/runs/0000/trace.csv"), testing::ReadFile(dir.path() / "a/runs/0001/trace.csv"));
+  const std::string md = testing::ReadFile(dir.path() / "a/sweep.md");
+  EXPECT_NE(md.find("| 0.05 | timeopt-local | 0.2 | 0.02 | 2 | 0 | 2 |"), std::string::npos) << md;
+}
+
+TEST(Sweep, RunFolderRepeatsWithTocsimRun) {
+  testing::TempDir dir;
+  const std::string sweep = dir.Write("s.yaml", SweepText());
+  std::string out;
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots --out " + (dir.path() / "a").string(), &out), 0) << out;
+  ASSERT_EQ(RunTocsim("run " + (dir.path() / "a/runs/0005/world.yaml").string() + " -q --out " + (dir.path() / "r").string(), &out), 0) << out;
+  EXPECT_EQ(testing::ReadFile(dir.path() / "r/trace.csv"), testing::ReadFile(dir.path() / "a/runs/0005/trace.csv"));
+}
+
+TEST(Sweep, BadPointIsRefusedBeforeAnythingIsWritten) {
+  testing::TempDir dir;
+  const std::string sweep = dir.Write("s.yaml", "world: " + World() + "\naxes:\n  controller.law: [timeopt]\n  tau_max: [0.02, 0.05, -1]\n");
+  std::string out;
+  EXPECT_EQ(RunTocsim("sweep " + sweep + " -q --out " + (dir.path() / "a").string(), &out), 2);
+  EXPECT_EQ(out, sweep + ":4: error: axes.tau_max[2]: tau_max: must be positive, got -1\n");
+  EXPECT_FALSE(fs::exists(dir.path() / "a"));
+  // an unknown law is caught too, before any run
+  dir.Write("s.yaml", "world: " + World() + "\naxes:\n  controller.law: [timeopt, fastest]\n");
+  EXPECT_EQ(RunTocsim("sweep " + sweep + " -q --out " + (dir.path() / "a").string(), &out), 2);
+  EXPECT_NE(out.find(":3: error: axes.controller.law[1]: controller.law: unknown law 'fastest'"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir.path() / "a"));
+}
+
+TEST(Sweep, ResumeRunsOnlyWhatIsMissing) {
+  testing::TempDir dir;
+  const std::string sweep = dir.Write("s.yaml", SweepText());
+  const fs::path a = dir.path() / "a", b = dir.path() / "b";
+  std::string out;
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots -j 2 --out " + a.string(), &out), 0) << out;
+  const std::string reference = testing::ReadFile(a / "sweep.csv");
+  // a finished copy, then one run damaged and one whose world no longer matches the point
+  fs::copy(a, b, fs::copy_options::recursive);
+  std::ofstream(b / "runs/0003/summary.json") << "{\"trunc";
+  {
+    std::string w = testing::ReadFile(b / "runs/0006/world.yaml");
+    std::ofstream(b / "runs/0006/world.yaml") << w << "# changed\n";
+  }
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " --no-plots -j 2 --out " + b.string(), &out), 0) << out;
+  EXPECT_NE(out.find("8 runs, 6 done already, 2 to run"), std::string::npos) << out;
+  EXPECT_EQ(testing::ReadFile(b / "sweep.csv"), reference);
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " --no-plots --force --out " + b.string(), &out), 0) << out;
+  EXPECT_NE(out.find("0 done already, 8 to run"), std::string::npos) << out;
+}
+
+TEST(Sweep, InterruptedSweepResumesWhereItStopped) {
+  testing::TempDir dir;
+  const std::string sweep = dir.Write("s.yaml", SweepText());
+  const fs::path b = dir.path() / "b";
+  std::string out;
+  const int rc = RunTocsim("sweep " + sweep + " --no-plots -j 1 --out " + b.string() +
+                               " & pid=$!; sleep 1.5; kill -INT $pid; wait $pid", &out);
+  EXPECT_NE(rc, 0) << out;
+  EXPECT_FALSE(AnyHidden(b / "runs")) << "no half-written run folder";
+  const std::size_t done = RunFolders(b / "runs");
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " --no-plots -j 2 --out " + b.string(), &out), 0) << out;
+  EXPECT_NE(out.find("8 runs, " + std::to_string(done) + " done already, " + std::to_string(8 - done) + " to run"),
+            std::string::npos) << out;
+}
+
+TEST(Sweep, AFailingRunIsARowNotACrash) {
+  testing::TempDir dir;
+  const std::string sweep = dir.Write("s.yaml", "world: " + World() + "\naxes:\n  duration: [0.05]\n"
+                                                "  controller: [{law: timeopt}, {plugin: " COMPUTE_FAILS_PLUGIN "}, {law: consensus}]\n");
+  std::string out;
+  EXPECT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots -j 2 --out " + (dir.path() / "a").string(), &out), 1);
+  EXPECT_NE(out.find("1 of 3 runs failed"), std::string::npos) << out;
+  const std::string csv = testing::ReadFile(dir.path() / "a/sweep.csv");
+  EXPECT_NE(csv.find("\n0,0.05,{law: timeopt},1,ok,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n1,0.05,{plugin: "), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",1,failed,,,,,,,,error: the controller 'broken' failed"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n2,0.05,{law: consensus},1,ok,"), std::string::npos) << csv;
+  EXPECT_TRUE(fs::exists(dir.path() / "a/runs/0001/error.txt"));
+}
+
+TEST(Sweep, TaskAndGatherOnAResolvedFolder) {
+  testing::TempDir dir;
+  const std::string sweep = dir.Write("s.yaml", SweepText());
+  const fs::path a = dir.path() / "a";
+  std::string out;
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots --out " + a.string(), &out), 0) << out;
+  const std::string reference = testing::ReadFile(a / "sweep.csv");
+  fs::remove_all(a / "runs/0002");
+  ASSERT_EQ(RunTocsim("sweep --gather " + a.string() + " --no-plots", &out), 0) << out;
+  EXPECT_NE(out.find("7 ok, 0 failed, 1 not finished"), std::string::npos) << out;
+  ASSERT_EQ(RunTocsim("sweep " + a.string() + " --task 2", &out), 0) << out;
+  ASSERT_EQ(RunTocsim("sweep --gather " + a.string() + " --no-plots -q", &out), 0) << out;
+  EXPECT_EQ(testing::ReadFile(a / "sweep.csv"), reference);
+  EXPECT_EQ(RunTocsim("sweep " + a.string() + " --task 8", &out), 2);
+  EXPECT_NE(out.find("--task: run 8 does not exist (the sweep has 8 runs, 0 to 7)"), std::string::npos) << out;
+}
+
+TEST(StudentT, QuantilesMatchTheTable) {
+  // two-sided 95 % values from any t table
+  EXPECT_NEAR(StudentTQuantile(0.95, 1), 12.7062, 1e-4);
+  EXPECT_NEAR(StudentTQuantile(0.95, 4), 2.7764, 1e-4);
+  EXPECT_NEAR(StudentTQuantile(0.95, 19), 2.0930, 1e-4);
+  EXPECT_NEAR(StudentTQuantile(0.95, 100000), 1.9600, 1e-4);
+  const MeanCi m = MeanWithCi({1.0, 2.0, 3.0});
+  EXPECT_DOUBLE_EQ(m.mean, 2.0);
+  EXPECT_NEAR(*m.half_width, 4.3027 * 1.0 / std::sqrt(3.0), 1e-4);
+  EXPECT_FALSE(MeanWithCi({5.0}).half_width.has_value());
+}
+
+}  // namespace
+}  // namespace tocsim::app

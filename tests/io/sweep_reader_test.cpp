@@ -1,0 +1,96 @@
+// Sweep files: run numbering and every error class, each with its line.
+#include "io/sweep_reader.h"
+
+#include <gtest/gtest.h>
+
+#include "test_util.h"
+
+namespace tocsim::io {
+namespace {
+
+struct SweepFile : ::testing::Test {
+  testing::TempDir dir;
+  void SetUp() override { dir.Write("w.yaml", "not read by the sweep reader\n"); }
+  core::Result<SweepSpec> Parse(const std::string& text) { return ReadSweepFile(dir.Write("s.yaml", text)); }
+  void ExpectError(const std::string& text, int line, const std::string& part) {
+    auto s = Parse(text);
+    ASSERT_FALSE(s.ok()) << part;
+    EXPECT_EQ(s.error().exit_code(), 2);
+    const std::string msg = s.error().ToString();
+    EXPECT_NE(msg.find("s.yaml:" + std::to_string(line) + ": error: " + part), std::string::npos) << msg;
+  }
+};
+
+TEST_F(SweepFile, RunsAreTheProductLastAxisFastestSeedFastestOfAll) {
+  auto s = Parse("world: w.yaml\naxes:\n  tau_max: [0.1, 0.2]\n  graph.topology: [ring, path, star]\nseeds: [4, 8]\n");
+  ASSERT_TRUE(s.ok()) << s.error().ToString();
+  EXPECT_EQ(s->name, "s");
+  EXPECT_EQ(s->run_count(), 12u);
+  const SweepRun r = DecomposeRun(*s, 7);  // point 3 = (0.2, ring), second seed
+  EXPECT_EQ(r.value_index, (std::vector<std::size_t>{1, 0}));
+  EXPECT_EQ(r.seed_index, 1u);
+  const model::WorldOverrides o = RunOverrides(*s, 7);
+  ASSERT_EQ(o.size(), 3u);
+  EXPECT_EQ(o[0].key + "=" + o[0].value, "tau_max=0.2");
+  EXPECT_EQ(o[1].key + "=" + o[1].value, "graph.topology=ring");
+  EXPECT_EQ(o[2].key + "=" + o[2].value, "noise.seed=8");
+  EXPECT_EQ(o[0].origin_line, 3);
+  EXPECT_EQ(o[0].origin_key, "axes.tau_max[1]");
+}
+
+TEST_F(SweepFile, SeedCountMeansOneToN) {
+  auto s = Parse("world: w.yaml\naxes: {tau_max: [0.1]}\nseeds: 3\n");
+  ASSERT_TRUE(s.ok()) << s.error().ToString();
+  EXPECT_EQ(s->seeds, (std::vector<std::uint64_t>{1, 2, 3}));
+}
+
+TEST_F(SweepFile, ListAndMapValuesKeepTheirShape) {
+  auto s = Parse("world: w.yaml\naxes:\n  graph.pinned: [[0, 2], [1]]\n  controller: [{law: timeopt}]\n");
+  ASSERT_TRUE(s.ok()) << s.error().ToString();
+  EXPECT_EQ(s->axes[0].values[0], "[0, 2]");
+  EXPECT_EQ(s->axes[1].values[0], "{law: timeopt}");
+}
+
+TEST_F(SweepFile, UnknownKeyGetsDidYouMean) {
+  ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\nseed: 3\n", 3, "seed: unknown key (did you mean 'seeds'?)");
+}
+
+TEST_F(SweepFile, EmptyAxisIsRefused) {
+  ExpectError("world: w.yaml\naxes:\n  tau_max: []\n", 3, "axes.tau_max: an empty axis gives no runs");
+}
+
+TEST_F(SweepFile, AxisMustBeAList) {
+  ExpectError("world: w.yaml\naxes:\n  tau_max: 0.1\n", 3, "axes.tau_max: expected a list of values");
+}
+
+TEST_F(SweepFile, MoreThanAMillionRunsIsRefused) {
+  ExpectError("world: w.yaml\naxes:\n  tau_max: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\nseeds: 100001\n", 3,
+              "axes: the sweep has 10 x 100001 seeds = 1000010 runs, more than the 1000000 allowed");
+}
+
+TEST_F(SweepFile, BadSeeds) {
+  ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\nseeds: 0\n", 3, "seeds: must be at least 1");
+  ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\nseeds: [1, -2]\n", 3, "seeds[1]: must be at least 0");
+  ExpectError("world: w.yaml\naxes: {noise.seed: [1]}\nseeds: 2\n", 3, "seeds: axes.noise.seed and seeds both");
+}
+
+TEST_F(SweepFile, MissingWorldAndKeys) {
+  ExpectError("world: nowhere.yaml\naxes: {tau_max: [0.1]}\n", 1, "world: the world 'nowhere.yaml' does not exist");
+  ExpectError("world: w.yaml\n", 1, "axes: missing required key");
+  ExpectError("world: w.yaml\naxes: {}\n", 2, "axes: expected a map of world keys");
+}
+
+TEST_F(SweepFile, ResolvedSweepRoundTrips) {
+  auto s = Parse("name: n\nworld: w.yaml\naxes:\n  tau_max: [0.1, 0.2]\nseeds: [5]\n");
+  ASSERT_TRUE(s.ok()) << s.error().ToString();
+  dir.Write("sweep.json", SweepJson(*s));
+  auto back = ReadSweepJson(dir.path() / "sweep.json");
+  ASSERT_TRUE(back.ok()) << back.error().ToString();
+  EXPECT_EQ(back->run_count(), 2u);
+  EXPECT_EQ(back->axes[0].values, s->axes[0].values);
+  EXPECT_EQ(back->seeds, s->seeds);
+  EXPECT_TRUE(std::filesystem::path(back->world).is_absolute());
+}
+
+}  // namespace
+}  // namespace tocsim::io
