@@ -16,7 +16,7 @@
 /// - `tocsim sweep --gather DIR` aggregates the run folders that exist into sweep.csv, timing.csv,
 ///   sweep.md and plots/; sweep.csv depends only on the run folders, never on the backend or -j.
 /// The backends only decide where the tasks run: sweep_local.cpp spawns them on this machine,
-/// sweep_slurm.cpp submits them as a Slurm job array.
+/// slurm_backend.cpp submits them as Slurm job arrays (RunOnSlurm).
 
 #include <cstdint>
 #include <filesystem>
@@ -56,9 +56,6 @@ struct SweepLaunch {
 /// progress line and ETA. Returns an internal diagnostic only when children cannot be started or
 /// the sweep was interrupted; failed runs are left to the gather.
 core::Status RunLocal(const SweepLaunch& launch);
-
-/// The Slurm backend (sweep_slurm.cpp).
-core::Status RunSlurm(const SweepLaunch& launch);
 
 /// Counts from a gather.
 struct GatherResult {

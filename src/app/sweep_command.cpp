@@ -5,6 +5,7 @@
 
 #include "app/commands.h"
 #include "app/run_pipeline.h"
+#include "app/slurm_backend.h"
 #include "app/sweep.h"
 #include "core/atomic_file.h"
 
@@ -18,6 +19,7 @@ struct SweepArgs {
   int jobs = 0;
   std::uint64_t task = 0;
   bool force = false, quiet = false, no_plots = false;
+  SlurmOptions slurm;
 };
 
 int DefaultJobs() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
@@ -63,14 +65,25 @@ int RunSweep(const SweepArgs& args) {
                  static_cast<unsigned long long>(spec->run_count() - launch.runs.size()), launch.runs.size(),
                  args.backend == "local" ? (" on " + std::to_string(launch.jobs) + " processes").c_str() : " on Slurm");
   }
-  if (auto s = args.backend == "slurm" ? RunSlurm(launch) : RunLocal(launch); !s) {
+  const auto gather = [&]() -> int {
+    auto g = GatherSweep(launch.dir, !args.no_plots, args.quiet);
+    if (!g) return Report(g.error());
+    return ReportGather(launch.dir, *g, args.quiet);
+  };
+  if (args.backend == "slurm") {
+    SlurmSweep sweep;
+    sweep.name = spec->name;
+    sweep.dir = fs::absolute(launch.dir);
+    sweep.total_runs = spec->run_count();
+    sweep.pending_runs.assign(launch.runs.begin(), launch.runs.end());
+    return RunOnSlurm(sweep, args.slurm, args.quiet, gather);
+  }
+  if (auto s = RunLocal(launch); !s) {
     // what finished is kept and gathered; the next start goes on from there
     (void)GatherSweep(launch.dir, false, true);
     return Report(s.error());
   }
-  auto g = GatherSweep(launch.dir, !args.no_plots, args.quiet);
-  if (!g) return Report(g.error());
-  return ReportGather(launch.dir, *g, args.quiet);
+  return gather();
 }
 
 }  // namespace
@@ -97,6 +110,7 @@ void RegisterSweep(CLI::App& app, Action* action) {
   cmd->add_option("--gather", args->gather, "Aggregate the finished runs of this sweep folder");
   cmd->add_flag("--no-plots", args->no_plots, "Skip plots/");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  AddSlurmFlags(*cmd, &args->slurm);
   cmd->callback([args, cmd, action] {
     *action = [args, cmd]() -> int {
       if (cmd->count("--gather")) {
