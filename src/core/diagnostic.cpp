@@ -6,7 +6,10 @@ std::string Diagnostic::ToString() const {
   std::string out;
   if (!file.empty()) {
     out += file;
-    if (line > 0) out += ":" + std::to_string(line);
+    if (line > 0) {
+      out += ':';
+      out += std::to_string(line);
+    }
     out += ": ";
   }
   out += "error: ";
