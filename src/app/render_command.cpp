@@ -2,6 +2,7 @@
 // the run folder alone (trace.csv, summary.json, robot.urdf).
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -185,6 +186,15 @@ int RenderRun(const RenderArgs& a) {
   const auto& tauR = T.column("tauR");
   const auto& tauL = T.column("tauL");
   const auto& alpha = T.column("alpha");
+  // the 3-D pose columns (traces before issue 10 have none: those robots are drawn resting flat)
+  const bool has_pose = T.has("z") && T.has("roll") && T.has("pitch");
+  const auto column_or_empty = [&](const char* name) -> const std::vector<double>& {
+    static const std::vector<double> kEmpty;
+    return has_pose ? T.column(name) : kEmpty;
+  };
+  const auto& z = column_or_empty("z");
+  const auto& roll = column_or_empty("roll");
+  const auto& pitch = column_or_empty("pitch");
   const double t_end = t[(ticks - 1) * n];
   Progress progress("[render " + setup.title + "]", a.quiet);
   render::TeamSample sample;
@@ -199,6 +209,9 @@ int RenderRun(const RenderArgs& a) {
       r.x_m = x[row];
       r.y_m = y[row];
       r.yaw_rad = yaw[row];
+      r.z_m = has_pose ? z[row] : std::numeric_limits<double>::quiet_NaN();
+      r.roll_rad = has_pose ? roll[row] : 0.0;
+      r.pitch_rad = has_pose ? pitch[row] : 0.0;
       r.q = {wR[row], wL[row]};
       sample.tau[i] = {tauR[row], tauL[row]};
       sample.alpha[i] = alpha[row];

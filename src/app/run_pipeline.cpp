@@ -148,8 +148,23 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
   options.progress = [&](double f) { progress.Update(f); };
   options.stop = &g_interrupted;
 
+  model::RunSummary stopped;
+  options.stopped_summary = &stopped;
   auto summary = sim::Simulate(world, **engine, **controller, options);
   progress.Done();
+  if (!summary && stopped.rigid && stopped.rigid->anomaly) {
+    // an anomaly stops the run: the outputs up to the stop are written, then the failure told
+    if (trace) {
+      if (auto s = trace->Commit(); !s) return s.error();
+    }
+    if (auto s = io::WriteRunFolder(request.out_dir, stopped, world); !s) return s.error();
+    core::Diagnostic d = summary.error();
+    for (const std::string& w : stopped.rigid->warnings) {
+      std::fprintf(stderr, "warning: %s\n", w.c_str());
+    }
+    d.message += " (outputs up to the stop are in " + request.out_dir.string() + ")";
+    return d;
+  }
   if (!summary) return summary;
   if (trace) {
     if (auto s = trace->Commit(); !s) return s.error();

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/diagnostic.h"
+#include "model/rigid_report.h"
 #include "model/tick_view.h"
 #include "model/world_spec.h"
 
@@ -27,6 +28,9 @@ class Engine {
   virtual core::Status Step(std::span<const Eigen::Vector2d> tau, double dt_s) = 0;
   /// True when Sample() fills slip with measured values (rigid-body engines).
   virtual bool reports_slip() const { return false; }
+  /// What a rigid-body engine measured so far (anomaly, energy, support, contacts, warnings);
+  /// nullptr for the ideal model. After Step() fails, anomaly says why.
+  virtual const model::RigidReport* rigid_report() const { return nullptr; }
 };
 
 /// The paper's model (ALGORITHM.md sections 1 and 3): exact zero-order-hold wheel-speed update and

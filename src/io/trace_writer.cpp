@@ -11,7 +11,7 @@
 namespace tocsim::io {
 
 std::string TraceHeader(bool with_slip) {
-  std::string h = "t,robot,x,y,yaw,v,omega,wR,wL,tauR,tauL,alpha,aR,aL";
+  std::string h = "t,robot,x,y,yaw,v,omega,wR,wL,tauR,tauL,alpha,aR,aL,z,roll,pitch";
   if (with_slip) h += ",slipR,slipL";
   return h + "\n";
 }
@@ -42,7 +42,8 @@ void TraceWriter::OnTick(const model::TickView& view) {
     const model::RobotSample& r = view.robots[i];
     const double cols[] = {r.x_m,        r.y_m,        r.yaw_rad,        r.v_mps,
                            r.omega_radps, r.q[0],      r.q[1],           view.tau[i][0],
-                           view.tau[i][1], view.alpha[i], view.accel[i][0], view.accel[i][1]};
+                           view.tau[i][1], view.alpha[i], view.accel[i][0], view.accel[i][1],
+                           r.z_m,        r.roll_rad,   r.pitch_rad};
     AppendNumber(&buffer_, view.t_s);
     buffer_ += ',';
     buffer_ += std::to_string(i);
@@ -79,6 +80,41 @@ nlohmann::json Number(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (std::isnan(v)) return nullptr;
   return v;
+}
+
+// the rigid-body engine's report (issue 10); wall times stay out, so the file is reproducible
+void AddRigidReport(const model::RigidReport& r, nlohmann::ordered_json* j) {
+  const model::EnergyAudit& e = r.energy;
+  (*j)["energy"] = {{"motor_work_J", e.motor_work_J},
+                    {"kinetic_change_J", e.kinetic_change_J},
+                    {"potential_change_J", e.potential_change_J},
+                    {"dissipated_J", e.dissipated_J},
+                    {"created_max_J", e.created_max_J},
+                    {"created_max_t", e.created_max_t_s},
+                    {"refined_ticks", e.refined_ticks}};
+  if (r.anomaly) {
+    const model::Anomaly& a = *r.anomaly;
+    (*j)["anomaly"] = {{"kind", model::AnomalyName(a.kind)}, {"robot", a.robot}, {"t", a.t_s},
+                       {"pitch_deg", Number(a.pitch_deg)}, {"roll_deg", Number(a.roll_deg)},
+                       {"z_m", Number(a.z_m)}, {"detail", a.detail}};
+  } else {
+    (*j)["anomaly"] = nullptr;
+  }
+  nlohmann::json fraction = nlohmann::json::array(), slip_torque = nlohmann::json::array();
+  for (const model::Support& s : r.support) {
+    fraction.push_back(s.wheel_load_fraction);
+    slip_torque.push_back(s.slip_torque_Nm);
+  }
+  (*j)["support"] = {{"wheel_load_fraction", std::move(fraction)},
+                     {"slip_torque_Nm", std::move(slip_torque)}};
+  const model::RobotContacts& c = r.contacts;
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const auto& [a, b] : c.pairs) pairs.push_back({a, b});
+  (*j)["robot_contacts"] = {{"count", c.count},
+                            {"first_t", OptionalNumber(c.first_t_s)},
+                            {"max_force_N", c.max_force_N},
+                            {"pairs", std::move(pairs)}};
+  (*j)["warnings"] = r.warnings;
 }
 
 }  // namespace
@@ -120,6 +156,7 @@ std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
                 {"speed_std", world.spec.noise.speed_std_radps},
                 {"torque_std", world.spec.noise.torque_std_Nm}};
   if (s.has_slip) j["slip"] = {{"max", s.slip_max_mps}, {"rms", s.slip_rms_mps}};
+  if (s.rigid) AddRigidReport(*s.rigid, &j);
   const Eigen::Vector2d q_r = world.ReferenceWheelSpeeds(0.0);
   j["reference_wheel_speeds"] = {q_r[0], q_r[1]};
   // the whole piecewise-constant schedule, so tools can compute E(t) after each step

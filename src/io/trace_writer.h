@@ -24,7 +24,12 @@ class TraceWriter final : public model::TickObserver {
               bool with_slip);
   bool ok() const { return file_.ok(); }
   void OnTick(const model::TickView& view) override;
-  core::Status Commit() { return file_.Commit(); }
+  /// Writes what is buffered (a run stopped early ends before its last tick) and publishes.
+  core::Status Commit() {
+    file_.Write(buffer_);
+    buffer_.clear();
+    return file_.Commit();
+  }
 
  private:
   core::AtomicFile file_;

@@ -702,7 +702,9 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
     }
   }
   if (const YAML::Node bt = root["bullet"]; bt && !rd.failed()) {
-    if (rd.Keys(bt, "bullet", {"solver_iterations", "substeps", "contact_erp", "max_joint_speed"},
+    if (rd.Keys(bt, "bullet",
+                {"solver_iterations", "substeps", "contact_erp", "max_joint_speed",
+                 "robot_friction", "refine_substeps"},
                 {})) {
       if (bt["solver_iterations"]) {
         rd.IntegerIn(bt["solver_iterations"], "bullet.solver_iterations", 1, 10000,
@@ -712,6 +714,13 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
       if (bt["contact_erp"]) rd.Positive(bt["contact_erp"], "bullet.contact_erp", &spec.bullet.contact_erp);
       if (bt["max_joint_speed"]) {
         rd.Positive(bt["max_joint_speed"], "bullet.max_joint_speed", &spec.bullet.max_joint_speed_radps);
+      }
+      if (bt["robot_friction"]) {
+        rd.NonNegative(bt["robot_friction"], "bullet.robot_friction", &spec.bullet.robot_friction);
+      }
+      if (bt["refine_substeps"]) {
+        rd.IntegerIn(bt["refine_substeps"], "bullet.refine_substeps", 0, 10000,
+                     &spec.bullet.refine_substeps);
       }
     }
   }

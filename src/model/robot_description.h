@@ -83,6 +83,9 @@ struct RobotDescription {
 
   int FindLink(const std::string& link_name) const;
   int FindJoint(const std::string& joint_name) const;
+  /// Height (m) of the base origin above flat ground when both wheel centres sit one wheel radius
+  /// `wheel_radius_m` above it (the rest pose of every engine).
+  double BaseRestHeight(double wheel_radius_m) const;
 };
 
 }  // namespace tocsim::model

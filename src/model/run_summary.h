@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 
+#include "model/rigid_report.h"
+
 namespace tocsim::model {
 
 struct SteadyState {
@@ -50,6 +52,7 @@ struct RunSummary {
   // rigid-body engine only
   bool has_slip = false;
   double slip_max_mps = 0, slip_rms_mps = 0;
+  std::optional<RigidReport> rigid;  ///< anomaly, energy, support, contacts (issue 10)
   double wall_time_s = 0;
 };
 

@@ -11,6 +11,10 @@ namespace tocsim::model {
 /// The true state of one robot at a tick, in the world frame (z up).
 struct RobotSample {
   double x_m = 0.0, y_m = 0.0, yaw_rad = 0.0;
+  /// Base origin height above the ground (m), and the base's roll and pitch (rad): the pose is
+  /// Rz(yaw) Ry(pitch) Rx(roll) (URDF rpy), so pitch > 0 is nose down and roll > 0 lifts the
+  /// left side. The ideal model holds the rest height and zeros.
+  double z_m = 0.0, roll_rad = 0.0, pitch_rad = 0.0;
   double v_mps = 0.0, omega_radps = 0.0;                ///< body velocities
   Eigen::Vector2d q = Eigen::Vector2d::Zero();          ///< true wheel speeds [wR, wL] (rad/s)
   Eigen::Vector2d slip_mps = Eigen::Vector2d::Zero();   ///< rim speed minus contact ground speed

@@ -22,6 +22,15 @@ Eigen::Vector2d World::ReferenceWheelSpeeds(double t_s) const {
   return params.WheelSpeeds(seg.v_mps, seg.omega_radps);
 }
 
+double RobotDescription::BaseRestHeight(double wheel_radius_m) const {
+  // wheel centres: the wheel joints' origins in the base frame
+  const Joint& jr = joints[right_wheel_joint];
+  const Joint& jl = joints[left_wheel_joint];
+  const double z_r = (X_BL_zero[jr.parent_link] * jr.X_PJ).translation().z();
+  const double z_l = (X_BL_zero[jl.parent_link] * jl.X_PJ).translation().z();
+  return wheel_radius_m - 0.5 * (z_r + z_l);
+}
+
 int RobotDescription::FindLink(const std::string& link_name) const {
   for (std::size_t i = 0; i < links.size(); ++i) {
     if (links[i].name == link_name) return static_cast<int>(i);

@@ -59,6 +59,12 @@ struct BulletSpec {
   int substeps = 1;             ///< physics steps per control tick (torque held across them)
   double contact_erp = 0.2;     ///< contact error reduction
   double max_joint_speed_radps = 1.0e4;
+  /// Friction coefficient between two robots' links (their bumpers): 0, frictionless, keeps
+  /// symmetric pushes symmetric (README, "Contact between robots").
+  double robot_friction = 0.0;
+  /// Substeps per substep for a tick re-run because slip reversed in it or it gained energy
+  /// beyond the motor work (the energy audit); 0 turns the re-run off.
+  int refine_substeps = 20;
 };
 
 struct WorldSpec {

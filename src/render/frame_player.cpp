@@ -98,7 +98,7 @@ core::Status FramePlayer::Push(const TeamSample& sample) {
 
 core::Status FramePlayer::Emit(double t_s, double u) {
   const int n = setup_.n_robots;
-  // poses: straight-line between samples, yaw the short way round
+  // poses: straight-line between samples, angles the short way round
   for (int i = 0; i < n; ++i) {
     const model::RobotSample& a = prev_.robots[i];
     const model::RobotSample& b = cur_.robots[i];
@@ -106,6 +106,9 @@ core::Status FramePlayer::Emit(double t_s, double u) {
     p.x_m = a.x_m + u * (b.x_m - a.x_m);
     p.y_m = a.y_m + u * (b.y_m - a.y_m);
     p.yaw_rad = a.yaw_rad + u * WrapPi(b.yaw_rad - a.yaw_rad);
+    p.z_m = a.z_m + u * (b.z_m - a.z_m);
+    p.roll_rad = a.roll_rad + u * WrapPi(b.roll_rad - a.roll_rad);
+    p.pitch_rad = a.pitch_rad + u * WrapPi(b.pitch_rad - a.pitch_rad);
     const Eigen::Vector2d w = prev_wheels_[i] + u * (cur_wheels_[i] - prev_wheels_[i]);
     p.right_wheel_rad = w[0];
     p.left_wheel_rad = w[1];

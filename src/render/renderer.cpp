@@ -471,8 +471,12 @@ const Image& Renderer::Render(const FrameState& frame, const Camera& cam) {
   for (int i = 0; i < n; ++i) {
     const RobotPose& pose = frame.robots[i];
     Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-    X_WB.translate(Eigen::Vector3d(pose.x_m, pose.y_m, ext.base_height_m));
+    // the full base pose: height, yaw, pitch, roll (URDF rpy); resting when the height is unknown
+    const double z = std::isfinite(pose.z_m) ? pose.z_m : ext.base_height_m;
+    X_WB.translate(Eigen::Vector3d(pose.x_m, pose.y_m, z));
     X_WB.rotate(Eigen::AngleAxisd(pose.yaw_rad, Eigen::Vector3d::UnitZ()));
+    X_WB.rotate(Eigen::AngleAxisd(pose.pitch_rad, Eigen::Vector3d::UnitY()));
+    X_WB.rotate(Eigen::AngleAxisd(pose.roll_rad, Eigen::Vector3d::UnitX()));
     // links are ordered parents first, so each parent's pose is ready
     for (std::size_t l = 0; l < robot.links.size(); ++l) {
       const int j = robot.links[l].parent_joint;

@@ -2,6 +2,7 @@
 /// \file What the renderer draws: the team's fixed setup and the state shown in one frame.
 /// World frame W is the simulation's: x, y on the ground, z up, metres.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,10 @@ struct SceneSetup {
 /// One robot's pose at a frame.
 struct RobotPose {
   double x_m = 0.0, y_m = 0.0, yaw_rad = 0.0;
+  /// Base origin height (m; NaN: resting on the ground, as traces without a z column are drawn)
+  /// and the base's roll and pitch (rad, URDF rpy: the base is Rz(yaw) Ry(pitch) Rx(roll)).
+  double z_m = std::numeric_limits<double>::quiet_NaN();
+  double roll_rad = 0.0, pitch_rad = 0.0;
   double left_wheel_rad = 0.0;   ///< joint angle of the left wheel joint
   double right_wheel_rad = 0.0;  ///< joint angle of the right wheel joint
 };

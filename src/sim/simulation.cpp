@@ -113,7 +113,10 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
   std::vector<double> outbox(static_cast<std::size_t>(n * msg));
   std::vector<Eigen::Vector2d> tau_prev(n, Eigen::Vector2d::Zero());
 
-  for (std::int64_t k = 0; k <= ticks; ++k) {
+  // a run the engine stops ends one tick early: the failing state is sensed and logged last
+  std::int64_t end = ticks;
+  std::optional<core::Diagnostic> stopped;
+  for (std::int64_t k = 0; k <= end; ++k) {
     const double t = static_cast<double>(k) * dt;
     // sense: the true state, and the wheel speeds the controller sees (with noise)
     engine.Sample(state);
@@ -147,10 +150,10 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
       max_abs_tau = std::max(max_abs_tau, a);
       saturated = saturated || a >= saturated_level;
     }
-    if (k < ticks) summary.max_abs_torque_Nm = std::max(summary.max_abs_torque_Nm, max_abs_tau);
+    if (k < end) summary.max_abs_torque_Nm = std::max(summary.max_abs_torque_Nm, max_abs_tau);
     // chatter: some wheel's torque flips sign between two applied ticks, |tau| >= tau_max / 2 both
     bool reversed = false;
-    for (int i = 0; i < n && k > 0 && k < ticks; ++i) {
+    for (int i = 0; i < n && k > 0 && k < end; ++i) {
       for (int w = 0; w < 2; ++w) {
         reversed = reversed || (tau[i][w] * tau_prev[i][w] < 0.0 &&
                                 std::min(std::abs(tau[i][w]), std::abs(tau_prev[i][w])) >=
@@ -193,7 +196,7 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
     const model::TickView view{k, t, state, tau, alpha, accel, E, E <= spec.tol * E0};
     for (model::TickObserver* o : options.observers) o->OnTick(view);
 
-    if (k == ticks) break;
+    if (k == end) break;
     // actuate and step: the torque (plus disturbance) is held over [t, t + dt)
     for (int i = 0; i < n; ++i) {
       tau_applied[i] = tau[i];
@@ -205,7 +208,11 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
     if (core::Status s = engine.Step(tau_applied, dt); !s) {
       core::Diagnostic d = s.error();
       d.message = "at t = " + std::to_string(t + dt) + " s: " + d.message;
-      return d;
+      const bool anomaly = engine.rigid_report() && engine.rigid_report()->anomaly;
+      if (!anomaly || options.stopped_summary == nullptr) return d;
+      stopped = std::move(d);
+      end = k + 1;
+      continue;
     }
     if (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) {
       return core::Internal("interrupted at t = " + std::to_string(t + dt) +
@@ -243,8 +250,13 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
   summary.max_crossings = max_crossings;
   summary.max_hops = world.graph.max_hops();
   summary.relay_bound_s = summary.lower_bound_s + summary.max_hops * dt;
+  if (const model::RigidReport* rigid = engine.rigid_report()) summary.rigid = *rigid;
   summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (stopped) {
+    *options.stopped_summary = std::move(summary);
+    return *stopped;
+  }
   return summary;
 }
 

@@ -37,10 +37,15 @@ struct SimOptions {
   std::vector<model::TickObserver*> observers;
   /// When set and true, the run stops at the next tick with an internal diagnostic (Ctrl-C).
   const std::atomic<bool>* stop = nullptr;
+  /// When set, a run the engine stops (an anomaly: wheelie, nose-dive, ...) still fills this with
+  /// what it measured up to and including the failing state, whose tick the observers saw last;
+  /// Simulate still returns the diagnostic.
+  model::RunSummary* stopped_summary = nullptr;
 };
 
 /// Runs the world for duration / dt ticks on `engine` under `controller` and measures it
-/// (ALGORITHM.md sections 3 and 5). An internal diagnostic if the engine reports an anomaly.
+/// (ALGORITHM.md sections 3 and 5). An internal diagnostic if the engine reports an anomaly
+/// (see SimOptions::stopped_summary). Rigid-body engines add their report (summary.rigid).
 core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engine& engine,
                                          control::Controller& controller,
                                          const SimOptions& options);

@@ -22,6 +22,7 @@
 
 #include "core/check.h"
 #include "engine/bullet/round_plane_collision.h"
+#include "engine/bullet/tip_torques.h"
 
 #ifndef BT_USE_DOUBLE_PRECISION
 #error "the Bullet engine must be built with BT_USE_DOUBLE_PRECISION and the -float64 libraries"
@@ -42,6 +43,35 @@ constexpr double kMaxHeightError_r = 0.5;
 /// Impulse cap per constraint row (N s): effectively none; Bullet's default of 1000 is harmless
 /// for small robots but an arbitrary ceiling.
 constexpr double kMaxAppliedImpulse_Ns = 1.0e9;
+/// Pitch or roll past this earns a warning (not a stop): the paper's flat model no longer holds.
+constexpr double kTiltWarning_deg = 5.0;
+/// A tick gaining more than this beyond the motor work (J) is re-run with refine_substeps: the
+/// issue's bound on created energy is 1e-5 J per tick; rolling ticks gain ~1e-9 J.
+constexpr double kRefineCreated_J = 1.0e-6;
+/// Slip that changes sign within a tick and exceeds this at either end (m/s) re-runs the tick:
+/// friction then acts one way over a tick whose contact moved the other way part of the time.
+constexpr double kSlipReversal_mps = 1.0e-3;
+/// Settling before the first tick (support at rest): steps of kSettleStep_s with zero torque.
+constexpr int kSettleSteps = 60;
+constexpr double kSettleStep_s = 0.001;
+/// A manifold point counts as a contact when it pushes with more than this impulse (N s).
+constexpr double kContactImpulse_Ns = 1.0e-12;
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+// Bullet's contact-added hook (process-wide, stateless): two robots' links touch with the
+// friction their colliders point at (bullet.robot_friction), no rolling or spinning friction.
+// Robot colliders carry user index >= 0 (their robot); the ground carries -1.
+bool RobotContactAdded(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int, int,
+                       const btCollisionObjectWrapper* w1, int, int) {
+  const btCollisionObject* a = w0->getCollisionObject();
+  const btCollisionObject* b = w1->getCollisionObject();
+  if (a->getUserIndex() >= 0 && b->getUserIndex() >= 0 && a->getUserPointer() != nullptr) {
+    cp.m_combinedFriction = *static_cast<const double*>(a->getUserPointer());
+    cp.m_combinedRollingFriction = 0.0;
+    cp.m_combinedSpinningFriction = 0.0;
+  }
+  return true;
+}
 
 btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 Eigen::Vector3d ToEigen(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
@@ -86,6 +116,29 @@ struct RobotHandles {
   int right_link = -1, left_link = -1;  ///< Bullet link indices of the wheels
 };
 
+/// One multibody's full state, to re-run a tick.
+struct BodyState {
+  btTransform X_WP;
+  btVector3 v, w;
+  std::vector<double> q, qd;  ///< per Bullet link (one dof each; fixed links hold 0)
+};
+
+/// The energy audit's view of the world at the start of a tick.
+struct TickStart {
+  std::vector<BodyState> bodies;
+  std::vector<double> energy_J, potential_J;  ///< kinetic + potential, and potential, per robot
+  std::vector<Eigen::Vector2d> wheel_angle, slip;
+};
+
+/// What touched what in the last step, per robot.
+struct ContactState {
+  std::vector<unsigned char> touches;            ///< any contact at all
+  std::vector<std::vector<double>> ground_N;     ///< ground normal force per URDF link
+  std::vector<std::pair<int, int>> pairs;        ///< robot pairs touching, {i < j}
+  std::vector<double> pair_force_N;              ///< their normal force
+  std::vector<std::vector<double>> support_x_B;  ///< ground contact x in B, non-wheel links
+};
+
 class BulletEngine final : public Engine {
  public:
   explicit BulletEngine(const model::World& world)
@@ -108,6 +161,7 @@ class BulletEngine final : public Engine {
   std::string name() const override { return "bullet"; }
   int size() const override { return static_cast<int>(robots_.size()); }
   bool reports_slip() const override { return true; }
+  const model::RigidReport* rigid_report() const override { return &report_; }
   void Sample(std::span<model::RobotSample> out) const override;
   core::Status Step(std::span<const Eigen::Vector2d> tau, double dt_s) override;
 
@@ -116,10 +170,31 @@ class BulletEngine final : public Engine {
  private:
   core::Status BuildShapes();
   RobotHandles BuildRobot(const model::InitialState& s);
-  core::Status CheckRobot(int i) const;
+  core::Status CheckRobot(int i, const Eigen::Vector2d& tau);
+  void StepPhysics(std::span<const Eigen::Vector2d> tau, double h, int steps);
 
   // X_WB: the base link frame's pose in the world
   Eigen::Isometry3d BasePose(const btMultiBody& mb) const;
+  // base origin velocity and the base's angular velocity in W
+  void BaseVelocity(const btMultiBody& mb, Eigen::Vector3d* v_WBo, Eigen::Vector3d* w_W) const;
+  // [R, L] slip: minus the contact point's ground velocity along the robot's forward direction.
+  // The contact geometry is the last step's start (the solver's view), velocities are now
+  Eigen::Vector2d WheelSlip(int i) const;
+  // kinetic plus potential energy of one robot (J); its potential part in *potential_J
+  double Energy(const btMultiBody& mb, double* potential_J = nullptr) const;
+
+  // the energy audit and its re-run of ticks that create energy (issue 10)
+  void SaveTick(TickStart* out) const;
+  void RestoreTick(const TickStart& start);
+  double TickCreated(std::span<const Eigen::Vector2d> tau, const TickStart& start,
+                     double* work_J, double* energy_change_J, double* potential_change_J) const;
+  bool SlipReversed(const TickStart& start) const;
+  // contacts of the last step with impulses over h; robot contact events and warnings
+  void ScanContacts(double h, ContactState* out) const;
+  void RecordContacts(const ContactState& c);
+  void RecordTilt(int i);
+  // settles a copy of the start at rest and measures the support; restores the start
+  void MeasureSupport(const model::World& world);
 
   model::RobotDescription robot_;
   model::DiffDriveParams params_;
@@ -145,6 +220,17 @@ class BulletEngine final : public Engine {
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits_;
   std::vector<RobotHandles> robots_;
   double step_wall_time_s_ = 0.0;
+
+  // reporting (issue 10)
+  Eigen::Vector3d a_BR_ = Eigen::Vector3d::UnitY(), a_BL_ = Eigen::Vector3d::UnitY();  // axes
+  TipTorques tips_;
+  model::RigidReport report_;
+  double t_s_ = 0.0;
+  std::vector<unsigned char> tilt_warned_;
+  std::vector<std::pair<int, int>> touching_;  // pairs touching after the last tick
+  ContactState contacts_;
+  TickStart tick_start_;
+  std::vector<btTransform> last_step_pose_;  // base COM poses before the last step, for slip
 };
 
 core::Status BulletEngine::BuildShapes() {
@@ -284,6 +370,12 @@ RobotHandles BulletEngine::BuildRobot(const model::InitialState& s) {
     col->setRollingFriction(link.contact.rolling.value_or(gs.rolling_friction));
     col->setSpinningFriction(link.contact.spinning.value_or(gs.spinning_friction));
     col->setRestitution(restitution);
+    // robot contacts: which robot and link, and the bumper friction (RobotContactAdded)
+    col->setUserIndex(static_cast<int>(bodies_.size()));
+    col->setUserIndex2(k);
+    col->setUserPointer(&bullet_.robot_friction);
+    col->setCollisionFlags(col->getCollisionFlags() |
+                           btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
     world_.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter,
                               btBroadphaseProxy::AllFilter);
     if (k == 0) {
@@ -324,7 +416,10 @@ core::Status BulletEngine::Build(const model::World& world) {
   const model::Joint& jl = robot_.joints[robot_.left_wheel_joint];
   p_BR_ = (robot_.X_BL_zero[jr.parent_link] * jr.X_PJ).translation();
   p_BL_ = (robot_.X_BL_zero[jl.parent_link] * jl.X_PJ).translation();
-  rest_height_m_ = params_.r_m - 0.5 * (p_BR_.z() + p_BL_.z());
+  rest_height_m_ = robot_.BaseRestHeight(params_.r_m);
+  a_BR_ = robot_.X_BL_zero[jr.parent_link].linear() * jr.X_PJ.linear() * jr.axis_J.normalized();
+  a_BL_ = robot_.X_BL_zero[jl.parent_link].linear() * jl.X_PJ.linear() * jl.axis_J.normalized();
+  gContactAddedCallback = &RobotContactAdded;
 
   // closed-form wheel and caster contact with the ground (round_plane_collision.h)
   round_plane_.m_swapped = false;
@@ -360,6 +455,8 @@ core::Status BulletEngine::Build(const model::World& world) {
   robots_.reserve(world.spec.robots.size());
   bodies_.reserve(world.spec.robots.size());
   for (const model::InitialState& s : world.spec.robots) robots_.push_back(BuildRobot(s));
+  tilt_warned_.assign(robots_.size(), 0);
+  MeasureSupport(world);
   return core::Ok{};
 }
 
@@ -367,43 +464,177 @@ Eigen::Isometry3d BulletEngine::BasePose(const btMultiBody& mb) const {
   return ToEigen(mb.getBaseWorldTransform()) * inertia_[0].X_LP.inverse();
 }
 
+void BulletEngine::BaseVelocity(const btMultiBody& mb, Eigen::Vector3d* v_WBo,
+                                Eigen::Vector3d* w_W) const {
+  const Eigen::Isometry3d X_WB = BasePose(mb);
+  *w_W = ToEigen(mb.getBaseOmega());
+  // the base origin's velocity from the centre-of-mass velocity (rigid-body transfer)
+  *v_WBo = ToEigen(mb.getBaseVel()) +
+           w_W->cross(Eigen::Vector3d(X_WB.translation() - ToEigen(mb.getBasePos())));
+}
+
+Eigen::Vector2d BulletEngine::WheelSlip(int i) const {
+  const btMultiBody& mb = *robots_[i].body;
+  // the solver holds the contact still in the pose the step started from: measured in the end
+  // pose, a turning chassis would show an O(dt) slip that is not there
+  const btTransform X_WP =
+      last_step_pose_.empty() ? mb.getBaseWorldTransform() : last_step_pose_[i];
+  const Eigen::Isometry3d X_WB = ToEigen(X_WP) * inertia_[0].X_LP.inverse();
+  const Eigen::Vector3d w_W = ToEigen(mb.getBaseOmega());
+  const Eigen::Vector3d v_WBo =
+      ToEigen(mb.getBaseVel()) +
+      w_W.cross(Eigen::Vector3d(X_WB.translation() - ToEigen(X_WP.getOrigin())));
+  Eigen::Vector3d fwd = X_WB.linear().col(0);
+  fwd.z() = 0.0;
+  fwd.normalize();
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const auto slip = [&](const Eigen::Vector3d& p_BW, const Eigen::Vector3d& a_B, int link) {
+    // the wheel's own angular velocity: the chassis's plus the joint rate about the axle, so a
+    // pitching chassis does not show as slip (issue 10)
+    const Eigen::Vector3d a_W = X_WB.linear() * a_B;
+    const Eigen::Vector3d w_wheel = w_W + mb.getJointVel(link) * a_W;
+    const Eigen::Vector3d p_W = X_WB.linear() * p_BW;
+    const Eigen::Vector3d v_centre = v_WBo + w_W.cross(p_W);
+    // the rim's lowest point: straight down from the centre within the wheel's plane
+    Eigen::Vector3d down = -(up - up.dot(a_W) * a_W);
+    down.normalize();
+    const Eigen::Vector3d v_contact = v_centre + w_wheel.cross(params_.r_m * down);
+    return -v_contact.dot(fwd);
+  };
+  return {slip(p_BR_, a_BR_, robots_[i].right_link), slip(p_BL_, a_BL_, robots_[i].left_link)};
+}
+
 void BulletEngine::Sample(std::span<model::RobotSample> out) const {
   TOCSIM_CHECK(out.size() == robots_.size());
-  const double r = params_.r_m;
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     const btMultiBody& mb = *robots_[i].body;
     const Eigen::Isometry3d X_WB = BasePose(mb);
-    const Eigen::Vector3d p_WPo = ToEigen(mb.getBasePos());
-    const Eigen::Vector3d w_W = ToEigen(mb.getBaseOmega());
-    // velocity of the base origin from the centre-of-mass velocity (rigid-body transfer)
-    const Eigen::Vector3d v_WBo =
-        ToEigen(mb.getBaseVel()) + w_W.cross(Eigen::Vector3d(X_WB.translation() - p_WPo));
+    Eigen::Vector3d v_WBo, w_W;
+    BaseVelocity(mb, &v_WBo, &w_W);
     // forward: the base x axis projected onto the ground
     Eigen::Vector3d fwd = X_WB.linear().col(0);
     fwd.z() = 0.0;
     fwd.normalize();
 
     model::RobotSample& s = out[i];
+    const Eigen::Matrix3d& R = X_WB.linear();
     s.x_m = X_WB.translation().x();
     s.y_m = X_WB.translation().y();
-    s.yaw_rad = std::atan2(X_WB.linear()(1, 0), X_WB.linear()(0, 0));
+    s.z_m = X_WB.translation().z();
+    // URDF rpy, R = Rz(yaw) Ry(pitch) Rx(roll)
+    s.yaw_rad = std::atan2(R(1, 0), R(0, 0));
+    s.pitch_rad = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+    s.roll_rad = std::atan2(R(2, 1), R(2, 2));
     s.v_mps = v_WBo.dot(fwd);
     s.omega_radps = w_W.z();
     s.q[0] = robot_.right_sign * mb.getJointVel(robots_[i].right_link);
     s.q[1] = robot_.left_sign * mb.getJointVel(robots_[i].left_link);
-    // slip: rim speed minus the ground speed of the wheel's contact point along forward
-    const Eigen::Vector3d v_WR = v_WBo + w_W.cross(Eigen::Vector3d(X_WB.linear() * p_BR_));
-    const Eigen::Vector3d v_WL = v_WBo + w_W.cross(Eigen::Vector3d(X_WB.linear() * p_BL_));
-    s.slip_mps[0] = r * s.q[0] - v_WR.dot(fwd);
-    s.slip_mps[1] = r * s.q[1] - v_WL.dot(fwd);
+    s.slip_mps = WheelSlip(static_cast<int>(i));
   }
 }
 
-core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_s) {
-  TOCSIM_CHECK(tau.size() == robots_.size());
-  const int substeps = bullet_.substeps;
-  const double h = dt_s / substeps;
-  for (int sub = 0; sub < substeps; ++sub) {
+double BulletEngine::Energy(const btMultiBody& mb, double* potential_J) const {
+  const int n = mb.getNumLinks();
+  std::vector<btVector3> w(n + 1), v(n + 1);
+  mb.compTreeLinkVelocities(w.data(), v.data());  // in each link's principal frame
+  // base: kinetic about the centre of mass, potential of its height
+  double kinetic = 0.5 * mb.getBaseMass() * v[0].length2();
+  for (int a = 0; a < 3; ++a) kinetic += 0.5 * mb.getBaseInertia()[a] * w[0][a] * w[0][a];
+  double potential = mb.getBaseMass() * kGravity_mps2 * mb.getBasePos().z();
+  for (int k = 0; k < n; ++k) {
+    kinetic += 0.5 * mb.getLinkMass(k) * v[k + 1].length2();
+    for (int a = 0; a < 3; ++a) kinetic += 0.5 * mb.getLinkInertia(k)[a] * w[k + 1][a] * w[k + 1][a];
+    potential += mb.getLinkMass(k) * kGravity_mps2 * mb.localPosToWorld(k, btVector3(0, 0, 0)).z();
+  }
+  if (potential_J != nullptr) *potential_J = potential;
+  return kinetic + potential;
+}
+
+void BulletEngine::SaveTick(TickStart* out) const {
+  const std::size_t n = robots_.size();
+  out->bodies.resize(n);
+  out->energy_J.resize(n);
+  out->potential_J.resize(n);
+  out->wheel_angle.resize(n);
+  out->slip.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const btMultiBody& mb = *robots_[i].body;
+    BodyState& b = out->bodies[i];
+    b.X_WP = mb.getBaseWorldTransform();
+    b.v = mb.getBaseVel();
+    b.w = mb.getBaseOmega();
+    b.q.resize(mb.getNumLinks());
+    b.qd.resize(mb.getNumLinks());
+    for (int k = 0; k < mb.getNumLinks(); ++k) {
+      const bool moves = mb.getLink(k).m_jointType != btMultibodyLink::eFixed;
+      b.q[k] = moves ? mb.getJointPos(k) : 0.0;
+      b.qd[k] = moves ? mb.getJointVel(k) : 0.0;
+    }
+    out->energy_J[i] = Energy(mb, &out->potential_J[i]);
+    out->wheel_angle[i] = {mb.getJointPos(robots_[i].right_link),
+                           mb.getJointPos(robots_[i].left_link)};
+    out->slip[i] = WheelSlip(static_cast<int>(i));
+  }
+}
+
+void BulletEngine::RestoreTick(const TickStart& start) {
+  btAlignedObjectArray<btQuaternion> world_to_local;
+  btAlignedObjectArray<btVector3> local_origin;
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    btMultiBody& mb = *robots_[i].body;
+    const BodyState& b = start.bodies[i];
+    mb.setBaseWorldTransform(b.X_WP);
+    mb.setBaseVel(b.v);
+    mb.setBaseOmega(b.w);
+    for (int k = 0; k < mb.getNumLinks(); ++k) {
+      if (mb.getLink(k).m_jointType == btMultibodyLink::eFixed) continue;
+      mb.setJointPos(k, b.q[k]);
+      mb.setJointVel(k, b.qd[k]);
+    }
+    mb.forwardKinematics(world_to_local, local_origin);
+    mb.updateCollisionObjectWorldTransforms(world_to_local, local_origin);
+  }
+}
+
+double BulletEngine::TickCreated(std::span<const Eigen::Vector2d> tau, const TickStart& start,
+                                 double* work_J, double* energy_change_J,
+                                 double* potential_change_J) const {
+  // motor work: the torque held over the tick times the joint's turn (semi-implicit Euler moves
+  // the joint by h times its new rate, so this is the work Bullet's integrator put in)
+  *work_J = 0.0;
+  *energy_change_J = 0.0;
+  *potential_change_J = 0.0;
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const btMultiBody& mb = *robots_[i].body;
+    const double dR = mb.getJointPos(robots_[i].right_link) - start.wheel_angle[i][0];
+    const double dL = mb.getJointPos(robots_[i].left_link) - start.wheel_angle[i][1];
+    *work_J += robot_.right_sign * tau[i][0] * dR + robot_.left_sign * tau[i][1] * dL;
+    double potential = 0.0;
+    *energy_change_J += Energy(mb, &potential) - start.energy_J[i];
+    *potential_change_J += potential - start.potential_J[i];
+  }
+  return *energy_change_J - *work_J;
+}
+
+bool BulletEngine::SlipReversed(const TickStart& start) const {
+  for (int i = 0; i < size(); ++i) {
+    const Eigen::Vector2d now = WheelSlip(i);
+    for (int w = 0; w < 2; ++w) {
+      const double a = start.slip[i][w], b = now[w];
+      if (a * b < 0.0 && std::max(std::abs(a), std::abs(b)) > kSlipReversal_mps) return true;
+    }
+  }
+  return false;
+}
+
+void BulletEngine::StepPhysics(std::span<const Eigen::Vector2d> tau, double h, int steps) {
+  for (int sub = 0; sub < steps; ++sub) {
+    if (sub == steps - 1) {
+      last_step_pose_.resize(robots_.size());
+      for (std::size_t i = 0; i < robots_.size(); ++i) {
+        last_step_pose_[i] = robots_[i].body->getBaseWorldTransform();
+      }
+    }
     // Bullet clears applied forces after every step: apply the held torques each substep
     for (std::size_t i = 0; i < robots_.size(); ++i) {
       btMultiBody& mb = *robots_[i].body;
@@ -416,16 +647,191 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
     step_wall_time_s_ +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
+}
+
+core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_s) {
+  TOCSIM_CHECK(tau.size() == robots_.size());
+  const int substeps = bullet_.substeps;
+  SaveTick(&tick_start_);
+  StepPhysics(tau, dt_s / substeps, substeps);
+  double work = 0.0, change = 0.0, potential = 0.0;
+  double created = TickCreated(tau, tick_start_, &work, &change, &potential);
+  // the audit: a tick where slip reversed, or that gained energy, is re-run in finer steps
+  const int refine = bullet_.refine_substeps;
+  model::EnergyAudit& audit = report_.energy;
+  if (refine > 1 && std::isfinite(created) && (created > kRefineCreated_J || SlipReversed(tick_start_))) {
+    const auto start = std::chrono::steady_clock::now();
+    RestoreTick(tick_start_);
+    StepPhysics(tau, dt_s / (substeps * refine), substeps * refine);
+    created = TickCreated(tau, tick_start_, &work, &change, &potential);
+    ++audit.refined_ticks;
+    audit.refine_wall_time_s +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  audit.motor_work_J += work;
+  audit.kinetic_change_J += change - potential;
+  audit.potential_change_J += potential;
+  audit.dissipated_J = audit.motor_work_J - audit.kinetic_change_J - audit.potential_change_J;
+  if (created > audit.created_max_J) {
+    audit.created_max_J = created;
+    audit.created_max_t_s = t_s_;
+  }
+  t_s_ += dt_s;
+  ScanContacts(dt_s / substeps, &contacts_);
+  RecordContacts(contacts_);
   for (int i = 0; i < size(); ++i) {
-    if (auto s = CheckRobot(i); !s) return s;
+    if (auto s = CheckRobot(i, tau[i]); !s) return s;
+    RecordTilt(i);
   }
   return core::Ok{};
 }
 
-core::Status BulletEngine::CheckRobot(int i) const {
+void BulletEngine::ScanContacts(double h, ContactState* out) const {
+  const int n = size();
+  out->touches.assign(n, 0);
+  out->ground_N.assign(n, std::vector<double>(robot_.links.size(), 0.0));
+  out->support_x_B.assign(n, {});
+  out->pairs.clear();
+  out->pair_force_N.clear();
+  const int right = robots_.empty() ? -1 : robots_[0].right_link + 1;
+  const int left = robots_.empty() ? -1 : robots_[0].left_link + 1;
+  const btCollisionDispatcher& d = dispatcher_;
+  for (int m = 0; m < d.getNumManifolds(); ++m) {
+    const btPersistentManifold* pm = d.getManifoldByIndexInternal(m);
+    const int a = pm->getBody0()->getUserIndex(), b = pm->getBody1()->getUserIndex();
+    double force = 0.0;
+    for (int c = 0; c < pm->getNumContacts(); ++c) {
+      const double impulse = pm->getContactPoint(c).getAppliedImpulse();
+      if (impulse > kContactImpulse_Ns) force += impulse / h;
+    }
+    if (force <= 0.0) continue;
+    if (a >= 0) out->touches[a] = 1;
+    if (b >= 0) out->touches[b] = 1;
+    if (a >= 0 && b >= 0 && a != b) {
+      out->pairs.emplace_back(std::min(a, b), std::max(a, b));
+      out->pair_force_N.push_back(force);
+      continue;
+    }
+    // the ground against one robot's link: its load, and where a caster touches
+    const bool robot_is_0 = a >= 0;
+    const btCollisionObject* body = robot_is_0 ? pm->getBody0() : pm->getBody1();
+    const int robot = robot_is_0 ? a : b;
+    if (robot < 0) continue;
+    const int link = body->getUserIndex2();
+    out->ground_N[robot][link] += force;
+    if (link == right || link == left) continue;
+    const Eigen::Isometry3d X_BW = BasePose(*robots_[robot].body).inverse();
+    for (int c = 0; c < pm->getNumContacts(); ++c) {
+      const btManifoldPoint& p = pm->getContactPoint(c);
+      if (p.getAppliedImpulse() <= kContactImpulse_Ns) continue;
+      const btVector3 p_W = robot_is_0 ? p.getPositionWorldOnA() : p.getPositionWorldOnB();
+      out->support_x_B[robot].push_back((X_BW * ToEigen(p_W)).x());
+    }
+  }
+}
+
+void BulletEngine::RecordContacts(const ContactState& c) {
+  model::RobotContacts& rc = report_.contacts;
+  std::vector<std::pair<int, int>> now;
+  for (std::size_t k = 0; k < c.pairs.size(); ++k) {
+    const auto& pair = c.pairs[k];
+    rc.max_force_N = std::max(rc.max_force_N, c.pair_force_N[k]);
+    if (std::find(now.begin(), now.end(), pair) != now.end()) continue;
+    now.push_back(pair);
+    // a new touch: a pair that was apart after the last tick
+    if (std::find(touching_.begin(), touching_.end(), pair) != touching_.end()) continue;
+    ++rc.count;
+    if (std::find(rc.pairs.begin(), rc.pairs.end(), pair) == rc.pairs.end()) rc.pairs.push_back(pair);
+    if (!rc.first_t_s) {
+      rc.first_t_s = t_s_;
+      report_.warnings.push_back(
+          "robots " + std::to_string(pair.first) + " and " + std::to_string(pair.second) +
+          " touched at t = " + std::to_string(t_s_) +
+          " s: contact forces between robots are outside the paper's model (summary.json "
+          "robot_contacts counts them)");
+    }
+  }
+  touching_ = std::move(now);
+}
+
+void BulletEngine::RecordTilt(int i) {
+  if (tilt_warned_[i]) return;
+  const Eigen::Matrix3d R = BasePose(*robots_[i].body).linear();
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  if (std::max(std::abs(pitch), std::abs(roll)) * kRadToDeg <= kTiltWarning_deg) return;
+  tilt_warned_[i] = 1;
+  report_.warnings.push_back(TiltWarning(i, t_s_, roll, pitch, tips_));
+}
+
+void BulletEngine::MeasureSupport(const model::World& world) {
+  // settle from the start pose at rest, zero torque; then put the start back exactly
+  TickStart start;
+  SaveTick(&start);
+  for (const RobotHandles& r : robots_) {
+    btMultiBody& mb = *r.body;
+    mb.setBaseVel(btVector3(0, 0, 0));
+    mb.setBaseOmega(btVector3(0, 0, 0));
+    for (int k = 0; k < mb.getNumLinks(); ++k) {
+      if (mb.getLink(k).m_jointType != btMultibodyLink::eFixed) mb.setJointVel(k, 0.0);
+    }
+  }
+  const double wall = step_wall_time_s_;
+  const std::vector<Eigen::Vector2d> zero(robots_.size(), Eigen::Vector2d::Zero());
+  StepPhysics(zero, kSettleStep_s, kSettleSteps);
+  step_wall_time_s_ = wall;
+  ContactState c;
+  ScanContacts(kSettleStep_s, &c);
+  RestoreTick(start);
+  last_step_pose_.clear();
+
+  const MassInBase mass = WholeRobotMass(robot_, rest_height_m_);
+  const double weight = mass.mass_kg * kGravity_mps2;
+  const model::Link& wr = robot_.links[robots_.empty() ? 0 : robots_[0].right_link + 1];
+  const model::Link& wl = robot_.links[robots_.empty() ? 0 : robots_[0].left_link + 1];
+  const double mu_r = wr.contact.lateral.value_or(world.spec.ground.friction);
+  const double mu_l = wl.contact.lateral.value_or(world.spec.ground.friction);
+  report_.support.resize(robots_.size());
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const double n_r = c.ground_N[i][robots_[i].right_link + 1];
+    const double n_l = c.ground_N[i][robots_[i].left_link + 1];
+    report_.support[i].wheel_load_fraction = (n_r + n_l) / weight;
+    report_.support[i].slip_torque_Nm = std::min(mu_r * n_r, mu_l * n_l) * params_.r_m;
+  }
+  // the closed-form onset torques from robot 0's casters
+  std::optional<double> rear, front;
+  if (!robots_.empty()) {
+    for (double x : c.support_x_B[0]) {
+      if (x < 0.0) rear = std::min(rear.value_or(x), x);
+      if (x > 0.0) front = std::max(front.value_or(x), x);
+    }
+  }
+  tips_ = ComputeTipTorques(mass, params_, rear, front);
+  // a torque the wheels cannot hold at rest: they slip from the first tick
+  const double tau_max = world.spec.tau_max_Nm;
+  for (std::size_t i = 0; i < report_.support.size(); ++i) {
+    if (tau_max <= report_.support[i].slip_torque_Nm) continue;
+    report_.warnings.push_back(
+        "tau_max " + std::to_string(tau_max) + " N m is above the torque at which robot " +
+        std::to_string(i) + "'s wheels slip at rest (" +
+        std::to_string(report_.support[i].slip_torque_Nm) + " N m = mu N r, with " +
+        std::to_string(100.0 * report_.support[i].wheel_load_fraction) +
+        " % of its weight on the driven wheels): expect slip");
+    break;  // once: the robots are identical
+  }
+}
+
+core::Status BulletEngine::CheckRobot(int i, const Eigen::Vector2d& tau) {
   const btMultiBody& mb = *robots_[i].body;
-  // the name is built on the failure path only: this runs for every robot on every tick
-  const auto who = [&] { return "robot " + std::to_string(i) + " (link " + robot_.links[0].name + ")"; };
+  const auto stop = [&](const StopState& st, const std::string& what) -> core::Status {
+    model::Anomaly a = ClassifyStop(st, tips_, what);
+    a.robot = i;
+    a.t_s = t_s_;
+    const std::string message = "robot " + std::to_string(i) + " (link " + robot_.links[0].name +
+                                "): " + model::AnomalyName(a.kind) + ": " + a.detail;
+    report_.anomaly = std::move(a);
+    return core::Internal(message);
+  };
   bool finite =
       std::isfinite(mb.getBasePos().length2()) && std::isfinite(mb.getBaseVel().length2()) &&
       std::isfinite(mb.getBaseOmega().length2()) && std::isfinite(mb.getWorldToBaseRot().length2());
@@ -433,25 +839,27 @@ core::Status BulletEngine::CheckRobot(int i) const {
     if (mb.getLink(k).m_jointType == btMultibodyLink::eFixed) continue;
     finite = std::isfinite(mb.getJointVel(k)) && std::isfinite(mb.getJointPos(k));
   }
+  StopState st;
+  st.tau_sum_Nm = tau[0] + tau[1];
   if (!finite) {
-    return core::Internal(who() +
-                          ": the rigid-body state became NaN or infinite (use a smaller dt "
-                          "or more bullet.substeps, or a lower tau_max)");
+    st.finite = false;
+    return stop(st, "NaN");
   }
   const Eigen::Isometry3d X_WB = BasePose(mb);
-  const double tilt_deg =
-      std::acos(std::clamp(X_WB.linear()(2, 2), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+  const Eigen::Matrix3d& R = X_WB.linear();
+  st.pitch_rad = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  st.roll_rad = std::atan2(R(2, 1), R(2, 2));
+  st.z_m = X_WB.translation().z();
+  st.touches_anything = contacts_.touches[i] != 0;
+  // the tilt first: a pitching robot also moves its base origin up or down
+  const double tilt_deg = std::acos(std::clamp(R(2, 2), -1.0, 1.0)) * kRadToDeg;
   if (tilt_deg > kMaxTilt_deg) {
-    return core::Internal(who() + ": tipped over (tilt " + std::to_string(tilt_deg) + " deg > " +
-                          std::to_string(kMaxTilt_deg) +
-                          " deg); lower tau_max, or give the wheels more friction");
+    return stop(st, "tilt " + std::to_string(tilt_deg) + " deg > " + std::to_string(kMaxTilt_deg) +
+                        " deg");
   }
-  const double z = X_WB.translation().z();
-  if (std::abs(z - rest_height_m_) > kMaxHeightError_r * params_.r_m) {
-    return core::Internal(who() + ": left the ground (base height " + std::to_string(z) +
-                          " m, at rest " + std::to_string(rest_height_m_) +
-                          " m); use a smaller dt or more bullet.substeps, a lower tau_max, or "
-                          "more friction");
+  if (std::abs(st.z_m - rest_height_m_) > kMaxHeightError_r * params_.r_m) {
+    return stop(st, "base height " + std::to_string(st.z_m) + " m, at rest " +
+                        std::to_string(rest_height_m_) + " m");
   }
   return core::Ok{};
 }

@@ -18,6 +18,7 @@ class IdealEngine final : public Engine {
       r.x_m = s.x_m;
       r.y_m = s.y_m;
       r.yaw_rad = s.yaw_rad;
+      r.z_m = world.robot.BaseRestHeight(world.params.r_m);  // flat ground: no roll, no pitch
       r.q = params_.WheelSpeeds(s.v_mps, s.omega_radps);
       r.v_mps = params_.V(r.q);
       r.omega_radps = params_.Omega(r.q);

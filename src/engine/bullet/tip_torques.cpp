@@ -1,0 +1,115 @@
+#include "engine/bullet/tip_torques.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace tocsim::engine {
+namespace {
+
+constexpr double kG_mps2 = 9.81;
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+std::string Fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+std::string Onset(const std::optional<double>& tau, const char* what) {
+  if (!tau) return std::string("no caster on that side holds it, so ") + what + " at any torque";
+  return what + std::string(" from ") + Fixed(*tau, 4) + " N m per wheel (closed form, README)";
+}
+
+}  // namespace
+
+MassInBase WholeRobotMass(const model::RobotDescription& robot, double rest_height_m) {
+  MassInBase out;
+  double mx = 0.0, mz = 0.0;
+  for (std::size_t l = 0; l < robot.links.size(); ++l) {
+    const model::Link& link = robot.links[l];
+    const Eigen::Vector3d p_BC = robot.X_BL_zero[l] * link.X_LI.translation();
+    out.mass_kg += link.mass_kg;
+    mx += link.mass_kg * p_BC.x();
+    mz += link.mass_kg * p_BC.z();
+  }
+  out.x_m = mx / out.mass_kg;
+  out.z_ground_m = mz / out.mass_kg + rest_height_m;
+  return out;
+}
+
+TipTorques ComputeTipTorques(const MassInBase& m, const model::DiffDriveParams& p,
+                             std::optional<double> rear_x, std::optional<double> front_x) {
+  const double M = m.mass_kg, R = p.r_m, spin = 2.0 * p.Iw_kgm2 / R;
+  const double weight = M * kG_mps2;
+  // a support on the centre of mass's side unloads under rolling acceleration (header)
+  const double unload = std::abs(weight * m.x_m * (M * R + spin) / (2.0 * (M * m.z_ground_m + spin)));
+  TipTorques t;
+  if (front_x && m.x_m > 0.0) {
+    t.wheelie_Nm = unload;
+  } else if (rear_x) {
+    t.wheelie_Nm = 0.5 * weight * (m.x_m - *rear_x);
+  }
+  if (rear_x && m.x_m < 0.0) {
+    t.nose_dive_Nm = unload;
+  } else if (front_x) {
+    t.nose_dive_Nm = 0.5 * weight * (*front_x - m.x_m);
+  }
+  return t;
+}
+
+model::Anomaly ClassifyStop(const StopState& s, const TipTorques& tips, const std::string& what) {
+  model::Anomaly a;
+  a.pitch_deg = s.pitch_rad * kRadToDeg;
+  a.roll_deg = s.roll_rad * kRadToDeg;
+  a.z_m = s.z_m;
+  if (!s.finite) {
+    a.kind = model::AnomalyKind::kNan;
+    a.detail = "the rigid-body state became NaN or infinite; use a smaller dt or more "
+               "bullet.substeps, or a lower tau_max";
+    return a;
+  }
+  if (!s.touches_anything) {
+    a.kind = model::AnomalyKind::kAirborne;
+    a.detail = what + " with no contact left: launched off the ground (a collision or a contact "
+               "impulse threw it); use a smaller dt or more bullet.substeps, or a lower tau_max";
+    return a;
+  }
+  const bool rolled = std::abs(s.roll_rad) > std::abs(s.pitch_rad);
+  if (!rolled && s.pitch_rad < 0.0 && s.tau_sum_Nm > 0.0) {
+    a.kind = model::AnomalyKind::kWheelie;
+    a.detail = what + ": a wheelie, the drive torque lifts the nose (" +
+               Onset(tips.wheelie_Nm, "it lifts") +
+               "); lower tau_max below that, or move the centre of mass lower or forward. More "
+               "friction or smaller steps do not help";
+    return a;
+  }
+  if (!rolled && s.pitch_rad > 0.0 && s.tau_sum_Nm < 0.0) {
+    a.kind = model::AnomalyKind::kNoseDive;
+    a.detail = what + ": a nose-dive, the braking torque tips it forward (" +
+               Onset(tips.nose_dive_Nm, "it tips") +
+               "); lower tau_max below that, or lower the centre of mass, or add a front caster. "
+               "More friction makes it worse";
+    return a;
+  }
+  a.kind = model::AnomalyKind::kTipped;
+  a.detail = what + ": tipped over " + (rolled ? "sideways" : "with no drive torque pitching it") +
+             " past recovery; lower the centre of mass or widen the wheel base, and lower tau_max "
+             "or turn more slowly";
+  return a;
+}
+
+std::string TiltWarning(int robot, double t_s, double roll_rad, double pitch_rad,
+                        const TipTorques& tips) {
+  std::string w = "robot " + std::to_string(robot) + " passed 5 deg of tilt at t = " +
+                  Fixed(t_s, 4) + " s (pitch " + Fixed(pitch_rad * kRadToDeg, 2) + " deg, roll " +
+                  Fixed(roll_rad * kRadToDeg, 2) + " deg): ";
+  if (std::abs(roll_rad) > std::abs(pitch_rad)) return w + "it is rolling onto one wheel";
+  if (pitch_rad > 0.0) {
+    return w + "nose down, " + Onset(tips.nose_dive_Nm, "a braking torque tips it") +
+           "; the paper's flat model no longer holds";
+  }
+  return w + "nose up, " + Onset(tips.wheelie_Nm, "a drive torque lifts it") +
+         "; the paper's flat model no longer holds";
+}
+
+}  // namespace tocsim::engine

@@ -1,0 +1,82 @@
+#pragma once
+/// \file What a rigid-body engine measures beyond the robots' state (issue 10): why a run stopped,
+/// the energy audit, the weight the driven wheels carry at rest, contacts between robots, and the
+/// warnings worth telling the user. Written to summary.json by io.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace tocsim::model {
+
+/// The physics behind a stop, so the message can give the remedy that fits.
+enum class AnomalyKind {
+  kWheelie,   ///< nose up: the drive torque lifted the driven wheels or the front support
+  kNoseDive,  ///< nose down: a braking (backward) torque lifted the rear support
+  kTipped,    ///< rolled or pitched past recovery without the drive torque pitching it that way
+  kAirborne,  ///< no contact with anything: launched
+  kNan,       ///< the state became NaN or infinite
+};
+
+/// "wheelie", "nose_dive", "tipped", "airborne", "nan".
+inline const char* AnomalyName(AnomalyKind kind) {
+  switch (kind) {
+    case AnomalyKind::kWheelie: return "wheelie";
+    case AnomalyKind::kNoseDive: return "nose_dive";
+    case AnomalyKind::kTipped: return "tipped";
+    case AnomalyKind::kAirborne: return "airborne";
+    case AnomalyKind::kNan: return "nan";
+  }
+  return "nan";
+}
+
+/// The robot and moment at which a rigid-body run stopped.
+struct Anomaly {
+  AnomalyKind kind = AnomalyKind::kNan;
+  int robot = 0;
+  double t_s = 0.0;        ///< simulated time of the state that failed the check
+  double pitch_deg = 0.0;  ///< base pitch (> 0 nose down), roll (> 0 left side up), height (m)
+  double roll_deg = 0.0;
+  double z_m = 0.0;
+  std::string detail;  ///< what happened and what to change, in one sentence or two
+};
+
+/// Energy bookkeeping over the run (J): motor work sum(tau * joint rate * dt) against the change
+/// of kinetic and potential energy; what is left was dissipated (friction, contact damping).
+struct EnergyAudit {
+  double motor_work_J = 0.0;
+  double kinetic_change_J = 0.0;
+  double potential_change_J = 0.0;
+  double dissipated_J = 0.0;   ///< motor_work - kinetic_change - potential_change
+  double created_max_J = 0.0;  ///< largest energy gained beyond the motor work in one tick (>= 0)
+  double created_max_t_s = 0.0;          ///< start of that tick
+  std::int64_t refined_ticks = 0;        ///< ticks re-run with substeps (slip reversed in them)
+  double refine_wall_time_s = 0.0;       ///< wall time spent re-running them
+};
+
+/// One robot's support after settling at rest, before the first tick.
+struct Support {
+  double wheel_load_fraction = 0.0;  ///< share of the robot's weight on its two driven wheels
+  double slip_torque_Nm = 0.0;       ///< mu N r of the less loaded wheel: it slips above this
+};
+
+/// Contacts between robots over the run.
+struct RobotContacts {
+  std::int64_t count = 0;                  ///< contact events: a pair starting to touch
+  std::optional<double> first_t_s;         ///< first touch (s)
+  double max_force_N = 0.0;                ///< largest normal force between two robots
+  std::vector<std::pair<int, int>> pairs;  ///< the pairs that touched, {i < j}, in first-touch order
+};
+
+/// Everything above for one run.
+struct RigidReport {
+  std::optional<Anomaly> anomaly;
+  EnergyAudit energy;
+  std::vector<Support> support;  ///< one per robot
+  RobotContacts contacts;
+  std::vector<std::string> warnings;  ///< each once, in the order they arose
+};
+
+}  // namespace tocsim::model
