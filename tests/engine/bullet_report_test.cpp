@@ -213,5 +213,199 @@ TEST(RigidSlip, RollingRobotWhoseChassisPitchesShowsNoSlip) {
   EXPECT_LT(slip_max, kRollingSlipMax_mps);
 }
 
+
+// --- the energy audit ---
+
+struct EnergyCase {
+  const char* what;
+  double tau_Nm, v_ref_mps, duration_s;
+};
+// rolling (under the 1.99 N m slip onset), sliding (torque saturated toward a far reference),
+// and the controller reversing the torque every tick while the wheels slip and grip
+const EnergyCase kEnergyCases[] = {{"rolling", 1.0, 400.0, 0.5},
+                                   {"sliding", 4.0, 400.0, 0.3},
+                                   {"slip_reversing", 9.0, 0.5, 0.5}};
+
+TEST(RigidEnergy, AuditBalancesTheMotorWorkAndNeverCreatesEnergy) {
+  for (const EnergyCase& c : kEnergyCases) {
+    SCOPED_TRACE(c.what);
+    const Outcome o =
+        RunBullet(Load(World(Urdf("pioneer"), c.tau_Nm, c.v_ref_mps, 0.0, c.duration_s)));
+    ASSERT_TRUE(o.ok) << o.message;
+    ASSERT_TRUE(o.summary.rigid);
+    const model::EnergyAudit& e = o.summary.rigid->energy;
+    // the motor work from what the loop saw: the torque held over tick k turns the joint by
+    // dt q_{k+1} (semi-implicit Euler)
+    double work = 0.0;
+    for (std::size_t k = 0; k + 1 < o.rec.robots.size(); ++k) {
+      work += 0.001 * o.rec.tau[k][0].dot(o.rec.robots[k + 1][0].q);
+    }
+    RecordProperty(std::string("created_max_J_") + c.what, std::to_string(e.created_max_J));
+    RecordProperty(std::string("dissipated_J_") + c.what, std::to_string(e.dissipated_J));
+    RecordProperty(std::string("refined_ticks_") + c.what, std::to_string(e.refined_ticks));
+    // (a re-run tick turns the joint in finer steps: the trace no longer gives its work)
+    if (e.refined_ticks == 0) EXPECT_NEAR(e.motor_work_J, work, kBalanceRel * std::abs(work));
+    EXPECT_NEAR(e.motor_work_J - e.kinetic_change_J - e.potential_change_J - e.dissipated_J, 0.0,
+                kBalanceRel * std::abs(work));
+    EXPECT_GE(e.dissipated_J, 0.0);
+    EXPECT_LT(e.created_max_J, kCreatedMax_J);
+  }
+}
+
+/// Rolling from rest, no slip: kinetic energy 1/2 (M + 2 Iw / R^2) v^2 (wheels spin at v / R).
+constexpr double kRollingKineticRelTol = 1.0e-3;
+
+TEST(RigidEnergy, RollingKineticChangeIsTheClosedForm) {
+  const Outcome o = RunBullet(Load(World(Urdf("pioneer"), 1.0, 400.0, 0.0, 0.5)));
+  ASSERT_TRUE(o.ok) << o.message;
+  const Whole p = PioneerWhole();
+  const double v = o.rec.robots.back()[0].v_mps;
+  const double expected = 0.5 * (p.M + 2.0 * kPioneerIw / (kPioneerR * kPioneerR)) * v * v;
+  EXPECT_NEAR(o.summary.rigid->energy.kinetic_change_J / expected, 1.0, kRollingKineticRelTol);
+}
+
+/// Sliding dissipation against friction times slip: the audit also holds the solver's own small
+/// loss (0.07 % of the motor work while rolling), well inside the issue's 1 %.
+constexpr double kSlidingDissipationRelTol = 0.01;
+
+TEST(RigidEnergy, SlidingDissipationIsFrictionTimesSlip) {
+  // 4 N m from rest: the wheels slide at once. Moments about the rear caster's contact, with the
+  // wheels' spin: the wheels carry N = (M g (x_c - x_k) - 2 tau) / (-x_k + mu (z_c - R)) together
+  const double tau = 4.0, mu = 1.0;
+  const Outcome o = RunBullet(Load(World(Urdf("pioneer"), tau, 400.0, 0.0, 0.3)));
+  ASSERT_TRUE(o.ok) << o.message;
+  const Whole p = PioneerWhole();
+  const double N = (p.M * kG * (p.x - kPioneerCasterX) - 2.0 * tau) /
+                   (-kPioneerCasterX + mu * (p.z - kPioneerR));
+  double integral = 0.0;  // integral of |slipR| + |slipL| dt
+  for (std::size_t k = 1; k < o.rec.robots.size(); ++k) {
+    integral += 0.001 * o.rec.robots[k][0].slip_mps.cwiseAbs().sum();
+  }
+  const double expected = mu * 0.5 * N * integral;  // 2 mu (N / 2) integral |slip| per wheel
+  RecordProperty("sliding_dissipated_J", std::to_string(o.summary.rigid->energy.dissipated_J));
+  RecordProperty("friction_times_slip_J", std::to_string(expected));
+  EXPECT_NEAR(o.summary.rigid->energy.dissipated_J / expected, 1.0, kSlidingDissipationRelTol);
+}
+
+// --- support at rest ---
+
+/// Settled support against statics: 0.1 % (the solver's contact compliance).
+constexpr double kSupportRelTol = 1.0e-3;
+
+/// Share of the weight on the wheels with one caster, from statics: 1 - x_c / x_caster.
+double OneCasterWheelShare(const model::World& w) {
+  double M = 0, mx = 0;
+  for (std::size_t l = 0; l < w.robot.links.size(); ++l) {
+    const model::Link& link = w.robot.links[l];
+    M += link.mass_kg;
+    mx += link.mass_kg * (w.robot.X_BL_zero[l] * link.X_LI.translation()).x();
+  }
+  // the caster: the link of the caster joint (both shipped robots name it caster_joint)
+  const int caster = w.robot.joints[w.robot.FindJoint("caster_joint")].child_link;
+  const double x_k = w.robot.X_BL_zero[caster].translation().x();
+  return 1.0 - (mx / M) / x_k;
+}
+
+TEST(RigidSupport, ShippedRobotsReportTheirWheelShareAndSlipTorque) {
+  for (const char* name : {"pioneer", "burger"}) {
+    SCOPED_TRACE(name);
+    const model::World w = Load(World(Urdf(name), 0.01, 0.0, 0.0, 0.01));
+    const Outcome o = RunBullet(w);
+    ASSERT_TRUE(o.ok) << o.message;
+    ASSERT_EQ(o.summary.rigid->support.size(), 1u);
+    const model::Support& s = o.summary.rigid->support[0];
+    const double share = OneCasterWheelShare(w);
+    RecordProperty(std::string("wheel_load_fraction_") + name, std::to_string(s.wheel_load_fraction));
+    RecordProperty(std::string("slip_torque_Nm_") + name, std::to_string(s.slip_torque_Nm));
+    EXPECT_NEAR(s.wheel_load_fraction / share, 1.0, kSupportRelTol);
+    // mu N r per wheel, mu = ground.friction = 1
+    const double slip = 0.5 * share * w.params.m_kg * kG * w.params.r_m;
+    EXPECT_NEAR(s.slip_torque_Nm / slip, 1.0, kSupportRelTol);
+  }
+}
+
+TEST(RigidSupport, RobotWithTwoCastersReportsItsLowerShareAndWarns) {
+  // the pioneer with a second caster in front: statically indeterminate, the wheels carry less
+  std::string urdf = testing::ReadFile(Urdf("pioneer"));
+  const std::string front = R"(  <joint name="front_caster_joint" type="fixed">
+    <parent link="base_link"/><child link="front_caster"/>
+    <origin xyz="0.120 0 -0.0575" rpy="0 0 0"/>
+  </joint>
+  <link name="front_caster">
+    <inertial><mass value="0.4"/><inertia ixx="0.000256" ixy="0" ixz="0" iyy="0.000256" iyz="0" izz="0.000256"/></inertial>
+    <collision><geometry><sphere radius="0.040"/></geometry></collision>
+    <contact><lateral_friction value="0.0"/><rolling_friction value="0.0"/><spinning_friction value="0.0"/></contact>
+  </link>
+</robot>)";
+  urdf.replace(urdf.rfind("</robot>"), 8, front);
+  testing::TempDir dir;
+  const std::string path = dir.Write("two_casters.urdf", urdf);
+  const model::World one = Load(World(Urdf("pioneer"), 3.0, 0.0, 0.0, 0.01));
+  const model::World two = Load(World(path, 3.0, 0.0, 0.0, 0.01));
+  const Outcome a = RunBullet(one), b = RunBullet(two);
+  ASSERT_TRUE(a.ok && b.ok) << a.message << b.message;
+  const double share_one = a.summary.rigid->support[0].wheel_load_fraction;
+  const double share_two = b.summary.rigid->support[0].wheel_load_fraction;
+  RecordProperty("wheel_load_fraction_two_casters", std::to_string(share_two));
+  EXPECT_LT(share_two, share_one - 0.05);
+  EXPECT_GT(share_two, 0.0);
+  // 3 N m is below the one-caster slip torque (3.39 N m) and above the two-caster one
+  EXPECT_FALSE(HasWarning(a.summary, "slip at rest"));
+  EXPECT_TRUE(HasWarning(b.summary, "slip at rest"));
+}
+
+// --- contacts between robots ---
+
+/// Two robots 1 m apart facing each other at 0.5 m/s, both pinned to v = 0.5: they meet and push.
+std::string HeadOn(const std::string& urdf, double tau_max) {
+  return "name: headon\nrobot: " + urdf + "\nengine: bullet\ntau_max: " + std::to_string(tau_max) +
+         "\nduration: 2.0\ndt: 0.001\nreference: {v: 0.5, omega: 0}\ncontroller: {law: timeopt}\n"
+         "graph: {topology: complete, pinned: [0, 1]}\nrobots:\n"
+         "  - {x: 0, y: 0, yaw: 0, v: 0.5}\n  - {x: 1, y: 0, yaw: 3.141592653589793, v: 0.5}\n";
+}
+
+/// Rest distance: twice the front half-length of the collision box, less the contact's
+/// penetration (the solver's ERP keeps it well under 1 mm).
+constexpr double kStopGapTol_m = 1.0e-3;
+/// The issue's stall: the midpoint moves less than 1 cm over the second after contact.
+constexpr double kMidpointDrift_m = 0.01;
+
+TEST(RigidContacts, HeadOnPushesAreReportedAndStallWhereSymmetrySays) {
+  // front of the collision box: pioneer x = -0.040 + 0.21, burger -0.032 + 0.069
+  const struct {
+    const char* name;
+    double tau_max_Nm, front_m;
+  } kCases[] = {{"pioneer", 1.0, 0.170}, {"burger", 0.05, 0.037}};
+  for (const auto& c : kCases) {
+    SCOPED_TRACE(c.name);
+    const Outcome o = RunBullet(Load(HeadOn(Urdf(c.name), c.tau_max_Nm)));
+    ASSERT_TRUE(o.ok) << o.message;
+    const model::RobotContacts& rc = o.summary.rigid->contacts;
+    ASSERT_TRUE(rc.first_t_s);
+    EXPECT_GE(rc.count, 1);
+    ASSERT_EQ(rc.pairs.size(), 1u);
+    EXPECT_EQ(rc.pairs[0], std::make_pair(0, 1));
+    EXPECT_GT(rc.max_force_N, 0.0);
+    EXPECT_TRUE(HasWarning(o.summary, "touched"));
+    // the second after the first touch: gap and midpoint
+    const double t0 = *rc.first_t_s;
+    double drift = 0.0, gap = 0.0;
+    for (std::size_t k = 0; k < o.rec.t.size(); ++k) {
+      if (o.rec.t[k] < t0 || o.rec.t[k] > t0 + 1.0) continue;
+      const double mid = 0.5 * (o.rec.robots[k][0].x_m + o.rec.robots[k][1].x_m);
+      drift = std::max(drift, std::abs(mid - 0.5));
+      gap = o.rec.robots[k][1].x_m - o.rec.robots[k][0].x_m;
+    }
+    RecordProperty(std::string("midpoint_drift_m_") + c.name, std::to_string(drift));
+    RecordProperty(std::string("final_gap_m_") + c.name, std::to_string(gap));
+    RecordProperty(std::string("max_force_N_") + c.name, std::to_string(rc.max_force_N));
+    EXPECT_LT(drift, kMidpointDrift_m);
+    EXPECT_NEAR(gap, 2.0 * c.front_m, kStopGapTol_m);
+    // both robots still stand on their wheels: no lift at the bumpers
+    EXPECT_LT(std::abs(o.rec.robots.back()[0].pitch_rad) * kDeg, 1.0);
+    EXPECT_LT(std::abs(o.rec.robots.back()[1].pitch_rad) * kDeg, 1.0);
+  }
+}
+
 }  // namespace
 }  // namespace tocsim::engine

@@ -189,8 +189,10 @@ class BulletEngine final : public Engine {
   double TickCreated(std::span<const Eigen::Vector2d> tau, const TickStart& start,
                      double* work_J, double* energy_change_J, double* potential_change_J) const;
   bool SlipReversed(const TickStart& start) const;
-  // contacts of the last step with impulses over h; robot contact events and warnings
+  // contacts of the last step with impulses over h, merged into *out: robots touching and robot
+  // pairs over all steps since `out` was cleared, ground loads of the last step
   void ScanContacts(double h, ContactState* out) const;
+  void ClearContacts(ContactState* out) const;
   void RecordContacts(const ContactState& c);
   void RecordTilt(int i);
   // settles a copy of the start at rest and measures the support; restores the start
@@ -646,6 +648,7 @@ void BulletEngine::StepPhysics(std::span<const Eigen::Vector2d> tau, double h, i
     world_.stepSimulation(h, 0, h);
     step_wall_time_s_ +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ScanContacts(h, &contacts_);
   }
 }
 
@@ -653,6 +656,7 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
   TOCSIM_CHECK(tau.size() == robots_.size());
   const int substeps = bullet_.substeps;
   SaveTick(&tick_start_);
+  ClearContacts(&contacts_);
   StepPhysics(tau, dt_s / substeps, substeps);
   double work = 0.0, change = 0.0, potential = 0.0;
   double created = TickCreated(tau, tick_start_, &work, &change, &potential);
@@ -662,7 +666,16 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
   if (refine > 1 && std::isfinite(created) && (created > kRefineCreated_J || SlipReversed(tick_start_))) {
     const auto start = std::chrono::steady_clock::now();
     RestoreTick(tick_start_);
+    ClearContacts(&contacts_);
+    // the contacts' position correction erp * depth / h must not grow as h shrinks: that would
+    // push penetrating bodies apart `refine` times faster and create the energy we re-run for
+    btContactSolverInfo& info = world_.getSolverInfo();
+    const btContactSolverInfo saved = info;
+    info.m_erp /= refine;
+    info.m_erp2 /= refine;
+    info.m_frictionERP /= refine;
     StepPhysics(tau, dt_s / (substeps * refine), substeps * refine);
+    info = saved;
     created = TickCreated(tau, tick_start_, &work, &change, &potential);
     ++audit.refined_ticks;
     audit.refine_wall_time_s +=
@@ -677,7 +690,6 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
     audit.created_max_t_s = t_s_;
   }
   t_s_ += dt_s;
-  ScanContacts(dt_s / substeps, &contacts_);
   RecordContacts(contacts_);
   for (int i = 0; i < size(); ++i) {
     if (auto s = CheckRobot(i, tau[i]); !s) return s;
@@ -686,13 +698,16 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
   return core::Ok{};
 }
 
-void BulletEngine::ScanContacts(double h, ContactState* out) const {
-  const int n = size();
-  out->touches.assign(n, 0);
-  out->ground_N.assign(n, std::vector<double>(robot_.links.size(), 0.0));
-  out->support_x_B.assign(n, {});
+void BulletEngine::ClearContacts(ContactState* out) const {
+  out->touches.assign(size(), 0);
   out->pairs.clear();
   out->pair_force_N.clear();
+}
+
+void BulletEngine::ScanContacts(double h, ContactState* out) const {
+  const int n = size();
+  out->ground_N.assign(n, std::vector<double>(robot_.links.size(), 0.0));
+  out->support_x_B.assign(n, {});
   const int right = robots_.empty() ? -1 : robots_[0].right_link + 1;
   const int left = robots_.empty() ? -1 : robots_[0].left_link + 1;
   const btCollisionDispatcher& d = dispatcher_;
@@ -708,8 +723,15 @@ void BulletEngine::ScanContacts(double h, ContactState* out) const {
     if (a >= 0) out->touches[a] = 1;
     if (b >= 0) out->touches[b] = 1;
     if (a >= 0 && b >= 0 && a != b) {
-      out->pairs.emplace_back(std::min(a, b), std::max(a, b));
-      out->pair_force_N.push_back(force);
+      const std::pair<int, int> pair(std::min(a, b), std::max(a, b));
+      const auto it = std::find(out->pairs.begin(), out->pairs.end(), pair);
+      if (it == out->pairs.end()) {
+        out->pairs.push_back(pair);
+        out->pair_force_N.push_back(force);
+      } else {
+        double& f = out->pair_force_N[it - out->pairs.begin()];
+        f = std::max(f, force);
+      }
       continue;
     }
     // the ground against one robot's link: its load, and where a caster touches
@@ -778,10 +800,11 @@ void BulletEngine::MeasureSupport(const model::World& world) {
   }
   const double wall = step_wall_time_s_;
   const std::vector<Eigen::Vector2d> zero(robots_.size(), Eigen::Vector2d::Zero());
+  ClearContacts(&contacts_);
   StepPhysics(zero, kSettleStep_s, kSettleSteps);
   step_wall_time_s_ = wall;
-  ContactState c;
-  ScanContacts(kSettleStep_s, &c);
+  const ContactState c = contacts_;
+  ClearContacts(&contacts_);
   RestoreTick(start);
   last_step_pose_.clear();
 
