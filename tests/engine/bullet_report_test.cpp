@@ -244,7 +244,9 @@ TEST(RigidEnergy, AuditBalancesTheMotorWorkAndNeverCreatesEnergy) {
     RecordProperty(std::string("dissipated_J_") + c.what, std::to_string(e.dissipated_J));
     RecordProperty(std::string("refined_ticks_") + c.what, std::to_string(e.refined_ticks));
     // (a re-run tick turns the joint in finer steps: the trace no longer gives its work)
-    if (e.refined_ticks == 0) EXPECT_NEAR(e.motor_work_J, work, kBalanceRel * std::abs(work));
+    if (e.refined_ticks == 0) {
+      EXPECT_NEAR(e.motor_work_J, work, kBalanceRel * std::abs(work));
+    }
     EXPECT_NEAR(e.motor_work_J - e.kinetic_change_J - e.potential_change_J - e.dissipated_J, 0.0,
                 kBalanceRel * std::abs(work));
     EXPECT_GE(e.dissipated_J, 0.0);
