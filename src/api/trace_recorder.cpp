@@ -27,11 +27,12 @@ void TraceRecorder::OnTick(const model::TickView& view) {
   TOCSIM_CHECK(static_cast<int>(view.robots.size()) == trace_.n_robots);
   for (std::size_t i = 0; i < view.robots.size(); ++i) {
     const model::RobotSample& r = view.robots[i];
-    // the order of io::TraceHeader: t,robot,x,y,yaw,v,omega,wR,wL,tauR,tauL,alpha,aR,aL[,slipR,slipL]
+    // the order of io::TraceHeader: t,robot,x,y,yaw,v,omega,wR,wL,tauR,tauL,alpha,aR,aL,z,roll,pitch[,slipR,slipL]
     const double values[] = {view.t_s,       static_cast<double>(i), r.x_m,          r.y_m,
                              r.yaw_rad,      r.v_mps,                r.omega_radps,  r.q[0],
                              r.q[1],         view.tau[i][0],         view.tau[i][1], view.alpha[i],
-                             view.accel[i][0], view.accel[i][1],     r.slip_mps[0],  r.slip_mps[1]};
+                             view.accel[i][0], view.accel[i][1],     r.z_m,          r.roll_rad,
+                             r.pitch_rad,    r.slip_mps[0],          r.slip_mps[1]};
     TOCSIM_CHECK(trace_.columns.size() <= std::size(values));
     for (std::size_t c = 0; c < trace_.columns.size(); ++c) trace_.columns[c].push_back(values[c]);
   }
