@@ -123,8 +123,11 @@ TEST(Sweep, InterruptedSweepResumesWhereItStopped) {
   const std::string sweep = dir.Write("s.yaml", SweepText());
   const fs::path b = dir.path() / "b";
   std::string out;
+  // interrupt as soon as the first run folder is in place, whatever the machine's speed
   const int rc = RunTocsim("sweep " + sweep + " --no-plots -j 1 --out " + b.string() +
-                               " & pid=$!; sleep 1.5; kill -INT $pid; wait $pid", &out);
+                               " & pid=$!; i=0; until [ -d " + (b / "runs/0000").string() +
+                               " ] || [ $i -ge 600 ]; do sleep 0.05; i=$((i+1)); done; kill -INT $pid; wait $pid",
+                           &out);
   EXPECT_NE(rc, 0) << out;
   EXPECT_FALSE(AnyHidden(b / "runs")) << "no half-written run folder";
   const std::size_t done = RunFolders(b / "runs");
