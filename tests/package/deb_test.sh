@@ -19,7 +19,8 @@ for lib in libc6 libstdc++6 libyaml-cpp liburdfdom-model libosmesa6 python3-nump
 done
 grep -q "(>= " <<<"$depends" || fail "Depends has no versions: $depends"
 dpkg -x "$deb" "$tmp/root"
-"$tmp/root/usr/bin/tocsim" --help | grep -q "run" || fail "tocsim --help from the package failed"
+help=$("$tmp/root/usr/bin/tocsim" --help)
+grep -q "run" <<<"$help" || fail "tocsim --help from the package failed"
 [ -f "$tmp/root/usr/include/tocsim/tocsim.h" ] || fail "the package has no include/tocsim/tocsim.h"
 # the Python module from the unpacked tree finds the package's libtocsim, not the build's
 module=$(find "$tmp/root/usr/lib/python3/dist-packages/tocsim" -name '_tocsim*.so')
@@ -28,6 +29,8 @@ PYTHONPATH=$tmp/root/usr/lib/python3/dist-packages /usr/bin/python3 -c "
 import tocsim, sys
 sys.exit(0 if tocsim._tocsim.__file__.startswith('$tmp/root/') else 1)" ||
   fail "the packaged Python module does not import"
-ldd "$module" | grep -q "$tmp/root/usr/lib/.*/libtocsim.so.0" ||
+# ldd's whole output first: grep -q closing the pipe early would kill ldd with SIGPIPE (pipefail)
+libs=$(ldd "$module")
+grep -q "$tmp/root/usr/lib/.*/libtocsim.so.0" <<<"$libs" ||
   fail "the packaged module does not use the packaged libtocsim: $(ldd "$module" | grep tocsim)"
 echo "deb_test: ok ($depends)"
