@@ -269,6 +269,13 @@ ArrayProgress ParseSqueue(std::string_view squeue_output) {
       p.completed += n;
     } else if (IsEnded(state)) {
       p.failed += n;
+      const std::string_view id = Trim(f[0]);
+      const std::size_t underscore = id.find('_');
+      if (underscore != std::string_view::npos && ToInt(id.substr(underscore + 1)) >= 0) {
+        p.failed_tasks.push_back({std::string(id.substr(0, underscore)),
+                                  static_cast<std::size_t>(ToInt(id.substr(underscore + 1))),
+                                  std::string(state), std::string(reason)});
+      }
     } else if (state == "PENDING") {
       p.pending += n;
     } else {
@@ -394,6 +401,7 @@ ArrayProgress Sum(const std::vector<ArrayProgress>& parts) {
     total.completed += p.completed;
     total.failed += p.failed;
     total.stuck.insert(total.stuck.end(), p.stuck.begin(), p.stuck.end());
+    total.failed_tasks.insert(total.failed_tasks.end(), p.failed_tasks.begin(), p.failed_tasks.end());
   }
   return total;
 }

@@ -79,6 +79,14 @@ std::size_t ParseMaxArraySize(std::string_view scontrol_output, std::size_t fall
 /// How many array tasks one squeue job id stands for: `5_3` is one, `5_[0-3,7%2]` is five.
 std::size_t TasksInJobId(std::string_view job_id);
 
+/// An array task that ended in a state other than COMPLETED (FAILED, TIMEOUT, CANCELLED, ...).
+struct FailedTask {
+  std::string job_id;      ///< the array's job id
+  std::size_t index = 0;   ///< SLURM_ARRAY_TASK_ID
+  std::string state;       ///< squeue's state
+  std::string reason;      ///< squeue's reason, such as NonZeroExitCode or TimeLimit
+};
+
 /// Tasks of the submitted arrays, counted from squeue's lines `JOBID|STATE|REASON`.
 struct ArrayProgress {
   std::size_t pending = 0;
@@ -86,6 +94,7 @@ struct ArrayProgress {
   std::size_t completed = 0;
   std::size_t failed = 0;            ///< ended in any state other than COMPLETED
   std::vector<std::string> stuck;    ///< tasks that will never start, as `JOBID: REASON`
+  std::vector<FailedTask> failed_tasks;  ///< the failed ones, where squeue names the task
 
   /// True when nothing is queued or running any more, or what is queued will never start.
   bool finished() const { return (pending == 0 && running == 0) || !stuck.empty(); }

@@ -116,6 +116,11 @@ TEST(SlurmQueue, StatesOfAMixedArray) {
   EXPECT_EQ(p.failed, 2u);
   EXPECT_TRUE(p.stuck.empty());
   EXPECT_FALSE(p.finished());
+  ASSERT_EQ(p.failed_tasks.size(), 2u);
+  EXPECT_EQ(p.failed_tasks[0].job_id, "5");
+  EXPECT_EQ(p.failed_tasks[0].index, 2u);
+  EXPECT_EQ(p.failed_tasks[1].state, "TIMEOUT");
+  EXPECT_EQ(p.failed_tasks[1].reason, "TimeLimit");
 }
 
 TEST(SlurmQueue, FailedTasksEndTheWait) {
