@@ -185,20 +185,29 @@ start() {
   print_env
 }
 
-# stops every daemon this folder started, politely first; the daemons' whole sessions go with them
-stop_daemons() {
-  local name pid
-  [ -d "$state/run" ] || return 0
-  for name in slurmd slurmctld munged; do
-    pid=$(live_pid "$name") || { rm -f "$state/run/$name.pid"; continue; }
-    kill -TERM -- "-$pid" 2>/dev/null || kill -TERM "$pid" 2>/dev/null || true
-    for _ in $(seq 1 20); do
-      kill -0 "$pid" 2>/dev/null || break
-      sleep 0.25
-    done
-    kill -KILL -- "-$pid" 2>/dev/null || kill -KILL "$pid" 2>/dev/null || true
+# stops the daemons $@ of this folder together, politely first; their whole sessions go with them
+stop_group() {
+  local name pid pids=()
+  for name in "$@"; do
+    pid=$(live_pid "$name") && pids+=("$pid")
     rm -f "$state/run/$name.pid"
   done
+  [ ${#pids[@]} -gt 0 ] || return 0
+  for pid in "${pids[@]}"; do kill -TERM -- "-$pid" 2>/dev/null || kill -TERM "$pid" 2>/dev/null || true; done
+  for pid in "${pids[@]}"; do
+    for _ in $(seq 1 50); do
+      kill -0 "$pid" 2>/dev/null || break
+      sleep 0.1
+    done
+    kill -KILL -- "-$pid" 2>/dev/null || kill -KILL "$pid" 2>/dev/null || true
+  done
+}
+
+# stops every daemon this folder started: the Slurm daemons, then munge, which they talk through
+stop_daemons() {
+  [ -d "$state/run" ] || return 0
+  stop_group slurmd slurmctld
+  stop_group munged
   rm -f "$state"/run/*.daemon.pid
 }
 
