@@ -299,6 +299,13 @@ bool OnPath(const std::string& program) {
   return false;
 }
 
+core::Status CheckSbatch() {
+  if (OnPath("sbatch")) return core::Ok{};
+  return core::BadInput("", 0, "--backend slurm",
+                        "sbatch is not on PATH: run on a Slurm login node, or start a cluster here "
+                        "with scripts/slurm-local.sh start STATE_DIR");
+}
+
 ProgramOutput RunProgramCaptured(const std::vector<std::string>& argv_text) {
   ProgramOutput result;
   std::vector<std::string> args = argv_text;
@@ -457,66 +464,6 @@ std::filesystem::path ThisBinary() {
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
   return ec ? std::filesystem::path("tocsim") : self;
-}
-
-namespace {
-
-std::size_t ClusterMaxArraySize() {
-  const ProgramOutput out = RunProgramCaptured({"scontrol", "show", "config"});
-  return ParseMaxArraySize(out.exit_code == 0 ? out.output : "", 1001);
-}
-
-int Fail(const core::Diagnostic& d) {
-  std::fprintf(stderr, "tocsim sweep: %s\n", d.ToString().c_str());
-  return d.exit_code();
-}
-
-}  // namespace
-
-int RunOnSlurm(const SlurmSweep& sweep, const SlurmOptions& options, bool quiet,
-               const std::function<int()>& gather) {
-  if (!OnPath("sbatch")) {
-    return Fail(core::BadInput("", 0, "--backend slurm",
-                               "sbatch is not on PATH: run on a Slurm login node, or start a "
-                               "cluster here with scripts/slurm-local.sh start STATE_DIR"));
-  }
-  if (sweep.pending_runs.empty()) {
-    if (!quiet) std::fprintf(stderr, "slurm: all %zu runs are done; nothing to submit\n", sweep.total_runs);
-    return gather();
-  }
-  const ArrayJob job{"tocsim-" + sweep.name, sweep.tocsim, std::filesystem::absolute(sweep.dir),
-                     ClusterMaxArraySize()};
-  const core::Result<std::vector<std::string>> ids = SubmitArray(job, sweep.pending_runs, options);
-  if (!ids) return Fail(ids.error());
-  const std::vector<std::string>& job_ids = ids.value();
-  if (!quiet || !options.wait) {
-    std::fprintf(stderr, "slurm: submitted %zu of %zu runs as job %s%s (script %s)\n",
-                 sweep.pending_runs.size(), sweep.total_runs, job_ids.front().c_str(),
-                 job_ids.size() > 1 ? " and the arrays chained after it" : "",
-                 (SlurmDir(job.sweep_dir) / "array.sbatch").c_str());
-  }
-  if (!options.wait) {
-    std::fprintf(stderr, "slurm: when it is done: tocsim sweep --gather %s\n", job.sweep_dir.c_str());
-    return 0;
-  }
-  const core::Result<ArrayProgress> progress =
-      WaitForArrays(job_ids, sweep.pending_runs.size(), options, quiet);
-  if (!progress) {
-    Fail(progress.error());
-    std::fprintf(stderr, "slurm: gather what has finished with: tocsim sweep --gather %s\n",
-                 job.sweep_dir.c_str());
-    return 1;
-  }
-  for (const std::string& stuck : progress->stuck) {
-    std::fprintf(stderr, "tocsim sweep: error: slurm task %s will not start; cancel it with "
-                 "scancel, fix the cause and run the sweep again\n", stuck.c_str());
-  }
-  if (progress->failed > 0) {
-    std::fprintf(stderr, "slurm: %zu tasks failed; their logs: %s\n", progress->failed,
-                 (SlurmDir(job.sweep_dir) / "logs").c_str());
-  }
-  const int gathered = gather();
-  return progress->stuck.empty() ? gathered : std::max(gathered, 1);
 }
 
 }  // namespace tocsim::app

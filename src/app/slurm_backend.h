@@ -7,7 +7,6 @@
 #include <CLI/CLI.hpp>
 #include <cstddef>
 #include <filesystem>
-#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,6 +23,7 @@ struct SlurmOptions {
   std::vector<std::string> sbatch_args;  ///< --sbatch-arg, each one sbatch option, passed through
   bool wait = true;                      ///< false with --no-wait: return once submitted
   double wait_timeout_s = 86400.0;       ///< --wait-timeout: give up waiting (not the jobs) after this
+  std::filesystem::path task_binary;     ///< what the tasks run; empty: this binary (tests set it)
 };
 
 /// Adds --partition, --time, --max-parallel, --sbatch-arg, --no-wait and --wait-timeout to `sweep`;
@@ -115,6 +115,9 @@ ProgramOutput RunProgramCaptured(const std::vector<std::string>& argv);
 /// True when `program` is an executable file on PATH.
 bool OnPath(const std::string& program);
 
+/// Ok when sbatch is on PATH, else a bad-input diagnostic saying where to run or how to get a cluster.
+core::Status CheckSbatch();
+
 /// Writes DIR/slurm/ (task map, array script) and submits the runs `runs` as job arrays; returns the
 /// job ids. Bad input (no sbatch, sbatch refuses the job) is a kBadInput diagnostic.
 core::Result<std::vector<std::string>> SubmitArray(const ArrayJob& job,
@@ -129,21 +132,5 @@ core::Result<ArrayProgress> WaitForArrays(const std::vector<std::string>& job_id
 
 /// The absolute path of the running program (/proc/self/exe).
 std::filesystem::path ThisBinary();
-
-/// A sweep as its Slurm backend sees it.
-struct SlurmSweep {
-  std::string name;                       ///< the sweep's name (the job is `tocsim-<name>`)
-  std::filesystem::path dir;              ///< the sweep's output folder; must be on a shared fs
-  std::size_t total_runs = 0;             ///< runs in the sweep
-  std::vector<std::size_t> pending_runs;  ///< run numbers not yet done, ascending
-  std::filesystem::path tocsim = ThisBinary();  ///< the binary the tasks run (shared fs too)
-};
-
-/// `tocsim sweep --backend slurm`: submits the pending runs as job arrays, waits for them and then
-/// calls `gather` (also when nothing was pending). Returns the exit code: gather's when the arrays
-/// finished, 0 right after submitting with --no-wait, 2 for bad input (no sbatch on PATH, sbatch
-/// refused the job; nothing submitted), 1 when the wait failed or timed out (the jobs go on).
-int RunOnSlurm(const SlurmSweep& sweep, const SlurmOptions& options, bool quiet,
-               const std::function<int()>& gather);
 
 }  // namespace tocsim::app

@@ -16,13 +16,14 @@
 /// - `tocsim sweep --gather DIR` aggregates the run folders that exist into sweep.csv, timing.csv,
 ///   sweep.md and plots/; sweep.csv depends only on the run folders, never on the backend or -j.
 /// The backends only decide where the tasks run: sweep_local.cpp spawns them on this machine,
-/// slurm_backend.cpp submits them as Slurm job arrays (RunOnSlurm).
+/// sweep_slurm.cpp submits them as a Slurm job array.
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "app/slurm_backend.h"
 #include "core/diagnostic.h"
 #include "io/sweep_reader.h"
 
@@ -49,6 +50,7 @@ struct SweepLaunch {
   io::SweepSpec spec;
   std::vector<std::uint64_t> runs;   ///< the runs to do, in run order
   int jobs = 1;                      ///< local: processes at once
+  SlurmOptions slurm;                ///< slurm: the --partition, --time, ... flags
   bool quiet = false;
 };
 
@@ -56,6 +58,13 @@ struct SweepLaunch {
 /// progress line and ETA. Returns an internal diagnostic only when children cannot be started or
 /// the sweep was interrupted; failed runs are left to the gather.
 core::Status RunLocal(const SweepLaunch& launch);
+
+/// The Slurm backend (sweep_slurm.cpp): submits the runs as job arrays of `tocsim sweep DIR --task
+/// I` and, unless --no-wait, waits for them. A task that Slurm ended before it wrote its run folder
+/// (time limit, cancel) becomes a failed run folder naming the task and its log. Bad input (no
+/// sbatch, a job sbatch refuses) is a kBadInput diagnostic; a wait that timed out or a task that
+/// can never start is internal (the jobs stay queued).
+core::Status RunSlurm(const SweepLaunch& launch);
 
 /// Counts from a gather.
 struct GatherResult {

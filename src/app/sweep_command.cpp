@@ -5,7 +5,6 @@
 
 #include "app/commands.h"
 #include "app/run_pipeline.h"
-#include "app/slurm_backend.h"
 #include "app/sweep.h"
 #include "core/atomic_file.h"
 
@@ -21,6 +20,10 @@ struct SweepArgs {
   bool force = false, quiet = false, no_plots = false;
   SlurmOptions slurm;
 };
+
+// the flags of AddSlurmFlags, which mean nothing to the local backend
+constexpr const char* kSlurmFlags[] = {"--partition",  "--time",    "--max-parallel",
+                                       "--sbatch-arg", "--no-wait", "--wait-timeout"};
 
 int DefaultJobs() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
 
@@ -45,6 +48,7 @@ int RunSweep(const SweepArgs& args) {
   if (args.backend != "local" && args.backend != "slurm") {
     return Report(core::BadInput("", 0, "--backend", "unknown backend '" + args.backend + "'; backends: local, slurm"));
   }
+  if (auto s = args.backend == "slurm" ? CheckSbatch() : core::Status(core::Ok{}); !s) return Report(s.error());
   // read and check everything before anything is written
   auto spec = io::ReadSweepFile(args.target);
   if (!spec) return Report(spec.error());
@@ -54,6 +58,7 @@ int RunSweep(const SweepArgs& args) {
   launch.spec = *spec;
   launch.jobs = args.jobs > 0 ? args.jobs : DefaultJobs();
   launch.quiet = args.quiet;
+  launch.slurm = args.slurm;
   std::error_code ec;
   fs::create_directories(launch.dir / "runs", ec);
   if (ec) return Report(core::Internal("cannot create " + launch.dir.string() + ": " + ec.message()));
@@ -65,25 +70,15 @@ int RunSweep(const SweepArgs& args) {
                  static_cast<unsigned long long>(spec->run_count() - launch.runs.size()), launch.runs.size(),
                  args.backend == "local" ? (" on " + std::to_string(launch.jobs) + " processes").c_str() : " on Slurm");
   }
-  const auto gather = [&]() -> int {
-    auto g = GatherSweep(launch.dir, !args.no_plots, args.quiet);
-    if (!g) return Report(g.error());
-    return ReportGather(launch.dir, *g, args.quiet);
-  };
-  if (args.backend == "slurm") {
-    SlurmSweep sweep;
-    sweep.name = spec->name;
-    sweep.dir = fs::absolute(launch.dir);
-    sweep.total_runs = spec->run_count();
-    sweep.pending_runs.assign(launch.runs.begin(), launch.runs.end());
-    return RunOnSlurm(sweep, args.slurm, args.quiet, gather);
-  }
-  if (auto s = RunLocal(launch); !s) {
+  if (auto s = args.backend == "slurm" ? RunSlurm(launch) : RunLocal(launch); !s) {
     // what finished is kept and gathered; the next start goes on from there
     (void)GatherSweep(launch.dir, false, true);
     return Report(s.error());
   }
-  return gather();
+  if (args.backend == "slurm" && !args.slurm.wait) return 0;  // submitted; --gather DIR later
+  auto g = GatherSweep(launch.dir, !args.no_plots, args.quiet);
+  if (!g) return Report(g.error());
+  return ReportGather(launch.dir, *g, args.quiet);
 }
 
 }  // namespace
@@ -109,8 +104,8 @@ void RegisterSweep(CLI::App& app, Action* action) {
       ->check(NonNegativeInteger());
   cmd->add_option("--gather", args->gather, "Aggregate the finished runs of this sweep folder");
   cmd->add_flag("--no-plots", args->no_plots, "Skip plots/");
-  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   AddSlurmFlags(*cmd, &args->slurm);
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   cmd->callback([args, cmd, action] {
     *action = [args, cmd]() -> int {
       if (cmd->count("--gather")) {
@@ -123,6 +118,11 @@ void RegisterSweep(CLI::App& app, Action* action) {
       }
       if (args->target.empty()) {
         return Report(core::BadInput("", 0, "sweep", "give a sweep file, DIR --task I, or --gather DIR"));
+      }
+      for (const char* flag : kSlurmFlags) {
+        if (args->backend != "slurm" && cmd->count(flag)) {
+          return Report(core::BadInput("", 0, flag, "applies to --backend slurm only"));
+        }
       }
       if (cmd->count("--task")) return RunSweepTask(args->target, args->task);
       return RunSweep(*args);

@@ -52,6 +52,32 @@ TEST(Cli, EveryCommandHasHelp) {
   }
 }
 
+// the Slurm backend's own mistakes, caught before anything is written or submitted
+void ExpectBadSweep(const std::string& env, const std::string& args, const std::string& part) {
+  testing::TempDir dir;
+  const std::string sweep = dir.Write("s.yaml", "world: " + World() + "\naxes:\n  tau_max: [0.02]\n");
+  const std::string cmd = env + " " + std::string(TOCSIM_BINARY) + " sweep " + sweep + " --out " +
+                          (dir.path() / "out").string() + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string output;
+  char buf[4096];
+  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) output += buf;
+  const int status = pclose(pipe);
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << args << "\n" << output;
+  EXPECT_NE(output.find(part), std::string::npos) << args << "\n" << output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out")) << args;
+}
+
+TEST(Cli, SlurmBackendWithoutSbatchSaysSo) {
+  ExpectBadSweep("PATH=/nonexistent", "--backend slurm", "sbatch is not on PATH");
+}
+TEST(Cli, SlurmFlagsAreChecked) {
+  ExpectBadSweep("", "--backend slurm --time 90", "--time: expected HH:MM:SS");
+  ExpectBadSweep("", "--backend slurm --max-parallel 0", "--max-parallel: must be a positive integer");
+  ExpectBadSweep("", "--backend slurm --sbatch-arg=--array=0-9", "--sbatch-arg: '--array=0-9' is set by tocsim");
+  ExpectBadSweep("", "--partition short", "--partition: applies to --backend slurm only");
+}
+
 TEST(Cli, MissingWorldFileIsBadInput) {
   const Outcome o = RunTocsim("run /nonexistent/world.yaml");
   EXPECT_EQ(o.exit_code, 2) << o.output;

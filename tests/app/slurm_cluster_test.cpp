@@ -3,11 +3,18 @@
 // it was given, so these tests see exactly what Slurm ran.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <set>
 #include <string>
 
 #include "app/slurm_backend.h"
+#include "app/sweep.h"
+#include "io/sweep_reader.h"
 #include "test_util.h"
 
 namespace tocsim::app {
@@ -91,38 +98,92 @@ TEST_F(SlurmCluster, ARefusedSubmissionIsBadInputNamingSbatch) {
   EXPECT_NE(ids.error().message.find("partition"), std::string::npos) << ids.error().message;
 }
 
-// RunOnSlurm: submits what is pending, waits, then gathers; --no-wait returns before the gather
-TEST_F(SlurmCluster, RunOnSlurmGathersOnceTheArrayEnded) {
-  SlurmSweep sweep{"t", job_.sweep_dir, 4, {0, 1, 3}, job_.tocsim};
-  int gathers = 0;
-  std::set<std::string> ran_at_gather;
-  auto gather = [&] {
-    ++gathers;
-    ran_at_gather = Ran();
-    return 7;
-  };
-  EXPECT_EQ(RunOnSlurm(sweep, options_, true, gather), 7) << "the gather's exit code";
-  EXPECT_EQ(gathers, 1);
-  EXPECT_EQ(ran_at_gather, (std::set<std::string>{"0", "1", "3"}));
+// a tocsim stand-in for RunSlurm's tasks: run 1 dies without a run folder, as a task that Slurm
+// kills at its time limit does; run 0 ends well without one (the gather calls it not finished)
+constexpr const char* kDyingTocsim = R"(#!/bin/sh
+[ "$4" != 1 ] || kill -KILL $$
+)";
 
-  sweep.pending_runs = {};
-  EXPECT_EQ(RunOnSlurm(sweep, options_, true, gather), 7) << "nothing pending: only the gather";
-  EXPECT_EQ(gathers, 2);
-
-  options_.wait = false;
-  sweep.pending_runs = {2};
-  EXPECT_EQ(RunOnSlurm(sweep, options_, true, gather), 0);
-  EXPECT_EQ(gathers, 2) << "--no-wait does not gather";
+TEST_F(SlurmCluster, ATaskSlurmEndedWithoutARunFolderBecomesAFailedRun) {
+  const std::string world = (testing::SourceDir() / "worlds/six_robots.yaml").string();
+  const std::string file = dir_.Write("s.yaml", "world: " + world + "\naxes:\n  tau_max: [0.02, 0.05]\n");
+  core::Result<io::SweepSpec> spec = io::ReadSweepFile(file);
+  ASSERT_TRUE(spec.ok()) << spec.error().ToString();
+  SweepLaunch launch;
+  launch.dir = dir_.path() / "sweep";
+  launch.spec = spec.value();
+  launch.runs = {0, 1};
+  launch.quiet = true;
+  launch.slurm = options_;
+  launch.slurm.task_binary = dir_.Write("bin/dying", kDyingTocsim);
+  std::filesystem::permissions(launch.slurm.task_binary, std::filesystem::perms::owner_all);
+  const core::Status s = RunSlurm(launch);
+  ASSERT_TRUE(s.ok()) << s.error().ToString();
+  EXPECT_FALSE(std::filesystem::exists(RunFolder(launch.dir, launch.spec, 0)));
+  const std::string error = testing::ReadFile(RunFolder(launch.dir, launch.spec, 1) / "error.txt");
+  EXPECT_NE(error.find("slurm task "), std::string::npos) << error;
+  EXPECT_NE(error.find(" ended FAILED"), std::string::npos) << error;
+  EXPECT_NE(error.find("slurm/logs/"), std::string::npos) << error;
 }
 
-TEST_F(SlurmCluster, RunOnSlurmWithoutSbatchIsBadInputAndSubmitsNothing) {
-  const std::string path = std::getenv("PATH");
-  setenv("PATH", (dir_.path() / "empty").c_str(), 1);
-  SlurmSweep sweep{"t", job_.sweep_dir, 1, {0}, job_.tocsim};
-  const int code = RunOnSlurm(sweep, options_, true, [] { return 0; });
-  setenv("PATH", path.c_str(), 1);
-  EXPECT_EQ(code, 2);
-  EXPECT_FALSE(std::filesystem::exists(job_.sweep_dir / "slurm"));
+// the same 4-run sweep on the local backend and on the cluster, timed for the overhead per run
+class SlurmSweep : public SlurmCluster {
+ protected:
+  void SetUp() override {
+    SlurmCluster::SetUp();
+    const std::string world = (testing::SourceDir() / "worlds/six_robots.yaml").string();
+    sweep_file_ = dir_.Write("study.yaml", "name: study\nworld: " + world +
+                                               "\naxes:\n  tau_max: [0.02, 0.05]\n  engine: [ideal]\n"
+                                               "seeds: 2\n");
+  }
+
+  // runs `tocsim ARGS`, returns the exit code and the wall time (s)
+  std::pair<int, double> Tocsim(const std::string& args) const {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string cmd = std::string(TOCSIM_BINARY) + " " + args + " > '" +
+                            (dir_.path() / "log.txt").string() + "' 2>&1";
+    const int status = std::system(cmd.c_str());
+    const double wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, wall_s};
+  }
+  std::string Log() const { return testing::ReadFile(dir_.path() / "log.txt"); }
+  std::string Out(const char* name) const { return (dir_.path() / name).string(); }
+
+  std::string sweep_file_;
+};
+
+TEST_F(SlurmSweep, SweepCsvEqualsTheLocalBackendsByteForByte) {
+  const auto [local_code, local_s] = Tocsim("sweep " + sweep_file_ + " --out " + Out("local") + " -j 2 -q --no-plots");
+  ASSERT_EQ(local_code, 0) << Log();
+  const auto [slurm_code, slurm_s] =
+      Tocsim("sweep " + sweep_file_ + " --out " + Out("slurm") +
+             " --backend slurm --max-parallel 2 --wait-timeout 120 -q --no-plots");
+  ASSERT_EQ(slurm_code, 0) << Log();
+  const std::string local_csv = testing::ReadFile(dir_.path() / "local" / "sweep.csv");
+  EXPECT_EQ(std::count(local_csv.begin(), local_csv.end(), '\n'), 5) << "a header and 4 runs\n" << local_csv;
+  EXPECT_EQ(testing::ReadFile(dir_.path() / "slurm" / "sweep.csv"), local_csv);
+  EXPECT_NE(testing::ReadFile(dir_.path() / "slurm" / "slurm" / "array.sbatch").find("--array=0-3%2"),
+            std::string::npos);
+  std::printf("4 runs: local -j 2 %.2f s, slurm --max-parallel 2 %.2f s: %.2f s more per run\n",
+              local_s, slurm_s, (slurm_s - local_s) / 4.0);
+}
+
+TEST_F(SlurmSweep, NoWaitSubmitsThenGatherAggregates) {
+  const auto [code, wall_s] = Tocsim("sweep " + sweep_file_ + " --out " + Out("s") + " --backend slurm --no-wait");
+  ASSERT_EQ(code, 0) << Log();
+  EXPECT_NE(Log().find("tocsim sweep --gather"), std::string::npos) << Log();
+  EXPECT_FALSE(std::filesystem::exists(dir_.path() / "s" / "sweep.csv")) << "nothing gathered yet";
+  std::vector<std::string> ids = {testing::ReadFile(dir_.path() / "s" / "slurm" / "job_ids.txt")};
+  ids[0].pop_back();  // the newline
+  ASSERT_TRUE(WaitForArrays(ids, 4, options_, true).ok());
+  ASSERT_EQ(Tocsim("sweep --gather " + Out("s") + " -q --no-plots").first, 0) << Log();
+  ASSERT_EQ(Tocsim("sweep " + sweep_file_ + " --out " + Out("local") + " -q --no-plots").first, 0) << Log();
+  EXPECT_EQ(testing::ReadFile(dir_.path() / "s" / "sweep.csv"),
+            testing::ReadFile(dir_.path() / "local" / "sweep.csv"));
+  // everything is done: running it again submits nothing
+  ASSERT_EQ(Tocsim("sweep " + sweep_file_ + " --out " + Out("s") + " --backend slurm --no-plots").first, 0) << Log();
+  EXPECT_EQ(testing::ReadFile(dir_.path() / "s" / "slurm" / "job_ids.txt"), ids[0] + "\n");
 }
 
 }  // namespace
