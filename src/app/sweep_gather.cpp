@@ -85,7 +85,9 @@ std::string Number(const std::optional<double>& v) {
 std::string SeedOf(const io::SweepSpec& spec, const io::SweepRun& r, const fs::path& folder) {
   if (!spec.seeds.empty()) return std::to_string(spec.seeds[r.seed_index]);
   for (std::size_t a = 0; a < spec.axes.size(); ++a) {
-    if (spec.axes[a].key == "noise.seed") return spec.axes[a].values[r.value_index[a]];
+    if (spec.axes[a].kind == io::SweepAxis::Kind::kKey && spec.axes[a].key == "noise.seed") {
+      return spec.axes[a].values[r.value_index[a]];
+    }
   }
   if (std::ifstream in(folder / "summary.json"); in) {
     try {
@@ -94,7 +96,7 @@ std::string SeedOf(const io::SweepSpec& spec, const io::SweepRun& r, const fs::p
     }
   }
   // a failed run: the seed its world says
-  auto spec_of_run = io::ReadWorldSpecFile(spec.world, io::RunOverrides(spec, r.run));
+  auto spec_of_run = io::ReadWorldSpecFile(io::WorldOf(spec, r.run), io::RunOverrides(spec, r.run));
   return spec_of_run ? std::to_string(spec_of_run->noise.seed) : "";
 }
 
@@ -176,7 +178,8 @@ std::string MeanCell(const std::vector<double>& v, bool ci) {
 
 std::string SweepMd(const io::SweepSpec& spec, const std::vector<PointStats>& points, const GatherResult& g) {
   std::string md = "# Sweep " + spec.name + "\n\n";
-  md += "Base world `" + spec.world + "`; " + std::to_string(spec.run_count()) + " runs (" +
+  const bool worlds = !spec.axes.empty() && spec.axes.front().kind == io::SweepAxis::Kind::kWorld;
+  md += (worlds ? std::string("Base worlds: the axis `world`") : "Base world `" + spec.world + "`") + "; " + std::to_string(spec.run_count()) + " runs (" +
         std::to_string(spec.point_count()) + " points x " + std::to_string(spec.seeds_per_point()) +
         " seeds): " + std::to_string(g.ok) + " ok, " + std::to_string(g.failed) + " failed" +
         (g.missing ? ", " + std::to_string(g.missing) + " not finished" : std::string()) + ".\n\n";

@@ -2,9 +2,11 @@
 // which runs are already done. See sweep.h for the contract.
 #include <unistd.h>
 
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <system_error>
@@ -56,6 +58,44 @@ core::Status ReplaceFolder(const fs::path& fresh, const fs::path& final) {
   return core::Ok{};
 }
 
+// the overrides of `run` with the k-th duration of its extension chain (none for k = 0)
+model::WorldOverrides AttemptOverrides(const io::SweepSpec& spec, std::uint64_t run, const std::vector<double>& chain,
+                                       std::size_t k) {
+  model::WorldOverrides o = io::RunOverrides(spec, run);
+  if (k > 0) {
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof(buf), chain[k]);
+    model::WorldOverride d("duration", std::string(buf, r.ptr));
+    d.origin = spec.file;
+    d.origin_line = spec.extend.line;
+    d.origin_key = "extend";
+    d.world_key_in_message = true;
+    o.push_back(std::move(d));
+  }
+  return o;
+}
+
+// the durations run `run` may have been run for: its world's, then the extension's (sweep.h)
+std::vector<double> ChainOf(const io::SweepSpec& spec, std::uint64_t run, const std::string& text) {
+  auto world = io::LoadWorldFromText(text, io::WorldOf(spec, run), io::RunOverrides(spec, run));
+  return world ? io::DurationChain(world->spec.duration_s, spec.extend) : std::vector<double>{};
+}
+
+// runs `run` into `out`; while it has not converged, again with the next duration of its chain
+core::Result<model::RunSummary> RunAttempts(const io::SweepSpec& spec, std::uint64_t run, const fs::path& out) {
+  const std::string path = io::WorldOf(spec, run);
+  const std::vector<double> chain = ChainOf(spec, run, ReadText(path));
+  for (std::size_t k = 0;; ++k) {
+    auto world = io::LoadWorld(path, AttemptOverrides(spec, run, chain, k));
+    if (!world) return world.error();
+    RunRequest request;
+    request.out_dir = out;
+    request.quiet = true;
+    auto summary = RunWorld(*world, request);
+    if (!summary || summary->convergence_time_s || k + 1 >= chain.size() || g_interrupted.load()) return summary;
+  }
+}
+
 }  // namespace
 
 fs::path RunFolder(const fs::path& dir, const io::SweepSpec& spec, std::uint64_t run) {
@@ -66,10 +106,13 @@ fs::path RunFolder(const fs::path& dir, const io::SweepSpec& spec, std::uint64_t
 }
 
 core::Status ValidateSweep(const io::SweepSpec& spec) {
-  const std::string text = ReadText(spec.world);
+  std::map<std::string, std::string> texts;
   // every axis combination once (with the first seed); a seed is valid in any point
   for (std::uint64_t point = 0; point < spec.point_count(); ++point) {
-    auto world = io::LoadWorldFromText(text, spec.world, io::RunOverrides(spec, point * spec.seeds_per_point()));
+    const std::uint64_t run = point * spec.seeds_per_point();
+    const std::string path = io::WorldOf(spec, run);
+    if (!texts.count(path)) texts[path] = ReadText(path);
+    auto world = io::LoadWorldFromText(texts[path], path, io::RunOverrides(spec, run));
     if (!world) return world.error();
     auto controller = sim::MakeController(*world);
     if (!controller) return controller.error();
@@ -79,13 +122,18 @@ core::Status ValidateSweep(const io::SweepSpec& spec) {
 
 std::vector<std::uint64_t> PendingRuns(const fs::path& dir, const io::SweepSpec& spec, bool force) {
   std::vector<std::uint64_t> pending;
-  const std::string text = ReadText(spec.world);
+  std::map<std::string, std::string> texts;
   for (std::uint64_t run = 0; run < spec.run_count(); ++run) {
     const fs::path folder = RunFolder(dir, spec, run);
+    const std::string path = io::WorldOf(spec, run);
     bool done = false;
     if (!force && fs::exists(folder / "summary.json")) {
-      auto world = io::LoadWorldFromText(text, spec.world, io::RunOverrides(spec, run));
-      if (world) {
+      if (!texts.count(path)) texts[path] = ReadText(path);
+      // done at any duration of its chain: an extended run keeps the duration it converged at
+      const std::vector<double> chain = ChainOf(spec, run, texts[path]);
+      for (std::size_t k = 0; k < chain.size() && !done; ++k) {
+        auto world = io::LoadWorldFromText(texts[path], path, AttemptOverrides(spec, run, chain, k));
+        if (!world) continue;
         auto expected = io::RunFolderWorldYaml(*world);
         done = expected && RunIsDone(folder, *expected);
       }
@@ -113,16 +161,7 @@ int RunSweepTask(const fs::path& dir, std::uint64_t run) {
 
   const auto start = std::chrono::steady_clock::now();
   std::optional<core::Diagnostic> failure;
-  auto world = io::LoadWorld(spec->world, io::RunOverrides(*spec, run));
-  if (!world) {
-    failure = world.error();
-  } else {
-    RunRequest request;
-    request.out_dir = tmp;
-    request.quiet = true;
-    auto summary = RunWorld(*world, request);
-    if (!summary) failure = summary.error();
-  }
+  if (auto summary = RunAttempts(*spec, run, tmp); !summary) failure = summary.error();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (g_interrupted.load()) {
     fs::remove_all(tmp, ec);

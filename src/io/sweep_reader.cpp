@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -54,6 +55,35 @@ core::Result<std::vector<std::uint64_t>> ReadSeeds(const YAML::Node& n, const st
   return seeds;
 }
 
+// `name: {controller.law: consensus, controller.gain: auto}` entries of a variant axis
+core::Result<SweepAxis> ReadVariants(SweepAxis axis, const YAML::Node& variants, const std::string& file) {
+  axis.kind = SweepAxis::Kind::kVariants;
+  const std::string key = "axes." + axis.key;
+  if (variants.size() == 0) return BadInput(file, Line(variants), key, "an empty axis gives no runs");
+  for (auto it = variants.begin(); it != variants.end(); ++it) {
+    const std::string name = it->first.IsScalar() ? it->first.Scalar() : "";
+    const std::string where = key + "." + name;
+    if (name.empty()) return BadInput(file, Line(it->first), key, "a variant needs a name");
+    if (std::find(axis.values.begin(), axis.values.end(), name) != axis.values.end()) {
+      return BadInput(file, Line(it->first), where, "duplicate variant");
+    }
+    const YAML::Node keys = it->second;
+    if (!keys.IsMap() || keys.size() == 0) {
+      return BadInput(file, Line(keys), where,
+                      "expected a map of the world keys this variant sets, such as {controller.law: consensus, "
+                      "controller.gain: auto}");
+    }
+    std::vector<SweepSetting> settings;
+    for (auto k = keys.begin(); k != keys.end(); ++k) {
+      settings.push_back({k->first.Scalar(), ValueText(k->second), Line(k->first)});
+    }
+    axis.values.push_back(name);
+    axis.lines.push_back(Line(it->first));
+    axis.settings.push_back(std::move(settings));
+  }
+  return axis;
+}
+
 core::Result<std::vector<SweepAxis>> ReadAxes(const YAML::Node& n, const std::string& file) {
   if (!n.IsMap() || n.size() == 0) {
     return BadInput(file, Line(n), "axes", "expected a map of world keys to lists of values, such as tau_max: [0.02, 0.05]");
@@ -67,8 +97,15 @@ core::Result<std::vector<SweepAxis>> ReadAxes(const YAML::Node& n, const std::st
       return BadInput(file, Line(it->first), key, "duplicate axis");
     }
     const YAML::Node values = it->second;
+    if (values.IsMap()) {
+      auto variants = ReadVariants(std::move(axis), values, file);
+      if (!variants) return variants.error();
+      axes.push_back(std::move(*variants));
+      continue;
+    }
     if (!values.IsSequence()) {
-      return BadInput(file, Line(values), key, "expected a list of values, such as [0.02, 0.05]");
+      return BadInput(file, Line(values), key,
+                      "expected a list of values, such as [0.02, 0.05], or a map of named variants");
     }
     if (values.size() == 0) return BadInput(file, Line(values), key, "an empty axis gives no runs");
     for (std::size_t k = 0; k < values.size(); ++k) {
@@ -78,6 +115,88 @@ core::Result<std::vector<SweepAxis>> ReadAxes(const YAML::Node& n, const std::st
     axes.push_back(std::move(axis));
   }
   return axes;
+}
+
+// `world:` a file, or a list of files (the axis `world`), each resolved against the sweep's folder
+core::Result<SweepAxis> ReadWorlds(const YAML::Node& n, const std::string& file) {
+  SweepAxis axis;
+  axis.key = "world";
+  axis.kind = SweepAxis::Kind::kWorld;
+  const bool list = n.IsSequence();
+  if (list && n.size() == 0) return BadInput(file, Line(n), "world", "an empty world list gives no runs");
+  for (std::size_t k = 0; k < (list ? n.size() : 1); ++k) {
+    const YAML::Node w = list ? n[k] : n;
+    const std::string key = list ? "world[" + std::to_string(k) + "]" : "world";
+    if (!w.IsScalar() || w.Scalar().empty()) {
+      return BadInput(file, Line(w), key, "expected the path of a base world file (or a list of them)");
+    }
+    const std::string path = fs::path(w.Scalar()).is_absolute()
+                                 ? w.Scalar()
+                                 : (fs::path(file).parent_path() / w.Scalar()).lexically_normal().string();
+    if (!fs::is_regular_file(path)) {
+      return BadInput(file, Line(w), key, "the world '" + w.Scalar() + "' does not exist or is not a file (looked for " + path + ")");
+    }
+    if (std::find(axis.values.begin(), axis.values.end(), w.Scalar()) != axis.values.end()) {
+      return BadInput(file, Line(w), key, "duplicate world");
+    }
+    axis.values.push_back(w.Scalar());
+    axis.lines.push_back(Line(w));
+    axis.paths.push_back(path);
+  }
+  return axis;
+}
+
+core::Result<SweepExtend> ReadExtend(const YAML::Node& n, const std::string& file) {
+  if (!n.IsMap()) return BadInput(file, Line(n), "extend", "expected {factor: 4, max_duration: 120}");
+  SweepExtend e;
+  e.line = Line(n);
+  const std::vector<std::string> allowed = {"factor", "max_duration"};
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      return BadInput(file, Line(it->first), "extend." + key, "unknown key" + core::DidYouMean(key, allowed) + "; extend has factor, max_duration");
+    }
+  }
+  for (const std::string& key : allowed) {
+    const YAML::Node v = n[key];
+    double x = 0.0;
+    if (!v) return BadInput(file, e.line, "extend." + key, "missing required key");
+    if (!v.IsScalar() || !YAML::convert<double>::decode(v, x) || !std::isfinite(x)) {
+      return BadInput(file, Line(v), "extend." + key, "expected a number, got '" + (v.IsScalar() ? v.Scalar() : std::string("a list or map")) + "'");
+    }
+    if (key == "factor" && !(x > 1.0)) return BadInput(file, Line(v), "extend.factor", "must be > 1, got " + v.Scalar());
+    if (key == "max_duration" && !(x > 0.0)) return BadInput(file, Line(v), "extend.max_duration", "must be > 0 s, got " + v.Scalar());
+    (key == "factor" ? e.factor : e.max_duration_s) = x;
+  }
+  return e;
+}
+
+// one axis of DIR/sweep.json; throws on a malformed one (caught by ReadSweepJson)
+SweepAxis AxisFromJson(const nlohmann::json& a) {
+  SweepAxis axis;
+  axis.key = a.at("key").get<std::string>();
+  axis.values = a.at("values").get<std::vector<std::string>>();
+  axis.lines = a.at("lines").get<std::vector<int>>();
+  const std::string kind = a.value("kind", "key");
+  if (kind == "variants") {
+    axis.kind = SweepAxis::Kind::kVariants;
+    for (const auto& variant : a.at("settings")) {
+      std::vector<SweepSetting> keys;
+      for (const auto& s : variant) {
+        keys.push_back({s.at("key").get<std::string>(), s.at("value").get<std::string>(), s.at("line").get<int>()});
+      }
+      axis.settings.push_back(std::move(keys));
+    }
+    if (axis.settings.size() != axis.values.size()) throw std::runtime_error("variant count");
+  } else if (kind == "world") {
+    axis.kind = SweepAxis::Kind::kWorld;
+    axis.paths = a.at("paths").get<std::vector<std::string>>();
+    if (axis.paths.size() != axis.values.size()) throw std::runtime_error("world count");
+  } else if (kind != "key") {
+    throw std::runtime_error("axis kind '" + kind + "'");
+  }
+  if (axis.values.empty() || axis.lines.size() != axis.values.size()) throw std::runtime_error("axis " + axis.key);
+  return axis;
 }
 
 }  // namespace
@@ -98,13 +217,13 @@ core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::stri
     return BadInput(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "YAML syntax: " + e.msg);
   }
   if (!root.IsMap()) return BadInput(file, 1, "", "a sweep file must be a YAML map with world: and axes:");
-  const std::vector<std::string> allowed = {"name", "world", "axes", "seeds"};
+  const std::vector<std::string> allowed = {"name", "world", "axes", "seeds", "extend"};
   std::vector<std::string> seen;
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string key = it->first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       return BadInput(file, Line(it->first), key,
-                      "unknown key" + core::DidYouMean(key, allowed) + "; a sweep file has name, world, axes, seeds");
+                      "unknown key" + core::DidYouMean(key, allowed) + "; a sweep file has name, world, axes, seeds, extend");
     }
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
       return BadInput(file, Line(it->first), key, "duplicate key (YAML keeps only one of them)");
@@ -116,14 +235,9 @@ core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::stri
   for (const char* key : {"world", "axes"}) {
     if (!root[key]) return BadInput(file, 1, key, "missing required key");
   }
-  const YAML::Node world = root["world"];
-  if (!world.IsScalar() || world.Scalar().empty()) return BadInput(file, Line(world), "world", "expected the path of the base world file");
-  spec.world = fs::path(world.Scalar()).is_absolute()
-                   ? world.Scalar()
-                   : (fs::path(file).parent_path() / world.Scalar()).lexically_normal().string();
-  if (!fs::is_regular_file(spec.world)) {
-    return BadInput(file, Line(world), "world", "the world '" + world.Scalar() + "' does not exist or is not a file (looked for " + spec.world + ")");
-  }
+  auto worlds = ReadWorlds(root["world"], file);
+  if (!worlds) return worlds.error();
+  spec.world = worlds->paths.front();
   spec.name = fs::path(file).stem().string();
   if (const YAML::Node name = root["name"]) {
     const std::string n = name.IsScalar() ? name.Scalar() : "";
@@ -136,6 +250,18 @@ core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::stri
   auto axes = ReadAxes(root["axes"], file);
   if (!axes) return axes.error();
   spec.axes = std::move(*axes);
+  if (root["world"].IsSequence()) {
+    // the worlds are the first axis, slowest of all
+    for (const SweepAxis& a : spec.axes) {
+      if (a.key == "world") return BadInput(file, a.lines.front(), "axes.world", "the world list is the axis world already");
+    }
+    spec.axes.insert(spec.axes.begin(), std::move(*worlds));
+  }
+  if (const YAML::Node extend = root["extend"]) {
+    auto e = ReadExtend(extend, file);
+    if (!e) return e.error();
+    spec.extend = *e;
+  }
   if (const YAML::Node seeds = root["seeds"]) {
     auto s = ReadSeeds(seeds, file);
     if (!s) return s.error();
@@ -184,26 +310,46 @@ SweepRun DecomposeRun(const SweepSpec& spec, std::uint64_t run) {
   return r;
 }
 
+std::string WorldOf(const SweepSpec& spec, std::uint64_t run) {
+  if (spec.axes.empty() || spec.axes.front().kind != SweepAxis::Kind::kWorld) return spec.world;
+  return spec.axes.front().paths[DecomposeRun(spec, run).value_index.front()];
+}
+
+std::vector<double> DurationChain(double duration_s, const SweepExtend& extend) {
+  std::vector<double> chain = {duration_s};
+  while (extend.enabled() && chain.back() < extend.max_duration_s) {
+    chain.push_back(std::min(extend.max_duration_s, chain.back() * extend.factor));
+  }
+  return chain;
+}
+
 model::WorldOverrides RunOverrides(const SweepSpec& spec, std::uint64_t run) {
   const SweepRun r = DecomposeRun(spec, run);
   model::WorldOverrides out;
+  const auto add = [&](const std::string& key, const std::string& value, int line, const std::string& origin_key) {
+    model::WorldOverride o(key, value);
+    o.origin = spec.file;
+    o.origin_line = line;
+    o.origin_key = origin_key;
+    o.world_key_in_message = true;
+    out.push_back(std::move(o));
+  };
   for (std::size_t a = 0; a < spec.axes.size(); ++a) {
     const SweepAxis& axis = spec.axes[a];
     const std::size_t k = r.value_index[a];
-    model::WorldOverride o(axis.key, axis.values[k]);
-    o.origin = spec.file;
-    o.origin_line = axis.lines[k];
-    o.origin_key = "axes." + axis.key + "[" + std::to_string(k) + "]";
-    o.world_key_in_message = true;
-    out.push_back(std::move(o));
+    switch (axis.kind) {
+      case SweepAxis::Kind::kKey:
+        add(axis.key, axis.values[k], axis.lines[k], "axes." + axis.key + "[" + std::to_string(k) + "]");
+        break;
+      case SweepAxis::Kind::kVariants:
+        for (const SweepSetting& s : axis.settings[k]) add(s.key, s.value, s.line, "axes." + axis.key + "." + axis.values[k]);
+        break;
+      case SweepAxis::Kind::kWorld: break;
+    }
   }
   if (!spec.seeds.empty()) {
-    model::WorldOverride o("noise.seed", std::to_string(spec.seeds[r.seed_index]));
-    o.origin = spec.file;
-    o.origin_line = spec.seeds_line;
-    o.origin_key = "seeds[" + std::to_string(r.seed_index) + "]";
-    o.world_key_in_message = true;
-    out.push_back(std::move(o));
+    add("noise.seed", std::to_string(spec.seeds[r.seed_index]), spec.seeds_line,
+        "seeds[" + std::to_string(r.seed_index) + "]");
   }
   return out;
 }
@@ -216,9 +362,28 @@ std::string SweepJson(const SweepSpec& spec) {
   j["runs"] = spec.run_count();
   nlohmann::ordered_json axes = nlohmann::ordered_json::array();
   for (const SweepAxis& a : spec.axes) {
-    axes.push_back({{"key", a.key}, {"values", a.values}, {"lines", a.lines}});
+    nlohmann::ordered_json axis = {{"key", a.key}, {"values", a.values}, {"lines", a.lines}};
+    if (a.kind == SweepAxis::Kind::kVariants) {
+      axis["kind"] = "variants";
+      nlohmann::ordered_json settings = nlohmann::ordered_json::array();
+      for (const auto& variant : a.settings) {
+        nlohmann::ordered_json keys = nlohmann::ordered_json::array();
+        for (const SweepSetting& s : variant) keys.push_back({{"key", s.key}, {"value", s.value}, {"line", s.line}});
+        settings.push_back(std::move(keys));
+      }
+      axis["settings"] = std::move(settings);
+    } else if (a.kind == SweepAxis::Kind::kWorld) {
+      axis["kind"] = "world";
+      std::vector<std::string> paths;
+      for (const std::string& p : a.paths) paths.push_back(fs::absolute(p).lexically_normal().string());
+      axis["paths"] = paths;
+    }
+    axes.push_back(std::move(axis));
   }
   j["axes"] = std::move(axes);
+  if (spec.extend.enabled()) {
+    j["extend"] = {{"factor", spec.extend.factor}, {"max_duration", spec.extend.max_duration_s}, {"line", spec.extend.line}};
+  }
   j["seeds"] = spec.seeds;
   j["seeds_line"] = spec.seeds_line;
   return j.dump(2) + "\n";
@@ -235,9 +400,10 @@ core::Result<SweepSpec> ReadSweepJson(const fs::path& path) {
     spec.name = j.at("name").get<std::string>();
     spec.file = j.at("sweep_file").get<std::string>();
     spec.world = j.at("world").get<std::string>();
-    for (const auto& a : j.at("axes")) {
-      spec.axes.push_back({a.at("key").get<std::string>(), a.at("values").get<std::vector<std::string>>(),
-                           a.at("lines").get<std::vector<int>>()});
+    for (const auto& a : j.at("axes")) spec.axes.push_back(AxisFromJson(a));
+    if (j.contains("extend")) {
+      const auto& e = j.at("extend");
+      spec.extend = {e.at("factor").get<double>(), e.at("max_duration").get<double>(), e.at("line").get<int>()};
     }
     spec.seeds = j.at("seeds").get<std::vector<std::uint64_t>>();
     spec.seeds_line = j.at("seeds_line").get<int>();

@@ -16,19 +16,50 @@ namespace tocsim::io {
 /// The largest sweep accepted (runs, seeds included).
 constexpr std::uint64_t kMaxSweepRuns = 1000000;
 
-/// One axis: a dotted world key and its values.
-struct SweepAxis {
-  std::string key;                  ///< dotted world key, as in `--set`
-  std::vector<std::string> values;  ///< each value as YAML text (a scalar or a flow list / map)
-  std::vector<int> lines;           ///< line of each value in the sweep file (0 when unknown)
+/// One world key that a named variant sets.
+struct SweepSetting {
+  std::string key;    ///< dotted world key, as in `--set`
+  std::string value;  ///< YAML text
+  int line = 0;       ///< its line in the sweep file
 };
+
+/// One axis. Three kinds, all varied the same way (cartesian product, the last axis fastest):
+/// - a world key (`tau_max: [0.02, 0.05]`): each value sets that key;
+/// - named variants (`law: {saturated-linear: {controller.law: consensus, controller.gain: auto}}`):
+///   each value is a name that sets several keys together;
+/// - the worlds (`world: [a.yaml, b.yaml]` at the top of the file): always the first axis, each
+///   value a base world file.
+struct SweepAxis {
+  enum class Kind { kKey, kVariants, kWorld };
+  std::string key;                  ///< dotted world key; the variant axis's name; `world`
+  std::vector<std::string> values;  ///< YAML text; the variant names; the world files as written
+  std::vector<int> lines;           ///< line of each value in the sweep file (0 when unknown)
+  Kind kind = Kind::kKey;
+  std::vector<std::vector<SweepSetting>> settings;  ///< kVariants: per value, the keys it sets
+  std::vector<std::string> paths;                   ///< kWorld: per value, the resolved world file
+};
+
+/// `extend:` a run that has not converged by its duration is run again `factor` times longer, up
+/// to `max_duration_s`; its run folder keeps the last attempt.
+struct SweepExtend {
+  double factor = 0.0;          ///< > 1; 0: no extension
+  double max_duration_s = 0.0;  ///< the cap (s)
+  int line = 0;
+  bool enabled() const { return factor > 0.0; }
+};
+
+/// The durations a run of base duration `duration_s` may be run for under `extend`, shortest
+/// first: d, min(cap, f d), ... up to the cap; just {d} without extension or when d >= cap.
+std::vector<double> DurationChain(double duration_s, const SweepExtend& extend);
 
 /// A checked sweep file.
 struct SweepSpec {
   std::string file;   ///< the sweep file as given (for diagnostics)
   std::string name;   ///< `name:`, default the file name without .yaml
-  std::string world;  ///< the base world, resolved against the sweep file's folder
-  std::vector<SweepAxis> axes;       ///< in file order; the last one varies fastest
+  std::string world;  ///< the base world (the first one of a world list), resolved against the
+                      ///< sweep file's folder
+  std::vector<SweepAxis> axes;       ///< in file order (a world list first); the last one varies fastest
+  SweepExtend extend;
   std::vector<std::uint64_t> seeds;  ///< noise.seed values, fastest of all; empty: the world's own
   int seeds_line = 0;
 
@@ -55,7 +86,11 @@ core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::stri
 /// Run `run` (< run_count()) decomposed: axes in file order, the last axis fastest, seed fastest.
 SweepRun DecomposeRun(const SweepSpec& spec, std::uint64_t run);
 
-/// The world overrides of a run: each axis's value, then noise.seed. A diagnostic about one of them
+/// The base world file of a run: its value of the world axis, or `world`.
+std::string WorldOf(const SweepSpec& spec, std::uint64_t run);
+
+/// The world overrides of a run: each axis's value (a variant's keys in file order), then
+/// noise.seed. A diagnostic about one of them
 /// reads `sweep.yaml:7: error: axes.tau_max[2]: tau_max: must be positive, got -1`.
 model::WorldOverrides RunOverrides(const SweepSpec& spec, std::uint64_t run);
 

@@ -151,6 +151,33 @@ TEST(Sweep, AFailingRunIsARowNotACrash) {
   EXPECT_TRUE(fs::exists(dir.path() / "a/runs/0001/error.txt"));
 }
 
+// T* of six_robots.yaml is 0.167 s: a 0.1 s run cannot converge, a 0.4 s one does
+TEST(Sweep, ARunThatHasNotConvergedIsRunAgainLongerUpToTheCap) {
+  testing::TempDir dir;
+  // a variant's keys are checked by the world reader, at their line
+  const std::string sweep = dir.Write("s.yaml", "world: " + World() + "\naxes:\n  law:\n    fast: {controller.law: timeopt}\n"
+                                                "    bad:\n      controller.lw: timeopt\n");
+  std::string out;
+  EXPECT_EQ(RunTocsim("sweep " + sweep + " -q --out " + (dir.path() / "x").string(), &out), 2);
+  EXPECT_NE(out.find(":6: error: axes.law.bad: controller.lw: unknown key (did you mean 'law'?)"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir.path() / "x"));
+  dir.Write("s.yaml", "world: " + World() + "\naxes:\n  duration: [0.1]\n  tau_max: [0.02, 0.001]\n"
+                      "extend: {factor: 4, max_duration: 1}\n");
+  const fs::path a = dir.path() / "a";
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots --out " + a.string(), &out), 0) << out;
+  // 0.1 s, then 0.4 s: converged
+  const std::string s0 = testing::ReadFile(a / "runs/0000/summary.json");
+  EXPECT_NE(s0.find("\"duration\": 0.4"), std::string::npos) << s0;
+  EXPECT_EQ(s0.find("\"convergence_time\": null"), std::string::npos) << s0;
+  // at a twentieth of the torque it never converges: 0.1, 0.4, then the cap
+  const std::string s1 = testing::ReadFile(a / "runs/0001/summary.json");
+  EXPECT_NE(s1.find("\"duration\": 1.0"), std::string::npos) << s1;
+  EXPECT_NE(s1.find("\"convergence_time\": null"), std::string::npos) << s1;
+  // an extended run is done: nothing runs again
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " --no-plots --out " + a.string(), &out), 0) << out;
+  EXPECT_NE(out.find("2 runs, 2 done already, 0 to run"), std::string::npos) << out;
+}
+
 TEST(Sweep, TaskAndGatherOnAResolvedFolder) {
   testing::TempDir dir;
   const std::string sweep = dir.Write("s.yaml", SweepText());

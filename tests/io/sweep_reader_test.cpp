@@ -92,5 +92,66 @@ TEST_F(SweepFile, ResolvedSweepRoundTrips) {
   EXPECT_TRUE(std::filesystem::path(back->world).is_absolute());
 }
 
+TEST_F(SweepFile, NamedVariantsSetSeveralKeysTogether) {
+  auto s = Parse("world: w.yaml\naxes:\n  law:\n    raw: {controller.law: timeopt, controller.alpha_max: inf}\n"
+                 "    linear: {controller.law: consensus}\n  tau_max: [0.1]\n");
+  ASSERT_TRUE(s.ok()) << s.error().ToString();
+  EXPECT_EQ(s->axes[0].kind, SweepAxis::Kind::kVariants);
+  EXPECT_EQ(s->axes[0].values, (std::vector<std::string>{"raw", "linear"}));
+  EXPECT_EQ(s->run_count(), 2u);
+  const model::WorldOverrides o = RunOverrides(*s, 0);
+  ASSERT_EQ(o.size(), 3u);
+  EXPECT_EQ(o[0].key + "=" + o[0].value, "controller.law=timeopt");
+  EXPECT_EQ(o[1].key + "=" + o[1].value, "controller.alpha_max=inf");
+  EXPECT_EQ(o[1].origin_line, 4);
+  EXPECT_EQ(o[1].origin_key, "axes.law.raw");
+  EXPECT_EQ(RunOverrides(*s, 1)[0].value, "consensus");
+}
+
+TEST_F(SweepFile, VariantErrors) {
+  ExpectError("world: w.yaml\naxes:\n  law: {}\n", 3, "axes.law: an empty axis gives no runs");
+  ExpectError("world: w.yaml\naxes:\n  law:\n    raw: timeopt\n", 4, "axes.law.raw: expected a map of the world keys");
+}
+
+TEST_F(SweepFile, AWorldListIsTheFirstAxis) {
+  dir.Write("sub/v.yaml", "also not read\n");
+  auto s = Parse("world: [w.yaml, sub/v.yaml]\naxes:\n  tau_max: [0.1, 0.2]\n");
+  ASSERT_TRUE(s.ok()) << s.error().ToString();
+  ASSERT_EQ(s->axes.size(), 2u);
+  EXPECT_EQ(s->axes[0].key, "world");
+  EXPECT_EQ(s->axes[0].values, (std::vector<std::string>{"w.yaml", "sub/v.yaml"}));
+  EXPECT_EQ(s->run_count(), 4u);
+  EXPECT_EQ(std::filesystem::path(WorldOf(*s, 1)).filename(), "w.yaml");
+  EXPECT_EQ(std::filesystem::path(WorldOf(*s, 2)).filename(), "v.yaml");
+  EXPECT_EQ(RunOverrides(*s, 2).size(), 1u);  // the world is no override
+  ExpectError("world: [w.yaml, nowhere.yaml]\naxes: {tau_max: [0.1]}\n", 1, "world[1]: the world 'nowhere.yaml' does not exist");
+  ExpectError("world: [w.yaml]\naxes: {world: [0.1]}\n", 2, "axes.world: the world list is the axis world already");
+}
+
+TEST_F(SweepFile, ExtendAndItsDurationChain) {
+  auto s = Parse("world: w.yaml\naxes: {tau_max: [0.1]}\nextend: {factor: 4, max_duration: 120}\n");
+  ASSERT_TRUE(s.ok()) << s.error().ToString();
+  EXPECT_EQ(DurationChain(3.0, s->extend), (std::vector<double>{3.0, 12.0, 48.0, 120.0}));
+  EXPECT_EQ(DurationChain(200.0, s->extend), (std::vector<double>{200.0}));
+  EXPECT_EQ(DurationChain(3.0, SweepExtend{}), (std::vector<double>{3.0}));
+  ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\nextend: {factor: 1, max_duration: 120}\n", 3, "extend.factor: must be > 1");
+  ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\nextend: {factor: 4, max_duraton: 1}\n", 3,
+              "extend.max_duraton: unknown key (did you mean 'max_duration'?)");
+}
+
+TEST_F(SweepFile, ResolvedSweepKeepsVariantsWorldsAndExtend) {
+  auto s = Parse("world: [w.yaml]\naxes:\n  law: {raw: {controller.alpha_max: inf}}\nextend: {factor: 2, max_duration: 9}\n");
+  ASSERT_TRUE(s.ok()) << s.error().ToString();
+  dir.Write("sweep.json", SweepJson(*s));
+  auto back = ReadSweepJson(dir.path() / "sweep.json");
+  ASSERT_TRUE(back.ok()) << back.error().ToString();
+  ASSERT_EQ(back->axes.size(), 2u);
+  EXPECT_EQ(back->axes[0].kind, SweepAxis::Kind::kWorld);
+  EXPECT_EQ(back->axes[1].kind, SweepAxis::Kind::kVariants);
+  EXPECT_EQ(back->axes[1].settings[0][0].value, "inf");
+  EXPECT_EQ(back->extend.max_duration_s, 9.0);
+  EXPECT_EQ(WorldOf(*back, 0), std::filesystem::absolute(WorldOf(*s, 0)).lexically_normal().string());
+}
+
 }  // namespace
 }  // namespace tocsim::io
