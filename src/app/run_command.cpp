@@ -16,6 +16,7 @@ struct RunArgs {
   double duration = 0, dt = 0;
   std::uint64_t seed = 0;
   int log_every = 0;
+  int threads = 0;  // 0: all hardware threads
   bool quiet = false, wheel_inertia = false;
   std::vector<std::string> set;
   // --video: rendered while simulating
@@ -105,6 +106,10 @@ void RegisterRun(CLI::App& app, Action* action) {
   cmd->add_flag("--wheel-inertia", args->wheel_inertia,
                 "Ideal model: add each wheel's spin inertia Iw to c1 (ALGORITHM.md section 1)");
   AddSetOption(cmd, &args->set);
+  cmd->add_option("--threads", args->threads,
+                  "Threads that step independent robots (default 0: all cores); the result does "
+                  "not depend on it")
+      ->check(NonNegativeInteger() & CLI::Range(0, 1024));
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   cmd->add_option("--video", args->video,
                   "Render while simulating to FILE.mp4 (H.264; .gif gives a GIF)");
@@ -131,6 +136,7 @@ void RegisterRun(CLI::App& app, Action* action) {
       RunRequest req;
       req.out_dir = args->out.empty() ? DefaultOutDir(*world) : std::filesystem::path(args->out);
       req.quiet = args->quiet;
+      req.engine_options.threads = args->threads;
       std::unique_ptr<render::VideoRecorder> recorder;
       if (!args->video.empty()) {
         auto camera = render::ParseCameraMode(args->camera);

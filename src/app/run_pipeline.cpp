@@ -93,9 +93,10 @@ namespace {
 
 // the caller's engine, or the world's (owned by *own)
 core::Result<engine::Engine*> EngineFor(const model::World& world, engine::Engine* given,
+                                        const engine::EngineOptions& options,
                                         std::unique_ptr<engine::Engine>* own) {
   if (given != nullptr) return given;
-  auto made = sim::MakeEngine(world, world.spec.engine);
+  auto made = sim::MakeEngine(world, world.spec.engine, options);
   if (!made) return made.error();
   *own = std::move(*made);
   return own->get();
@@ -117,7 +118,7 @@ core::Result<control::Controller*> ControllerFor(const model::World& world,
 core::Result<model::RunSummary> RunWorld(const model::World& world, const RunRequest& request) {
   std::unique_ptr<engine::Engine> own_engine;
   std::unique_ptr<control::Controller> own_controller;
-  auto engine = EngineFor(world, request.engine, &own_engine);
+  auto engine = EngineFor(world, request.engine, request.engine_options, &own_engine);
   if (!engine) return engine.error();
   auto controller = ControllerFor(world, request.controller, &own_controller);
   if (!controller) return controller.error();

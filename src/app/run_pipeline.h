@@ -48,6 +48,9 @@ struct RunRequest {
   std::filesystem::path out_dir;  ///< created if missing
   bool write_trace = true;
   bool quiet = false;
+  /// How the engine runs: engine_options.threads = 1 keeps a run on one core (a parallel sweep sets it);
+  /// 0 (default) uses all cores. Never changes the result.
+  engine::EngineOptions engine_options;
   std::vector<model::TickObserver*> extra_observers;  ///< video recorder, comparisons
   /// When set, used instead of the world's law / engine (the C++ and Python APIs); not owned.
   control::Controller* controller = nullptr;

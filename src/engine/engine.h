@@ -14,6 +14,13 @@
 
 namespace tocsim::engine {
 
+/// How an engine runs, as opposed to what it simulates: nothing here changes a result.
+struct EngineOptions {
+  /// Threads that step independent work (0: all hardware threads). A caller that runs several
+  /// simulations in parallel (a sweep with -j > 1) sets 1 so that each run takes one core.
+  int threads = 0;
+};
+
 class Engine {
  public:
   virtual ~Engine() = default;
@@ -35,6 +42,7 @@ class Engine {
 
 /// The paper's model (ALGORITHM.md sections 1 and 3): exact zero-order-hold wheel-speed update and
 /// accurate pose integration, with C from world.params (wheel inertia when the world asks).
-std::unique_ptr<Engine> MakeIdealEngine(const model::World& world);
+std::unique_ptr<Engine> MakeIdealEngine(const model::World& world,
+                                        const EngineOptions& options = {});
 
 }  // namespace tocsim::engine

@@ -703,12 +703,16 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
   }
   if (const YAML::Node bt = root["bullet"]; bt && !rd.failed()) {
     if (rd.Keys(bt, "bullet",
-                {"solver_iterations", "substeps", "contact_erp", "max_joint_speed",
-                 "robot_friction", "refine_substeps"},
+                {"solver_iterations", "solver_tolerance", "substeps", "contact_erp",
+                 "max_joint_speed", "robot_friction", "refine_substeps"},
                 {})) {
       if (bt["solver_iterations"]) {
         rd.IntegerIn(bt["solver_iterations"], "bullet.solver_iterations", 1, 10000,
                      &spec.bullet.solver_iterations);
+      }
+      if (bt["solver_tolerance"]) {
+        rd.NonNegative(bt["solver_tolerance"], "bullet.solver_tolerance",
+                       &spec.bullet.solver_tolerance_mps);
       }
       if (bt["substeps"]) rd.IntegerIn(bt["substeps"], "bullet.substeps", 1, 1000, &spec.bullet.substeps);
       if (bt["contact_erp"]) rd.Positive(bt["contact_erp"], "bullet.contact_erp", &spec.bullet.contact_erp);

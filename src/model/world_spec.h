@@ -55,7 +55,11 @@ struct GroundSpec {
 
 /// Rigid-body engine settings (ignored by the ideal engine).
 struct BulletSpec {
-  int solver_iterations = 50;
+  int solver_iterations = 50;    ///< the cap on Gauss-Seidel sweeps per step
+  /// The solver stops before the cap once no constraint row changed a velocity by more than this
+  /// in the last sweep (m/s; Bullet's least-squares residual threshold is its square). 0: always
+  /// run the cap. The default keeps every closed-form test at its tolerance (README, speed).
+  double solver_tolerance_mps = 1.0e-6;
   int substeps = 1;             ///< physics steps per control tick (torque held across them)
   double contact_erp = 0.2;     ///< contact error reduction
   double max_joint_speed_radps = 1.0e4;

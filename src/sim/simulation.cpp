@@ -61,9 +61,10 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
 }
 
 core::Result<std::unique_ptr<engine::Engine>> MakeEngine(const model::World& world,
-                                                         const std::string& name) {
-  if (name == "ideal") return engine::MakeIdealEngine(world);
-  if (name == "bullet") return engine::MakeBulletEngine(world);
+                                                         const std::string& name,
+                                                         const engine::EngineOptions& options) {
+  if (name == "ideal") return engine::MakeIdealEngine(world, options);
+  if (name == "bullet") return engine::MakeBulletEngine(world, options);
   return core::BadInput("", 0, "engine", "unknown engine '" + name + "'; engines: ideal, bullet");
 }
 

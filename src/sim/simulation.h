@@ -27,8 +27,10 @@ ResolvedGains ResolveGains(const model::World& world);
 core::Result<std::unique_ptr<control::Controller>> MakeController(const model::World& world);
 
 /// The engine by name ("ideal" or "bullet"); a diagnostic when it is unknown or fails to build.
+/// `options` (threads) never change the result.
 core::Result<std::unique_ptr<engine::Engine>> MakeEngine(const model::World& world,
-                                                         const std::string& name);
+                                                         const std::string& name,
+                                                         const engine::EngineOptions& options = {});
 
 struct SimOptions {
   /// Called now and then with the fraction done (0..1); may be empty.

@@ -6,6 +6,7 @@
 // principal-axis frame at a link's centre of mass (what Bullet calls the link frame), G a shape.
 #include "engine/bullet/bullet_engine.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -21,6 +22,9 @@
 #include <btBulletDynamicsCommon.h>
 
 #include "core/check.h"
+#include "core/worker_pool.h"
+#include "engine/bullet/island.h"
+#include "engine/bullet/reach_groups.h"
 #include "engine/bullet/round_plane_collision.h"
 #include "engine/bullet/tip_torques.h"
 
@@ -57,6 +61,13 @@ constexpr double kSettleStep_s = 0.001;
 /// A manifold point counts as a contact when it pushes with more than this impulse (N s).
 constexpr double kContactImpulse_Ns = 1.0e-12;
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+/// Two robots share an island once their bounding spheres, grown by how far they can move in a
+/// tick, come closer than this (m): well beyond Bullet's contact breaking distance (a few mm for
+/// these shapes), so no contact between robots in different islands can be missed.
+constexpr double kMergeGap_m = 0.05;
+/// Robots of one island go back to islands of their own once they are this far apart (m): a wider
+/// gap than kMergeGap_m, so that two robots side by side do not merge and split on every tick.
+constexpr double kSplitGap_m = 0.15;
 
 // Bullet's contact-added hook (process-wide, stateless): two robots' links touch with the
 // friction their colliders point at (bullet.robot_friction), no rolling or spinning friction.
@@ -110,11 +121,34 @@ PrincipalInertia Diagonalise(const model::Link& link) {
   return out;
 }
 
-/// What one robot needs after it is built: the body and where its wheels are.
-struct RobotHandles {
-  btMultiBody* body = nullptr;
-  int right_link = -1, left_link = -1;  ///< Bullet link indices of the wheels
-};
+// the radius about the link origin of a sphere that holds every collision shape of `link`
+double LinkExtent(const model::Link& link) {
+  double extent = 0.0;
+  for (const model::Collision& c : link.collisions) {
+    const model::Geometry& g = c.geometry;
+    double r = g.radius_m;
+    if (g.type == model::GeometryType::kBox) r = 0.5 * g.box_size_m.norm();
+    if (g.type == model::GeometryType::kCylinder) r = std::hypot(g.radius_m, 0.5 * g.length_m);
+    extent = std::max(extent, c.X_LG.translation().norm() + r);
+  }
+  return extent;
+}
+
+// the radius about the base's centre of mass of a sphere that holds the robot in every joint
+// configuration: a link's origin lies on its joint's axis, so it stays within the sum of the joint
+// offsets down the tree (plus prismatic travel) from the base origin
+double RobotReach(const model::RobotDescription& robot, const Eigen::Isometry3d& X_BP) {
+  std::vector<double> origin_reach(robot.links.size(), 0.0);
+  double reach = LinkExtent(robot.links[0]);
+  for (std::size_t k = 1; k < robot.links.size(); ++k) {
+    const model::Joint& j = robot.joints[robot.links[k].parent_joint];
+    double travel = 0.0;
+    if (j.type == model::JointType::kPrismatic) travel = std::max(std::abs(j.lower), std::abs(j.upper));
+    origin_reach[k] = origin_reach[j.parent_link] + j.X_PJ.translation().norm() + travel;
+    reach = std::max(reach, origin_reach[k] + LinkExtent(robot.links[k]));
+  }
+  return reach + X_BP.translation().norm();
+}
 
 /// One multibody's full state, to re-run a tick.
 struct BodyState {
@@ -141,19 +175,15 @@ struct ContactState {
 
 class BulletEngine final : public Engine {
  public:
-  explicit BulletEngine(const model::World& world)
+  BulletEngine(const model::World& world, const EngineOptions& options)
       : robot_(world.robot),
         params_(world.params),
         bullet_(world.spec.bullet),
-        dispatcher_(&collision_config_),
-        world_(&dispatcher_, &broadphase_, &solver_, &collision_config_) {}
+        threads_(core::ResolveThreads(options.threads)) {}
 
   ~BulletEngine() override {
-    // the world holds raw pointers to everything below: detach it all before members go
-    for (auto& c : limits_) world_.removeMultiBodyConstraint(c.get());
-    for (auto& c : colliders_) world_.removeCollisionObject(c.get());
-    for (auto& b : bodies_) world_.removeMultiBody(b.get());
-    if (ground_) world_.removeCollisionObject(ground_.get());
+    // the islands' worlds hold raw pointers to the robots' objects: detach them first
+    islands_.clear();
   }
 
   core::Status Build(const model::World& world);
@@ -166,12 +196,20 @@ class BulletEngine final : public Engine {
   core::Status Step(std::span<const Eigen::Vector2d> tau, double dt_s) override;
 
   double step_wall_time_s() const { return step_wall_time_s_; }
+  BulletStats stats() const;
 
  private:
   core::Status BuildShapes();
   RobotHandles BuildRobot(const model::InitialState& s);
   core::Status CheckRobot(int i, const Eigen::Vector2d& tau);
+  // `steps` steps of h on every island (in parallel), the contacts scanned after each
   void StepPhysics(std::span<const Eigen::Vector2d> tau, double h, int steps);
+  // the islands, from robots that may touch within the next tick of dt (issue 8)
+  std::vector<ReachSphere> ReachSpheres(double dt_s, double gap_m) const;
+  std::vector<int> TouchGroups(double dt_s) const;
+  void Regroup(double dt_s);
+  // the solver's error reduction of every island divided by `divisor` (refined re-runs)
+  void ScaleErp(double divisor);
 
   // X_WB: the base link frame's pose in the world
   Eigen::Isometry3d BasePose(const btMultiBody& mb) const;
@@ -192,6 +230,7 @@ class BulletEngine final : public Engine {
   // contacts of the last step with impulses over h, merged into *out: robots touching and robot
   // pairs over all steps since `out` was cleared, ground loads of the last step
   void ScanContacts(double h, ContactState* out) const;
+  void ScanIslandContacts(const btDispatcher& d, double h, ContactState* out) const;
   void ClearContacts(ContactState* out) const;
   void RecordContacts(const ContactState& c);
   void RecordTilt(int i);
@@ -208,19 +247,20 @@ class BulletEngine final : public Engine {
   Eigen::Vector3d p_BR_ = Eigen::Vector3d::Zero();         // right wheel centre in B
   Eigen::Vector3d p_BL_ = Eigen::Vector3d::Zero();         // left wheel centre in B
   double rest_height_m_ = 0.0;
+  double reach_m_ = 0.0;  // bounding radius about the base's centre of mass (RobotReach)
 
-  btDefaultCollisionConfiguration collision_config_;
-  btCollisionDispatcher dispatcher_;
   RoundPlaneCollision::CreateFunc round_plane_, plane_round_;
-  btDbvtBroadphase broadphase_;
-  btMultiBodyConstraintSolver solver_;
-  btMultiBodyDynamicsWorld world_;
   std::unique_ptr<btCollisionShape> ground_shape_;
-  std::unique_ptr<btCollisionObject> ground_;
+  IslandSetup island_setup_;
   std::vector<std::unique_ptr<btMultiBody>> bodies_;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits_;
   std::vector<RobotHandles> robots_;
+  // declared after the robots' objects: the islands detach them when they go
+  std::vector<std::unique_ptr<Island>> islands_;
+  std::int64_t retired_steps_ = 0, retired_sweeps_ = 0;  // of islands merged away
+  int threads_ = 1;
+  std::unique_ptr<core::WorkerPool> pool_;
   double step_wall_time_s_ = 0.0;
 
   // reporting (issue 10)
@@ -357,7 +397,7 @@ RobotHandles BulletEngine::BuildRobot(const model::InitialState& s) {
   mb->setJointVel(h.right_link, robot_.right_sign * q[0]);
   mb->setJointVel(h.left_link, robot_.left_sign * q[1]);
 
-  world_.addMultiBody(mb.get());
+  // the robot's objects join a Bullet world when Regroup puts them into an island
 
   // colliders, one per link with shapes, each with its own friction (PyBullet's <contact>)
   const model::GroundSpec& gs = ground_spec_;
@@ -378,8 +418,7 @@ RobotHandles BulletEngine::BuildRobot(const model::InitialState& s) {
     col->setUserPointer(&bullet_.robot_friction);
     col->setCollisionFlags(col->getCollisionFlags() |
                            btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
-    world_.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter,
-                              btBroadphaseProxy::AllFilter);
+    h.colliders.push_back(col.get());
     if (k == 0) {
       mb->setBaseCollider(col.get());
     } else {
@@ -395,7 +434,7 @@ RobotHandles BulletEngine::BuildRobot(const model::InitialState& s) {
         robot_.links[k].parent_joint != robot_.right_wheel_joint) {
       auto limit =
           std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), k - 1, j.lower, j.upper);
-      world_.addMultiBodyConstraint(limit.get());
+      h.limits.push_back(limit.get());
       limits_.push_back(std::move(limit));
     }
   }
@@ -422,41 +461,26 @@ core::Status BulletEngine::Build(const model::World& world) {
   a_BR_ = robot_.X_BL_zero[jr.parent_link].linear() * jr.X_PJ.linear() * jr.axis_J.normalized();
   a_BL_ = robot_.X_BL_zero[jl.parent_link].linear() * jl.X_PJ.linear() * jl.axis_J.normalized();
   gContactAddedCallback = &RobotContactAdded;
+  reach_m_ = RobotReach(robot_, inertia_[0].X_LP);
 
-  // closed-form wheel and caster contact with the ground (round_plane_collision.h)
+  // what every island's world is made of (island.h): gravity, solver and contact parameters,
+  // the ground, and the closed-form wheel and caster contact (round_plane_collision.h)
   round_plane_.m_swapped = false;
   plane_round_.m_swapped = true;
-  for (const int type : {CYLINDER_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE}) {
-    dispatcher_.registerCollisionCreateFunc(type, STATIC_PLANE_PROXYTYPE, &round_plane_);
-    dispatcher_.registerCollisionCreateFunc(STATIC_PLANE_PROXYTYPE, type, &plane_round_);
-  }
-
-  // the world: gravity, solver, contact parameters
-  world_.setGravity(btVector3(0.0, 0.0, -kGravity_mps2));
-  btContactSolverInfo& info = world_.getSolverInfo();
-  info.m_numIterations = bullet_.solver_iterations;
-  info.m_erp = bullet_.contact_erp;
-  info.m_erp2 = bullet_.contact_erp;
-  info.m_frictionERP = bullet_.contact_erp;
-  info.m_globalCfm = 0.0;
-  // two friction directions at every contact: with one, Bullet aligns it with the sliding
-  // velocity, which is zero at a rolling contact, so a wheel may get no traction along its track
-  info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
-
-  // the ground: friction 1 so that each link's own coefficient is the contact's
   ground_shape_ = std::make_unique<btStaticPlaneShape>(btVector3(0.0, 0.0, 1.0), 0.0);
-  ground_ = std::make_unique<btCollisionObject>();
-  ground_->setCollisionShape(ground_shape_.get());
-  ground_->setFriction(1.0);
-  ground_->setRollingFriction(0.0);
-  ground_->setSpinningFriction(0.0);
-  ground_->setRestitution(std::sqrt(world.spec.ground.restitution));
-  world_.addCollisionObject(ground_.get(), btBroadphaseProxy::StaticFilter,
-                            btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+  island_setup_.bullet = bullet_;
+  island_setup_.gravity_mps2 = kGravity_mps2;
+  island_setup_.ground_shape = ground_shape_.get();
+  island_setup_.ground_restitution = std::sqrt(world.spec.ground.restitution);
+  island_setup_.round_plane = &round_plane_;
+  island_setup_.plane_round = &plane_round_;
 
+  // the robots, then the islands of those that may touch in the first tick
   robots_.reserve(world.spec.robots.size());
   bodies_.reserve(world.spec.robots.size());
   for (const model::InitialState& s : world.spec.robots) robots_.push_back(BuildRobot(s));
+  Regroup(world.spec.dt_s);
+  if (threads_ > 1) pool_ = std::make_unique<core::WorkerPool>(threads_);
   tilt_warned_.assign(robots_.size(), 0);
   MeasureSupport(world);
   return core::Ok{};
@@ -637,15 +661,24 @@ void BulletEngine::StepPhysics(std::span<const Eigen::Vector2d> tau, double h, i
         last_step_pose_[i] = robots_[i].body->getBaseWorldTransform();
       }
     }
-    // Bullet clears applied forces after every step: apply the held torques each substep
-    for (std::size_t i = 0; i < robots_.size(); ++i) {
-      btMultiBody& mb = *robots_[i].body;
-      mb.addJointTorque(robots_[i].right_link, robot_.right_sign * tau[i][0]);
-      mb.addJointTorque(robots_[i].left_link, robot_.left_sign * tau[i][1]);
-    }
+    // islands share no mutable state: any thread may step any island
+    const auto step_island = [&](int k) {
+      Island& island = *islands_[k];
+      // Bullet clears applied forces after every step: apply the held torques each substep
+      for (const int i : island.robots()) {
+        btMultiBody& mb = *robots_[i].body;
+        mb.addJointTorque(robots_[i].right_link, robot_.right_sign * tau[i][0]);
+        mb.addJointTorque(robots_[i].left_link, robot_.left_sign * tau[i][1]);
+      }
+      island.Step(h);
+    };
     const auto start = std::chrono::steady_clock::now();
-    // maxSubSteps = 0: exactly one internal step of h, no interpolation
-    world_.stepSimulation(h, 0, h);
+    const int n_islands = static_cast<int>(islands_.size());
+    if (pool_ && n_islands > 1) {
+      pool_->ParallelFor(n_islands, step_island);
+    } else {
+      for (int k = 0; k < n_islands; ++k) step_island(k);
+    }
     step_wall_time_s_ +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ScanContacts(h, &contacts_);
@@ -669,13 +702,9 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
     ClearContacts(&contacts_);
     // the contacts' position correction erp * depth / h must not grow as h shrinks: that would
     // push penetrating bodies apart `refine` times faster and create the energy we re-run for
-    btContactSolverInfo& info = world_.getSolverInfo();
-    const btContactSolverInfo saved = info;
-    info.m_erp /= refine;
-    info.m_erp2 /= refine;
-    info.m_frictionERP /= refine;
+    ScaleErp(refine);
     StepPhysics(tau, dt_s / (substeps * refine), substeps * refine);
-    info = saved;
+    ScaleErp(1.0);
     created = TickCreated(tau, tick_start_, &work, &change, &potential);
     ++audit.refined_ticks;
     audit.refine_wall_time_s +=
@@ -695,7 +724,17 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
     if (auto s = CheckRobot(i, tau[i]); !s) return s;
     RecordTilt(i);
   }
+  Regroup(dt_s);
   return core::Ok{};
+}
+
+void BulletEngine::ScaleErp(double divisor) {
+  for (auto& island : islands_) {
+    btContactSolverInfo& info = island->world().getSolverInfo();
+    info.m_erp = bullet_.contact_erp / divisor;
+    info.m_erp2 = bullet_.contact_erp / divisor;
+    info.m_frictionERP = bullet_.contact_erp / divisor;
+  }
 }
 
 void BulletEngine::ClearContacts(ContactState* out) const {
@@ -708,9 +747,14 @@ void BulletEngine::ScanContacts(double h, ContactState* out) const {
   const int n = size();
   out->ground_N.assign(n, std::vector<double>(robot_.links.size(), 0.0));
   out->support_x_B.assign(n, {});
+  for (const auto& island : islands_) {
+    ScanIslandContacts(*island->world().getDispatcher(), h, out);
+  }
+}
+
+void BulletEngine::ScanIslandContacts(const btDispatcher& d, double h, ContactState* out) const {
   const int right = robots_.empty() ? -1 : robots_[0].right_link + 1;
   const int left = robots_.empty() ? -1 : robots_[0].left_link + 1;
-  const btCollisionDispatcher& d = dispatcher_;
   for (int m = 0; m < d.getNumManifolds(); ++m) {
     const btPersistentManifold* pm = d.getManifoldByIndexInternal(m);
     const int a = pm->getBody0()->getUserIndex(), b = pm->getBody1()->getUserIndex();
@@ -844,6 +888,103 @@ void BulletEngine::MeasureSupport(const model::World& world) {
   }
 }
 
+std::vector<ReachSphere> BulletEngine::ReachSpheres(double dt_s, double gap_m) const {
+  std::vector<ReachSphere> out(robots_.size());
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const btMultiBody& mb = *robots_[i].body;
+    // no point of the robot moves faster than |v_com| + |omega| reach
+    const double speed = mb.getBaseVel().length() + mb.getBaseOmega().length() * reach_m_;
+    out[i].p_WC = ToEigen(mb.getBasePos());
+    out[i].radius_m = reach_m_ + speed * dt_s + 0.5 * gap_m;
+  }
+  return out;
+}
+
+std::vector<int> BulletEngine::TouchGroups(double dt_s) const {
+  std::vector<int> group = GroupOverlapping(ReachSpheres(dt_s, kMergeGap_m));
+  const bool all_single = std::all_of(islands_.begin(), islands_.end(),
+                                      [](const auto& isl) { return isl->robots().size() <= 1; });
+  if (all_single) return group;
+  const std::vector<int> near = GroupOverlapping(ReachSpheres(dt_s, kSplitGap_m));
+  // one more union: robots of one island with the same `near` label stay together
+  std::vector<int> parent = group;
+  const auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (const auto& isl : islands_) {
+    const std::vector<int>& members = isl->robots();
+    for (std::size_t a = 1; a < members.size(); ++a) {
+      for (std::size_t b = 0; b < a; ++b) {
+        if (near[members[a]] != near[members[b]]) continue;
+        const int ra = find(members[a]), rb = find(members[b]);
+        if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+        break;
+      }
+    }
+  }
+  for (std::size_t i = 0; i < parent.size(); ++i) group[i] = find(static_cast<int>(i));
+  return group;
+}
+
+void BulletEngine::Regroup(double dt_s) {
+  const int n = static_cast<int>(robots_.size());
+  const std::vector<int> group = TouchGroups(dt_s);
+  std::vector<int> target(n, -1);  // per group leader: its island
+  std::vector<bool> claimed(islands_.size(), false);
+  bool changed = false;
+  for (int g = 0; g < n; ++g) {
+    if (group[g] != g) continue;
+    const int own = robots_[g].island;
+    if (own >= 0 && !claimed[own]) {
+      claimed[own] = true;
+      target[g] = own;
+    } else {
+      target[g] = static_cast<int>(islands_.size());
+      islands_.push_back(std::make_unique<Island>(island_setup_));
+      claimed.push_back(true);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    RobotHandles& r = robots_[i];
+    const int to = target[group[i]];
+    if (r.island == to) continue;
+    if (r.island >= 0) islands_[r.island]->Remove(i, r);
+    islands_[to]->Add(i, r);
+    r.island = to;
+    changed = true;
+  }
+  if (!changed) return;
+  // drop emptied islands, keeping the order of the others
+  std::vector<int> renumber(islands_.size(), -1);
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < islands_.size(); ++k) {
+    if (islands_[k]->robots().empty()) {
+      retired_steps_ += islands_[k]->steps();
+      retired_sweeps_ += islands_[k]->solver_sweeps();
+      continue;
+    }
+    renumber[k] = static_cast<int>(kept);
+    islands_[kept++] = std::move(islands_[k]);
+  }
+  islands_.resize(kept);
+  for (RobotHandles& r : robots_) r.island = renumber[r.island];
+}
+
+BulletStats BulletEngine::stats() const {
+  BulletStats s;
+  s.islands = static_cast<int>(islands_.size());
+  s.island_steps = retired_steps_;
+  s.solver_iterations = retired_sweeps_;
+  for (const auto& isl : islands_) {
+    s.largest_island = std::max(s.largest_island, static_cast<int>(isl->robots().size()));
+    s.island_steps += isl->steps();
+    s.solver_iterations += isl->solver_sweeps();
+  }
+  s.threads = threads_;
+  return s;
+}
+
 core::Status BulletEngine::CheckRobot(int i, const Eigen::Vector2d& tau) {
   const btMultiBody& mb = *robots_[i].body;
   const auto stop = [&](const StopState& st, const std::string& what) -> core::Status {
@@ -889,14 +1030,24 @@ core::Status BulletEngine::CheckRobot(int i, const Eigen::Vector2d& tau) {
 
 }  // namespace
 
-core::Result<std::unique_ptr<Engine>> MakeBulletEngine(const model::World& world) {
-  auto engine = std::make_unique<BulletEngine>(world);
+core::Result<std::unique_ptr<Engine>> MakeBulletEngine(const model::World& world,
+                                                       const EngineOptions& options) {
+  auto engine = std::make_unique<BulletEngine>(world, options);
   if (auto s = engine->Build(world); !s) return s.error();
   return std::unique_ptr<Engine>(std::move(engine));
 }
 
 std::optional<double> BulletStepWallTime(const Engine& engine) {
   if (const auto* b = dynamic_cast<const BulletEngine*>(&engine)) return b->step_wall_time_s();
+  return std::nullopt;
+}
+
+}  // namespace tocsim::engine
+
+namespace tocsim::engine {
+
+std::optional<BulletStats> GetBulletStats(const Engine& engine) {
+  if (const auto* b = dynamic_cast<const BulletEngine*>(&engine)) return b->stats();
   return std::nullopt;
 }
 

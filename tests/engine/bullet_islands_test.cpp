@@ -1,0 +1,134 @@
+// The Bullet engine's islands and threads (issue 8): robots that cannot touch are stepped in
+// separate worlds on all cores; robots that come within contact distance end up in one world; the
+// trace does not depend on the thread count.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "engine/bullet/bullet_engine.h"
+#include "io/trace_writer.h"
+#include "io/world_reader.h"
+#include "sim/simulation.h"
+#include "test_util.h"
+
+namespace tocsim::engine {
+namespace {
+
+/// The burger's front face (its collision box) lies 0.037 m ahead of the base origin
+/// (models/burger/burger.urdf: box centre x = -0.032, length 0.138), so two burgers pressed face to
+/// face have their base origins 0.074 m apart.
+constexpr double kFaceToFace_m = 2.0 * (0.138 / 2.0 - 0.032);
+/// Contact compliance and the shapes' margins let pressed boxes overlap by a millimetre or so.
+constexpr double kFaceToFaceTol_m = 3.0e-3;
+/// Pressed against each other with equal torques, both robots come to rest.
+constexpr double kAtRest_mps = 1.0e-3;
+
+model::World Load(const std::string& robots, double duration_s) {
+  const std::string text =
+      "name: islands\nrobot: ../models/burger/burger.urdf\ntau_max: 0.02\ndt: 0.001\n"
+      "duration: " + std::to_string(duration_s) +
+      "\nreference: {v: 0.2, omega: 0.0}\ncontroller: {law: timeopt}\n"
+      "graph: {topology: ring, pinned: [0]}\nengine: bullet\nrobots:\n" + robots;
+  auto w = io::LoadWorldFromText(text, (testing::SourceDir() / "worlds" / "islands.yaml").string());
+  if (!w) ADD_FAILURE() << w.error().ToString();
+  return *w;
+}
+
+// two robots 0.6 m apart facing each other, both rolling forward at 0.2 m/s
+const char kHeadOn[] =
+    "  - {x: 0.0, y: 0.0, yaw: 0.0, v: 0.2}\n"
+    "  - {x: 0.6, y: 0.0, yaw: 3.141592653589793, v: 0.2}\n";
+
+std::unique_ptr<Engine> Make(const model::World& w, int threads) {
+  auto e = MakeBulletEngine(w, EngineOptions{.threads = threads});
+  if (!e) ADD_FAILURE() << e.error().ToString();
+  return std::move(*e);
+}
+
+struct HeadOnResult {
+  std::vector<model::RobotSample> final_state;
+  BulletStats start, end;
+};
+
+// holds 0.01 N m forward on every wheel of both robots for 1.5 s
+HeadOnResult DriveHeadOn(int threads) {
+  const model::World w = Load(kHeadOn, 1.5);
+  auto e = Make(w, threads);
+  HeadOnResult r;
+  r.start = *GetBulletStats(*e);
+  const std::vector<Eigen::Vector2d> tau(2, Eigen::Vector2d(0.01, 0.01));
+  for (int k = 0; k < 1500; ++k) {
+    const core::Status s = e->Step(tau, 0.001);
+    if (!s) {
+      ADD_FAILURE() << s.error().ToString();
+      break;
+    }
+  }
+  r.final_state.resize(2);
+  e->Sample(r.final_state);
+  r.end = *GetBulletStats(*e);
+  return r;
+}
+
+TEST(BulletIslands, HeadOnRobotsOnTwoThreadsStopWhereTheyDoOnOne) {
+  const HeadOnResult one = DriveHeadOn(1);
+  const HeadOnResult two = DriveHeadOn(2);
+  // apart at the start: one island each, stepped on two threads; together once they meet
+  EXPECT_EQ(two.start.islands, 2);
+  EXPECT_EQ(two.start.threads, 2);
+  EXPECT_EQ(two.end.islands, 1);
+  EXPECT_EQ(two.end.largest_island, 2);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(one.final_state[i].x_m, two.final_state[i].x_m) << "robot " << i;
+    EXPECT_EQ(one.final_state[i].y_m, two.final_state[i].y_m) << "robot " << i;
+    EXPECT_EQ(one.final_state[i].yaw_rad, two.final_state[i].yaw_rad) << "robot " << i;
+    EXPECT_LT(std::abs(two.final_state[i].v_mps), kAtRest_mps) << "robot " << i;
+  }
+  // they collided, face to face, instead of passing through each other
+  const double gap = two.final_state[1].x_m - two.final_state[0].x_m;
+  EXPECT_NEAR(gap, kFaceToFace_m, kFaceToFaceTol_m);
+}
+
+std::string Trace(const model::World& w, int threads, const testing::TempDir& dir,
+                  BulletStats* stats) {
+  const std::string name = "trace_" + std::to_string(threads) + ".csv";
+  auto e = sim::MakeEngine(w, "bullet", EngineOptions{.threads = threads});
+  auto c = sim::MakeController(w);
+  if (!e || !c) return "";
+  io::TraceWriter trace(dir.path() / name, 1, w.spec.tick_count(), true);
+  sim::SimOptions options;
+  options.observers.push_back(&trace);
+  auto summary = sim::Simulate(w, **e, **c, options);
+  if (!summary) ADD_FAILURE() << summary.error().ToString();
+  if (!trace.Commit()) ADD_FAILURE() << "trace commit";
+  *stats = *GetBulletStats(**e);
+  return testing::ReadFile(dir.path() / name);
+}
+
+TEST(BulletIslands, TraceBytesDoNotDependOnTheThreadCount) {
+  // a head-on pair that meets, a pair that starts in contact, and lone robots
+  const std::string robots = std::string(kHeadOn) +
+                             "  - {x: 0.0, y: 1.0, yaw: 0.0, v: 0.1, omega: 0.5}\n"
+                             "  - {x: 0.2, y: 1.0, yaw: 0.0, v: 0.0, omega: -0.5}\n"
+                             "  - {x: 0.0, y: -1.0, yaw: 1.0, v: 0.05}\n"
+                             "  - {x: 1.0, y: -1.0, yaw: 2.0, v: 0.15, omega: 1.0}\n"
+                             "  - {x: 2.0, y: 0.0, yaw: -1.0, v: 0.0, omega: 0.2}\n";
+  const model::World w = Load(robots, 1.2);
+  testing::TempDir dir;
+  BulletStats s1, s2, s8;
+  const std::string one = Trace(w, 1, dir, &s1);
+  const std::string two = Trace(w, 2, dir, &s2);
+  const std::string eight = Trace(w, 8, dir, &s8);
+  ASSERT_GT(one.size(), 10000u);
+  EXPECT_TRUE(one == two);
+  EXPECT_TRUE(one == eight);
+  EXPECT_EQ(s8.threads, 8);
+  // the run had lone robots and an island of several
+  EXPECT_GE(s2.islands, 3);
+  EXPECT_GE(s2.largest_island, 2);
+}
+
+}  // namespace
+}  // namespace tocsim::engine
