@@ -11,3 +11,8 @@ target_compile_definitions(tocsim_render_bench PRIVATE TOCSIM_SOURCE_DIR="${PROJ
 add_executable(tocsim_bullet_bench bullet_bench.cpp)
 target_link_libraries(tocsim_bullet_bench PRIVATE tocsim_sim tocsim_io benchmark::benchmark)
 target_compile_definitions(tocsim_bullet_bench PRIVATE TOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# ideal engine at a million robots against a memory-bandwidth triad and the pre-issue-8 engine
+add_executable(tocsim_ideal_bench ideal_bench.cpp)
+target_link_libraries(tocsim_ideal_bench PRIVATE tocsim_sim tocsim_io benchmark::benchmark)
+target_compile_definitions(tocsim_ideal_bench PRIVATE TOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

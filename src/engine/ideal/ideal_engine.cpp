@@ -1,84 +1,143 @@
 // The ideal engine: the paper's equations, nothing else (ALGORITHM.md sections 1 and 3).
+//
+// The state is a structure of arrays (x, y, yaw, wheel speeds): a tick reads the torques and the
+// state once and writes the state once, in one fused pass per block of robots, and blocks run on
+// all cores (issue 8). v and omega are not stored: they are V(q) and Omega(q) of the stored wheel
+// speeds, the same numbers the array-of-structs engine carried.
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "core/worker_pool.h"
 #include "engine/engine.h"
 
 namespace tocsim::engine {
 namespace {
 
+/// Robots per block handed to one thread: big enough that the hand-off costs nothing, small
+/// enough that two threads share a million robots evenly.
+constexpr int kBlock = 16384;
+
 class IdealEngine final : public Engine {
  public:
-  explicit IdealEngine(const model::World& world)
-      : params_(world.params), Cinv_(world.params.Cinv()) {
-    robots_.reserve(world.spec.robots.size());
-    for (const model::InitialState& s : world.spec.robots) {
-      model::RobotSample r;
-      r.x_m = s.x_m;
-      r.y_m = s.y_m;
-      r.yaw_rad = s.yaw_rad;
-      r.z_m = world.robot.BaseRestHeight(world.params.r_m);  // flat ground: no roll, no pitch
-      r.q = params_.WheelSpeeds(s.v_mps, s.omega_radps);
-      r.v_mps = params_.V(r.q);
-      r.omega_radps = params_.Omega(r.q);
-      robots_.push_back(r);
+  IdealEngine(const model::World& world, const EngineOptions& options)
+      : params_(world.params),
+        Cinv_(world.params.Cinv()),
+        z_m_(world.robot.BaseRestHeight(world.params.r_m)) {
+    const std::size_t n = world.spec.robots.size();
+    for (std::vector<double>* a : {&x_, &y_, &yaw_, &qR_, &qL_}) a->resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const model::InitialState& s = world.spec.robots[i];
+      const Eigen::Vector2d q = params_.WheelSpeeds(s.v_mps, s.omega_radps);
+      x_[i] = s.x_m;
+      y_[i] = s.y_m;
+      yaw_[i] = s.yaw_rad;
+      qR_[i] = q[0];
+      qL_[i] = q[1];
     }
+    const int threads = std::min(core::ResolveThreads(options.threads), Blocks());
+    if (threads > 1) pool_ = std::make_unique<core::WorkerPool>(threads);
   }
 
   std::string name() const override { return params_.wheel_inertia ? "ideal+Iw" : "ideal"; }
-  int size() const override { return static_cast<int>(robots_.size()); }
+  int size() const override { return static_cast<int>(x_.size()); }
 
   void Sample(std::span<model::RobotSample> out) const override {
-    std::copy(robots_.begin(), robots_.end(), out.begin());
+    ForEachBlock([&](int lo, int hi) {
+      for (int i = lo; i < hi; ++i) {
+        const Eigen::Vector2d q(qR_[i], qL_[i]);
+        model::RobotSample& r = out[i];
+        r.x_m = x_[i];
+        r.y_m = y_[i];
+        r.yaw_rad = yaw_[i];
+        r.z_m = z_m_;  // flat ground: no roll, no pitch
+        r.roll_rad = 0.0;
+        r.pitch_rad = 0.0;
+        r.v_mps = params_.V(q);
+        r.omega_radps = params_.Omega(q);
+        r.q = q;
+        r.slip_mps.setZero();
+      }
+    });
   }
 
   core::Status Step(std::span<const Eigen::Vector2d> tau, double dt) override {
-    // 3-point Gauss-Legendre nodes and weights on [0, 1]: exact for polynomials of degree 5
-    static const double kNode[3] = {0.5 - std::sqrt(15.0) / 10.0, 0.5, 0.5 + std::sqrt(15.0) / 10.0};
-    static const double kWeight[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
-    for (std::size_t i = 0; i < robots_.size(); ++i) {
-      model::RobotSample& r = robots_[i];
-      // exact ZOH update: q_{k+1} = q_k + dt C^-1 tau_k (ALGORITHM.md section 3)
-      const Eigen::Vector2d qdot = Cinv_ * tau[i];
-      const Eigen::Vector2d q1 = r.q + dt * qdot;
-      // v and omega are linear over the tick, so yaw is quadratic and exact; the position
-      // integrals of v cos(yaw), v sin(yaw) use Gauss-Legendre quadrature
-      const double v0 = r.v_mps, w0 = r.omega_radps;
-      const double v1 = params_.V(q1), w1 = params_.Omega(q1);
-      double dx = 0.0, dy = 0.0;
-      for (int g = 0; g < 3; ++g) {
-        const double s = kNode[g] * dt;
-        const double v = v0 + (v1 - v0) * kNode[g];
-        const double yaw = r.yaw_rad + w0 * s + 0.5 * (w1 - w0) * kNode[g] * s;
-        dx += kWeight[g] * v * std::cos(yaw);
-        dy += kWeight[g] * v * std::sin(yaw);
-      }
-      r.x_m += dt * dx;
-      r.y_m += dt * dy;
-      r.yaw_rad += dt * 0.5 * (w0 + w1);
-      r.q = q1;
-      r.v_mps = v1;
-      r.omega_radps = w1;
-      if (!std::isfinite(r.x_m + r.y_m + r.yaw_rad + q1[0] + q1[1])) {
-        return core::Internal("robot " + std::to_string(i) +
-                              ": the ideal model's state became NaN or infinite (check tau_max, "
-                              "the gains and the robot's mass and inertia)");
-      }
+    std::vector<int> first_bad(Blocks(), -1);
+    ForEachBlock([&](int lo, int hi) {
+      const int bad = StepRange(tau, dt, lo, hi);
+      if (bad >= 0) first_bad[lo / kBlock] = bad;
+    });
+    for (const int i : first_bad) {
+      if (i < 0) continue;
+      return core::Internal("robot " + std::to_string(i) +
+                            ": the ideal model's state became NaN or infinite (check tau_max, "
+                            "the gains and the robot's mass and inertia)");
     }
     return core::Ok{};
   }
 
  private:
+  int Blocks() const { return static_cast<int>((x_.size() + kBlock - 1) / kBlock); }
+
+  // fn(lo, hi) for every block of robots, on the pool's threads
+  template <typename Fn>
+  void ForEachBlock(const Fn& fn) const {
+    const int n = size();
+    const auto block = [&](int b) { fn(b * kBlock, std::min(n, (b + 1) * kBlock)); };
+    if (pool_) {
+      pool_->ParallelFor(Blocks(), block);
+    } else {
+      for (int b = 0; b < Blocks(); ++b) block(b);
+    }
+  }
+
+  // one tick for robots [lo, hi); returns the first robot whose state is not finite, or -1
+  int StepRange(std::span<const Eigen::Vector2d> tau, double dt, int lo, int hi) {
+    // 3-point Gauss-Legendre nodes and weights on [0, 1]: exact for polynomials of degree 5
+    static const double kNode[3] = {0.5 - std::sqrt(15.0) / 10.0, 0.5, 0.5 + std::sqrt(15.0) / 10.0};
+    static const double kWeight[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+    int bad = -1;
+    for (int i = lo; i < hi; ++i) {
+      // exact ZOH update: q_{k+1} = q_k + dt C^-1 tau_k (ALGORITHM.md section 3)
+      const Eigen::Vector2d q0(qR_[i], qL_[i]);
+      const Eigen::Vector2d qdot = Cinv_ * tau[i];
+      const Eigen::Vector2d q1 = q0 + dt * qdot;
+      // v and omega are linear over the tick, so yaw is quadratic and exact; the position
+      // integrals of v cos(yaw), v sin(yaw) use Gauss-Legendre quadrature
+      const double v0 = params_.V(q0), w0 = params_.Omega(q0);
+      const double v1 = params_.V(q1), w1 = params_.Omega(q1);
+      const double yaw = yaw_[i];
+      double dx = 0.0, dy = 0.0;
+      for (int g = 0; g < 3; ++g) {
+        const double s = kNode[g] * dt;
+        const double v = v0 + (v1 - v0) * kNode[g];
+        const double a = yaw + w0 * s + 0.5 * (w1 - w0) * kNode[g] * s;
+        dx += kWeight[g] * v * std::cos(a);
+        dy += kWeight[g] * v * std::sin(a);
+      }
+      x_[i] += dt * dx;
+      y_[i] += dt * dy;
+      yaw_[i] = yaw + dt * 0.5 * (w0 + w1);
+      qR_[i] = q1[0];
+      qL_[i] = q1[1];
+      if (bad < 0 && !std::isfinite(x_[i] + y_[i] + yaw_[i] + q1[0] + q1[1])) bad = i;
+    }
+    return bad;
+  }
+
   model::DiffDriveParams params_;
   Eigen::Matrix2d Cinv_;
-  std::vector<model::RobotSample> robots_;
+  double z_m_;  // base height at rest: the ideal robots never leave the plane
+  std::vector<double> x_, y_, yaw_, qR_, qL_;  // per robot (m, m, rad, rad/s, rad/s)
+  std::unique_ptr<core::WorkerPool> pool_;
 };
 
 }  // namespace
 
-std::unique_ptr<Engine> MakeIdealEngine(const model::World& world) {
-  return std::make_unique<IdealEngine>(world);
+std::unique_ptr<Engine> MakeIdealEngine(const model::World& world, const EngineOptions& options) {
+  return std::make_unique<IdealEngine>(world, options);
 }
 
 }  // namespace tocsim::engine
