@@ -210,6 +210,8 @@ class BulletEngine final : public Engine {
   void Regroup(double dt_s);
   // the solver's error reduction of every island divided by `divisor` (refined re-runs)
   void ScaleErp(double divisor);
+  // the solver's early exit on every island (0: run every sweep)
+  void SetSolverTolerance(double tolerance_mps);
 
   // X_WB: the base link frame's pose in the world
   Eigen::Isometry3d BasePose(const btMultiBody& mb) const;
@@ -230,7 +232,7 @@ class BulletEngine final : public Engine {
   // contacts of the last step with impulses over h, merged into *out: robots touching and robot
   // pairs over all steps since `out` was cleared, ground loads of the last step
   void ScanContacts(double h, ContactState* out) const;
-  void ScanIslandContacts(const btDispatcher& d, double h, ContactState* out) const;
+  void ScanIslandContacts(btDispatcher& d, double h, ContactState* out) const;
   void ClearContacts(ContactState* out) const;
   void RecordContacts(const ContactState& c);
   void RecordTilt(int i);
@@ -439,11 +441,6 @@ RobotHandles BulletEngine::BuildRobot(const model::InitialState& s) {
     }
   }
 
-  // kinematics and collider transforms before the first step
-  btAlignedObjectArray<btQuaternion> world_to_local;
-  btAlignedObjectArray<btVector3> local_origin;
-  mb->forwardKinematics(world_to_local, local_origin);
-  mb->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
   bodies_.push_back(std::move(mb));
   return h;
 }
@@ -480,6 +477,14 @@ core::Status BulletEngine::Build(const model::World& world) {
   bodies_.reserve(world.spec.robots.size());
   for (const model::InitialState& s : world.spec.robots) robots_.push_back(BuildRobot(s));
   Regroup(world.spec.dt_s);
+  // kinematics and collider transforms before the first step, once the colliders are in their
+  // islands' worlds (the order in which Bullet then pairs them is the order its solver uses)
+  btAlignedObjectArray<btQuaternion> world_to_local;
+  btAlignedObjectArray<btVector3> local_origin;
+  for (const RobotHandles& r : robots_) {
+    r.body->forwardKinematics(world_to_local, local_origin);
+    r.body->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
+  }
   if (threads_ > 1) pool_ = std::make_unique<core::WorkerPool>(threads_);
   tilt_warned_.assign(robots_.size(), 0);
   MeasureSupport(world);
@@ -728,6 +733,13 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
   return core::Ok{};
 }
 
+void BulletEngine::SetSolverTolerance(double tolerance_mps) {
+  // Bullet's residual is the largest squared velocity change of a row in the last sweep
+  for (auto& island : islands_) {
+    island->world().getSolverInfo().m_leastSquaresResidualThreshold = tolerance_mps * tolerance_mps;
+  }
+}
+
 void BulletEngine::ScaleErp(double divisor) {
   for (auto& island : islands_) {
     btContactSolverInfo& info = island->world().getSolverInfo();
@@ -752,7 +764,7 @@ void BulletEngine::ScanContacts(double h, ContactState* out) const {
   }
 }
 
-void BulletEngine::ScanIslandContacts(const btDispatcher& d, double h, ContactState* out) const {
+void BulletEngine::ScanIslandContacts(btDispatcher& d, double h, ContactState* out) const {
   const int right = robots_.empty() ? -1 : robots_[0].right_link + 1;
   const int left = robots_.empty() ? -1 : robots_[0].left_link + 1;
   for (int m = 0; m < d.getNumManifolds(); ++m) {
@@ -845,7 +857,11 @@ void BulletEngine::MeasureSupport(const model::World& world) {
   const double wall = step_wall_time_s_;
   const std::vector<Eigen::Vector2d> zero(robots_.size(), Eigen::Vector2d::Zero());
   ClearContacts(&contacts_);
+  // the support is a measurement: the solver runs its full count of sweeps (a robot on more than
+  // three contacts is statically indeterminate, and an early exit leaves its loads unconverged)
+  SetSolverTolerance(0.0);
   StepPhysics(zero, kSettleStep_s, kSettleSteps);
+  SetSolverTolerance(bullet_.solver_tolerance_mps);
   step_wall_time_s_ = wall;
   const ContactState c = contacts_;
   ClearContacts(&contacts_);

@@ -6,17 +6,6 @@
 
 namespace tocsim::engine {
 
-bool NoSelfPairs::needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const {
-  // Bullet's default group / mask test first
-  if ((p0->m_collisionFilterGroup & p1->m_collisionFilterMask) == 0 ||
-      (p1->m_collisionFilterGroup & p0->m_collisionFilterMask) == 0) {
-    return false;
-  }
-  const auto* a = btMultiBodyLinkCollider::upcast(static_cast<btCollisionObject*>(p0->m_clientObject));
-  const auto* b = btMultiBodyLinkCollider::upcast(static_cast<btCollisionObject*>(p1->m_clientObject));
-  return a == nullptr || b == nullptr || a->m_multiBody != b->m_multiBody;
-}
-
 btScalar CountingSolver::solveSingleIteration(int iteration, btCollisionObject** bodies,
                                               int numBodies, btPersistentManifold** manifoldPtr,
                                               int numManifolds, btTypedConstraint** constraints,
@@ -48,7 +37,6 @@ Island::Island(const IslandSetup& setup)
     dispatcher_.registerCollisionCreateFunc(type, STATIC_PLANE_PROXYTYPE, setup.round_plane);
     dispatcher_.registerCollisionCreateFunc(STATIC_PLANE_PROXYTYPE, type, setup.plane_round);
   }
-  world_.getPairCache()->setOverlapFilterCallback(&filter_);
 
   // gravity, solver, contact parameters
   world_.setGravity(btVector3(0.0, 0.0, -setup.gravity_mps2));

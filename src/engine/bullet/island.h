@@ -40,13 +40,6 @@ struct IslandSetup {
   RoundPlaneCollision::CreateFunc* plane_round = nullptr;
 };
 
-/// A robot's own links never form broadphase pairs with each other (self-collision is off, so
-/// Bullet would only find them and drop them in the narrowphase, every step).
-class NoSelfPairs final : public btOverlapFilterCallback {
- public:
-  bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override;
-};
-
 /// Counts the solver's Gauss-Seidel sweeps (the residual threshold stops them early).
 class CountingSolver final : public btMultiBodyConstraintSolver {
  public:
@@ -85,7 +78,6 @@ class Island {
   btDbvtBroadphase broadphase_;
   CountingSolver solver_;
   btMultiBodyDynamicsWorld world_;
-  NoSelfPairs filter_;
   btCollisionObject ground_;
   std::vector<int> robots_;
   std::vector<RobotHandles*> handles_;  ///< parallel to robots_
