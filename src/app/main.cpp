@@ -1,16 +1,24 @@
 // tocsim: velocity consensus of torque-limited diff-drive robots, on the paper's ideal model and on
 // rigid bodies. main() parses the command line and runs one subcommand.
+#include <unistd.h>
+
 #include <csignal>
 #include <cstdio>
 #include <exception>
 
 #include "app/commands.h"
 #include "app/run_pipeline.h"
+#include "core/staged_folder.h"
 
 namespace {
 
-// Ctrl-C and kill: let the running simulation stop at its next tick so temporary files go away
-extern "C" void OnSignal(int) { tocsim::app::g_interrupted.store(true); }
+// Ctrl-C and kill: with nothing being written (loading, checking) exit at once; while an output
+// is being written, let the run stop at its next tick so the staging files go away; a second
+// signal exits at once (a stale staging folder is removed by the next run into the same folder)
+extern "C" void OnSignal(int) {
+  const bool again = tocsim::app::g_interrupted.exchange(true);
+  if (again || tocsim::core::OutputsInProgress().load() == 0) _exit(1);
+}
 
 }  // namespace
 

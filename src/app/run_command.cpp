@@ -134,6 +134,9 @@ void RegisterRun(CLI::App& app, Action* action) {
       auto world = LoadWorldWithOverrides(args->world, o);
       if (!world) return Report(world.error());
       RunRequest req;
+      if (cmd->count("--out") && args->out.empty()) {
+        return Report(core::BadInput("", 0, "--out", "the output folder must not be empty"));
+      }
       req.out_dir = args->out.empty() ? DefaultOutDir(*world) : std::filesystem::path(args->out);
       req.quiet = args->quiet;
       req.engine_options.threads = args->threads;

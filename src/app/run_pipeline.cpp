@@ -4,9 +4,12 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cerrno>
+#include <cstring>
 #include <system_error>
 
 #include "app/progress.h"
+#include "core/staged_folder.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"
@@ -123,22 +126,18 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
   auto controller = ControllerFor(world, request.controller, &own_controller);
   if (!controller) return controller.error();
 
-  std::error_code ec;
-  std::filesystem::create_directories(request.out_dir, ec);
-  if (ec) {
-    return core::Internal("cannot create the output folder " + request.out_dir.string() + ": " +
-                          ec.message());
-  }
-  // a failed run must not leave an older run's summary looking current
-  std::filesystem::remove(request.out_dir / "summary.json", ec);
+  // the whole folder is written beside the final one and swapped in at the end (core/staged_folder.h)
+  auto folder = core::StagedFolder::Open(request.out_dir);
+  if (!folder) return folder.error();
+  const std::filesystem::path& staging = (*folder)->path();
   std::unique_ptr<io::TraceWriter> trace;
   sim::SimOptions options;
   if (request.write_trace) {
-    trace = std::make_unique<io::TraceWriter>(request.out_dir / "trace.csv", world.spec.log_every,
+    trace = std::make_unique<io::TraceWriter>(staging / "trace.csv", world.spec.log_every,
                                               world.spec.tick_count(),
                                               (*engine)->reports_slip());
     if (!trace->ok()) {
-      return core::Internal("cannot write into " + request.out_dir.string());
+      return core::Internal("cannot write into " + staging.string() + ": " + std::strerror(errno));
     }
     options.observers.push_back(trace.get());
   }
@@ -170,7 +169,9 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
   if (trace) {
     if (auto s = trace->Commit(); !s) return s.error();
   }
-  if (auto s = io::WriteRunFolder(request.out_dir, *summary, world); !s) return s.error();
+  if (auto s = io::WriteRunFolder(staging, *summary, world); !s) return s.error();
+  if (g_interrupted.load()) return core::Internal("interrupted; no output was written");
+  if (auto s = (*folder)->Commit(); !s) return s.error();
   return summary;
 }
 

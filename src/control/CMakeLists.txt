@@ -1,5 +1,5 @@
 add_library(tocsim_control consensus_law.cpp consensus.cpp timeopt.cpp timeopt_local.cpp relay.cpp
-            controller_registry.cpp plugin_controller.cpp)
+            controller_registry.cpp plugin_controller.cpp plugin_checks.cpp isolated_plugin.cpp)
 target_link_libraries(tocsim_control PUBLIC tocsim_model PRIVATE ${CMAKE_DL_LIBS})
 # bare plugin names (`controller: {plugin: timeopt_local_c}`) are also looked for where the build
 # puts examples/plugins

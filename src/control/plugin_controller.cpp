@@ -12,6 +12,7 @@
 
 #include <dlfcn.h>
 
+#include "control/plugin_checks.h"
 #include "control/tocsim_plugin.h"
 #include "core/check.h"
 
@@ -60,14 +61,15 @@ bool Resolve(void* lib, const char* symbol, Fn* fn) {
 class PluginController final : public Controller {
  public:
   PluginController(Library lib, const PluginApi& api, void* handle, std::string name,
-                   std::string path, int n, int message_size)
+                   std::string path, int n, int message_size, double dt_s)
       : lib_(std::move(lib)),
         api_(api),
         handle_(handle),
         name_(std::move(name)),
         path_(std::move(path)),
         tau_flat_(2 * static_cast<std::size_t>(n)),
-        message_size_(message_size) {}
+        message_size_(message_size),
+        dt_s_(dt_s) {}
   ~PluginController() override { api_.destroy(handle_); }  // before lib_ closes the library
   PluginController(const PluginController&) = delete;
   PluginController& operator=(const PluginController&) = delete;
@@ -98,6 +100,12 @@ class PluginController final : public Controller {
       failure_ = "the plugin '" + path_ + "' returned status " + std::to_string(status) +
                  " from tocsim_plugin_compute at t = " + std::to_string(in.t_s) + " s";
     }
+    // what the plugin returned is checked before the clamp or the trace sees it
+    if (!failure_) {
+      if (auto bad = CheckPluginOutput(tau_flat_, alpha, in.t_s, dt_s_)) {
+        failure_ = "the plugin '" + path_ + "' " + *bad;
+      }
+    }
     for (std::size_t i = 0; i < tau.size(); ++i) {
       tau[i] = Eigen::Vector2d(tau_flat_[2 * i], tau_flat_[2 * i + 1]);
     }
@@ -113,6 +121,7 @@ class PluginController final : public Controller {
   std::string path_;
   std::vector<double> tau_flat_;
   int message_size_;
+  double dt_s_;
   std::optional<std::string> failure_;
 };
 
@@ -220,7 +229,7 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
                                  std::to_string(TOCSIM_PLUGIN_MAX_MESSAGE) + " doubles)");
   }
   return std::unique_ptr<Controller>(std::make_unique<PluginController>(
-      std::move(lib), api, handle, name, path, s.n, message_size));
+      std::move(lib), api, handle, name, path, s.n, message_size, s.dt));
 }
 
 }  // namespace tocsim::control

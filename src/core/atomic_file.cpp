@@ -4,13 +4,18 @@
 
 #include <system_error>
 
+#include "core/staged_folder.h"
+
 namespace tocsim::core {
 
 AtomicFile::AtomicFile(std::filesystem::path path) : path_(std::move(path)) {
   tmp_path_ = path_;
   tmp_path_ += ".tmp." + std::to_string(::getpid());
   file_ = std::fopen(tmp_path_.c_str(), "wb");
-  if (file_ != nullptr) std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
+  if (file_ != nullptr) {
+    std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
+    OutputsInProgress().fetch_add(1);
+  }
 }
 
 AtomicFile::~AtomicFile() {
@@ -18,6 +23,7 @@ AtomicFile::~AtomicFile() {
     std::fclose(file_);
     std::error_code ec;
     std::filesystem::remove(tmp_path_, ec);
+    OutputsInProgress().fetch_sub(1);
   }
 }
 
@@ -30,6 +36,7 @@ Status AtomicFile::Commit() {
   if (file_ == nullptr) return Internal("cannot open " + tmp_path_.string() + " for writing");
   const bool close_failed = std::fclose(file_) != 0;
   file_ = nullptr;
+  OutputsInProgress().fetch_sub(1);
   std::error_code ec;
   if (failed_ || close_failed) {
     std::filesystem::remove(tmp_path_, ec);

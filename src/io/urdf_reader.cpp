@@ -10,6 +10,9 @@
 #include <sstream>
 #include <urdf_parser/urdf_parser.h>
 
+#include "io/text_file.h"
+#include "io/urdf_checks.h"
+
 namespace tocsim::io {
 namespace {
 
@@ -50,6 +53,7 @@ core::Result<XmlFacts> ScanXml(const std::string& xml, const std::string& file) 
   }
   const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (robot == nullptr) return BadInput(file, 1, "", "no <robot> element: not a URDF file");
+  if (auto s = CheckUrdfValues(*robot, file); !s) return s.error();
   XmlFacts facts;
   for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const char* name = e->Attribute("name");
@@ -112,6 +116,9 @@ core::Result<model::RobotDescription> ParseUrdf(const std::string& xml,
                                                 const std::string& left_joint,
                                                 const std::string& right_joint) {
   const std::string& file = display_path;
+  // the text itself: UTF-8, no DTD, bounded nesting (io/text_file.h)
+  if (auto s = CheckUtf8(xml, file); !s) return s.error();
+  if (auto s = CheckXmlShape(xml, file); !s) return s.error();
   auto facts_or = ScanXml(xml, file);
   if (!facts_or) return facts_or.error();
   const XmlFacts& facts = *facts_or;
@@ -124,7 +131,18 @@ core::Result<model::RobotDescription> ParseUrdf(const std::string& xml,
     return it == facts.joint_line.end() ? 0 : it->second;
   };
 
-  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
+  urdf::ModelInterfaceSharedPtr urdf;
+  // urdfdom goes on after an error with a half-parsed element: any error it reports fails the load
+  const std::string urdfdom_error = CaptureUrdfdomErrors([&] { urdf = urdf::parseURDF(xml); });
+  if (!urdfdom_error.empty()) {
+    int line = 0;
+    const std::size_t open = urdfdom_error.find('['), close = urdfdom_error.find(']', open);
+    if (open != std::string::npos && close != std::string::npos) {
+      const std::string name = urdfdom_error.substr(open + 1, close - open - 1);
+      line = link_line(name) > 0 ? link_line(name) : joint_line(name);
+    }
+    return BadInput(file, line, "", "urdfdom: " + urdfdom_error);
+  }
   if (!urdf || !urdf->getRoot()) {
     return BadInput(file, 0, "",
                     "urdfdom rejected the robot (its message is printed above): check that every "
@@ -292,11 +310,9 @@ core::Result<model::RobotDescription> ReadUrdfFile(const std::string& path,
                                                    const std::string& display_path,
                                                    const std::string& left_joint,
                                                    const std::string& right_joint) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return BadInput(display_path, 0, "", "cannot read the URDF file (missing or unreadable)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseUrdf(text.str(), display_path, left_joint, right_joint);
+  auto text = ReadInputFile(path, display_path, "URDF");
+  if (!text) return text.error();
+  return ParseUrdf(*text, display_path, left_joint, right_joint);
 }
 
 }  // namespace tocsim::io

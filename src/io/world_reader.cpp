@@ -11,7 +11,10 @@
 #include <sstream>
 
 #include "core/text.h"
+#include "io/text_file.h"
+#include "io/world_checks.h"
 #include "io/urdf_reader.h"
+#include "io/yaml_document.h"
 
 namespace tocsim::io {
 namespace {
@@ -23,6 +26,8 @@ namespace fs = std::filesystem;
 // limits that keep a run within memory: the metrics keep ~20 bytes per tick, a graph 4 bytes per edge
 constexpr double kMaxTicks = 1e8;
 constexpr double kMaxEdges = 5e7;
+// a consensus gain k (1/s) beyond this overflows k e in the law (eq. 20) long before it means anything
+constexpr double kMaxGain = 1e9;
 
 using core::DidYouMean;
 
@@ -405,10 +410,35 @@ void ReadGraph(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   spec->pinned = std::move(pinned);
 }
 
+// controller.isolate and controller.deadline: a plugin in a child process (control/isolated_plugin.h)
+void ReadIsolation(Reader& rd, const YAML::Node& node, model::ControllerSpec* c) {
+  for (const char* key : {"isolate", "deadline"}) {
+    if (node[key] && !node["plugin"]) {
+      rd.Fail(node[key], std::string("controller.") + key, "applies only to a plugin");
+      return;
+    }
+  }
+  if (node["isolate"]) rd.Bool(node["isolate"], "controller.isolate", &c->plugin_isolate);
+  if (node["deadline"]) {
+    if (!c->plugin_isolate) {
+      rd.Fail(node["deadline"], "controller.deadline", "needs isolate: true");
+      return;
+    }
+    if (rd.Positive(node["deadline"], "controller.deadline", &c->plugin_deadline_s) &&
+        c->plugin_deadline_s > 3600.0) {
+      rd.Fail(node["deadline"], "controller.deadline", "must be at most 3600 s");
+    }
+  }
+}
+
 void ReadController(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   model::ControllerSpec& c = spec->controller;
   if (!node) return;
-  if (!rd.Keys(node, "controller", {"law", "gain", "alpha_max", "plugin"}, {})) return;
+  if (!rd.Keys(node, "controller", {"law", "gain", "alpha_max", "plugin", "isolate", "deadline"},
+               {})) {
+    return;
+  }
+  ReadIsolation(rd, node, &c);
   if (node["law"]) {
     spec->law_line = Reader::Line(node["law"]);
     rd.String(node["law"], "controller.law", &c.law);
@@ -431,7 +461,9 @@ void ReadController(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) 
     if (g.IsScalar() && g.Scalar() == "auto") {
       c.gain_auto = true;
     } else {
-      rd.Positive(g, "controller.gain", &c.gain);
+      if (rd.Positive(g, "controller.gain", &c.gain) && c.gain > kMaxGain) {
+        rd.Fail(g, "controller.gain", "must be at most 1e9 (1/s), got " + g.Scalar());
+      }
     }
   }
   if (const YAML::Node a = node["alpha_max"]) {
@@ -569,13 +601,11 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
 core::Result<model::WorldSpec> ParseWorldSpec(const std::string& yaml_text,
                                               const std::string& file,
                                               const model::WorldOverrides& overrides) {
-  YAML::Node root;
-  // yaml-cpp reports syntax errors by exception; turn them into a diagnostic here, at the boundary
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    return BadInput(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "YAML syntax: " + e.msg);
-  }
+  // the text itself: UTF-8, one document, bounded nesting (io/text_file.h, io/yaml_document.h)
+  if (auto s = CheckUtf8(yaml_text, file); !s) return s.error();
+  auto root_or = LoadSingleYamlDocument(yaml_text, file);
+  if (!root_or) return root_or.error();
+  YAML::Node root = *root_or;
   if (overrides.empty()) return ReadWorldTree(root, yaml_text, file);
   if (!root.IsMap()) return BadInput(file, 1, "", "a world file must be a YAML map of keys");
   for (const model::WorldOverride& o : overrides) {
@@ -584,7 +614,9 @@ core::Result<model::WorldSpec> ParseWorldSpec(const std::string& yaml_text,
   // the text that runs is the patched tree; its nodes keep the file's lines for the reader
   YAML::Emitter out;
   out << root;
-  auto spec = ReadWorldTree(root, std::string(out.c_str()) + "\n", file);
+  const std::string patched = std::string(out.c_str()) + "\n";
+  if (auto s = CheckUtf8(patched, "--set"); !s) return s.error();
+  auto spec = ReadWorldTree(root, patched, file);
   if (!spec) return model::Relocate(spec.error(), overrides);
   spec->overrides = overrides;
   return spec;
@@ -613,6 +645,9 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
     if (spec.name.find('/') != std::string::npos || spec.name.find('\\') != std::string::npos ||
         spec.name == "." || spec.name == "..") {
       rd.Fail(root["name"], "name", "'" + spec.name + "' is used as a folder name: no '/', '\\', '.' or '..'");
+    } else if (HasControlCharacter(spec.name)) {
+      rd.Fail(root["name"], "name",
+              "holds a control character (a newline, a tab, an escape); a name is one line of text");
     }
   }
   {
@@ -644,6 +679,13 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
             "duration / dt is " + std::to_string(spec.duration_s / spec.dt_s) +
                 " ticks; at most " + std::to_string(static_cast<long long>(kMaxTicks)) +
                 " are allowed (use a longer dt or a shorter duration)");
+  }
+  if (!rd.failed()) {
+    if (auto st = CheckWholeTicks(spec.duration_s, spec.dt_s, file, Reader::Line(root["duration"]),
+                                  "duration");
+        !st) {
+      return st.error();
+    }
   }
   if (const YAML::Node le = root["log_every"]) {
     rd.IntegerIn(le, "log_every", 1, 1000000000, &spec.log_every);
@@ -765,6 +807,7 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text, const
   if (!params) return params.error();
   world.params = *params;
   world.params.wheel_inertia = s.wheel_inertia;
+  if (auto st = CheckWorldScales(world); !st) return st.error();
 
   // the graph, and Theorem 1's condition: every robot reachable from a pinned robot
   world.graph = model::Graph::FromEdges(static_cast<int>(s.robots.size()), s.edges, s.pinned);
@@ -786,20 +829,16 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text, const
 
 core::Result<model::WorldSpec> ReadWorldSpecFile(const std::string& path,
                                                  const model::WorldOverrides& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return BadInput(path, 0, "", "cannot read the world file (missing or unreadable)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseWorldSpec(text.str(), path, overrides);
+  auto text = ReadInputFile(path, path, "world");
+  if (!text) return text.error();
+  return ParseWorldSpec(*text, path, overrides);
 }
 
 core::Result<model::World> LoadWorld(const std::string& path,
                                      const model::WorldOverrides& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return BadInput(path, 0, "", "cannot read the world file (missing or unreadable)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return LoadWorldFromText(text.str(), path, overrides);
+  auto text = ReadInputFile(path, path, "world");
+  if (!text) return text.error();
+  return LoadWorldFromText(*text, path, overrides);
 }
 
 }  // namespace tocsim::io

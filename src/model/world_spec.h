@@ -33,6 +33,8 @@ struct ControllerSpec {
   std::string law = "timeopt";  ///< built-in law name, or "plugin" when plugin_path is set
   std::string plugin_path;      ///< shared library (resolved against the world file), or a bare
                                 ///< plugin name (no '/') that the loader looks up
+  bool plugin_isolate = false;  ///< run the plugin in a child process (control/isolated_plugin.h)
+  double plugin_deadline_s = 1.0;  ///< isolated plugin: longest a tick may take (s)
   bool gain_auto = false;
   double gain = 1.0;            ///< k of eq. 20 when not auto
   enum class AlphaMax { kAuto, kValue, kInf } alpha_max_mode = AlphaMax::kAuto;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <random>
 
+#include "control/isolated_plugin.h"
 #include "control/plugin_controller.h"
 #include "core/check.h"
 #include "engine/bullet/bullet_engine.h"
@@ -47,10 +48,13 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
   setup.speed_std_radps = world.spec.noise.speed_std_radps;
   setup.torque_std_Nm = world.spec.noise.torque_std_Nm;
   const bool plugin = !world.spec.controller.plugin_path.empty();
-  auto c = plugin ? control::LoadPluginController(
-                        world.spec.controller.plugin_path,
-                        std::filesystem::path(world.spec.file).parent_path().string(), setup)
-                  : control::MakeBuiltinController(world.spec.controller.law, setup);
+  const std::string world_dir = std::filesystem::path(world.spec.file).parent_path().string();
+  const model::ControllerSpec& cs = world.spec.controller;
+  auto c = !plugin ? control::MakeBuiltinController(cs.law, setup)
+           : cs.plugin_isolate
+               ? control::LoadIsolatedPluginController(cs.plugin_path, world_dir, setup,
+                                                       cs.plugin_deadline_s)
+               : control::LoadPluginController(cs.plugin_path, world_dir, setup);
   if (!c) {
     core::Diagnostic d = c.error();
     d.file = world.spec.file;
@@ -141,12 +145,13 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
     bool saturated = false;
     double max_abs_tau = 0.0;
     for (int i = 0; i < n; ++i) {
-      tau[i] = tau[i].cwiseMax(-tau_max).cwiseMin(tau_max);
-      if (!std::isfinite(tau[i][0]) || !std::isfinite(tau[i][1])) {
+      // checked before the clamp, which would turn inf into tau_max
+      if (!tau[i].allFinite() || !std::isfinite(alpha[i])) {
         return core::Internal("robot " + std::to_string(i) + ": the controller '" +
-                              controller.name() + "' returned a NaN torque at t = " +
-                              std::to_string(t) + " s");
+                              controller.name() + "' returned a non-finite torque or alpha at tick " +
+                              std::to_string(k) + " (t = " + std::to_string(t) + " s)");
       }
+      tau[i] = tau[i].cwiseMax(-tau_max).cwiseMin(tau_max);
       const double a = tau[i].cwiseAbs().maxCoeff();
       max_abs_tau = std::max(max_abs_tau, a);
       saturated = saturated || a >= saturated_level;

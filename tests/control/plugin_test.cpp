@@ -259,4 +259,111 @@ TEST(PluginController, MessageSizeOutOfRangeIsRejected) {
                  "tocsim_plugin_message_size returned 65");
 }
 
+// hardening (issue 11): what a plugin returns is checked before the clamp, and a plugin that
+// crashes, aborts or hangs in its own process stops the run cleanly
+
+// the folder holds nothing after a refused or stopped run: no trace, no temporary file
+void ExpectNothingWritten(const fs::path& dir) {
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(name == "world.yaml" || name == "stderr.txt") << "left behind: " << name;
+  }
+}
+
+TEST(PluginController, InfiniteTorqueStopsTheRunBeforeTheClamp) {
+  const fs::path dir = TempDir("inf_torque");
+  const RunResult r = TocsimRun(WriteWorld(dir, Plugin(INF_TORQUE_PLUGIN)), dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("returned tauR = +inf for robot 1 at tick 10 (t = 0.01 s)"), std::string::npos)
+      << r.err;
+  ExpectNothingWritten(dir);
+}
+
+TEST(PluginController, NanAlphaStopsTheRun) {
+  const fs::path dir = TempDir("nan_alpha");
+  const RunResult r = TocsimRun(WriteWorld(dir, Plugin(NAN_ALPHA_PLUGIN)), dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("returned alpha = NaN for robot 1 at tick 10"), std::string::npos) << r.err;
+  ExpectNothingWritten(dir);
+}
+
+std::string Isolated(const char* path, const std::string& extra = "") {
+  return std::string("controller: {plugin: ") + path + ", isolate: true" + extra + "}";
+}
+
+TEST(IsolatedPlugin, GivesTheSameTraceAsInProcess) {
+  const fs::path dir = TempDir("isolated_same");
+  fs::create_directories(dir / "a");
+  fs::create_directories(dir / "b");
+  const RunResult a = TocsimRun(WriteWorld(dir / "a", Plugin(TIMEOPT_LOCAL_C_PLUGIN)), dir / "a");
+  const RunResult b = TocsimRun(WriteWorld(dir / "b", Isolated(TIMEOPT_LOCAL_C_PLUGIN)), dir / "b");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(ReadText(a.out / "trace.csv"), ReadText(b.out / "trace.csv"));
+  EXPECT_EQ(ReadSummary(b.out)["law"], "timeopt-local-c");
+}
+
+void ExpectCleanStop(const std::string& name, const std::string& controller,
+                     const std::string& part) {
+  const fs::path dir = TempDir(name);
+  const RunResult r = TocsimRun(WriteWorld(dir, controller), dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("the plugin 'broken' (isolated) " + part + " at tick 10 (t = 0.01 s)"),
+            std::string::npos)
+      << r.err;
+  ExpectNothingWritten(dir);
+}
+
+TEST(IsolatedPlugin, ACrashIsACleanStopNamingThePluginAndTheTick) {
+  ExpectCleanStop("isolated_crash", Isolated(CRASHES_PLUGIN),
+                  "crashed: killed by signal 11 (Segmentation fault)");
+}
+
+TEST(IsolatedPlugin, AnAbortIsACleanStop) {
+  ExpectCleanStop("isolated_abort", Isolated(ABORTS_PLUGIN), "crashed: killed by signal 6 (Aborted)");
+}
+
+TEST(IsolatedPlugin, AHangMeetsTheDeadline) {
+  ExpectCleanStop("isolated_hang", Isolated(HANGS_PLUGIN, ", deadline: 0.2"),
+                  "did not answer within the 0.2 s deadline");
+}
+
+TEST(IsolatedPlugin, BadValuesAreCheckedInTheChildToo) {
+  const fs::path dir = TempDir("isolated_inf");
+  const RunResult r = TocsimRun(WriteWorld(dir, Isolated(INF_TORQUE_PLUGIN)), dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("returned tauR = +inf for robot 1 at tick 10"), std::string::npos) << r.err;
+}
+
+TEST(IsolatedPlugin, LoadErrorsAreTheSameAsInProcess) {
+  const fs::path dir = TempDir("isolated_abi");
+  const RunResult r = TocsimRun(WriteWorld(dir, Isolated(WRONG_ABI_PLUGIN)), dir);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("world.yaml:8: error: controller.plugin: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("built for plugin ABI version 2"), std::string::npos) << r.err;
+}
+
+TEST(IsolatedPlugin, DeadlineWithoutIsolationIsRefused) {
+  const fs::path dir = TempDir("deadline_alone");
+  const RunResult r =
+      TocsimRun(WriteWorld(dir, std::string("controller: {plugin: ") + TIMEOPT_LOCAL_C_PLUGIN +
+                                    ", deadline: 1}"),
+                dir);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("controller.deadline: needs isolate: true"), std::string::npos) << r.err;
+}
+
+TEST(IsolatedPlugin, SigtermStopsARunWhosePluginHangs) {
+  const fs::path dir = TempDir("isolated_sigterm");
+  const fs::path world = WriteWorld(dir, Isolated(HANGS_PLUGIN, ", deadline: 600"));
+  const std::string cmd = "timeout --preserve-status -s TERM 2 '" + std::string(TOCSIM_EXE) +
+                          "' run '" + world.string() + "' -q --out '" + (dir / "out").string() +
+                          "' > /dev/null 2> '" + (dir / "stderr.txt").string() + "'";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1) << ReadText(dir / "stderr.txt");
+  ExpectNothingWritten(dir);
+}
+
 }  // namespace

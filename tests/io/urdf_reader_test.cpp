@@ -69,3 +69,112 @@ TEST(UrdfReader, ContactBlockIsRead) {
 
 }  // namespace
 }  // namespace tocsim::io
+
+namespace tocsim::io {
+namespace {
+
+// hardening (issue 11): values urdfdom accepts or half-parses are refused naming the link
+
+// replaces the first `from` in the simple robot with `to` and expects an error at `line`
+void ExpectUrdfError(const std::string& from, const std::string& to, int line,
+                     const std::string& part) {
+  std::string u = testing::SimpleUrdf();
+  ASSERT_NE(u.find(from), std::string::npos) << from;
+  u.replace(u.find(from), from.size(), to);
+  auto r = ParseUrdf(u, "r.urdf");
+  ASSERT_FALSE(r.ok()) << "expected: " << part;
+  EXPECT_EQ(r.error().exit_code(), 2);
+  const std::string msg = r.error().ToString();
+  EXPECT_NE(msg.find("r.urdf:" + std::to_string(line) + ": error: "), std::string::npos) << msg;
+  EXPECT_NE(msg.find(part), std::string::npos) << msg;
+}
+
+TEST(UrdfHardening, NanInertiaIsRefused) {
+  ExpectUrdfError("ixx=\"0.01\"", "ixx=\"nan\"", 4, "link base_link: <inertia> ixx 'nan'");
+}
+
+TEST(UrdfHardening, BadBoxIsRefused) {
+  ExpectUrdfError("size=\"0.2 0.15 0.05\"", "size=\"-1 0 nan\"", 5,
+                  "link base_link: <box> size '-1 0 nan': expected 3 positive finite numbers");
+}
+
+TEST(UrdfHardening, ZeroLengthWheelIsRefused) {
+  ExpectUrdfError("length=\"0.02\"", "length=\"0\"", 13,
+                  "link left_wheel: <cylinder> length '0': expected a positive finite number");
+}
+
+TEST(UrdfHardening, NonFiniteMassesAreRefusedAsWritten) {
+  for (const char* m : {"nan", "inf", "1e400"}) {
+    ExpectUrdfError("<mass value=\"2\"/>", std::string("<mass value=\"") + m + "\"/>", 3,
+                    std::string("link base_link: mass ") + m + " kg");
+  }
+}
+
+TEST(UrdfHardening, TwoParentJointsAreRefused) {
+  std::string u = testing::SimpleUrdf();
+  u.replace(u.find("<child link=\"right_wheel\"/>"), 27, "<child link=\"left_wheel\"/>");
+  auto r = ParseUrdf(u, "r.urdf");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().ToString().find(
+                "joint right_wheel_joint: link left_wheel is already the child of joint "
+                "left_wheel_joint"),
+            std::string::npos)
+      << r.error().ToString();
+}
+
+TEST(UrdfHardening, BadContactFrictionIsRefused) {
+  for (const char* v : {"nan", "-5"}) {
+    std::string u = testing::SimpleUrdf();
+    u.replace(u.find("</link>"), 7,
+              std::string("\n<contact><lateral_friction value=\"") + v + "\"/></contact></link>");
+    auto r = ParseUrdf(u, "r.urdf");
+    ASSERT_FALSE(r.ok()) << v;
+    EXPECT_EQ(r.error().line, 7);
+    EXPECT_NE(r.error().ToString().find(std::string("link base_link: <contact><lateral_friction> value '") + v),
+              std::string::npos)
+        << r.error().ToString();
+  }
+}
+
+TEST(UrdfHardening, InertiaBreakingTheTriangleInequalityIsRefused) {
+  ExpectUrdfError("ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"",
+                  "ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"100\" x=\"", 4,
+                  "triangle inequality");
+}
+
+TEST(UrdfHardening, AllZeroInertiaIsRefused) {
+  ExpectUrdfError("ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"",
+                  "ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\" x=\"", 4,
+                  "link base_link: <inertia> is all zero");
+}
+
+TEST(UrdfHardening, NanOriginIsRefused) {
+  ExpectUrdfError("<origin xyz=\"0 0.1 0\"", "<origin xyz=\"0 nan 0\"", 9,
+                  "joint left_wheel_joint: <origin> xyz '0 nan 0'");
+}
+
+TEST(UrdfHardening, DoctypeSaysDtdsAreNotAccepted) {
+  std::string u = testing::SimpleUrdf();
+  u.insert(u.find("<robot"), "<!DOCTYPE robot [<!ENTITY x \"y\">]>\n");
+  auto r = ParseUrdf(u, "r.urdf");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().ToString().find("r.urdf:2: error: <!DOCTYPE> and other declarations are not accepted"),
+            std::string::npos)
+      << r.error().ToString();
+}
+
+TEST(UrdfHardening, AnyUrdfdomErrorFailsTheLoad) {
+  // a joint type urdfdom does not know: it logs an error; the load must fail with the joint's line
+  ExpectUrdfError("type=\"continuous\"", "type=\"wobbly\"", 7, "urdfdom: ");
+}
+
+TEST(UrdfHardening, ShippedRobotsStillLoad) {
+  for (const char* robot : {"burger", "pioneer"}) {
+    const auto path = testing::SourceDir() / "models" / robot / (std::string(robot) + ".urdf");
+    auto r = ReadUrdfFile(path.string(), path.string());
+    EXPECT_TRUE(r.ok()) << r.error().ToString();
+  }
+}
+
+}  // namespace
+}  // namespace tocsim::io

@@ -198,3 +198,99 @@ TEST_F(Fixture, ReferenceScheduleMustStartAtZeroAndIncrease) {
 
 }  // namespace
 }  // namespace tocsim::io
+
+namespace tocsim::io {
+namespace {
+
+// hardening (issue 11): the text and the values at the boundary
+
+TEST_F(Fixture, Latin1NameIsRefusedWithTheLine) {
+  std::string text = World();
+  text.replace(0, 8, "name: caf\xE9\n");
+  ExpectError(text, 1, "invalid UTF-8 (byte 0xE9 at column 10)");
+}
+
+TEST_F(Fixture, SecondDocumentIsRefused) {
+  ExpectError(World() + "---\nname: other\n", 13, "a second YAML document");
+}
+
+TEST_F(Fixture, DeepNestingSaysSo) {
+  std::string deep = "x: ";
+  for (int k = 0; k < 10000; ++k) deep += "[";
+  // yaml-cpp's own guard stops the parse (where it noticed, at the end of the line)
+  auto w = Load(World() + deep + "\n");
+  ASSERT_FALSE(w.ok());
+  EXPECT_GE(w.error().line, 12);
+  EXPECT_NE(w.error().ToString().find("nested more than 64 deep"), std::string::npos)
+      << w.error().ToString();
+  ExpectError(World("graph2: " + std::string(100, '[') + std::string(100, ']') + "\n"), 12,
+              "nested more than 64 deep");
+}
+
+TEST_F(Fixture, AliasBombIsRefused) {
+  std::string text = World() + "x0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int k = 1; k < 9; ++k) {
+    text += "x" + std::to_string(k) + ": &a" + std::to_string(k) + " [";
+    for (int j = 0; j < 10; ++j) text += std::string(j ? ", " : "") + "*a" + std::to_string(k - 1);
+    text += "]\n";
+  }
+  auto w = Load(text);
+  ASSERT_FALSE(w.ok());
+  EXPECT_NE(w.error().ToString().find("aliases"), std::string::npos) << w.error().ToString();
+}
+
+TEST_F(Fixture, ControlCharacterInNameIsRefused) {
+  std::string text = World();
+  text.replace(0, 8, "name: \"a\\nb\"\n");
+  ExpectError(text, 1, "name: holds a control character");
+}
+
+TEST_F(Fixture, HugeGridSpacingIsBadInput) {
+  std::string text = World();
+  text.replace(text.find("robots:\n"), std::string::npos, "robots: {count: 4, spacing: 1e308}\n");
+  ExpectError(text, 8, "farther than 1000000 m from the origin");
+}
+
+TEST_F(Fixture, HugeSpeedIsBadInput) {
+  std::string text = World();
+  text.replace(text.find("{v: 0.3, omega: 0.2}"), 20, "{v: 1e308, omega: 0.2}");
+  auto w = Load(text);
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(w.error().exit_code(), 2);
+  EXPECT_NE(w.error().ToString().find("reference: v 1e+308 m/s"), std::string::npos)
+      << w.error().ToString();
+}
+
+TEST_F(Fixture, DurationNotAWholeNumberOfTicksSaysSo) {
+  std::string text = World();
+  text.replace(text.find("duration: 1.0"), 13, "duration: 0.2005");
+  ExpectError(text, 4, "duration: duration 0.2005 s is 200.5 ticks of dt 0.001 s, not a whole number");
+}
+
+TEST_F(Fixture, HugeOrInfiniteGainIsBadInput) {
+  ExpectError(World("controller: {gain: 1e300}\n"), 12, "controller.gain: must be at most 1e9");
+  ExpectError(World("controller: {gain: .inf}\n"), 12, "controller.gain: expected a finite number");
+}
+
+TEST_F(Fixture, WorldFileThatIsADeviceIsRefused) {
+  auto w = LoadWorld("/dev/zero");
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(w.error().exit_code(), 2);
+  EXPECT_NE(w.error().ToString().find("/dev/zero: error: the world file is a device"),
+            std::string::npos)
+      << w.error().ToString();
+}
+
+TEST_F(Fixture, Latin1InTheUrdfIsRefusedNamingTheUrdf) {
+  std::string urdf = testing::SimpleUrdf();
+  urdf.replace(urdf.find("left_wheel_joint"), 16, "left_wh\xEB" "el_joint");
+  dir.Write("robot.urdf", urdf);
+  auto w = Load(World());
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(w.error().exit_code(), 2);
+  EXPECT_NE(w.error().ToString().find("robot.urdf:7: error: invalid UTF-8"), std::string::npos)
+      << w.error().ToString();
+}
+
+}  // namespace
+}  // namespace tocsim::io

@@ -3,7 +3,14 @@
  *   BROKEN_MISSING_SYMBOL  does not export tocsim_plugin_compute
  *   BROKEN_CREATE_FAILS    tocsim_plugin_create returns NULL
  *   BROKEN_COMPUTE_FAILS   zero torques, then status 7 from t = 0.01 s on
- *   BROKEN_HUGE_MESSAGE    asks for messages of TOCSIM_PLUGIN_MAX_MESSAGE + 1 doubles */
+ *   BROKEN_HUGE_MESSAGE    asks for messages of TOCSIM_PLUGIN_MAX_MESSAGE + 1 doubles
+ * and, from t = 0.01 s on (tick 10 at dt 1 ms):
+ *   BROKEN_INF_TORQUE      robot 1's right torque is +inf
+ *   BROKEN_NAN_ALPHA       robot 1's alpha is NaN
+ *   BROKEN_CRASHES         dereferences NULL (SIGSEGV)
+ *   BROKEN_ABORTS          calls abort() (SIGABRT)
+ *   BROKEN_HANGS           never returns */
+#include <math.h>
 #include <stdlib.h>
 
 #include "control/tocsim_plugin.h"
@@ -42,7 +49,22 @@ TOCSIM_PLUGIN_EXPORT int tocsim_plugin_compute(void* handle, const tocsim_plugin
     tau[2 * i] = tau[2 * i + 1] = 0.0;
     alpha[i] = 1.0;
   }
-  return tick->t >= 0.01 ? 7 : 0;
+  if (tick->t < 0.0095) return 0;
+#if defined(BROKEN_INF_TORQUE)
+  if (s->n > 1) tau[2] = INFINITY;
+#elif defined(BROKEN_NAN_ALPHA)
+  if (s->n > 1) alpha[1] = NAN;
+#elif defined(BROKEN_CRASHES)
+  *(volatile int*)(size_t)tick->reserved = 1;
+#elif defined(BROKEN_ABORTS)
+  abort();
+#elif defined(BROKEN_HANGS)
+  for (;;) {
+  }
+#elif defined(BROKEN_COMPUTE_FAILS)
+  return 7;
+#endif
+  return 0;
 }
 #endif
 

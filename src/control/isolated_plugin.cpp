@@ -1,0 +1,275 @@
+// The plugin in a child process: shared memory for the numbers, pipes for the handshake, poll()
+// for the per-tick deadline.
+#include "control/isolated_plugin.h"
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <new>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "control/plugin_checks.h"
+#include "control/plugin_controller.h"
+#include "core/check.h"
+
+namespace tocsim::control {
+namespace {
+
+// one byte messages: parent -> child
+constexpr char kTick = 'T';
+// child -> parent
+constexpr char kLoaded = 'L', kLoadFailed = 'E', kDone = 'D', kFailed = 'F';
+// the child may take longer to load than to compute one tick
+constexpr double kMinLoadDeadline_s = 10.0;
+constexpr std::size_t kTextBytes = 4096;
+
+/// The shared page(s): a header, then q, tau (2n doubles each) and alpha (n doubles).
+struct Header {
+  double t = 0.0;
+  double q_r[2] = {0, 0}, qdot_r[2] = {0, 0};
+  int kind = 0;  ///< ErrorKind of a load failure
+  char key[128] = {};
+  char text[kTextBytes] = {};  ///< the plugin's name, or what went wrong
+};
+
+void CopyText(char* dst, std::size_t cap, const std::string& s) {
+  const std::size_t n = std::min(cap - 1, s.size());
+  std::memcpy(dst, s.data(), n);
+  dst[n] = '\0';
+}
+
+std::string SignalText(int status) {
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    return "crashed: killed by signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
+  }
+  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
+  return "stopped";
+}
+
+class IsolatedPlugin final : public Controller {
+ public:
+  IsolatedPlugin(int n, double dt_s, double deadline_s) : n_(n), dt_s_(dt_s), deadline_s_(deadline_s) {}
+  ~IsolatedPlugin() override { Stop(); }
+  IsolatedPlugin(const IsolatedPlugin&) = delete;
+  IsolatedPlugin& operator=(const IsolatedPlugin&) = delete;
+
+  /// Maps the shared memory, forks, and waits for the child to load the plugin.
+  core::Status Start(const std::string& path_or_name, const std::string& world_dir,
+                     const ControlSetup& setup);
+
+  std::string name() const override { return name_; }
+  void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
+               std::span<double> alpha) override;
+  std::optional<std::string> failure() const override { return failure_; }
+
+ private:
+  std::size_t Bytes() const { return sizeof(Header) + 5 * static_cast<std::size_t>(n_) * sizeof(double); }
+  Header* header() { return static_cast<Header*>(shm_); }
+  double* q() { return reinterpret_cast<double*>(static_cast<char*>(shm_) + sizeof(Header)); }
+  double* tau() { return q() + 2 * n_; }
+  double* alpha() { return tau() + 2 * n_; }
+  [[noreturn]] void ChildMain(const std::string& path_or_name, const std::string& world_dir,
+                              const ControlSetup& setup);
+  /// The child's answer within `seconds`, or 0 with failure_ set (crash, hang, interrupt).
+  char Await(double seconds, const std::string& when);
+  void Stop();
+
+  int n_;
+  double dt_s_, deadline_s_;
+  void* shm_ = MAP_FAILED;
+  pid_t child_ = -1;
+  int to_child_ = -1, from_child_ = -1;
+  std::string name_;
+  std::optional<std::string> failure_;
+};
+
+core::Status IsolatedPlugin::Start(const std::string& path_or_name, const std::string& world_dir,
+                                   const ControlSetup& setup) {
+  static_assert(sizeof(Header) % alignof(double) == 0);
+  shm_ = ::mmap(nullptr, Bytes(), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  int down[2], up[2];
+  if (shm_ == MAP_FAILED || ::pipe2(down, O_CLOEXEC) != 0) {
+    return core::Internal(std::string("cannot set up the plugin process: ") + std::strerror(errno));
+  }
+  if (::pipe2(up, O_CLOEXEC) != 0) {
+    ::close(down[0]);
+    ::close(down[1]);
+    return core::Internal(std::string("cannot set up the plugin process: ") + std::strerror(errno));
+  }
+  new (shm_) Header();
+  const pid_t parent = ::getpid();
+  child_ = ::fork();
+  if (child_ < 0) return core::Internal(std::string("cannot fork the plugin process: ") + std::strerror(errno));
+  if (child_ == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(1);
+    to_child_ = down[0];
+    from_child_ = up[1];
+    // everything else the parent had open (its output files, its lock) is not the child's
+    for (int fd = 3; fd < 4096; ++fd) {
+      if (fd != to_child_ && fd != from_child_) ::close(fd);
+    }
+    ChildMain(path_or_name, world_dir, setup);
+  }
+  ::close(down[0]);
+  ::close(up[1]);
+  to_child_ = down[1];
+  from_child_ = up[0];
+  const char answer = Await(std::max(kMinLoadDeadline_s, deadline_s_), "while loading");
+  if (answer == kLoaded) {
+    name_ = header()->text;
+    return core::Ok{};
+  }
+  if (answer == kLoadFailed) {
+    core::Diagnostic d = core::BadInput("", 0, header()->key, header()->text);
+    d.kind = static_cast<core::ErrorKind>(header()->kind);
+    return d;
+  }
+  return core::BadInput("", 0, "controller.plugin",
+                        "'" + path_or_name + "' " + failure_.value_or("did not load"));
+}
+
+void IsolatedPlugin::ChildMain(const std::string& path_or_name, const std::string& world_dir,
+                               const ControlSetup& setup) {
+  // tocsim decides what a Ctrl-C means; the child goes when tocsim goes
+  ::signal(SIGINT, SIG_IGN);
+  ::signal(SIGTERM, SIG_IGN);
+  const auto send = [&](char c) {
+    if (::write(from_child_, &c, 1) != 1) ::_exit(1);
+  };
+  auto controller = LoadPluginController(path_or_name, world_dir, setup);
+  if (!controller) {
+    header()->kind = static_cast<int>(controller.error().kind);
+    CopyText(header()->key, sizeof(header()->key), controller.error().key);
+    CopyText(header()->text, kTextBytes, controller.error().message);
+    send(kLoadFailed);
+    ::_exit(0);
+  }
+  if ((*controller)->message_size() > 0) {
+    // the shared page carries torques, not the messages between robots (ALGORITHM.md section 8)
+    header()->kind = static_cast<int>(core::ErrorKind::kBadInput);
+    CopyText(header()->key, sizeof(header()->key), "controller.isolate");
+    CopyText(header()->text, kTextBytes,
+             "the plugin '" + (*controller)->name() +
+                 "' sends messages between robots, which an isolated plugin cannot yet do; "
+                 "run it with isolate: false");
+    send(kLoadFailed);
+    ::_exit(0);
+  }
+  CopyText(header()->text, kTextBytes, (*controller)->name());
+  send(kLoaded);
+  static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double));
+  const auto* q = reinterpret_cast<const Eigen::Vector2d*>(this->q());
+  auto* tau = reinterpret_cast<Eigen::Vector2d*>(this->tau());
+  char c = 0;
+  while (::read(to_child_, &c, 1) == 1 && c == kTick) {
+    const Header& h = *header();
+    TickInput in{h.t, std::span<const Eigen::Vector2d>(q, n_), Eigen::Vector2d(h.q_r[0], h.q_r[1]),
+                 Eigen::Vector2d(h.qdot_r[0], h.qdot_r[1])};
+    (*controller)->Compute(in, std::span<Eigen::Vector2d>(tau, n_), std::span<double>(alpha(), n_));
+    if (auto f = (*controller)->failure()) {
+      CopyText(header()->text, kTextBytes, *f);
+      send(kFailed);
+    } else {
+      send(kDone);
+    }
+  }
+  controller->reset();  // the plugin's destroy
+  ::_exit(0);
+}
+
+char IsolatedPlugin::Await(double seconds, const std::string& when) {
+  pollfd p{from_child_, POLLIN, 0};
+  const int ms = static_cast<int>(std::ceil(seconds * 1000.0));
+  const int r = ::poll(&p, 1, ms);
+  char c = 0;
+  if (r > 0 && ::read(from_child_, &c, 1) == 1) return c;
+  // no answer: a hang (timeout), a crash (EOF) or our own interrupt (EINTR)
+  std::string what;
+  if (r == 0) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "did not answer within the %.3g s deadline", seconds);
+    what = buf;
+    ::kill(child_, SIGKILL);
+  } else if (r < 0 && errno == EINTR) {
+    what = "was interrupted";
+    ::kill(child_, SIGKILL);
+  }
+  int status = 0;
+  if (::waitpid(child_, &status, 0) == child_) {
+    if (what.empty()) what = SignalText(status);
+    child_ = -1;
+  }
+  failure_ = what + " " + when;
+  return 0;
+}
+
+void IsolatedPlugin::Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
+                             std::span<double> alpha) {
+  TOCSIM_DCHECK(static_cast<int>(tau.size()) == n_ && in.q.size() == tau.size());
+  std::fill(tau.begin(), tau.end(), Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  if (failure_ || child_ < 0) return;
+  Header& h = *header();
+  h.t = in.t_s;
+  h.q_r[0] = in.q_r[0];
+  h.q_r[1] = in.q_r[1];
+  h.qdot_r[0] = in.qdot_r[0];
+  h.qdot_r[1] = in.qdot_r[1];
+  std::memcpy(q(), in.q.data(), 2 * n_ * sizeof(double));
+  const std::string when = "at " + TickText(in.t_s, dt_s_);
+  const char go = kTick;
+  if (::write(to_child_, &go, 1) != 1) {
+    Await(0.0, when);
+    return;
+  }
+  const char answer = Await(deadline_s_, when);
+  if (answer == kFailed) {
+    failure_ = h.text;
+    return;
+  }
+  if (answer != kDone) {
+    if (!failure_) failure_ = "sent an unexpected answer " + when;
+    failure_ = "the plugin '" + name_ + "' (isolated) " + *failure_;
+    return;
+  }
+  std::memcpy(tau.data(), this->tau(), 2 * n_ * sizeof(double));
+  std::memcpy(alpha.data(), this->alpha(), n_ * sizeof(double));
+}
+
+void IsolatedPlugin::Stop() {
+  if (to_child_ >= 0) ::close(to_child_);  // EOF: the child destroys the plugin and exits
+  if (child_ > 0) {
+    pollfd p{from_child_, POLLIN, 0};
+    ::poll(&p, 1, 1000);  // the pipe closes when the child exits
+    ::kill(child_, SIGKILL);
+    ::waitpid(child_, nullptr, 0);
+  }
+  if (from_child_ >= 0) ::close(from_child_);
+  if (shm_ != MAP_FAILED) ::munmap(shm_, Bytes());
+}
+
+}  // namespace
+
+core::Result<std::unique_ptr<Controller>> LoadIsolatedPluginController(
+    const std::string& path_or_name, const std::string& world_dir, const ControlSetup& setup,
+    double deadline_s) {
+  TOCSIM_CHECK(setup.graph != nullptr && deadline_s > 0.0);
+  auto plugin = std::make_unique<IsolatedPlugin>(setup.graph->size(), setup.dt_s, deadline_s);
+  if (auto s = plugin->Start(path_or_name, world_dir, setup); !s) return s.error();
+  return std::unique_ptr<Controller>(std::move(plugin));
+}
+
+}  // namespace tocsim::control

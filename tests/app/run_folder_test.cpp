@@ -1,0 +1,220 @@
+// What a run leaves behind (README): refused input writes nothing, an interrupted or failed run
+// leaves the folder as it was, two runs into one folder cannot interleave.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <algorithm>
+#include <functional>
+#include <thread>
+#include <vector>
+
+#include "test_util.h"
+
+namespace tocsim::app {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ReadFile;
+using testing::TempDir;
+
+struct Outcome {
+  int exit_code = -1;
+  std::string output;
+};
+
+Outcome Shell(const std::string& cmd) {
+  Outcome o;
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+  char buf[4096];
+  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) o.output += buf;
+  const int status = pclose(pipe);
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+std::string Tocsim() { return TOCSIM_BINARY; }
+
+// a short world and a long one (hours of simulated time)
+std::string WriteWorld(const TempDir& dir, const std::string& name, const std::string& duration) {
+  return dir.Write(name + ".yaml", "name: " + name + "\nrobot: " +
+                                       (testing::SourceDir() / "models/burger/burger.urdf").string() +
+                                       "\ntau_max: 0.02\nduration: " + duration +
+                                       "\ndt: 0.001\nreference: {v: 0.2, omega: 0.5}\n"
+                                       "graph: {topology: ring}\nrobots: {count: 50, v: [0, 0.2]}\n");
+}
+
+std::string Listing(const fs::path& dir) {
+  std::string out;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  for (const auto& n : names) out += n + " ";
+  return out;
+}
+
+// starts `cmd` in the background and returns its pid
+pid_t Spawn(const std::string& cmd) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + cmd + " > /dev/null 2>&1").c_str(), nullptr);
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// waits until `path` exists (the run has started writing); false after 60 s
+bool WaitFor(const std::function<bool()>& ready) {
+  for (int k = 0; k < 6000; ++k) {
+    if (ready()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+bool HasStaging(const fs::path& parent) {
+  for (const auto& e : fs::directory_iterator(parent)) {
+    if (e.path().filename().string().find(".staging.") != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(RunFolder, EmptyOutIsRefused) {
+  TempDir dir;
+  const Outcome o = Shell("cd " + dir.path().string() + " && " + Tocsim() + " run " +
+                          WriteWorld(dir, "w", "0.01") + " -q --out ''");
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("--out: the output folder must not be empty"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(dir.path() / "runs"));
+}
+
+TEST(RunFolder, DanglingSymlinkOutSaysSo) {
+  TempDir dir;
+  fs::create_symlink(dir.path() / "missing", dir.path() / "link");
+  const Outcome o = Shell(Tocsim() + " run " + WriteWorld(dir, "w", "0.01") + " -q --out " +
+                          (dir.path() / "link").string());
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("is a symbolic link to"), std::string::npos) << o.output;
+}
+
+TEST(RunFolder, UnwritableOutGivesTheReason) {
+  TempDir dir;
+  dir.Write("file", "x");
+  const Outcome o = Shell(Tocsim() + " run " + WriteWorld(dir, "w", "0.01") + " -q --out " +
+                          (dir.path() / "file" / "out").string());
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("--out: cannot create the folder"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find(": Not a directory"), std::string::npos) << o.output;
+}
+
+TEST(RunFolder, RefusedInputWritesNothing) {
+  TempDir dir;
+  const std::string world = WriteWorld(dir, "w", "0.01");
+  const Outcome o = Shell(Tocsim() + " run " + world + " -q --gain inf --out " + (dir.path() / "out").string());
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("--gain"), std::string::npos) << o.output;
+  EXPECT_EQ(Listing(dir.path()), "w.yaml ");
+}
+
+TEST(RunFolder, ASecondRunIntoTheSameFolderIsRefusedWithThePid) {
+  TempDir dir;
+  const fs::path out = dir.path() / "out";
+  const pid_t first = Spawn(Tocsim() + " run " + WriteWorld(dir, "long", "100000") + " -q --out " + out.string());
+  ASSERT_TRUE(WaitFor([&] { return HasStaging(dir.path()); }));
+  const Outcome o = Shell(Tocsim() + " run " + WriteWorld(dir, "w", "0.01") + " -q --out " + out.string());
+  ::kill(first, SIGTERM);
+  ::waitpid(first, nullptr, 0);
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("another tocsim (pid " + std::to_string(first) + ") is writing into"),
+            std::string::npos)
+      << o.output;
+}
+
+TEST(RunFolder, InterruptedRunLeavesThePreviousRunAsItWas) {
+  TempDir dir;
+  const fs::path out = dir.path() / "out";
+  const std::string run = Tocsim() + " run " + WriteWorld(dir, "w", "0.05") + " -q --out " + out.string();
+  ASSERT_EQ(Shell(run).exit_code, 0);
+  const std::string summary = ReadFile(out / "summary.json"), trace = ReadFile(out / "trace.csv");
+  const pid_t pid = Spawn(Tocsim() + " run " + WriteWorld(dir, "long", "100000") + " -q --out " + out.string());
+  ASSERT_TRUE(WaitFor([&] { return HasStaging(dir.path()); }));
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_EQ(ReadFile(out / "summary.json"), summary);
+  EXPECT_EQ(ReadFile(out / "trace.csv"), trace);
+  EXPECT_EQ(Listing(dir.path()), "long.yaml out w.yaml ");
+  EXPECT_EQ(Listing(out), "robot.urdf summary.json trace.csv world.yaml ");
+}
+
+TEST(RunFolder, KilledRunLeavesThePreviousRunAndTheNextRunCleansUp) {
+  TempDir dir;
+  const fs::path out = dir.path() / "out";
+  const std::string run = Tocsim() + " run " + WriteWorld(dir, "w", "0.05") + " -q --out " + out.string();
+  ASSERT_EQ(Shell(run).exit_code, 0);
+  const std::string summary = ReadFile(out / "summary.json");
+  const pid_t pid = Spawn(Tocsim() + " run " + WriteWorld(dir, "long", "100000") + " -q --out " + out.string());
+  ASSERT_TRUE(WaitFor([&] { return HasStaging(dir.path()); }));
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+  EXPECT_EQ(ReadFile(out / "summary.json"), summary);  // the old run is still whole
+  EXPECT_TRUE(HasStaging(dir.path()));                 // SIGKILL cannot clean up ...
+  ASSERT_EQ(Shell(run).exit_code, 0);
+  EXPECT_FALSE(HasStaging(dir.path()));                // ... the next run does
+  EXPECT_EQ(Listing(dir.path()), "long.yaml out w.yaml ");
+}
+
+TEST(RunFolder, WriteFailureLeavesThePreviousRunAsItWas) {
+  TempDir dir;
+  const fs::path out = dir.path() / "out";
+  const std::string world = WriteWorld(dir, "w", "0.5");
+  ASSERT_EQ(Shell(Tocsim() + " run " + world + " -q --out " + out.string()).exit_code, 0);
+  const std::string summary = ReadFile(out / "summary.json");
+  // a file-size limit makes the trace write fail as a full disk would (EFBIG, SIGXFSZ ignored)
+  const Outcome o = Shell("trap '' XFSZ; ulimit -f 64; " + Tocsim() + " run " + world +
+                          " -q --duration 0.4 --out " + out.string());
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find("failed"), std::string::npos) << o.output;
+  EXPECT_EQ(ReadFile(out / "summary.json"), summary);
+  EXPECT_EQ(Listing(dir.path()), "out w.yaml ");
+}
+
+TEST(RunFolder, RerunKeepsAVideoAndPlotsInTheFolder) {
+  TempDir dir;
+  const fs::path out = dir.path() / "out";
+  const std::string run = Tocsim() + " run " + WriteWorld(dir, "w", "0.05") + " -q --out " + out.string();
+  ASSERT_EQ(Shell(run).exit_code, 0);
+  dir.Write("out/video.mp4", "not really a video");
+  ASSERT_EQ(Shell(run).exit_code, 0);
+  EXPECT_EQ(ReadFile(out / "video.mp4"), "not really a video");
+  EXPECT_EQ(Listing(out), "robot.urdf summary.json trace.csv video.mp4 world.yaml ");
+}
+
+TEST(RunFolder, WorldFileThatIsAFifoIsRefusedAtOnce) {
+  TempDir dir;
+  const std::string fifo = (dir.path() / "w.yaml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const Outcome o = Shell("timeout 20 " + Tocsim() + " run " + fifo + " -q --out " + (dir.path() / "out").string());
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("is a FIFO, not a regular file"), std::string::npos) << o.output;
+}
+
+TEST(RunFolder, DevZeroIsRefusedAtOnce) {
+  TempDir dir;
+  const Outcome o = Shell("timeout 20 " + Tocsim() + " run /dev/zero -q --out " + (dir.path() / "out").string());
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_EQ(Listing(dir.path()), "");
+}
+
+}  // namespace
+}  // namespace tocsim::app
