@@ -6,6 +6,7 @@ option(TOCSIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(TOCSIM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(TOCSIM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(TOCSIM_BUILD_PYTHON "Build the Python module tocsim (pybind11, numpy)" ON)
+option(TOCSIM_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -24,7 +25,17 @@ if(TOCSIM_CCACHE)
 endif()
 
 if(TOCSIM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # halt on the first finding: UBSan reports are errors, not warnings
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(TOCSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TOCSIM_FUZZ needs clang (CC=clang CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # no fused multiply-add contraction: the same build gives the same bits on every run and the
@@ -47,6 +58,10 @@ if(TOCSIM_BUILD_PYTHON)
 endif()
 if(TOCSIM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(TOCSIM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(TOCSIM_BUILD_TESTS)

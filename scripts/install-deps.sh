@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages tocsim needs, only those that are missing. Safe to run again.
 #   --slurm  also the Slurm daemons and munge, for scripts/slurm-local.sh and scripts/test-slurm.sh
+#   --fuzz   also clang and its sanitizer runtimes, for scripts/fuzz.sh
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -12,8 +13,10 @@ packages=(
 )
 if [ "${1:-}" = --slurm ]; then
   packages+=(slurm-wlm slurm-client munge)
+elif [ "${1:-}" = --fuzz ]; then
+  packages+=(clang libclang-rt-14-dev)
 elif [ $# -gt 0 ]; then
-  echo "install-deps.sh: error: unknown option $1 (the only option is --slurm)" >&2
+  echo "install-deps.sh: error: unknown option $1 (the options are --slurm and --fuzz)" >&2
   exit 2
 fi
 missing=()
