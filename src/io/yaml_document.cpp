@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/depthguard.h>
 
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -45,13 +46,43 @@ core::Status CheckShape(const YAML::Node& root, std::size_t text_bytes, const st
   return core::Ok{};
 }
 
+// the line of a second document: a `---` or `...` marker at the start of a line after content
+// (yaml-cpp 0.7's LoadAll loops forever on some inputs, such as ",star", so Load reads the first
+// document and this finds the others)
+int SecondDocumentLine(const std::string& text) {
+  bool content = false;
+  std::size_t start = 0;
+  int line = 1;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view l(text.data() + start, end - start);
+    const bool marker = (l.starts_with("---") || l.starts_with("...")) &&
+                        (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+    if (marker && content && l.starts_with("---")) return line;
+    if (marker && l.starts_with("...")) {
+      content = true;  // after an explicit end, any further document is a second one
+    } else if (!marker) {
+      const std::size_t first = l.find_first_not_of(" \t\r");
+      if (first != std::string_view::npos && l[first] != '#') content = true;
+    }
+    start = end + 1;
+    ++line;
+  }
+  return 0;
+}
+
 }  // namespace
 
 core::Result<YAML::Node> LoadSingleYamlDocument(const std::string& text, const std::string& file) {
   std::vector<YAML::Node> docs;
+  if (const int line = SecondDocumentLine(text); line > 0) {
+    return core::BadInput(file, line, "",
+                          "a second YAML document ('---'): a world file holds exactly one");
+  }
   // yaml-cpp reports errors by exception; they become diagnostics here, at the boundary
   try {
-    docs = YAML::LoadAll(text);
+    docs.push_back(YAML::Load(text));
   } catch (const YAML::DeepRecursion& e) {
     return core::BadInput(file, LineOf(e.mark), "",
                           "collections nested more than " + std::to_string(kMaxNestingDepth) +

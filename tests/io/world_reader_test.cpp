@@ -211,7 +211,16 @@ TEST_F(Fixture, Latin1NameIsRefusedWithTheLine) {
 }
 
 TEST_F(Fixture, SecondDocumentIsRefused) {
-  ExpectError(World() + "---\nname: other\n", 13, "a second YAML document");
+  ExpectError(World() + "---\nname: other\n", 12, "a second YAML document");
+  // a leading marker and a comment after the only document are fine
+  EXPECT_TRUE(Load("---\n" + World() + "# end\n").ok());
+}
+
+TEST_F(Fixture, InputThatHangsYamlCppLoadAllIsRefused) {
+  // found by tests/fuzz (scripts/fuzz.sh): yaml-cpp 0.7's LoadAll never returns on this
+  auto w = Load(",star");
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(w.error().exit_code(), 2);
 }
 
 TEST_F(Fixture, DeepNestingSaysSo) {
