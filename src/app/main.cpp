@@ -1,8 +1,11 @@
 // tocsim: velocity consensus of torque-limited diff-drive robots, on the paper's ideal model and on
 // rigid bodies. main() parses the command line and runs one subcommand.
+#include <time.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 
@@ -12,12 +15,29 @@
 
 namespace {
 
-// Ctrl-C and kill: with nothing being written (loading, checking) exit at once; while an output
-// is being written, let the run stop at its next tick so the staging files go away; a second
-// signal exits at once (a stale staging folder is removed by the next run into the same folder)
+// a second signal within this time counts as the same one: `timeout` and `kill 0` deliver a
+// signal to the process and to its group, which is twice
+constexpr std::int64_t kSecondSignalAfter_ns = 1'000'000'000;
+std::atomic<std::int64_t> g_first_signal_ns{-1};
+
+std::int64_t MonotonicNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);  // async-signal-safe
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// Ctrl-C and kill: with nothing being written (loading, checking) `run` exits at once; while an
+// output is being written, let the run stop at its next tick so the staging files go away; a
+// second signal a second later exits at once (the next run into the folder removes the staging)
 extern "C" void OnSignal(int) {
-  const bool again = tocsim::app::g_interrupted.exchange(true);
-  if (again || tocsim::core::OutputsInProgress().load() == 0) _exit(1);
+  const std::int64_t now = MonotonicNs();
+  std::int64_t first = -1;
+  const bool again = !g_first_signal_ns.compare_exchange_strong(first, now) &&
+                     now - first >= kSecondSignalAfter_ns;
+  tocsim::app::g_interrupted.store(true);
+  const bool idle = tocsim::app::g_exit_when_idle.load() &&
+                    tocsim::core::OutputsInProgress().load() == 0;
+  if (again || idle) _exit(1);
 }
 
 }  // namespace

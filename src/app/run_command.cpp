@@ -120,6 +120,8 @@ void RegisterRun(CLI::App& app, Action* action) {
   cmd->add_option("--camera", args->camera, "follow (default) | top | chase");
   cmd->callback([args, cmd, action] {
     *action = [args, cmd]() -> int {
+      // one process, no children: a signal while nothing is being written exits at once
+      g_exit_when_idle.store(true);
       RunOverrides o;
       if (cmd->count("--law")) o.law = args->law;
       if (cmd->count("--gain")) o.gain = args->gain;

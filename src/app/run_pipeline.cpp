@@ -82,6 +82,7 @@ void AddSetOption(CLI::App* cmd, std::vector<std::string>* set) {
 }
 
 std::atomic<bool> g_interrupted{false};
+std::atomic<bool> g_exit_when_idle{false};
 
 std::filesystem::path DefaultOutDir(const model::World& world) {
   return std::filesystem::path("runs") / world.spec.name;
@@ -157,7 +158,8 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
     if (trace) {
       if (auto s = trace->Commit(); !s) return s.error();
     }
-    if (auto s = io::WriteRunFolder(request.out_dir, stopped, world); !s) return s.error();
+    if (auto s = io::WriteRunFolder(staging, stopped, world); !s) return s.error();
+    if (auto s = (*folder)->Commit(); !s) return s.error();
     core::Diagnostic d = summary.error();
     for (const std::string& w : stopped.rigid->warnings) {
       std::fprintf(stderr, "warning: %s\n", w.c_str());

@@ -62,6 +62,10 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
 
 /// Set by SIGINT / SIGTERM (installed by main); runs stop at the next tick and leave no output.
 extern std::atomic<bool> g_interrupted;
+/// Set by commands that may exit at once on a signal while no output is being written (loading,
+/// checking): `tocsim run`. Commands that wait for child processes leave it false, so they stop
+/// their children and report what finished.
+extern std::atomic<bool> g_exit_when_idle;
 
 /// Prints a diagnostic to stderr and returns its exit code.
 int Report(const core::Diagnostic& d);

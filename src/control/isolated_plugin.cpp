@@ -178,7 +178,7 @@ void IsolatedPlugin::ChildMain(const std::string& path_or_name, const std::strin
   while (::read(to_child_, &c, 1) == 1 && c == kTick) {
     const Header& h = *header();
     TickInput in{h.t, std::span<const Eigen::Vector2d>(q, n_), Eigen::Vector2d(h.q_r[0], h.q_r[1]),
-                 Eigen::Vector2d(h.qdot_r[0], h.qdot_r[1])};
+                 Eigen::Vector2d(h.qdot_r[0], h.qdot_r[1]), {}, {}};
     (*controller)->Compute(in, std::span<Eigen::Vector2d>(tau, n_), std::span<double>(alpha(), n_));
     if (auto f = (*controller)->failure()) {
       CopyText(header()->text, kTextBytes, *f);
@@ -245,7 +245,8 @@ void IsolatedPlugin::Compute(const TickInput& in, std::span<Eigen::Vector2d> tau
     failure_ = "the plugin '" + name_ + "' (isolated) " + *failure_;
     return;
   }
-  std::memcpy(tau.data(), this->tau(), 2 * n_ * sizeof(double));
+  const auto* shared_tau = reinterpret_cast<const Eigen::Vector2d*>(this->tau());
+  std::copy(shared_tau, shared_tau + n_, tau.begin());
   std::memcpy(alpha.data(), this->alpha(), n_ * sizeof(double));
 }
 

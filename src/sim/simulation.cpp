@@ -135,6 +135,10 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
       }
     }
 
+    // a signal before the controller is asked (an isolated plugin would wait for its answer)
+    if (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) {
+      return core::Internal("interrupted at t = " + std::to_string(t) + " s; no output was written");
+    }
     // control, then the loop's clamp to +-tau_max (eq. 14)
     std::fill(outbox.begin(), outbox.end(), kNothing);
     controller.Compute(control::TickInput{t, q_meas, q_r, qdot_r, inbox, outbox}, tau, alpha);
@@ -219,10 +223,6 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
       stopped = std::move(d);
       end = k + 1;
       continue;
-    }
-    if (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) {
-      return core::Internal("interrupted at t = " + std::to_string(t + dt) +
-                            " s; no output was written");
     }
     if (options.progress && k % progress_every == 0) {
       options.progress(static_cast<double>(k) / static_cast<double>(ticks));
