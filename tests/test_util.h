@@ -48,6 +48,13 @@ inline std::string ReadFile(const std::filesystem::path& p) {
 /// The repository's root folder.
 inline std::filesystem::path SourceDir() { return TOCSIM_SOURCE_DIR; }
 
+/// True for the YAML files under worlds/ that are not worlds: the paper job's manifest and sweep
+/// files (worlds/paper/paper.yaml, worlds/paper/*.sweep.yaml).
+inline bool IsSweepOrManifest(const std::filesystem::path& p) {
+  const std::string name = p.filename().string();
+  return name == "paper.yaml" || name.ends_with(".sweep.yaml");
+}
+
 /// A minimal diff-drive URDF: a box base (mass m_base, COM at x = com_x) and two cylinder wheels
 /// (radius r, mass m_wheel) at y = +-b, with wheel frames rotated -90 deg about x.
 inline std::string SimpleUrdf(double m_base = 2.0, double com_x = 0.0, double r = 0.05,

@@ -54,6 +54,11 @@ struct SweepLaunch {
   bool quiet = false;
 };
 
+/// Creates DIR/runs, writes DIR/sweep.json and lists the runs not done yet (all of them with
+/// `force`): where every backend starts (`tocsim sweep`, `tocsim paper`). Precondition: the spec
+/// passed ValidateSweep.
+core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const std::filesystem::path& dir, bool force);
+
 /// The local backend: runs the tasks as child processes of this binary, `jobs` at a time, with a
 /// progress line and ETA. Returns an internal diagnostic only when children cannot be started or
 /// the sweep was interrupted; failed runs are left to the gather.

@@ -53,17 +53,12 @@ int RunSweep(const SweepArgs& args) {
   auto spec = io::ReadSweepFile(args.target);
   if (!spec) return Report(spec.error());
   if (auto s = ValidateSweep(*spec); !s) return Report(s.error());
-  SweepLaunch launch;
-  launch.dir = args.out.empty() ? fs::path("sweeps") / spec->name : fs::path(args.out);
-  launch.spec = *spec;
+  auto prepared = PrepareSweep(*spec, args.out.empty() ? fs::path("sweeps") / spec->name : fs::path(args.out), args.force);
+  if (!prepared) return Report(prepared.error());
+  SweepLaunch& launch = *prepared;
   launch.jobs = args.jobs > 0 ? args.jobs : DefaultJobs();
   launch.quiet = args.quiet;
   launch.slurm = args.slurm;
-  std::error_code ec;
-  fs::create_directories(launch.dir / "runs", ec);
-  if (ec) return Report(core::Internal("cannot create " + launch.dir.string() + ": " + ec.message()));
-  if (auto s = core::WriteFileAtomically(launch.dir / "sweep.json", io::SweepJson(*spec)); !s) return Report(s.error());
-  launch.runs = PendingRuns(launch.dir, *spec, args.force);
   if (!args.quiet) {
     std::fprintf(stderr, "[%s] %llu runs, %llu done already, %zu to run%s\n", spec->name.c_str(),
                  static_cast<unsigned long long>(spec->run_count()),

@@ -143,6 +143,18 @@ std::vector<std::uint64_t> PendingRuns(const fs::path& dir, const io::SweepSpec&
   return pending;
 }
 
+core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const fs::path& dir, bool force) {
+  SweepLaunch launch;
+  launch.dir = dir;
+  launch.spec = spec;
+  std::error_code ec;
+  fs::create_directories(dir / "runs", ec);
+  if (ec) return core::Internal("cannot create " + dir.string() + ": " + ec.message());
+  if (auto s = core::WriteFileAtomically(dir / "sweep.json", io::SweepJson(spec)); !s) return s.error();
+  launch.runs = PendingRuns(dir, spec, force);
+  return launch;
+}
+
 int RunSweepTask(const fs::path& dir, std::uint64_t run) {
   auto spec = io::ReadSweepJson(dir / "sweep.json");
   if (!spec) return Report(spec.error());

@@ -30,3 +30,9 @@ target_compile_definitions(slurm_cluster_test PRIVATE TOCSIM_BINARY="$<TARGET_FI
 add_dependencies(slurm_cluster_test tocsim)
 gtest_discover_tests(slurm_cluster_test PROPERTIES LABELS slurm FIXTURES_REQUIRED slurm_cluster
                      ENVIRONMENT SLURM_CONF=${TOCSIM_SLURM_STATE}/slurm.conf)
+
+add_executable(paper_test paper_test.cpp)
+target_link_libraries(paper_test PRIVATE tocsim_io nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(paper_test PRIVATE TOCSIM_BINARY="$<TARGET_FILE:tocsim>")
+add_dependencies(paper_test tocsim)
+gtest_discover_tests(paper_test)

@@ -97,7 +97,7 @@ robots: {count: 200, v: [0, 0.2]}
 TEST(Smoke, EveryShippedWorldLoadsAndRunsBrieflyWithoutNaN) {
   int worlds = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(testing::SourceDir() / "worlds")) {
-    if (entry.path().extension() != ".yaml") continue;
+    if (entry.path().extension() != ".yaml" || testing::IsSweepOrManifest(entry.path())) continue;
     auto w = io::LoadWorld(entry.path().string());
     ASSERT_TRUE(w.ok()) << w.error().ToString();
     if (!w->spec.controller.plugin_path.empty()) continue;  // plugins are tested on their own

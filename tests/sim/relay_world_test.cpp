@@ -95,6 +95,7 @@ void ExpectLandsWithinTheRelayBound(const model::World& w, const std::string& wh
 TEST(RelayWorld, LandsWithinOneTickOfTheRelayBoundOnEveryPaperWorld) {
   int worlds = 0;
   for (const auto& f : std::filesystem::directory_iterator(testing::SourceDir() / "worlds/paper")) {
+    if (testing::IsSweepOrManifest(f.path())) continue;  // the paper job's files, not worlds
     auto w = io::LoadWorld(f.path().string());
     ASSERT_TRUE(w.ok()) << f.path();
     w->spec.controller.law = "relay";
