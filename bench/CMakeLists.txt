@@ -7,9 +7,13 @@ target_link_libraries(tocsim_render_bench PRIVATE tocsim_app_lib tocsim_render t
                       benchmark::benchmark)
 target_compile_definitions(tocsim_render_bench PRIVATE TOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# robot-ticks per second on Bullet for 1 to 1000 robots; share of a tick outside stepSimulation
-add_executable(tocsim_bullet_bench bullet_bench.cpp)
-target_link_libraries(tocsim_bullet_bench PRIVATE tocsim_sim tocsim_io benchmark::benchmark)
+# Bullet: 100 and 1000 robots against a raw-Bullet loop, threads, solver early exit, trace cost
+add_executable(tocsim_bullet_bench bullet_bench.cpp raw_bullet_loop.cpp)
+target_include_directories(tocsim_bullet_bench SYSTEM PRIVATE ${TOCSIM_BULLET_INCLUDE_DIR})
+target_compile_definitions(tocsim_bullet_bench PRIVATE BT_USE_DOUBLE_PRECISION)
+target_link_libraries(tocsim_bullet_bench PRIVATE tocsim_sim tocsim_io benchmark::benchmark
+                      ${TOCSIM_BULLET_BulletDynamics} ${TOCSIM_BULLET_BulletCollision}
+                      ${TOCSIM_BULLET_LinearMath})
 target_compile_definitions(tocsim_bullet_bench PRIVATE TOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # ideal engine at a million robots against a memory-bandwidth triad and the pre-issue-8 engine

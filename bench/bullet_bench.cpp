@@ -1,6 +1,13 @@
-// Bullet engine speed: robot-ticks per second for 1, 10, 100 and 1000 robots on a grid, running
-// the whole tick loop (timeopt law, clamp, metrics, trace.csv of every tick), and the share of the
-// wall time spent outside Bullet's own stepSimulation (issue 3 asks for under 5 % at 100 robots).
+// Bullet engine speed (issue 8, figures 1, 2, 3 and 6). Every figure prints its baseline from the
+// same run: a minimal loop on raw Bullet with the same robots (raw_bullet_loop.cpp), one thread
+// against two, the solver's cap against its early exit, the loop without a trace.
+//   BM_RawBullet/N/ticks/tol_nm_per_s   the baseline: one Bullet world, one thread
+//   BM_Bullet/N/ticks/threads/tol/log   the whole tick loop (timeopt, clamp, metrics, trace.csv
+//                                       every `log` ticks, 0 = none) on the Bullet engine
+//   BM_Accuracy/tol                     what the early exit costs in accuracy: the straight-line
+//                                       closed form of issue 3 (ppm) and the heading drift (rad)
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,21 +19,24 @@
 #include "engine/bullet/bullet_engine.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
+#include "raw_bullet_loop.h"
 #include "sim/simulation.h"
 
 namespace {
 
 using namespace tocsim;
 
-// n burgers 0.6 m apart on a grid, a ring graph, run for `ticks` ticks of 1 ms
-model::World GridWorld(int n, int ticks) {
+constexpr double kSpacing_m = 0.6;
+
+// n burgers on a grid, a ring graph, `ticks` ticks of 1 ms, the given solver tolerance
+model::World GridWorld(int n, int ticks, double tol_mps) {
   const std::string yaml =
       "name: bench\nrobot: models/burger/burger.urdf\ntau_max: 0.02\ndt: 0.001\nduration: " +
       std::to_string(ticks * 0.001) +
       "\nreference: {v: 0.2, omega: 0.3}\ncontroller: {law: timeopt}\n"
-      "graph: {topology: ring, pinned: [0]}\nengine: bullet\n"
-      "robots: {count: " +
-      std::to_string(n) + ", spacing: 0.6, v: [0.0, 0.2], omega: [-0.5, 0.5]}\n";
+      "graph: {topology: ring, pinned: [0]}\nengine: bullet\nbullet: {solver_tolerance: " +
+      std::to_string(tol_mps) + "}\nrobots: {count: " + std::to_string(n) +
+      ", spacing: " + std::to_string(kSpacing_m) + ", v: [0.0, 0.2], omega: [-0.5, 0.5]}\n";
   auto w = io::LoadWorldFromText(yaml, std::string(TOCSIM_SOURCE_DIR) + "/bench.yaml");
   if (!w) {
     std::fprintf(stderr, "%s\n", w.error().ToString().c_str());
@@ -35,88 +45,119 @@ model::World GridWorld(int n, int ticks) {
   return *w;
 }
 
-void BM_BulletTickLoop(benchmark::State& state) {
+// range(2) is the tolerance in nm/s (integers only in benchmark arguments)
+double TolFromArg(std::int64_t nm_per_s) { return static_cast<double>(nm_per_s) * 1e-9; }
+
+void BM_RawBullet(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const int ticks = static_cast<int>(state.range(1));
-  const bool with_trace = state.range(2) != 0;
-  const model::World world = GridWorld(n, ticks);
+  double build_s = 0.0, step_s = 0.0;
+  for (auto _ : state) {
+    const bench::RawBulletResult r = bench::RunRawBullet(n, ticks, kSpacing_m, TolFromArg(state.range(2)));
+    build_s += r.build_s;
+    step_s += r.step_s;
+  }
+  const double it = static_cast<double>(state.iterations());
+  state.counters["robot_ticks_per_s"] = n * ticks * it / step_s;
+  state.counters["realtime_x"] = ticks * 0.001 * it / step_s;
+  state.counters["build_s"] = build_s / it;
+}
+
+void BM_Bullet(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int ticks = static_cast<int>(state.range(1));
+  const int threads = static_cast<int>(state.range(2));
+  const int log_every = static_cast<int>(state.range(4));
+  const model::World world = GridWorld(n, ticks, TolFromArg(state.range(3)));
   const std::filesystem::path trace_path = std::filesystem::temp_directory_path() /
                                            ("tocsim_bullet_bench_" + std::to_string(n) + ".csv");
-  double total_s = 0.0, bullet_s = 0.0;
-  std::unique_ptr<engine::Engine> engine;
+  double total_s = 0.0, bullet_s = 0.0, build_s = 0.0;
+  engine::BulletStats stats;
   for (auto _ : state) {
-    // building (and tearing down) the world is not part of a tick
     state.PauseTiming();
-    engine.reset();
-    auto made = sim::MakeEngine(world, "bullet");
+    const auto t0 = std::chrono::steady_clock::now();
+    auto made = sim::MakeEngine(world, "bullet", {.threads = threads});
+    build_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     auto controller = sim::MakeController(world);
     if (!made || !controller) {
       state.SkipWithError("cannot build the world");
       return;
     }
-    engine = std::move(*made);
-    io::TraceWriter trace(trace_path, 1, world.spec.tick_count(), true);
+    std::unique_ptr<io::TraceWriter> trace;
     sim::SimOptions options;
-    if (with_trace) options.observers.push_back(&trace);
+    if (log_every > 0) {
+      trace = std::make_unique<io::TraceWriter>(trace_path, log_every, world.spec.tick_count(), true);
+      options.observers.push_back(trace.get());
+    }
     state.ResumeTiming();
-
-    auto summary = sim::Simulate(world, *engine, **controller, options);
+    auto summary = sim::Simulate(world, **made, **controller, options);
     if (!summary) {
       state.SkipWithError(summary.error().ToString().c_str());
       return;
     }
-    if (with_trace && !trace.Commit()) state.SkipWithError("trace");
-    // the loop's own clock and Bullet's: the counters exclude building the world
+    if (trace && !trace->Commit()) state.SkipWithError("trace");
     total_s += summary->wall_time_s;
-    bullet_s += *engine::BulletStepWallTime(*engine);
+    bullet_s += *engine::BulletStepWallTime(**made);
+    stats = *engine::GetBulletStats(**made);
   }
-  engine.reset();
   std::filesystem::remove(trace_path);
-  const double robot_ticks =
-      static_cast<double>(n) * ticks * static_cast<double>(state.iterations());
-  state.counters["robot_ticks_per_s"] = robot_ticks / total_s;
+  const double it = static_cast<double>(state.iterations());
+  state.counters["robot_ticks_per_s"] = n * ticks * it / total_s;
+  state.counters["realtime_x"] = ticks * 0.001 * it / total_s;
   state.counters["outside_bullet_share"] = 1.0 - bullet_s / total_s;
-  state.counters["robots"] = n;
+  state.counters["build_s"] = build_s / it;
+  state.counters["sweeps_per_step"] =
+      static_cast<double>(stats.solver_iterations) / static_cast<double>(stats.island_steps);
+  state.counters["islands"] = stats.islands;
 }
 
-// (robots, ticks, trace.csv on/off): about a second of work each on one core
-BENCHMARK(BM_BulletTickLoop)
-    ->Args({1, 4000, 1})
-    ->Args({10, 1000, 1})
-    ->Args({100, 200, 1})
+// (robots, ticks, tol nm/s): Bullet's defaults (no early exit) and tocsim's 1e-6 m/s
+BENCHMARK(BM_RawBullet)
     ->Args({100, 200, 0})
-    ->Args({1000, 20, 1})
+    ->Args({100, 200, 1000})
+    ->Args({1000, 20, 1000})
     ->Unit(benchmark::kMillisecond)
-    ->MinTime(1.0);
+    ->Iterations(1);
 
-// the baseline measured in the same run: the same worlds on the ideal engine, no trace, so the
-// ratio of the two robot_ticks_per_s counters is the price of rigid bodies
-void BM_IdealTickLoop(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const int ticks = static_cast<int>(state.range(1));
-  const model::World world = GridWorld(n, ticks);
-  double total_s = 0.0;
-  for (auto _ : state) {
-    auto engine = sim::MakeEngine(world, "ideal");
-    auto controller = sim::MakeController(world);
-    auto summary = sim::Simulate(world, **engine, **controller, {});
-    if (!summary) {
-      state.SkipWithError(summary.error().ToString().c_str());
-      return;
-    }
-    total_s += summary->wall_time_s;
-  }
-  state.counters["robot_ticks_per_s"] =
-      static_cast<double>(n) * ticks * static_cast<double>(state.iterations()) / total_s;
-  state.counters["robots"] = n;
-}
-BENCHMARK(BM_IdealTickLoop)
-    ->Args({1, 4000})
-    ->Args({10, 1000})
-    ->Args({100, 200})
-    ->Args({1000, 20})
+// (robots, ticks, threads, tol nm/s, log_every)
+BENCHMARK(BM_Bullet)
+    ->Args({100, 200, 1, 0, 0})     // the cap only, one thread (before issue 8, less the pair cache)
+    ->Args({100, 200, 1, 1000, 0})  // early exit, one thread
+    ->Args({100, 200, 2, 1000, 0})  // early exit, two threads: figure 1
+    ->Args({100, 200, 2, 1000, 1})  // with trace.csv of every tick: figure 6
+    ->Args({100, 200, 2, 1000, 10}) // trace.csv every 10th tick
+    ->Args({1000, 20, 1, 1000, 0})
+    ->Args({1000, 20, 2, 1000, 0})  // figure 2
     ->Unit(benchmark::kMillisecond)
-    ->MinTime(0.5);
+    ->Iterations(1);
+
+// the straight-line closed form at several tolerances: v' = 2 tau / (m r + 2 Iw / r)
+void BM_Accuracy(benchmark::State& state) {
+  const double tol = TolFromArg(state.range(0));
+  const std::string yaml =
+      "name: acc\nrobot: models/burger/burger.urdf\ntau_max: 0.05\nduration: 1\ndt: 0.001\n"
+      "reference: {v: 0.2, omega: 0}\nengine: bullet\nbullet: {solver_tolerance: " +
+      std::to_string(tol) + "}\nrobots:\n  - {x: 0, y: 0, yaw: 0.3}\n";
+  auto w = io::LoadWorldFromText(yaml, std::string(TOCSIM_SOURCE_DIR) + "/acc.yaml");
+  if (!w) std::abort();
+  const model::DiffDriveParams& p = w->params;
+  double rel = 0.0, heading = 0.0;
+  for (auto _ : state) {
+    auto e = sim::MakeEngine(*w, "bullet", {.threads = 1});
+    const std::vector<Eigen::Vector2d> tau(1, Eigen::Vector2d(0.01, 0.01));
+    for (int k = 0; k < 200; ++k) {
+      if (!(*e)->Step(tau, 0.001)) std::abort();
+    }
+    std::vector<model::RobotSample> s(1);
+    (*e)->Sample(s);
+    const double expected = 2.0 * 0.01 / (p.m_kg * p.r_m + 2.0 * p.Iw_kgm2 / p.r_m);
+    rel = s[0].v_mps / 0.2 / expected - 1.0;
+    heading = s[0].yaw_rad - 0.3;
+  }
+  state.counters["forward_accel_err_ppm"] = rel * 1e6;
+  state.counters["heading_drift_rad"] = heading;
+}
+BENCHMARK(BM_Accuracy)->Arg(0)->Arg(100)->Arg(1000)->Arg(3000)->Arg(10000)->Iterations(1);
 
 }  // namespace
 

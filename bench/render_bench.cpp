@@ -1,5 +1,6 @@
 // Renderer speed: milliseconds per 1280x720 frame for 6 and 100 robots, and the wall time of the
 // 2-second six-robot world rendered to MP4 (30 fps, --speed 0.25) next to simulating it alone.
+#include <chrono>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -87,8 +88,8 @@ BENCHMARK(BM_Frame1280x720)
     ->UseRealTime()
     ->MinTime(2.0);
 
-// the six-robot world simulated alone, and simulated while recording 1280x720 MP4 at 30 fps with
-// speed 0.25 (2 s simulated: 241 frames)
+// the six-robot world simulated alone, and simulated while recording 1280x720 MP4 at 30 fps in
+// real time (2 s simulated: 61 frames); realtime_x > 1 is faster than real time (issue 8, figure 5)
 void SixRobots(benchmark::State& state, bool video) {
   auto world = app::LoadWorldWithOverrides(kSource + "/worlds/six_robots.yaml", {});
   if (!world) {
@@ -97,14 +98,16 @@ void SixRobots(benchmark::State& state, bool video) {
   }
   const std::filesystem::path out = std::filesystem::temp_directory_path() / "tocsim_render_bench";
   std::int64_t frames = 0;
+  double wall_s = 0.0;
   for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
     app::RunRequest req;
     req.out_dir = out;
     req.quiet = true;
     std::unique_ptr<render::VideoRecorder> rec;
     if (video) {
       render::PlaybackSettings playback;
-      playback.speed = 0.25;
+      playback.speed = 1.0;
       auto r = render::VideoRecorder::Open(*world, out / "six_robots.mp4", {}, playback);
       if (!r) {
         state.SkipWithError(r.error().ToString().c_str());
@@ -125,7 +128,10 @@ void SixRobots(benchmark::State& state, bool video) {
       }
       frames = rec->frames_written();
     }
+    wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
+  state.counters["realtime_x"] =
+      world->spec.duration_s * static_cast<double>(state.iterations()) / wall_s;
   if (video) state.counters["frames"] = static_cast<double>(frames);
   std::filesystem::remove_all(out);
 }
