@@ -112,10 +112,12 @@ void BM_Bullet(benchmark::State& state) {
 }
 
 // (robots, ticks, tol nm/s): Bullet's defaults (no early exit) and tocsim's 1e-6 m/s
+// Raw Bullet puts every robot in one world, where building costs the team squared (its pair
+// cache) and so does a step at 1000 robots: two ticks suffice there.
 BENCHMARK(BM_RawBullet)
     ->Args({100, 200, 0})
     ->Args({100, 200, 1000})
-    ->Args({1000, 20, 1000})
+    ->Args({1000, 2, 1000})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

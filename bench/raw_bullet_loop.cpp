@@ -74,6 +74,11 @@ RawBulletResult RunRawBullet(int robots, int ticks, double spacing_m, double res
       }
       colliders.push_back(std::move(col));
     }
+    // the colliders' world transforms before the first step (else they all start at the origin)
+    btAlignedObjectArray<btQuaternion> world_to_local;
+    btAlignedObjectArray<btVector3> local_origin;
+    mb->forwardKinematics(world_to_local, local_origin);
+    mb->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
     bodies.push_back(std::move(mb));
   }
   const auto t1 = Clock::now();

@@ -79,7 +79,7 @@ def main():
         fmt(get(bullet, b100_cap, "sweeps_per_step")), ratio(get(bullet, b100_1, "sweeps_per_step"), get(bullet, b100_cap, "sweeps_per_step")))
     b1k_2 = "BM_Bullet/1000/20/2/1000/0"
     b1k_1 = "BM_Bullet/1000/20/1/1000/0"
-    raw1k = "BM_RawBullet/1000/20/1000"
+    raw1k = "BM_RawBullet/1000/2/1000"
     row(2, "Bullet, 1000 robots: building the world (s)", fmt(get(bullet, b1k_2, "build_s")), "raw Bullet, one world",
         fmt(get(bullet, raw1k, "build_s")), ratio(get(bullet, b1k_2, "build_s"), get(bullet, raw1k, "build_s")))
     row("2b", "Bullet, 1000 robots, 2 threads, x real time", fmt(rt(b1k_2)), "raw Bullet loop with the same early exit",

@@ -203,7 +203,9 @@ class BulletEngine final : public Engine {
   RobotHandles BuildRobot(const model::InitialState& s);
   core::Status CheckRobot(int i, const Eigen::Vector2d& tau);
   // `steps` steps of h on every island (in parallel), the contacts scanned after each
-  void StepPhysics(std::span<const Eigen::Vector2d> tau, double h, int steps);
+  // (only_island >= 0: that island alone)
+  void StepPhysics(std::span<const Eigen::Vector2d> tau, double h, int steps,
+                   int only_island = -1);
   // the islands, from robots that may touch within the next tick of dt (issue 8)
   std::vector<ReachSphere> ReachSpheres(double dt_s, double gap_m) const;
   std::vector<int> TouchGroups(double dt_s) const;
@@ -231,7 +233,7 @@ class BulletEngine final : public Engine {
   bool SlipReversed(const TickStart& start) const;
   // contacts of the last step with impulses over h, merged into *out: robots touching and robot
   // pairs over all steps since `out` was cleared, ground loads of the last step
-  void ScanContacts(double h, ContactState* out) const;
+  void ScanContacts(double h, ContactState* out, int only_island = -1) const;
   void ScanIslandContacts(btDispatcher& d, double h, ContactState* out) const;
   void ClearContacts(ContactState* out) const;
   void RecordContacts(const ContactState& c);
@@ -658,7 +660,8 @@ bool BulletEngine::SlipReversed(const TickStart& start) const {
   return false;
 }
 
-void BulletEngine::StepPhysics(std::span<const Eigen::Vector2d> tau, double h, int steps) {
+void BulletEngine::StepPhysics(std::span<const Eigen::Vector2d> tau, double h, int steps,
+                               int only_island) {
   for (int sub = 0; sub < steps; ++sub) {
     if (sub == steps - 1) {
       last_step_pose_.resize(robots_.size());
@@ -679,14 +682,16 @@ void BulletEngine::StepPhysics(std::span<const Eigen::Vector2d> tau, double h, i
     };
     const auto start = std::chrono::steady_clock::now();
     const int n_islands = static_cast<int>(islands_.size());
-    if (pool_ && n_islands > 1) {
+    if (only_island >= 0) {
+      step_island(only_island);
+    } else if (pool_ && n_islands > 1) {
       pool_->ParallelFor(n_islands, step_island);
     } else {
       for (int k = 0; k < n_islands; ++k) step_island(k);
     }
     step_wall_time_s_ +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    ScanContacts(h, &contacts_);
+    ScanContacts(h, &contacts_, only_island);
   }
 }
 
@@ -755,12 +760,15 @@ void BulletEngine::ClearContacts(ContactState* out) const {
   out->pair_force_N.clear();
 }
 
-void BulletEngine::ScanContacts(double h, ContactState* out) const {
+void BulletEngine::ScanContacts(double h, ContactState* out, int only_island) const {
   const int n = size();
-  out->ground_N.assign(n, std::vector<double>(robot_.links.size(), 0.0));
-  out->support_x_B.assign(n, {});
-  for (const auto& island : islands_) {
-    ScanIslandContacts(*island->world().getDispatcher(), h, out);
+  out->ground_N.resize(n);
+  for (std::vector<double>& g : out->ground_N) g.assign(robot_.links.size(), 0.0);
+  out->support_x_B.resize(n);
+  for (std::vector<double>& x : out->support_x_B) x.clear();
+  for (int k = 0; k < static_cast<int>(islands_.size()); ++k) {
+    if (only_island >= 0 && k != only_island) continue;
+    ScanIslandContacts(*islands_[k]->world().getDispatcher(), h, out);
   }
 }
 
@@ -859,14 +867,21 @@ void BulletEngine::MeasureSupport(const model::World& world) {
   ClearContacts(&contacts_);
   // the support is a measurement: the solver runs its full count of sweeps (a robot on more than
   // three contacts is statically indeterminate, and an early exit leaves its loads unconverged)
+  // The robots are identical: robot 0's island alone is settled (a cost that does not grow with
+  // the team), and its support is every robot's.
   SetSolverTolerance(0.0);
-  StepPhysics(zero, kSettleStep_s, kSettleSteps);
+  if (!robots_.empty()) StepPhysics(zero, kSettleStep_s, kSettleSteps, robots_[0].island);
   SetSolverTolerance(bullet_.solver_tolerance_mps);
   step_wall_time_s_ = wall;
   const ContactState c = contacts_;
   ClearContacts(&contacts_);
   RestoreTick(start);
   last_step_pose_.clear();
+  // no contact remembers the settle: every robot starts its first tick alike
+  if (!robots_.empty()) {
+    btDispatcher& d = *islands_[robots_[0].island]->world().getDispatcher();
+    for (int m = 0; m < d.getNumManifolds(); ++m) d.getManifoldByIndexInternal(m)->clearManifold();
+  }
 
   const MassInBase mass = WholeRobotMass(robot_, rest_height_m_);
   const double weight = mass.mass_kg * kGravity_mps2;
@@ -876,8 +891,9 @@ void BulletEngine::MeasureSupport(const model::World& world) {
   const double mu_l = wl.contact.lateral.value_or(world.spec.ground.friction);
   report_.support.resize(robots_.size());
   for (std::size_t i = 0; i < robots_.size(); ++i) {
-    const double n_r = c.ground_N[i][robots_[i].right_link + 1];
-    const double n_l = c.ground_N[i][robots_[i].left_link + 1];
+    const std::size_t from = robots_[i].island == robots_[0].island ? i : 0;  // settled, or alike
+    const double n_r = c.ground_N[from][robots_[i].right_link + 1];
+    const double n_l = c.ground_N[from][robots_[i].left_link + 1];
     report_.support[i].wheel_load_fraction = (n_r + n_l) / weight;
     report_.support[i].slip_torque_Nm = std::min(mu_r * n_r, mu_l * n_l) * params_.r_m;
   }
