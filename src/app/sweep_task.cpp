@@ -91,6 +91,9 @@ core::Result<model::RunSummary> RunAttempts(const io::SweepSpec& spec, std::uint
     RunRequest request;
     request.out_dir = out;
     request.quiet = true;
+    // the runs are the sweep's parallelism (-j N local processes, one CPU per Slurm task): each
+    // run steps on one thread, which never changes its result
+    request.engine_options.threads = 1;
     auto summary = RunWorld(*world, request);
     if (!summary || summary->convergence_time_s || k + 1 >= chain.size() || g_interrupted.load()) return summary;
   }
