@@ -1,9 +1,12 @@
 #pragma once
 // Small helpers shared by the test suites: temporary folders and inline robot files.
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include <random>
 #include <sstream>
@@ -47,6 +50,26 @@ inline std::string ReadFile(const std::filesystem::path& p) {
 
 /// The repository's root folder.
 inline std::filesystem::path SourceDir() { return TOCSIM_SOURCE_DIR; }
+
+/// Runs `command` through /bin/sh with stderr joined to stdout: its exit code (-1 when it did not
+/// exit normally), and everything it printed in *output.
+inline int RunCommand(const std::string& command, std::string* output = nullptr) {
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return -1;
+  char buf[4096];
+  std::string out;
+  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) out += buf;
+  const int status = pclose(pipe);
+  if (output) *output = out;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+#ifdef TOCSIM_BINARY
+/// Runs the tocsim binary under test with `args` (RunCommand).
+inline int RunTocsim(const std::string& args, std::string* output = nullptr) {
+  return RunCommand(std::string(TOCSIM_BINARY) + " " + args, output);
+}
+#endif
 
 /// True for the YAML files under worlds/ that are not worlds: the paper job's manifest and sweep
 /// files (worlds/paper/paper.yaml, worlds/paper/*.sweep.yaml).

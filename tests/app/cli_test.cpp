@@ -16,13 +16,8 @@ struct Outcome {
 };
 
 Outcome RunTocsim(const std::string& args) {
-  const std::string cmd = std::string(TOCSIM_BINARY) + " " + args + " 2>&1";
   Outcome o;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) o.output += buf;
-  const int status = pclose(pipe);
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.exit_code = testing::RunTocsim(args, &o.output);
   return o;
 }
 
@@ -57,13 +52,9 @@ void ExpectBadSweep(const std::string& env, const std::string& args, const std::
   testing::TempDir dir;
   const std::string sweep = dir.Write("s.yaml", "world: " + World() + "\naxes:\n  tau_max: [0.02]\n");
   const std::string cmd = env + " " + std::string(TOCSIM_BINARY) + " sweep " + sweep + " --out " +
-                          (dir.path() / "out").string() + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
+                          (dir.path() / "out").string() + " " + args;
   std::string output;
-  char buf[4096];
-  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) output += buf;
-  const int status = pclose(pipe);
-  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << args << "\n" << output;
+  EXPECT_EQ(testing::RunCommand(cmd, &output), 2) << args << "\n" << output;
   EXPECT_NE(output.find(part), std::string::npos) << args << "\n" << output;
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "out")) << args;
 }

@@ -16,16 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int RunTocsim(const std::string& args, std::string* output = nullptr) {
-  const std::string cmd = std::string(TOCSIM_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::string out;
-  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) out += buf;
-  const int status = pclose(pipe);
-  if (output) *output = out;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using testing::RunTocsim;
 
 std::string Fmt(const char* format, double v) {
   char buf[64];

@@ -33,11 +33,7 @@ struct Outcome {
 
 Outcome Shell(const std::string& cmd) {
   Outcome o;
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  char buf[4096];
-  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) o.output += buf;
-  const int status = pclose(pipe);
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.exit_code = testing::RunCommand(cmd, &o.output);
   return o;
 }
 
