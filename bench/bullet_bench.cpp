@@ -97,7 +97,7 @@ void BM_Bullet(benchmark::State& state) {
     }
     if (trace && !trace->Commit()) state.SkipWithError("trace");
     total_s += summary->wall_time_s;
-    bullet_s += *engine::BulletStepWallTime(**made);
+    bullet_s += summary->profile.engine_s;  // the loop's actuate/step phase
     stats = *engine::GetBulletStats(**made);
   }
   std::filesystem::remove(trace_path);

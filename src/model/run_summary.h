@@ -18,6 +18,17 @@ struct SteadyState {
   double torque_saturated_fraction = 0;  ///< share of window ticks with some |tau| = tau_max
 };
 
+/// Wall time (s) the tick loop spent in each of its phases, summed over the run (sim::Simulate).
+/// Timing only: it differs from run to run, so it never reaches trace.csv or summary.json.
+struct PhaseProfile {
+  double sense_s = 0;    ///< engine.Sample and the speed noise
+  double control_s = 0;  ///< the controller's Compute and message delivery
+  double clamp_s = 0;    ///< the finite check, the clamp to +-tau_max, saturation and chatter
+  double measure_s = 0;  ///< E, accelerations, slip, overshoot and crossings
+  double log_s = 0;      ///< the observers (trace, video, progress)
+  double engine_s = 0;   ///< actuate and step: the torque disturbance and engine.Step
+};
+
 struct RunSummary {
   std::string world, engine, law;
   int n_robots = 0;
@@ -53,7 +64,8 @@ struct RunSummary {
   bool has_slip = false;
   double slip_max_mps = 0, slip_rms_mps = 0;
   std::optional<RigidReport> rigid;  ///< anomaly, energy, support, contacts (issue 10)
-  double wall_time_s = 0;
+  double wall_time_s = 0;  ///< the whole loop (timing, not in summary.json)
+  PhaseProfile profile;     ///< the loop's wall time by phase (timing, not in summary.json)
 };
 
 }  // namespace tocsim::model

@@ -31,6 +31,32 @@ void Metrics::Record(double error, bool saturated, double accel_error, double sl
   slip_sq_sum_ += slip_sq_mean;
 }
 
+void Metrics::RecordWheelErrors(const std::vector<model::RobotSample>& state,
+                                const Eigen::Vector2d& q_r, double E) {
+  const std::size_t n = state.size();
+  if (!have_e0_) {
+    have_e0_ = true;
+    wheel_e0_ = E;
+    e0_sign_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) e0_sign_[i] = (state[i].q - q_r).cwiseSign();
+    side_.assign(2 * n, 0);
+    crossings_.assign(2 * n, 0);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d e = state[i].q - q_r;
+    overshoot_ = std::max(overshoot_, (-e.cwiseProduct(e0_sign_[i])).maxCoeff());
+    for (std::size_t w = 0; w < 2; ++w) {
+      const double band = tol_ * wheel_e0_;
+      const int now = e[w] > band ? 1 : (e[w] < -band ? -1 : 0);
+      int& side = side_[2 * i + w];
+      if (now != 0 && side != 0 && now != side) {
+        max_crossings_ = std::max(max_crossings_, ++crossings_[2 * i + w]);
+      }
+      if (now != 0) side = now;
+    }
+  }
+}
+
 void Metrics::Finish(model::RunSummary* s) const {
   const std::int64_t n = static_cast<std::int64_t>(errors_.size());
   s->ticks = n > 0 ? n - 1 : 0;  // control steps; the run has one more sample than steps
@@ -83,6 +109,8 @@ void Metrics::Finish(model::RunSummary* s) const {
   }
   s->slip_max_mps = slip_max_;
   s->slip_rms_mps = n > 0 ? std::sqrt(slip_sq_sum_ / static_cast<double>(n)) : 0.0;
+  s->overshoot_rel = wheel_e0_ > 0.0 ? overshoot_ / wheel_e0_ : 0.0;
+  s->max_crossings = max_crossings_;
 }
 
 }  // namespace tocsim::sim

@@ -5,7 +5,10 @@
 #include <optional>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "model/run_summary.h"
+#include "model/tick_view.h"
 
 namespace tocsim::sim {
 
@@ -22,7 +25,15 @@ class Metrics {
   /// call once per tick, alongside Record.
   void RecordReversal(bool reversed) { reversed_.push_back(reversed ? 1 : 0); }
 
-  /// Fills convergence_time, saturated_fraction, final_error, steady-state, reversal and slip fields.
+  /// Records tick k's wheel-speed errors e_i = q_i - q_r on the true speeds (rad/s), E being the
+  /// largest |e_i| (call once per tick, in order): the overshoot (how far a component has crossed
+  /// zero against its sign at tick 0) and the crossings (swings from one side of the tol E0 band to
+  /// the other, per wheel).
+  void RecordWheelErrors(const std::vector<model::RobotSample>& state, const Eigen::Vector2d& q_r,
+                         double E);
+
+  /// Fills convergence_time, saturated_fraction, final_error, steady-state, reversal, slip, overshoot and
+  /// crossing fields.
   void Finish(model::RunSummary* summary) const;
 
   double E0() const { return errors_.empty() ? 0.0 : errors_.front(); }
@@ -34,6 +45,13 @@ class Metrics {
   std::vector<unsigned char> saturated_;
   std::vector<unsigned char> reversed_;
   double slip_max_ = 0.0, slip_sq_sum_ = 0.0;
+  // overshoot and crossings: E0 and the error signs at tick 0, the side of the band each wheel
+  // was last seen on (+-1; 0 before it left the band) and its crossing count
+  bool have_e0_ = false;
+  double wheel_e0_ = 0.0, overshoot_ = 0.0;
+  std::vector<Eigen::Vector2d> e0_sign_;
+  std::vector<int> side_, crossings_;
+  int max_crossings_ = 0;
 };
 
 /// The first tick index after which E <= tol E0 for the rest of the run; 0 when E0 = 0; nullopt

@@ -82,188 +82,273 @@ double LowerBound(const model::World& world, const Eigen::Matrix2d& C) {
   return worst / world.spec.tau_max_Nm;
 }
 
-core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engine& engine,
-                                         control::Controller& controller,
-                                         const SimOptions& options) {
-  const model::WorldSpec& spec = world.spec;
-  const int n = world.n_robots();
-  TOCSIM_CHECK(engine.size() == n);
-  const double dt = spec.dt_s;
-  const double tau_max = spec.tau_max_Nm;
-  const std::int64_t ticks = spec.tick_count();
-  const auto wall_start = std::chrono::steady_clock::now();
+namespace {
 
-  std::vector<model::RobotSample> state(n);
-  std::vector<Eigen::Vector2d> q_meas(n), q_prev(n), tau(n), tau_applied(n), accel(n);
-  std::vector<double> alpha(n);
-  // noise: one seeded stream, drawn in a fixed order (robot, then R before L)
-  std::mt19937_64 rng(spec.noise.seed);
-  std::normal_distribution<double> gauss(0.0, 1.0);
-  const double speed_std = spec.noise.speed_std_radps, torque_std = spec.noise.torque_std_Nm;
+using Clock = std::chrono::steady_clock;
 
-  Metrics metrics(dt, tau_max, spec.tol);
-  model::RunSummary summary;
-  summary.lower_bound_s = LowerBound(world, world.params.C());
-  const double saturated_level = tau_max * (1.0 - 1e-9);
-  double E0 = 0.0, overshoot = 0.0;
-  std::vector<Eigen::Vector2d> e0_sign(n);
-  std::vector<int> side(2 * n, 0), crossings(2 * n, 0);
-  int max_crossings = 0;
+/// Adds the wall time from its construction to its destruction to `*total_s` (PhaseProfile).
+class PhaseTimer {
+ public:
+  explicit PhaseTimer(double* total_s) : total_s_(total_s), start_(Clock::now()) {}
+  ~PhaseTimer() { *total_s_ += std::chrono::duration<double>(Clock::now() - start_).count(); }
+  PhaseTimer(const PhaseTimer&) = delete;
+  PhaseTimer& operator=(const PhaseTimer&) = delete;
+
+ private:
+  double* total_s_;
+  Clock::time_point start_;
+};
+
+constexpr double kNothing = std::numeric_limits<double>::quiet_NaN();
+
+/// The tick loop: what one tick hands the next, and its phases in the order they run.
+class TickLoop {
+ public:
+  TickLoop(const model::World& world, engine::Engine& engine, control::Controller& controller,
+           const SimOptions& options)
+      : wall_start_(Clock::now()),
+        world_(world),
+        spec_(world.spec),
+        engine_(engine),
+        controller_(controller),
+        options_(options),
+        n_(world.n_robots()),
+        dt_(world.spec.dt_s),
+        tau_max_(world.spec.tau_max_Nm),
+        saturated_level_(tau_max_ * (1.0 - 1e-9)),
+        msg_(controller.message_size()),
+        // noise: one seeded stream, drawn in a fixed order (robot, then R before L)
+        rng_(world.spec.noise.seed),
+        state_(n_), q_meas_(n_), q_prev_(n_), tau_(n_), tau_applied_(n_), accel_(n_),
+        tau_prev_(n_, Eigen::Vector2d::Zero()), alpha_(n_),
+        // messages: what robots broadcast at tick k is heard at tick k + 1 (ALGORITHM.md 8)
+        inbox_(static_cast<std::size_t>(world.graph.edge_count() * msg_), kNothing),
+        outbox_(static_cast<std::size_t>(n_ * msg_)),
+        metrics_(dt_, tau_max_, world.spec.tol) {
+    TOCSIM_CHECK(engine.size() == n_);
+    TOCSIM_CHECK(msg_ >= 0 && msg_ <= control::kMaxMessageSize);
+  }
+
+  core::Result<model::RunSummary> Run();
+
+ private:
+  void Sense();
+  core::Status Control(double t);
+  core::Status Clamp(std::int64_t k, std::int64_t end, double t);
+  void Measure(std::int64_t k, const Eigen::Vector2d& q_r);
+  void Log(std::int64_t k, double t);
+  core::Status ActuateAndStep(double t);
+  model::RunSummary Summary();
+
+  const Clock::time_point wall_start_;  // the summary's wall_time_s counts from here
+  const model::World& world_;
+  const model::WorldSpec& spec_;
+  engine::Engine& engine_;
+  control::Controller& controller_;
+  const SimOptions& options_;
+  const int n_;
+  const double dt_, tau_max_, saturated_level_;
+  const int msg_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> gauss_{0.0, 1.0};
+  std::vector<model::RobotSample> state_;
+  std::vector<Eigen::Vector2d> q_meas_, q_prev_, tau_, tau_applied_, accel_, tau_prev_;
+  std::vector<double> alpha_;
+  std::vector<double> inbox_, outbox_;
+  Metrics metrics_;
+  model::PhaseProfile profile_;
+  double max_abs_torque_ = 0.0;  // over the applied ticks (N m)
+  double E_ = 0.0, E0_ = 0.0;    // this tick's E and the first tick's (rad/s)
+  bool saturated_ = false;       // some motor of this tick at tau_max
+};
+
+// sense: the true state, and the wheel speeds the controller sees (with noise)
+void TickLoop::Sense() {
+  const PhaseTimer timer(&profile_.sense_s);
+  engine_.Sample(state_);
+  const double speed_std = spec_.noise.speed_std_radps;
+  for (int i = 0; i < n_; ++i) {
+    q_meas_[i] = state_[i].q;
+    if (speed_std > 0.0) {
+      q_meas_[i][0] += speed_std * gauss_(rng_);
+      q_meas_[i][1] += speed_std * gauss_(rng_);
+    }
+  }
+}
+
+// control: the law (or plugin) on the measured speeds; its broadcasts go out for the next tick
+core::Status TickLoop::Control(double t) {
+  const PhaseTimer timer(&profile_.control_s);
+  const Eigen::Vector2d q_r = world_.ReferenceWheelSpeeds(t);
+  const Eigen::Vector2d qdot_r = Eigen::Vector2d::Zero();  // piecewise-constant reference
+  std::fill(outbox_.begin(), outbox_.end(), kNothing);
+  controller_.Compute(control::TickInput{t, q_meas_, q_r, qdot_r, inbox_, outbox_}, tau_, alpha_);
+  if (std::optional<std::string> failure = controller_.failure()) {
+    return core::Internal("the controller '" + controller_.name() + "' failed: " + *failure);
+  }
+  if (msg_ > 0) control::DeliverMessages(world_.graph, msg_, outbox_, inbox_);
+  return core::Ok{};
+}
+
+// clamp to +-tau_max (eq. 14); saturation, the largest torque and chatter on the clamped torques
+core::Status TickLoop::Clamp(std::int64_t k, std::int64_t end, double t) {
+  const PhaseTimer timer(&profile_.clamp_s);
+  saturated_ = false;
+  double max_abs_tau = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    // checked before the clamp, which would turn inf into tau_max
+    if (!tau_[i].allFinite() || !std::isfinite(alpha_[i])) {
+      return core::Internal("robot " + std::to_string(i) + ": the controller '" +
+                            controller_.name() + "' returned a non-finite torque or alpha at tick " +
+                            std::to_string(k) + " (t = " + std::to_string(t) + " s)");
+    }
+    tau_[i] = tau_[i].cwiseMax(-tau_max_).cwiseMin(tau_max_);
+    const double a = tau_[i].cwiseAbs().maxCoeff();
+    max_abs_tau = std::max(max_abs_tau, a);
+    saturated_ = saturated_ || a >= saturated_level_;
+  }
+  if (k < end) max_abs_torque_ = std::max(max_abs_torque_, max_abs_tau);
+  // chatter: some wheel's torque flips sign between two applied ticks, |tau| >= tau_max / 2 both
+  bool reversed = false;
+  for (int i = 0; i < n_ && k > 0 && k < end; ++i) {
+    for (int w = 0; w < 2; ++w) {
+      reversed = reversed || (tau_[i][w] * tau_prev_[i][w] < 0.0 &&
+                              std::min(std::abs(tau_[i][w]), std::abs(tau_prev_[i][w])) >=
+                                  0.5 * tau_max_);
+    }
+  }
+  std::copy(tau_.begin(), tau_.end(), tau_prev_.begin());
+  metrics_.RecordReversal(reversed);
+  return core::Ok{};
+}
+
+// measure on the true speeds: E, the wheel-acceleration error over the last tick, slip,
+// overshoot and crossings
+void TickLoop::Measure(std::int64_t k, const Eigen::Vector2d& q_r) {
+  const PhaseTimer timer(&profile_.measure_s);
+  const Eigen::Vector2d qdot_r = Eigen::Vector2d::Zero();
+  double E = 0.0, accel_err = 0.0, slip_max = 0.0, slip_sq = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    E = std::max(E, (state_[i].q - q_r).cwiseAbs().maxCoeff());
+    accel_[i] = k == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d((state_[i].q - q_prev_[i]) / dt_);
+    accel_err = std::max(accel_err, (accel_[i] - qdot_r).cwiseAbs().maxCoeff());
+    slip_max = std::max(slip_max, state_[i].slip_mps.cwiseAbs().maxCoeff());
+    slip_sq += state_[i].slip_mps.squaredNorm() / (2.0 * n_);
+    q_prev_[i] = state_[i].q;
+  }
+  if (k == 0) E0_ = E;
+  E_ = E;
+  metrics_.RecordWheelErrors(state_, q_r, E);
+  metrics_.Record(E, saturated_, accel_err, slip_max, slip_sq);
+}
+
+// log: every observer sees every tick
+void TickLoop::Log(std::int64_t k, double t) {
+  const PhaseTimer timer(&profile_.log_s);
+  const model::TickView view{k, t, state_, tau_, alpha_, accel_, E_, E_ <= spec_.tol * E0_};
+  for (model::TickObserver* o : options_.observers) o->OnTick(view);
+}
+
+// actuate and step: the torque (plus disturbance) is held over [t, t + dt)
+core::Status TickLoop::ActuateAndStep(double t) {
+  const PhaseTimer timer(&profile_.engine_s);
+  const double torque_std = spec_.noise.torque_std_Nm;
+  for (int i = 0; i < n_; ++i) {
+    tau_applied_[i] = tau_[i];
+    if (torque_std > 0.0) {
+      tau_applied_[i][0] += torque_std * gauss_(rng_);
+      tau_applied_[i][1] += torque_std * gauss_(rng_);
+    }
+  }
+  core::Status s = engine_.Step(tau_applied_, dt_);
+  if (!s) {
+    core::Diagnostic d = s.error();
+    d.message = "at t = " + std::to_string(t + dt_) + " s: " + d.message;
+    return d;
+  }
+  return core::Ok{};
+}
+
+core::Result<model::RunSummary> TickLoop::Run() {
+  const std::int64_t ticks = spec_.tick_count();
   const std::int64_t progress_every = std::max<std::int64_t>(1, ticks / 100);
-  // messages: what robots broadcast at tick k is heard at tick k + 1 (ALGORITHM.md section 8)
-  const int msg = controller.message_size();
-  TOCSIM_CHECK(msg >= 0 && msg <= control::kMaxMessageSize);
-  constexpr double kNothing = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> inbox(static_cast<std::size_t>(world.graph.edge_count() * msg), kNothing);
-  std::vector<double> outbox(static_cast<std::size_t>(n * msg));
-  std::vector<Eigen::Vector2d> tau_prev(n, Eigen::Vector2d::Zero());
-
   // a run the engine stops ends one tick early: the failing state is sensed and logged last
   std::int64_t end = ticks;
   std::optional<core::Diagnostic> stopped;
   for (std::int64_t k = 0; k <= end; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    // sense: the true state, and the wheel speeds the controller sees (with noise)
-    engine.Sample(state);
-    const Eigen::Vector2d q_r = world.ReferenceWheelSpeeds(t);
-    const Eigen::Vector2d qdot_r = Eigen::Vector2d::Zero();  // piecewise-constant reference
-    for (int i = 0; i < n; ++i) {
-      q_meas[i] = state[i].q;
-      if (speed_std > 0.0) {
-        q_meas[i][0] += speed_std * gauss(rng);
-        q_meas[i][1] += speed_std * gauss(rng);
-      }
-    }
-
+    const double t = static_cast<double>(k) * dt_;
+    Sense();
     // a signal before the controller is asked (an isolated plugin would wait for its answer)
-    if (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) {
+    if (options_.stop != nullptr && options_.stop->load(std::memory_order_relaxed)) {
       return core::Internal("interrupted at t = " + std::to_string(t) + " s; no output was written");
     }
-    // control, then the loop's clamp to +-tau_max (eq. 14)
-    std::fill(outbox.begin(), outbox.end(), kNothing);
-    controller.Compute(control::TickInput{t, q_meas, q_r, qdot_r, inbox, outbox}, tau, alpha);
-    if (std::optional<std::string> failure = controller.failure()) {
-      return core::Internal("the controller '" + controller.name() + "' failed: " + *failure);
-    }
-    if (msg > 0) control::DeliverMessages(world.graph, msg, outbox, inbox);
-    bool saturated = false;
-    double max_abs_tau = 0.0;
-    for (int i = 0; i < n; ++i) {
-      // checked before the clamp, which would turn inf into tau_max
-      if (!tau[i].allFinite() || !std::isfinite(alpha[i])) {
-        return core::Internal("robot " + std::to_string(i) + ": the controller '" +
-                              controller.name() + "' returned a non-finite torque or alpha at tick " +
-                              std::to_string(k) + " (t = " + std::to_string(t) + " s)");
-      }
-      tau[i] = tau[i].cwiseMax(-tau_max).cwiseMin(tau_max);
-      const double a = tau[i].cwiseAbs().maxCoeff();
-      max_abs_tau = std::max(max_abs_tau, a);
-      saturated = saturated || a >= saturated_level;
-    }
-    if (k < end) summary.max_abs_torque_Nm = std::max(summary.max_abs_torque_Nm, max_abs_tau);
-    // chatter: some wheel's torque flips sign between two applied ticks, |tau| >= tau_max / 2 both
-    bool reversed = false;
-    for (int i = 0; i < n && k > 0 && k < end; ++i) {
-      for (int w = 0; w < 2; ++w) {
-        reversed = reversed || (tau[i][w] * tau_prev[i][w] < 0.0 &&
-                                std::min(std::abs(tau[i][w]), std::abs(tau_prev[i][w])) >=
-                                    0.5 * tau_max);
-      }
-    }
-    std::copy(tau.begin(), tau.end(), tau_prev.begin());
-    metrics.RecordReversal(reversed);
-
-    // measure on the true speeds: E, the wheel-acceleration error over the last tick, slip
-    double E = 0.0, accel_err = 0.0, slip_max = 0.0, slip_sq = 0.0;
-    for (int i = 0; i < n; ++i) {
-      E = std::max(E, (state[i].q - q_r).cwiseAbs().maxCoeff());
-      accel[i] = k == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d((state[i].q - q_prev[i]) / dt);
-      accel_err = std::max(accel_err, (accel[i] - qdot_r).cwiseAbs().maxCoeff());
-      slip_max = std::max(slip_max, state[i].slip_mps.cwiseAbs().maxCoeff());
-      slip_sq += state[i].slip_mps.squaredNorm() / (2.0 * n);
-      q_prev[i] = state[i].q;
-    }
-    if (k == 0) {
-      E0 = E;
-      for (int i = 0; i < n; ++i) e0_sign[i] = (state[i].q - q_r).cwiseSign();
-    }
-    // overshoot: how far an error component has crossed to the other side of zero; crossings:
-    // how often it swings from one side of the tol band to the other (oscillation)
-    for (int i = 0; i < n; ++i) {
-      const Eigen::Vector2d e = state[i].q - q_r;
-      overshoot = std::max(overshoot, (-e.cwiseProduct(e0_sign[i])).maxCoeff());
-      for (int w = 0; w < 2; ++w) {
-        const int now = e[w] > spec.tol * E0 ? 1 : (e[w] < -spec.tol * E0 ? -1 : 0);
-        if (now != 0 && side[2 * i + w] != 0 && now != side[2 * i + w]) {
-          max_crossings = std::max(max_crossings, ++crossings[2 * i + w]);
-        }
-        if (now != 0) side[2 * i + w] = now;
-      }
-    }
-    metrics.Record(E, saturated, accel_err, slip_max, slip_sq);
-
-    // log: every observer sees every tick
-    const model::TickView view{k, t, state, tau, alpha, accel, E, E <= spec.tol * E0};
-    for (model::TickObserver* o : options.observers) o->OnTick(view);
-
+    if (core::Status s = Control(t); !s) return s.error();
+    if (core::Status s = Clamp(k, end, t); !s) return s.error();
+    Measure(k, world_.ReferenceWheelSpeeds(t));
+    Log(k, t);
     if (k == end) break;
-    // actuate and step: the torque (plus disturbance) is held over [t, t + dt)
-    for (int i = 0; i < n; ++i) {
-      tau_applied[i] = tau[i];
-      if (torque_std > 0.0) {
-        tau_applied[i][0] += torque_std * gauss(rng);
-        tau_applied[i][1] += torque_std * gauss(rng);
-      }
-    }
-    if (core::Status s = engine.Step(tau_applied, dt); !s) {
-      core::Diagnostic d = s.error();
-      d.message = "at t = " + std::to_string(t + dt) + " s: " + d.message;
-      const bool anomaly = engine.rigid_report() && engine.rigid_report()->anomaly;
-      if (!anomaly || options.stopped_summary == nullptr) return d;
-      stopped = std::move(d);
+    if (core::Status s = ActuateAndStep(t); !s) {
+      const bool anomaly = engine_.rigid_report() && engine_.rigid_report()->anomaly;
+      if (!anomaly || options_.stopped_summary == nullptr) return s.error();
+      stopped = s.error();
       end = k + 1;
       continue;
     }
-    if (options.progress && k % progress_every == 0) {
-      options.progress(static_cast<double>(k) / static_cast<double>(ticks));
+    if (options_.progress && k % progress_every == 0) {
+      options_.progress(static_cast<double>(k) / static_cast<double>(ticks));
     }
   }
-  if (options.progress) options.progress(1.0);
-
-  // the summary
-  const ResolvedGains g = ResolveGains(world);
-  summary.world = spec.name;
-  summary.engine = engine.name();
-  summary.law = controller.name();
-  summary.n_robots = n;
-  summary.dt_s = dt;
-  summary.duration_s = static_cast<double>(ticks) * dt;
-  summary.tau_max_Nm = tau_max;
-  summary.m = world.params.m_kg;
-  summary.J = world.params.J_kgm2;
-  summary.r = world.params.r_m;
-  summary.b = world.params.b_m;
-  summary.c1 = world.params.c1();
-  summary.c2 = world.params.c2();
-  summary.Iw = world.params.Iw_kgm2;
-  summary.wheel_inertia = world.params.wheel_inertia;
-  summary.gain = g.gain;
-  summary.alpha_max = g.alpha_max;
-  summary.has_noise = speed_std > 0.0 || torque_std > 0.0;
-  summary.has_slip = engine.reports_slip();
-  metrics.Finish(&summary);
-  summary.overshoot_rel = E0 > 0.0 ? overshoot / E0 : 0.0;
-  summary.max_crossings = max_crossings;
-  summary.max_hops = world.graph.max_hops();
-  summary.relay_bound_s = summary.lower_bound_s + summary.max_hops * dt;
-  if (const model::RigidReport* rigid = engine.rigid_report()) summary.rigid = *rigid;
-  summary.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (options_.progress) options_.progress(1.0);
+  model::RunSummary summary = Summary();
   if (stopped) {
-    *options.stopped_summary = std::move(summary);
+    *options_.stopped_summary = std::move(summary);
     return *stopped;
   }
   return summary;
+}
+
+// the summary: the world's constants, then what the metrics measured
+model::RunSummary TickLoop::Summary() {
+  const ResolvedGains g = ResolveGains(world_);
+  const model::DiffDriveParams& p = world_.params;
+  model::RunSummary summary;
+  summary.lower_bound_s = LowerBound(world_, p.C());
+  summary.max_abs_torque_Nm = max_abs_torque_;
+  summary.world = spec_.name;
+  summary.engine = engine_.name();
+  summary.law = controller_.name();
+  summary.n_robots = n_;
+  summary.dt_s = dt_;
+  summary.duration_s = static_cast<double>(spec_.tick_count()) * dt_;
+  summary.tau_max_Nm = tau_max_;
+  summary.m = p.m_kg;
+  summary.J = p.J_kgm2;
+  summary.r = p.r_m;
+  summary.b = p.b_m;
+  summary.c1 = p.c1();
+  summary.c2 = p.c2();
+  summary.Iw = p.Iw_kgm2;
+  summary.wheel_inertia = p.wheel_inertia;
+  summary.gain = g.gain;
+  summary.alpha_max = g.alpha_max;
+  summary.has_noise = spec_.noise.speed_std_radps > 0.0 || spec_.noise.torque_std_Nm > 0.0;
+  summary.has_slip = engine_.reports_slip();
+  metrics_.Finish(&summary);
+  summary.max_hops = world_.graph.max_hops();
+  summary.relay_bound_s = summary.lower_bound_s + summary.max_hops * dt_;
+  if (const model::RigidReport* rigid = engine_.rigid_report()) summary.rigid = *rigid;
+  summary.profile = profile_;
+  summary.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start_).count();
+  return summary;
+}
+
+}  // namespace
+
+core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engine& engine,
+                                         control::Controller& controller,
+                                         const SimOptions& options) {
+  TickLoop loop(world, engine, controller, options);
+  return loop.Run();
 }
 
 }  // namespace tocsim::sim

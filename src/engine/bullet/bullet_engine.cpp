@@ -195,7 +195,6 @@ class BulletEngine final : public Engine {
   void Sample(std::span<model::RobotSample> out) const override;
   core::Status Step(std::span<const Eigen::Vector2d> tau, double dt_s) override;
 
-  double step_wall_time_s() const { return step_wall_time_s_; }
   BulletStats stats() const;
 
  private:
@@ -265,7 +264,6 @@ class BulletEngine final : public Engine {
   std::int64_t retired_steps_ = 0, retired_sweeps_ = 0;  // of islands merged away
   int threads_ = 1;
   std::unique_ptr<core::WorkerPool> pool_;
-  double step_wall_time_s_ = 0.0;
 
   // reporting (issue 10)
   Eigen::Vector3d a_BR_ = Eigen::Vector3d::UnitY(), a_BL_ = Eigen::Vector3d::UnitY();  // axes
@@ -680,7 +678,6 @@ void BulletEngine::StepPhysics(std::span<const Eigen::Vector2d> tau, double h, i
       }
       island.Step(h);
     };
-    const auto start = std::chrono::steady_clock::now();
     const int n_islands = static_cast<int>(islands_.size());
     if (only_island >= 0) {
       step_island(only_island);
@@ -689,8 +686,6 @@ void BulletEngine::StepPhysics(std::span<const Eigen::Vector2d> tau, double h, i
     } else {
       for (int k = 0; k < n_islands; ++k) step_island(k);
     }
-    step_wall_time_s_ +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ScanContacts(h, &contacts_, only_island);
   }
 }
@@ -862,7 +857,6 @@ void BulletEngine::MeasureSupport(const model::World& world) {
       if (mb.getLink(k).m_jointType != btMultibodyLink::eFixed) mb.setJointVel(k, 0.0);
     }
   }
-  const double wall = step_wall_time_s_;
   const std::vector<Eigen::Vector2d> zero(robots_.size(), Eigen::Vector2d::Zero());
   ClearContacts(&contacts_);
   // the support is a measurement: the solver runs its full count of sweeps (a robot on more than
@@ -872,7 +866,6 @@ void BulletEngine::MeasureSupport(const model::World& world) {
   SetSolverTolerance(0.0);
   if (!robots_.empty()) StepPhysics(zero, kSettleStep_s, kSettleSteps, robots_[0].island);
   SetSolverTolerance(bullet_.solver_tolerance_mps);
-  step_wall_time_s_ = wall;
   const ContactState c = contacts_;
   ClearContacts(&contacts_);
   RestoreTick(start);
@@ -1067,11 +1060,6 @@ core::Result<std::unique_ptr<Engine>> MakeBulletEngine(const model::World& world
   auto engine = std::make_unique<BulletEngine>(world, options);
   if (auto s = engine->Build(world); !s) return s.error();
   return std::unique_ptr<Engine>(std::move(engine));
-}
-
-std::optional<double> BulletStepWallTime(const Engine& engine) {
-  if (const auto* b = dynamic_cast<const BulletEngine*>(&engine)) return b->step_wall_time_s();
-  return std::nullopt;
 }
 
 }  // namespace tocsim::engine

@@ -26,11 +26,6 @@ namespace tocsim::engine {
 core::Result<std::unique_ptr<Engine>> MakeBulletEngine(const model::World& world,
                                                        const EngineOptions& options = {});
 
-/// Wall time (s) that `engine` has spent inside Bullet's stepSimulation so far, for benchmarks that
-/// separate Bullet's share of a tick from the loop's (controller, clamp, logging). nullopt when
-/// `engine` is not the Bullet engine. The measurement never feeds back into the simulation.
-std::optional<double> BulletStepWallTime(const Engine& engine);
-
 /// Bullet's solver work and the island layout so far, for benchmarks and tests (nullopt when
 /// `engine` is not the Bullet engine).
 struct BulletStats {
