@@ -11,12 +11,12 @@ target_compile_definitions(tocsim_render_bench PRIVATE TOCSIM_SOURCE_DIR="${PROJ
 add_executable(tocsim_bullet_bench bullet_bench.cpp raw_bullet_loop.cpp)
 target_include_directories(tocsim_bullet_bench SYSTEM PRIVATE ${TOCSIM_BULLET_INCLUDE_DIR})
 target_compile_definitions(tocsim_bullet_bench PRIVATE BT_USE_DOUBLE_PRECISION)
-target_link_libraries(tocsim_bullet_bench PRIVATE tocsim_sim tocsim_io benchmark::benchmark
+target_link_libraries(tocsim_bullet_bench PRIVATE tocsim_factory tocsim_io benchmark::benchmark
                       ${TOCSIM_BULLET_BulletDynamics} ${TOCSIM_BULLET_BulletCollision}
                       ${TOCSIM_BULLET_LinearMath})
 target_compile_definitions(tocsim_bullet_bench PRIVATE TOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # ideal engine at a million robots against a memory-bandwidth triad and the pre-issue-8 engine
 add_executable(tocsim_ideal_bench ideal_bench.cpp)
-target_link_libraries(tocsim_ideal_bench PRIVATE tocsim_sim tocsim_io benchmark::benchmark)
+target_link_libraries(tocsim_ideal_bench PRIVATE tocsim_factory tocsim_io benchmark::benchmark)
 target_compile_definitions(tocsim_ideal_bench PRIVATE TOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -17,6 +17,7 @@
 #include <benchmark/benchmark.h>
 
 #include "engine/bullet/bullet_engine.h"
+#include "factory/factory.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
 #include "raw_bullet_loop.h"

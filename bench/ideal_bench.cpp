@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 
 #include "core/worker_pool.h"
+#include "factory/factory.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"
 

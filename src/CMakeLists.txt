@@ -1,11 +1,12 @@
 # One library per module; dependencies run one way:
-# app -> {sim, render, io} -> {engine, control} -> model -> core (see STYLE.md).
+# app -> factory -> {sim, render, io} -> {engine, control} -> model -> core (see STYLE.md).
 add_subdirectory(core)
 add_subdirectory(model)
 add_subdirectory(io)
 add_subdirectory(control)
 add_subdirectory(engine)
 add_subdirectory(sim)
+add_subdirectory(factory)
 add_subdirectory(plot)
 add_subdirectory(render)
 add_subdirectory(app)

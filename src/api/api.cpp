@@ -6,6 +6,7 @@
 #include "api/function_controller.h"
 #include "api/trace_recorder.h"
 #include "app/run_pipeline.h"
+#include "factory/factory.h"
 #include "io/trace_reader.h"
 #include "io/world_reader.h"
 #include "io/trace_writer.h"

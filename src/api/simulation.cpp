@@ -8,6 +8,7 @@
 #include "api/function_controller.h"
 #include "api/trace_recorder.h"
 #include "app/run_pipeline.h"
+#include "factory/factory.h"
 #include "io/trace_writer.h"
 #include "sim/simulation.h"
 

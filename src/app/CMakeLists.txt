@@ -3,7 +3,7 @@ add_library(tocsim_app_lib run_pipeline.cpp progress.cpp run_command.cpp compare
             student_t.cpp sweep_command.cpp sweep_gather.cpp sweep_local.cpp sweep_slurm.cpp sweep_task.cpp)
 target_link_libraries(tocsim_app_lib PUBLIC tocsim_plot)
 target_link_libraries(tocsim_app_lib PUBLIC tocsim_render)
-target_link_libraries(tocsim_app_lib PUBLIC tocsim_sim tocsim_io CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(tocsim_app_lib PUBLIC tocsim_factory tocsim_io CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
 add_executable(tocsim main.cpp)
 target_link_libraries(tocsim PRIVATE tocsim_app_lib)
 # the program lands at build/tocsim

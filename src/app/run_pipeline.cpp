@@ -10,6 +10,7 @@
 
 #include "app/progress.h"
 #include "core/staged_folder.h"
+#include "factory/factory.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"

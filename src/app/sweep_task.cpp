@@ -14,6 +14,7 @@
 #include "app/run_pipeline.h"
 #include "app/sweep.h"
 #include "core/atomic_file.h"
+#include "factory/factory.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"

@@ -1,6 +1,10 @@
 add_library(tocsim_control consensus_law.cpp consensus.cpp timeopt.cpp timeopt_local.cpp relay.cpp
-            controller_registry.cpp plugin_controller.cpp plugin_checks.cpp isolated_plugin.cpp)
-target_link_libraries(tocsim_control PUBLIC tocsim_model PRIVATE ${CMAKE_DL_LIBS})
+            controller_registry.cpp)
+target_link_libraries(tocsim_control PUBLIC tocsim_model)
+# the plugin loader (dlopen, and the isolated child process), apart from the laws: the tick loop
+# builds without it
+add_library(tocsim_control_plugin plugin_controller.cpp plugin_checks.cpp isolated_plugin.cpp)
+target_link_libraries(tocsim_control_plugin PUBLIC tocsim_control PRIVATE ${CMAKE_DL_LIBS})
 # bare plugin names (`controller: {plugin: timeopt_local_c}`) are also looked for where the build
 # puts examples/plugins
 set_source_files_properties(plugin_controller.cpp PROPERTIES COMPILE_DEFINITIONS

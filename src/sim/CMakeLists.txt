@@ -1,2 +1,3 @@
 add_library(tocsim_sim simulation.cpp metrics.cpp)
-target_link_libraries(tocsim_sim PUBLIC tocsim_control tocsim_engine_ideal tocsim_engine_bullet)
+# the tick loop sees only the Controller and Engine interfaces; the factories are src/factory
+target_link_libraries(tocsim_sim PUBLIC tocsim_control)

@@ -3,15 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <optional>
 #include <random>
 
-#include "control/isolated_plugin.h"
-#include "control/plugin_controller.h"
 #include "core/check.h"
-#include "engine/bullet/bullet_engine.h"
 #include "sim/metrics.h"
 
 namespace tocsim::sim {
@@ -34,42 +30,6 @@ ResolvedGains ResolveGains(const model::World& world) {
   }
   if (c.law == "consensus") g.alpha_max = 1.0;
   return g;
-}
-
-core::Result<std::unique_ptr<control::Controller>> MakeController(const model::World& world) {
-  const ResolvedGains g = ResolveGains(world);
-  control::ControlSetup setup;
-  setup.graph = &world.graph;
-  setup.params = world.params;
-  setup.tau_max_Nm = world.spec.tau_max_Nm;
-  setup.dt_s = world.spec.dt_s;
-  setup.gain = g.gain;
-  setup.alpha_max = g.alpha_max;
-  setup.speed_std_radps = world.spec.noise.speed_std_radps;
-  setup.torque_std_Nm = world.spec.noise.torque_std_Nm;
-  const bool plugin = !world.spec.controller.plugin_path.empty();
-  const std::string world_dir = std::filesystem::path(world.spec.file).parent_path().string();
-  const model::ControllerSpec& cs = world.spec.controller;
-  auto c = !plugin ? control::MakeBuiltinController(cs.law, setup)
-           : cs.plugin_isolate
-               ? control::LoadIsolatedPluginController(cs.plugin_path, world_dir, setup,
-                                                       cs.plugin_deadline_s)
-               : control::LoadPluginController(cs.plugin_path, world_dir, setup);
-  if (!c) {
-    core::Diagnostic d = c.error();
-    d.file = world.spec.file;
-    d.line = plugin ? world.spec.plugin_line : world.spec.law_line;
-    return model::Relocate(d, world.spec.overrides);
-  }
-  return c;
-}
-
-core::Result<std::unique_ptr<engine::Engine>> MakeEngine(const model::World& world,
-                                                         const std::string& name,
-                                                         const engine::EngineOptions& options) {
-  if (name == "ideal") return engine::MakeIdealEngine(world, options);
-  if (name == "bullet") return engine::MakeBulletEngine(world, options);
-  return core::BadInput("", 0, "engine", "unknown engine '" + name + "'; engines: ideal, bullet");
 }
 
 double LowerBound(const model::World& world, const Eigen::Matrix2d& C) {

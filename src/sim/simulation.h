@@ -3,7 +3,6 @@
 
 #include <atomic>
 #include <functional>
-#include <memory>
 #include <vector>
 
 #include "control/controller.h"
@@ -21,16 +20,6 @@ struct ResolvedGains {
   double alpha_max = 1.0;  ///< +inf for `alpha_max: inf`; 1 for the consensus law
 };
 ResolvedGains ResolveGains(const model::World& world);
-
-/// The controller the world asks for (built-in law, or a plugin when controller.plugin is set),
-/// with gains resolved. A diagnostic naming controller.law for an unknown law.
-core::Result<std::unique_ptr<control::Controller>> MakeController(const model::World& world);
-
-/// The engine by name ("ideal" or "bullet"); a diagnostic when it is unknown or fails to build.
-/// `options` (threads) never change the result.
-core::Result<std::unique_ptr<engine::Engine>> MakeEngine(const model::World& world,
-                                                         const std::string& name,
-                                                         const engine::EngineOptions& options = {});
 
 struct SimOptions {
   /// Called now and then with the fraction done (0..1); may be empty.

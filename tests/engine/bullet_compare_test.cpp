@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "factory/factory.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"
 #include "test_util.h"

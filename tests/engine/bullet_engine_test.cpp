@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "factory/factory.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/bullet/bullet_engine.h"
+#include "factory/factory.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/bullet/bullet_engine.h"
+#include "factory/factory.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"
 #include "test_util.h"

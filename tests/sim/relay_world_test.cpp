@@ -12,6 +12,7 @@
 #include <limits>
 #include <random>
 
+#include "factory/factory.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"
 #include "sim_fixtures.h"

@@ -4,6 +4,7 @@
 #include <random>
 #include <vector>
 
+#include "factory/factory.h"
 #include "io/urdf_reader.h"
 #include "model/tick_view.h"
 #include "model/world_spec.h"

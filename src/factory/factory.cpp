@@ -1,0 +1,48 @@
+#include "factory/factory.h"
+
+#include <filesystem>
+
+#include "control/isolated_plugin.h"
+#include "control/plugin_controller.h"
+#include "engine/bullet/bullet_engine.h"
+#include "sim/simulation.h"
+
+namespace tocsim::sim {
+
+core::Result<std::unique_ptr<control::Controller>> MakeController(const model::World& world) {
+  const ResolvedGains g = ResolveGains(world);
+  control::ControlSetup setup;
+  setup.graph = &world.graph;
+  setup.params = world.params;
+  setup.tau_max_Nm = world.spec.tau_max_Nm;
+  setup.dt_s = world.spec.dt_s;
+  setup.gain = g.gain;
+  setup.alpha_max = g.alpha_max;
+  setup.speed_std_radps = world.spec.noise.speed_std_radps;
+  setup.torque_std_Nm = world.spec.noise.torque_std_Nm;
+  const bool plugin = !world.spec.controller.plugin_path.empty();
+  const std::string world_dir = std::filesystem::path(world.spec.file).parent_path().string();
+  const model::ControllerSpec& cs = world.spec.controller;
+  auto c = !plugin ? control::MakeBuiltinController(cs.law, setup)
+           : cs.plugin_isolate
+               ? control::LoadIsolatedPluginController(cs.plugin_path, world_dir, setup,
+                                                       cs.plugin_deadline_s)
+               : control::LoadPluginController(cs.plugin_path, world_dir, setup);
+  if (!c) {
+    core::Diagnostic d = c.error();
+    d.file = world.spec.file;
+    d.line = plugin ? world.spec.plugin_line : world.spec.law_line;
+    return model::Relocate(d, world.spec.overrides);
+  }
+  return c;
+}
+
+core::Result<std::unique_ptr<engine::Engine>> MakeEngine(const model::World& world,
+                                                         const std::string& name,
+                                                         const engine::EngineOptions& options) {
+  if (name == "ideal") return engine::MakeIdealEngine(world, options);
+  if (name == "bullet") return engine::MakeBulletEngine(world, options);
+  return core::BadInput("", 0, "engine", "unknown engine '" + name + "'; engines: ideal, bullet");
+}
+
+}  // namespace tocsim::sim
