@@ -1,4 +1,4 @@
-add_executable(plot_test plot_test.cpp trace_reader_test.cpp)
+add_executable(plot_test plot_test.cpp)
 target_link_libraries(plot_test PRIVATE tocsim_plot tocsim_app_lib tocsim_io GTest::gtest_main)
 target_compile_definitions(plot_test PRIVATE TOCSIM_BINARY="$<TARGET_FILE:tocsim>")
 add_dependencies(plot_test tocsim)

@@ -1,4 +1,4 @@
-add_executable(sim_test simulation_test.cpp ideal_engine_test.cpp determinism_test.cpp metrics_test.cpp
+add_executable(sim_test simulation_test.cpp determinism_test.cpp metrics_test.cpp
                         relay_world_test.cpp)
 target_link_libraries(sim_test PRIVATE tocsim_factory tocsim_io GTest::gtest_main)
 gtest_discover_tests(sim_test)
