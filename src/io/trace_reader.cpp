@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "core/check.h"
+#include "model/trace_column.h"
 
 namespace tocsim::io {
 namespace {
@@ -126,8 +127,13 @@ core::Result<CsvTable> ReadNumericCsv(const std::filesystem::path& path,
 }
 
 const std::vector<std::string>& TraceRequiredColumns() {
-  static const std::vector<std::string> kColumns = {
-      "t", "robot", "x", "y", "yaw", "v", "omega", "wR", "wL", "tauR", "tauL", "alpha", "aR", "aL"};
+  static const std::vector<std::string> kColumns = [] {
+    std::vector<std::string> names;
+    for (const model::TraceColumnInfo& c : model::kTraceColumns) {
+      if (c.required) names.emplace_back(c.name);
+    }
+    return names;
+  }();
   return kColumns;
 }
 

@@ -8,11 +8,16 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "model/trace_column.h"
+
 namespace tocsim::io {
 
 std::string TraceHeader(bool with_slip) {
-  std::string h = "t,robot,x,y,yaw,v,omega,wR,wL,tauR,tauL,alpha,aR,aL,z,roll,pitch";
-  if (with_slip) h += ",slipR,slipL";
+  std::string h;
+  for (std::size_t c = 0; c < model::TraceColumnCount(with_slip); ++c) {
+    if (c > 0) h += ',';
+    h += model::kTraceColumns[c].name;
+  }
   return h + "\n";
 }
 
@@ -39,23 +44,15 @@ TraceWriter::TraceWriter(const std::filesystem::path& path, int log_every, std::
 void TraceWriter::OnTick(const model::TickView& view) {
   if (view.k % log_every_ != 0 && view.k != last_tick_) return;
   for (std::size_t i = 0; i < view.robots.size(); ++i) {
-    const model::RobotSample& r = view.robots[i];
-    const double cols[] = {r.x_m,        r.y_m,        r.yaw_rad,        r.v_mps,
-                           r.omega_radps, r.q[0],      r.q[1],           view.tau[i][0],
-                           view.tau[i][1], view.alpha[i], view.accel[i][0], view.accel[i][1],
-                           r.z_m,        r.roll_rad,   r.pitch_rad};
-    AppendNumber(&buffer_, view.t_s);
-    buffer_ += ',';
-    buffer_ += std::to_string(i);
-    for (double c : cols) {
-      buffer_ += ',';
-      AppendNumber(&buffer_, c);
-    }
-    if (with_slip_) {
-      buffer_ += ',';
-      AppendNumber(&buffer_, r.slip_mps[0]);
-      buffer_ += ',';
-      AppendNumber(&buffer_, r.slip_mps[1]);
+    // the columns of model::kTraceColumns; the robot index as an integer
+    for (std::size_t c = 0; c < model::TraceColumnCount(with_slip_); ++c) {
+      if (c > 0) buffer_ += ',';
+      const model::TraceColumnInfo& col = model::kTraceColumns[c];
+      if (col.column == model::TraceColumn::kRobot) {
+        buffer_ += std::to_string(i);
+      } else {
+        AppendNumber(&buffer_, col.get(view, i));
+      }
     }
     buffer_ += '\n';
   }
