@@ -1,5 +1,6 @@
 #include "api/function_controller.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -56,7 +57,11 @@ void FunctionController::Compute(const control::TickInput& in, std::span<Eigen::
     thrown_ = std::current_exception();
     failure_ = "tick " + std::to_string(tick) + ": an exception was thrown";
   }
-  if (!failure_) failure_ = NonFiniteTorque(tau_, tick, in.t_s);
+  if (!failure_) {
+    failure_ = NonFiniteTorque(tau_, tick, in.t_s);
+    const auto bad = std::find_if(tau_.begin(), tau_.end(), [](double v) { return !std::isfinite(v); });
+    if (failure_ && bad != tau_.end()) failure_robot_ = static_cast<int>((bad - tau_.begin()) / 2);
+  }
   Unflatten(tau_, tau);
   std::copy(alpha_.begin(), alpha_.end(), alpha.begin());
 }
@@ -76,6 +81,7 @@ void HandoverController::Compute(const control::TickInput& in, std::span<Eigen::
   cv_.wait(lock, [&] { return given_ || cancelled_; });
   waiting_ = false;
   if (cancelled_) {
+    closed_ = true;
     failure_ = "the simulation was closed at tick " + std::to_string(tick_);
     std::fill(tau_.begin(), tau_.end(), 0.0);
   }

@@ -23,6 +23,7 @@ class FunctionController final : public control::Controller {
   void Compute(const control::TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override;
   std::optional<std::string> failure() const override { return failure_; }
+  int failure_robot() const override { return failure_robot_; }
   std::exception_ptr thrown() const { return thrown_; }
 
  private:
@@ -31,6 +32,7 @@ class FunctionController final : public control::Controller {
   double dt_s_;
   std::vector<double> q_, tau_, alpha_;
   std::optional<std::string> failure_;
+  int failure_robot_ = -1;
   std::exception_ptr thrown_;
 };
 
@@ -49,6 +51,7 @@ class HandoverController final : public control::Controller {
   void Compute(const control::TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override;
   std::optional<std::string> failure() const override { return failure_; }
+  bool interrupted() const override { return closed_; }
 
   /// Caller side: blocks until the worker waits in Compute (true) or `finished` becomes true
   /// under the lock (false).
@@ -70,6 +73,7 @@ class HandoverController final : public control::Controller {
   std::mutex mutex_;
   std::condition_variable cv_;
   bool waiting_ = false, given_ = false, cancelled_ = false;
+  bool closed_ = false;  ///< the worker saw Cancel(): read by the worker only
   std::int64_t tick_ = -1;
   double t_s_ = 0.0;
   std::vector<double> q_, tau_, alpha_;

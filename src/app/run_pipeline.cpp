@@ -154,7 +154,7 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
   options.stopped_summary = &stopped;
   auto summary = sim::Simulate(world, **engine, **controller, options);
   progress.Done();
-  if (!summary && stopped.rigid && stopped.rigid->anomaly) {
+  if (!summary && stopped.stop) {
     // an anomaly stops the run: the outputs up to the stop are written, then the failure told
     if (trace) {
       if (auto s = trace->Commit(); !s) return s.error();
@@ -162,7 +162,7 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
     if (auto s = io::WriteRunFolder(staging, stopped, world); !s) return s.error();
     if (auto s = (*folder)->Commit(); !s) return s.error();
     core::Diagnostic d = summary.error();
-    for (const std::string& w : stopped.rigid->warnings) {
+    for (const std::string& w : stopped.rigid ? stopped.rigid->warnings : std::vector<std::string>{}) {
       std::fprintf(stderr, "warning: %s\n", w.c_str());
     }
     d.message += " (outputs up to the stop are in " + request.out_dir.string() + ")";

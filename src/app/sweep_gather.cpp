@@ -51,6 +51,12 @@ RunRow ReadRun(const fs::path& folder) {
     } catch (const std::exception&) {
     }
   }
+  // a run that stopped at run time has a summary up to the stop and an error: it failed
+  if (std::ifstream in(folder / "error.txt"); in) {
+    std::getline(in, row.message);
+    row.status = RunRow::Status::kFailed;
+    return row;
+  }
   if (std::ifstream in(folder / "summary.json"); in) {
     try {
       const nlohmann::json j = nlohmann::json::parse(in);
@@ -60,10 +66,6 @@ RunRow ReadRun(const fs::path& folder) {
     } catch (const std::exception&) {
       row.values.clear();
     }
-  }
-  if (std::ifstream in(folder / "error.txt"); in) {
-    std::getline(in, row.message);
-    row.status = RunRow::Status::kFailed;
   }
   return row;
 }

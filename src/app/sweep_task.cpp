@@ -31,8 +31,10 @@ std::string ReadText(const fs::path& p) {
   return s.str();
 }
 
-// the run folder holds a complete summary and the world of this point
+// the run folder holds a complete summary and the world of this point, and the run did not fail
+// (a run that stopped at run time has a summary up to the stop and error.txt: it runs again)
 bool RunIsDone(const fs::path& folder, const std::string& expected_world) {
+  if (fs::exists(folder / "error.txt")) return false;
   std::ifstream in(folder / "summary.json", std::ios::binary);
   if (!in) return false;
   try {

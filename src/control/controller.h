@@ -59,6 +59,12 @@ class Controller {
   /// Why the last Compute failed (a plugin's non-zero status), or nothing; the tick loop checks it
   /// after every Compute and stops the run with an internal error. Built-in laws never fail.
   virtual std::optional<std::string> failure() const { return std::nullopt; }
+  /// The robot the failure is about (a non-finite value it returned), or -1 when it is none in
+  /// particular (a status, a crash, a hang).
+  virtual int failure_robot() const { return -1; }
+  /// True when the failure is the caller ending the run (a tocsim::Simulation closed mid-run):
+  /// an interrupt, which leaves the output folder as it was, not a stop, which writes it.
+  virtual bool interrupted() const { return false; }
   /// Doubles in the message each robot broadcasts every tick, 0 .. kMaxMessageSize; 0 (no
   /// messages) unless the law talks. Fixed for the controller's life.
   virtual int message_size() const { return 0; }

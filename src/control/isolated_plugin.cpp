@@ -40,6 +40,7 @@ struct Header {
   double t = 0.0;
   double q_r[2] = {0, 0}, qdot_r[2] = {0, 0};
   int kind = 0;  ///< ErrorKind of a load failure
+  int robot = -1;  ///< the robot a failed tick is about (Controller::failure_robot)
   char key[128] = {};
   char text[kTextBytes] = {};  ///< the plugin's name, or what went wrong
 };
@@ -74,6 +75,7 @@ class IsolatedPlugin final : public Controller {
   void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override;
   std::optional<std::string> failure() const override { return failure_; }
+  int failure_robot() const override { return failure_robot_; }
 
  private:
   std::size_t Bytes() const { return sizeof(Header) + 5 * static_cast<std::size_t>(n_) * sizeof(double); }
@@ -94,6 +96,7 @@ class IsolatedPlugin final : public Controller {
   int to_child_ = -1, from_child_ = -1;
   std::string name_;
   std::optional<std::string> failure_;
+  int failure_robot_ = -1;
 };
 
 core::Status IsolatedPlugin::Start(const std::string& path_or_name, const std::string& world_dir,
@@ -182,6 +185,7 @@ void IsolatedPlugin::ChildMain(const std::string& path_or_name, const std::strin
     (*controller)->Compute(in, std::span<Eigen::Vector2d>(tau, n_), std::span<double>(alpha(), n_));
     if (auto f = (*controller)->failure()) {
       CopyText(header()->text, kTextBytes, *f);
+      header()->robot = (*controller)->failure_robot();
       send(kFailed);
     } else {
       send(kDone);
@@ -238,6 +242,7 @@ void IsolatedPlugin::Compute(const TickInput& in, std::span<Eigen::Vector2d> tau
   const char answer = Await(deadline_s_, when);
   if (answer == kFailed) {
     failure_ = h.text;
+    failure_robot_ = h.robot;
     return;
   }
   if (answer != kDone) {

@@ -20,20 +20,22 @@ std::string TickText(double t_s, double dt_s) {
   return buf;
 }
 
-std::optional<std::string> CheckPluginOutput(std::span<const double> tau_flat,
-                                             std::span<const double> alpha, double t_s,
-                                             double dt_s) {
+std::optional<BadPluginValue> CheckPluginOutput(std::span<const double> tau_flat,
+                                                std::span<const double> alpha, double t_s,
+                                                double dt_s) {
   for (std::size_t k = 0; k < tau_flat.size(); ++k) {
     if (!std::isfinite(tau_flat[k])) {
-      return "returned " + std::string(k % 2 == 0 ? "tauR" : "tauL") + " = " + Value(tau_flat[k]) +
-             " for robot " + std::to_string(k / 2) + " at " + TickText(t_s, dt_s) +
-             " (unwritten torques are NaN)";
+      return BadPluginValue{"returned " + std::string(k % 2 == 0 ? "tauR" : "tauL") + " = " +
+                                Value(tau_flat[k]) + " for robot " + std::to_string(k / 2) +
+                                " at " + TickText(t_s, dt_s) + " (unwritten torques are NaN)",
+                            static_cast<int>(k / 2)};
     }
   }
   for (std::size_t i = 0; i < alpha.size(); ++i) {
     if (!std::isfinite(alpha[i])) {
-      return "returned alpha = " + Value(alpha[i]) + " for robot " + std::to_string(i) + " at " +
-             TickText(t_s, dt_s);
+      return BadPluginValue{"returned alpha = " + Value(alpha[i]) + " for robot " +
+                                std::to_string(i) + " at " + TickText(t_s, dt_s),
+                            static_cast<int>(i)};
     }
   }
   return std::nullopt;

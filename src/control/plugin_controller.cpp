@@ -103,7 +103,8 @@ class PluginController final : public Controller {
     // what the plugin returned is checked before the clamp or the trace sees it
     if (!failure_) {
       if (auto bad = CheckPluginOutput(tau_flat_, alpha, in.t_s, dt_s_)) {
-        failure_ = "the plugin '" + path_ + "' " + *bad;
+        failure_ = "the plugin '" + path_ + "' " + bad->text;
+        failure_robot_ = bad->robot;
       }
     }
     for (std::size_t i = 0; i < tau.size(); ++i) {
@@ -112,6 +113,7 @@ class PluginController final : public Controller {
   }
 
   std::optional<std::string> failure() const override { return failure_; }
+  int failure_robot() const override { return failure_robot_; }
 
  private:
   Library lib_;
@@ -123,6 +125,7 @@ class PluginController final : public Controller {
   int message_size_;
   double dt_s_;
   std::optional<std::string> failure_;
+  int failure_robot_ = -1;
 };
 
 }  // namespace

@@ -80,7 +80,18 @@ nlohmann::json Number(double v) {
 }
 
 // the rigid-body engine's report (issue 10); wall times stay out, so the file is reproducible
-void AddRigidReport(const model::RigidReport& r, nlohmann::ordered_json* j) {
+// why the run stopped (null for a run that ran its whole duration)
+nlohmann::ordered_json AnomalyJson(const std::optional<model::Anomaly>& stop) {
+  if (!stop) return nullptr;
+  const model::Anomaly& a = *stop;
+  return {{"kind", model::AnomalyName(a.kind)},
+          {"robot", a.robot >= 0 ? nlohmann::ordered_json(a.robot) : nlohmann::ordered_json()},
+          {"t", a.t_s}, {"tick", a.tick}, {"pitch_deg", Number(a.pitch_deg)},
+          {"roll_deg", Number(a.roll_deg)}, {"z_m", Number(a.z_m)}, {"detail", a.detail}};
+}
+
+void AddRigidReport(const model::RigidReport& r, const std::optional<model::Anomaly>& stop,
+                    nlohmann::ordered_json* j) {
   const model::EnergyAudit& e = r.energy;
   (*j)["energy"] = {{"motor_work_J", e.motor_work_J},
                     {"kinetic_change_J", e.kinetic_change_J},
@@ -89,14 +100,7 @@ void AddRigidReport(const model::RigidReport& r, nlohmann::ordered_json* j) {
                     {"created_max_J", e.created_max_J},
                     {"created_max_t", e.created_max_t_s},
                     {"refined_ticks", e.refined_ticks}};
-  if (r.anomaly) {
-    const model::Anomaly& a = *r.anomaly;
-    (*j)["anomaly"] = {{"kind", model::AnomalyName(a.kind)}, {"robot", a.robot}, {"t", a.t_s},
-                       {"pitch_deg", Number(a.pitch_deg)}, {"roll_deg", Number(a.roll_deg)},
-                       {"z_m", Number(a.z_m)}, {"detail", a.detail}};
-  } else {
-    (*j)["anomaly"] = nullptr;
-  }
+  (*j)["anomaly"] = AnomalyJson(stop);
   nlohmann::json fraction = nlohmann::json::array(), slip_torque = nlohmann::json::array();
   for (const model::Support& s : r.support) {
     fraction.push_back(s.wheel_load_fraction);
@@ -153,7 +157,11 @@ std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
                 {"speed_std", world.spec.noise.speed_std_radps},
                 {"torque_std", world.spec.noise.torque_std_Nm}};
   if (s.has_slip) j["slip"] = {{"max", s.slip_max_mps}, {"rms", s.slip_rms_mps}};
-  if (s.rigid) AddRigidReport(*s.rigid, &j);
+  if (s.rigid) {
+    AddRigidReport(*s.rigid, s.stop, &j);
+  } else {
+    j["anomaly"] = AnomalyJson(s.stop);
+  }
   const Eigen::Vector2d q_r = world.ReferenceWheelSpeeds(0.0);
   j["reference_wheel_speeds"] = {q_r[0], q_r[1]};
   // the whole piecewise-constant schedule, so tools can compute E(t) after each step

@@ -18,6 +18,8 @@ enum class AnomalyKind {
   kTipped,    ///< rolled or pitched past recovery without the drive torque pitching it that way
   kAirborne,  ///< no contact with anything: launched
   kNan,       ///< the state became NaN or infinite
+  kController,  ///< the controller failed (a plugin's status, crash or hang) or returned a
+                ///< non-finite torque or alpha; not physics, but a stop all the same
 };
 
 /// "wheelie", "nose_dive", "tipped", "airborne", "nan".
@@ -28,15 +30,18 @@ inline const char* AnomalyName(AnomalyKind kind) {
     case AnomalyKind::kTipped: return "tipped";
     case AnomalyKind::kAirborne: return "airborne";
     case AnomalyKind::kNan: return "nan";
+    case AnomalyKind::kController: return "controller";
   }
   return "nan";
 }
 
-/// The robot and moment at which a rigid-body run stopped.
+/// The robot and moment at which a run stopped before its duration (summary.json's `anomaly`).
 struct Anomaly {
   AnomalyKind kind = AnomalyKind::kNan;
-  int robot = 0;
+  int robot = 0;           ///< -1 when no one robot is to blame (a plugin that crashed)
   double t_s = 0.0;        ///< simulated time of the state that failed the check
+  std::int64_t tick = 0;   ///< its tick: the trace holds the ticks before it (and, for physics,
+                           ///< that failing state itself)
   double pitch_deg = 0.0;  ///< base pitch (> 0 nose down), roll (> 0 left side up), height (m)
   double roll_deg = 0.0;
   double z_m = 0.0;

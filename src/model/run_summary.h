@@ -64,6 +64,9 @@ struct RunSummary {
   bool has_slip = false;
   double slip_max_mps = 0, slip_rms_mps = 0;
   std::optional<RigidReport> rigid;  ///< anomaly, energy, support, contacts (issue 10)
+  /// Why the run stopped before its duration, on any engine: the rigid report's anomaly, an
+  /// ideal-model state that became NaN, or a controller failure (README: what a run leaves behind)
+  std::optional<Anomaly> stop;
   double wall_time_s = 0;  ///< the whole loop (timing, not in summary.json)
   PhaseProfile profile;     ///< the loop's wall time by phase (timing, not in summary.json)
 };

@@ -61,6 +61,33 @@ class PhaseTimer {
 
 constexpr double kNothing = std::numeric_limits<double>::quiet_NaN();
 
+// a stop that is not physics: the controller failed, or returned what nothing may use
+model::Anomaly ControllerStop(std::string detail, int robot, std::int64_t tick, double t_s) {
+  model::Anomaly a;
+  a.kind = model::AnomalyKind::kController;
+  a.robot = robot;
+  a.tick = tick;
+  a.t_s = t_s;
+  a.pitch_deg = a.roll_deg = a.z_m = std::numeric_limits<double>::quiet_NaN();
+  a.detail = std::move(detail);
+  return a;
+}
+
+// an engine that failed without a report of its own (the ideal model's NaN): the first robot
+// whose state is no longer finite
+model::Anomaly StateStop(const engine::Engine& engine, std::string detail, std::int64_t tick,
+                         double t_s) {
+  std::vector<model::RobotSample> after(static_cast<std::size_t>(engine.size()));
+  engine.Sample(after);
+  model::Anomaly a = ControllerStop(std::move(detail), -1, tick, t_s);
+  a.kind = model::AnomalyKind::kNan;
+  for (std::size_t i = 0; i < after.size() && a.robot < 0; ++i) {
+    const model::RobotSample& r = after[i];
+    if (!std::isfinite(r.x_m + r.y_m + r.yaw_rad + r.q[0] + r.q[1])) a.robot = static_cast<int>(i);
+  }
+  return a;
+}
+
 /// The tick loop: what one tick hands the next, and its phases in the order they run.
 class TickLoop {
  public:
@@ -93,7 +120,7 @@ class TickLoop {
 
  private:
   void Sense();
-  core::Status Control(double t);
+  core::Status Control(std::int64_t k, double t);
   core::Status Clamp(std::int64_t k, std::int64_t end, double t);
   void Measure(std::int64_t k, const Eigen::Vector2d& q_r);
   void Log(std::int64_t k, double t);
@@ -117,6 +144,7 @@ class TickLoop {
   std::vector<double> inbox_, outbox_;
   Metrics metrics_;
   model::PhaseProfile profile_;
+  std::optional<model::Anomaly> stop_;  ///< why the run stopped (summary.stop)
   double max_abs_torque_ = 0.0;  // over the applied ticks (N m)
   double E_ = 0.0, E0_ = 0.0;    // this tick's E and the first tick's (rad/s)
   bool saturated_ = false;       // some motor of this tick at tau_max
@@ -137,13 +165,19 @@ void TickLoop::Sense() {
 }
 
 // control: the law (or plugin) on the measured speeds; its broadcasts go out for the next tick
-core::Status TickLoop::Control(double t) {
+core::Status TickLoop::Control(std::int64_t k, double t) {
   const PhaseTimer timer(&profile_.control_s);
   const Eigen::Vector2d q_r = world_.ReferenceWheelSpeeds(t);
   const Eigen::Vector2d qdot_r = Eigen::Vector2d::Zero();  // piecewise-constant reference
   std::fill(outbox_.begin(), outbox_.end(), kNothing);
   controller_.Compute(control::TickInput{t, q_meas_, q_r, qdot_r, inbox_, outbox_}, tau_, alpha_);
   if (std::optional<std::string> failure = controller_.failure()) {
+    // a signal that cut an isolated plugin's tick short, or a caller who closed the run, is an
+    // interrupt, not a stop
+    if ((options_.stop != nullptr && options_.stop->load()) || controller_.interrupted()) {
+      return core::Internal("interrupted at t = " + std::to_string(t) + " s; no output was written");
+    }
+    stop_ = ControllerStop(*failure, controller_.failure_robot(), k, t);
     return core::Internal("the controller '" + controller_.name() + "' failed: " + *failure);
   }
   if (msg_ > 0) control::DeliverMessages(world_.graph, msg_, outbox_, inbox_);
@@ -158,9 +192,11 @@ core::Status TickLoop::Clamp(std::int64_t k, std::int64_t end, double t) {
   for (int i = 0; i < n_; ++i) {
     // checked before the clamp, which would turn inf into tau_max
     if (!tau_[i].allFinite() || !std::isfinite(alpha_[i])) {
-      return core::Internal("robot " + std::to_string(i) + ": the controller '" +
-                            controller_.name() + "' returned a non-finite torque or alpha at tick " +
-                            std::to_string(k) + " (t = " + std::to_string(t) + " s)");
+      const std::string why = "robot " + std::to_string(i) + ": the controller '" +
+                              controller_.name() + "' returned a non-finite torque or alpha at tick " +
+                              std::to_string(k) + " (t = " + std::to_string(t) + " s)";
+      stop_ = ControllerStop(why, i, k, t);
+      return core::Internal(why);
     }
     tau_[i] = tau_[i].cwiseMax(-tau_max_).cwiseMin(tau_max_);
     const double a = tau_[i].cwiseAbs().maxCoeff();
@@ -242,17 +278,35 @@ core::Result<model::RunSummary> TickLoop::Run() {
     if (options_.stop != nullptr && options_.stop->load(std::memory_order_relaxed)) {
       return core::Internal("interrupted at t = " + std::to_string(t) + " s; no output was written");
     }
-    if (core::Status s = Control(t); !s) return s.error();
-    if (core::Status s = Clamp(k, end, t); !s) return s.error();
+    // a controller stop: the trace ends with the tick before (this one's torques are unusable)
+    if (core::Status s = Control(k, t); !s) {
+      if (!stop_ || options_.stopped_summary == nullptr) return s.error();
+      stopped = s.error();
+      break;
+    }
+    if (core::Status s = Clamp(k, end, t); !s) {
+      if (!stop_ || options_.stopped_summary == nullptr) return s.error();
+      stopped = s.error();
+      break;
+    }
     Measure(k, world_.ReferenceWheelSpeeds(t));
     Log(k, t);
     if (k == end) break;
     if (core::Status s = ActuateAndStep(t); !s) {
-      const bool anomaly = engine_.rigid_report() && engine_.rigid_report()->anomaly;
-      if (!anomaly || options_.stopped_summary == nullptr) return s.error();
+      if (s.error().kind != core::ErrorKind::kInternal || options_.stopped_summary == nullptr) {
+        return s.error();
+      }
       stopped = s.error();
-      end = k + 1;
-      continue;
+      const model::RigidReport* rigid = engine_.rigid_report();
+      if (rigid && rigid->anomaly) {
+        // physics: the failing state is sensed and logged as the last tick
+        stop_ = *rigid->anomaly;
+        stop_->tick = k + 1;
+        end = k + 1;
+        continue;
+      }
+      stop_ = StateStop(engine_, s.error().message, k + 1, t + dt_);  // not a state worth logging
+      break;
     }
     if (options_.progress && k % progress_every == 0) {
       options_.progress(static_cast<double>(k) / static_cast<double>(ticks));
@@ -261,6 +315,7 @@ core::Result<model::RunSummary> TickLoop::Run() {
   if (options_.progress) options_.progress(1.0);
   model::RunSummary summary = Summary();
   if (stopped) {
+    summary.stop = stop_;
     *options_.stopped_summary = std::move(summary);
     return *stopped;
   }

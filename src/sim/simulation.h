@@ -28,9 +28,10 @@ struct SimOptions {
   std::vector<model::TickObserver*> observers;
   /// When set and true, the run stops at the next tick with an internal diagnostic (Ctrl-C).
   const std::atomic<bool>* stop = nullptr;
-  /// When set, a run the engine stops (an anomaly: wheelie, nose-dive, ...) still fills this with
-  /// what it measured up to and including the failing state, whose tick the observers saw last;
-  /// Simulate still returns the diagnostic.
+  /// When set, a run that stops at run time still fills this with what it measured, and
+  /// summary.stop says why: an engine anomaly (wheelie, nose-dive, ...: up to and including the
+  /// failing state, whose tick the observers saw last), an ideal-model NaN or a controller
+  /// failure (up to the tick before). Simulate still returns the diagnostic.
   model::RunSummary* stopped_summary = nullptr;
 };
 

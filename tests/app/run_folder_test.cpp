@@ -14,8 +14,11 @@
 #include <string>
 #include <algorithm>
 #include <functional>
+#include <sstream>
 #include <thread>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "test_util.h"
 
@@ -134,7 +137,7 @@ TEST(RunFolder, ASecondRunIntoTheSameFolderIsRefusedWithThePid) {
       << o.output;
 }
 
-TEST(RunFolder, InterruptedRunLeavesThePreviousRunAsItWas) {
+void ExpectInterruptLeavesThePreviousRun(int signal) {
   TempDir dir;
   const fs::path out = dir.path() / "out";
   const std::string run = Tocsim() + " run " + WriteWorld(dir, "w", "0.05") + " -q --out " + out.string();
@@ -142,7 +145,7 @@ TEST(RunFolder, InterruptedRunLeavesThePreviousRunAsItWas) {
   const std::string summary = ReadFile(out / "summary.json"), trace = ReadFile(out / "trace.csv");
   const pid_t pid = Spawn(Tocsim() + " run " + WriteWorld(dir, "long", "100000") + " -q --out " + out.string());
   ASSERT_TRUE(WaitFor([&] { return HasStaging(dir.path()); }));
-  ::kill(pid, SIGTERM);
+  ::kill(pid, signal);
   int status = 0;
   ::waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
@@ -151,6 +154,60 @@ TEST(RunFolder, InterruptedRunLeavesThePreviousRunAsItWas) {
   EXPECT_EQ(ReadFile(out / "trace.csv"), trace);
   EXPECT_EQ(Listing(dir.path()), "long.yaml out w.yaml ");
   EXPECT_EQ(Listing(out), "robot.urdf summary.json trace.csv world.yaml ");
+}
+
+TEST(RunFolder, SigtermLeavesThePreviousRunAsItWas) { ExpectInterruptLeavesThePreviousRun(SIGTERM); }
+
+TEST(RunFolder, SigintLeavesThePreviousRunAsItWas) { ExpectInterruptLeavesThePreviousRun(SIGINT); }
+
+TEST(RunFolder, InterruptedFirstRunLeavesNoFolder) {
+  TempDir dir;
+  const fs::path out = dir.path() / "out";
+  const pid_t pid = Spawn(Tocsim() + " run " + WriteWorld(dir, "long", "100000") + " -q --out " + out.string());
+  ASSERT_TRUE(WaitFor([&] { return HasStaging(dir.path()); }));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_EQ(Listing(dir.path()), "long.yaml ");
+}
+
+// the issue-10 wheelie world: 7 N m on the pioneer toward v = 400 lifts the wheels within a second
+TEST(RunFolder, PhysicsStopWritesTheRunUpToTheStopWithWhyWhenAndWho) {
+  TempDir dir;
+  const fs::path out = dir.path() / "out";
+  ASSERT_EQ(Shell(Tocsim() + " run " + WriteWorld(dir, "w", "0.05") + " -q --out " + out.string()).exit_code, 0);
+  const std::string world = dir.Write(
+      "wheelie.yaml", "name: wheelie\nrobot: " +
+                          (testing::SourceDir() / "models/pioneer/pioneer.urdf").string() +
+                          "\nengine: bullet\ntau_max: 7.0\nduration: 1.5\ndt: 0.001\n"
+                          "reference: {v: 400, omega: 0}\ncontroller: {law: timeopt}\n"
+                          "graph: {topology: complete, pinned: [0]}\nrobots:\n  - {x: 0, y: 0, v: 0}\n");
+  const Outcome o = Shell(Tocsim() + " run " + world + " -q --out " + out.string());
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find("outputs up to the stop are in"), std::string::npos) << o.output;
+  // the stopped run replaced the previous one, whole
+  EXPECT_EQ(Listing(out), "robot.urdf summary.json trace.csv world.yaml ");
+  EXPECT_EQ(Listing(dir.path()), "out w.yaml wheelie.yaml ");
+  const nlohmann::json s = nlohmann::json::parse(ReadFile(out / "summary.json"));
+  EXPECT_EQ(s["world"], "wheelie");
+  const nlohmann::json& a = s["anomaly"];
+  EXPECT_EQ(a["kind"], "wheelie") << a;
+  EXPECT_EQ(a["robot"], 0);
+  const double t_stop = a["t"].get<double>();
+  EXPECT_EQ(a["tick"].get<std::int64_t>(), std::llround(t_stop / 0.001));
+  EXPECT_FALSE(a["detail"].get<std::string>().empty());
+  // the trace runs from tick 0 to the failing state itself (one robot, one row per tick)
+  std::istringstream trace(ReadFile(out / "trace.csv"));
+  std::string line, last;
+  int rows = -1;
+  while (std::getline(trace, line)) {
+    ++rows;
+    last = line;
+  }
+  EXPECT_EQ(rows, a["tick"].get<int>() + 1);
+  EXPECT_NEAR(std::stod(last.substr(0, last.find(','))), t_stop, 1e-9);
 }
 
 TEST(RunFolder, KilledRunLeavesThePreviousRunAndTheNextRunCleansUp) {

@@ -117,6 +117,66 @@ nlohmann::json ReadSummary(const fs::path& out) {
   return nlohmann::json::parse(ReadText(out / "summary.json"));
 }
 
+// a run stopped at tick 10 (t = 0.01 s): the folder holds ticks 0-9 of the 4 robots, all finite,
+// and summary.json's anomaly block says why, when and for which robot (-1: none); nothing else is
+// left beside it (no staging folder, no temporary file)
+void ExpectStoppedFolder(const fs::path& dir, const std::string& detail_part, int robot) {
+  ASSERT_TRUE(fs::exists(dir / "out" / "summary.json"));
+  const nlohmann::json s = ReadSummary(dir / "out");
+  const nlohmann::json& a = s["anomaly"];
+  EXPECT_EQ(a["kind"], "controller");
+  EXPECT_EQ(a["tick"], 10);
+  EXPECT_DOUBLE_EQ(a["t"].get<double>(), 0.01);
+  if (robot >= 0) {
+    EXPECT_EQ(a["robot"], robot);
+  } else {
+    EXPECT_TRUE(a["robot"].is_null()) << a;
+  }
+  EXPECT_NE(a["detail"].get<std::string>().find(detail_part), std::string::npos) << a;
+  const Trace t = ReadTrace(dir / "out" / "trace.csv");
+  EXPECT_EQ(t.rows.size(), 4u * 10u);
+  for (const auto& row : t.rows) {
+    for (double v : row) EXPECT_TRUE(std::isfinite(v));
+  }
+  EXPECT_NEAR(t.rows.back()[t.col("t")], 0.009, 1e-12);
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(name == "world.yaml" || name == "stderr.txt" || name == "out") << "left behind: " << name;
+  }
+  for (const auto& e : fs::directory_iterator(dir / "out")) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(name == "world.yaml" || name == "robot.urdf" || name == "trace.csv" ||
+                name == "summary.json")
+        << "in the folder: " << name;
+  }
+}
+
+// the folder holds nothing after an interrupted run: no trace, no temporary file
+void ExpectNothingWritten(const fs::path& dir) {
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(name == "world.yaml" || name == "stderr.txt") << "left behind: " << name;
+  }
+}
+
+TEST(PluginController, InfiniteTorqueStopsTheRunBeforeTheClamp) {
+  const fs::path dir = TempDir("inf_torque");
+  const RunResult r = TocsimRun(WriteWorld(dir, Plugin(INF_TORQUE_PLUGIN)), dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("returned tauR = +inf for robot 1 at tick 10 (t = 0.01 s)"), std::string::npos)
+      << r.err;
+  ExpectStoppedFolder(dir, "returned tauR = +inf for robot 1 at tick 10", 1);
+}
+
+TEST(PluginController, NanAlphaStopsTheRun) {
+  const fs::path dir = TempDir("nan_alpha");
+  const RunResult r = TocsimRun(WriteWorld(dir, Plugin(NAN_ALPHA_PLUGIN)), dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("returned alpha = NaN for robot 1 at tick 10"), std::string::npos) << r.err;
+  ExpectStoppedFolder(dir, "returned alpha = NaN for robot 1", 1);
+}
+
 TEST(PluginController, CLawRunsUnderTheLimitConvergesAndMatchesBuiltinTimeOptLocal) {
   const fs::path dir = TempDir("match");
   const fs::path world = WriteWorld(dir, Plugin(TIMEOPT_LOCAL_C_PLUGIN));
@@ -222,7 +282,8 @@ TEST(PluginController, NonZeroComputeStatusStopsTheRunAsInternalError) {
   EXPECT_NE(r.err.find("returned status 7 from tocsim_plugin_compute at t = 0.01"),
             std::string::npos)
       << r.err;
-  EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
+  // a run-time stop (issue 11): the folder holds the run up to the stop and says why
+  ExpectStoppedFolder(dir, "returned status 7", -1);
 }
 
 TEST(PluginController, MessagesTravelOneHopPerTickAlongADirectedPath) {
@@ -262,32 +323,6 @@ TEST(PluginController, MessageSizeOutOfRangeIsRejected) {
 // hardening (issue 11): what a plugin returns is checked before the clamp, and a plugin that
 // crashes, aborts or hangs in its own process stops the run cleanly
 
-// the folder holds nothing after a refused or stopped run: no trace, no temporary file
-void ExpectNothingWritten(const fs::path& dir) {
-  EXPECT_FALSE(fs::exists(dir / "out"));
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    EXPECT_TRUE(name == "world.yaml" || name == "stderr.txt") << "left behind: " << name;
-  }
-}
-
-TEST(PluginController, InfiniteTorqueStopsTheRunBeforeTheClamp) {
-  const fs::path dir = TempDir("inf_torque");
-  const RunResult r = TocsimRun(WriteWorld(dir, Plugin(INF_TORQUE_PLUGIN)), dir);
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("returned tauR = +inf for robot 1 at tick 10 (t = 0.01 s)"), std::string::npos)
-      << r.err;
-  ExpectNothingWritten(dir);
-}
-
-TEST(PluginController, NanAlphaStopsTheRun) {
-  const fs::path dir = TempDir("nan_alpha");
-  const RunResult r = TocsimRun(WriteWorld(dir, Plugin(NAN_ALPHA_PLUGIN)), dir);
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("returned alpha = NaN for robot 1 at tick 10"), std::string::npos) << r.err;
-  ExpectNothingWritten(dir);
-}
-
 std::string Isolated(const char* path, const std::string& extra = "") {
   return std::string("controller: {plugin: ") + path + ", isolate: true" + extra + "}";
 }
@@ -312,7 +347,7 @@ void ExpectCleanStop(const std::string& name, const std::string& controller,
   EXPECT_NE(r.err.find("the plugin 'broken' (isolated) " + part + " at tick 10 (t = 0.01 s)"),
             std::string::npos)
       << r.err;
-  ExpectNothingWritten(dir);
+  ExpectStoppedFolder(dir, part, -1);
 }
 
 TEST(IsolatedPlugin, ACrashIsACleanStopNamingThePluginAndTheTick) {
@@ -334,6 +369,7 @@ TEST(IsolatedPlugin, BadValuesAreCheckedInTheChildToo) {
   const RunResult r = TocsimRun(WriteWorld(dir, Isolated(INF_TORQUE_PLUGIN)), dir);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("returned tauR = +inf for robot 1 at tick 10"), std::string::npos) << r.err;
+  ExpectStoppedFolder(dir, "returned tauR = +inf for robot 1", 1);
 }
 
 TEST(IsolatedPlugin, LoadErrorsAreTheSameAsInProcess) {

@@ -80,12 +80,18 @@ def test_zero_torque_keeps_wheel_speeds(six):
     assert r.summary["max_abs_torque"] == 0.0
 
 
-def test_wrong_shape_raises_naming_the_tick_and_writes_nothing(six, tmp_path):
+def read_anomaly(out):
+    return json.loads((out / "summary.json").read_text())["anomaly"]
+
+
+def test_wrong_shape_raises_naming_the_tick_and_writes_the_run_up_to_it(six, tmp_path):
     w = tocsim.load_world(six, set=SHORT)
     with pytest.raises(tocsim.SimulationError, match=r"tick 0 .*shape \(6,\), expected \(6, 2\)"):
         tocsim.run(w, controller=lambda t, q, q_r: np.zeros(6), out=tmp_path / "out")
-    assert not (tmp_path / "out" / "summary.json").exists()
-    assert not (tmp_path / "out" / "trace.csv").exists()
+    # a run-time stop (README: what a run leaves behind): the folder, with no tick in the trace
+    a = read_anomaly(tmp_path / "out")
+    assert (a["kind"], a["tick"], a["robot"]) == ("controller", 0, None)
+    assert (tmp_path / "out" / "trace.csv").read_text().count("\n") == 1  # the header alone
 
 
 def test_nan_raises_naming_the_tick_and_robot(six, tmp_path):
@@ -99,7 +105,10 @@ def test_nan_raises_naming_the_tick_and_robot(six, tmp_path):
 
     with pytest.raises(tocsim.SimulationError, match=r"tick 5 .*robot 3.*tauL = nan"):
         tocsim.run(w, controller=law, out=tmp_path / "out")
-    assert not (tmp_path / "out" / "summary.json").exists()
+    a = read_anomaly(tmp_path / "out")
+    assert (a["kind"], a["tick"], a["robot"]) == ("controller", 5, 3)
+    # ticks 0..4 of the 6 robots after the header
+    assert (tmp_path / "out" / "trace.csv").read_text().count("\n") == 1 + 5 * 6
 
 
 def test_the_laws_own_exception_propagates(six):

@@ -7,6 +7,8 @@
 #include <limits>
 #include <random>
 
+#include "control/controller.h"
+#include "engine/engine.h"
 #include "sim_fixtures.h"
 
 namespace tocsim::sim {
@@ -180,4 +182,101 @@ TEST(Simulate, NoiseIsReproducibleAndSeedSensitive) {
 }
 
 }  // namespace
+// run-time stops (README: what a run leaves behind): the loop keeps what it measured up to the
+// last good tick and says why, at which tick and for which robot
+
+// every robot at rest; step `fail_at` turns robot `bad`'s state into NaN and fails, as the ideal
+// model does
+class FailingEngine final : public engine::Engine {
+ public:
+  FailingEngine(int n, int fail_at, int bad) : robots_(n), fail_at_(fail_at), bad_(bad) {}
+  std::string name() const override { return "failing"; }
+  int size() const override { return static_cast<int>(robots_.size()); }
+  void Sample(std::span<model::RobotSample> out) const override {
+    std::copy(robots_.begin(), robots_.end(), out.begin());
+  }
+  core::Status Step(std::span<const Eigen::Vector2d>, double) override {
+    if (++steps_ < fail_at_) return core::Ok{};
+    robots_[bad_].x_m = std::numeric_limits<double>::quiet_NaN();
+    return core::Internal("robot " + std::to_string(bad_) + ": the state became NaN");
+  }
+
+ private:
+  std::vector<model::RobotSample> robots_;
+  int steps_ = 0, fail_at_, bad_;
+};
+
+// the consensus law, except that robot `bad` gets an infinite torque from tick `at` on
+class InfiniteTorqueAt final : public control::Controller {
+ public:
+  InfiniteTorqueAt(std::int64_t at, int bad, double dt) : at_(at), bad_(bad), dt_(dt) {}
+  std::string name() const override { return "inf-at"; }
+  void Compute(const control::TickInput& in, std::span<Eigen::Vector2d> tau,
+               std::span<double> alpha) override {
+    for (std::size_t i = 0; i < tau.size(); ++i) {
+      tau[i] = in.q_r - in.q[i];
+      alpha[i] = 1.0;
+    }
+    if (std::llround(in.t_s / dt_) >= at_) tau[bad_][1] = std::numeric_limits<double>::infinity();
+  }
+
+ private:
+  std::int64_t at_;
+  int bad_;
+  double dt_;
+};
+
+TEST(SimulateStops, AnEngineNanKeepsTheTicksBeforeAndNamesTheRobotAndTheTick) {
+  const model::World w = MakeWorld(Complete(3), {0}, {{0, 0}, {0.1, 0}, {0.2, 0}}, "timeopt");
+  FailingEngine engine(3, 5, 2);
+  auto controller = MakeController(w);
+  ASSERT_TRUE(controller.ok());
+  Recorder rec;
+  model::RunSummary stopped;
+  SimOptions opt;
+  opt.observers.push_back(&rec);
+  opt.stopped_summary = &stopped;
+  auto s = Simulate(w, engine, **controller, opt);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().exit_code(), 1);
+  ASSERT_TRUE(stopped.stop);
+  EXPECT_EQ(stopped.stop->kind, model::AnomalyKind::kNan);
+  EXPECT_EQ(stopped.stop->robot, 2);
+  EXPECT_EQ(stopped.stop->tick, 5);
+  EXPECT_DOUBLE_EQ(stopped.stop->t_s, 5 * w.spec.dt_s);
+  EXPECT_NE(stopped.stop->detail.find("robot 2: the state became NaN"), std::string::npos);
+  EXPECT_EQ(rec.error.size(), 5u);  // ticks 0..4: the NaN state is not logged
+  for (double e : rec.error) EXPECT_TRUE(std::isfinite(e));
+}
+
+TEST(SimulateStops, ANonFiniteTorqueStopsBeforeItsTickIsLoggedOrClamped) {
+  const model::World w = MakeWorld(Complete(3), {0}, {{0, 0}, {0.1, 0}, {0.2, 0}}, "timeopt");
+  auto engine = MakeEngine(w, "ideal");
+  ASSERT_TRUE(engine.ok());
+  InfiniteTorqueAt controller(3, 1, w.spec.dt_s);
+  Recorder rec;
+  model::RunSummary stopped;
+  SimOptions opt;
+  opt.observers.push_back(&rec);
+  opt.stopped_summary = &stopped;
+  auto s = Simulate(w, **engine, controller, opt);
+  ASSERT_FALSE(s.ok());
+  ASSERT_TRUE(stopped.stop);
+  EXPECT_EQ(stopped.stop->kind, model::AnomalyKind::kController);
+  EXPECT_EQ(stopped.stop->robot, 1);
+  EXPECT_EQ(stopped.stop->tick, 3);
+  EXPECT_EQ(rec.max_tau.size(), 3u);
+  for (double m : rec.max_tau) EXPECT_LE(m, w.spec.tau_max_Nm + kTorqueSlack);
+}
+
+TEST(SimulateStops, WithoutAStoppedSummaryTheStopIsJustTheDiagnostic) {
+  const model::World w = MakeWorld(Complete(2), {0}, {{0, 0}, {0.1, 0}}, "timeopt");
+  FailingEngine engine(2, 2, 1);
+  auto controller = MakeController(w);
+  ASSERT_TRUE(controller.ok());
+  auto s = Simulate(w, engine, **controller, SimOptions{});
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("robot 1: the state became NaN"), std::string::npos);
+}
+
 }  // namespace tocsim::sim
