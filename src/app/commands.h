@@ -2,6 +2,7 @@
 /// \file The subcommands of `tocsim`; each file registers one with the CLI11 app.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -25,12 +26,18 @@ inline CLI::Validator Positive() {
       "POSITIVE");
 }
 
-/// A CLI11 check that a flag's value is a non-negative integer (no wrap-around of -1).
+/// A CLI11 check that a flag's value is a non-negative integer (no wrap-around of -1) of at most
+/// 2^63 - 1, the range of the world keys it overrides (noise.seed).
 inline CLI::Validator NonNegativeInteger() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
         if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
           return "must be a non-negative integer, got '" + text + "'";
+        }
+        const std::string digits = text.substr(std::min(text.find_first_not_of('0'), text.size()));
+        const std::string max = "9223372036854775807";
+        if (digits.size() > max.size() || (digits.size() == max.size() && digits > max)) {
+          return "must be at most " + max + ", got '" + text + "'";
         }
         return "";
       },

@@ -9,6 +9,8 @@
 #include <regex>
 #include <sstream>
 
+#include "io/text_file.h"
+#include "io/yaml_document.h"
 #include "core/text.h"
 #include "io/world_reader.h"
 
@@ -481,16 +483,11 @@ const PaperSweep* PaperManifest::sweep(const std::string& name) const {
 }
 
 core::Result<PaperManifest> ReadPaperManifest(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return BadInput(path, 0, "", "cannot read the paper manifest (missing or unreadable)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  YAML::Node root;
-  try {
-    root = YAML::Load(text.str());
-  } catch (const YAML::Exception& e) {
-    return BadInput(path, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "YAML syntax: " + e.msg);
-  }
+  auto text = ReadInputFile(path, path, "paper manifest");
+  if (!text) return text.error();
+  auto root_or = LoadSingleYamlDocument(*text, path);
+  if (!root_or) return root_or.error();
+  const YAML::Node root = *root_or;
   if (!root.IsMap()) return BadInput(path, 1, "", "a paper manifest is a YAML map with title:, sweeps: and sections:");
   return Parse(root, path);
 }

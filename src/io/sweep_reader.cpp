@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "core/text.h"
+#include "io/text_file.h"
+#include "io/yaml_document.h"
 
 namespace tocsim::io {
 namespace {
@@ -210,12 +212,11 @@ std::uint64_t SweepSpec::point_count() const {
 std::uint64_t SweepSpec::run_count() const { return point_count() * seeds_per_point(); }
 
 core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::string& file) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    return BadInput(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "YAML syntax: " + e.msg);
-  }
+  // the text itself: UTF-8, one document, bounded nesting (io/text_file.h, io/yaml_document.h)
+  if (auto s = CheckUtf8(yaml_text, file); !s) return s.error();
+  auto root_or = LoadSingleYamlDocument(yaml_text, file);
+  if (!root_or) return root_or.error();
+  const YAML::Node root = *root_or;
   if (!root.IsMap()) return BadInput(file, 1, "", "a sweep file must be a YAML map with world: and axes:");
   const std::vector<std::string> allowed = {"name", "world", "axes", "seeds", "extend"};
   std::vector<std::string> seen;
@@ -289,11 +290,9 @@ core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::stri
 }
 
 core::Result<SweepSpec> ReadSweepFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return BadInput(path, 0, "", "cannot read the sweep file (missing or unreadable)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseSweep(text.str(), path);
+  auto text = ReadInputFile(path, path, "sweep");
+  if (!text) return text.error();
+  return ParseSweep(*text, path);
 }
 
 SweepRun DecomposeRun(const SweepSpec& spec, std::uint64_t run) {

@@ -32,7 +32,7 @@ core::Status CheckShape(const YAML::Node& root, std::size_t text_bytes, const st
     if (depth > kMaxNestingDepth) {
       return core::BadInput(file, LineOf(node.Mark()), "",
                             "collections nested more than " + std::to_string(kMaxNestingDepth) +
-                                " deep; a world needs a handful of levels");
+                                " deep; an input file needs a handful of levels");
     }
     for (auto it = node.begin(); it != node.end(); ++it) {
       if (node.IsMap()) {
@@ -78,7 +78,7 @@ core::Result<YAML::Node> LoadSingleYamlDocument(const std::string& text, const s
   std::vector<YAML::Node> docs;
   if (const int line = SecondDocumentLine(text); line > 0) {
     return core::BadInput(file, line, "",
-                          "a second YAML document ('---'): a world file holds exactly one");
+                          "a second YAML document ('---'): the file must hold exactly one");
   }
   // yaml-cpp reports errors by exception; they become diagnostics here, at the boundary
   try {
@@ -86,13 +86,13 @@ core::Result<YAML::Node> LoadSingleYamlDocument(const std::string& text, const s
   } catch (const YAML::DeepRecursion& e) {
     return core::BadInput(file, LineOf(e.mark), "",
                           "collections nested more than " + std::to_string(kMaxNestingDepth) +
-                              " deep; a world needs a handful of levels");
+                              " deep; an input file needs a handful of levels");
   } catch (const YAML::Exception& e) {
     return core::BadInput(file, LineOf(e.mark), "", "YAML syntax: " + e.msg);
   }
   if (docs.size() > 1) {
     return core::BadInput(file, LineOf(docs[1].Mark()), "",
-                          "a second YAML document ('---'): a world file holds exactly one");
+                          "a second YAML document ('---'): the file must hold exactly one");
   }
   YAML::Node root = docs.empty() ? YAML::Node() : docs[0];
   if (auto s = CheckShape(root, text.size(), file); !s) return s.error();

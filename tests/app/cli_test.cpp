@@ -37,6 +37,10 @@ TEST(Cli, BadAlphaMax) { ExpectBadFlag("--alpha-max huge", "--alpha-max: expecte
 TEST(Cli, NegativeDt) { ExpectBadFlag("--dt -1", "must be a positive number"); }
 TEST(Cli, NotANumber) { ExpectBadFlag("--duration abc", "'abc' is not a number"); }
 TEST(Cli, NegativeSeed) { ExpectBadFlag("--seed -1", "must be a non-negative integer"); }
+TEST(Cli, SeedThatIsNotAnInteger) { ExpectBadFlag("--seed 1e23", "must be a non-negative integer, got '1e23'"); }
+TEST(Cli, SeedOutOfRange) {
+  ExpectBadFlag("--seed 18446744073709551616", "must be at most 9223372036854775807, got '18446744073709551616'");
+}
 TEST(Cli, DtLongerThanDuration) { ExpectBadFlag("--dt 3", "is longer than duration"); }
 
 TEST(Cli, EveryCommandHasHelp) {

@@ -2,6 +2,7 @@
 #include "io/sweep_reader.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include "test_util.h"
 
@@ -154,4 +155,27 @@ TEST_F(SweepFile, ResolvedSweepKeepsVariantsWorldsAndExtend) {
 }
 
 }  // namespace
+// hardening (issue 11): a sweep file passes the same text checks as a world file
+TEST_F(SweepFile, Latin1IsRefusedWithTheLine) {
+  ExpectError("world: w.yaml\nname: caf\xe9\naxes: {tau_max: [0.1]}\n", 2, "invalid UTF-8");
+}
+
+TEST_F(SweepFile, SecondDocumentIsRefused) {
+  ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\n---\nworld: w.yaml\n", 3, "a second YAML document");
+}
+
+TEST_F(SweepFile, DeepNestingSaysSo) {
+  ExpectError("world: w.yaml\naxes: {tau_max: " + std::string(100, '[') + std::string(100, ']') + "}\n", 2,
+              "collections nested more than 64 deep");
+}
+
+TEST_F(SweepFile, AFifoIsRefusedWithoutBlocking) {
+  const std::string fifo = (dir.path() / "fifo.yaml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  auto s = ReadSweepFile(fifo);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().exit_code(), 2);
+  EXPECT_NE(s.error().ToString().find("not a regular file"), std::string::npos) << s.error().ToString();
+}
+
 }  // namespace tocsim::io
