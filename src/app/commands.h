@@ -50,5 +50,6 @@ void RegisterPaper(CLI::App& app, Action* action);
 void RegisterPlot(CLI::App& app, Action* action);
 void RegisterRender(CLI::App& app, Action* action);
 void RegisterSweep(CLI::App& app, Action* action);
+void RegisterSchema(CLI::App& app, Action* action);
 
 }  // namespace tocsim::app

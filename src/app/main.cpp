@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   tocsim::app::RegisterPlot(app, &action);
   tocsim::app::RegisterRender(app, &action);
   tocsim::app::RegisterSweep(app, &action);
+  tocsim::app::RegisterSchema(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,6 +5,7 @@
 #include "app/commands.h"
 #include "app/run_pipeline.h"
 #include "io/trace_writer.h"
+#include "io/world_schema.h"
 #include "render/video_recorder.h"
 
 namespace tocsim::app {
@@ -118,6 +119,8 @@ void RegisterRun(CLI::App& app, Action* action) {
   cmd->add_option("--fps", args->fps, "Video frames per second (default 30)");
   cmd->add_option("--speed", args->speed, "Simulated seconds per video second (default 1)");
   cmd->add_option("--camera", args->camera, "follow (default) | top | chase");
+  cmd->footer("World file keys (for --set KEY=VALUE; `tocsim schema --markdown` prints them as a "
+              "table):\n" + io::WorldKeysText());
   cmd->callback([args, cmd, action] {
     *action = [args, cmd]() -> int {
       // one process, no children: a signal while nothing is being written exits at once

@@ -13,6 +13,7 @@
 #include "core/text.h"
 #include "io/text_file.h"
 #include "io/world_checks.h"
+#include "io/world_schema.h"
 #include "io/urdf_reader.h"
 #include "io/yaml_document.h"
 
@@ -30,6 +31,10 @@ constexpr double kMaxEdges = 5e7;
 constexpr double kMaxGain = 1e9;
 
 using core::DidYouMean;
+
+// the keys allowed and required under a map, from the schema table (io/world_schema.h)
+std::vector<std::string> Allowed(std::string_view parent) { return WorldChildKeys(parent); }
+std::vector<std::string> Required(std::string_view parent) { return WorldChildKeys(parent, true); }
 
 std::string Join(const std::vector<std::string>& items) {
   std::string out;
@@ -211,7 +216,7 @@ class Reader {
 
 void ReadReference(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   if (node.IsMap()) {
-    if (!rd.Keys(node, "reference", {"v", "omega"}, {"v", "omega"})) return;
+    if (!rd.Keys(node, "reference", Allowed("reference"), Required("reference"))) return;
     model::ReferenceSegment seg;
     rd.Number(node["v"], "reference.v", &seg.v_mps);
     rd.Number(node["omega"], "reference.omega", &seg.omega_radps);
@@ -225,7 +230,7 @@ void ReadReference(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   for (std::size_t k = 0; k < node.size(); ++k) {
     const std::string key = "reference[" + std::to_string(k) + "]";
     const YAML::Node item = node[k];
-    if (!rd.Keys(item, key, {"t", "v", "omega"}, {"t", "v", "omega"})) return;
+    if (!rd.Keys(item, key, Allowed("reference[]"), Required("reference[]"))) return;
     model::ReferenceSegment seg;
     rd.NonNegative(item["t"], key + ".t", &seg.t_s);
     rd.Number(item["v"], key + ".v", &seg.v_mps);
@@ -267,7 +272,7 @@ void ReadRobots(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
     for (std::size_t k = 0; k < node.size(); ++k) {
       const std::string key = "robots[" + std::to_string(k) + "]";
       const YAML::Node item = node[k];
-      if (!rd.Keys(item, key, {"x", "y", "yaw", "v", "omega"}, {"x", "y"})) return;
+      if (!rd.Keys(item, key, Allowed("robots[]"), Required("robots[]"))) return;
       model::InitialState s;
       rd.Number(item["x"], key + ".x", &s.x_m);
       rd.Number(item["y"], key + ".y", &s.y_m);
@@ -279,7 +284,7 @@ void ReadRobots(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
     return;
   }
   // a grid generator for large teams
-  if (!rd.Keys(node, "robots", {"count", "columns", "spacing", "yaw", "v", "omega"}, {"count"})) {
+  if (!rd.Keys(node, "robots", Allowed("robots"), Required("robots"))) {
     return;
   }
   long long count = 0, columns = 0;
@@ -321,8 +326,7 @@ void ReadGraph(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   int center = 0;
   if (node) {
     spec->graph_line = Reader::Line(node);
-    if (!rd.Keys(node, "graph", {"topology", "directed", "pinned", "edges", "remove", "center"},
-                 {})) {
+    if (!rd.Keys(node, "graph", Allowed("graph"), {})) {
       return;
     }
     if (node["topology"]) {
@@ -434,8 +438,7 @@ void ReadIsolation(Reader& rd, const YAML::Node& node, model::ControllerSpec* c)
 void ReadController(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   model::ControllerSpec& c = spec->controller;
   if (!node) return;
-  if (!rd.Keys(node, "controller", {"law", "gain", "alpha_max", "plugin", "isolate", "deadline"},
-               {})) {
+  if (!rd.Keys(node, "controller", Allowed("controller"), {})) {
     return;
   }
   ReadIsolation(rd, node, &c);
@@ -631,11 +634,7 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
   spec.file = file;
   spec.source_text = source;
   if (!root.IsMap()) return BadInput(file, 1, "", "a world file must be a YAML map of keys");
-  const std::vector<std::string> top = {
-      "name",  "robot",      "wheels",      "tau_max", "duration", "dt",     "log_every",
-      "reference", "controller", "graph",   "robots",  "noise",    "convergence", "model",
-      "engine", "ground",    "bullet"};
-  if (!rd.Keys(root, "", top, {"robot", "tau_max", "duration", "dt", "reference", "robots"})) {
+  if (!rd.Keys(root, "", Allowed(""), Required(""))) {
     return rd.error();
   }
 
@@ -661,7 +660,7 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
     }
   }
   if (const YAML::Node w = root["wheels"]) {
-    if (rd.Keys(w, "wheels", {"left_joint", "right_joint"}, {})) {
+    if (rd.Keys(w, "wheels", Allowed("wheels"), {})) {
       if (w["left_joint"]) rd.String(w["left_joint"], "wheels.left_joint", &spec.left_joint);
       if (w["right_joint"]) rd.String(w["right_joint"], "wheels.right_joint", &spec.right_joint);
     }
@@ -696,7 +695,7 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
   if (!rd.failed()) ReadController(rd, root["controller"], &spec);
   if (!rd.failed()) ReadGraph(rd, root["graph"], &spec);
   if (const YAML::Node nz = root["noise"]; nz && !rd.failed()) {
-    if (rd.Keys(nz, "noise", {"seed", "speed_std", "torque_std"}, {})) {
+    if (rd.Keys(nz, "noise", Allowed("noise"), {})) {
       if (nz["seed"]) {
         long long seed = 0;
         if (rd.Integer(nz["seed"], "noise.seed", &seed)) {
@@ -709,14 +708,14 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
     }
   }
   if (const YAML::Node cv = root["convergence"]; cv && !rd.failed()) {
-    if (rd.Keys(cv, "convergence", {"tol"}, {}) && cv["tol"]) {
+    if (rd.Keys(cv, "convergence", Allowed("convergence"), {}) && cv["tol"]) {
       if (rd.Positive(cv["tol"], "convergence.tol", &spec.tol) && spec.tol >= 1.0) {
         rd.Fail(cv["tol"], "convergence.tol", "must be below 1 (a fraction of the initial error)");
       }
     }
   }
   if (const YAML::Node md = root["model"]; md && !rd.failed()) {
-    if (rd.Keys(md, "model", {"wheel_inertia"}, {}) && md["wheel_inertia"]) {
+    if (rd.Keys(md, "model", Allowed("model"), {}) && md["wheel_inertia"]) {
       rd.Bool(md["wheel_inertia"], "model.wheel_inertia", &spec.wheel_inertia);
     }
   }
@@ -730,8 +729,7 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
     }
   }
   if (const YAML::Node g = root["ground"]; g && !rd.failed()) {
-    if (rd.Keys(g, "ground", {"friction", "rolling_friction", "spinning_friction", "restitution"},
-                {})) {
+    if (rd.Keys(g, "ground", Allowed("ground"), {})) {
       if (g["friction"]) rd.NonNegative(g["friction"], "ground.friction", &spec.ground.friction);
       if (g["rolling_friction"]) {
         rd.NonNegative(g["rolling_friction"], "ground.rolling_friction", &spec.ground.rolling_friction);
@@ -744,10 +742,7 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
     }
   }
   if (const YAML::Node bt = root["bullet"]; bt && !rd.failed()) {
-    if (rd.Keys(bt, "bullet",
-                {"solver_iterations", "solver_tolerance", "substeps", "contact_erp",
-                 "max_joint_speed", "robot_friction", "refine_substeps"},
-                {})) {
+    if (rd.Keys(bt, "bullet", Allowed("bullet"), {})) {
       if (bt["solver_iterations"]) {
         rd.IntegerIn(bt["solver_iterations"], "bullet.solver_iterations", 1, 10000,
                      &spec.bullet.solver_iterations);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "io/world_schema.h"
 #include "test_util.h"
 
 namespace tocsim::app {
@@ -49,6 +50,21 @@ TEST(Cli, EveryCommandHasHelp) {
     EXPECT_EQ(o.exit_code, 0) << cmd;
     EXPECT_NE(o.output.find("Usage"), std::string::npos) << cmd;
   }
+}
+
+// `run --help` ends in the world keys and `schema` prints them, both from io/world_schema.h
+TEST(Cli, RunHelpListsEveryWorldKey) {
+  const Outcome help = RunTocsim("run --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.output.find("World file keys"), std::string::npos);
+  EXPECT_NE(help.output.find(io::WorldKeysText()), std::string::npos) << help.output;
+  for (const io::WorldKey& k : io::WorldKeys()) {
+    EXPECT_NE(help.output.find("  " + std::string(k.path) + " "), std::string::npos) << k.path;
+  }
+  const Outcome md = RunTocsim("schema --markdown");
+  EXPECT_EQ(md.exit_code, 0);
+  EXPECT_EQ(md.output, io::WorldKeysMarkdown());
+  EXPECT_EQ(RunTocsim("schema --help").exit_code, 0);
 }
 
 // the Slurm backend's own mistakes, caught before anything is written or submitted

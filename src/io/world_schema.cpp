@@ -1,0 +1,139 @@
+#include "io/world_schema.h"
+
+#include <algorithm>
+#include <utility>
+
+namespace tocsim::io {
+namespace {
+
+// a default in parentheses is computed, not a value one could write
+const std::vector<WorldKey> kKeys = {
+    {"name", "string", "no '/', '\\', '.' or '..'", false, "(the file name)", "the run's name: its folder under runs/"},
+    {"robot", "string", "a URDF file", true, "", "the robot, relative to the world file"},
+    {"wheels", "map", "", false, "", "which URDF joints are the wheels"},
+    {"wheels.left_joint", "string", "", false, "(by name)", "left wheel joint (default: the continuous joint named *left*)"},
+    {"wheels.right_joint", "string", "", false, "(by name)", "right wheel joint (default: the continuous joint named *right*)"},
+    {"tau_max", "number", "> 0", true, "", "torque limit per wheel (N m)"},
+    {"duration", "number", "> 0", true, "", "simulated time (s), a whole number of ticks"},
+    {"dt", "number", "> 0, <= duration", true, "", "control tick (s), torque held over it; at most 1e8 ticks"},
+    {"log_every", "integer", "1..1000000000", false, "1", "write every K-th tick to trace.csv"},
+    {"reference", "map or list", "", true, "", "the leader: {v, omega}, or a list of {t, v, omega} segments"},
+    {"reference.v", "number", "", true, "", "leader's forward speed (m/s)"},
+    {"reference.omega", "number", "", true, "", "leader's turn rate (rad/s)"},
+    {"reference[].t", "number", ">= 0, increasing", true, "", "segment start (s); the first is 0"},
+    {"reference[].v", "number", "", true, "", "segment's forward speed (m/s)"},
+    {"reference[].omega", "number", "", true, "", "segment's turn rate (rad/s)"},
+    {"controller", "map", "", false, "", "the law and its parameters"},
+    {"controller.law", "string", "consensus | timeopt | timeopt-local | relay", false, "timeopt", "built-in law (docs/ALGORITHM.md section 4)"},
+    {"controller.gain", "number or auto", "> 0, <= 1e9", false, "1.0", "consensus gain k (1/s, eq. 20)"},
+    {"controller.alpha_max", "number, auto or inf", "> 0", false, "auto", "cap on the law's scale alpha (auto: no overshoot)"},
+    {"controller.plugin", "string", "a .so path or a bare name", false, "(none)", "a law from a shared library, instead of law"},
+    {"controller.isolate", "bool", "", false, "false", "plugin only: run it in a child process"},
+    {"controller.deadline", "number", "> 0, <= 3600", false, "1.0", "isolated plugin: longest a tick may take (s)"},
+    {"graph", "map", "", false, "", "who hears whom"},
+    {"graph.topology", "string", "complete | ring | path | star | custom", false, "complete", "the edge pattern (custom: edges only)"},
+    {"graph.directed", "bool", "", false, "false", "edges one way only"},
+    {"graph.pinned", "list of robots", "non-empty", false, "[0]", "robots that hear the leader"},
+    {"graph.edges", "list of [i, j]", "i != j", false, "[]", "extra edges: robot j hears robot i"},
+    {"graph.remove", "list of [i, j]", "i != j", false, "[]", "edges taken out of the topology"},
+    {"graph.center", "integer", "a robot", false, "0", "the hub of a star"},
+    {"robots", "list or map", "", true, "", "initial states, one per robot, or a grid {count, ...}"},
+    {"robots[].x", "number", "", true, "", "initial position (m)"},
+    {"robots[].y", "number", "", true, "", "initial position (m)"},
+    {"robots[].yaw", "number", "", false, "0.0", "initial heading (rad)"},
+    {"robots[].v", "number", "", false, "0.0", "initial forward speed (m/s)"},
+    {"robots[].omega", "number", "", false, "0.0", "initial turn rate (rad/s)"},
+    {"robots.count", "integer", "1..1000000", true, "", "grid: number of robots"},
+    {"robots.columns", "integer", ">= 1", false, "(ceil(sqrt(count)))", "grid: robots per row"},
+    {"robots.spacing", "number", "> 0", false, "1.0", "grid: distance between neighbours (m)"},
+    {"robots.yaw", "number", "", false, "0.0", "grid: heading of every robot (rad)"},
+    {"robots.v", "number or [first, last]", "", false, "0.0", "grid: forward speed, spread linearly over the robots (m/s)"},
+    {"robots.omega", "number or [first, last]", "", false, "0.0", "grid: turn rate, spread linearly over the robots (rad/s)"},
+    {"noise", "map", "", false, "", "sensor and actuator noise"},
+    {"noise.seed", "integer", ">= 0", false, "1", "random seed"},
+    {"noise.speed_std", "number", ">= 0", false, "0.0", "std of the noise on measured wheel speeds (rad/s)"},
+    {"noise.torque_std", "number", ">= 0", false, "0.0", "std of the noise added to the clamped torque (N m)"},
+    {"convergence", "map", "", false, "", "when the team counts as converged"},
+    {"convergence.tol", "number", "> 0, < 1", false, "0.02", "t_c: first time after which E <= tol E0 for good"},
+    {"model", "map", "", false, "", "the ideal model's options"},
+    {"model.wheel_inertia", "bool", "", false, "false", "add each wheel's spin inertia to c1"},
+    {"engine", "string", "ideal | bullet", false, "ideal", "the paper's equations or Bullet rigid bodies"},
+    {"ground", "map", "", false, "", "Bullet: ground contact for links whose URDF gives none"},
+    {"ground.friction", "number", ">= 0", false, "1.0", "Coulomb mu: tangential force <= mu N"},
+    {"ground.rolling_friction", "number", ">= 0", false, "0.0", "a length c (m): rolling resisted by a torque c N"},
+    {"ground.spinning_friction", "number", ">= 0", false, "0.0", "a length c (m): spinning about the normal resisted by c N"},
+    {"ground.restitution", "number", ">= 0", false, "0.0", "bounce: normal velocity after / before an impact"},
+    {"bullet", "map", "", false, "", "Bullet solver settings (ignored by the ideal engine)"},
+    {"bullet.solver_iterations", "integer", "1..10000", false, "50", "cap on sequential-impulse iterations per step"},
+    {"bullet.solver_tolerance", "number", ">= 0", false, "1.0e-6", "stop early once no row changes a velocity by more (m/s); 0: always the cap"},
+    {"bullet.substeps", "integer", "1..1000", false, "1", "physics steps per control tick (torque held across them)"},
+    {"bullet.contact_erp", "number", "> 0", false, "0.2", "share of a contact's penetration removed per step"},
+    {"bullet.max_joint_speed", "number", "> 0", false, "10000", "Bullet's cap on any joint rate (rad/s)"},
+    {"bullet.robot_friction", "number", ">= 0", false, "0.0", "Coulomb mu between two robots' links; 0: frictionless"},
+    {"bullet.refine_substeps", "integer", "0..10000", false, "20", "substeps per substep when a tick is re-run (slip reversal, energy gain); 0: never"},
+};
+
+// the key's parent path and own name: "graph.pinned" -> ("graph", "pinned"), "robots[].x" -> ("robots[]", "x")
+std::pair<std::string_view, std::string_view> Split(std::string_view path) {
+  const std::size_t dot = path.rfind('.');
+  if (dot == std::string_view::npos) return {"", path};
+  return {path.substr(0, dot), path.substr(dot + 1)};
+}
+
+std::string Cell(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+// "required", a computed default without its parentheses, or the value (in backticks for Markdown)
+std::string DefaultText(const WorldKey& k, bool markdown) {
+  if (k.required) return "required";
+  if (k.default_value.empty()) return "";
+  const std::string_view d = k.default_value;
+  if (d.front() == '(') return std::string(d.substr(1, d.size() - 2));
+  std::string out(d);
+  if (markdown) out.insert(out.begin(), '`'), out.push_back('`');
+  return out;
+}
+
+}  // namespace
+
+const std::vector<WorldKey>& WorldKeys() { return kKeys; }
+
+std::vector<std::string> WorldChildKeys(std::string_view parent, bool required_only) {
+  std::vector<std::string> out;
+  for (const WorldKey& k : kKeys) {
+    const auto [p, name] = Split(k.path);
+    if (p == parent && (!required_only || k.required)) out.emplace_back(name);
+  }
+  return out;
+}
+
+std::string WorldKeysMarkdown() {
+  std::string out = "| key | type | range | default | meaning |\n|---|---|---|---|---|\n";
+  for (const WorldKey& k : kKeys) {
+    out += "| `" + std::string(k.path) + "` | " + Cell(k.type) + " | " + Cell(k.range) + " | " +
+           Cell(DefaultText(k, true)) + " | " + Cell(k.doc) + " |\n";
+  }
+  return out;
+}
+
+std::string WorldKeysText() {
+  std::string out;
+  for (const WorldKey& k : kKeys) {
+    std::string line = "  " + std::string(k.path);
+    line.resize(std::max<std::size_t>(line.size() + 1, 28), ' ');
+    line += std::string(k.type);
+    if (!k.range.empty()) line += " (" + std::string(k.range) + ")";
+    const std::string d = DefaultText(k, false);
+    if (!d.empty()) line += k.required ? ", required" : ", default " + d;
+    out += line + ": " + std::string(k.doc) + "\n";
+  }
+  return out;
+}
+
+}  // namespace tocsim::io

@@ -1,0 +1,163 @@
+// The schema table (io/world_schema.h) against the two things that must agree with it: the world
+// reader (every table key is accepted with its default, every required one is required, and the
+// reader allows exactly the table's keys under each map) and README.md's key reference block.
+#include "io/world_schema.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "io/world_reader.h"
+
+namespace tocsim::io {
+namespace {
+
+constexpr char kWorld[] =
+    "robot: robot.urdf\n"
+    "tau_max: 0.5\n"
+    "duration: 1.0\n"
+    "dt: 0.001\n"
+    "reference: {v: 0.3, omega: 0.2}\n"
+    "robots:\n"
+    "  - {x: 0, y: 0}\n"
+    "  - {x: 1, y: 0}\n";
+
+// `robots[].x` -> `robots[0].x`, a path --set understands
+std::string Concrete(std::string_view path) {
+  std::string out(path);
+  for (std::size_t at = out.find("[]"); at != std::string::npos; at = out.find("[]")) {
+    out.replace(at, 2, "[0]");
+  }
+  return out;
+}
+
+// the overrides that give a key's parent the form the key belongs to
+model::WorldOverrides Base(std::string_view path) {
+  const std::string p(path);
+  if (p.rfind("reference[]", 0) == 0) return {{"reference", "[{t: 0, v: 0.3, omega: 0.2}]"}};
+  if (p.rfind("robots.", 0) == 0) return {{"robots", "{count: 3}"}};
+  if (p == "controller.isolate" || p == "controller.deadline") {
+    return {{"controller.plugin", "libmy_law.so"}, {"controller.isolate", "true"}};
+  }
+  return {};
+}
+
+core::Result<model::WorldSpec> Parse(const model::WorldOverrides& o) {
+  return ParseWorldSpec(kWorld, "world.yaml", o);
+}
+
+// every value the reader derives from the keys, for "the default is what an absent key gives"
+std::string Fingerprint(const model::WorldSpec& s) {
+  std::ostringstream o;
+  o.precision(17);
+  const model::ControllerSpec& c = s.controller;
+  o << s.left_joint << '|' << s.right_joint << '|' << s.tau_max_Nm << '|' << s.duration_s << '|'
+    << s.dt_s << '|' << s.log_every << '|' << c.law << '|' << c.plugin_path << '|'
+    << c.plugin_isolate << '|' << c.plugin_deadline_s << '|' << c.gain_auto << '|' << c.gain << '|'
+    << static_cast<int>(c.alpha_max_mode) << '|' << c.alpha_max_value << '|';
+  for (const auto& r : s.reference) o << r.t_s << ',' << r.v_mps << ',' << r.omega_radps << ';';
+  for (const auto& r : s.robots) {
+    o << r.x_m << ',' << r.y_m << ',' << r.yaw_rad << ',' << r.v_mps << ',' << r.omega_radps << ';';
+  }
+  o << '|' << s.noise.seed << '|' << s.noise.speed_std_radps << '|' << s.noise.torque_std_Nm << '|'
+    << s.tol << '|' << s.wheel_inertia << '|' << s.engine << '|' << s.ground.friction << '|'
+    << s.ground.rolling_friction << '|' << s.ground.spinning_friction << '|'
+    << s.ground.restitution << '|' << s.bullet.solver_iterations << '|'
+    << s.bullet.solver_tolerance_mps << '|' << s.bullet.substeps << '|' << s.bullet.contact_erp
+    << '|' << s.bullet.max_joint_speed_radps << '|' << s.bullet.robot_friction << '|'
+    << s.bullet.refine_substeps << '|' << s.topology << '|' << s.directed << '|';
+  for (const auto& [i, j] : s.edges) o << i << '>' << j << ';';
+  for (int p : s.pinned) o << p << ';';
+  return o.str();
+}
+
+bool IsMap(const WorldKey& k) { return k.type.find("map") != std::string_view::npos; }
+
+TEST(WorldSchema, EveryKeyWithAValueDefaultLoadsWithIt) {
+  int tried = 0;
+  for (const WorldKey& k : WorldKeys()) {
+    if (IsMap(k) || k.required || k.default_value.empty() || k.default_value.front() == '(') {
+      continue;
+    }
+    // the same world without the key (a base that sets it to something else drops that)
+    model::WorldOverrides without;
+    for (const model::WorldOverride& b : Base(k.path)) {
+      if (b.key != Concrete(k.path)) without.push_back(b);
+    }
+    auto absent = Parse(without);
+    ASSERT_TRUE(absent.ok()) << k.path << ": " << absent.error().ToString();
+    model::WorldOverrides o = without;
+    o.emplace_back(Concrete(k.path), std::string(k.default_value));
+    auto spec = Parse(o);
+    ASSERT_TRUE(spec.ok()) << k.path << " = " << k.default_value << ": " << spec.error().ToString();
+    EXPECT_EQ(Fingerprint(*spec), Fingerprint(*absent))
+        << k.path << ": the table's default " << k.default_value << " is not what an absent key gives";
+    ++tried;
+  }
+  EXPECT_GE(tried, 36);
+}
+
+TEST(WorldSchema, EveryRequiredKeyIsRequired) {
+  for (const WorldKey& k : WorldKeys()) {
+    if (!k.required) continue;
+    model::WorldOverrides o = Base(k.path);
+    ASSERT_TRUE(Parse(o).ok()) << k.path;
+    model::WorldOverride erase;
+    erase.key = Concrete(k.path);
+    erase.erase = true;
+    o.push_back(erase);
+    auto spec = Parse(o);
+    ASSERT_FALSE(spec.ok()) << k.path << " is required in the table but the reader does not need it";
+    EXPECT_NE(spec.error().ToString().find("missing required key"), std::string::npos)
+        << spec.error().ToString();
+  }
+}
+
+// an unknown key under every map lists what is allowed there: exactly the table's children
+TEST(WorldSchema, ReaderAllowsExactlyTheTableKeys) {
+  std::vector<std::string> parents = {"", "reference[]", "robots[]"};
+  for (const WorldKey& k : WorldKeys()) {
+    if (IsMap(k)) parents.emplace_back(k.path);
+  }
+  for (const std::string& parent : parents) {
+    const std::string key = parent.empty() ? "zz_unknown" : Concrete(parent) + ".zz_unknown";
+    model::WorldOverrides o = Base(parent == "robots" ? "robots.count" : parent);
+    o.emplace_back(key, "1");
+    auto spec = Parse(o);
+    ASSERT_FALSE(spec.ok()) << key << " was accepted";
+    std::string allowed;
+    for (const std::string& c : WorldChildKeys(parent)) allowed += (allowed.empty() ? "" : ", ") + c;
+    EXPECT_FALSE(allowed.empty()) << parent;
+    EXPECT_NE(spec.error().ToString().find("allowed here: " + allowed), std::string::npos)
+        << parent << ": " << spec.error().ToString();
+  }
+}
+
+TEST(WorldSchema, ReadmeBlockIsGeneratedFromTheTable) {
+  std::ifstream in(std::string(TOCSIM_SOURCE_DIR) + "/README.md");
+  ASSERT_TRUE(in) << "README.md not found";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string readme = ss.str();
+  const std::string begin = "<!-- world-keys:begin (scripts/world-keys.sh writes this) -->\n";
+  const std::string end = "<!-- world-keys:end -->";
+  const std::size_t b = readme.find(begin);
+  const std::size_t e = readme.find(end);
+  ASSERT_NE(b, std::string::npos) << "README.md has no " << begin;
+  ASSERT_NE(e, std::string::npos) << "README.md has no " << end;
+  ASSERT_LT(b, e);
+  EXPECT_EQ(readme.substr(b + begin.size(), e - b - begin.size()), WorldKeysMarkdown())
+      << "README.md's world key table differs from io/world_schema.cpp: run scripts/world-keys.sh";
+}
+
+TEST(WorldSchema, TextHasOneLinePerKey) {
+  const std::string text = WorldKeysText();
+  EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')), WorldKeys().size());
+  EXPECT_NE(text.find("  tau_max"), std::string::npos);
+  EXPECT_NE(text.find("bullet.refine_substeps"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tocsim::io
