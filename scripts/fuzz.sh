@@ -11,10 +11,10 @@ build=build-fuzz
 scripts/install-deps.sh --fuzz
 CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOCSIM_FUZZ=ON \
   -DTOCSIM_BUILD_TESTS=OFF -DTOCSIM_BUILD_BENCHMARKS=OFF > /dev/null
-harnesses=(world_reader urdf_reader trace_reader)
+harnesses=(world_reader urdf_reader trace_reader sweep_reader)
 cmake --build "$build" -j2 --target "${harnesses[@]/#/fuzz_}"
 
-declare -A corpus=([world_reader]=world [urdf_reader]=urdf [trace_reader]=trace)
+declare -A corpus=([world_reader]=world [urdf_reader]=urdf [trace_reader]=trace [sweep_reader]=sweep)
 failed=0
 for h in "${harnesses[@]}"; do
   c="${corpus[$h]}"
