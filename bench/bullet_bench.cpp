@@ -54,7 +54,8 @@ void BM_RawBullet(benchmark::State& state) {
   const int ticks = static_cast<int>(state.range(1));
   double build_s = 0.0, step_s = 0.0;
   for (auto _ : state) {
-    const bench::RawBulletResult r = bench::RunRawBullet(n, ticks, kSpacing_m, TolFromArg(state.range(2)));
+    const bench::RawBulletResult r =
+        bench::RunRawBullet(n, ticks, kSpacing_m, TolFromArg(state.range(2)));
     build_s += r.build_s;
     step_s += r.step_s;
   }
@@ -87,7 +88,8 @@ void BM_Bullet(benchmark::State& state) {
     std::unique_ptr<io::TraceWriter> trace;
     sim::SimOptions options;
     if (log_every > 0) {
-      trace = std::make_unique<io::TraceWriter>(trace_path, log_every, world.spec.tick_count(), true);
+      trace =
+          std::make_unique<io::TraceWriter>(trace_path, log_every, world.spec.tick_count(), true);
       options.observers.push_back(trace.get());
     }
     state.ResumeTiming();
@@ -124,11 +126,11 @@ BENCHMARK(BM_RawBullet)
 
 // (robots, ticks, threads, tol nm/s, log_every)
 BENCHMARK(BM_Bullet)
-    ->Args({100, 200, 1, 0, 0})     // the cap only, one thread (before issue 8, less the pair cache)
-    ->Args({100, 200, 1, 1000, 0})  // early exit, one thread
-    ->Args({100, 200, 2, 1000, 0})  // early exit, two threads: figure 1
-    ->Args({100, 200, 2, 1000, 1})  // with trace.csv of every tick: figure 6
-    ->Args({100, 200, 2, 1000, 10}) // trace.csv every 10th tick
+    ->Args({100, 200, 1, 0, 0})  // the cap only, one thread (before issue 8, less the pair cache)
+    ->Args({100, 200, 1, 1000, 0})   // early exit, one thread
+    ->Args({100, 200, 2, 1000, 0})   // early exit, two threads: figure 1
+    ->Args({100, 200, 2, 1000, 1})   // with trace.csv of every tick: figure 6
+    ->Args({100, 200, 2, 1000, 10})  // trace.csv every 10th tick
     ->Args({1000, 20, 1, 1000, 0})
     ->Args({1000, 20, 2, 1000, 0})  // figure 2
     ->Unit(benchmark::kMillisecond)

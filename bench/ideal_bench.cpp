@@ -54,7 +54,8 @@ class AosReference {
     std::copy(robots_.begin(), robots_.end(), out.begin());
   }
   void Step(const std::vector<Eigen::Vector2d>& tau, double dt) {
-    static const double kNode[3] = {0.5 - std::sqrt(15.0) / 10.0, 0.5, 0.5 + std::sqrt(15.0) / 10.0};
+    static const double kNode[3] = {0.5 - std::sqrt(15.0) / 10.0, 0.5,
+                                    0.5 + std::sqrt(15.0) / 10.0};
     static const double kWeight[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
     for (std::size_t i = 0; i < robots_.size(); ++i) {
       model::RobotSample& r = robots_[i];
@@ -168,8 +169,16 @@ void BM_Triad(benchmark::State& state) {
 
 BENCHMARK(BM_Triad)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EngineAosReference)->Arg(1000000)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_EngineSoa)->Args({1000000, 1})->Args({1000000, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_TickLoop)->Args({1000000, 1})->Args({1000000, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EngineSoa)
+    ->Args({1000000, 1})
+    ->Args({1000000, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TickLoop)
+    ->Args({1000000, 1})
+    ->Args({1000000, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -55,18 +55,21 @@ RawBulletResult RunRawBullet(int robots, int ticks, double spacing_m, double res
                         wheel_rot, btVector3(0, 0, 1), base_com_to_axle + btVector3(0, y, 0),
                         btVector3(0, 0, 0), true);
     }
-    mb->setupFixed(2, 0.005, btVector3(1.62e-07, 1.62e-07, 1.62e-07), -1, btQuaternion::getIdentity(),
-                   base_com_to_axle + btVector3(-0.081, 0, -0.024), btVector3(0, 0, 0));
+    mb->setupFixed(2, 0.005, btVector3(1.62e-07, 1.62e-07, 1.62e-07), -1,
+                   btQuaternion::getIdentity(), base_com_to_axle + btVector3(-0.081, 0, -0.024),
+                   btVector3(0, 0, 0));
     mb->finalizeMultiDof();
     mb->setHasSelfCollision(false);
     const double x = spacing_m * (i % columns), y = spacing_m * (i / columns);
-    mb->setBaseWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(x, y, 0.033 + 0.062)));
+    mb->setBaseWorldTransform(
+        btTransform(btQuaternion::getIdentity(), btVector3(x, y, 0.033 + 0.062)));
     world.addMultiBody(mb.get());
     const btCollisionShape* shapes[4] = {&box, &wheel, &wheel, &caster};
     for (int k = -1; k < 3; ++k) {
       auto col = std::make_unique<btMultiBodyLinkCollider>(mb.get(), k);
       col->setCollisionShape(const_cast<btCollisionShape*>(shapes[k + 1]));
-      world.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+      world.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter,
+                               btBroadphaseProxy::AllFilter);
       if (k < 0) {
         mb->setBaseCollider(col.get());
       } else {

@@ -1,7 +1,7 @@
 // Renderer speed: milliseconds per 1280x720 frame for 6 and 100 robots, and the wall time of the
 // 2-second six-robot world rendered to MP4 (30 fps, --speed 0.25) next to simulating it alone.
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>

@@ -4,11 +4,6 @@
 set(TOCSIM_WARNING_FLAGS -Wall -Wextra -Wpedantic)
 if(TOCSIM_WARNINGS_AS_ERRORS)
   list(APPEND TOCSIM_WARNING_FLAGS -Werror)
-  # GCC 12's -Wrestrict fires inside libstdc++'s own string code when std::string operator+ is
-  # inlined (GCC bug 105329, a false positive): it stays a warning, not an error
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    list(APPEND TOCSIM_WARNING_FLAGS -Wno-error=restrict)
-  endif()
 endif()
 
 # Adds the warning flags to every compiled target defined in `dir` and the folders below it.

@@ -1,13 +1,13 @@
 // The Python module tocsim._tocsim: the C++ API of include/tocsim/tocsim.h with numpy arrays.
 // The package tocsim (python/tocsim/__init__.py) re-exports it and adds the pure-Python parts.
+#include <cstdio>
+#include <map>
+#include <string>
+
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
-
-#include <cstdio>
-#include <map>
-#include <string>
 
 #include "tocsim/tocsim.h"
 
@@ -56,9 +56,10 @@ tocsim::Settings ToSettings(const std::optional<py::dict>& set) {
 
 // a read-only (rows, cols) view of memory that `owner` keeps alive
 py::array ReadOnlyView(const double* data, py::ssize_t rows, py::ssize_t cols, py::handle owner) {
-  py::array a(py::dtype::of<double>(), {rows, cols},
-              {static_cast<py::ssize_t>(cols * sizeof(double)), static_cast<py::ssize_t>(sizeof(double))},
-              data, owner);
+  py::array a(
+      py::dtype::of<double>(), {rows, cols},
+      {static_cast<py::ssize_t>(cols * sizeof(double)), static_cast<py::ssize_t>(sizeof(double))},
+      data, owner);
   a.attr("flags").attr("writeable") = false;
   return a;
 }
@@ -124,7 +125,8 @@ tocsim::ControlFn PythonLaw(py::object fn, int n) {
                     in.t_s);
       return std::string(text);
     };
-    const auto t = py::cast<py::array>(py::module_::import("numpy").attr("asarray")(tau_obj, "float64"));
+    const auto t =
+        py::cast<py::array>(py::module_::import("numpy").attr("asarray")(tau_obj, "float64"));
     if (t.ndim() != 2 || t.shape(0) != n || t.shape(1) != 2) {
       throw tocsim::Error(tocsim::Error::Kind::kSimulation, "", 0, "controller",
                           where() + ": the controller returned torques of shape " +
@@ -134,11 +136,14 @@ tocsim::ControlFn PythonLaw(py::object fn, int n) {
     const Array tc = Array::ensure(t);
     std::copy(tc.data(), tc.data() + 2 * n, tau.begin());
     if (!alpha_obj.is_none()) {
-      const Array a = Array::ensure(py::module_::import("numpy").attr("asarray")(alpha_obj, "float64"));
+      const Array a =
+          Array::ensure(py::module_::import("numpy").attr("asarray")(alpha_obj, "float64"));
       if (!a || a.ndim() != 1 || a.shape(0) != n) {
         throw tocsim::Error(tocsim::Error::Kind::kSimulation, "", 0, "controller",
-                            where() + ": the controller returned alpha of the wrong shape, "
-                                      "expected (" + std::to_string(n) + ",)");
+                            where() +
+                                ": the controller returned alpha of the wrong shape, "
+                                "expected (" +
+                                std::to_string(n) + ",)");
       }
       std::copy(a.data(), a.data() + n, alpha.begin());
     }
@@ -217,7 +222,8 @@ PYBIND11_MODULE(_tocsim, m) {
       .def_property_readonly("tau_max", &tocsim::World::tau_max_Nm, "N m per wheel")
       .def_property_readonly("dt", &tocsim::World::dt_s, "control tick (s)")
       .def_property_readonly("duration", &tocsim::World::duration_s, "s")
-      .def_property_readonly("ticks", &tocsim::World::ticks, "control ticks; a trace has ticks + 1 samples")
+      .def_property_readonly("ticks", &tocsim::World::ticks,
+                             "control ticks; a trace has ticks + 1 samples")
       .def_property_readonly("log_every", &tocsim::World::log_every)
       .def_property_readonly("law", &tocsim::World::law)
       .def_property_readonly("engine", &tocsim::World::engine)
@@ -225,26 +231,33 @@ PYBIND11_MODULE(_tocsim, m) {
       .def_property_readonly("params", &ParamsDict, "m, J, r, b, c1, c2, Iw (SI)")
       .def_property_readonly("graph", &GraphDict,
                              "edges (E, 2) [i, j]: j receives i; pinned (n,) bool; H = L + diag(p)")
-      .def("reference", [](const tocsim::World& w, double t) {
-             const auto q = w.reference(t);
-             Array a(2);
-             a.mutable_at(0) = q[0];
-             a.mutable_at(1) = q[1];
-             return a;
-           }, py::arg("t"), "reference wheel speeds [wR, wL] (rad/s) at time t")
+      .def(
+          "reference",
+          [](const tocsim::World& w, double t) {
+            const auto q = w.reference(t);
+            Array a(2);
+            a.mutable_at(0) = q[0];
+            a.mutable_at(1) = q[1];
+            return a;
+          },
+          py::arg("t"), "reference wheel speeds [wR, wL] (rad/s) at time t")
       .def("__repr__", [](const tocsim::World& w) {
         return "<tocsim.World '" + w.name() + "': " + std::to_string(w.n_robots()) + " robots>";
       });
 
-  m.def("load_world", [](const std::string& path, const std::optional<py::dict>& set) {
-          return tocsim::World::Load(path, ToSettings(set));
-        }, py::arg("path"), py::arg("set") = py::none(),
-        "Reads a world file; set={'tau_max': 0.05, 'graph.topology': 'ring'} overrides keys "
-        "before the world is checked. Raises WorldError.");
+  m.def(
+      "load_world",
+      [](const std::string& path, const std::optional<py::dict>& set) {
+        return tocsim::World::Load(path, ToSettings(set));
+      },
+      py::arg("path"), py::arg("set") = py::none(),
+      "Reads a world file; set={'tau_max': 0.05, 'graph.topology': 'ring'} overrides keys "
+      "before the world is checked. Raises WorldError.");
   m.def("run", &Run, py::arg("world"), py::arg("law") = py::none(), py::arg("engine") = py::none(),
         py::arg("out") = py::none(), py::arg("controller") = py::none(), py::arg("trace") = true);
-  m.def("read_run", [](const std::string& dir) { return RunTuple(tocsim::ReadRun(dir)); },
-        py::arg("path"));
+  m.def(
+      "read_run", [](const std::string& dir) { return RunTuple(tocsim::ReadRun(dir)); },
+      py::arg("path"));
 
   py::class_<tocsim::Simulation>(m, "Simulation",
                                  "A run stepped from Python: read wheel_speeds, call step(tau).")
@@ -255,42 +268,57 @@ PYBIND11_MODULE(_tocsim, m) {
              o.out = out.value_or("");
              o.controller_name = "python";
              return std::make_unique<tocsim::Simulation>(w, o);
-           }), py::arg("world"), py::arg("engine") = py::none(), py::arg("out") = py::none())
-      .def_property_readonly("world", &tocsim::Simulation::world, py::return_value_policy::reference_internal)
+           }),
+           py::arg("world"), py::arg("engine") = py::none(), py::arg("out") = py::none())
+      .def_property_readonly("world", &tocsim::Simulation::world,
+                             py::return_value_policy::reference_internal)
       .def_property_readonly("t", &tocsim::Simulation::t_s, "time of the tick to step (s)")
       .def_property_readonly("tick", &tocsim::Simulation::tick)
       .def_property_readonly("done", &tocsim::Simulation::done)
-      .def_property_readonly("graph", [](const tocsim::Simulation& s) { return GraphDict(s.world()); })
-      .def_property_readonly("wheel_speeds", [](py::object self) {
-             const auto& s = self.cast<const tocsim::Simulation&>();
-             return ReadOnlyView(s.wheel_speeds().data(), s.world().n_robots(), 2, self);
-           }, "measured [wR, wL] per robot (rad/s): a read-only view that follows the run")
-      .def_property_readonly("reference", [](const tocsim::Simulation& s) {
-             const auto q = s.world().reference(s.t_s());
-             Array a(2);
-             a.mutable_at(0) = q[0];
-             a.mutable_at(1) = q[1];
-             return a;
-           }, "reference wheel speeds [wR, wL] (rad/s) now")
-      .def_property_readonly("poses", [](const tocsim::Simulation& s) {
-             const int n = s.world().n_robots();
-             Array a({n, 5});
-             for (int i = 0; i < n; ++i) {
-               const auto p = s.pose(i);
-               std::copy(p.begin(), p.end(), a.mutable_data() + 5 * i);
-             }
-             return a;
-           }, "true x, y, yaw, v, omega per robot (n, 5)")
+      .def_property_readonly("graph",
+                             [](const tocsim::Simulation& s) { return GraphDict(s.world()); })
+      .def_property_readonly(
+          "wheel_speeds",
+          [](py::object self) {
+            const auto& s = self.cast<const tocsim::Simulation&>();
+            return ReadOnlyView(s.wheel_speeds().data(), s.world().n_robots(), 2, self);
+          },
+          "measured [wR, wL] per robot (rad/s): a read-only view that follows the run")
+      .def_property_readonly(
+          "reference",
+          [](const tocsim::Simulation& s) {
+            const auto q = s.world().reference(s.t_s());
+            Array a(2);
+            a.mutable_at(0) = q[0];
+            a.mutable_at(1) = q[1];
+            return a;
+          },
+          "reference wheel speeds [wR, wL] (rad/s) now")
+      .def_property_readonly(
+          "poses",
+          [](const tocsim::Simulation& s) {
+            const int n = s.world().n_robots();
+            Array a({n, 5});
+            for (int i = 0; i < n; ++i) {
+              const auto p = s.pose(i);
+              std::copy(p.begin(), p.end(), a.mutable_data() + 5 * i);
+            }
+            return a;
+          },
+          "true x, y, yaw, v, omega per robot (n, 5)")
       .def_property_readonly("error", &tocsim::Simulation::error, "E now (rad/s), true speeds")
-      .def("step", [](tocsim::Simulation& s, const py::object& tau, const py::object& alpha) {
-             const int n = s.world().n_robots();
-             const std::vector<double> t = TorquesFrom(tau, n, "tau", 2);
-             const std::vector<double> a =
-                 alpha.is_none() ? std::vector<double>{} : TorquesFrom(alpha, n, "alpha", 1);
-             py::gil_scoped_release release;
-             return s.Step(t, a);
-           }, py::arg("tau"), py::arg("alpha") = py::none(),
-           "Holds tau (n, 2) [tauR, tauL] over this tick; returns how many were clamped")
+      .def(
+          "step",
+          [](tocsim::Simulation& s, const py::object& tau, const py::object& alpha) {
+            const int n = s.world().n_robots();
+            const std::vector<double> t = TorquesFrom(tau, n, "tau", 2);
+            const std::vector<double> a =
+                alpha.is_none() ? std::vector<double>{} : TorquesFrom(alpha, n, "alpha", 1);
+            py::gil_scoped_release release;
+            return s.Step(t, a);
+          },
+          py::arg("tau"), py::arg("alpha") = py::none(),
+          "Holds tau (n, 2) [tauR, tauL] over this tick; returns how many were clamped")
       .def("summary", [](const tocsim::Simulation& s) { return Json(s.result().summary_json); })
       .def("result", [](const tocsim::Simulation& s) { return RunTuple(s.result()); });
 }

@@ -2,6 +2,7 @@
 # Installs the Debian packages tocsim needs, only those that are missing. Safe to run again.
 #   --slurm  also the Slurm daemons and munge, for scripts/slurm-local.sh and scripts/test-slurm.sh
 #   --fuzz   also clang and its sanitizer runtimes, for scripts/fuzz.sh
+#   --format also clang-format, for scripts/check-format.sh
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -15,8 +16,10 @@ if [ "${1:-}" = --slurm ]; then
   packages+=(slurm-wlm slurm-client munge)
 elif [ "${1:-}" = --fuzz ]; then
   packages+=(clang libclang-rt-14-dev)
+elif [ "${1:-}" = --format ]; then
+  packages+=(clang-format-14)
 elif [ $# -gt 0 ]; then
-  echo "install-deps.sh: error: unknown option $1 (the options are --slurm and --fuzz)" >&2
+  echo "install-deps.sh: error: unknown option $1 (the options are --slurm, --fuzz and --format)" >&2
   exit 2
 fi
 missing=()

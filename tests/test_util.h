@@ -1,16 +1,15 @@
 #pragma once
 // Small helpers shared by the test suites: temporary folders and inline robot files.
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-
 #include <random>
 #include <sstream>
 #include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace tocsim::testing {
 

@@ -98,7 +98,7 @@ class World {
 /// A trace in memory: the columns of trace.csv, each with rows() x n_robots values, row-major
 /// (value of robot i at logged sample s: column(name)[s * n_robots + i]).
 struct Trace {
-  std::vector<std::string> names;           ///< trace.csv's header, in order
+  std::vector<std::string> names;            ///< trace.csv's header, in order
   std::vector<std::vector<double>> columns;  ///< one per name
   std::int64_t rows = 0;                     ///< logged samples
   int n_robots = 0;
@@ -129,8 +129,8 @@ using ControlFn =
     std::function<void(const TickInput& in, std::span<double> tau, std::span<double> alpha)>;
 
 struct RunOptions {
-  std::string law;     ///< a built-in law instead of the world's; empty: the world's
-  std::string engine;  ///< "ideal" or "bullet" instead of the world's; empty: the world's
+  std::string law;            ///< a built-in law instead of the world's; empty: the world's
+  std::string engine;         ///< "ideal" or "bullet" instead of the world's; empty: the world's
   std::filesystem::path out;  ///< the run folder to write (as `tocsim run --out`); empty: none
   ControlFn controller;       ///< your own law (overrides `law`); empty: a built-in law
   std::string controller_name = "custom";  ///< the law's name in the summary, with controller

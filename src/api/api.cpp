@@ -8,8 +8,8 @@
 #include "app/run_pipeline.h"
 #include "factory/factory.h"
 #include "io/trace_reader.h"
-#include "io/world_reader.h"
 #include "io/trace_writer.h"
+#include "io/world_reader.h"
 #include "sim/simulation.h"
 
 namespace tocsim {
@@ -17,7 +17,10 @@ namespace tocsim {
 std::string Version() { return TOCSIM_VERSION; }
 
 Error::Error(Kind kind, std::string file, int line, std::string key, const std::string& what)
-    : std::runtime_error(what), kind_(kind), file_(std::move(file)), line_(line),
+    : std::runtime_error(what),
+      kind_(kind),
+      file_(std::move(file)),
+      line_(line),
       key_(std::move(key)) {}
 
 const std::vector<double>& Trace::column(const std::string& name) const {
@@ -138,7 +141,8 @@ RunResult ReadRun(const std::filesystem::path& dir) {
   }
   RunResult result{text.str(), Trace{}};
   result.trace.names = table->names();
-  for (const std::string& name : table->names()) result.trace.columns.push_back(table->column(name));
+  for (const std::string& name : table->names())
+    result.trace.columns.push_back(table->column(name));
   result.trace.rows = static_cast<std::int64_t>(table->rows()) / n;
   result.trace.n_robots = n;
   for (std::size_t row = 0; row < robot.size(); ++row) {
@@ -156,9 +160,9 @@ RunResult ReadRun(const std::filesystem::path& dir) {
 namespace tocsim::api {
 
 Error ToError(const core::Diagnostic& d) {
-  return Error(d.kind == core::ErrorKind::kBadInput ? Error::Kind::kBadInput
-                                                    : Error::Kind::kSimulation,
-               d.file, d.line, d.key, d.ToString());
+  return Error(
+      d.kind == core::ErrorKind::kBadInput ? Error::Kind::kBadInput : Error::Kind::kSimulation,
+      d.file, d.line, d.key, d.ToString());
 }
 
 model::World WithLawAndEngine(const model::World& world, const std::string& law,

@@ -29,7 +29,8 @@ std::optional<std::string> NonFiniteTorque(std::span<const double> tau, std::int
   for (std::size_t c = 0; c < tau.size(); ++c) {
     if (std::isfinite(tau[c])) continue;
     char text[160];
-    std::snprintf(text, sizeof text, "tick %lld (t = %g s), robot %zu: the controller returned %s = %g",
+    std::snprintf(text, sizeof text,
+                  "tick %lld (t = %g s), robot %zu: the controller returned %s = %g",
                   static_cast<long long>(tick), t_s, c / 2, c % 2 == 0 ? "tauR" : "tauL", tau[c]);
     return std::string(text) + " (torques must be finite)";
   }
@@ -37,8 +38,12 @@ std::optional<std::string> NonFiniteTorque(std::span<const double> tau, std::int
 }
 
 FunctionController::FunctionController(ControlFn fn, std::string name, int n_robots, double dt_s)
-    : fn_(std::move(fn)), name_(std::move(name)), dt_s_(dt_s), q_(2 * n_robots),
-      tau_(2 * n_robots), alpha_(n_robots) {}
+    : fn_(std::move(fn)),
+      name_(std::move(name)),
+      dt_s_(dt_s),
+      q_(2 * n_robots),
+      tau_(2 * n_robots),
+      alpha_(n_robots) {}
 
 void FunctionController::Compute(const control::TickInput& in, std::span<Eigen::Vector2d> tau,
                                  std::span<double> alpha) {
@@ -59,7 +64,8 @@ void FunctionController::Compute(const control::TickInput& in, std::span<Eigen::
   }
   if (!failure_) {
     failure_ = NonFiniteTorque(tau_, tick, in.t_s);
-    const auto bad = std::find_if(tau_.begin(), tau_.end(), [](double v) { return !std::isfinite(v); });
+    const auto bad =
+        std::find_if(tau_.begin(), tau_.end(), [](double v) { return !std::isfinite(v); });
     if (failure_ && bad != tau_.end()) failure_robot_ = static_cast<int>((bad - tau_.begin()) / 2);
   }
   Unflatten(tau_, tau);

@@ -2,6 +2,8 @@
 // sim::Simulate, run on a worker thread whose controller hands each tick to the caller and waits
 // for the torques (HandoverController), so a stepped run and `tocsim run` share every line of
 // the loop: noise, clamp, metrics, trace, run folder. Only one side runs at a time.
+#include "sim/simulation.h"
+
 #include <thread>
 
 #include "api/api_internal.h"
@@ -10,7 +12,6 @@
 #include "app/run_pipeline.h"
 #include "factory/factory.h"
 #include "io/trace_writer.h"
-#include "sim/simulation.h"
 
 namespace tocsim {
 
@@ -35,11 +36,11 @@ struct Simulation::Impl {
     auto made = sim::MakeEngine(model_world, model_world.spec.engine);
     if (!made) throw api::ToError(made.error());
     engine = std::move(*made);
-    controller = std::make_unique<api::HandoverController>(o.controller_name, model_world.n_robots());
-    recorder = std::make_unique<api::TraceRecorder>(model_world.n_robots(),
-                                                    model_world.spec.log_every,
-                                                    model_world.spec.tick_count(),
-                                                    engine->reports_slip());
+    controller =
+        std::make_unique<api::HandoverController>(o.controller_name, model_world.n_robots());
+    recorder =
+        std::make_unique<api::TraceRecorder>(model_world.n_robots(), model_world.spec.log_every,
+                                             model_world.spec.tick_count(), engine->reports_slip());
     samples.resize(model_world.n_robots());
     worker = std::thread([this, o] { Work(o); });
     std::unique_lock lock(controller->mutex());
@@ -165,8 +166,8 @@ const RunResult& Simulation::result() const {
   if (impl_->failed) throw *impl_->failed;
   if (!impl_->done) {
     throw Error(Error::Kind::kSimulation, "", 0, "",
-                "the run is not over: step it to the end (tick " + std::to_string(tick()) +
-                    " of " + std::to_string(impl_->model_world.spec.tick_count()) + ")");
+                "the run is not over: step it to the end (tick " + std::to_string(tick()) + " of " +
+                    std::to_string(impl_->model_world.spec.tick_count()) + ")");
   }
   return impl_->result;
 }

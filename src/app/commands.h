@@ -1,12 +1,13 @@
 #pragma once
 /// \file The subcommands of `tocsim`; each file registers one with the CLI11 app.
 
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
 #include <string>
+
+#include <CLI/CLI.hpp>
 
 namespace tocsim::app {
 

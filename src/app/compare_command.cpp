@@ -234,8 +234,7 @@ void RegisterCompare(CLI::App& app, Action* action) {
   cmd->add_option("--out", args->out, "Output folder (default runs/<world name>-compare/)");
   cmd->add_option("--law", args->law,
                   "Override controller.law: consensus | timeopt | timeopt-local | relay");
-  cmd->add_option("--duration", args->duration, "Override duration (s)")
-      ->check(Positive());
+  cmd->add_option("--duration", args->duration, "Override duration (s)")->check(Positive());
   cmd->add_option("--dt", args->dt, "Override the control tick dt (s)")->check(Positive());
   AddSetOption(cmd, &args->set);
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");

@@ -1,13 +1,13 @@
 // tocsim: velocity consensus of torque-limited diff-drive robots, on the paper's ideal model and on
 // rigid bodies. main() parses the command line and runs one subcommand.
-#include <time.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
+
+#include <time.h>
+#include <unistd.h>
 
 #include "app/commands.h"
 #include "app/run_pipeline.h"
@@ -35,8 +35,8 @@ extern "C" void OnSignal(int) {
   const bool again = !g_first_signal_ns.compare_exchange_strong(first, now) &&
                      now - first >= kSecondSignalAfter_ns;
   tocsim::app::g_interrupted.store(true);
-  const bool idle = tocsim::app::g_exit_when_idle.load() &&
-                    tocsim::core::OutputsInProgress().load() == 0;
+  const bool idle =
+      tocsim::app::g_exit_when_idle.load() && tocsim::core::OutputsInProgress().load() == 0;
   if (again || idle) _exit(1);
 }
 
@@ -51,8 +51,9 @@ int main(int argc, char** argv) {
       "tocsim"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "tocsim 0.1.0");
-  app.footer("Run `tocsim COMMAND --help` for a command's options.\n"
-             "Exit codes: 0 success, 2 bad input (world, URDF, flags), 1 internal failure.");
+  app.footer(
+      "Run `tocsim COMMAND --help` for a command's options.\n"
+      "Exit codes: 0 success, 2 bad input (world, URDF, flags), 1 internal failure.");
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   tocsim::app::Action action;

@@ -36,7 +36,9 @@ core::Result<std::uint64_t> RunSweeps(const io::PaperManifest& m, const PaperArg
   for (const io::PaperSweep& s : m.sweeps) {
     auto launch = PrepareSweep(s.spec, fs::path(args.runs) / s.spec.name, args.force);
     if (!launch) return launch.error();
-    launch->jobs = args.jobs > 0 ? args.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    launch->jobs = args.jobs > 0
+                       ? args.jobs
+                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     launch->quiet = args.quiet;
     if (!args.quiet) {
       std::fprintf(stderr, "[%s] %llu runs, %zu to run\n", s.spec.name.c_str(),
@@ -51,8 +53,8 @@ core::Result<std::uint64_t> RunSweeps(const io::PaperManifest& m, const PaperArg
 }
 
 // a laws / compare folder for `tocsim plot`: one link per value of the overlay's axis
-core::Result<fs::path> OverlayFolder(const io::PaperManifest& m, const PaperData& data, const io::PaperOverlay& o,
-                                     const PaperArgs& args) {
+core::Result<fs::path> OverlayFolder(const io::PaperManifest& m, const PaperData& data,
+                                     const io::PaperOverlay& o, const PaperArgs& args) {
   const fs::path dir = fs::path(args.runs) / "overlays" / o.name;
   std::error_code ec;
   fs::remove_all(dir, ec);  // links only: their targets stay
@@ -80,23 +82,27 @@ core::Status BarChart(const io::PaperManifest& m, const PaperData& data, const i
     where.emplace_back(b.group_by, value);
     for (const PaperRun* r : SelectRuns(m, data, b.sweep, where)) {
       const auto t = r->metrics.find("convergence_time"), lb = r->metrics.find("lower_bound");
-      rows.push_back({label, r->values[series], t == r->metrics.end() ? std::nullopt : std::optional<double>(t->second),
+      rows.push_back({label, r->values[series],
+                      t == r->metrics.end() ? std::nullopt : std::optional<double>(t->second),
                       lb == r->metrics.end() ? 0.0 : lb->second});
     }
   }
   if (rows.empty()) return core::Ok{};
-  auto png = plot::WriteBarChart(rows, {b.title, b.x_label}, fs::path(args.out) / b.file, plot::PlotOptions{});
+  auto png = plot::WriteBarChart(rows, {b.title, b.x_label}, fs::path(args.out) / b.file,
+                                 plot::PlotOptions{});
   if (!png) return png.error();
   pictures->links.push_back(b.file);
   pictures->embeds.push_back(b.file);
   return core::Ok{};
 }
 
-core::Result<PaperPictures> MakePlots(const io::PaperManifest& m, const PaperData& data, const PaperArgs& args) {
+core::Result<PaperPictures> MakePlots(const io::PaperManifest& m, const PaperData& data,
+                                      const PaperArgs& args) {
   PaperPictures pictures;
   pictures.skipped = args.no_plots;
   for (const io::PaperSection& sec : m.sections) {
-    for (const io::PaperOverlay& o : args.no_plots ? std::vector<io::PaperOverlay>{} : sec.overlays) {
+    for (const io::PaperOverlay& o :
+         args.no_plots ? std::vector<io::PaperOverlay>{} : sec.overlays) {
       auto dir = OverlayFolder(m, data, o, args);
       if (!dir) return dir.error();
       plot::PlotOptions po;
@@ -106,7 +112,8 @@ core::Result<PaperPictures> MakePlots(const io::PaperManifest& m, const PaperDat
       if (!pngs) return pngs.error();
       // the overlays are linked (and committed); each run's own plots stay in its subfolder
       for (const fs::path& p : *pngs) {
-        if (p.parent_path() == plot_dir) pictures.links.push_back(fs::relative(p, args.out).string());
+        if (p.parent_path() == plot_dir)
+          pictures.links.push_back(fs::relative(p, args.out).string());
       }
     }
     for (const io::PaperBars& b : args.no_plots ? std::vector<io::PaperBars>{} : sec.bars) {
@@ -133,7 +140,8 @@ int RunPaper(const PaperArgs& args) {
   if (!args.quiet) std::printf("%s\n", md.c_str());
   std::printf("wrote %s\n", report.string().c_str());
   if (*failed) {
-    std::fprintf(stderr, "error: %llu runs failed or are missing; see the sweep.csv files under %s\n",
+    std::fprintf(stderr,
+                 "error: %llu runs failed or are missing; see the sweep.csv files under %s\n",
                  static_cast<unsigned long long>(*failed), args.runs.c_str());
     return 1;
   }
@@ -147,14 +155,18 @@ void RegisterPaper(CLI::App& app, Action* action) {
   CLI::App* cmd = app.add_subcommand(
       "paper",
       "Run the paper's study: the sweeps listed in a manifest (default worlds/paper/paper.yaml: "
-      "figures 6-11 under consensus, saturated-linear, timeopt, timeopt-raw, timeopt-local and relay; "
+      "figures 6-11 under consensus, saturated-linear, timeopt, timeopt-raw, timeopt-local and "
+      "relay; "
       "figure 9 over 20 seeds; rigid bodies) through the sweep machinery into RUNS/<sweep>/, then "
-      "write OUT/results.md (the paper's claims next to our numbers, as the manifest says) and plots. "
+      "write OUT/results.md (the paper's claims next to our numbers, as the manifest says) and "
+      "plots. "
       "Runs already done are skipped, as in `tocsim sweep`.");
-  cmd->add_option("--manifest", args->manifest, "The paper manifest (default worlds/paper/paper.yaml)");
+  cmd->add_option("--manifest", args->manifest,
+                  "The paper manifest (default worlds/paper/paper.yaml)");
   cmd->add_option("--out", args->out, "Folder for results.md and plots (default renders/paper)");
   cmd->add_option("--runs", args->runs, "Folder for the sweep folders (default runs/paper)");
-  cmd->add_option("-j,--jobs", args->jobs, "Runs at once (default: all cores)")->check(CLI::PositiveNumber);
+  cmd->add_option("-j,--jobs", args->jobs, "Runs at once (default: all cores)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--force", args->force, "Run every run again, done or not");
   cmd->add_flag("--no-plots", args->no_plots, "Skip the gnuplot pictures");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr, no report on stdout");

@@ -5,10 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "app/student_t.h"
 #include "app/sweep.h"
@@ -24,7 +25,8 @@ std::optional<double> JsonNumber(const nlohmann::json& j, const std::string& pat
   std::size_t start = 0;
   while (true) {
     const std::size_t dot = path.find('.', start);
-    const std::string part = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const std::string part =
+        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     if (!v->is_object() || !v->contains(part)) return std::nullopt;
     v = &(*v)[part];
     if (dot == std::string::npos) break;
@@ -37,9 +39,13 @@ std::optional<double> JsonNumber(const nlohmann::json& j, const std::string& pat
 PaperRun ReadRun(const io::PaperSweep& sweep, const fs::path& dir, std::uint64_t run) {
   PaperRun r;
   const io::SweepRun d = io::DecomposeRun(sweep.spec, run);
-  for (std::size_t a = 0; a < sweep.spec.axes.size(); ++a) r.values.push_back(sweep.spec.axes[a].values[d.value_index[a]]);
+  for (std::size_t a = 0; a < sweep.spec.axes.size(); ++a)
+    r.values.push_back(sweep.spec.axes[a].values[d.value_index[a]]);
   // the world's name: a world axis's value looked up, or the sweep's one world
-  const std::string file = sweep.spec.axes.empty() || sweep.spec.axes[0].kind != io::SweepAxis::Kind::kWorld ? "" : r.values[0];
+  const std::string file =
+      sweep.spec.axes.empty() || sweep.spec.axes[0].kind != io::SweepAxis::Kind::kWorld
+          ? ""
+          : r.values[0];
   for (const auto& [value, name] : sweep.world_names) {
     if (value == file) r.world_name = name;
   }
@@ -85,7 +91,9 @@ io::PaperWhere Merge(io::PaperWhere base, const io::PaperWhere& over) {
 std::optional<double> Stat(const std::vector<const PaperRun*>& runs, const io::PaperCell& c) {
   if (c.stat == "count") return static_cast<double>(runs.size());
   if (c.stat == "converged") {
-    return static_cast<double>(std::count_if(runs.begin(), runs.end(), [](const PaperRun* r) { return r->metrics.count("convergence_time") > 0; }));
+    return static_cast<double>(std::count_if(runs.begin(), runs.end(), [](const PaperRun* r) {
+      return r->metrics.count("convergence_time") > 0;
+    }));
   }
   std::vector<double> xs;
   for (const PaperRun* r : runs) {
@@ -164,7 +172,8 @@ std::string FillFacts(const io::PaperManifest& m, const PaperData& data, const s
   static const std::regex kPlaceholder(R"(\{([a-z_.]+)\})");
   std::string out;
   auto last = text.cbegin();
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), kPlaceholder); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), kPlaceholder);
+       it != std::sregex_iterator(); ++it) {
     out.append(last, (*it)[0].first);
     out += Fact(m, data, (*it)[1]);
     last = (*it)[0].second;
@@ -182,7 +191,8 @@ std::string RowLabel(const io::PaperSweep& s, const PaperRun& r, const std::stri
   return "";
 }
 
-std::string RenderTable(const io::PaperManifest& m, const PaperData& data, const io::PaperTable& t) {
+std::string RenderTable(const io::PaperManifest& m, const PaperData& data,
+                        const io::PaperTable& t) {
   const io::PaperSweep& s = *m.sweep(t.sweep);
   std::ostringstream md;
   md << "|";
@@ -204,22 +214,32 @@ std::string RenderTable(const io::PaperManifest& m, const PaperData& data, const
     done.push_back(key);
     md << "|";
     for (const std::string& k : key) md << " " << k << " |";
-    for (const auto& [head, cell] : t.columns) md << " " << CellText(m, data, t.sweep, where, cell) << " |";
+    for (const auto& [head, cell] : t.columns)
+      md << " " << CellText(m, data, t.sweep, where, cell) << " |";
     md << "\n";
   }
   return md.str();
 }
 
-std::string RenderClaim(const io::PaperManifest& m, const PaperData& data, const io::PaperClaim& c) {
+std::string RenderClaim(const io::PaperManifest& m, const PaperData& data,
+                        const io::PaperClaim& c) {
   std::ostringstream md;
   md << "**" << c.figure << ": " << c.claim << "** The paper: " << c.paper << ".\n\n";
-  const bool checks = std::any_of(c.measures.begin(), c.measures.end(), [](const auto& x) { return !x.cell.check.empty(); });
-  md << "| | the paper | we measure |" << (checks ? " the claim |" : "") << "\n|---|---:|---:|" << (checks ? "---|" : "") << "\n";
+  const bool checks = std::any_of(c.measures.begin(), c.measures.end(),
+                                  [](const auto& x) { return !x.cell.check.empty(); });
+  md << "| | the paper | we measure |" << (checks ? " the claim |" : "") << "\n|---|---:|---:|"
+     << (checks ? "---|" : "") << "\n";
   for (const auto& x : c.measures) {
-    md << "| " << x.what << " | " << (x.paper.empty() ? "-" : x.paper) << " | " << CellText(m, data, c.sweep, {}, x.cell) << " |";
+    md << "| " << x.what << " | " << (x.paper.empty() ? "-" : x.paper) << " | "
+       << CellText(m, data, c.sweep, {}, x.cell) << " |";
     if (checks) {
       const auto v = CellValue(m, data, c.sweep, {}, x.cell);
-      md << " " << (x.cell.check.empty() ? "" : !v ? "n/a" : Holds(x.cell.check, *v) ? "holds" : "does not hold") << " |";
+      md << " "
+         << (x.cell.check.empty()      ? ""
+             : !v                      ? "n/a"
+             : Holds(x.cell.check, *v) ? "holds"
+                                       : "does not hold")
+         << " |";
     }
     md << "\n";
   }
@@ -231,7 +251,8 @@ std::string RenderPlots(const PaperPictures& p) {
   if (p.skipped) return "(no plots: made with --no-plots)\n";
   std::ostringstream md;
   for (const std::string& l : p.links) md << "- [" << l << "](" << l << ")\n";
-  for (const std::string& e : p.embeds) md << "\n![" << fs::path(e).stem().string() << "](" << e << ")\n";
+  for (const std::string& e : p.embeds)
+    md << "\n![" << fs::path(e).stem().string() << "](" << e << ")\n";
   return md.str();
 }
 
@@ -243,7 +264,8 @@ PaperData LoadPaperData(const io::PaperManifest& manifest, const fs::path& runs_
     const fs::path dir = runs_root / s.spec.name;
     data.dirs[s.spec.name] = dir;
     auto& runs = data.runs[s.spec.name];
-    for (std::uint64_t run = 0; run < s.spec.run_count(); ++run) runs.push_back(ReadRun(s, dir, run));
+    for (std::uint64_t run = 0; run < s.spec.run_count(); ++run)
+      runs.push_back(ReadRun(s, dir, run));
   }
   return data;
 }
@@ -258,8 +280,9 @@ std::vector<const PaperRun*> SelectRuns(const io::PaperManifest& manifest, const
   return out;
 }
 
-std::optional<double> CellValue(const io::PaperManifest& manifest, const PaperData& data, const std::string& sweep,
-                                const io::PaperWhere& base, const io::PaperCell& cell) {
+std::optional<double> CellValue(const io::PaperManifest& manifest, const PaperData& data,
+                                const std::string& sweep, const io::PaperWhere& base,
+                                const io::PaperCell& cell) {
   auto v = Stat(SelectRuns(manifest, data, sweep, Merge(base, cell.where)), cell);
   if (v && cell.over) {
     const auto d = Stat(SelectRuns(manifest, data, sweep, Merge(base, *cell.over)), cell);
@@ -270,16 +293,25 @@ std::optional<double> CellValue(const io::PaperManifest& manifest, const PaperDa
   return v;
 }
 
-std::string RenderResults(const io::PaperManifest& manifest, const PaperData& data, const PaperPictures& pictures) {
+std::string RenderResults(const io::PaperManifest& manifest, const PaperData& data,
+                          const PaperPictures& pictures) {
   std::ostringstream md;
   md << "# " << manifest.title << "\n";
   for (const io::PaperSection& sec : manifest.sections) {
     std::string part;
     switch (sec.kind) {
-      case io::PaperSection::Kind::kText: part = FillFacts(manifest, data, sec.text); break;
-      case io::PaperSection::Kind::kTable: part = RenderTable(manifest, data, sec.table); break;
-      case io::PaperSection::Kind::kClaim: part = RenderClaim(manifest, data, sec.claim); break;
-      case io::PaperSection::Kind::kPlots: part = RenderPlots(pictures); break;
+      case io::PaperSection::Kind::kText:
+        part = FillFacts(manifest, data, sec.text);
+        break;
+      case io::PaperSection::Kind::kTable:
+        part = RenderTable(manifest, data, sec.table);
+        break;
+      case io::PaperSection::Kind::kClaim:
+        part = RenderClaim(manifest, data, sec.claim);
+        break;
+      case io::PaperSection::Kind::kPlots:
+        part = RenderPlots(pictures);
+        break;
     }
     // sections apart by one blank line, whether or not their text ends in a newline
     md << "\n" << part << (part.empty() || part.back() != '\n' ? "\n" : "");

@@ -1,8 +1,8 @@
 #include "app/progress.h"
 
-#include <unistd.h>
-
 #include <cstdio>
+
+#include <unistd.h>
 
 namespace tocsim::app {
 

@@ -10,7 +10,8 @@ class Progress {
  public:
   /// `label` prefixes each line; `quiet` silences everything.
   Progress(std::string label, bool quiet);
-  /// Reports the fraction done; prints at most a few times a second, and only after 1 s of wall time.
+  /// Reports the fraction done; prints at most a few times a second, and only after 1 s of wall
+  /// time.
   void Update(double fraction);
   /// Ends the line if anything was printed.
   void Done();

@@ -2,8 +2,8 @@
 // the run folder alone (trace.csv, summary.json, robot.urdf).
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <optional>
 

@@ -39,29 +39,32 @@ void PrintSummary(const model::RunSummary& s, const std::filesystem::path& dir) 
   std::printf("%s  law %s  engine %s  robots %d\n", s.world.c_str(), s.law.c_str(),
               s.engine.c_str(), s.n_robots);
   if (s.E0 == 0.0) {
-    std::printf("  convergence time t_c  0 s: E0 = 0, every robot starts at the reference, so the "
-                "team is converged at t = 0\n");
+    std::printf(
+        "  convergence time t_c  0 s: E0 = 0, every robot starts at the reference, so the "
+        "team is converged at t = 0\n");
   } else {
     std::printf("  convergence time t_c  %s\n", opt(s.convergence_time_s, "%.4f s").c_str());
   }
   std::printf("  lower bound T*        %.4f s\n", s.lower_bound_s);
-  std::printf("  t_c / T*              %s\n", s.optimality_ratio ? opt(s.optimality_ratio, "%.3f").c_str() : "-");
+  std::printf("  t_c / T*              %s\n",
+              s.optimality_ratio ? opt(s.optimality_ratio, "%.3f").c_str() : "-");
   std::printf("  saturated fraction    %s\n",
               s.E0 == 0.0 ? "- (no tick before t_c)" : opt(s.saturated_fraction, "%.3f").c_str());
   std::printf("  max |tau|             %.4f N m (tau_max %.4f)\n", s.max_abs_torque_Nm,
               s.tau_max_Nm);
   std::printf("  final error E         %.3g rad/s (E0 %.4g)\n", s.final_error, s.E0);
-  if (s.has_slip) std::printf("  slip max / rms        %.4g / %.4g m/s\n", s.slip_max_mps, s.slip_rms_mps);
+  if (s.has_slip)
+    std::printf("  slip max / rms        %.4g / %.4g m/s\n", s.slip_max_mps, s.slip_rms_mps);
   if (s.rigid) {
     const model::EnergyAudit& e = s.rigid->energy;
-    std::printf("  energy                motor work %.6g J, dissipated %.6g J, created max %.3g J "
-                "per tick (%lld ticks re-run)\n",
-                e.motor_work_J, e.dissipated_J, e.created_max_J,
-                static_cast<long long>(e.refined_ticks));
+    std::printf(
+        "  energy                motor work %.6g J, dissipated %.6g J, created max %.3g J "
+        "per tick (%lld ticks re-run)\n",
+        e.motor_work_J, e.dissipated_J, e.created_max_J, static_cast<long long>(e.refined_ticks));
     if (!s.rigid->support.empty()) {
-      std::printf("  support at rest       %.1f %% of the weight on the wheels, slip torque %.4g N m\n",
-                  100.0 * s.rigid->support[0].wheel_load_fraction,
-                  s.rigid->support[0].slip_torque_Nm);
+      std::printf(
+          "  support at rest       %.1f %% of the weight on the wheels, slip torque %.4g N m\n",
+          100.0 * s.rigid->support[0].wheel_load_fraction, s.rigid->support[0].slip_torque_Nm);
     }
     if (s.rigid->contacts.count > 0) {
       std::printf("  robot contacts        %lld (max force %.4g N)\n",
@@ -89,15 +92,18 @@ void RegisterRun(CLI::App& app, Action* action) {
   CLI::App* cmd = app.add_subcommand(
       "run",
       "Run a world and write DIR/trace.csv (one row per robot per logged tick: t,robot,x,y,yaw,v,"
-      "omega,wR,wL,tauR,tauL,alpha,aR,aL,z,roll,pitch in SI units) and DIR/summary.json (convergence time, "
+      "omega,wR,wL,tauR,tauL,alpha,aR,aL,z,roll,pitch in SI units) and DIR/summary.json "
+      "(convergence time, "
       "lower bound T*, optimality ratio, saturated fraction, ...).");
   cmd->add_option("world", args->world, "World file (YAML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--law", args->law,
                   "Override controller.law: consensus | timeopt | timeopt-local | relay");
   cmd->add_option("--gain", args->gain, "Override controller.gain k: a positive number or auto");
-  cmd->add_option("--alpha-max", args->alpha_max,
-                  "Override controller.alpha_max: auto (no-overshoot cap), inf (the raw law) or a number");
-  cmd->add_option("--engine", args->engine, "ideal (the paper's equations) or bullet (rigid bodies)");
+  cmd->add_option(
+      "--alpha-max", args->alpha_max,
+      "Override controller.alpha_max: auto (no-overshoot cap), inf (the raw law) or a number");
+  cmd->add_option("--engine", args->engine,
+                  "ideal (the paper's equations) or bullet (rigid bodies)");
   cmd->add_option("--out", args->out, "Output folder (default runs/<world name>/)");
   cmd->add_option("--duration", args->duration, "Override duration (s)")->check(Positive());
   cmd->add_option("--dt", args->dt, "Override the control tick dt (s)")->check(Positive());
@@ -119,8 +125,10 @@ void RegisterRun(CLI::App& app, Action* action) {
   cmd->add_option("--fps", args->fps, "Video frames per second (default 30)");
   cmd->add_option("--speed", args->speed, "Simulated seconds per video second (default 1)");
   cmd->add_option("--camera", args->camera, "follow (default) | top | chase");
-  cmd->footer("World file keys (for --set KEY=VALUE; `tocsim schema --markdown` prints them as a "
-              "table):\n" + io::WorldKeysText());
+  cmd->footer(
+      "World file keys (for --set KEY=VALUE; `tocsim schema --markdown` prints them as a "
+      "table):\n" +
+      io::WorldKeysText());
   cmd->callback([args, cmd, action] {
     *action = [args, cmd]() -> int {
       // one process, no children: a signal while nothing is being written exits at once

@@ -1,10 +1,10 @@
 #include "app/run_pipeline.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <cerrno>
 #include <cstring>
 #include <system_error>
 
@@ -54,13 +54,15 @@ core::Result<model::WorldOverrides> ToWorldOverrides(const RunOverrides& r) {
   if (r.seed) out.push_back(Spelled("--seed", "noise.seed", std::to_string(*r.seed)));
   if (r.log_every) out.push_back(Spelled("--log-every", "log_every", std::to_string(*r.log_every)));
   if (r.wheel_inertia) {
-    out.push_back(Spelled("--wheel-inertia", "model.wheel_inertia", *r.wheel_inertia ? "true" : "false"));
+    out.push_back(
+        Spelled("--wheel-inertia", "model.wheel_inertia", *r.wheel_inertia ? "true" : "false"));
   }
   for (const std::string& kv : r.set) {
     const std::size_t eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) {
-      return core::BadInput("--set " + kv, 0, "",
-                            "expected KEY=VALUE, such as --set tau_max=0.1 or --set 'graph.pinned=[0, 2]'");
+      return core::BadInput(
+          "--set " + kv, 0, "",
+          "expected KEY=VALUE, such as --set tau_max=0.1 or --set 'graph.pinned=[0, 2]'");
     }
     out.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
   }
@@ -74,10 +76,11 @@ core::Result<model::World> LoadWorldWithOverrides(const std::string& path, const
 }
 
 void AddSetOption(CLI::App* cmd, std::vector<std::string>* set) {
-  cmd->add_option("--set", *set,
-                  "Override a world key before the world is checked: KEY=VALUE, KEY a dotted path "
-                  "(tau_max, graph.topology, robots[2].x), VALUE read as YAML ('graph.pinned=[0, 2]'); "
-                  "repeatable, applied in order after the other flags")
+  cmd->add_option(
+         "--set", *set,
+         "Override a world key before the world is checked: KEY=VALUE, KEY a dotted path "
+         "(tau_max, graph.topology, robots[2].x), VALUE read as YAML ('graph.pinned=[0, 2]'); "
+         "repeatable, applied in order after the other flags")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
@@ -128,7 +131,8 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
   auto controller = ControllerFor(world, request.controller, &own_controller);
   if (!controller) return controller.error();
 
-  // the whole folder is written beside the final one and swapped in at the end (core/staged_folder.h)
+  // the whole folder is written beside the final one and swapped in at the end
+  // (core/staged_folder.h)
   auto folder = core::StagedFolder::Open(request.out_dir);
   if (!folder) return folder.error();
   const std::filesystem::path& staging = (*folder)->path();
@@ -136,17 +140,16 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
   sim::SimOptions options;
   if (request.write_trace) {
     trace = std::make_unique<io::TraceWriter>(staging / "trace.csv", world.spec.log_every,
-                                              world.spec.tick_count(),
-                                              (*engine)->reports_slip());
+                                              world.spec.tick_count(), (*engine)->reports_slip());
     if (!trace->ok()) {
       return core::Internal("cannot write into " + staging.string() + ": " + std::strerror(errno));
     }
     options.observers.push_back(trace.get());
   }
   for (model::TickObserver* o : request.extra_observers) options.observers.push_back(o);
-  Progress progress("[" + world.spec.name + " " + (*controller)->name() + " " +
-                        (*engine)->name() + "]",
-                    request.quiet);
+  Progress progress(
+      "[" + world.spec.name + " " + (*controller)->name() + " " + (*engine)->name() + "]",
+      request.quiet);
   options.progress = [&](double f) { progress.Update(f); };
   options.stop = &g_interrupted;
 
@@ -162,7 +165,8 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
     if (auto s = io::WriteRunFolder(staging, stopped, world); !s) return s.error();
     if (auto s = (*folder)->Commit(); !s) return s.error();
     core::Diagnostic d = summary.error();
-    for (const std::string& w : stopped.rigid ? stopped.rigid->warnings : std::vector<std::string>{}) {
+    for (const std::string& w :
+         stopped.rigid ? stopped.rigid->warnings : std::vector<std::string>{}) {
       std::fprintf(stderr, "warning: %s\n", w.c_str());
     }
     d.message += " (outputs up to the stop are in " + request.out_dir.string() + ")";

@@ -1,13 +1,14 @@
 #pragma once
 /// \file One run from a world file to its output folder; shared by run, compare and paper.
 
-#include <CLI/CLI.hpp>
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "control/controller.h"
 #include "core/diagnostic.h"
@@ -48,8 +49,8 @@ struct RunRequest {
   std::filesystem::path out_dir;  ///< created if missing
   bool write_trace = true;
   bool quiet = false;
-  /// How the engine runs: engine_options.threads = 1 keeps a run on one core (a parallel sweep sets it);
-  /// 0 (default) uses all cores. Never changes the result.
+  /// How the engine runs: engine_options.threads = 1 keeps a run on one core (a parallel sweep sets
+  /// it); 0 (default) uses all cores. Never changes the result.
   engine::EngineOptions engine_options;
   std::vector<model::TickObserver*> extra_observers;  ///< video recorder, comparisons
   /// When set, used instead of the world's law / engine (the C++ and Python APIs); not owned.

@@ -34,8 +34,8 @@ std::string ShellQuote(const std::string& text) {
 }
 
 bool AllDigits(std::string_view text) {
-  return !text.empty() && std::all_of(text.begin(), text.end(),
-                                      [](char c) { return c >= '0' && c <= '9'; });
+  return !text.empty() &&
+         std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
 // the number in `text`, or -1 when it is not a plain non-negative integer
@@ -78,8 +78,9 @@ bool IsEnded(std::string_view state) {
 bool NeverStarts(std::string_view state, std::string_view reason) {
   if (state == "REQUEUE_HOLD" || state == "SPECIAL_EXIT" || state == "RESV_DEL_HOLD") return true;
   if (state != "PENDING") return false;
-  for (const char* r : {"DependencyNeverSatisfied", "JobHeldAdmin", "JobHeldUser", "BadConstraints",
-                        "InvalidAccount", "InvalidQOS", "PartitionTimeLimit", "PartitionNodeLimit"}) {
+  for (const char* r :
+       {"DependencyNeverSatisfied", "JobHeldAdmin", "JobHeldUser", "BadConstraints",
+        "InvalidAccount", "InvalidQOS", "PartitionTimeLimit", "PartitionNodeLimit"}) {
     if (reason == r) return true;
   }
   return reason.find("held") != std::string_view::npos;  // "launch failed requeued held"
@@ -152,21 +153,27 @@ void AddSlurmFlags(CLI::App& sweep, SlurmOptions* options) {
           "NAME"));
   sweep.add_option("--time", options->time_limit, "slurm: time limit of each task, HH:MM:SS")
       ->check(time_check);
-  sweep.add_option("--max-parallel", options->max_parallel,
-                   "slurm: at most this many tasks run at once (the array's %M)")
+  sweep
+      .add_option("--max-parallel", options->max_parallel,
+                  "slurm: at most this many tasks run at once (the array's %M)")
       ->check(PositiveInteger());
-  sweep.add_option("--sbatch-arg", options->sbatch_args,
-                   "slurm: one more sbatch option, such as --mem=2G (repeatable)")
+  sweep
+      .add_option("--sbatch-arg", options->sbatch_args,
+                  "slurm: one more sbatch option, such as --mem=2G (repeatable)")
       ->check(arg_check)
       ->allow_extra_args(false);
-  sweep.add_flag("--no-wait", [options](std::int64_t) { options->wait = false; },
-                 "slurm: return once the array is submitted; gather later with --gather DIR");
-  sweep.add_option("--wait-timeout", options->wait_timeout_s,
-                   "slurm: stop waiting after this many seconds (the jobs go on); default 86400")
+  sweep.add_flag(
+      "--no-wait", [options](std::int64_t) { options->wait = false; },
+      "slurm: return once the array is submitted; gather later with --gather DIR");
+  sweep
+      .add_option("--wait-timeout", options->wait_timeout_s,
+                  "slurm: stop waiting after this many seconds (the jobs go on); default 86400")
       ->check(Positive());
 }
 
-std::filesystem::path SlurmDir(const std::filesystem::path& sweep_dir) { return sweep_dir / "slurm"; }
+std::filesystem::path SlurmDir(const std::filesystem::path& sweep_dir) {
+  return sweep_dir / "slurm";
+}
 
 std::string TaskMap(const std::vector<std::size_t>& runs) {
   std::string text;
@@ -293,8 +300,10 @@ bool OnPath(const std::string& program) {
   const char* path = std::getenv("PATH");
   if (path == nullptr) return false;
   for (const std::string_view dir : Split(path, ':')) {
-    const std::filesystem::path candidate = std::filesystem::path(dir.empty() ? "." : dir) / program;
-    if (access(candidate.c_str(), X_OK) == 0 && !std::filesystem::is_directory(candidate)) return true;
+    const std::filesystem::path candidate =
+        std::filesystem::path(dir.empty() ? "." : dir) / program;
+    if (access(candidate.c_str(), X_OK) == 0 && !std::filesystem::is_directory(candidate))
+      return true;
   }
   return false;
 }
@@ -359,8 +368,8 @@ core::Result<std::vector<std::string>> SubmitArray(const ArrayJob& job,
   if (ec) return core::Internal("cannot create " + (dir / "logs").string() + ": " + ec.message());
   const std::vector<ArrayChunk> chunks = SplitIntoArrays(runs.size(), job.max_array_size);
   const std::size_t largest = chunks.empty() ? 1 : chunks.front().count;
-  for (const auto& [name, text] :
-       {std::pair{"tasks.txt", TaskMap(runs)}, std::pair{"array.sbatch", ArrayScript(job, options, largest)}}) {
+  for (const auto& [name, text] : {std::pair{"tasks.txt", TaskMap(runs)},
+                                   std::pair{"array.sbatch", ArrayScript(job, options, largest)}}) {
     if (core::Status s = core::WriteFileAtomically(dir / name, text); !s) return s.error();
   }
   std::vector<std::string> job_ids;
@@ -369,8 +378,9 @@ core::Result<std::vector<std::string>> SubmitArray(const ArrayJob& job,
     const ProgramOutput out =
         RunProgramCaptured(SbatchCommand(dir / "array.sbatch", chunk, options, after));
     if (out.exit_code != 0) {
-      core::Diagnostic d = core::BadInput("", 0, "--backend slurm",
-                                          "sbatch refused the job array: " + std::string(Trim(out.output)));
+      core::Diagnostic d =
+          core::BadInput("", 0, "--backend slurm",
+                         "sbatch refused the job array: " + std::string(Trim(out.output)));
       if (!job_ids.empty()) d.message += " (arrays already submitted: " + job_ids.front() + "...)";
       return d;
     }
@@ -380,7 +390,8 @@ core::Result<std::vector<std::string>> SubmitArray(const ArrayJob& job,
   }
   std::string ids_text;
   for (const std::string& id : job_ids) ids_text += id + "\n";
-  if (core::Status s = core::WriteFileAtomically(dir / "job_ids.txt", ids_text); !s) return s.error();
+  if (core::Status s = core::WriteFileAtomically(dir / "job_ids.txt", ids_text); !s)
+    return s.error();
   return job_ids;
 }
 
@@ -408,7 +419,8 @@ ArrayProgress Sum(const std::vector<ArrayProgress>& parts) {
     total.completed += p.completed;
     total.failed += p.failed;
     total.stuck.insert(total.stuck.end(), p.stuck.begin(), p.stuck.end());
-    total.failed_tasks.insert(total.failed_tasks.end(), p.failed_tasks.begin(), p.failed_tasks.end());
+    total.failed_tasks.insert(total.failed_tasks.end(), p.failed_tasks.begin(),
+                              p.failed_tasks.end());
   }
   return total;
 }
@@ -440,7 +452,8 @@ core::Result<ArrayProgress> WaitForArrays(const std::vector<std::string>& job_id
     const ArrayProgress progress = Sum(last);
     const double elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!quiet) std::fprintf(stderr, "\r%s   ", FormatProgress(progress, task_count, elapsed_s).c_str());
+    if (!quiet)
+      std::fprintf(stderr, "\r%s   ", FormatProgress(progress, task_count, elapsed_s).c_str());
     const bool all_ended = std::all_of(ended.begin(), ended.end(), [](bool e) { return e; });
     if (all_ended || !progress.stuck.empty()) {
       if (!quiet) std::fprintf(stderr, "\n");
@@ -452,7 +465,8 @@ core::Result<ArrayProgress> WaitForArrays(const std::vector<std::string>& job_id
     }
     if (elapsed_s > options.wait_timeout_s) {
       if (!quiet) std::fprintf(stderr, "\n");
-      return core::Internal("gave up waiting after " + std::to_string(static_cast<long>(elapsed_s)) +
+      return core::Internal("gave up waiting after " +
+                            std::to_string(static_cast<long>(elapsed_s)) +
                             " s (--wait-timeout); the jobs go on (" + job_ids.front() + "...)");
     }
     std::this_thread::sleep_for(std::chrono::duration<double>(interval_s));

@@ -1,15 +1,17 @@
 #pragma once
-/// \file `tocsim sweep --backend slurm`: the runs not yet done become one Slurm job array (or a chain
-/// of arrays when the cluster caps the array size); each task runs `tocsim sweep DIR --task RUN`.
-/// The text in and out of Slurm (the sbatch script, sbatch's and squeue's output) is made and read
-/// by pure functions, so it is tested without a cluster; SubmitArray and WaitForArrays talk to one.
+/// \file `tocsim sweep --backend slurm`: the runs not yet done become one Slurm job array (or a
+/// chain of arrays when the cluster caps the array size); each task runs `tocsim sweep DIR --task
+/// RUN`. The text in and out of Slurm (the sbatch script, sbatch's and squeue's output) is made and
+/// read by pure functions, so it is tested without a cluster; SubmitArray and WaitForArrays talk to
+/// one.
 
-#include <CLI/CLI.hpp>
 #include <cstddef>
 #include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "core/diagnostic.h"
 
@@ -17,13 +19,13 @@ namespace tocsim::app {
 
 /// The flags of the Slurm backend.
 struct SlurmOptions {
-  std::string partition;                 ///< --partition; empty: the cluster's default partition
-  std::string time_limit;                ///< --time, [D-]HH:MM:SS per task; empty: partition default
-  int max_parallel = 0;                  ///< --max-parallel, tasks running at once; 0: no cap
+  std::string partition;   ///< --partition; empty: the cluster's default partition
+  std::string time_limit;  ///< --time, [D-]HH:MM:SS per task; empty: partition default
+  int max_parallel = 0;    ///< --max-parallel, tasks running at once; 0: no cap
   std::vector<std::string> sbatch_args;  ///< --sbatch-arg, each one sbatch option, passed through
   bool wait = true;                      ///< false with --no-wait: return once submitted
-  double wait_timeout_s = 86400.0;       ///< --wait-timeout: give up waiting (not the jobs) after this
-  std::filesystem::path task_binary;     ///< what the tasks run; empty: this binary (tests set it)
+  double wait_timeout_s = 86400.0;    ///< --wait-timeout: give up waiting (not the jobs) after this
+  std::filesystem::path task_binary;  ///< what the tasks run; empty: this binary (tests set it)
 };
 
 /// Adds --partition, --time, --max-parallel, --sbatch-arg, --no-wait and --wait-timeout to `sweep`;
@@ -39,10 +41,10 @@ std::string CheckSbatchArg(const std::string& arg);
 
 /// What the array script runs.
 struct ArrayJob {
-  std::string name;                  ///< the job's name in squeue, `tocsim-<sweep name>`
-  std::filesystem::path tocsim;      ///< absolute path of the binary the tasks run
-  std::filesystem::path sweep_dir;   ///< absolute path of the sweep's output folder (shared fs)
-  std::size_t max_array_size = 1001; ///< the cluster's MaxArraySize: array indices stay below it
+  std::string name;                   ///< the job's name in squeue, `tocsim-<sweep name>`
+  std::filesystem::path tocsim;       ///< absolute path of the binary the tasks run
+  std::filesystem::path sweep_dir;    ///< absolute path of the sweep's output folder (shared fs)
+  std::size_t max_array_size = 1001;  ///< the cluster's MaxArraySize: array indices stay below it
 };
 
 /// DIR/slurm/: the array script, the task map, the job ids and the tasks' logs.
@@ -81,10 +83,10 @@ std::size_t TasksInJobId(std::string_view job_id);
 
 /// An array task that ended in a state other than COMPLETED (FAILED, TIMEOUT, CANCELLED, ...).
 struct FailedTask {
-  std::string job_id;      ///< the array's job id
-  std::size_t index = 0;   ///< SLURM_ARRAY_TASK_ID
-  std::string state;       ///< squeue's state
-  std::string reason;      ///< squeue's reason, such as NonZeroExitCode or TimeLimit
+  std::string job_id;     ///< the array's job id
+  std::size_t index = 0;  ///< SLURM_ARRAY_TASK_ID
+  std::string state;      ///< squeue's state
+  std::string reason;     ///< squeue's reason, such as NonZeroExitCode or TimeLimit
 };
 
 /// Tasks of the submitted arrays, counted from squeue's lines `JOBID|STATE|REASON`.
@@ -92,8 +94,8 @@ struct ArrayProgress {
   std::size_t pending = 0;
   std::size_t running = 0;
   std::size_t completed = 0;
-  std::size_t failed = 0;            ///< ended in any state other than COMPLETED
-  std::vector<std::string> stuck;    ///< tasks that will never start, as `JOBID: REASON`
+  std::size_t failed = 0;                ///< ended in any state other than COMPLETED
+  std::vector<std::string> stuck;        ///< tasks that will never start, as `JOBID: REASON`
   std::vector<FailedTask> failed_tasks;  ///< the failed ones, where squeue names the task
 
   /// True when nothing is queued or running any more, or what is queued will never start.
@@ -115,11 +117,12 @@ ProgramOutput RunProgramCaptured(const std::vector<std::string>& argv);
 /// True when `program` is an executable file on PATH.
 bool OnPath(const std::string& program);
 
-/// Ok when sbatch is on PATH, else a bad-input diagnostic saying where to run or how to get a cluster.
+/// Ok when sbatch is on PATH, else a bad-input diagnostic saying where to run or how to get a
+/// cluster.
 core::Status CheckSbatch();
 
-/// Writes DIR/slurm/ (task map, array script) and submits the runs `runs` as job arrays; returns the
-/// job ids. Bad input (no sbatch, sbatch refuses the job) is a kBadInput diagnostic.
+/// Writes DIR/slurm/ (task map, array script) and submits the runs `runs` as job arrays; returns
+/// the job ids. Bad input (no sbatch, sbatch refuses the job) is a kBadInput diagnostic.
 core::Result<std::vector<std::string>> SubmitArray(const ArrayJob& job,
                                                    const std::vector<std::size_t>& runs,
                                                    const SlurmOptions& options);

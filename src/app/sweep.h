@@ -46,18 +46,19 @@ int RunSweepTask(const std::filesystem::path& dir, std::uint64_t run);
 
 /// What a backend is asked to do.
 struct SweepLaunch {
-  std::filesystem::path dir;         ///< the sweep folder, DIR/sweep.json written
+  std::filesystem::path dir;  ///< the sweep folder, DIR/sweep.json written
   io::SweepSpec spec;
-  std::vector<std::uint64_t> runs;   ///< the runs to do, in run order
-  int jobs = 1;                      ///< local: processes at once
-  SlurmOptions slurm;                ///< slurm: the --partition, --time, ... flags
+  std::vector<std::uint64_t> runs;  ///< the runs to do, in run order
+  int jobs = 1;                     ///< local: processes at once
+  SlurmOptions slurm;               ///< slurm: the --partition, --time, ... flags
   bool quiet = false;
 };
 
 /// Creates DIR/runs, writes DIR/sweep.json and lists the runs not done yet (all of them with
 /// `force`): where every backend starts (`tocsim sweep`, `tocsim paper`). Precondition: the spec
 /// passed ValidateSweep.
-core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const std::filesystem::path& dir, bool force);
+core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const std::filesystem::path& dir,
+                                       bool force);
 
 /// The local backend: runs the tasks as child processes of this binary, `jobs` at a time, with a
 /// progress line and ETA. Returns an internal diagnostic only when children cannot be started or

@@ -30,15 +30,17 @@ int DefaultJobs() { return std::max(1, static_cast<int>(std::thread::hardware_co
 // prints what the gather found and returns the sweep's exit code: 1 when some run failed
 int ReportGather(const fs::path& dir, const GatherResult& g, bool quiet) {
   if (!quiet) {
-    std::printf("%s/{sweep.csv,sweep.md,timing.csv,plots/}: %llu ok, %llu failed", dir.string().c_str(),
-                static_cast<unsigned long long>(g.ok), static_cast<unsigned long long>(g.failed));
+    std::printf("%s/{sweep.csv,sweep.md,timing.csv,plots/}: %llu ok, %llu failed",
+                dir.string().c_str(), static_cast<unsigned long long>(g.ok),
+                static_cast<unsigned long long>(g.failed));
     if (g.missing) std::printf(", %llu not finished", static_cast<unsigned long long>(g.missing));
     std::printf("\n");
   }
   if (g.failed) {
     std::fprintf(stderr, "error: %llu of %llu runs failed; their messages are in %s/sweep.csv\n",
                  static_cast<unsigned long long>(g.failed),
-                 static_cast<unsigned long long>(g.ok + g.failed + g.missing), dir.string().c_str());
+                 static_cast<unsigned long long>(g.ok + g.failed + g.missing),
+                 dir.string().c_str());
     return 1;
   }
   return 0;
@@ -46,24 +48,29 @@ int ReportGather(const fs::path& dir, const GatherResult& g, bool quiet) {
 
 int RunSweep(const SweepArgs& args) {
   if (args.backend != "local" && args.backend != "slurm") {
-    return Report(core::BadInput("", 0, "--backend", "unknown backend '" + args.backend + "'; backends: local, slurm"));
+    return Report(core::BadInput("", 0, "--backend",
+                                 "unknown backend '" + args.backend + "'; backends: local, slurm"));
   }
-  if (auto s = args.backend == "slurm" ? CheckSbatch() : core::Status(core::Ok{}); !s) return Report(s.error());
+  if (auto s = args.backend == "slurm" ? CheckSbatch() : core::Status(core::Ok{}); !s)
+    return Report(s.error());
   // read and check everything before anything is written
   auto spec = io::ReadSweepFile(args.target);
   if (!spec) return Report(spec.error());
   if (auto s = ValidateSweep(*spec); !s) return Report(s.error());
-  auto prepared = PrepareSweep(*spec, args.out.empty() ? fs::path("sweeps") / spec->name : fs::path(args.out), args.force);
+  auto prepared = PrepareSweep(
+      *spec, args.out.empty() ? fs::path("sweeps") / spec->name : fs::path(args.out), args.force);
   if (!prepared) return Report(prepared.error());
   SweepLaunch& launch = *prepared;
   launch.jobs = args.jobs > 0 ? args.jobs : DefaultJobs();
   launch.quiet = args.quiet;
   launch.slurm = args.slurm;
   if (!args.quiet) {
-    std::fprintf(stderr, "[%s] %llu runs, %llu done already, %zu to run%s\n", spec->name.c_str(),
-                 static_cast<unsigned long long>(spec->run_count()),
-                 static_cast<unsigned long long>(spec->run_count() - launch.runs.size()), launch.runs.size(),
-                 args.backend == "local" ? (" on " + std::to_string(launch.jobs) + " processes").c_str() : " on Slurm");
+    std::fprintf(
+        stderr, "[%s] %llu runs, %llu done already, %zu to run%s\n", spec->name.c_str(),
+        static_cast<unsigned long long>(spec->run_count()),
+        static_cast<unsigned long long>(spec->run_count() - launch.runs.size()), launch.runs.size(),
+        args.backend == "local" ? (" on " + std::to_string(launch.jobs) + " processes").c_str()
+                                : " on Slurm");
   }
   if (auto s = args.backend == "slurm" ? RunSlurm(launch) : RunLocal(launch); !s) {
     // what finished is kept and gathered; the next start goes on from there
@@ -83,9 +90,11 @@ void RegisterSweep(CLI::App& app, Action* action) {
   CLI::App* cmd = app.add_subcommand(
       "sweep",
       "Run a study: the cartesian product of a sweep file's axes (dotted world keys, as in --set) "
-      "times its seeds, each run an ordinary run folder DIR/runs/NNNN/, then DIR/sweep.csv (one row "
+      "times its seeds, each run an ordinary run folder DIR/runs/NNNN/, then DIR/sweep.csv (one "
+      "row "
       "per run), DIR/sweep.md (mean and 95 % Student-t interval per point), DIR/timing.csv and "
-      "DIR/plots/. Runs already done are skipped, so an interrupted sweep goes on where it stopped.\n"
+      "DIR/plots/. Runs already done are skipped, so an interrupted sweep goes on where it "
+      "stopped.\n"
       "  tocsim sweep SWEEP.yaml [--out DIR] [-j N] [--backend local|slurm] [--force]\n"
       "  tocsim sweep DIR --task I     run exactly run I of a resolved sweep folder\n"
       "  tocsim sweep --gather DIR     aggregate the runs that have finished");
@@ -105,14 +114,16 @@ void RegisterSweep(CLI::App& app, Action* action) {
     *action = [args, cmd]() -> int {
       if (cmd->count("--gather")) {
         if (!args->target.empty() || cmd->count("--task")) {
-          return Report(core::BadInput("", 0, "--gather", "takes the sweep folder alone (no SWEEP.yaml, no --task)"));
+          return Report(core::BadInput("", 0, "--gather",
+                                       "takes the sweep folder alone (no SWEEP.yaml, no --task)"));
         }
         auto g = GatherSweep(args->gather, !args->no_plots, args->quiet);
         if (!g) return Report(g.error());
         return ReportGather(args->gather, *g, args->quiet);
       }
       if (args->target.empty()) {
-        return Report(core::BadInput("", 0, "sweep", "give a sweep file, DIR --task I, or --gather DIR"));
+        return Report(
+            core::BadInput("", 0, "sweep", "give a sweep file, DIR --task I, or --gather DIR"));
       }
       for (const char* flag : kSlurmFlags) {
         if (args->backend != "slurm" && cmd->count(flag)) {

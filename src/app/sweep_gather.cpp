@@ -5,8 +5,9 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "app/student_t.h"
 #include "app/sweep.h"
@@ -21,9 +22,9 @@ namespace {
 namespace fs = std::filesystem;
 
 // the summary's scalars in sweep.csv, in column order; slip_max is slip.max
-constexpr const char* kColumns[] = {"convergence_time",   "lower_bound",    "optimality_ratio",
-                                    "saturated_fraction", "max_abs_torque", "final_error",
-                                    "slip_max"};
+constexpr const char* kColumns[] = {
+    "convergence_time", "lower_bound", "optimality_ratio", "saturated_fraction",
+    "max_abs_torque",   "final_error", "slip_max"};
 
 struct RunRow {
   enum class Status { kOk, kFailed, kMissing } status = Status::kMissing;
@@ -102,7 +103,8 @@ std::string SeedOf(const io::SweepSpec& spec, const io::SweepRun& r, const fs::p
   return spec_of_run ? std::to_string(spec_of_run->noise.seed) : "";
 }
 
-std::string SweepCsv(const io::SweepSpec& spec, const fs::path& dir, const std::vector<RunRow>& rows) {
+std::string SweepCsv(const io::SweepSpec& spec, const fs::path& dir,
+                     const std::vector<RunRow>& rows) {
   std::string out = "run";
   for (const io::SweepAxis& a : spec.axes) out += "," + CsvField(a.key);
   out += ",seed,status";
@@ -178,15 +180,19 @@ std::string MeanCell(const std::vector<double>& v, bool ci) {
   return buf;
 }
 
-std::string SweepMd(const io::SweepSpec& spec, const std::vector<PointStats>& points, const GatherResult& g) {
+std::string SweepMd(const io::SweepSpec& spec, const std::vector<PointStats>& points,
+                    const GatherResult& g) {
   std::string md = "# Sweep " + spec.name + "\n\n";
   const bool worlds = !spec.axes.empty() && spec.axes.front().kind == io::SweepAxis::Kind::kWorld;
-  md += (worlds ? std::string("Base worlds: the axis `world`") : "Base world `" + spec.world + "`") + "; " + std::to_string(spec.run_count()) + " runs (" +
-        std::to_string(spec.point_count()) + " points x " + std::to_string(spec.seeds_per_point()) +
-        " seeds): " + std::to_string(g.ok) + " ok, " + std::to_string(g.failed) + " failed" +
-        (g.missing ? ", " + std::to_string(g.missing) + " not finished" : std::string()) + ".\n\n";
-  md += "Mean over the converged runs of each point; the interval is the 95 % Student-t confidence\n"
-        "interval of the mean (none for a single run).\n\n|";
+  md +=
+      (worlds ? std::string("Base worlds: the axis `world`") : "Base world `" + spec.world + "`") +
+      "; " + std::to_string(spec.run_count()) + " runs (" + std::to_string(spec.point_count()) +
+      " points x " + std::to_string(spec.seeds_per_point()) + " seeds): " + std::to_string(g.ok) +
+      " ok, " + std::to_string(g.failed) + " failed" +
+      (g.missing ? ", " + std::to_string(g.missing) + " not finished" : std::string()) + ".\n\n";
+  md +=
+      "Mean over the converged runs of each point; the interval is the 95 % Student-t confidence\n"
+      "interval of the mean (none for a single run).\n\n|";
   for (const io::SweepAxis& a : spec.axes) md += " " + a.key + " |";
   md += " runs | failed | converged | t_c (s) | t_c 95 % CI | t_c / T* | t_c / T* 95 % CI |\n|";
   for (std::size_t k = 0; k < spec.axes.size() + 7; ++k) md += "---|";
@@ -195,10 +201,12 @@ std::string SweepMd(const io::SweepSpec& spec, const std::vector<PointStats>& po
     const io::SweepRun r = io::DecomposeRun(spec, point * spec.seeds_per_point());
     const PointStats& p = points[point];
     md += "|";
-    for (std::size_t a = 0; a < spec.axes.size(); ++a) md += " " + spec.axes[a].values[r.value_index[a]] + " |";
-    md += " " + std::to_string(p.runs) + " | " + std::to_string(p.failed) + " | " + std::to_string(p.converged) +
-          " | " + MeanCell(p.t_c, false) + " | " + MeanCell(p.t_c, true) + " | " + MeanCell(p.ratio, false) +
-          " | " + MeanCell(p.ratio, true) + " |\n";
+    for (std::size_t a = 0; a < spec.axes.size(); ++a)
+      md += " " + spec.axes[a].values[r.value_index[a]] + " |";
+    md += " " + std::to_string(p.runs) + " | " + std::to_string(p.failed) + " | " +
+          std::to_string(p.converged) + " | " + MeanCell(p.t_c, false) + " | " +
+          MeanCell(p.t_c, true) + " | " + MeanCell(p.ratio, false) + " | " +
+          MeanCell(p.ratio, true) + " |\n";
   }
   return md;
 }
@@ -212,7 +220,8 @@ std::optional<double> NumericValue(const std::string& text) {
 
 std::string FileStem(const std::string& key) {
   std::string out = "convergence_time_vs_";
-  for (const char c : key) out += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
+  for (const char c : key)
+    out += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
   return out;
 }
 
@@ -236,7 +245,8 @@ std::vector<fs::path> Plots(const io::SweepSpec& spec, const std::vector<PointSt
       if (s.label.empty()) {
         for (std::size_t b = 0; b < spec.axes.size(); ++b) {
           if (b == a) continue;
-          s.label += (s.label.empty() ? "" : ", ") + spec.axes[b].key + " = " + spec.axes[b].values[r.value_index[b]];
+          s.label += (s.label.empty() ? "" : ", ") + spec.axes[b].key + " = " +
+                     spec.axes[b].values[r.value_index[b]];
         }
         if (s.label.empty()) s.label = "convergence time";
       }
@@ -246,16 +256,21 @@ std::vector<fs::path> Plots(const io::SweepSpec& spec, const std::vector<PointSt
     }
     std::vector<plot::ErrorBarSeries> series;
     for (auto& [key, s] : lines) {
-      std::sort(s.points.begin(), s.points.end(), [](const auto& p, const auto& q) { return p.x < q.x; });
+      std::sort(s.points.begin(), s.points.end(),
+                [](const auto& p, const auto& q) { return p.x < q.x; });
       if (!s.points.empty()) series.push_back(std::move(s));
     }
     if (series.empty()) continue;
-    const plot::LinePlotLabels labels{spec.name + ": convergence time vs " + axis.key +
-                                          (spec.seeds_per_point() > 1 ? " (mean, 95 % CI over seeds)" : ""),
-                                      axis.key, "convergence time t_c (s)"};
-    auto png = plot::WriteErrorBarPlot(series, labels, dir / "plots" / (FileStem(axis.key) + ".png"), plot::PlotOptions{});
+    const plot::LinePlotLabels labels{
+        spec.name + ": convergence time vs " + axis.key +
+            (spec.seeds_per_point() > 1 ? " (mean, 95 % CI over seeds)" : ""),
+        axis.key, "convergence time t_c (s)"};
+    auto png = plot::WriteErrorBarPlot(
+        series, labels, dir / "plots" / (FileStem(axis.key) + ".png"), plot::PlotOptions{});
     if (!png) {
-      if (!quiet) std::fprintf(stderr, "warning: no plot of %s: %s\n", axis.key.c_str(), png.error().ToString().c_str());
+      if (!quiet)
+        std::fprintf(stderr, "warning: no plot of %s: %s\n", axis.key.c_str(),
+                     png.error().ToString().c_str());
       continue;
     }
     pngs.push_back(*png);
@@ -273,15 +288,23 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
   for (std::uint64_t run = 0; run < spec->run_count(); ++run) {
     rows.push_back(ReadRun(RunFolder(dir, *spec, run)));
     switch (rows.back().status) {
-      case RunRow::Status::kOk: ++g.ok; break;
-      case RunRow::Status::kFailed: ++g.failed; break;
-      case RunRow::Status::kMissing: ++g.missing; break;
+      case RunRow::Status::kOk:
+        ++g.ok;
+        break;
+      case RunRow::Status::kFailed:
+        ++g.failed;
+        break;
+      case RunRow::Status::kMissing:
+        ++g.missing;
+        break;
     }
   }
-  if (auto s = core::WriteFileAtomically(dir / "sweep.csv", SweepCsv(*spec, dir, rows)); !s) return s.error();
+  if (auto s = core::WriteFileAtomically(dir / "sweep.csv", SweepCsv(*spec, dir, rows)); !s)
+    return s.error();
   if (auto s = core::WriteFileAtomically(dir / "timing.csv", TimingCsv(rows)); !s) return s.error();
   const std::vector<PointStats> points = Points(*spec, rows);
-  if (auto s = core::WriteFileAtomically(dir / "sweep.md", SweepMd(*spec, points, g)); !s) return s.error();
+  if (auto s = core::WriteFileAtomically(dir / "sweep.md", SweepMd(*spec, points, g)); !s)
+    return s.error();
   if (plots) Plots(*spec, points, dir, quiet);
   return g;
 }

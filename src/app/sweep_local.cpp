@@ -1,17 +1,17 @@
 // The local backend of `tocsim sweep`: each run is a child process `tocsim sweep DIR --task I`,
 // `-j` of them at a time, so a crash in one run (a plugin, a Bullet assert) is that run's failure
 // and the numbering and outputs do not depend on the order in which runs finish.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <map>
 #include <string>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "app/run_pipeline.h"
 #include "app/sweep.h"
@@ -57,7 +57,11 @@ std::string FormatDuration(double s) {
 class SweepProgress {
  public:
   SweepProgress(std::string name, std::size_t total, bool quiet)
-      : name_(std::move(name)), total_(total), quiet_(quiet), tty_(isatty(2) != 0), start_(Clock::now()) {}
+      : name_(std::move(name)),
+        total_(total),
+        quiet_(quiet),
+        tty_(isatty(2) != 0),
+        start_(Clock::now()) {}
   void Update(std::size_t done, std::size_t failed, bool force = false) {
     if (quiet_) return;
     const auto now = Clock::now();
@@ -65,7 +69,9 @@ class SweepProgress {
     last_ = now;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     std::string eta = "-";
-    if (done > 0) eta = FormatDuration(elapsed / static_cast<double>(done) * static_cast<double>(total_ - done));
+    if (done > 0)
+      eta =
+          FormatDuration(elapsed / static_cast<double>(done) * static_cast<double>(total_ - done));
     std::fprintf(stderr, "%s[%s] %zu/%zu runs, %zu failed, %s elapsed, ETA %s%s", tty_ ? "\r" : "",
                  name_.c_str(), done, total_, failed, FormatDuration(elapsed).c_str(), eta.c_str(),
                  tty_ ? "   " : "\n");
@@ -87,8 +93,10 @@ void RecordCrash(const fs::path& folder, int status) {
   std::error_code ec;
   if (fs::exists(folder / "error.txt") || fs::exists(folder / "summary.json")) return;
   fs::create_directories(folder, ec);
-  const std::string what = WIFSIGNALED(status) ? "the run crashed (signal " + std::to_string(WTERMSIG(status)) + ")"
-                                               : "the run exited with code " + std::to_string(WEXITSTATUS(status)) + " without a result";
+  const std::string what =
+      WIFSIGNALED(status)
+          ? "the run crashed (signal " + std::to_string(WTERMSIG(status)) + ")"
+          : "the run exited with code " + std::to_string(WEXITSTATUS(status)) + " without a result";
   (void)core::WriteFileAtomically(folder / "error.txt", "error: " + what + "\n");
 }
 
@@ -139,14 +147,16 @@ core::Status RunLocal(const SweepLaunch& launch) {
     ++done;
     if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
       ++failed;
-      if (!(WIFEXITED(status) && WEXITSTATUS(status) == 1)) RecordCrash(RunFolder(launch.dir, launch.spec, run), status);
+      if (!(WIFEXITED(status) && WEXITSTATUS(status) == 1))
+        RecordCrash(RunFolder(launch.dir, launch.spec, run), status);
     }
     progress.Update(done, failed);
   }
   progress.Update(done, failed, true);
   progress.Done();
   if (g_interrupted.load()) {
-    return core::Internal("interrupted: " + std::to_string(done) + " of " + std::to_string(launch.runs.size()) +
+    return core::Internal("interrupted: " + std::to_string(done) + " of " +
+                          std::to_string(launch.runs.size()) +
                           " runs finished; run the same command again to go on from there");
   }
   if (stop) return core::Internal("cannot start a run process (" + exe.string() + ")");

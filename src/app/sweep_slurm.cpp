@@ -1,6 +1,6 @@
 // The Slurm backend of `tocsim sweep` (issue 7 section 4): submits the pending runs as job arrays
-// of `tocsim sweep DIR --task I` (slurm_backend.h), waits for them, and turns tasks that Slurm ended
-// before they wrote their run folder (time limit, cancel, node failure) into failed runs.
+// of `tocsim sweep DIR --task I` (slurm_backend.h), waits for them, and turns tasks that Slurm
+// ended before they wrote their run folder (time limit, cancel, node failure) into failed runs.
 #include <algorithm>
 #include <cstdio>
 
@@ -38,10 +38,11 @@ void RecordSlurmFailures(const SweepLaunch& launch, const ArrayJob& job,
     if (k >= static_cast<long>(job_ids.size()) || line >= launch.runs.size()) continue;
     const fs::path folder = RunFolder(launch.dir, launch.spec, launch.runs[line]);
     if (fs::exists(folder)) continue;
-    const std::string log =
-        (SlurmDir(job.sweep_dir) / "logs" / (task.job_id + "_" + std::to_string(task.index) + ".out")).string();
-    WriteFailedRun(folder, "slurm task " + task.job_id + "_" + std::to_string(task.index) + " ended " +
-                               task.state + " (" + task.reason + "); its log: " + log);
+    const std::string log = (SlurmDir(job.sweep_dir) / "logs" /
+                             (task.job_id + "_" + std::to_string(task.index) + ".out"))
+                                .string();
+    WriteFailedRun(folder, "slurm task " + task.job_id + "_" + std::to_string(task.index) +
+                               " ended " + task.state + " (" + task.reason + "); its log: " + log);
   }
 }
 
@@ -60,20 +61,21 @@ core::Status RunSlurm(const SweepLaunch& launch) {
   const std::vector<std::string>& job_ids = ids.value();
   if (!launch.quiet || !options.wait) {
     std::fprintf(stderr, "slurm: submitted %zu runs as job %s%s (%s)\n", runs.size(),
-                 job_ids.front().c_str(), job_ids.size() > 1 ? " and the arrays chained after it" : "",
+                 job_ids.front().c_str(),
+                 job_ids.size() > 1 ? " and the arrays chained after it" : "",
                  (SlurmDir(job.sweep_dir) / "array.sbatch").c_str());
   }
   if (!options.wait) {
-    std::fprintf(stderr, "slurm: once it has run: tocsim sweep --gather %s\n", job.sweep_dir.c_str());
+    std::fprintf(stderr, "slurm: once it has run: tocsim sweep --gather %s\n",
+                 job.sweep_dir.c_str());
     return core::Ok{};
   }
   auto progress = WaitForArrays(job_ids, runs.size(), options, launch.quiet);
   if (!progress) return progress.error();
   RecordSlurmFailures(launch, job, job_ids, *progress);
   if (!progress->stuck.empty()) {
-    return core::Internal("slurm task " + progress->stuck.front() +
-                          " will never start; scancel " + job_ids.front() +
-                          ", fix the cause and run the sweep again");
+    return core::Internal("slurm task " + progress->stuck.front() + " will never start; scancel " +
+                          job_ids.front() + ", fix the cause and run the sweep again");
   }
   return core::Ok{};
 }

@@ -1,15 +1,15 @@
 // One run of a resolved sweep (`tocsim sweep DIR --task I`), the checks before a sweep starts, and
 // which runs are already done. See sweep.h for the contract.
-#include <unistd.h>
-
 #include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <system_error>
+
+#include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "app/run_pipeline.h"
 #include "app/sweep.h"
@@ -49,21 +49,24 @@ bool RunIsDone(const fs::path& folder, const std::string& expected_world) {
 // replaces `final` by `fresh` so that a reader sees the old folder or the new one, never a mix
 core::Status ReplaceFolder(const fs::path& fresh, const fs::path& final) {
   std::error_code ec;
-  const fs::path old = final.parent_path() / ("." + final.filename().string() + ".old." + std::to_string(::getpid()));
+  const fs::path old = final.parent_path() /
+                       ("." + final.filename().string() + ".old." + std::to_string(::getpid()));
   if (fs::exists(final)) {
     fs::remove_all(old, ec);
     fs::rename(final, old, ec);
     if (ec) return core::Internal("cannot move " + final.string() + " aside: " + ec.message());
   }
   fs::rename(fresh, final, ec);
-  if (ec) return core::Internal("cannot rename " + fresh.string() + " to " + final.string() + ": " + ec.message());
+  if (ec)
+    return core::Internal("cannot rename " + fresh.string() + " to " + final.string() + ": " +
+                          ec.message());
   fs::remove_all(old, ec);
   return core::Ok{};
 }
 
 // the overrides of `run` with the k-th duration of its extension chain (none for k = 0)
-model::WorldOverrides AttemptOverrides(const io::SweepSpec& spec, std::uint64_t run, const std::vector<double>& chain,
-                                       std::size_t k) {
+model::WorldOverrides AttemptOverrides(const io::SweepSpec& spec, std::uint64_t run,
+                                       const std::vector<double>& chain, std::size_t k) {
   model::WorldOverrides o = io::RunOverrides(spec, run);
   if (k > 0) {
     char buf[64];
@@ -85,7 +88,8 @@ std::vector<double> ChainOf(const io::SweepSpec& spec, std::uint64_t run, const 
 }
 
 // runs `run` into `out`; while it has not converged, again with the next duration of its chain
-core::Result<model::RunSummary> RunAttempts(const io::SweepSpec& spec, std::uint64_t run, const fs::path& out) {
+core::Result<model::RunSummary> RunAttempts(const io::SweepSpec& spec, std::uint64_t run,
+                                            const fs::path& out) {
   const std::string path = io::WorldOf(spec, run);
   const std::vector<double> chain = ChainOf(spec, run, ReadText(path));
   for (std::size_t k = 0;; ++k) {
@@ -98,7 +102,8 @@ core::Result<model::RunSummary> RunAttempts(const io::SweepSpec& spec, std::uint
     // run steps on one thread, which never changes its result
     request.engine_options.threads = 1;
     auto summary = RunWorld(*world, request);
-    if (!summary || summary->convergence_time_s || k + 1 >= chain.size() || g_interrupted.load()) return summary;
+    if (!summary || summary->convergence_time_s || k + 1 >= chain.size() || g_interrupted.load())
+      return summary;
   }
 }
 
@@ -138,7 +143,8 @@ std::vector<std::uint64_t> PendingRuns(const fs::path& dir, const io::SweepSpec&
       // done at any duration of its chain: an extended run keeps the duration it converged at
       const std::vector<double> chain = ChainOf(spec, run, texts[path]);
       for (std::size_t k = 0; k < chain.size() && !done; ++k) {
-        auto world = io::LoadWorldFromText(texts[path], path, AttemptOverrides(spec, run, chain, k));
+        auto world =
+            io::LoadWorldFromText(texts[path], path, AttemptOverrides(spec, run, chain, k));
         if (!world) continue;
         auto expected = io::RunFolderWorldYaml(*world);
         done = expected && RunIsDone(folder, *expected);
@@ -156,7 +162,8 @@ core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const fs::path
   std::error_code ec;
   fs::create_directories(dir / "runs", ec);
   if (ec) return core::Internal("cannot create " + dir.string() + ": " + ec.message());
-  if (auto s = core::WriteFileAtomically(dir / "sweep.json", io::SweepJson(spec)); !s) return s.error();
+  if (auto s = core::WriteFileAtomically(dir / "sweep.json", io::SweepJson(spec)); !s)
+    return s.error();
   launch.runs = PendingRuns(dir, spec, force);
   return launch;
 }
@@ -171,7 +178,8 @@ int RunSweepTask(const fs::path& dir, std::uint64_t run) {
                                      std::to_string(spec->run_count() - 1) + ")"));
   }
   const fs::path final = RunFolder(dir, *spec, run);
-  const fs::path tmp = final.parent_path() / ("." + final.filename().string() + ".tmp." + std::to_string(::getpid()));
+  const fs::path tmp = final.parent_path() /
+                       ("." + final.filename().string() + ".tmp." + std::to_string(::getpid()));
   std::error_code ec;
   fs::remove_all(tmp, ec);
   fs::create_directories(tmp, ec);
@@ -180,20 +188,24 @@ int RunSweepTask(const fs::path& dir, std::uint64_t run) {
   const auto start = std::chrono::steady_clock::now();
   std::optional<core::Diagnostic> failure;
   if (auto summary = RunAttempts(*spec, run, tmp); !summary) failure = summary.error();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (g_interrupted.load()) {
     fs::remove_all(tmp, ec);
     return 130;
   }
   if (failure) {
-    if (auto s = core::WriteFileAtomically(tmp / "error.txt", failure->ToString() + "\n"); !s) return Report(s.error());
+    if (auto s = core::WriteFileAtomically(tmp / "error.txt", failure->ToString() + "\n"); !s)
+      return Report(s.error());
   }
   nlohmann::ordered_json timing;
   timing["wall_s"] = wall_s;
-  if (auto s = core::WriteFileAtomically(tmp / "timing.json", timing.dump() + "\n"); !s) return Report(s.error());
+  if (auto s = core::WriteFileAtomically(tmp / "timing.json", timing.dump() + "\n"); !s)
+    return Report(s.error());
   if (auto s = ReplaceFolder(tmp, final); !s) return Report(s.error());
   if (failure) {
-    std::fprintf(stderr, "run %llu failed: %s\n", static_cast<unsigned long long>(run), failure->ToString().c_str());
+    std::fprintf(stderr, "run %llu failed: %s\n", static_cast<unsigned long long>(run),
+                 failure->ToString().c_str());
     return 1;
   }
   return 0;

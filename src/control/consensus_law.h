@@ -1,8 +1,9 @@
 #pragma once
 /// \file The consensus law of the paper, eq. 20, shared by every built-in controller.
 
-#include <Eigen/Core>
 #include <span>
+
+#include <Eigen/Core>
 
 #include "model/graph.h"
 

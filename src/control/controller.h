@@ -2,12 +2,13 @@
 /// \file The controller plugin interface: every tick, every robot's wheel speeds in, wheel torques
 /// out. The tick loop, not the controller, clamps the torques to +-tau_max.
 
-#include <Eigen/Core>
 #include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "core/diagnostic.h"
 #include "model/diff_drive_params.h"
@@ -21,8 +22,8 @@ struct ControlSetup {
   model::DiffDriveParams params;  ///< the model the law believes (its C matrix)
   double tau_max_Nm = 1.0;
   double dt_s = 0.001;
-  double gain = 1.0;       ///< k of eq. 20, resolved (never "auto" here)
-  double alpha_max = 1.0;  ///< resolved cap on alpha; +inf for the raw law
+  double gain = 1.0;             ///< k of eq. 20, resolved (never "auto" here)
+  double alpha_max = 1.0;        ///< resolved cap on alpha; +inf for the raw law
   double speed_std_radps = 0.0;  ///< the world's measurement noise on wheel speeds (1 sigma)
   double torque_std_Nm = 0.0;    ///< the world's torque disturbance (1 sigma)
   bool slip_backoff = true;      ///< relay: learn a traction limit (ALGORITHM.md 8, step 4)
@@ -43,7 +44,8 @@ struct TickInput {
   /// (always at tick 0). Empty when message_size() is 0.
   std::span<const double> inbox;
   /// Where robot i writes what it broadcasts to its out-neighbours this tick: message_size()
-  /// doubles at offset i * message_size(), NaN-filled before Compute. Empty when message_size() is 0.
+  /// doubles at offset i * message_size(), NaN-filled before Compute. Empty when message_size() is
+  /// 0.
   std::span<double> outbox;
 };
 

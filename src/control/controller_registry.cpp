@@ -18,8 +18,9 @@ core::Result<std::unique_ptr<Controller>> MakeBuiltinController(const std::strin
   if (law == "timeopt-local") return MakeTimeOptLocal(setup);
   if (law == "relay") return MakeRelay(setup);
   return core::BadInput("", 0, "controller.law",
-                        "unknown law '" + law + "'; built-in laws: consensus, timeopt, "
-                        "timeopt-local, relay (or controller: {plugin: path/to/lib.so})");
+                        "unknown law '" + law +
+                            "'; built-in laws: consensus, timeopt, "
+                            "timeopt-local, relay (or controller: {plugin: path/to/lib.so})");
 }
 
 void DeliverMessages(const model::Graph& graph, int size, std::span<const double> outbox,

@@ -2,23 +2,22 @@
 // for the per-tick deadline.
 #include "control/isolated_plugin.h"
 
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <new>
+
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <fcntl.h>
-
-#include <algorithm>
-#include <cerrno>
-#include <cstdio>
-#include <new>
-#include <chrono>
-#include <cmath>
-#include <cstring>
-#include <limits>
 
 #include "control/plugin_checks.h"
 #include "control/plugin_controller.h"
@@ -39,7 +38,7 @@ constexpr std::size_t kTextBytes = 4096;
 struct Header {
   double t = 0.0;
   double q_r[2] = {0, 0}, qdot_r[2] = {0, 0};
-  int kind = 0;  ///< ErrorKind of a load failure
+  int kind = 0;    ///< ErrorKind of a load failure
   int robot = -1;  ///< the robot a failed tick is about (Controller::failure_robot)
   char key[128] = {};
   char text[kTextBytes] = {};  ///< the plugin's name, or what went wrong
@@ -62,7 +61,8 @@ std::string SignalText(int status) {
 
 class IsolatedPlugin final : public Controller {
  public:
-  IsolatedPlugin(int n, double dt_s, double deadline_s) : n_(n), dt_s_(dt_s), deadline_s_(deadline_s) {}
+  IsolatedPlugin(int n, double dt_s, double deadline_s)
+      : n_(n), dt_s_(dt_s), deadline_s_(deadline_s) {}
   ~IsolatedPlugin() override { Stop(); }
   IsolatedPlugin(const IsolatedPlugin&) = delete;
   IsolatedPlugin& operator=(const IsolatedPlugin&) = delete;
@@ -78,7 +78,9 @@ class IsolatedPlugin final : public Controller {
   int failure_robot() const override { return failure_robot_; }
 
  private:
-  std::size_t Bytes() const { return sizeof(Header) + 5 * static_cast<std::size_t>(n_) * sizeof(double); }
+  std::size_t Bytes() const {
+    return sizeof(Header) + 5 * static_cast<std::size_t>(n_) * sizeof(double);
+  }
   Header* header() { return static_cast<Header*>(shm_); }
   double* q() { return reinterpret_cast<double*>(static_cast<char*>(shm_) + sizeof(Header)); }
   double* tau() { return q() + 2 * n_; }
@@ -115,7 +117,8 @@ core::Status IsolatedPlugin::Start(const std::string& path_or_name, const std::s
   new (shm_) Header();
   const pid_t parent = ::getpid();
   child_ = ::fork();
-  if (child_ < 0) return core::Internal(std::string("cannot fork the plugin process: ") + std::strerror(errno));
+  if (child_ < 0)
+    return core::Internal(std::string("cannot fork the plugin process: ") + std::strerror(errno));
   if (child_ == 0) {
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(1);
@@ -180,8 +183,12 @@ void IsolatedPlugin::ChildMain(const std::string& path_or_name, const std::strin
   char c = 0;
   while (::read(to_child_, &c, 1) == 1 && c == kTick) {
     const Header& h = *header();
-    TickInput in{h.t, std::span<const Eigen::Vector2d>(q, n_), Eigen::Vector2d(h.q_r[0], h.q_r[1]),
-                 Eigen::Vector2d(h.qdot_r[0], h.qdot_r[1]), {}, {}};
+    TickInput in{h.t,
+                 std::span<const Eigen::Vector2d>(q, n_),
+                 Eigen::Vector2d(h.q_r[0], h.q_r[1]),
+                 Eigen::Vector2d(h.qdot_r[0], h.qdot_r[1]),
+                 {},
+                 {}};
     (*controller)->Compute(in, std::span<Eigen::Vector2d>(tau, n_), std::span<double>(alpha(), n_));
     if (auto f = (*controller)->failure()) {
       CopyText(header()->text, kTextBytes, *f);
@@ -224,7 +231,8 @@ char IsolatedPlugin::Await(double seconds, const std::string& when) {
 void IsolatedPlugin::Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                              std::span<double> alpha) {
   TOCSIM_DCHECK(static_cast<int>(tau.size()) == n_ && in.q.size() == tau.size());
-  std::fill(tau.begin(), tau.end(), Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  std::fill(tau.begin(), tau.end(),
+            Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()));
   if (failure_ || child_ < 0) return;
   Header& h = *header();
   h.t = in.t_s;

@@ -15,8 +15,8 @@ std::string Value(double v) {
 
 std::string TickText(double t_s, double dt_s) {
   char buf[64];
-  std::snprintf(buf, sizeof(buf), "tick %lld (t = %.6g s)", static_cast<long long>(std::llround(t_s / dt_s)),
-                t_s);
+  std::snprintf(buf, sizeof(buf), "tick %lld (t = %.6g s)",
+                static_cast<long long>(std::llround(t_s / dt_s)), t_s);
   return buf;
 }
 

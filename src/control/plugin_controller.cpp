@@ -227,9 +227,9 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
   const int message_size = api.message_size ? api.message_size(handle) : 0;
   if (message_size < 0 || message_size > TOCSIM_PLUGIN_MAX_MESSAGE) {
     api.destroy(handle);
-    return PluginError(path, "tocsim_plugin_message_size returned " +
-                                 std::to_string(message_size) + " (allowed: 0 to " +
-                                 std::to_string(TOCSIM_PLUGIN_MAX_MESSAGE) + " doubles)");
+    return PluginError(path, "tocsim_plugin_message_size returned " + std::to_string(message_size) +
+                                 " (allowed: 0 to " + std::to_string(TOCSIM_PLUGIN_MAX_MESSAGE) +
+                                 " doubles)");
   }
   return std::unique_ptr<Controller>(std::make_unique<PluginController>(
       std::move(lib), api, handle, name, path, s.n, message_size, s.dt));

@@ -28,12 +28,12 @@ constexpr double kRise = 0.005;
 
 /// One robot's memory.
 struct RelayRobot {
-  Eigen::Vector2d r = Eigen::Vector2d::Zero();  ///< relayed reference wheel speeds (rad/s)
-  int h = 0;                                    ///< hops from a pinned robot; H_CAP = invalid
-  Eigen::Vector2d q_hat = Eigen::Vector2d::Zero();  ///< own wheel-speed estimate (rad/s)
-  Eigen::Vector2d P = Eigen::Vector2d::Zero();      ///< its variance per wheel ((rad/s)^2)
-  bool sensed = false;                              ///< false until the first measurement
-  Eigen::Vector2d y_prev = Eigen::Vector2d::Zero();    ///< last tick's measured speeds (rad/s)
+  Eigen::Vector2d r = Eigen::Vector2d::Zero();       ///< relayed reference wheel speeds (rad/s)
+  int h = 0;                                         ///< hops from a pinned robot; H_CAP = invalid
+  Eigen::Vector2d q_hat = Eigen::Vector2d::Zero();   ///< own wheel-speed estimate (rad/s)
+  Eigen::Vector2d P = Eigen::Vector2d::Zero();       ///< its variance per wheel ((rad/s)^2)
+  bool sensed = false;                               ///< false until the first measurement
+  Eigen::Vector2d y_prev = Eigen::Vector2d::Zero();  ///< last tick's measured speeds (rad/s)
   Eigen::Vector2d tau_prev = Eigen::Vector2d::Zero();  ///< last tick's torque (N m)
   Eigen::Vector2d limit = Eigen::Vector2d::Zero();     ///< learned traction limit (N m)
 };

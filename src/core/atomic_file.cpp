@@ -1,8 +1,8 @@
 #include "core/atomic_file.h"
 
-#include <unistd.h>
-
 #include <system_error>
+
+#include <unistd.h>
 
 #include "core/staged_folder.h"
 

@@ -1,5 +1,6 @@
 #pragma once
-/// \file Output files that appear whole or not at all: written to a temporary sibling, then renamed.
+/// \file Output files that appear whole or not at all: written to a temporary sibling, then
+/// renamed.
 
 #include <cstdio>
 #include <filesystem>

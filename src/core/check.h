@@ -5,13 +5,13 @@
 #include <cstdlib>
 
 /// Always-on invariant: prints the failed condition with its location and aborts.
-#define TOCSIM_CHECK(cond)                                                              \
-  do {                                                                                  \
-    if (!(cond)) {                                                                      \
+#define TOCSIM_CHECK(cond)                                                                  \
+  do {                                                                                      \
+    if (!(cond)) {                                                                          \
       std::fprintf(stderr, "%s:%d: internal error: check failed: %s\n", __FILE__, __LINE__, \
-                   #cond);                                                              \
-      std::abort();                                                                     \
-    }                                                                                   \
+                   #cond);                                                                  \
+      std::abort();                                                                         \
+    }                                                                                       \
   } while (0)
 
 #ifndef NDEBUG

@@ -38,8 +38,8 @@ Diagnostic Internal(std::string message);
 template <typename T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : data_(std::move(value)) {}             // NOLINT: implicit by design
-  Result(Diagnostic error) : data_(std::move(error)) {}    // NOLINT: implicit by design
+  Result(T value) : data_(std::move(value)) {}           // NOLINT: implicit by design
+  Result(Diagnostic error) : data_(std::move(error)) {}  // NOLINT: implicit by design
 
   bool ok() const { return std::holds_alternative<T>(data_); }
   explicit operator bool() const { return ok(); }

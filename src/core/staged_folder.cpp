@@ -1,5 +1,11 @@
 #include "core/staged_folder.h"
 
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <system_error>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>
@@ -7,14 +13,25 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <cerrno>
-#include <cstdlib>
-#include <cstring>
-#include <string>
-#include <system_error>
-
 namespace tocsim::core {
 namespace {
+
+// The two helpers build strings by appending to a named string: GCC 12 reports a false -Wrestrict
+// (bug 105329) for "literal" + std::string&& once operator+ is inlined.
+std::string Quoted(const std::filesystem::path& path) {
+  std::string quoted(1, '\'');
+  quoted += path.string();
+  quoted += '\'';
+  return quoted;
+}
+
+// ".<name><suffix>": a hidden sibling of the run folder (its lock, staging and old folders)
+std::string Hidden(const std::string& name, const std::string& suffix) {
+  std::string hidden(1, '.');
+  hidden += name;
+  hidden += suffix;
+  return hidden;
+}
 
 namespace fs = std::filesystem;
 
@@ -84,13 +101,15 @@ Result<int> Lock(const fs::path& path, const fs::path& folder, const std::string
                           "; wait for it to finish or choose another folder");
     }
     // the previous holder may have removed the file between our open and our lock: retry then
-    struct stat by_fd {}, by_path {};
+    struct stat by_fd {
+    }, by_path{};
     if (::fstat(fd, &by_fd) == 0 && ::stat(path.c_str(), &by_path) == 0 &&
         by_fd.st_ino == by_path.st_ino && by_fd.st_dev == by_path.st_dev) {
       const std::string pid = std::to_string(::getpid());
       if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
         ::close(fd);
-        return BadInput("", 0, flag, "cannot write into " + path.parent_path().string() + ": " + Errno());
+        return BadInput("", 0, flag,
+                        "cannot write into " + path.parent_path().string() + ": " + Errno());
       }
       return fd;
     }
@@ -118,30 +137,31 @@ Result<std::unique_ptr<StagedFolder>> StagedFolder::Open(const fs::path& final_d
   fs::path dir = fs::absolute(final_dir, ec).lexically_normal();
   if (dir.filename().empty()) dir = dir.parent_path();  // a trailing '/'
   if (dir.filename().empty() || dir == dir.root_path()) {
-    return BadInput("", 0, flag, "'" + final_dir.string() + "' cannot be a run folder");
+    return BadInput("", 0, flag, Quoted(final_dir) + " cannot be a run folder");
   }
   const fs::file_status link = fs::symlink_status(dir, ec);
   if (fs::is_symlink(link)) {
     if (!fs::exists(dir, ec)) {
       return BadInput("", 0, flag,
-                      "'" + final_dir.string() + "' is a symbolic link to '" +
-                          fs::read_symlink(dir, ec).string() + "', which does not exist");
+                      Quoted(final_dir) + " is a symbolic link to " +
+                          Quoted(fs::read_symlink(dir, ec)) + ", which does not exist");
     }
     dir = fs::canonical(dir, ec);  // write where the link points
   }
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-    return BadInput("", 0, flag, "'" + final_dir.string() + "' exists and is not a folder");
+    return BadInput("", 0, flag, Quoted(final_dir) + " exists and is not a folder");
   }
   const fs::path parent = dir.parent_path();
   const std::string name = dir.filename().string();
   fs::create_directories(parent, ec);
   if (ec) {
-    return BadInput("", 0, flag, "cannot create the folder " + parent.string() + ": " + ec.message());
+    return BadInput("", 0, flag,
+                    "cannot create the folder " + parent.string() + ": " + ec.message());
   }
-  auto fd = Lock(parent / ("." + name + ".lock"), dir, flag);
+  auto fd = Lock(parent / Hidden(name, ".lock"), dir, flag);
   if (!fd) return fd.error();
   RemoveStale(parent, name, dir);
-  const fs::path staging = parent / ("." + name + ".staging." + std::to_string(::getpid()));
+  const fs::path staging = parent / Hidden(name, ".staging." + std::to_string(::getpid()));
   fs::remove_all(staging, ec);
   if (!fs::create_directory(staging, ec)) {
     const std::string why = ec ? ec.message() : "it exists";
@@ -149,7 +169,7 @@ Result<std::unique_ptr<StagedFolder>> StagedFolder::Open(const fs::path& final_d
     return BadInput("", 0, flag, "cannot write into " + parent.string() + ": " + why);
   }
   return std::unique_ptr<StagedFolder>(
-      new StagedFolder(dir, staging, *fd, parent / ("." + name + ".lock")));
+      new StagedFolder(dir, staging, *fd, parent / Hidden(name, ".lock")));
 }
 
 StagedFolder::StagedFolder(fs::path final_dir, fs::path staging, int lock_fd, fs::path lock_path)
@@ -180,7 +200,7 @@ Status StagedFolder::Commit() {
   }
   // swap the two folders in one step, then move the user's other files into the new one
   const fs::path old = final_.parent_path() /
-                       ("." + final_.filename().string() + ".old." + std::to_string(::getpid()));
+                       Hidden(final_.filename().string(), ".old." + std::to_string(::getpid()));
   if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, final_.c_str(), RENAME_EXCHANGE) == 0) {
     if (::rename(staging_.c_str(), old.c_str()) != 0) {
       committed_ = true;  // the new folder is in place; the old one stays under the staging name

@@ -2,10 +2,11 @@
 /// \file The engine interface: the ideal model and the rigid-body engine sit behind it, so the
 /// controllers and the tick loop never know which one they drive.
 
-#include <Eigen/Core>
 #include <memory>
 #include <span>
 #include <string>
+
+#include <Eigen/Core>
 
 #include "core/diagnostic.h"
 #include "model/rigid_report.h"

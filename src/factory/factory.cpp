@@ -23,11 +23,10 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
   const bool plugin = !world.spec.controller.plugin_path.empty();
   const std::string world_dir = std::filesystem::path(world.spec.file).parent_path().string();
   const model::ControllerSpec& cs = world.spec.controller;
-  auto c = !plugin ? control::MakeBuiltinController(cs.law, setup)
-           : cs.plugin_isolate
-               ? control::LoadIsolatedPluginController(cs.plugin_path, world_dir, setup,
-                                                       cs.plugin_deadline_s)
-               : control::LoadPluginController(cs.plugin_path, world_dir, setup);
+  auto c = !plugin             ? control::MakeBuiltinController(cs.law, setup)
+           : cs.plugin_isolate ? control::LoadIsolatedPluginController(cs.plugin_path, world_dir,
+                                                                       setup, cs.plugin_deadline_s)
+                               : control::LoadPluginController(cs.plugin_path, world_dir, setup);
   if (!c) {
     core::Diagnostic d = c.error();
     d.file = world.spec.file;

@@ -1,8 +1,8 @@
 #pragma once
 /// \file The factories: the controller and the engine a world asks for. Built apart from the tick
-/// loop (tocsim_sim), which sees only the Controller and Engine interfaces, so the loop links neither
-/// Bullet nor the plugin loader; this target links both. The functions keep the sim namespace, where
-/// their callers know them.
+/// loop (tocsim_sim), which sees only the Controller and Engine interfaces, so the loop links
+/// neither Bullet nor the plugin loader; this target links both. The functions keep the sim
+/// namespace, where their callers know them.
 
 #include <memory>
 #include <string>

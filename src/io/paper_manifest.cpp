@@ -1,7 +1,5 @@
 #include "io/paper_manifest.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -9,10 +7,12 @@
 #include <regex>
 #include <sstream>
 
-#include "io/text_file.h"
-#include "io/yaml_document.h"
+#include <yaml-cpp/yaml.h>
+
 #include "core/text.h"
+#include "io/text_file.h"
 #include "io/world_reader.h"
+#include "io/yaml_document.h"
 
 namespace tocsim::io {
 namespace {
@@ -27,12 +27,14 @@ struct Reader {
   std::string file;
   const PaperManifest* manifest = nullptr;
 
-  core::Diagnostic Error(const YAML::Node& n, const std::string& key, const std::string& what) const {
+  core::Diagnostic Error(const YAML::Node& n, const std::string& key,
+                         const std::string& what) const {
     return BadInput(file, Line(n), key, what);
   }
 
   // a map whose keys are all in `allowed` and which has every key of `required`
-  core::Status Keys(const YAML::Node& n, const std::string& key, const std::vector<std::string>& allowed,
+  core::Status Keys(const YAML::Node& n, const std::string& key,
+                    const std::vector<std::string>& allowed,
                     const std::vector<std::string>& required) const {
     if (!n.IsMap()) return Error(n, key, "expected a map");
     for (auto it = n.begin(); it != n.end(); ++it) {
@@ -40,7 +42,8 @@ struct Reader {
       if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
         std::string list;
         for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        return Error(it->first, Join(key, k), "unknown key" + core::DidYouMean(k, allowed) + "; allowed here: " + list);
+        return Error(it->first, Join(key, k),
+                     "unknown key" + core::DidYouMean(k, allowed) + "; allowed here: " + list);
       }
     }
     for (const std::string& r : required) {
@@ -54,20 +57,27 @@ struct Reader {
     return n.Scalar();
   }
 
-  static std::string Join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+  static std::string Join(const std::string& a, const std::string& b) {
+    return a.empty() ? b : a + "." + b;
+  }
 };
 
-const PaperSweep* FindSweep(const PaperManifest& m, const std::string& name) { return m.sweep(name); }
+const PaperSweep* FindSweep(const PaperManifest& m, const std::string& name) {
+  return m.sweep(name);
+}
 
 // the sweep named `n`, or an error listing the manifest's sweeps
-core::Result<const PaperSweep*> SweepNamed(const Reader& r, const YAML::Node& n, const std::string& key) {
+core::Result<const PaperSweep*> SweepNamed(const Reader& r, const YAML::Node& n,
+                                           const std::string& key) {
   auto name = r.Text(n, key);
   if (!name) return name.error();
   if (const PaperSweep* s = FindSweep(*r.manifest, *name)) return s;
   std::vector<std::string> names;
   for (const PaperSweep& s : r.manifest->sweeps) names.push_back(s.spec.name);
-  return r.Error(n, key, "no sweep named '" + *name + "'" + core::DidYouMean(*name, names) +
-                             " in sweeps: (a sweep's name is its name: key or its file name without .yaml)");
+  return r.Error(
+      n, key,
+      "no sweep named '" + *name + "'" + core::DidYouMean(*name, names) +
+          " in sweeps: (a sweep's name is its name: key or its file name without .yaml)");
 }
 
 core::Result<const SweepAxis*> AxisNamed(const Reader& r, const PaperSweep& s, const YAML::Node& n,
@@ -79,13 +89,17 @@ core::Result<const SweepAxis*> AxisNamed(const Reader& r, const PaperSweep& s, c
     if (a.key == *name) return &a;
     names.push_back(a.key);
   }
-  return r.Error(n, key, "'" + *name + "' is not an axis of sweep " + s.spec.name + core::DidYouMean(*name, names));
+  return r.Error(
+      n, key,
+      "'" + *name + "' is not an axis of sweep " + s.spec.name + core::DidYouMean(*name, names));
 }
 
 // `where: {law: timeopt, world: fig6-8}`: each key an axis, each value one of its values (or,
 // on a world axis, a world's name)
-core::Result<PaperWhere> ReadWhere(const Reader& r, const PaperSweep& s, const YAML::Node& n, const std::string& key) {
-  if (!n.IsMap()) return r.Error(n, key, "expected a map of axis names to values, such as {law: timeopt}");
+core::Result<PaperWhere> ReadWhere(const Reader& r, const PaperSweep& s, const YAML::Node& n,
+                                   const std::string& key) {
+  if (!n.IsMap())
+    return r.Error(n, key, "expected a map of axis names to values, such as {law: timeopt}");
   PaperWhere where;
   for (auto it = n.begin(); it != n.end(); ++it) {
     const std::string k = Reader::Join(key, it->first.Scalar());
@@ -98,7 +112,9 @@ core::Result<PaperWhere> ReadWhere(const Reader& r, const PaperSweep& s, const Y
       for (const auto& [file, name] : s.world_names) values.push_back(name);
     }
     if (std::find(values.begin(), values.end(), *value) == values.end()) {
-      return r.Error(it->second, k, "'" + *value + "' is not a value of axis " + (*axis)->key + core::DidYouMean(*value, values));
+      return r.Error(it->second, k,
+                     "'" + *value + "' is not a value of axis " + (*axis)->key +
+                         core::DidYouMean(*value, values));
     }
     where.emplace_back((*axis)->key, *value);
   }
@@ -110,7 +126,8 @@ core::Result<std::string> ReadMetric(const Reader& r, const YAML::Node& n, const
   if (!m) return m.error();
   const auto& all = SummaryMetrics();
   if (std::find(all.begin(), all.end(), *m) == all.end()) {
-    return r.Error(n, key, "'" + *m + "' is not a number of summary.json" + core::DidYouMean(*m, all));
+    return r.Error(n, key,
+                   "'" + *m + "' is not a number of summary.json" + core::DidYouMean(*m, all));
   }
   return *m;
 }
@@ -126,14 +143,19 @@ bool CheckOk(const std::string& c) {
   return std::regex_match(c, kCheck);
 }
 
-const std::vector<std::string> kCellKeys = {"metric", "stat", "where", "over", "per", "scale", "format", "none", "check"};
-const std::vector<std::string> kStats = {"value", "mean", "ci", "min", "max", "sum", "count", "converged"};
+const std::vector<std::string> kCellKeys = {"metric", "stat",   "where", "over", "per",
+                                            "scale",  "format", "none",  "check"};
+const std::vector<std::string> kStats = {"value", "mean", "ci",    "min",
+                                         "max",   "sum",  "count", "converged"};
 
-core::Status ReadCellOptions(const Reader& r, const YAML::Node& n, const std::string& key, PaperCell* c) {
+core::Status ReadCellOptions(const Reader& r, const YAML::Node& n, const std::string& key,
+                             PaperCell* c) {
   if (const YAML::Node f = n["format"]) {
     auto t = r.Text(f, key + ".format");
     if (!t) return t.error();
-    if (!FormatOk(*t)) return r.Error(f, key + ".format", "expected a printf format with one %f, %e or %g, such as \"%.3f s\"");
+    if (!FormatOk(*t))
+      return r.Error(f, key + ".format",
+                     "expected a printf format with one %f, %e or %g, such as \"%.3f s\"");
     c->format = *t;
   }
   if (const YAML::Node f = n["none"]) {
@@ -144,7 +166,8 @@ core::Status ReadCellOptions(const Reader& r, const YAML::Node& n, const std::st
   if (const YAML::Node f = n["check"]) {
     auto t = r.Text(f, key + ".check");
     if (!t) return t.error();
-    if (!CheckOk(*t)) return r.Error(f, key + ".check", "expected a comparison such as \"< 2\" or \">= 1\"");
+    if (!CheckOk(*t))
+      return r.Error(f, key + ".check", "expected a comparison such as \"< 2\" or \">= 1\"");
     c->check = *t;
   }
   if (const YAML::Node f = n["scale"]) {
@@ -156,8 +179,8 @@ core::Status ReadCellOptions(const Reader& r, const YAML::Node& n, const std::st
 }
 
 // a cell's keys, in a map that may hold `extra` keys of its own (head, what, paper)
-core::Result<PaperCell> ReadCell(const Reader& r, const PaperSweep& s, const YAML::Node& n, const std::string& key,
-                                 const std::vector<std::string>& extra) {
+core::Result<PaperCell> ReadCell(const Reader& r, const PaperSweep& s, const YAML::Node& n,
+                                 const std::string& key, const std::vector<std::string>& extra) {
   std::vector<std::string> allowed = kCellKeys;
   allowed.insert(allowed.end(), extra.begin(), extra.end());
   if (auto k = r.Keys(n, key, allowed, {}); !k) return k.error();
@@ -167,8 +190,9 @@ core::Result<PaperCell> ReadCell(const Reader& r, const PaperSweep& s, const YAM
     auto t = r.Text(f, key + ".stat");
     if (!t) return t.error();
     if (std::find(kStats.begin(), kStats.end(), *t) == kStats.end()) {
-      return r.Error(f, key + ".stat", "unknown statistic '" + *t + "'" + core::DidYouMean(*t, kStats) +
-                                           "; one of value, mean, ci, min, max, sum, count, converged");
+      return r.Error(f, key + ".stat",
+                     "unknown statistic '" + *t + "'" + core::DidYouMean(*t, kStats) +
+                         "; one of value, mean, ci, min, max, sum, count, converged");
     }
     c.stat = *t;
   }
@@ -194,9 +218,10 @@ core::Result<PaperCell> ReadCell(const Reader& r, const PaperSweep& s, const YAM
   return c;
 }
 
-core::Result<std::vector<std::string>> ReadRowAxes(const Reader& r, const PaperSweep& s, const YAML::Node& n,
-                                                   const std::string& key) {
-  if (!n.IsSequence() || n.size() == 0) return r.Error(n, key, "expected a non-empty list of axis names, such as [world, law]");
+core::Result<std::vector<std::string>> ReadRowAxes(const Reader& r, const PaperSweep& s,
+                                                   const YAML::Node& n, const std::string& key) {
+  if (!n.IsSequence() || n.size() == 0)
+    return r.Error(n, key, "expected a non-empty list of axis names, such as [world, law]");
   std::vector<std::string> rows;
   for (std::size_t k = 0; k < n.size(); ++k) {
     auto a = AxisNamed(r, s, n[k], key + "[" + std::to_string(k) + "]");
@@ -207,7 +232,9 @@ core::Result<std::vector<std::string>> ReadRowAxes(const Reader& r, const PaperS
 }
 
 core::Result<PaperTable> ReadTable(const Reader& r, const YAML::Node& n, const std::string& key) {
-  if (auto k = r.Keys(n, key, {"sweep", "where", "rows", "columns"}, {"sweep", "rows", "columns"}); !k) return k.error();
+  if (auto k = r.Keys(n, key, {"sweep", "where", "rows", "columns"}, {"sweep", "rows", "columns"});
+      !k)
+    return k.error();
   PaperTable t;
   t.line = Line(n);
   auto s = SweepNamed(r, n["sweep"], key + ".sweep");
@@ -222,7 +249,8 @@ core::Result<PaperTable> ReadTable(const Reader& r, const YAML::Node& n, const s
   if (!rows) return rows.error();
   t.rows = *rows;
   const YAML::Node cols = n["columns"];
-  if (!cols.IsSequence() || cols.size() == 0) return r.Error(cols, key + ".columns", "expected a non-empty list of columns");
+  if (!cols.IsSequence() || cols.size() == 0)
+    return r.Error(cols, key + ".columns", "expected a non-empty list of columns");
   for (std::size_t k = 0; k < cols.size(); ++k) {
     const std::string ck = key + ".columns[" + std::to_string(k) + "]";
     auto c = ReadCell(r, **s, cols[k], ck, {"head"});
@@ -236,7 +264,9 @@ core::Result<PaperTable> ReadTable(const Reader& r, const YAML::Node& n, const s
 }
 
 core::Result<PaperClaim> ReadClaim(const Reader& r, const YAML::Node& n, const std::string& key) {
-  if (auto k = r.Keys(n, key, {"figure", "claim", "paper", "sweep", "measures", "note"}, {"figure", "claim", "paper", "sweep", "measures"}); !k) {
+  if (auto k = r.Keys(n, key, {"figure", "claim", "paper", "sweep", "measures", "note"},
+                      {"figure", "claim", "paper", "sweep", "measures"});
+      !k) {
     return k.error();
   }
   PaperClaim c;
@@ -244,14 +274,18 @@ core::Result<PaperClaim> ReadClaim(const Reader& r, const YAML::Node& n, const s
   auto s = SweepNamed(r, n["sweep"], key + ".sweep");
   if (!s) return s.error();
   c.sweep = (*s)->spec.name;
-  for (auto [field, name] : {std::pair{&c.figure, "figure"}, {&c.claim, "claim"}, {&c.paper, "paper"}, {&c.note, "note"}}) {
+  for (auto [field, name] : {std::pair{&c.figure, "figure"},
+                             {&c.claim, "claim"},
+                             {&c.paper, "paper"},
+                             {&c.note, "note"}}) {
     if (!n[name]) continue;
     auto t = r.Text(n[name], key + "." + name);
     if (!t) return t.error();
     *field = *t;
   }
   const YAML::Node ms = n["measures"];
-  if (!ms.IsSequence() || ms.size() == 0) return r.Error(ms, key + ".measures", "expected a non-empty list of measures");
+  if (!ms.IsSequence() || ms.size() == 0)
+    return r.Error(ms, key + ".measures", "expected a non-empty list of measures");
   for (std::size_t k = 0; k < ms.size(); ++k) {
     const std::string mk = key + ".measures[" + std::to_string(k) + "]";
     auto cell = ReadCell(r, **s, ms[k], mk, {"what", "paper"});
@@ -266,8 +300,11 @@ core::Result<PaperClaim> ReadClaim(const Reader& r, const YAML::Node& n, const s
   return c;
 }
 
-core::Result<PaperOverlay> ReadOverlay(const Reader& r, const YAML::Node& n, const std::string& key) {
-  if (auto k = r.Keys(n, key, {"name", "sweep", "by", "where", "t_max"}, {"name", "sweep", "by"}); !k) return k.error();
+core::Result<PaperOverlay> ReadOverlay(const Reader& r, const YAML::Node& n,
+                                       const std::string& key) {
+  if (auto k = r.Keys(n, key, {"name", "sweep", "by", "where", "t_max"}, {"name", "sweep", "by"});
+      !k)
+    return k.error();
   PaperOverlay o;
   o.line = Line(n);
   auto s = SweepNamed(r, n["sweep"], key + ".sweep");
@@ -287,15 +324,17 @@ core::Result<PaperOverlay> ReadOverlay(const Reader& r, const YAML::Node& n, con
   }
   if (const YAML::Node t = n["t_max"]) {
     double v = 0;
-    if (!t.IsScalar() || !YAML::convert<double>::decode(t, v) || !(v > 0)) return r.Error(t, key + ".t_max", "expected a time > 0 (s)");
+    if (!t.IsScalar() || !YAML::convert<double>::decode(t, v) || !(v > 0))
+      return r.Error(t, key + ".t_max", "expected a time > 0 (s)");
     o.t_max_s = v;
   }
   return o;
 }
 
 core::Result<PaperBars> ReadBars(const Reader& r, const YAML::Node& n, const std::string& key) {
-  if (auto k = r.Keys(n, key, {"file", "sweep", "title", "x_label", "group_by", "groups", "series", "where"},
-                      {"file", "sweep", "title", "x_label", "group_by", "groups", "series"});
+  if (auto k = r.Keys(
+          n, key, {"file", "sweep", "title", "x_label", "group_by", "groups", "series", "where"},
+          {"file", "sweep", "title", "x_label", "group_by", "groups", "series"});
       !k) {
     return k.error();
   }
@@ -305,7 +344,8 @@ core::Result<PaperBars> ReadBars(const Reader& r, const YAML::Node& n, const std
   if (!s) return s.error();
   b.sweep = (*s)->spec.name;
   b.file = n["file"].Scalar();
-  if (fs::path(b.file).extension() != ".png" || b.file.find("..") != std::string::npos || fs::path(b.file).is_absolute()) {
+  if (fs::path(b.file).extension() != ".png" || b.file.find("..") != std::string::npos ||
+      fs::path(b.file).is_absolute()) {
     return r.Error(n["file"], key + ".file", "expected a .png file name inside the output folder");
   }
   b.title = n["title"].Scalar();
@@ -321,12 +361,14 @@ core::Result<PaperBars> ReadBars(const Reader& r, const YAML::Node& n, const std
     b.where = *w;
   }
   const YAML::Node g = n["groups"];
-  if (!g.IsMap() || g.size() == 0) return r.Error(g, key + ".groups", "expected a map of group_by values to labels");
+  if (!g.IsMap() || g.size() == 0)
+    return r.Error(g, key + ".groups", "expected a map of group_by values to labels");
   YAML::Node as_where(YAML::NodeType::Map);
   for (auto it = g.begin(); it != g.end(); ++it) {
     YAML::Node one;
     one[b.group_by] = it->first;
-    if (auto w = ReadWhere(r, **s, one, key + ".groups"); !w) return r.Error(it->first, key + ".groups." + it->first.Scalar(), w.error().message);
+    if (auto w = ReadWhere(r, **s, one, key + ".groups"); !w)
+      return r.Error(it->first, key + ".groups." + it->first.Scalar(), w.error().message);
     b.groups.emplace_back(it->first.Scalar(), it->second.Scalar());
   }
   return b;
@@ -362,17 +404,21 @@ core::Status CheckPlaceholders(const Reader& r, const YAML::Node& n, const std::
   const std::string text = n.Scalar();
   std::vector<std::string> known = SummaryMetrics();
   known.insert(known.end(), {"extend.factor", "extend.max_duration"});
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), kPlaceholder); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), kPlaceholder);
+       it != std::sregex_iterator(); ++it) {
     const std::string name = (*it)[1];
     if (std::find(known.begin(), known.end(), name) == known.end()) {
-      return r.Error(n, key, "unknown placeholder {" + name + "}" + core::DidYouMean(name, known) +
-                                 "; a placeholder is a number of summary.json or extend.factor, extend.max_duration");
+      return r.Error(
+          n, key,
+          "unknown placeholder {" + name + "}" + core::DidYouMean(name, known) +
+              "; a placeholder is a number of summary.json or extend.factor, extend.max_duration");
     }
   }
   return core::Ok{};
 }
 
-core::Result<PaperSection> ReadSection(const Reader& r, const YAML::Node& n, const std::string& key) {
+core::Result<PaperSection> ReadSection(const Reader& r, const YAML::Node& n,
+                                       const std::string& key) {
   if (auto k = r.Keys(n, key, {"text", "table", "claim", "plots"}, {}); !k) return k.error();
   if (n.size() != 1) return r.Error(n, key, "a section is one of text, table, claim, plots");
   PaperSection sec;
@@ -404,20 +450,26 @@ core::Result<PaperSection> ReadSection(const Reader& r, const YAML::Node& n, con
 
 // `sweeps: [laws.sweep.yaml, ...]`, each read and named; world axes learn their worlds' names
 core::Result<std::vector<PaperSweep>> ReadSweeps(const Reader& r, const YAML::Node& n) {
-  if (!n.IsSequence() || n.size() == 0) return r.Error(n, "sweeps", "expected a non-empty list of sweep files");
+  if (!n.IsSequence() || n.size() == 0)
+    return r.Error(n, "sweeps", "expected a non-empty list of sweep files");
   std::vector<PaperSweep> sweeps;
   for (std::size_t k = 0; k < n.size(); ++k) {
     const std::string key = "sweeps[" + std::to_string(k) + "]";
     auto f = r.Text(n[k], key);
     if (!f) return f.error();
     PaperSweep s;
-    s.file = fs::path(*f).is_absolute() ? *f : (fs::path(r.file).parent_path() / *f).lexically_normal().string();
-    if (!fs::is_regular_file(s.file)) return r.Error(n[k], key, "the sweep file '" + *f + "' does not exist (looked for " + s.file + ")");
+    s.file = fs::path(*f).is_absolute()
+                 ? *f
+                 : (fs::path(r.file).parent_path() / *f).lexically_normal().string();
+    if (!fs::is_regular_file(s.file))
+      return r.Error(n[k], key,
+                     "the sweep file '" + *f + "' does not exist (looked for " + s.file + ")");
     auto spec = ReadSweepFile(s.file);
     if (!spec) return spec.error();
     s.spec = *spec;
     for (const PaperSweep& other : sweeps) {
-      if (other.spec.name == s.spec.name) return r.Error(n[k], key, "two sweeps are named '" + s.spec.name + "'");
+      if (other.spec.name == s.spec.name)
+        return r.Error(n[k], key, "two sweeps are named '" + s.spec.name + "'");
     }
     for (const SweepAxis& a : s.spec.axes) {
       for (std::size_t v = 0; a.kind == SweepAxis::Kind::kWorld && v < a.values.size(); ++v) {
@@ -440,7 +492,10 @@ core::Result<PaperManifest> Parse(const YAML::Node& root, const std::string& fil
   PaperManifest m;
   m.file = file;
   Reader r{file, &m};
-  if (auto k = r.Keys(root, "", {"title", "sweeps", "facts", "sections"}, {"title", "sweeps", "sections"}); !k) return k.error();
+  if (auto k = r.Keys(root, "", {"title", "sweeps", "facts", "sections"},
+                      {"title", "sweeps", "sections"});
+      !k)
+    return k.error();
   m.title = root["title"].Scalar();
   auto sweeps = ReadSweeps(r, root["sweeps"]);
   if (!sweeps) return sweeps.error();
@@ -452,7 +507,8 @@ core::Result<PaperManifest> Parse(const YAML::Node& root, const std::string& fil
     m.facts = (*s)->spec.name;
   }
   const YAML::Node secs = root["sections"];
-  if (!secs.IsSequence() || secs.size() == 0) return r.Error(secs, "sections", "expected a non-empty list of sections");
+  if (!secs.IsSequence() || secs.size() == 0)
+    return r.Error(secs, "sections", "expected a non-empty list of sections");
   for (std::size_t k = 0; k < secs.size(); ++k) {
     auto s = ReadSection(r, secs[k], "sections[" + std::to_string(k) + "]");
     if (!s) return s.error();
@@ -464,14 +520,45 @@ core::Result<PaperManifest> Parse(const YAML::Node& root, const std::string& fil
 }  // namespace
 
 const std::vector<std::string>& SummaryMetrics() {
-  static const std::vector<std::string> kMetrics = {
-      "n_robots", "dt", "duration", "ticks", "tau_max", "params.m", "params.J", "params.r", "params.b",
-      "params.c1", "params.c2", "params.Iw", "gain", "alpha_max", "E0", "tol", "convergence_time",
-      "lower_bound", "optimality_ratio", "saturated_fraction", "max_abs_torque", "final_error", "overshoot",
-      "max_crossings", "max_hops", "relay_bound", "reversals", "steady_state.from_t",
-      "steady_state.speed_error_max_rel", "steady_state.speed_error_rms_rel", "steady_state.accel_error_max_rel",
-      "steady_state.accel_error_rms_rel", "steady_state.torque_saturated_fraction", "noise.seed",
-      "noise.speed_std", "noise.torque_std", "graph.edge_count", "slip.max", "slip.rms"};
+  static const std::vector<std::string> kMetrics = {"n_robots",
+                                                    "dt",
+                                                    "duration",
+                                                    "ticks",
+                                                    "tau_max",
+                                                    "params.m",
+                                                    "params.J",
+                                                    "params.r",
+                                                    "params.b",
+                                                    "params.c1",
+                                                    "params.c2",
+                                                    "params.Iw",
+                                                    "gain",
+                                                    "alpha_max",
+                                                    "E0",
+                                                    "tol",
+                                                    "convergence_time",
+                                                    "lower_bound",
+                                                    "optimality_ratio",
+                                                    "saturated_fraction",
+                                                    "max_abs_torque",
+                                                    "final_error",
+                                                    "overshoot",
+                                                    "max_crossings",
+                                                    "max_hops",
+                                                    "relay_bound",
+                                                    "reversals",
+                                                    "steady_state.from_t",
+                                                    "steady_state.speed_error_max_rel",
+                                                    "steady_state.speed_error_rms_rel",
+                                                    "steady_state.accel_error_max_rel",
+                                                    "steady_state.accel_error_rms_rel",
+                                                    "steady_state.torque_saturated_fraction",
+                                                    "noise.seed",
+                                                    "noise.speed_std",
+                                                    "noise.torque_std",
+                                                    "graph.edge_count",
+                                                    "slip.max",
+                                                    "slip.rms"};
   return kMetrics;
 }
 
@@ -488,7 +575,9 @@ core::Result<PaperManifest> ReadPaperManifest(const std::string& path) {
   auto root_or = LoadSingleYamlDocument(*text, path);
   if (!root_or) return root_or.error();
   const YAML::Node root = *root_or;
-  if (!root.IsMap()) return BadInput(path, 1, "", "a paper manifest is a YAML map with title:, sweeps: and sections:");
+  if (!root.IsMap())
+    return BadInput(path, 1, "",
+                    "a paper manifest is a YAML map with title:, sweeps: and sections:");
   return Parse(root, path);
 }
 

@@ -25,11 +25,12 @@ using PaperWhere = std::vector<std::pair<std::string, std::string>>;
 /// by the same statistic of another selection (`over`) or by another metric of the same run
 /// (`per`), scaled and formatted.
 struct PaperCell {
-  std::string metric;          ///< a SummaryMetrics() path; empty for `count` and `converged`
-  std::string stat = "value";  ///< value (exactly one run), mean, ci, min, max, sum, count, converged
-  PaperWhere where;            ///< narrows (or replaces, key by key) the row's selection
+  std::string metric;  ///< a SummaryMetrics() path; empty for `count` and `converged`
+  std::string stat =
+      "value";       ///< value (exactly one run), mean, ci, min, max, sum, count, converged
+  PaperWhere where;  ///< narrows (or replaces, key by key) the row's selection
   std::optional<PaperWhere> over;
-  std::string per;             ///< a metric of the same run to divide by
+  std::string per;  ///< a metric of the same run to divide by
   double scale = 1.0;
   std::string format = "%.4g";  ///< printf format with one %f, %e or %g
   std::string none = "-";       ///< shown when there is no value (not converged, no run)

@@ -1,12 +1,12 @@
 #include "io/sweep_reader.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "core/text.h"
 #include "io/text_file.h"
@@ -31,12 +31,17 @@ std::string ValueText(const YAML::Node& n) {
 
 core::Result<std::vector<std::uint64_t>> ReadSeeds(const YAML::Node& n, const std::string& file) {
   std::vector<std::uint64_t> seeds;
-  const auto integer = [&](const YAML::Node& v, const std::string& key, long long lo) -> core::Result<long long> {
+  const auto integer = [&](const YAML::Node& v, const std::string& key,
+                           long long lo) -> core::Result<long long> {
     long long x = 0;
     if (!v.IsScalar() || !YAML::convert<long long>::decode(v, x)) {
-      return BadInput(file, Line(v), key, "expected an integer, got '" + (v.IsScalar() ? v.Scalar() : std::string("a list or map")) + "'");
+      return BadInput(file, Line(v), key,
+                      "expected an integer, got '" +
+                          (v.IsScalar() ? v.Scalar() : std::string("a list or map")) + "'");
     }
-    if (x < lo) return BadInput(file, Line(v), key, "must be at least " + std::to_string(lo) + ", got " + v.Scalar());
+    if (x < lo)
+      return BadInput(file, Line(v), key,
+                      "must be at least " + std::to_string(lo) + ", got " + v.Scalar());
     return x;
   };
   if (n.IsSequence()) {
@@ -51,17 +56,21 @@ core::Result<std::vector<std::uint64_t>> ReadSeeds(const YAML::Node& n, const st
   auto count = integer(n, "seeds", 1);
   if (!count) return count.error();
   if (static_cast<std::uint64_t>(*count) > kMaxSweepRuns) {
-    return BadInput(file, Line(n), "seeds", "more seeds than the " + std::to_string(kMaxSweepRuns) + " runs a sweep may have");
+    return BadInput(
+        file, Line(n), "seeds",
+        "more seeds than the " + std::to_string(kMaxSweepRuns) + " runs a sweep may have");
   }
   for (long long s = 1; s <= *count; ++s) seeds.push_back(static_cast<std::uint64_t>(s));
   return seeds;
 }
 
 // `name: {controller.law: consensus, controller.gain: auto}` entries of a variant axis
-core::Result<SweepAxis> ReadVariants(SweepAxis axis, const YAML::Node& variants, const std::string& file) {
+core::Result<SweepAxis> ReadVariants(SweepAxis axis, const YAML::Node& variants,
+                                     const std::string& file) {
   axis.kind = SweepAxis::Kind::kVariants;
   const std::string key = "axes." + axis.key;
-  if (variants.size() == 0) return BadInput(file, Line(variants), key, "an empty axis gives no runs");
+  if (variants.size() == 0)
+    return BadInput(file, Line(variants), key, "an empty axis gives no runs");
   for (auto it = variants.begin(); it != variants.end(); ++it) {
     const std::string name = it->first.IsScalar() ? it->first.Scalar() : "";
     const std::string where = key + "." + name;
@@ -71,9 +80,10 @@ core::Result<SweepAxis> ReadVariants(SweepAxis axis, const YAML::Node& variants,
     }
     const YAML::Node keys = it->second;
     if (!keys.IsMap() || keys.size() == 0) {
-      return BadInput(file, Line(keys), where,
-                      "expected a map of the world keys this variant sets, such as {controller.law: consensus, "
-                      "controller.gain: auto}");
+      return BadInput(
+          file, Line(keys), where,
+          "expected a map of the world keys this variant sets, such as {controller.law: consensus, "
+          "controller.gain: auto}");
     }
     std::vector<SweepSetting> settings;
     for (auto k = keys.begin(); k != keys.end(); ++k) {
@@ -88,14 +98,17 @@ core::Result<SweepAxis> ReadVariants(SweepAxis axis, const YAML::Node& variants,
 
 core::Result<std::vector<SweepAxis>> ReadAxes(const YAML::Node& n, const std::string& file) {
   if (!n.IsMap() || n.size() == 0) {
-    return BadInput(file, Line(n), "axes", "expected a map of world keys to lists of values, such as tau_max: [0.02, 0.05]");
+    return BadInput(
+        file, Line(n), "axes",
+        "expected a map of world keys to lists of values, such as tau_max: [0.02, 0.05]");
   }
   std::vector<SweepAxis> axes;
   for (auto it = n.begin(); it != n.end(); ++it) {
     SweepAxis axis;
     axis.key = it->first.Scalar();
     const std::string key = "axes." + axis.key;
-    if (std::any_of(axes.begin(), axes.end(), [&](const SweepAxis& a) { return a.key == axis.key; })) {
+    if (std::any_of(axes.begin(), axes.end(),
+                    [&](const SweepAxis& a) { return a.key == axis.key; })) {
       return BadInput(file, Line(it->first), key, "duplicate axis");
     }
     const YAML::Node values = it->second;
@@ -106,8 +119,9 @@ core::Result<std::vector<SweepAxis>> ReadAxes(const YAML::Node& n, const std::st
       continue;
     }
     if (!values.IsSequence()) {
-      return BadInput(file, Line(values), key,
-                      "expected a list of values, such as [0.02, 0.05], or a map of named variants");
+      return BadInput(
+          file, Line(values), key,
+          "expected a list of values, such as [0.02, 0.05], or a map of named variants");
     }
     if (values.size() == 0) return BadInput(file, Line(values), key, "an empty axis gives no runs");
     for (std::size_t k = 0; k < values.size(); ++k) {
@@ -125,18 +139,23 @@ core::Result<SweepAxis> ReadWorlds(const YAML::Node& n, const std::string& file)
   axis.key = "world";
   axis.kind = SweepAxis::Kind::kWorld;
   const bool list = n.IsSequence();
-  if (list && n.size() == 0) return BadInput(file, Line(n), "world", "an empty world list gives no runs");
+  if (list && n.size() == 0)
+    return BadInput(file, Line(n), "world", "an empty world list gives no runs");
   for (std::size_t k = 0; k < (list ? n.size() : 1); ++k) {
     const YAML::Node w = list ? n[k] : n;
     const std::string key = list ? "world[" + std::to_string(k) + "]" : "world";
     if (!w.IsScalar() || w.Scalar().empty()) {
-      return BadInput(file, Line(w), key, "expected the path of a base world file (or a list of them)");
+      return BadInput(file, Line(w), key,
+                      "expected the path of a base world file (or a list of them)");
     }
-    const std::string path = fs::path(w.Scalar()).is_absolute()
-                                 ? w.Scalar()
-                                 : (fs::path(file).parent_path() / w.Scalar()).lexically_normal().string();
+    const std::string path =
+        fs::path(w.Scalar()).is_absolute()
+            ? w.Scalar()
+            : (fs::path(file).parent_path() / w.Scalar()).lexically_normal().string();
     if (!fs::is_regular_file(path)) {
-      return BadInput(file, Line(w), key, "the world '" + w.Scalar() + "' does not exist or is not a file (looked for " + path + ")");
+      return BadInput(file, Line(w), key,
+                      "the world '" + w.Scalar() +
+                          "' does not exist or is not a file (looked for " + path + ")");
     }
     if (std::find(axis.values.begin(), axis.values.end(), w.Scalar()) != axis.values.end()) {
       return BadInput(file, Line(w), key, "duplicate world");
@@ -149,14 +168,17 @@ core::Result<SweepAxis> ReadWorlds(const YAML::Node& n, const std::string& file)
 }
 
 core::Result<SweepExtend> ReadExtend(const YAML::Node& n, const std::string& file) {
-  if (!n.IsMap()) return BadInput(file, Line(n), "extend", "expected {factor: 4, max_duration: 120}");
+  if (!n.IsMap())
+    return BadInput(file, Line(n), "extend", "expected {factor: 4, max_duration: 120}");
   SweepExtend e;
   e.line = Line(n);
   const std::vector<std::string> allowed = {"factor", "max_duration"};
   for (auto it = n.begin(); it != n.end(); ++it) {
     const std::string key = it->first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      return BadInput(file, Line(it->first), "extend." + key, "unknown key" + core::DidYouMean(key, allowed) + "; extend has factor, max_duration");
+      return BadInput(
+          file, Line(it->first), "extend." + key,
+          "unknown key" + core::DidYouMean(key, allowed) + "; extend has factor, max_duration");
     }
   }
   for (const std::string& key : allowed) {
@@ -164,10 +186,14 @@ core::Result<SweepExtend> ReadExtend(const YAML::Node& n, const std::string& fil
     double x = 0.0;
     if (!v) return BadInput(file, e.line, "extend." + key, "missing required key");
     if (!v.IsScalar() || !YAML::convert<double>::decode(v, x) || !std::isfinite(x)) {
-      return BadInput(file, Line(v), "extend." + key, "expected a number, got '" + (v.IsScalar() ? v.Scalar() : std::string("a list or map")) + "'");
+      return BadInput(file, Line(v), "extend." + key,
+                      "expected a number, got '" +
+                          (v.IsScalar() ? v.Scalar() : std::string("a list or map")) + "'");
     }
-    if (key == "factor" && !(x > 1.0)) return BadInput(file, Line(v), "extend.factor", "must be > 1, got " + v.Scalar());
-    if (key == "max_duration" && !(x > 0.0)) return BadInput(file, Line(v), "extend.max_duration", "must be > 0 s, got " + v.Scalar());
+    if (key == "factor" && !(x > 1.0))
+      return BadInput(file, Line(v), "extend.factor", "must be > 1, got " + v.Scalar());
+    if (key == "max_duration" && !(x > 0.0))
+      return BadInput(file, Line(v), "extend.max_duration", "must be > 0 s, got " + v.Scalar());
     (key == "factor" ? e.factor : e.max_duration_s) = x;
   }
   return e;
@@ -185,7 +211,8 @@ SweepAxis AxisFromJson(const nlohmann::json& a) {
     for (const auto& variant : a.at("settings")) {
       std::vector<SweepSetting> keys;
       for (const auto& s : variant) {
-        keys.push_back({s.at("key").get<std::string>(), s.at("value").get<std::string>(), s.at("line").get<int>()});
+        keys.push_back({s.at("key").get<std::string>(), s.at("value").get<std::string>(),
+                        s.at("line").get<int>()});
       }
       axis.settings.push_back(std::move(keys));
     }
@@ -197,7 +224,8 @@ SweepAxis AxisFromJson(const nlohmann::json& a) {
   } else if (kind != "key") {
     throw std::runtime_error("axis kind '" + kind + "'");
   }
-  if (axis.values.empty() || axis.lines.size() != axis.values.size()) throw std::runtime_error("axis " + axis.key);
+  if (axis.values.empty() || axis.lines.size() != axis.values.size())
+    throw std::runtime_error("axis " + axis.key);
   return axis;
 }
 
@@ -217,14 +245,16 @@ core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::stri
   auto root_or = LoadSingleYamlDocument(yaml_text, file);
   if (!root_or) return root_or.error();
   const YAML::Node root = *root_or;
-  if (!root.IsMap()) return BadInput(file, 1, "", "a sweep file must be a YAML map with world: and axes:");
+  if (!root.IsMap())
+    return BadInput(file, 1, "", "a sweep file must be a YAML map with world: and axes:");
   const std::vector<std::string> allowed = {"name", "world", "axes", "seeds", "extend"};
   std::vector<std::string> seen;
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string key = it->first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       return BadInput(file, Line(it->first), key,
-                      "unknown key" + core::DidYouMean(key, allowed) + "; a sweep file has name, world, axes, seeds, extend");
+                      "unknown key" + core::DidYouMean(key, allowed) +
+                          "; a sweep file has name, world, axes, seeds, extend");
     }
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
       return BadInput(file, Line(it->first), key, "duplicate key (YAML keeps only one of them)");
@@ -244,7 +274,9 @@ core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::stri
     const std::string n = name.IsScalar() ? name.Scalar() : "";
     if (n.empty() || n.find_first_of("/\\") != std::string::npos || n == "." || n == ".." ||
         std::any_of(n.begin(), n.end(), [](unsigned char c) { return c < 0x20; })) {
-      return BadInput(file, Line(name), "name", "expected a name usable as a folder (no '/', '\\', '.', '..' or control characters)");
+      return BadInput(
+          file, Line(name), "name",
+          "expected a name usable as a folder (no '/', '\\', '.', '..' or control characters)");
     }
     spec.name = n;
   }
@@ -254,7 +286,9 @@ core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::stri
   if (root["world"].IsSequence()) {
     // the worlds are the first axis, slowest of all
     for (const SweepAxis& a : spec.axes) {
-      if (a.key == "world") return BadInput(file, a.lines.front(), "axes.world", "the world list is the axis world already");
+      if (a.key == "world")
+        return BadInput(file, a.lines.front(), "axes.world",
+                        "the world list is the axis world already");
     }
     spec.axes.insert(spec.axes.begin(), std::move(*worlds));
   }
@@ -270,7 +304,8 @@ core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::stri
     spec.seeds_line = Line(seeds);
     for (const SweepAxis& a : spec.axes) {
       if (a.key == "noise.seed") {
-        return BadInput(file, spec.seeds_line, "seeds", "axes.noise.seed and seeds both set the seed; keep one");
+        return BadInput(file, spec.seeds_line, "seeds",
+                        "axes.noise.seed and seeds both set the seed; keep one");
       }
     }
   }
@@ -283,8 +318,9 @@ core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::stri
   }
   if (runs > static_cast<double>(kMaxSweepRuns)) {
     return BadInput(file, Line(root["axes"]), "axes",
-                    "the sweep has " + product + " = " + std::to_string(static_cast<long long>(runs)) +
-                        " runs, more than the " + std::to_string(kMaxSweepRuns) + " allowed; split it into several sweeps");
+                    "the sweep has " + product + " = " +
+                        std::to_string(static_cast<long long>(runs)) + " runs, more than the " +
+                        std::to_string(kMaxSweepRuns) + " allowed; split it into several sweeps");
   }
   return spec;
 }
@@ -325,7 +361,8 @@ std::vector<double> DurationChain(double duration_s, const SweepExtend& extend) 
 model::WorldOverrides RunOverrides(const SweepSpec& spec, std::uint64_t run) {
   const SweepRun r = DecomposeRun(spec, run);
   model::WorldOverrides out;
-  const auto add = [&](const std::string& key, const std::string& value, int line, const std::string& origin_key) {
+  const auto add = [&](const std::string& key, const std::string& value, int line,
+                       const std::string& origin_key) {
     model::WorldOverride o(key, value);
     o.origin = spec.file;
     o.origin_line = line;
@@ -338,12 +375,15 @@ model::WorldOverrides RunOverrides(const SweepSpec& spec, std::uint64_t run) {
     const std::size_t k = r.value_index[a];
     switch (axis.kind) {
       case SweepAxis::Kind::kKey:
-        add(axis.key, axis.values[k], axis.lines[k], "axes." + axis.key + "[" + std::to_string(k) + "]");
+        add(axis.key, axis.values[k], axis.lines[k],
+            "axes." + axis.key + "[" + std::to_string(k) + "]");
         break;
       case SweepAxis::Kind::kVariants:
-        for (const SweepSetting& s : axis.settings[k]) add(s.key, s.value, s.line, "axes." + axis.key + "." + axis.values[k]);
+        for (const SweepSetting& s : axis.settings[k])
+          add(s.key, s.value, s.line, "axes." + axis.key + "." + axis.values[k]);
         break;
-      case SweepAxis::Kind::kWorld: break;
+      case SweepAxis::Kind::kWorld:
+        break;
     }
   }
   if (!spec.seeds.empty()) {
@@ -367,21 +407,25 @@ std::string SweepJson(const SweepSpec& spec) {
       nlohmann::ordered_json settings = nlohmann::ordered_json::array();
       for (const auto& variant : a.settings) {
         nlohmann::ordered_json keys = nlohmann::ordered_json::array();
-        for (const SweepSetting& s : variant) keys.push_back({{"key", s.key}, {"value", s.value}, {"line", s.line}});
+        for (const SweepSetting& s : variant)
+          keys.push_back({{"key", s.key}, {"value", s.value}, {"line", s.line}});
         settings.push_back(std::move(keys));
       }
       axis["settings"] = std::move(settings);
     } else if (a.kind == SweepAxis::Kind::kWorld) {
       axis["kind"] = "world";
       std::vector<std::string> paths;
-      for (const std::string& p : a.paths) paths.push_back(fs::absolute(p).lexically_normal().string());
+      for (const std::string& p : a.paths)
+        paths.push_back(fs::absolute(p).lexically_normal().string());
       axis["paths"] = paths;
     }
     axes.push_back(std::move(axis));
   }
   j["axes"] = std::move(axes);
   if (spec.extend.enabled()) {
-    j["extend"] = {{"factor", spec.extend.factor}, {"max_duration", spec.extend.max_duration_s}, {"line", spec.extend.line}};
+    j["extend"] = {{"factor", spec.extend.factor},
+                   {"max_duration", spec.extend.max_duration_s},
+                   {"line", spec.extend.line}};
   }
   j["seeds"] = spec.seeds;
   j["seeds_line"] = spec.seeds_line;
@@ -391,7 +435,9 @@ std::string SweepJson(const SweepSpec& spec) {
 core::Result<SweepSpec> ReadSweepJson(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    return BadInput(path.string(), 0, "", "cannot read the resolved sweep (is " + path.parent_path().string() + " a sweep folder made by `tocsim sweep`?)");
+    return BadInput(path.string(), 0, "",
+                    "cannot read the resolved sweep (is " + path.parent_path().string() +
+                        " a sweep folder made by `tocsim sweep`?)");
   }
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
@@ -402,11 +448,13 @@ core::Result<SweepSpec> ReadSweepJson(const fs::path& path) {
     for (const auto& a : j.at("axes")) spec.axes.push_back(AxisFromJson(a));
     if (j.contains("extend")) {
       const auto& e = j.at("extend");
-      spec.extend = {e.at("factor").get<double>(), e.at("max_duration").get<double>(), e.at("line").get<int>()};
+      spec.extend = {e.at("factor").get<double>(), e.at("max_duration").get<double>(),
+                     e.at("line").get<int>()};
     }
     spec.seeds = j.at("seeds").get<std::vector<std::uint64_t>>();
     spec.seeds_line = j.at("seeds_line").get<int>();
-    if (j.at("runs").get<std::uint64_t>() != spec.run_count()) throw std::runtime_error("run count");
+    if (j.at("runs").get<std::uint64_t>() != spec.run_count())
+      throw std::runtime_error("run count");
     return spec;
   } catch (const std::exception& e) {
     return BadInput(path.string(), 0, "", std::string("malformed resolved sweep: ") + e.what());

@@ -25,7 +25,8 @@ struct SweepSetting {
 
 /// One axis. Three kinds, all varied the same way (cartesian product, the last axis fastest):
 /// - a world key (`tau_max: [0.02, 0.05]`): each value sets that key;
-/// - named variants (`law: {saturated-linear: {controller.law: consensus, controller.gain: auto}}`):
+/// - named variants (`law: {saturated-linear: {controller.law: consensus, controller.gain:
+/// auto}}`):
 ///   each value is a name that sets several keys together;
 /// - the worlds (`world: [a.yaml, b.yaml]` at the top of the file): always the first axis, each
 ///   value a base world file.
@@ -58,7 +59,7 @@ struct SweepSpec {
   std::string name;   ///< `name:`, default the file name without .yaml
   std::string world;  ///< the base world (the first one of a world list), resolved against the
                       ///< sweep file's folder
-  std::vector<SweepAxis> axes;       ///< in file order (a world list first); the last one varies fastest
+  std::vector<SweepAxis> axes;  ///< in file order (a world list first); the last one varies fastest
   SweepExtend extend;
   std::vector<std::uint64_t> seeds;  ///< noise.seed values, fastest of all; empty: the world's own
   int seeds_line = 0;
@@ -72,9 +73,9 @@ struct SweepSpec {
 /// Which value of each axis, and which seed, a run is.
 struct SweepRun {
   std::uint64_t run = 0;
-  std::uint64_t point = 0;              ///< run / seeds_per_point
-  std::vector<std::size_t> value_index; ///< per axis
-  std::size_t seed_index = 0;           ///< into seeds (0 when there are none)
+  std::uint64_t point = 0;               ///< run / seeds_per_point
+  std::vector<std::size_t> value_index;  ///< per axis
+  std::size_t seed_index = 0;            ///< into seeds (0 when there are none)
 };
 
 /// Reads and checks a sweep file: `file:line: error: key: what is wrong` (exit 2) for unknown

@@ -1,13 +1,13 @@
 #include "io/text_file.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace tocsim::io {
 namespace {
@@ -88,8 +88,8 @@ core::Status CheckUtf8(std::string_view text, const std::string& file) {
     const std::size_t n = Utf8Length(text, i);
     if (n == 0) {
       const std::size_t line_start = text.rfind('\n', i == 0 ? 0 : i - 1);
-      const std::size_t column = line_start == std::string_view::npos || i == 0 ? i + 1
-                                                                                : i - line_start;
+      const std::size_t column =
+          line_start == std::string_view::npos || i == 0 ? i + 1 : i - line_start;
       char hex[8];
       std::snprintf(hex, sizeof(hex), "0x%02X", static_cast<unsigned char>(text[i]));
       return BadInput(file, LineOf(text, i), "",
@@ -112,7 +112,8 @@ core::Result<std::string> ReadInputFile(const std::string& path, const std::stri
   }
   struct stat st {};
   if (::fstat(file.fd, &st) != 0) {
-    return BadInput(display_path, 0, "", "cannot read the " + what + " file: " + std::strerror(errno));
+    return BadInput(display_path, 0, "",
+                    "cannot read the " + what + " file: " + std::strerror(errno));
   }
   if (!S_ISREG(st.st_mode)) {
     return BadInput(display_path, 0, "",
@@ -136,15 +137,16 @@ core::Result<std::string> ReadInputFile(const std::string& path, const std::stri
     const ssize_t r = ::read(file.fd, text.data() + got, text.size() - got);
     if (r < 0 && errno == EINTR) continue;
     if (r < 0) {
-      return BadInput(display_path, 0, "", "cannot read the " + what + " file: " + std::strerror(errno));
+      return BadInput(display_path, 0, "",
+                      "cannot read the " + what + " file: " + std::strerror(errno));
     }
     if (r == 0) break;
     got += static_cast<std::size_t>(r);
   }
   if (got > kMaxInputFileBytes) {
-    return BadInput(display_path, 0, "",
-                    "the " + what + " file is more than the " + CapText() + " a " + what +
-                        " file may have");
+    return BadInput(
+        display_path, 0, "",
+        "the " + what + " file is more than the " + CapText() + " a " + what + " file may have");
   }
   text.resize(got);
   if (auto s = CheckUtf8(text, display_path); !s) return s.error();

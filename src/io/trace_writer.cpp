@@ -1,12 +1,12 @@
 #include "io/trace_writer.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "model/trace_column.h"
 
@@ -86,8 +86,12 @@ nlohmann::ordered_json AnomalyJson(const std::optional<model::Anomaly>& stop) {
   const model::Anomaly& a = *stop;
   return {{"kind", model::AnomalyName(a.kind)},
           {"robot", a.robot >= 0 ? nlohmann::ordered_json(a.robot) : nlohmann::ordered_json()},
-          {"t", a.t_s}, {"tick", a.tick}, {"pitch_deg", Number(a.pitch_deg)},
-          {"roll_deg", Number(a.roll_deg)}, {"z_m", Number(a.z_m)}, {"detail", a.detail}};
+          {"t", a.t_s},
+          {"tick", a.tick},
+          {"pitch_deg", Number(a.pitch_deg)},
+          {"roll_deg", Number(a.roll_deg)},
+          {"z_m", Number(a.z_m)},
+          {"detail", a.detail}};
 }
 
 void AddRigidReport(const model::RigidReport& r, const std::optional<model::Anomaly>& stop,
@@ -130,8 +134,8 @@ std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
   j["duration"] = s.duration_s;
   j["ticks"] = s.ticks;
   j["tau_max"] = s.tau_max_Nm;
-  j["params"] = {{"m", s.m}, {"J", s.J}, {"r", s.r}, {"b", s.b}, {"c1", s.c1}, {"c2", s.c2},
-                 {"Iw", s.Iw}, {"wheel_inertia", s.wheel_inertia}};
+  j["params"] = {{"m", s.m},   {"J", s.J},   {"r", s.r},   {"b", s.b},
+                 {"c1", s.c1}, {"c2", s.c2}, {"Iw", s.Iw}, {"wheel_inertia", s.wheel_inertia}};
   j["gain"] = Number(s.gain);
   j["alpha_max"] = Number(s.alpha_max);
   j["E0"] = s.E0;

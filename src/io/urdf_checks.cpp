@@ -1,10 +1,5 @@
 #include "io/urdf_checks.h"
 
-#include <tinyxml.h>
-
-#include <Eigen/Eigenvalues>
-#include <console_bridge/console.h>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -13,6 +8,10 @@
 #include <optional>
 #include <sstream>
 #include <vector>
+
+#include <Eigen/Eigenvalues>
+#include <console_bridge/console.h>
+#include <tinyxml.h>
 
 namespace tocsim::io {
 namespace {
@@ -41,7 +40,15 @@ std::optional<std::vector<double>> Numbers(const char* text, std::size_t count) 
   return out;
 }
 
-std::string Quoted(const char* text) { return text == nullptr ? "(missing)" : "'" + std::string(text) + "'"; }
+// appends to a named string: GCC 12 reports a false -Wrestrict (bug 105329) for
+// "literal" + std::string&& once operator+ is inlined
+std::string Quoted(const char* text) {
+  if (text == nullptr) return "(missing)";
+  std::string quoted(1, '\'');
+  quoted += text;
+  quoted += '\'';
+  return quoted;
+}
 
 class Checker {
  public:
@@ -62,10 +69,17 @@ class Checker {
     bool ok = v.has_value();
     for (std::size_t k = 0; ok && positive && k < count; ++k) ok = (*v)[k] > 0.0;
     if (!ok) {
-      Fail(e, owner,
-           "<" + std::string(e.Value()) + "> " + attr + " " + Quoted(text) + ": expected " +
-               (count == 1 ? "a " : std::to_string(count) + " ") +
-               (positive ? "positive finite number" : "finite number") + (count == 1 ? "" : "s"));
+      std::string message = "<";  // appended, not "literal" + std::string&& (see Quoted)
+      message += e.Value();
+      message += "> ";
+      message += attr;
+      message += ' ';
+      message += Quoted(text);
+      message += ": expected ";
+      message += count == 1 ? std::string("a ") : std::to_string(count) + " ";
+      message += positive ? "positive finite number" : "finite number";
+      message += count == 1 ? "" : "s";
+      Fail(e, owner, message);
     }
   }
 
@@ -95,8 +109,9 @@ class Checker {
     for (int k = 0; k < 6; ++k) {
       const auto v = Numbers(t->Attribute(names[k]), 1);
       if (!v) {
-        Fail(*t, owner, std::string("<inertia> ") + names[k] + " " + Quoted(t->Attribute(names[k])) +
-                            ": expected a finite number (kg m^2)");
+        Fail(*t, owner,
+             std::string("<inertia> ") + names[k] + " " + Quoted(t->Attribute(names[k])) +
+                 ": expected a finite number (kg m^2)");
         return;
       }
       I[k] = (*v)[0];
@@ -149,8 +164,9 @@ class Checker {
       if (e == nullptr) continue;
       const auto v = Numbers(e->Attribute("value"), 1);
       if (!v || (*v)[0] < 0.0) {
-        Fail(*e, owner, "<contact><" + std::string(name) + "> value " + Quoted(e->Attribute("value")) +
-                            ": a friction coefficient is a finite number >= 0");
+        Fail(*e, owner,
+             "<contact><" + std::string(name) + "> value " + Quoted(e->Attribute("value")) +
+                 ": a friction coefficient is a finite number >= 0");
       }
     }
   }
@@ -170,7 +186,8 @@ class Checker {
   void Joint(const TiXmlElement& joint, const std::string& name) {
     const std::string owner = "joint " + name;
     Origin(joint, owner);
-    if (const TiXmlElement* a = joint.FirstChildElement("axis")) Attribute(*a, "xyz", 3, false, false, owner);
+    if (const TiXmlElement* a = joint.FirstChildElement("axis"))
+      Attribute(*a, "xyz", 3, false, false, owner);
     const TiXmlElement* child = joint.FirstChildElement("child");
     const char* link = child ? child->Attribute("link") : nullptr;
     if (link == nullptr) return;
@@ -192,7 +209,8 @@ class Checker {
 class Capture final : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty())
+      first_error = text;
   }
   std::string first_error;
 };

@@ -1,13 +1,12 @@
 #include "io/urdf_reader.h"
 
-#include <tinyxml.h>
-
-#include <Eigen/Eigenvalues>
-
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
+
+#include <Eigen/Eigenvalues>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "io/text_file.h"
@@ -23,10 +22,10 @@ using model::JointType;
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y,
-                                  pose.rotation.z)
-                   .normalized()
-                   .toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+          .normalized()
+          .toRotationMatrix();
   X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
   return X;
 }
@@ -202,7 +201,8 @@ core::Result<model::RobotDescription> ParseUrdf(const std::string& xml,
       if (mat) v.rgba = Eigen::Vector4d(mat->color.r, mat->color.g, mat->color.b, mat->color.a);
       link.visuals.push_back(v);
     }
-    if (auto it = facts.contact.find(link.name); it != facts.contact.end()) link.contact = it->second;
+    if (auto it = facts.contact.find(link.name); it != facts.contact.end())
+      link.contact = it->second;
     robot.links.push_back(std::move(link));
   }
 
@@ -218,9 +218,15 @@ core::Result<model::RobotDescription> ParseUrdf(const std::string& xml,
     j.X_PJ = ToIsometry(uj->parent_to_joint_origin_transform);
     j.axis_J = Eigen::Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);
     switch (uj->type) {
-      case urdf::Joint::FIXED: j.type = JointType::kFixed; break;
-      case urdf::Joint::CONTINUOUS: j.type = JointType::kContinuous; break;
-      case urdf::Joint::REVOLUTE: j.type = JointType::kRevolute; break;
+      case urdf::Joint::FIXED:
+        j.type = JointType::kFixed;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        j.type = JointType::kContinuous;
+        break;
+      case urdf::Joint::REVOLUTE:
+        j.type = JointType::kRevolute;
+        break;
       default:
         return BadInput(file, j.line, "joint " + j.name,
                         "only fixed, continuous and revolute joints are supported in a "
@@ -250,8 +256,7 @@ core::Result<model::RobotDescription> ParseUrdf(const std::string& xml,
   }
 
   // the wheel joints: by the names the world gives, else by "left" / "right" in the name
-  const auto resolve = [&](const std::string& wanted, const char* side,
-                           int* out) -> core::Status {
+  const auto resolve = [&](const std::string& wanted, const char* side, int* out) -> core::Status {
     if (!wanted.empty()) {
       const int k = robot.FindJoint(wanted);
       if (k < 0) {
@@ -269,9 +274,10 @@ core::Result<model::RobotDescription> ParseUrdf(const std::string& xml,
       }
       if (found.size() != 1) {
         return BadInput(file, 0, "",
-                        "cannot find the " + std::string(side) + " wheel joint: expected exactly one "
-                        "continuous joint whose name contains '" + side + "', found " +
-                            std::to_string(found.size()) +
+                        "cannot find the " + std::string(side) +
+                            " wheel joint: expected exactly one "
+                            "continuous joint whose name contains '" +
+                            side + "', found " + std::to_string(found.size()) +
                             " (name them in the world: wheels: {left_joint: .., right_joint: ..})");
       }
       *out = found[0];
@@ -296,10 +302,12 @@ core::Result<model::RobotDescription> ParseUrdf(const std::string& xml,
     const model::Joint& j = robot.joints[k];
     const Eigen::Vector3d a_B = (robot.X_BL_zero[j.parent_link] * j.X_PJ).linear() * j.axis_J;
     if (std::abs(a_B.y()) < 0.9) {
-      return BadInput(file, j.line, "joint " + j.name,
-                      "a wheel axis must point sideways (along the base link's y axis); in the base "
-                      "frame it is (" + std::to_string(a_B.x()) + ", " + std::to_string(a_B.y()) +
-                          ", " + std::to_string(a_B.z()) + ")");
+      return BadInput(
+          file, j.line, "joint " + j.name,
+          "a wheel axis must point sideways (along the base link's y axis); in the base "
+          "frame it is (" +
+              std::to_string(a_B.x()) + ", " + std::to_string(a_B.y()) + ", " +
+              std::to_string(a_B.z()) + ")");
     }
     (side == 0 ? robot.left_sign : robot.right_sign) = a_B.y() > 0 ? 1.0 : -1.0;
   }

@@ -51,10 +51,10 @@ core::Status CheckWholeTicks(double duration_s, double dt_s, const std::string& 
   if (std::abs(ticks - whole) <= kRelativeSlack * std::max(1.0, whole)) return core::Ok{};
   const double below = std::floor(ticks) * dt_s, above = std::ceil(ticks) * dt_s;
   return core::BadInput(file, line, key,
-                        "duration " + Num(duration_s) + " s is " + Num(ticks) +
-                            " ticks of dt " + Num(dt_s) +
-                            " s, not a whole number; the run would last " + Num(whole * dt_s) +
-                            " s. Use duration " + Num(below) + " or " + Num(above));
+                        "duration " + Num(duration_s) + " s is " + Num(ticks) + " ticks of dt " +
+                            Num(dt_s) + " s, not a whole number; the run would last " +
+                            Num(whole * dt_s) + " s. Use duration " + Num(below) + " or " +
+                            Num(above));
 }
 
 }  // namespace tocsim::io

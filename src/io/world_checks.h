@@ -1,6 +1,7 @@
 #pragma once
 /// \file Checks on a compiled world that need the robot's parameters: values the file could hold
-/// (finite numbers) that would still overflow once the run starts. Bad input, caught before the run.
+/// (finite numbers) that would still overflow once the run starts. Bad input, caught before the
+/// run.
 
 #include "core/diagnostic.h"
 #include "model/world_spec.h"

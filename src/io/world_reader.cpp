@@ -1,7 +1,5 @@
 #include "io/world_reader.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -10,11 +8,13 @@
 #include <set>
 #include <sstream>
 
+#include <yaml-cpp/yaml.h>
+
 #include "core/text.h"
 #include "io/text_file.h"
+#include "io/urdf_reader.h"
 #include "io/world_checks.h"
 #include "io/world_schema.h"
-#include "io/urdf_reader.h"
 #include "io/yaml_document.h"
 
 namespace tocsim::io {
@@ -24,10 +24,12 @@ using core::BadInput;
 using core::Diagnostic;
 namespace fs = std::filesystem;
 
-// limits that keep a run within memory: the metrics keep ~20 bytes per tick, a graph 4 bytes per edge
+// limits that keep a run within memory: the metrics keep ~20 bytes per tick, a graph 4 bytes per
+// edge
 constexpr double kMaxTicks = 1e8;
 constexpr double kMaxEdges = 5e7;
-// a consensus gain k (1/s) beyond this overflows k e in the law (eq. 20) long before it means anything
+// a consensus gain k (1/s) beyond this overflows k e in the law (eq. 20) long before it means
+// anything
 constexpr double kMaxGain = 1e9;
 
 using core::DidYouMean;
@@ -135,12 +137,14 @@ class Reader {
   }
 
   // an integer in [lo, hi]
-  bool IntegerIn(const YAML::Node& n, const std::string& key, long long lo, long long hi, int* out) {
+  bool IntegerIn(const YAML::Node& n, const std::string& key, long long lo, long long hi,
+                 int* out) {
     long long v = 0;
     if (!Integer(n, key, &v)) return false;
     if (v < lo || v > hi) {
-      Fail(n, key, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) +
-                       ", got " + std::to_string(v));
+      Fail(n, key,
+           "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " +
+               std::to_string(v));
       return false;
     }
     *out = static_cast<int>(v);
@@ -183,9 +187,10 @@ class Reader {
     long long v = 0;
     if (!Integer(n, key, &v)) return false;
     if (v < 0 || v >= n_robots) {
-      Fail(n, key, "robot " + std::to_string(v) + " does not exist (the world has " +
-                       std::to_string(n_robots) + " robots, numbered 0 to " +
-                       std::to_string(n_robots - 1) + ")");
+      Fail(n, key,
+           "robot " + std::to_string(v) + " does not exist (the world has " +
+               std::to_string(n_robots) + " robots, numbered 0 to " + std::to_string(n_robots - 1) +
+               ")");
       return false;
     }
     *out = static_cast<int>(v);
@@ -224,7 +229,8 @@ void ReadReference(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
     return;
   }
   if (!node.IsSequence() || node.size() == 0) {
-    rd.Fail(node, "reference", "expected {v: .., omega: ..} or a list of {t: .., v: .., omega: ..}");
+    rd.Fail(node, "reference",
+            "expected {v: .., omega: ..} or a list of {t: .., v: .., omega: ..}");
     return;
   }
   for (std::size_t k = 0; k < node.size(); ++k) {
@@ -356,7 +362,8 @@ void ReadGraph(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
       }
       for (std::size_t k = 0; k < e.size(); ++k) {
         model::Edge pair;
-        if (!rd.Pair(e[k], std::string("graph.") + list + "[" + std::to_string(k) + "]", n, &pair)) {
+        if (!rd.Pair(e[k], std::string("graph.") + list + "[" + std::to_string(k) + "]", n,
+                     &pair)) {
           return;
         }
         if (pair.first == pair.second) {
@@ -380,8 +387,8 @@ void ReadGraph(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   if (t == "complete" && static_cast<double>(n) * (n - 1) > kMaxEdges) {
     rd.FailAt(spec->graph_line > 0 ? spec->graph_line : spec->robots_line, "graph.topology",
               "a complete graph of " + std::to_string(n) + " robots has " +
-                  std::to_string(static_cast<double>(n) * (n - 1)) +
-                  " edges, more than the " + std::to_string(static_cast<long long>(kMaxEdges)) +
+                  std::to_string(static_cast<double>(n) * (n - 1)) + " edges, more than the " +
+                  std::to_string(static_cast<long long>(kMaxEdges)) +
                   " allowed; use ring, path, star or custom for large teams");
     return;
   }
@@ -414,7 +421,8 @@ void ReadGraph(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   spec->pinned = std::move(pinned);
 }
 
-// controller.isolate and controller.deadline: a plugin in a child process (control/isolated_plugin.h)
+// controller.isolate and controller.deadline: a plugin in a child process
+// (control/isolated_plugin.h)
 void ReadIsolation(Reader& rd, const YAML::Node& node, model::ControllerSpec* c) {
   for (const char* key : {"isolate", "deadline"}) {
     if (node[key] && !node["plugin"]) {
@@ -486,7 +494,8 @@ void ReadController(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) 
       }
       double v = 0.0;
       if (!a.IsScalar() || !YAML::convert<double>::decode(a, v) || !(v > 0.0)) {
-        rd.Fail(a, "controller.alpha_max", "expected auto, inf or a positive number, got '" + Reader::Text(a) + "'");
+        rd.Fail(a, "controller.alpha_max",
+                "expected auto, inf or a positive number, got '" + Reader::Text(a) + "'");
         return;
       }
       c.alpha_max_value = v;
@@ -544,7 +553,9 @@ core::Status ApplyOverride(YAML::Node root, const model::WorldOverride& o) {
     return model::Relocate(BadInput("", 0, o.key, msg), {o});
   };
   const auto steps = SplitKey(o.key);
-  if (!steps) return fail("not a key path (expected names joined by '.', such as graph.topology or robots[2].x)");
+  if (!steps)
+    return fail(
+        "not a key path (expected names joined by '.', such as graph.topology or robots[2].x)");
   YAML::Node value;
   if (!o.erase) {
     try {
@@ -564,8 +575,8 @@ core::Status ApplyOverride(YAML::Node root, const model::WorldOverride& o) {
         return fail(walked + " is " + Describe(cur) + " in the world, not a list");
       }
       if (static_cast<std::size_t>(step.index) >= cur.size()) {
-        return fail("index " + std::to_string(step.index) + " is past the end of " + walked +
-                    " (" + std::to_string(cur.size()) + " items)");
+        return fail("index " + std::to_string(step.index) + " is past the end of " + walked + " (" +
+                    std::to_string(cur.size()) + " items)");
       }
       walked += "[" + std::to_string(step.index) + "]";
       if (last && o.erase) return cur.remove(static_cast<std::size_t>(step.index)), core::Ok{};
@@ -601,8 +612,7 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
 
 }  // namespace
 
-core::Result<model::WorldSpec> ParseWorldSpec(const std::string& yaml_text,
-                                              const std::string& file,
+core::Result<model::WorldSpec> ParseWorldSpec(const std::string& yaml_text, const std::string& file,
                                               const model::WorldOverrides& overrides) {
   // the text itself: UTF-8, one document, bounded nesting (io/text_file.h, io/yaml_document.h)
   if (auto s = CheckUtf8(yaml_text, file); !s) return s.error();
@@ -643,10 +653,12 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
     // the name becomes a folder under runs/: it must not climb out of it
     if (spec.name.find('/') != std::string::npos || spec.name.find('\\') != std::string::npos ||
         spec.name == "." || spec.name == "..") {
-      rd.Fail(root["name"], "name", "'" + spec.name + "' is used as a folder name: no '/', '\\', '.' or '..'");
-    } else if (HasControlCharacter(spec.name)) {
       rd.Fail(root["name"], "name",
-              "holds a control character (a newline, a tab, an escape); a name is one line of text");
+              "'" + spec.name + "' is used as a folder name: no '/', '\\', '.' or '..'");
+    } else if (HasControlCharacter(spec.name)) {
+      rd.Fail(
+          root["name"], "name",
+          "holds a control character (a newline, a tab, an escape); a name is one line of text");
     }
   }
   {
@@ -675,8 +687,8 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
   }
   if (!rd.failed() && spec.duration_s / spec.dt_s > kMaxTicks) {
     rd.Fail(root["dt"], "dt",
-            "duration / dt is " + std::to_string(spec.duration_s / spec.dt_s) +
-                " ticks; at most " + std::to_string(static_cast<long long>(kMaxTicks)) +
+            "duration / dt is " + std::to_string(spec.duration_s / spec.dt_s) + " ticks; at most " +
+                std::to_string(static_cast<long long>(kMaxTicks)) +
                 " are allowed (use a longer dt or a shorter duration)");
   }
   if (!rd.failed()) {
@@ -703,8 +715,10 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
           spec.noise.seed = static_cast<std::uint64_t>(seed);
         }
       }
-      if (nz["speed_std"]) rd.NonNegative(nz["speed_std"], "noise.speed_std", &spec.noise.speed_std_radps);
-      if (nz["torque_std"]) rd.NonNegative(nz["torque_std"], "noise.torque_std", &spec.noise.torque_std_Nm);
+      if (nz["speed_std"])
+        rd.NonNegative(nz["speed_std"], "noise.speed_std", &spec.noise.speed_std_radps);
+      if (nz["torque_std"])
+        rd.NonNegative(nz["torque_std"], "noise.torque_std", &spec.noise.torque_std_Nm);
     }
   }
   if (const YAML::Node cv = root["convergence"]; cv && !rd.failed()) {
@@ -732,13 +746,15 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
     if (rd.Keys(g, "ground", Allowed("ground"), {})) {
       if (g["friction"]) rd.NonNegative(g["friction"], "ground.friction", &spec.ground.friction);
       if (g["rolling_friction"]) {
-        rd.NonNegative(g["rolling_friction"], "ground.rolling_friction", &spec.ground.rolling_friction);
+        rd.NonNegative(g["rolling_friction"], "ground.rolling_friction",
+                       &spec.ground.rolling_friction);
       }
       if (g["spinning_friction"]) {
         rd.NonNegative(g["spinning_friction"], "ground.spinning_friction",
                        &spec.ground.spinning_friction);
       }
-      if (g["restitution"]) rd.NonNegative(g["restitution"], "ground.restitution", &spec.ground.restitution);
+      if (g["restitution"])
+        rd.NonNegative(g["restitution"], "ground.restitution", &spec.ground.restitution);
     }
   }
   if (const YAML::Node bt = root["bullet"]; bt && !rd.failed()) {
@@ -751,10 +767,13 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
         rd.NonNegative(bt["solver_tolerance"], "bullet.solver_tolerance",
                        &spec.bullet.solver_tolerance_mps);
       }
-      if (bt["substeps"]) rd.IntegerIn(bt["substeps"], "bullet.substeps", 1, 1000, &spec.bullet.substeps);
-      if (bt["contact_erp"]) rd.Positive(bt["contact_erp"], "bullet.contact_erp", &spec.bullet.contact_erp);
+      if (bt["substeps"])
+        rd.IntegerIn(bt["substeps"], "bullet.substeps", 1, 1000, &spec.bullet.substeps);
+      if (bt["contact_erp"])
+        rd.Positive(bt["contact_erp"], "bullet.contact_erp", &spec.bullet.contact_erp);
       if (bt["max_joint_speed"]) {
-        rd.Positive(bt["max_joint_speed"], "bullet.max_joint_speed", &spec.bullet.max_joint_speed_radps);
+        rd.Positive(bt["max_joint_speed"], "bullet.max_joint_speed",
+                    &spec.bullet.max_joint_speed_radps);
       }
       if (bt["robot_friction"]) {
         rd.NonNegative(bt["robot_friction"], "bullet.robot_friction", &spec.bullet.robot_friction);
@@ -781,10 +800,12 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text, const
 
   // the robot: the URDF path is relative to the world file
   if (!fs::is_regular_file(s.robot_urdf)) {
-    return model::Relocate(BadInput(s.file, s.robot_line, "robot",
-                    "the URDF '" + s.robot_urdf_as_written + "' does not exist or is not a file" +
-                        (s.robot_urdf != s.robot_urdf_as_written ? " (looked for " + s.robot_urdf + ")" : std::string())),
-                           s.overrides);
+    return model::Relocate(
+        BadInput(s.file, s.robot_line, "robot",
+                 "the URDF '" + s.robot_urdf_as_written + "' does not exist or is not a file" +
+                     (s.robot_urdf != s.robot_urdf_as_written ? " (looked for " + s.robot_urdf + ")"
+                                                              : std::string())),
+        s.overrides);
   }
   auto robot = ReadUrdfFile(s.robot_urdf, s.robot_urdf, s.left_joint, s.right_joint);
   if (!robot) {
@@ -812,7 +833,8 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text, const
     for (std::size_t k = 0; k < unreachable.size() && k < 20; ++k) {
       list += (k ? ", " : "") + std::to_string(unreachable[k]);
     }
-    if (unreachable.size() > 20) list += ", ... (" + std::to_string(unreachable.size()) + " in all)";
+    if (unreachable.size() > 20)
+      list += ", ... (" + std::to_string(unreachable.size()) + " in all)";
     return model::Relocate(
         BadInput(s.file, s.graph_line, "graph",
                  "consensus is impossible: robot(s) " + list +

@@ -1,10 +1,10 @@
 #include "io/yaml_document.h"
 
-#include <yaml-cpp/depthguard.h>
-
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include <yaml-cpp/depthguard.h>
 
 #include "io/text_file.h"
 

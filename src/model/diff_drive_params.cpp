@@ -58,20 +58,24 @@ core::Result<DiffDriveParams> DeriveParams(const RobotDescription& robot) {
   const Eigen::Vector3d p_BR = (robot.X_BL_zero[jr.parent_link] * jr.X_PJ).translation();
   p.b_m = 0.5 * (p_BL - p_BR).norm();
   if (!(p.b_m > 1e-6)) {
-    return core::BadInput(robot.file, jl.line, "joint " + jl.name,
-                          "the two wheel joints coincide; b (half the wheel separation) would be 0");
+    return core::BadInput(
+        robot.file, jl.line, "joint " + jl.name,
+        "the two wheel joints coincide; b (half the wheel separation) would be 0");
   }
   for (const Link* w : {&wl, &wr}) {
     const double radius = WheelRadius(*w);
     if (!(radius > 0.0)) {
-      return core::BadInput(robot.file, w->line, "link " + w->name,
-                            "a wheel link needs a <collision> cylinder or sphere to give its radius");
+      return core::BadInput(
+          robot.file, w->line, "link " + w->name,
+          "a wheel link needs a <collision> cylinder or sphere to give its radius");
     }
-    if (w == &wl) p.r_m = radius;
+    if (w == &wl)
+      p.r_m = radius;
     else if (std::abs(radius - p.r_m) > 1e-9 * p.r_m) {
       return core::BadInput(robot.file, w->line, "link " + w->name,
-                            "the wheels have different radii (" + std::to_string(p.r_m) + " m and " +
-                                std::to_string(radius) + " m); the paper's model needs equal wheels");
+                            "the wheels have different radii (" + std::to_string(p.r_m) +
+                                " m and " + std::to_string(radius) +
+                                " m); the paper's model needs equal wheels");
     }
   }
 

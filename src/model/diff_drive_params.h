@@ -11,11 +11,11 @@ namespace tocsim::model {
 
 /// Mass, yaw inertia and wheel geometry of one diff-drive robot (SI units).
 struct DiffDriveParams {
-  double m_kg = 0.0;        ///< total mass, all links
-  double J_kgm2 = 0.0;      ///< yaw inertia about the vertical through the axle midpoint
-  double r_m = 0.0;         ///< wheel radius
-  double b_m = 0.0;         ///< HALF the wheel separation (ALGORITHM.md section 1)
-  double Iw_kgm2 = 0.0;     ///< one wheel's spin inertia about its axle
+  double m_kg = 0.0;           ///< total mass, all links
+  double J_kgm2 = 0.0;         ///< yaw inertia about the vertical through the axle midpoint
+  double r_m = 0.0;            ///< wheel radius
+  double b_m = 0.0;            ///< HALF the wheel separation (ALGORITHM.md section 1)
+  double Iw_kgm2 = 0.0;        ///< one wheel's spin inertia about its axle
   bool wheel_inertia = false;  ///< when true, c1 includes Iw (ALGORITHM.md section 1 refinement)
 
   /// c1 = r^2 m / 4 + r^2 J / (4 b^2) (+ Iw when wheel_inertia) (paper eq. 10).

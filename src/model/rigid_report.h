@@ -13,11 +13,11 @@ namespace tocsim::model {
 
 /// The physics behind a stop, so the message can give the remedy that fits.
 enum class AnomalyKind {
-  kWheelie,   ///< nose up: the drive torque lifted the driven wheels or the front support
-  kNoseDive,  ///< nose down: a braking (backward) torque lifted the rear support
-  kTipped,    ///< rolled or pitched past recovery without the drive torque pitching it that way
-  kAirborne,  ///< no contact with anything: launched
-  kNan,       ///< the state became NaN or infinite
+  kWheelie,     ///< nose up: the drive torque lifted the driven wheels or the front support
+  kNoseDive,    ///< nose down: a braking (backward) torque lifted the rear support
+  kTipped,      ///< rolled or pitched past recovery without the drive torque pitching it that way
+  kAirborne,    ///< no contact with anything: launched
+  kNan,         ///< the state became NaN or infinite
   kController,  ///< the controller failed (a plugin's status, crash or hang) or returned a
                 ///< non-finite torque or alpha; not physics, but a stop all the same
 };
@@ -25,12 +25,18 @@ enum class AnomalyKind {
 /// "wheelie", "nose_dive", "tipped", "airborne", "nan".
 inline const char* AnomalyName(AnomalyKind kind) {
   switch (kind) {
-    case AnomalyKind::kWheelie: return "wheelie";
-    case AnomalyKind::kNoseDive: return "nose_dive";
-    case AnomalyKind::kTipped: return "tipped";
-    case AnomalyKind::kAirborne: return "airborne";
-    case AnomalyKind::kNan: return "nan";
-    case AnomalyKind::kController: return "controller";
+    case AnomalyKind::kWheelie:
+      return "wheelie";
+    case AnomalyKind::kNoseDive:
+      return "nose_dive";
+    case AnomalyKind::kTipped:
+      return "tipped";
+    case AnomalyKind::kAirborne:
+      return "airborne";
+    case AnomalyKind::kNan:
+      return "nan";
+    case AnomalyKind::kController:
+      return "controller";
   }
   return "nan";
 }
@@ -54,11 +60,11 @@ struct EnergyAudit {
   double motor_work_J = 0.0;
   double kinetic_change_J = 0.0;
   double potential_change_J = 0.0;
-  double dissipated_J = 0.0;   ///< motor_work - kinetic_change - potential_change
-  double created_max_J = 0.0;  ///< largest energy gained beyond the motor work in one tick (>= 0)
-  double created_max_t_s = 0.0;          ///< start of that tick
-  std::int64_t refined_ticks = 0;        ///< ticks re-run with substeps (slip reversed in them)
-  double refine_wall_time_s = 0.0;       ///< wall time spent re-running them
+  double dissipated_J = 0.0;     ///< motor_work - kinetic_change - potential_change
+  double created_max_J = 0.0;    ///< largest energy gained beyond the motor work in one tick (>= 0)
+  double created_max_t_s = 0.0;  ///< start of that tick
+  std::int64_t refined_ticks = 0;   ///< ticks re-run with substeps (slip reversed in them)
+  double refine_wall_time_s = 0.0;  ///< wall time spent re-running them
 };
 
 /// One robot's support after settling at rest, before the first tick.
@@ -69,10 +75,11 @@ struct Support {
 
 /// Contacts between robots over the run.
 struct RobotContacts {
-  std::int64_t count = 0;                  ///< contact events: a pair starting to touch
-  std::optional<double> first_t_s;         ///< first touch (s)
-  double max_force_N = 0.0;                ///< largest normal force between two robots
-  std::vector<std::pair<int, int>> pairs;  ///< the pairs that touched, {i < j}, in first-touch order
+  std::int64_t count = 0;           ///< contact events: a pair starting to touch
+  std::optional<double> first_t_s;  ///< first touch (s)
+  double max_force_N = 0.0;         ///< largest normal force between two robots
+  std::vector<std::pair<int, int>>
+      pairs;  ///< the pairs that touched, {i < j}, in first-touch order
 };
 
 /// Everything above for one run.

@@ -3,10 +3,11 @@
 /// Frames follow URDF: each joint's origin places the joint frame J in the parent link frame P,
 /// and the child link frame C coincides with J at zero joint angle.
 
-#include <Eigen/Geometry>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 namespace tocsim::model {
 
@@ -42,14 +43,15 @@ struct ContactFriction {
 
 struct Link {
   std::string name;
-  int line = 0;                                               ///< line in the URDF file
+  int line = 0;  ///< line in the URDF file
   double mass_kg = 0.0;
-  Eigen::Isometry3d X_LI = Eigen::Isometry3d::Identity();     ///< inertial frame (its origin is the COM)
-  Eigen::Matrix3d inertia_I = Eigen::Matrix3d::Zero();        ///< kg m^2, about the COM, in frame I
+  Eigen::Isometry3d X_LI =
+      Eigen::Isometry3d::Identity();                    ///< inertial frame (its origin is the COM)
+  Eigen::Matrix3d inertia_I = Eigen::Matrix3d::Zero();  ///< kg m^2, about the COM, in frame I
   std::vector<Visual> visuals;
   std::vector<Collision> collisions;
   ContactFriction contact;
-  int parent_joint = -1;                                      ///< -1 for the root link
+  int parent_joint = -1;  ///< -1 for the root link
 };
 
 enum class JointType { kFixed, kContinuous, kRevolute, kPrismatic, kOther };

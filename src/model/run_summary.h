@@ -68,7 +68,7 @@ struct RunSummary {
   /// ideal-model state that became NaN, or a controller failure (README: what a run leaves behind)
   std::optional<Anomaly> stop;
   double wall_time_s = 0;  ///< the whole loop (timing, not in summary.json)
-  PhaseProfile profile;     ///< the loop's wall time by phase (timing, not in summary.json)
+  PhaseProfile profile;    ///< the loop's wall time by phase (timing, not in summary.json)
 };
 
 }  // namespace tocsim::model

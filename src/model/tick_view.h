@@ -2,9 +2,10 @@
 /// \file One robot's sampled state, and the per-tick view that the loop hands to its observers
 /// (trace writer, video recorder, comparisons).
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <span>
+
+#include <Eigen/Core>
 
 namespace tocsim::model {
 
@@ -15,9 +16,9 @@ struct RobotSample {
   /// Rz(yaw) Ry(pitch) Rx(roll) (URDF rpy), so pitch > 0 is nose down and roll > 0 lifts the
   /// left side. The ideal model holds the rest height and zeros.
   double z_m = 0.0, roll_rad = 0.0, pitch_rad = 0.0;
-  double v_mps = 0.0, omega_radps = 0.0;                ///< body velocities
-  Eigen::Vector2d q = Eigen::Vector2d::Zero();          ///< true wheel speeds [wR, wL] (rad/s)
-  Eigen::Vector2d slip_mps = Eigen::Vector2d::Zero();   ///< rim speed minus contact ground speed
+  double v_mps = 0.0, omega_radps = 0.0;               ///< body velocities
+  Eigen::Vector2d q = Eigen::Vector2d::Zero();         ///< true wheel speeds [wR, wL] (rad/s)
+  Eigen::Vector2d slip_mps = Eigen::Vector2d::Zero();  ///< rim speed minus contact ground speed
 };
 
 /// Everything the loop knows at tick k (t = k dt). Torques are those held over [t, t + dt).
@@ -25,7 +26,7 @@ struct TickView {
   std::int64_t k = 0;
   double t_s = 0.0;
   std::span<const RobotSample> robots;
-  std::span<const Eigen::Vector2d> tau;    ///< applied after the clamp (N m), noise excluded
+  std::span<const Eigen::Vector2d> tau;  ///< applied after the clamp (N m), noise excluded
   std::span<const double> alpha;
   std::span<const Eigen::Vector2d> accel;  ///< (q_k - q_{k-1}) / dt (rad/s^2); 0 at k = 0
   double error = 0.0;                      ///< E(t) on the true speeds (rad/s)

@@ -1,6 +1,7 @@
 #pragma once
-/// \file The trace columns: one table (name, unit, getter) in file order, used by trace.csv's writer
-/// and reader and by the API's in-memory trace, so they cannot spell or order a column differently.
+/// \file The trace columns: one table (name, unit, getter) in file order, used by trace.csv's
+/// writer and reader and by the API's in-memory trace, so they cannot spell or order a column
+/// differently.
 
 #include <array>
 #include <cstddef>
@@ -11,8 +12,25 @@
 namespace tocsim::model {
 
 enum class TraceColumn {
-  kT, kRobot, kX, kY, kYaw, kV, kOmega, kWR, kWL, kTauR, kTauL, kAlpha, kAR, kAL,
-  kZ, kRoll, kPitch, kSlipR, kSlipL
+  kT,
+  kRobot,
+  kX,
+  kY,
+  kYaw,
+  kV,
+  kOmega,
+  kWR,
+  kWL,
+  kTauR,
+  kTauL,
+  kAlpha,
+  kAR,
+  kAL,
+  kZ,
+  kRoll,
+  kPitch,
+  kSlipR,
+  kSlipL
 };
 
 struct TraceColumnInfo {
@@ -30,8 +48,7 @@ struct TraceColumnInfo {
 /// The columns in file order: t, robot, pose and velocities, wheel speeds, torques after the clamp,
 /// alpha, wheel accelerations, height and tilt, then the slip columns (see README, trace.csv).
 inline constexpr std::array<TraceColumnInfo, 19> kTraceColumns = {{
-    {TraceColumn::kT, "t", "s", true, false,
-     [](const TickView& v, std::size_t) { return v.t_s; }},
+    {TraceColumn::kT, "t", "s", true, false, [](const TickView& v, std::size_t) { return v.t_s; }},
     {TraceColumn::kRobot, "robot", "", true, false,
      [](const TickView&, std::size_t i) { return static_cast<double>(i); }},
     {TraceColumn::kX, "x", "m", true, false,
@@ -86,7 +103,8 @@ constexpr const TraceColumnInfo& Info(TraceColumn column) {
 static_assert([] {
   for (std::size_t k = 0; k < kTraceColumns.size(); ++k) {
     if (static_cast<std::size_t>(kTraceColumns[k].column) != k) return false;
-    if (k + 1 < kTraceColumns.size() && kTraceColumns[k].slip_only && !kTraceColumns[k + 1].slip_only)
+    if (k + 1 < kTraceColumns.size() && kTraceColumns[k].slip_only &&
+        !kTraceColumns[k + 1].slip_only)
       return false;
   }
   return true;

@@ -10,9 +10,8 @@ bool KeyIsUnder(const std::string& key, const std::string& prefix) {
 core::Diagnostic Relocate(core::Diagnostic d, const WorldOverrides& overrides) {
   for (auto it = overrides.rbegin(); it != overrides.rend(); ++it) {
     if (!KeyIsUnder(d.key, it->key)) continue;
-    d.file = it->origin.empty() && it->origin_key.empty()
-                 ? "--set " + it->key + "=" + it->value
-                 : it->origin;
+    d.file = it->origin.empty() && it->origin_key.empty() ? "--set " + it->key + "=" + it->value
+                                                          : it->origin;
     d.line = it->origin_line;
     if (!it->origin_key.empty()) {
       if (it->world_key_in_message) d.message = d.key + ": " + d.message;

@@ -2,11 +2,12 @@
 /// \file A validated world: what the YAML file says, plus the robot and graph it compiles to.
 /// Read-only once built (the MuJoCo mjModel idea); mutable state lives in the engines.
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "model/diff_drive_params.h"
 #include "model/graph.h"
@@ -36,7 +37,7 @@ struct ControllerSpec {
   bool plugin_isolate = false;  ///< run the plugin in a child process (control/isolated_plugin.h)
   double plugin_deadline_s = 1.0;  ///< isolated plugin: longest a tick may take (s)
   bool gain_auto = false;
-  double gain = 1.0;            ///< k of eq. 20 when not auto
+  double gain = 1.0;  ///< k of eq. 20 when not auto
   enum class AlphaMax { kAuto, kValue, kInf } alpha_max_mode = AlphaMax::kAuto;
   double alpha_max_value = 0.0;
 };
@@ -57,13 +58,13 @@ struct GroundSpec {
 
 /// Rigid-body engine settings (ignored by the ideal engine).
 struct BulletSpec {
-  int solver_iterations = 50;    ///< the cap on Gauss-Seidel sweeps per step
+  int solver_iterations = 50;  ///< the cap on Gauss-Seidel sweeps per step
   /// The solver stops before the cap once no constraint row changed a velocity by more than this
   /// in the last sweep (m/s; Bullet's least-squares residual threshold is its square). 0: always
   /// run the cap. The default keeps every closed-form test at its tolerance (README, speed).
   double solver_tolerance_mps = 1.0e-6;
-  int substeps = 1;             ///< physics steps per control tick (torque held across them)
-  double contact_erp = 0.2;     ///< contact error reduction
+  int substeps = 1;          ///< physics steps per control tick (torque held across them)
+  double contact_erp = 0.2;  ///< contact error reduction
   double max_joint_speed_radps = 1.0e4;
   /// Friction coefficient between two robots' links (their bumpers): 0, frictionless, keeps
   /// symmetric pushes symmetric (README, "Contact between robots").
@@ -74,11 +75,11 @@ struct BulletSpec {
 };
 
 struct WorldSpec {
-  std::string file;        ///< the world file as given (for diagnostics)
+  std::string file;  ///< the world file as given (for diagnostics)
   std::string name;
   std::string robot_urdf;  ///< path resolved against the world file's folder
   std::string robot_urdf_as_written;
-  int robot_line = 0;      ///< line of the `robot:` key
+  int robot_line = 0;                   ///< line of the `robot:` key
   std::string left_joint, right_joint;  ///< empty: by name (contains "left" / "right")
   double tau_max_Nm = 1.0;
   double duration_s = 1.0;
@@ -88,15 +89,15 @@ struct WorldSpec {
   ControllerSpec controller;
   std::vector<InitialState> robots;
   NoiseSpec noise;
-  double tol = 0.02;             ///< convergence band, fraction of E0
-  bool wheel_inertia = false;    ///< ideal model: add Iw to c1
+  double tol = 0.02;           ///< convergence band, fraction of E0
+  bool wheel_inertia = false;  ///< ideal model: add Iw to c1
   GroundSpec ground;
   BulletSpec bullet;
   std::string engine = "ideal";
   // graph as written, for the summary and renders
   std::string topology = "complete";
   bool directed = false;
-  std::vector<Edge> edges;   ///< expanded directed edges {i, j}: j receives i
+  std::vector<Edge> edges;  ///< expanded directed edges {i, j}: j receives i
   std::vector<int> pinned{0};
   int graph_line = 0;        ///< line of the `graph:` key (or 0), for reachability errors
   int law_line = 0;          ///< line of `controller.law`, for unknown-law errors

@@ -540,7 +540,8 @@ core::Result<std::filesystem::path> WriteBarChart(const std::vector<BarRow>& row
   // a log axis when the bars span more than a decade and a half (a slow baseline beside fast laws)
   double y_min = y_max;
   for (const BarRow& r : rows) {
-    if (r.convergence_time_s && *r.convergence_time_s > 0) y_min = std::min(y_min, *r.convergence_time_s);
+    if (r.convergence_time_s && *r.convergence_time_s > 0)
+      y_min = std::min(y_min, *r.convergence_time_s);
     if (r.lower_bound_s > 0) y_min = std::min(y_min, r.lower_bound_s);
   }
   if (y_max / y_min > 30.0) {

@@ -162,8 +162,8 @@ void TrimToTime(RunData* run, double t_max_s) {
   };
   for (RobotSeries& r : run->robots) {
     const std::size_t k = keep(r.t_s);
-    for (std::vector<double>* v : {&r.t_s, &r.wR, &r.wL, &r.aR, &r.aL, &r.tauR, &r.tauL, &r.slipR,
-                                   &r.slipL}) {
+    for (std::vector<double>* v :
+         {&r.t_s, &r.wR, &r.wL, &r.aR, &r.aL, &r.tauR, &r.tauL, &r.slipR, &r.slipL}) {
       if (v->size() > k) v->resize(k);
     }
   }

@@ -26,7 +26,7 @@ struct RunData {
   double tol = 0;                            ///< convergence band as a fraction of E0
   double lower_bound_s = 0;                  ///< T*
   std::optional<double> convergence_time_s;  ///< t_c; none when not converged
-  std::array<double, 2> q_r{};               ///< reference wheel speeds (right, left) at t = 0, rad/s
+  std::array<double, 2> q_r{};  ///< reference wheel speeds (right, left) at t = 0, rad/s
   /// the piecewise-constant schedule (t, wR, wL), first at t = 0; q_r alone when absent
   std::vector<std::array<double, 3>> schedule;
   /// q_r in force at time t

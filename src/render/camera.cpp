@@ -93,8 +93,8 @@ Camera FrameCamera(CameraMode mode, const SceneSetup& setup, const FrameState& f
   switch (mode) {
     case CameraMode::kTop: {
       // high enough that both half spans fit 85% of their half field of view
-      const double h = std::max(half.x() / tan_h, half.y() / tan_v) / 0.85 +
-                       ComputeExtent(setup.robot).top_m;
+      const double h =
+          std::max(half.x() / tan_h, half.y() / tan_v) / 0.85 + ComputeExtent(setup.robot).top_m;
       return LookAt(target + Eigen::Vector3d(0, 0, h), target, Eigen::Vector3d::UnitY(), kFovDeg,
                     width, height, std::max(0.02, 0.05 * h), 4.0 * h + 50.0);
     }

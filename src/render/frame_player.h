@@ -29,8 +29,9 @@ core::Status CheckPlayback(const PlaybackSettings& playback, const RenderSetting
 /// The team at one instant: a logged or live tick.
 struct TeamSample {
   double t_s = 0.0;
-  std::vector<model::RobotSample> robots;  ///< the pose (x, y, z, roll, pitch, yaw) and wheel speeds q
-  std::vector<Eigen::Vector2d> tau;        ///< held over [t, next t) (N m)
+  std::vector<model::RobotSample>
+      robots;                        ///< the pose (x, y, z, roll, pitch, yaw) and wheel speeds q
+  std::vector<Eigen::Vector2d> tau;  ///< held over [t, next t) (N m)
   std::vector<double> alpha;
   bool converged = false;
 };

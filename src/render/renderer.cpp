@@ -261,8 +261,7 @@ struct Renderer::Impl {
     const Eigen::Matrix4f m = ToFloat(model);
     const Eigen::Matrix3f normal = model.block<3, 3>(0, 0).inverse().transpose().cast<float>();
     gl().UniformMatrix4fv(u_model, 1, GL_FALSE, m.data());
-    gl().UniformMatrix3fv(u_normal, 1, GL_FALSE,
-                          normal.data());
+    gl().UniformMatrix3fv(u_normal, 1, GL_FALSE, normal.data());
     gl().Uniform4fv(u_color, 1, rgba.data());
     gl().Uniform1f(u_unlit, unlit ? 1.0f : 0.0f);
     gl().BindVertexArray(mesh.vao);

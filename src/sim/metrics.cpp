@@ -79,7 +79,8 @@ void Metrics::Finish(model::RunSummary* s) const {
   }
 
   // steady state: after t_c, or over the last second when not converged
-  const std::int64_t last_second = std::max<std::int64_t>(0, n - static_cast<std::int64_t>(std::llround(1.0 / dt_)));
+  const std::int64_t last_second =
+      std::max<std::int64_t>(0, n - static_cast<std::int64_t>(std::llround(1.0 / dt_)));
   const std::int64_t from = kc ? std::min(*kc, n - 1) : last_second;
   s->steady.from_t_s = static_cast<double>(from) * dt_;
   // the acceleration scale is the first tick's largest wheel-acceleration error

@@ -15,11 +15,13 @@ namespace tocsim::sim {
 /// Collects E(t), saturation and acceleration error on every tick, whatever the logging.
 class Metrics {
  public:
-  Metrics(double dt_s, double tau_max_Nm, double tol) : dt_(dt_s), tau_max_(tau_max_Nm), tol_(tol) {}
+  Metrics(double dt_s, double tau_max_Nm, double tol)
+      : dt_(dt_s), tau_max_(tau_max_Nm), tol_(tol) {}
 
   /// Records tick k: E on the true speeds (rad/s), whether some motor sits at tau_max, the largest
   /// wheel-acceleration error |qdot_i - qdot_r| (rad/s^2; ignored at k = 0), the largest slip.
-  void Record(double error, bool saturated, double accel_error, double slip_max, double slip_sq_mean);
+  void Record(double error, bool saturated, double accel_error, double slip_max,
+              double slip_sq_mean);
 
   /// Records whether some wheel's torque reversed (chatter) between the previous tick and this one;
   /// call once per tick, alongside Record.
@@ -32,8 +34,8 @@ class Metrics {
   void RecordWheelErrors(const std::vector<model::RobotSample>& state, const Eigen::Vector2d& q_r,
                          double E);
 
-  /// Fills convergence_time, saturated_fraction, final_error, steady-state, reversal, slip, overshoot and
-  /// crossing fields.
+  /// Fills convergence_time, saturated_fraction, final_error, steady-state, reversal, slip,
+  /// overshoot and crossing fields.
   void Finish(model::RunSummary* summary) const;
 
   double E0() const { return errors_.empty() ? 0.0 : errors_.front(); }

@@ -106,8 +106,14 @@ class TickLoop {
         msg_(controller.message_size()),
         // noise: one seeded stream, drawn in a fixed order (robot, then R before L)
         rng_(world.spec.noise.seed),
-        state_(n_), q_meas_(n_), q_prev_(n_), tau_(n_), tau_applied_(n_), accel_(n_),
-        tau_prev_(n_, Eigen::Vector2d::Zero()), alpha_(n_),
+        state_(n_),
+        q_meas_(n_),
+        q_prev_(n_),
+        tau_(n_),
+        tau_applied_(n_),
+        accel_(n_),
+        tau_prev_(n_, Eigen::Vector2d::Zero()),
+        alpha_(n_),
         // messages: what robots broadcast at tick k is heard at tick k + 1 (ALGORITHM.md 8)
         inbox_(static_cast<std::size_t>(world.graph.edge_count() * msg_), kNothing),
         outbox_(static_cast<std::size_t>(n_ * msg_)),
@@ -145,9 +151,9 @@ class TickLoop {
   Metrics metrics_;
   model::PhaseProfile profile_;
   std::optional<model::Anomaly> stop_;  ///< why the run stopped (summary.stop)
-  double max_abs_torque_ = 0.0;  // over the applied ticks (N m)
-  double E_ = 0.0, E0_ = 0.0;    // this tick's E and the first tick's (rad/s)
-  bool saturated_ = false;       // some motor of this tick at tau_max
+  double max_abs_torque_ = 0.0;         // over the applied ticks (N m)
+  double E_ = 0.0, E0_ = 0.0;           // this tick's E and the first tick's (rad/s)
+  bool saturated_ = false;              // some motor of this tick at tau_max
 };
 
 // sense: the true state, and the wheel speeds the controller sees (with noise)
@@ -175,7 +181,8 @@ core::Status TickLoop::Control(std::int64_t k, double t) {
     // a signal that cut an isolated plugin's tick short, or a caller who closed the run, is an
     // interrupt, not a stop
     if ((options_.stop != nullptr && options_.stop->load()) || controller_.interrupted()) {
-      return core::Internal("interrupted at t = " + std::to_string(t) + " s; no output was written");
+      return core::Internal("interrupted at t = " + std::to_string(t) +
+                            " s; no output was written");
     }
     stop_ = ControllerStop(*failure, controller_.failure_robot(), k, t);
     return core::Internal("the controller '" + controller_.name() + "' failed: " + *failure);
@@ -193,7 +200,8 @@ core::Status TickLoop::Clamp(std::int64_t k, std::int64_t end, double t) {
     // checked before the clamp, which would turn inf into tau_max
     if (!tau_[i].allFinite() || !std::isfinite(alpha_[i])) {
       const std::string why = "robot " + std::to_string(i) + ": the controller '" +
-                              controller_.name() + "' returned a non-finite torque or alpha at tick " +
+                              controller_.name() +
+                              "' returned a non-finite torque or alpha at tick " +
                               std::to_string(k) + " (t = " + std::to_string(t) + " s)";
       stop_ = ControllerStop(why, i, k, t);
       return core::Internal(why);
@@ -208,9 +216,9 @@ core::Status TickLoop::Clamp(std::int64_t k, std::int64_t end, double t) {
   bool reversed = false;
   for (int i = 0; i < n_ && k > 0 && k < end; ++i) {
     for (int w = 0; w < 2; ++w) {
-      reversed = reversed || (tau_[i][w] * tau_prev_[i][w] < 0.0 &&
-                              std::min(std::abs(tau_[i][w]), std::abs(tau_prev_[i][w])) >=
-                                  0.5 * tau_max_);
+      reversed =
+          reversed || (tau_[i][w] * tau_prev_[i][w] < 0.0 &&
+                       std::min(std::abs(tau_[i][w]), std::abs(tau_prev_[i][w])) >= 0.5 * tau_max_);
     }
   }
   std::copy(tau_.begin(), tau_.end(), tau_prev_.begin());
@@ -226,7 +234,8 @@ void TickLoop::Measure(std::int64_t k, const Eigen::Vector2d& q_r) {
   double E = 0.0, accel_err = 0.0, slip_max = 0.0, slip_sq = 0.0;
   for (int i = 0; i < n_; ++i) {
     E = std::max(E, (state_[i].q - q_r).cwiseAbs().maxCoeff());
-    accel_[i] = k == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d((state_[i].q - q_prev_[i]) / dt_);
+    accel_[i] =
+        k == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d((state_[i].q - q_prev_[i]) / dt_);
     accel_err = std::max(accel_err, (accel_[i] - qdot_r).cwiseAbs().maxCoeff());
     slip_max = std::max(slip_max, state_[i].slip_mps.cwiseAbs().maxCoeff());
     slip_sq += state_[i].slip_mps.squaredNorm() / (2.0 * n_);
@@ -276,7 +285,8 @@ core::Result<model::RunSummary> TickLoop::Run() {
     Sense();
     // a signal before the controller is asked (an isolated plugin would wait for its answer)
     if (options_.stop != nullptr && options_.stop->load(std::memory_order_relaxed)) {
-      return core::Internal("interrupted at t = " + std::to_string(t) + " s; no output was written");
+      return core::Internal("interrupted at t = " + std::to_string(t) +
+                            " s; no output was written");
     }
     // a controller stop: the trace ends with the tick before (this one's torques are unusable)
     if (core::Status s = Control(k, t); !s) {

@@ -1,9 +1,9 @@
 // The C++ API of include/tocsim/tocsim.h, through the shared library as a user links it.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <fstream>
 #include <sstream>
+
+#include <gtest/gtest.h>
 #include <tocsim/tocsim.h>
 
 #include "test_util.h"
@@ -21,7 +21,8 @@ std::string ReadText(const std::filesystem::path& p) {
 }
 
 TEST(Api, SettingsAreCheckedLikeTheFile) {
-  const tocsim::World w = tocsim::World::Load(kSix, {{"tau_max", "0.05"}, {"graph.topology", "ring"}});
+  const tocsim::World w =
+      tocsim::World::Load(kSix, {{"tau_max", "0.05"}, {"graph.topology", "ring"}});
   EXPECT_EQ(w.tau_max_Nm(), 0.05);
   EXPECT_EQ(w.edges().size(), 12u);  // an undirected ring of six
   try {

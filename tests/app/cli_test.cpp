@@ -1,9 +1,9 @@
 // The command line's own mistakes: exit code 2 and a message that names the flag.
-#include <gtest/gtest.h>
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <string>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include "io/world_schema.h"
 #include "test_util.h"
@@ -26,21 +26,31 @@ std::string World() { return (testing::SourceDir() / "worlds/six_robots.yaml").s
 
 void ExpectBadFlag(const std::string& args, const std::string& part) {
   testing::TempDir dir;
-  const Outcome o = RunTocsim("run " + World() + " -q --out " + (dir.path() / "out").string() + " " + args);
+  const Outcome o =
+      RunTocsim("run " + World() + " -q --out " + (dir.path() / "out").string() + " " + args);
   EXPECT_EQ(o.exit_code, 2) << args << "\n" << o.output;
   EXPECT_NE(o.output.find(part), std::string::npos) << args << "\n" << o.output;
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "out" / "summary.json"));
 }
 
-TEST(Cli, UnknownLawNamesTheFlag) { ExpectBadFlag("--law fastest", "--law: unknown law 'fastest'"); }
-TEST(Cli, UnknownEngineNamesTheFlag) { ExpectBadFlag("--engine ode", "--engine: unknown engine 'ode'"); }
-TEST(Cli, BadAlphaMax) { ExpectBadFlag("--alpha-max huge", "--alpha-max: expected auto, inf or a positive number"); }
+TEST(Cli, UnknownLawNamesTheFlag) {
+  ExpectBadFlag("--law fastest", "--law: unknown law 'fastest'");
+}
+TEST(Cli, UnknownEngineNamesTheFlag) {
+  ExpectBadFlag("--engine ode", "--engine: unknown engine 'ode'");
+}
+TEST(Cli, BadAlphaMax) {
+  ExpectBadFlag("--alpha-max huge", "--alpha-max: expected auto, inf or a positive number");
+}
 TEST(Cli, NegativeDt) { ExpectBadFlag("--dt -1", "must be a positive number"); }
 TEST(Cli, NotANumber) { ExpectBadFlag("--duration abc", "'abc' is not a number"); }
 TEST(Cli, NegativeSeed) { ExpectBadFlag("--seed -1", "must be a non-negative integer"); }
-TEST(Cli, SeedThatIsNotAnInteger) { ExpectBadFlag("--seed 1e23", "must be a non-negative integer, got '1e23'"); }
+TEST(Cli, SeedThatIsNotAnInteger) {
+  ExpectBadFlag("--seed 1e23", "must be a non-negative integer, got '1e23'");
+}
 TEST(Cli, SeedOutOfRange) {
-  ExpectBadFlag("--seed 18446744073709551616", "must be at most 9223372036854775807, got '18446744073709551616'");
+  ExpectBadFlag("--seed 18446744073709551616",
+                "must be at most 9223372036854775807, got '18446744073709551616'");
 }
 TEST(Cli, DtLongerThanDuration) { ExpectBadFlag("--dt 3", "is longer than duration"); }
 
@@ -70,7 +80,8 @@ TEST(Cli, RunHelpListsEveryWorldKey) {
 // the Slurm backend's own mistakes, caught before anything is written or submitted
 void ExpectBadSweep(const std::string& env, const std::string& args, const std::string& part) {
   testing::TempDir dir;
-  const std::string sweep = dir.Write("s.yaml", "world: " + World() + "\naxes:\n  tau_max: [0.02]\n");
+  const std::string sweep =
+      dir.Write("s.yaml", "world: " + World() + "\naxes:\n  tau_max: [0.02]\n");
   const std::string cmd = env + " " + std::string(TOCSIM_BINARY) + " sweep " + sweep + " --out " +
                           (dir.path() / "out").string() + " " + args;
   std::string output;
@@ -84,8 +95,10 @@ TEST(Cli, SlurmBackendWithoutSbatchSaysSo) {
 }
 TEST(Cli, SlurmFlagsAreChecked) {
   ExpectBadSweep("", "--backend slurm --time 90", "--time: expected HH:MM:SS");
-  ExpectBadSweep("", "--backend slurm --max-parallel 0", "--max-parallel: must be a positive integer");
-  ExpectBadSweep("", "--backend slurm --sbatch-arg=--array=0-9", "--sbatch-arg: '--array=0-9' is set by tocsim");
+  ExpectBadSweep("", "--backend slurm --max-parallel 0",
+                 "--max-parallel: must be a positive integer");
+  ExpectBadSweep("", "--backend slurm --sbatch-arg=--array=0-9",
+                 "--sbatch-arg: '--array=0-9' is set by tocsim");
   ExpectBadSweep("", "--partition short", "--partition: applies to --backend slurm only");
 }
 

@@ -1,12 +1,12 @@
 // `tocsim paper` end to end on a tiny manifest (short ideal runs): the rows results.md must hold,
 // checked against the runs' own summary.json and against sweep.md's independent statistics.
-#include <gtest/gtest.h>
-#include <sys/wait.h>
-
 #include <cstdio>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
 
 #include "io/paper_manifest.h"
 #include "test_util.h"
@@ -24,7 +24,9 @@ std::string Fmt(const char* format, double v) {
   return buf;
 }
 
-nlohmann::json Summary(const fs::path& run) { return nlohmann::json::parse(testing::ReadFile(run / "summary.json")); }
+nlohmann::json Summary(const fs::path& run) {
+  return nlohmann::json::parse(testing::ReadFile(run / "summary.json"));
+}
 
 // the cells of the markdown row that starts with `start`
 std::vector<std::string> Row(const std::string& md, const std::string& start) {
@@ -46,11 +48,14 @@ struct Paper : ::testing::Test {
     runs = dir.path() / "runs";
     out = dir.path() / "out";
     const std::string world = (testing::SourceDir() / "worlds/six_robots.yaml").string();
-    dir.Write("tiny.sweep.yaml", "name: tiny\nworld: [" + world + "]\naxes:\n  law:\n    timeopt: {controller.law: timeopt}\n"
-                                 "    relay: {controller.law: relay}\n  tau_max: [0.05]\n  duration: [0.05]\n"
-                                 "extend: {factor: 4, max_duration: 0.4}\n");
-    dir.Write("seeds.sweep.yaml", "name: s\nworld: " + world + "\naxes:\n  controller.law: [timeopt]\n  duration: [0.3]\n"
-                                  "  noise.speed_std: [0.02]\nseeds: 3\n");
+    dir.Write("tiny.sweep.yaml",
+              "name: tiny\nworld: [" + world +
+                  "]\naxes:\n  law:\n    timeopt: {controller.law: timeopt}\n"
+                  "    relay: {controller.law: relay}\n  tau_max: [0.05]\n  duration: [0.05]\n"
+                  "extend: {factor: 4, max_duration: 0.4}\n");
+    dir.Write("seeds.sweep.yaml", "name: s\nworld: " + world +
+                                      "\naxes:\n  controller.law: [timeopt]\n  duration: [0.3]\n"
+                                      "  noise.speed_std: [0.02]\nseeds: 3\n");
     manifest = dir.Write("paper.yaml", R"(title: Tiny
 sweeps: [tiny.sweep.yaml, seeds.sweep.yaml]
 facts: tiny
@@ -81,7 +86,10 @@ sections:
       bars: [{file: b.png, sweep: tiny, title: B, x_label: x, group_by: world, groups: {six-robots: six}, series: law}]
 )");
   }
-  std::string Args() const { return "paper --manifest " + manifest + " --runs " + runs.string() + " --out " + out.string() + " -j 2"; }
+  std::string Args() const {
+    return "paper --manifest " + manifest + " --runs " + runs.string() + " --out " + out.string() +
+           " -j 2";
+  }
 };
 
 TEST_F(Paper, ResultsHoldTheRowsOfTheRunsAndTheFactsOfTheData) {
@@ -91,21 +99,30 @@ TEST_F(Paper, ResultsHoldTheRowsOfTheRunsAndTheFactsOfTheData) {
   // the header's facts are the runs' (the axis's 0.05, not the world file's 0.02)
   EXPECT_NE(md.find("tau_max = 0.05 N m, dt = 0.001 s, up to 0.4 s."), std::string::npos) << md;
   // one row per run, its numbers those of its summary.json
-  const nlohmann::json timeopt = Summary(runs / "tiny/runs/0000"), relay = Summary(runs / "tiny/runs/0001");
-  ASSERT_TRUE(timeopt["convergence_time"].is_number()) << "extended until it converged: " << timeopt["duration"];
+  const nlohmann::json timeopt = Summary(runs / "tiny/runs/0000"),
+                       relay = Summary(runs / "tiny/runs/0001");
+  ASSERT_TRUE(timeopt["convergence_time"].is_number())
+      << "extended until it converged: " << timeopt["duration"];
   EXPECT_GT(timeopt["duration"].get<double>(), 0.05);
   for (const auto& [law, s] : {std::pair{"timeopt", timeopt}, {"relay", relay}}) {
     EXPECT_EQ(Row(md, std::string("| six-robots | ") + law + " |"),
-              (std::vector<std::string>{"six-robots", law, Fmt("%.3f", s["convergence_time"]), Fmt("%.2f", s["optimality_ratio"])}))
+              (std::vector<std::string>{"six-robots", law, Fmt("%.3f", s["convergence_time"]),
+                                        Fmt("%.2f", s["optimality_ratio"])}))
         << md;
   }
   // the claim: a ratio of two runs, and its verdict
-  const double ratio = timeopt["convergence_time"].get<double>() / relay["convergence_time"].get<double>();
-  EXPECT_EQ(Row(md, "| speed-up |"), (std::vector<std::string>{"speed-up", "2x", Fmt("%.3f", ratio), ratio > 1 ? "holds" : "does not hold"}));
+  const double ratio =
+      timeopt["convergence_time"].get<double>() / relay["convergence_time"].get<double>();
+  EXPECT_EQ(Row(md, "| speed-up |"),
+            (std::vector<std::string>{"speed-up", "2x", Fmt("%.3f", ratio),
+                                      ratio > 1 ? "holds" : "does not hold"}));
   // seeds: the same mean and interval as sweep.md computes
-  const std::vector<std::string> gathered = Row(testing::ReadFile(runs / "s/sweep.md"), "| timeopt |");
+  const std::vector<std::string> gathered =
+      Row(testing::ReadFile(runs / "s/sweep.md"), "| timeopt |");
   ASSERT_EQ(gathered.size(), 10u);
-  EXPECT_EQ(Row(md, "| timeopt | 3 / 3 |"), (std::vector<std::string>{"timeopt", "3 / 3", gathered[6], gathered[7]})) << md;
+  EXPECT_EQ(Row(md, "| timeopt | 3 / 3 |"),
+            (std::vector<std::string>{"timeopt", "3 / 3", gathered[6], gathered[7]}))
+      << md;
   // the plots it links exist
   EXPECT_TRUE(fs::exists(out / "plots/o/laws_wheels.png"));
   EXPECT_TRUE(fs::exists(out / "b.png"));
@@ -114,7 +131,8 @@ TEST_F(Paper, ResultsHoldTheRowsOfTheRunsAndTheFactsOfTheData) {
   for (const std::string& m : io::SummaryMetrics()) {
     if (m.rfind("slip.", 0) == 0) continue;
     const std::size_t dot = m.find('.');
-    const nlohmann::json& v = dot == std::string::npos ? timeopt[m] : timeopt[m.substr(0, dot)][m.substr(dot + 1)];
+    const nlohmann::json& v =
+        dot == std::string::npos ? timeopt[m] : timeopt[m.substr(0, dot)][m.substr(dot + 1)];
     EXPECT_TRUE(v.is_number()) << m;
   }
 }
@@ -131,14 +149,20 @@ TEST_F(Paper, ASecondRunRunsNothingAndWritesTheSameBytes) {
 
 TEST_F(Paper, ABadManifestOrPointWritesNothing) {
   std::string log;
-  dir.Write("paper.yaml", "title: T\nsweeps: [tiny.sweep.yaml]\nsections:\n  - text: x\n    colour: red\n");
+  dir.Write("paper.yaml",
+            "title: T\nsweeps: [tiny.sweep.yaml]\nsections:\n  - text: x\n    colour: red\n");
   EXPECT_EQ(RunTocsim(Args(), &log), 2);
-  EXPECT_NE(log.find("paper.yaml:5: error: sections[0].colour: unknown key"), std::string::npos) << log;
+  EXPECT_NE(log.find("paper.yaml:5: error: sections[0].colour: unknown key"), std::string::npos)
+      << log;
   // a sweep point the world reader refuses, before any run
   dir.Write("paper.yaml", "title: T\nsweeps: [tiny.sweep.yaml]\nsections: [{text: x}]\n");
-  dir.Write("tiny.sweep.yaml", "world: " + (testing::SourceDir() / "worlds/six_robots.yaml").string() + "\naxes:\n  tau_max: [0.05, -1]\n");
+  dir.Write("tiny.sweep.yaml",
+            "world: " + (testing::SourceDir() / "worlds/six_robots.yaml").string() +
+                "\naxes:\n  tau_max: [0.05, -1]\n");
   EXPECT_EQ(RunTocsim(Args(), &log), 2);
-  EXPECT_NE(log.find("tiny.sweep.yaml:3: error: axes.tau_max[1]: tau_max: must be positive"), std::string::npos) << log;
+  EXPECT_NE(log.find("tiny.sweep.yaml:3: error: axes.tau_max[1]: tau_max: must be positive"),
+            std::string::npos)
+      << log;
   EXPECT_FALSE(fs::exists(runs));
   EXPECT_FALSE(fs::exists(out));
 }

@@ -1,24 +1,22 @@
 // What a run leaves behind (README): refused input writes nothing, an interrupted or failed run
 // leaves the folder as it was, two runs into one folder cannot interleave.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
 #include <fcntl.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
-
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
-#include <string>
-#include <algorithm>
-#include <functional>
-#include <sstream>
-#include <thread>
-#include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "test_util.h"
 
@@ -44,11 +42,12 @@ std::string Tocsim() { return TOCSIM_BINARY; }
 
 // a short world and a long one (hours of simulated time)
 std::string WriteWorld(const TempDir& dir, const std::string& name, const std::string& duration) {
-  return dir.Write(name + ".yaml", "name: " + name + "\nrobot: " +
-                                       (testing::SourceDir() / "models/burger/burger.urdf").string() +
-                                       "\ntau_max: 0.02\nduration: " + duration +
-                                       "\ndt: 0.001\nreference: {v: 0.2, omega: 0.5}\n"
-                                       "graph: {topology: ring}\nrobots: {count: 50, v: [0, 0.2]}\n");
+  return dir.Write(name + ".yaml",
+                   "name: " + name +
+                       "\nrobot: " + (testing::SourceDir() / "models/burger/burger.urdf").string() +
+                       "\ntau_max: 0.02\nduration: " + duration +
+                       "\ndt: 0.001\nreference: {v: 0.2, omega: 0.5}\n"
+                       "graph: {topology: ring}\nrobots: {count: 50, v: [0, 0.2]}\n");
 }
 
 std::string Listing(const fs::path& dir) {
@@ -91,7 +90,8 @@ TEST(RunFolder, EmptyOutIsRefused) {
   const Outcome o = Shell("cd " + dir.path().string() + " && " + Tocsim() + " run " +
                           WriteWorld(dir, "w", "0.01") + " -q --out ''");
   EXPECT_EQ(o.exit_code, 2) << o.output;
-  EXPECT_NE(o.output.find("--out: the output folder must not be empty"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("--out: the output folder must not be empty"), std::string::npos)
+      << o.output;
   EXPECT_FALSE(fs::exists(dir.path() / "runs"));
 }
 
@@ -117,7 +117,8 @@ TEST(RunFolder, UnwritableOutGivesTheReason) {
 TEST(RunFolder, RefusedInputWritesNothing) {
   TempDir dir;
   const std::string world = WriteWorld(dir, "w", "0.01");
-  const Outcome o = Shell(Tocsim() + " run " + world + " -q --gain inf --out " + (dir.path() / "out").string());
+  const Outcome o =
+      Shell(Tocsim() + " run " + world + " -q --gain inf --out " + (dir.path() / "out").string());
   EXPECT_EQ(o.exit_code, 2) << o.output;
   EXPECT_NE(o.output.find("--gain"), std::string::npos) << o.output;
   EXPECT_EQ(Listing(dir.path()), "w.yaml ");
@@ -126,9 +127,11 @@ TEST(RunFolder, RefusedInputWritesNothing) {
 TEST(RunFolder, ASecondRunIntoTheSameFolderIsRefusedWithThePid) {
   TempDir dir;
   const fs::path out = dir.path() / "out";
-  const pid_t first = Spawn(Tocsim() + " run " + WriteWorld(dir, "long", "100000") + " -q --out " + out.string());
+  const pid_t first =
+      Spawn(Tocsim() + " run " + WriteWorld(dir, "long", "100000") + " -q --out " + out.string());
   ASSERT_TRUE(WaitFor([&] { return HasStaging(dir.path()); }));
-  const Outcome o = Shell(Tocsim() + " run " + WriteWorld(dir, "w", "0.01") + " -q --out " + out.string());
+  const Outcome o =
+      Shell(Tocsim() + " run " + WriteWorld(dir, "w", "0.01") + " -q --out " + out.string());
   ::kill(first, SIGTERM);
   ::waitpid(first, nullptr, 0);
   EXPECT_EQ(o.exit_code, 2) << o.output;
@@ -140,10 +143,12 @@ TEST(RunFolder, ASecondRunIntoTheSameFolderIsRefusedWithThePid) {
 void ExpectInterruptLeavesThePreviousRun(int signal) {
   TempDir dir;
   const fs::path out = dir.path() / "out";
-  const std::string run = Tocsim() + " run " + WriteWorld(dir, "w", "0.05") + " -q --out " + out.string();
+  const std::string run =
+      Tocsim() + " run " + WriteWorld(dir, "w", "0.05") + " -q --out " + out.string();
   ASSERT_EQ(Shell(run).exit_code, 0);
   const std::string summary = ReadFile(out / "summary.json"), trace = ReadFile(out / "trace.csv");
-  const pid_t pid = Spawn(Tocsim() + " run " + WriteWorld(dir, "long", "100000") + " -q --out " + out.string());
+  const pid_t pid =
+      Spawn(Tocsim() + " run " + WriteWorld(dir, "long", "100000") + " -q --out " + out.string());
   ASSERT_TRUE(WaitFor([&] { return HasStaging(dir.path()); }));
   ::kill(pid, signal);
   int status = 0;
@@ -156,14 +161,17 @@ void ExpectInterruptLeavesThePreviousRun(int signal) {
   EXPECT_EQ(Listing(out), "robot.urdf summary.json trace.csv world.yaml ");
 }
 
-TEST(RunFolder, SigtermLeavesThePreviousRunAsItWas) { ExpectInterruptLeavesThePreviousRun(SIGTERM); }
+TEST(RunFolder, SigtermLeavesThePreviousRunAsItWas) {
+  ExpectInterruptLeavesThePreviousRun(SIGTERM);
+}
 
 TEST(RunFolder, SigintLeavesThePreviousRunAsItWas) { ExpectInterruptLeavesThePreviousRun(SIGINT); }
 
 TEST(RunFolder, InterruptedFirstRunLeavesNoFolder) {
   TempDir dir;
   const fs::path out = dir.path() / "out";
-  const pid_t pid = Spawn(Tocsim() + " run " + WriteWorld(dir, "long", "100000") + " -q --out " + out.string());
+  const pid_t pid =
+      Spawn(Tocsim() + " run " + WriteWorld(dir, "long", "100000") + " -q --out " + out.string());
   ASSERT_TRUE(WaitFor([&] { return HasStaging(dir.path()); }));
   ::kill(pid, SIGINT);
   int status = 0;
@@ -177,13 +185,15 @@ TEST(RunFolder, InterruptedFirstRunLeavesNoFolder) {
 TEST(RunFolder, PhysicsStopWritesTheRunUpToTheStopWithWhyWhenAndWho) {
   TempDir dir;
   const fs::path out = dir.path() / "out";
-  ASSERT_EQ(Shell(Tocsim() + " run " + WriteWorld(dir, "w", "0.05") + " -q --out " + out.string()).exit_code, 0);
+  ASSERT_EQ(Shell(Tocsim() + " run " + WriteWorld(dir, "w", "0.05") + " -q --out " + out.string())
+                .exit_code,
+            0);
   const std::string world = dir.Write(
-      "wheelie.yaml", "name: wheelie\nrobot: " +
-                          (testing::SourceDir() / "models/pioneer/pioneer.urdf").string() +
-                          "\nengine: bullet\ntau_max: 7.0\nduration: 1.5\ndt: 0.001\n"
-                          "reference: {v: 400, omega: 0}\ncontroller: {law: timeopt}\n"
-                          "graph: {topology: complete, pinned: [0]}\nrobots:\n  - {x: 0, y: 0, v: 0}\n");
+      "wheelie.yaml",
+      "name: wheelie\nrobot: " + (testing::SourceDir() / "models/pioneer/pioneer.urdf").string() +
+          "\nengine: bullet\ntau_max: 7.0\nduration: 1.5\ndt: 0.001\n"
+          "reference: {v: 400, omega: 0}\ncontroller: {law: timeopt}\n"
+          "graph: {topology: complete, pinned: [0]}\nrobots:\n  - {x: 0, y: 0, v: 0}\n");
   const Outcome o = Shell(Tocsim() + " run " + world + " -q --out " + out.string());
   EXPECT_EQ(o.exit_code, 1) << o.output;
   EXPECT_NE(o.output.find("outputs up to the stop are in"), std::string::npos) << o.output;
@@ -213,17 +223,19 @@ TEST(RunFolder, PhysicsStopWritesTheRunUpToTheStopWithWhyWhenAndWho) {
 TEST(RunFolder, KilledRunLeavesThePreviousRunAndTheNextRunCleansUp) {
   TempDir dir;
   const fs::path out = dir.path() / "out";
-  const std::string run = Tocsim() + " run " + WriteWorld(dir, "w", "0.05") + " -q --out " + out.string();
+  const std::string run =
+      Tocsim() + " run " + WriteWorld(dir, "w", "0.05") + " -q --out " + out.string();
   ASSERT_EQ(Shell(run).exit_code, 0);
   const std::string summary = ReadFile(out / "summary.json");
-  const pid_t pid = Spawn(Tocsim() + " run " + WriteWorld(dir, "long", "100000") + " -q --out " + out.string());
+  const pid_t pid =
+      Spawn(Tocsim() + " run " + WriteWorld(dir, "long", "100000") + " -q --out " + out.string());
   ASSERT_TRUE(WaitFor([&] { return HasStaging(dir.path()); }));
   ::kill(pid, SIGKILL);
   ::waitpid(pid, nullptr, 0);
   EXPECT_EQ(ReadFile(out / "summary.json"), summary);  // the old run is still whole
   EXPECT_TRUE(HasStaging(dir.path()));                 // SIGKILL cannot clean up ...
   ASSERT_EQ(Shell(run).exit_code, 0);
-  EXPECT_FALSE(HasStaging(dir.path()));                // ... the next run does
+  EXPECT_FALSE(HasStaging(dir.path()));  // ... the next run does
   EXPECT_EQ(Listing(dir.path()), "long.yaml out w.yaml ");
 }
 
@@ -245,7 +257,8 @@ TEST(RunFolder, WriteFailureLeavesThePreviousRunAsItWas) {
 TEST(RunFolder, RerunKeepsAVideoAndPlotsInTheFolder) {
   TempDir dir;
   const fs::path out = dir.path() / "out";
-  const std::string run = Tocsim() + " run " + WriteWorld(dir, "w", "0.05") + " -q --out " + out.string();
+  const std::string run =
+      Tocsim() + " run " + WriteWorld(dir, "w", "0.05") + " -q --out " + out.string();
   ASSERT_EQ(Shell(run).exit_code, 0);
   dir.Write("out/video.mp4", "not really a video");
   ASSERT_EQ(Shell(run).exit_code, 0);
@@ -257,14 +270,16 @@ TEST(RunFolder, WorldFileThatIsAFifoIsRefusedAtOnce) {
   TempDir dir;
   const std::string fifo = (dir.path() / "w.yaml").string();
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  const Outcome o = Shell("timeout 20 " + Tocsim() + " run " + fifo + " -q --out " + (dir.path() / "out").string());
+  const Outcome o = Shell("timeout 20 " + Tocsim() + " run " + fifo + " -q --out " +
+                          (dir.path() / "out").string());
   EXPECT_EQ(o.exit_code, 2) << o.output;
   EXPECT_NE(o.output.find("is a FIFO, not a regular file"), std::string::npos) << o.output;
 }
 
 TEST(RunFolder, DevZeroIsRefusedAtOnce) {
   TempDir dir;
-  const Outcome o = Shell("timeout 20 " + Tocsim() + " run /dev/zero -q --out " + (dir.path() / "out").string());
+  const Outcome o =
+      Shell("timeout 20 " + Tocsim() + " run /dev/zero -q --out " + (dir.path() / "out").string());
   EXPECT_EQ(o.exit_code, 2) << o.output;
   EXPECT_EQ(Listing(dir.path()), "");
 }

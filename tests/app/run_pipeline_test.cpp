@@ -1,10 +1,10 @@
 // The run folder's world.yaml is the world as it ran: `tocsim run DIR/world.yaml` repeats a run
 // made with any override flag byte for byte (trace.csv, summary.json and world.yaml itself).
-#include <gtest/gtest.h>
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <string>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include "test_util.h"
 
@@ -25,8 +25,13 @@ TEST_P(RerunFromFolder, RepeatsTheRunByteForByte) {
   const std::string param = GetParam();
   const std::string duration = param.rfind("--duration", 0) == 0 ? "" : " --duration 0.05";
   std::string out;
-  ASSERT_EQ(RunTocsim("run " + world + " -q" + duration + " --out " + first.string() + " " + param, &out), 0) << out;
-  ASSERT_EQ(RunTocsim("run " + (first / "world.yaml").string() + " -q --out " + second.string(), &out), 0) << out;
+  ASSERT_EQ(
+      RunTocsim("run " + world + " -q" + duration + " --out " + first.string() + " " + param, &out),
+      0)
+      << out;
+  ASSERT_EQ(
+      RunTocsim("run " + (first / "world.yaml").string() + " -q --out " + second.string(), &out), 0)
+      << out;
   for (const char* file : {"trace.csv", "summary.json", "world.yaml"}) {
     const std::string a = testing::ReadFile(first / file), b = testing::ReadFile(second / file);
     EXPECT_FALSE(a.empty()) << file;
@@ -46,7 +51,10 @@ TEST(RerunFromFolder, OverridesShowInTheRunFolderWorld) {
   const std::string world = (testing::SourceDir() / "worlds/six_robots.yaml").string();
   std::string out;
   ASSERT_EQ(RunTocsim("run " + world + " -q --duration 0.02 --dt 0.002 --law consensus --out " +
-                          (dir.path() / "r").string(), &out), 0) << out;
+                          (dir.path() / "r").string(),
+                      &out),
+            0)
+      << out;
   const std::string yaml = testing::ReadFile(dir.path() / "r/world.yaml");
   EXPECT_NE(yaml.find("duration: 0.02\n"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("dt: 0.002\n"), std::string::npos) << yaml;
@@ -57,11 +65,24 @@ TEST(SetFlag, ErrorNamesTheOverrideAndWritesNothing) {
   testing::TempDir dir;
   const std::string world = (testing::SourceDir() / "worlds/six_robots.yaml").string();
   std::string out;
-  EXPECT_EQ(RunTocsim("run " + world + " -q --set graph.topolgy=ring --out " + (dir.path() / "r").string(), &out), 2);
-  EXPECT_EQ(out.rfind("--set graph.topolgy=ring: error: graph.topolgy: unknown key (did you mean 'topology'?)", 0), 0u) << out;
+  EXPECT_EQ(RunTocsim("run " + world + " -q --set graph.topolgy=ring --out " +
+                          (dir.path() / "r").string(),
+                      &out),
+            2);
+  EXPECT_EQ(
+      out.rfind(
+          "--set graph.topolgy=ring: error: graph.topolgy: unknown key (did you mean 'topology'?)",
+          0),
+      0u)
+      << out;
   EXPECT_FALSE(fs::exists(dir.path() / "r"));
-  EXPECT_EQ(RunTocsim("compare " + world + " -q --set tau_max=abc --out " + (dir.path() / "c").string(), &out), 2);
-  EXPECT_NE(out.find("--set tau_max=abc: error: tau_max: expected a finite number"), std::string::npos) << out;
+  EXPECT_EQ(
+      RunTocsim("compare " + world + " -q --set tau_max=abc --out " + (dir.path() / "c").string(),
+                &out),
+      2);
+  EXPECT_NE(out.find("--set tau_max=abc: error: tau_max: expected a finite number"),
+            std::string::npos)
+      << out;
 }
 
 }  // namespace

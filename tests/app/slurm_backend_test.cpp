@@ -2,11 +2,11 @@
 // bash with a fake tocsim, as a Slurm task would run it), sbatch's command line, squeue's states.
 #include "app/slurm_backend.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "test_util.h"
 
@@ -35,9 +35,9 @@ TEST(SlurmScript, FlagsBecomeDirectivesBeforeTheFirstCommand) {
   options.sbatch_args = {"--mem=2G", "--account=proj"};
   const std::string s = ArrayScript(Job("/shared/sw"), options, 2);
   const std::size_t first_command = s.find("set -euo pipefail");
-  for (const char* line : {"#SBATCH --partition=short\n", "#SBATCH --time=00:10:00\n",
-                           "#SBATCH --mem=2G\n", "#SBATCH --account=proj\n",
-                           "#SBATCH --output=/shared/sw/slurm/logs/%A_%a.out\n"}) {
+  for (const char* line :
+       {"#SBATCH --partition=short\n", "#SBATCH --time=00:10:00\n", "#SBATCH --mem=2G\n",
+        "#SBATCH --account=proj\n", "#SBATCH --output=/shared/sw/slurm/logs/%A_%a.out\n"}) {
     const std::size_t at = s.find(line);
     ASSERT_NE(at, std::string::npos) << line << s;
     EXPECT_LT(at, first_command) << "sbatch stops reading #SBATCH at the first command: " << line;
@@ -82,8 +82,9 @@ TEST(SlurmSubmit, LaterArraysWaitForAnyEndNotForSuccess) {
   SlurmOptions options;
   options.max_parallel = 4;
   const auto argv = SbatchCommand("/s/array.sbatch", {1000, 20}, options, "77");
-  const std::vector<std::string> expected = {"sbatch", "--parsable", "--array=0-19%4",
-                                             "--dependency=afterany:77", "/s/array.sbatch", "1000"};
+  const std::vector<std::string> expected = {"sbatch",          "--parsable",
+                                             "--array=0-19%4",  "--dependency=afterany:77",
+                                             "/s/array.sbatch", "1000"};
   EXPECT_EQ(argv, expected);
 }
 
@@ -95,7 +96,8 @@ TEST(SlurmSubmit, JobIdFromParsableOutput) {
 }
 
 TEST(SlurmSubmit, MaxArraySizeFromTheConfig) {
-  EXPECT_EQ(ParseMaxArraySize("MaxArrayCount = 10\nMaxArraySize            = 40001\n", 1001), 40001u);
+  EXPECT_EQ(ParseMaxArraySize("MaxArrayCount = 10\nMaxArraySize            = 40001\n", 1001),
+            40001u);
   EXPECT_EQ(ParseMaxArraySize("ClusterName = x\n", 1001), 1001u);
 }
 
@@ -109,7 +111,8 @@ TEST(SlurmQueue, CountsCompressedPendingTasks) {
 TEST(SlurmQueue, StatesOfAMixedArray) {
   const ArrayProgress p = ParseSqueue(
       "5_[6-9%2]|PENDING|JobArrayTaskLimit\n5_5|RUNNING|None\n5_1|COMPLETED|None\n"
-      "5_0|COMPLETED|None\n5_2|FAILED|NonZeroExitCode\n5_3|TIMEOUT|TimeLimit\n5_4|COMPLETING|None\n");
+      "5_0|COMPLETED|None\n5_2|FAILED|NonZeroExitCode\n5_3|TIMEOUT|TimeLimit\n5_4|COMPLETING|"
+      "None\n");
   EXPECT_EQ(p.pending, 4u);
   EXPECT_EQ(p.running, 2u);
   EXPECT_EQ(p.completed, 2u);
@@ -130,9 +133,9 @@ TEST(SlurmQueue, FailedTasksEndTheWait) {
 }
 
 TEST(SlurmQueue, TasksThatWillNeverStartEndTheWait) {
-  for (const char* line : {"9_[0-3]|PENDING|DependencyNeverSatisfied",
-                           "9_[0-3]|PENDING|JobHeldAdmin", "9_1|PENDING|launch failed requeued held",
-                           "9_1|REQUEUE_HOLD|None"}) {
+  for (const char* line :
+       {"9_[0-3]|PENDING|DependencyNeverSatisfied", "9_[0-3]|PENDING|JobHeldAdmin",
+        "9_1|PENDING|launch failed requeued held", "9_1|REQUEUE_HOLD|None"}) {
     const ArrayProgress p = ParseSqueue(line);
     EXPECT_TRUE(p.finished()) << line;
     ASSERT_EQ(p.stuck.size(), 1u) << line;
@@ -145,7 +148,8 @@ TEST(SlurmFlags, TimeLimits) {
   for (const char* ok : {"00:10:00", "12:00:00", "100:00:00", "2-00:30:00"}) {
     EXPECT_EQ(CheckTimeLimit(ok), "") << ok;
   }
-  for (const char* bad : {"10", "10:00", "00:60:00", "1:2:3", "x-01:00:00", "00:00:00", "-1:00:00"}) {
+  for (const char* bad :
+       {"10", "10:00", "00:60:00", "1:2:3", "x-01:00:00", "00:00:00", "-1:00:00"}) {
     EXPECT_NE(CheckTimeLimit(bad), "") << bad;
   }
 }

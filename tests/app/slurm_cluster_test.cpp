@@ -1,16 +1,15 @@
 // The Slurm backend against a real cluster (scripts/slurm-local.sh, started by the ctest fixture
 // `slurm_cluster`; label `slurm`). The array tasks run a stand-in for tocsim that records which run
 // it was given, so these tests see exactly what Slurm ran.
-#include <gtest/gtest.h>
-
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <set>
 #include <string>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include "app/slurm_backend.h"
 #include "app/sweep.h"
@@ -106,7 +105,8 @@ constexpr const char* kDyingTocsim = R"(#!/bin/sh
 
 TEST_F(SlurmCluster, ATaskSlurmEndedWithoutARunFolderBecomesAFailedRun) {
   const std::string world = (testing::SourceDir() / "worlds/six_robots.yaml").string();
-  const std::string file = dir_.Write("s.yaml", "world: " + world + "\naxes:\n  tau_max: [0.02, 0.05]\n");
+  const std::string file =
+      dir_.Write("s.yaml", "world: " + world + "\naxes:\n  tau_max: [0.02, 0.05]\n");
   core::Result<io::SweepSpec> spec = io::ReadSweepFile(file);
   ASSERT_TRUE(spec.ok()) << spec.error().ToString();
   SweepLaunch launch;
@@ -132,9 +132,10 @@ class SlurmSweep : public SlurmCluster {
   void SetUp() override {
     SlurmCluster::SetUp();
     const std::string world = (testing::SourceDir() / "worlds/six_robots.yaml").string();
-    sweep_file_ = dir_.Write("study.yaml", "name: study\nworld: " + world +
-                                               "\naxes:\n  tau_max: [0.02, 0.05]\n  engine: [ideal]\n"
-                                               "seeds: 2\n");
+    sweep_file_ =
+        dir_.Write("study.yaml", "name: study\nworld: " + world +
+                                     "\naxes:\n  tau_max: [0.02, 0.05]\n  engine: [ideal]\n"
+                                     "seeds: 2\n");
   }
 
   // runs `tocsim ARGS`, returns the exit code and the wall time (s)
@@ -154,23 +155,27 @@ class SlurmSweep : public SlurmCluster {
 };
 
 TEST_F(SlurmSweep, SweepCsvEqualsTheLocalBackendsByteForByte) {
-  const auto [local_code, local_s] = Tocsim("sweep " + sweep_file_ + " --out " + Out("local") + " -j 2 -q --no-plots");
+  const auto [local_code, local_s] =
+      Tocsim("sweep " + sweep_file_ + " --out " + Out("local") + " -j 2 -q --no-plots");
   ASSERT_EQ(local_code, 0) << Log();
   const auto [slurm_code, slurm_s] =
       Tocsim("sweep " + sweep_file_ + " --out " + Out("slurm") +
              " --backend slurm --max-parallel 2 --wait-timeout 120 -q --no-plots");
   ASSERT_EQ(slurm_code, 0) << Log();
   const std::string local_csv = testing::ReadFile(dir_.path() / "local" / "sweep.csv");
-  EXPECT_EQ(std::count(local_csv.begin(), local_csv.end(), '\n'), 5) << "a header and 4 runs\n" << local_csv;
+  EXPECT_EQ(std::count(local_csv.begin(), local_csv.end(), '\n'), 5) << "a header and 4 runs\n"
+                                                                     << local_csv;
   EXPECT_EQ(testing::ReadFile(dir_.path() / "slurm" / "sweep.csv"), local_csv);
-  EXPECT_NE(testing::ReadFile(dir_.path() / "slurm" / "slurm" / "array.sbatch").find("--array=0-3%2"),
-            std::string::npos);
+  EXPECT_NE(
+      testing::ReadFile(dir_.path() / "slurm" / "slurm" / "array.sbatch").find("--array=0-3%2"),
+      std::string::npos);
   std::printf("4 runs: local -j 2 %.2f s, slurm --max-parallel 2 %.2f s: %.2f s more per run\n",
               local_s, slurm_s, (slurm_s - local_s) / 4.0);
 }
 
 TEST_F(SlurmSweep, NoWaitSubmitsThenGatherAggregates) {
-  const auto [code, wall_s] = Tocsim("sweep " + sweep_file_ + " --out " + Out("s") + " --backend slurm --no-wait");
+  const auto [code, wall_s] =
+      Tocsim("sweep " + sweep_file_ + " --out " + Out("s") + " --backend slurm --no-wait");
   ASSERT_EQ(code, 0) << Log();
   EXPECT_NE(Log().find("tocsim sweep --gather"), std::string::npos) << Log();
   EXPECT_FALSE(std::filesystem::exists(dir_.path() / "s" / "sweep.csv")) << "nothing gathered yet";
@@ -178,11 +183,15 @@ TEST_F(SlurmSweep, NoWaitSubmitsThenGatherAggregates) {
   ids[0].pop_back();  // the newline
   ASSERT_TRUE(WaitForArrays(ids, 4, options_, true).ok());
   ASSERT_EQ(Tocsim("sweep --gather " + Out("s") + " -q --no-plots").first, 0) << Log();
-  ASSERT_EQ(Tocsim("sweep " + sweep_file_ + " --out " + Out("local") + " -q --no-plots").first, 0) << Log();
+  ASSERT_EQ(Tocsim("sweep " + sweep_file_ + " --out " + Out("local") + " -q --no-plots").first, 0)
+      << Log();
   EXPECT_EQ(testing::ReadFile(dir_.path() / "s" / "sweep.csv"),
             testing::ReadFile(dir_.path() / "local" / "sweep.csv"));
   // everything is done: running it again submits nothing
-  ASSERT_EQ(Tocsim("sweep " + sweep_file_ + " --out " + Out("s") + " --backend slurm --no-plots").first, 0) << Log();
+  ASSERT_EQ(
+      Tocsim("sweep " + sweep_file_ + " --out " + Out("s") + " --backend slurm --no-plots").first,
+      0)
+      << Log();
   EXPECT_EQ(testing::ReadFile(dir_.path() / "s" / "slurm" / "job_ids.txt"), ids[0] + "\n");
 }
 

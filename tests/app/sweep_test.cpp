@@ -1,13 +1,14 @@
 // `tocsim sweep` end to end on the ideal engine with short runs: validation before anything is
-// written, identical sweep.csv for -j 1 and -j 2, resume after an interruption, failed runs as rows.
-#include <gtest/gtest.h>
-#include <sys/wait.h>
-
+// written, identical sweep.csv for -j 1 and -j 2, resume after an interruption, failed runs as
+// rows.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include "app/student_t.h"
 #include "test_util.h"
@@ -24,7 +25,9 @@ std::string World() { return (testing::SourceDir() / "worlds/six_robots.yaml").s
 // 8 runs of 0.2 s simulated: 2 tau_max x 2 laws x 2 seeds, with speed noise so seeds differ
 std::string SweepText() {
   return "name: t\n"
-         "world: " + World() + "\n"
+         "world: " +
+         World() +
+         "\n"
          "axes:\n"
          "  tau_max: [0.02, 0.05]\n"
          "  controller.law: [timeopt, timeopt-local]\n"
@@ -50,17 +53,28 @@ TEST(Sweep, OneAndTwoProcessesGiveTheSameCsv) {
   testing::TempDir dir;
   const std::string sweep = dir.Write("s.yaml", SweepText());
   std::string out;
-  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots -j 1 --out " + (dir.path() / "a").string(), &out), 0) << out;
-  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots -j 2 --out " + (dir.path() / "b").string(), &out), 0) << out;
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots -j 1 --out " + (dir.path() / "a").string(),
+                      &out),
+            0)
+      << out;
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots -j 2 --out " + (dir.path() / "b").string(),
+                      &out),
+            0)
+      << out;
   const std::string a = testing::ReadFile(dir.path() / "a/sweep.csv");
   EXPECT_EQ(a, testing::ReadFile(dir.path() / "b/sweep.csv"));
   // header plus one row per run, numbered in order; the seeds give different noise
   EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 9);
-  EXPECT_EQ(a.rfind("run,tau_max,controller.law,duration,noise.speed_std,seed,status,convergence_time,", 0), 0u) << a;
+  EXPECT_EQ(
+      a.rfind("run,tau_max,controller.law,duration,noise.speed_std,seed,status,convergence_time,",
+              0),
+      0u)
+      << a;
   EXPECT_NE(a.find("\n7,0.05,timeopt-local,0.2,0.02,2,ok,"), std::string::npos) << a;
   EXPECT_EQ(RunFolders(dir.path() / "a/runs"), 8u);
   EXPECT_TRUE(fs::exists(dir.path() / "a/runs/0007/trace.csv"));
-  EXPECT_NE(testing::ReadFile(dir.path() / "a/runs/0000/trace.csv"), testing::ReadFile(dir.path() / "a/runs/0001/trace.csv"));
+  EXPECT_NE(testing::ReadFile(dir.path() / "a/runs/0000/trace.csv"),
+            testing::ReadFile(dir.path() / "a/runs/0001/trace.csv"));
   const std::string md = testing::ReadFile(dir.path() / "a/sweep.md");
   EXPECT_NE(md.find("| 0.05 | timeopt-local | 0.2 | 0.02 | 2 | 0 | 2 |"), std::string::npos) << md;
 }
@@ -69,14 +83,23 @@ TEST(Sweep, RunFolderRepeatsWithTocsimRun) {
   testing::TempDir dir;
   const std::string sweep = dir.Write("s.yaml", SweepText());
   std::string out;
-  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots --out " + (dir.path() / "a").string(), &out), 0) << out;
-  ASSERT_EQ(RunTocsim("run " + (dir.path() / "a/runs/0005/world.yaml").string() + " -q --out " + (dir.path() / "r").string(), &out), 0) << out;
-  EXPECT_EQ(testing::ReadFile(dir.path() / "r/trace.csv"), testing::ReadFile(dir.path() / "a/runs/0005/trace.csv"));
+  ASSERT_EQ(
+      RunTocsim("sweep " + sweep + " -q --no-plots --out " + (dir.path() / "a").string(), &out), 0)
+      << out;
+  ASSERT_EQ(RunTocsim("run " + (dir.path() / "a/runs/0005/world.yaml").string() + " -q --out " +
+                          (dir.path() / "r").string(),
+                      &out),
+            0)
+      << out;
+  EXPECT_EQ(testing::ReadFile(dir.path() / "r/trace.csv"),
+            testing::ReadFile(dir.path() / "a/runs/0005/trace.csv"));
 }
 
 TEST(Sweep, BadPointIsRefusedBeforeAnythingIsWritten) {
   testing::TempDir dir;
-  const std::string sweep = dir.Write("s.yaml", "world: " + World() + "\naxes:\n  controller.law: [timeopt]\n  tau_max: [0.02, 0.05, -1]\n");
+  const std::string sweep = dir.Write(
+      "s.yaml",
+      "world: " + World() + "\naxes:\n  controller.law: [timeopt]\n  tau_max: [0.02, 0.05, -1]\n");
   std::string out;
   EXPECT_EQ(RunTocsim("sweep " + sweep + " -q --out " + (dir.path() / "a").string(), &out), 2);
   EXPECT_EQ(out, sweep + ":4: error: axes.tau_max[2]: tau_max: must be positive, got -1\n");
@@ -84,7 +107,9 @@ TEST(Sweep, BadPointIsRefusedBeforeAnythingIsWritten) {
   // an unknown law is caught too, before any run
   dir.Write("s.yaml", "world: " + World() + "\naxes:\n  controller.law: [timeopt, fastest]\n");
   EXPECT_EQ(RunTocsim("sweep " + sweep + " -q --out " + (dir.path() / "a").string(), &out), 2);
-  EXPECT_NE(out.find(":3: error: axes.controller.law[1]: controller.law: unknown law 'fastest'"), std::string::npos) << out;
+  EXPECT_NE(out.find(":3: error: axes.controller.law[1]: controller.law: unknown law 'fastest'"),
+            std::string::npos)
+      << out;
   EXPECT_FALSE(fs::exists(dir.path() / "a"));
 }
 
@@ -93,7 +118,8 @@ TEST(Sweep, ResumeRunsOnlyWhatIsMissing) {
   const std::string sweep = dir.Write("s.yaml", SweepText());
   const fs::path a = dir.path() / "a", b = dir.path() / "b";
   std::string out;
-  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots -j 2 --out " + a.string(), &out), 0) << out;
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots -j 2 --out " + a.string(), &out), 0)
+      << out;
   const std::string reference = testing::ReadFile(a / "sweep.csv");
   // a finished copy, then one run damaged and one whose world no longer matches the point
   fs::copy(a, b, fs::copy_options::recursive);
@@ -105,7 +131,8 @@ TEST(Sweep, ResumeRunsOnlyWhatIsMissing) {
   ASSERT_EQ(RunTocsim("sweep " + sweep + " --no-plots -j 2 --out " + b.string(), &out), 0) << out;
   EXPECT_NE(out.find("8 runs, 6 done already, 2 to run"), std::string::npos) << out;
   EXPECT_EQ(testing::ReadFile(b / "sweep.csv"), reference);
-  ASSERT_EQ(RunTocsim("sweep " + sweep + " --no-plots --force --out " + b.string(), &out), 0) << out;
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " --no-plots --force --out " + b.string(), &out), 0)
+      << out;
   EXPECT_NE(out.find("0 done already, 8 to run"), std::string::npos) << out;
 }
 
@@ -115,29 +142,38 @@ TEST(Sweep, InterruptedSweepResumesWhereItStopped) {
   const fs::path b = dir.path() / "b";
   std::string out;
   // interrupt as soon as the first run folder is in place, whatever the machine's speed
-  const int rc = RunTocsim("sweep " + sweep + " --no-plots -j 1 --out " + b.string() +
-                               " & pid=$!; i=0; until [ -d " + (b / "runs/0000").string() +
-                               " ] || [ $i -ge 600 ]; do sleep 0.05; i=$((i+1)); done; kill -INT $pid; wait $pid",
-                           &out);
+  const int rc = RunTocsim(
+      "sweep " + sweep + " --no-plots -j 1 --out " + b.string() + " & pid=$!; i=0; until [ -d " +
+          (b / "runs/0000").string() +
+          " ] || [ $i -ge 600 ]; do sleep 0.05; i=$((i+1)); done; kill -INT $pid; wait $pid",
+      &out);
   EXPECT_NE(rc, 0) << out;
   EXPECT_FALSE(AnyHidden(b / "runs")) << "no half-written run folder";
   const std::size_t done = RunFolders(b / "runs");
   ASSERT_EQ(RunTocsim("sweep " + sweep + " --no-plots -j 2 --out " + b.string(), &out), 0) << out;
-  EXPECT_NE(out.find("8 runs, " + std::to_string(done) + " done already, " + std::to_string(8 - done) + " to run"),
-            std::string::npos) << out;
+  EXPECT_NE(out.find("8 runs, " + std::to_string(done) + " done already, " +
+                     std::to_string(8 - done) + " to run"),
+            std::string::npos)
+      << out;
 }
 
 TEST(Sweep, AFailingRunIsARowNotACrash) {
   testing::TempDir dir;
-  const std::string sweep = dir.Write("s.yaml", "world: " + World() + "\naxes:\n  duration: [0.05]\n"
-                                                "  controller: [{law: timeopt}, {plugin: " COMPUTE_FAILS_PLUGIN "}, {law: consensus}]\n");
+  const std::string sweep =
+      dir.Write("s.yaml", "world: " + World() +
+                              "\naxes:\n  duration: [0.05]\n"
+                              "  controller: [{law: timeopt}, {plugin: " COMPUTE_FAILS_PLUGIN
+                              "}, {law: consensus}]\n");
   std::string out;
-  EXPECT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots -j 2 --out " + (dir.path() / "a").string(), &out), 1);
+  EXPECT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots -j 2 --out " + (dir.path() / "a").string(),
+                      &out),
+            1);
   EXPECT_NE(out.find("1 of 3 runs failed"), std::string::npos) << out;
   const std::string csv = testing::ReadFile(dir.path() / "a/sweep.csv");
   EXPECT_NE(csv.find("\n0,0.05,{law: timeopt},1,ok,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\n1,0.05,{plugin: "), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",1,failed,,,,,,,,error: the controller 'broken' failed"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",1,failed,,,,,,,,error: the controller 'broken' failed"), std::string::npos)
+      << csv;
   EXPECT_NE(csv.find("\n2,0.05,{law: consensus},1,ok,"), std::string::npos) << csv;
   EXPECT_TRUE(fs::exists(dir.path() / "a/runs/0001/error.txt"));
 }
@@ -146,14 +182,19 @@ TEST(Sweep, AFailingRunIsARowNotACrash) {
 TEST(Sweep, ARunThatHasNotConvergedIsRunAgainLongerUpToTheCap) {
   testing::TempDir dir;
   // a variant's keys are checked by the world reader, at their line
-  const std::string sweep = dir.Write("s.yaml", "world: " + World() + "\naxes:\n  law:\n    fast: {controller.law: timeopt}\n"
-                                                "    bad:\n      controller.lw: timeopt\n");
+  const std::string sweep =
+      dir.Write("s.yaml", "world: " + World() +
+                              "\naxes:\n  law:\n    fast: {controller.law: timeopt}\n"
+                              "    bad:\n      controller.lw: timeopt\n");
   std::string out;
   EXPECT_EQ(RunTocsim("sweep " + sweep + " -q --out " + (dir.path() / "x").string(), &out), 2);
-  EXPECT_NE(out.find(":6: error: axes.law.bad: controller.lw: unknown key (did you mean 'law'?)"), std::string::npos) << out;
+  EXPECT_NE(out.find(":6: error: axes.law.bad: controller.lw: unknown key (did you mean 'law'?)"),
+            std::string::npos)
+      << out;
   EXPECT_FALSE(fs::exists(dir.path() / "x"));
-  dir.Write("s.yaml", "world: " + World() + "\naxes:\n  duration: [0.1]\n  tau_max: [0.02, 0.001]\n"
-                      "extend: {factor: 4, max_duration: 1}\n");
+  dir.Write("s.yaml", "world: " + World() +
+                          "\naxes:\n  duration: [0.1]\n  tau_max: [0.02, 0.001]\n"
+                          "extend: {factor: 4, max_duration: 1}\n");
   const fs::path a = dir.path() / "a";
   ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots --out " + a.string(), &out), 0) << out;
   // 0.1 s, then 0.4 s: converged
@@ -183,7 +224,9 @@ TEST(Sweep, TaskAndGatherOnAResolvedFolder) {
   ASSERT_EQ(RunTocsim("sweep --gather " + a.string() + " --no-plots -q", &out), 0) << out;
   EXPECT_EQ(testing::ReadFile(a / "sweep.csv"), reference);
   EXPECT_EQ(RunTocsim("sweep " + a.string() + " --task 8", &out), 2);
-  EXPECT_NE(out.find("--task: run 8 does not exist (the sweep has 8 runs, 0 to 7)"), std::string::npos) << out;
+  EXPECT_NE(out.find("--task: run 8 does not exist (the sweep has 8 runs, 0 to 7)"),
+            std::string::npos)
+      << out;
 }
 
 TEST(StudentT, QuantilesMatchTheTable) {

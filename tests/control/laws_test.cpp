@@ -1,8 +1,8 @@
 // The laws of ALGORITHM.md section 4, one tick at a time, against hand-computed values.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
+
+#include <gtest/gtest.h>
 
 #include "control/consensus_law.h"
 #include "control/controller.h"

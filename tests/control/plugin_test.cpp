@@ -141,7 +141,8 @@ void ExpectStoppedFolder(const fs::path& dir, const std::string& detail_part, in
   EXPECT_NEAR(t.rows.back()[t.col("t")], 0.009, 1e-12);
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    EXPECT_TRUE(name == "world.yaml" || name == "stderr.txt" || name == "out") << "left behind: " << name;
+    EXPECT_TRUE(name == "world.yaml" || name == "stderr.txt" || name == "out")
+        << "left behind: " << name;
   }
   for (const auto& e : fs::directory_iterator(dir / "out")) {
     const std::string name = e.path().filename().string();
@@ -164,7 +165,8 @@ TEST(PluginController, InfiniteTorqueStopsTheRunBeforeTheClamp) {
   const fs::path dir = TempDir("inf_torque");
   const RunResult r = TocsimRun(WriteWorld(dir, Plugin(INF_TORQUE_PLUGIN)), dir);
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("returned tauR = +inf for robot 1 at tick 10 (t = 0.01 s)"), std::string::npos)
+  EXPECT_NE(r.err.find("returned tauR = +inf for robot 1 at tick 10 (t = 0.01 s)"),
+            std::string::npos)
       << r.err;
   ExpectStoppedFolder(dir, "returned tauR = +inf for robot 1 at tick 10", 1);
 }
@@ -297,7 +299,8 @@ TEST(PluginController, MessagesTravelOneHopPerTickAlongADirectedPath) {
                        << "graph: {topology: custom, directed: true, pinned: [0], "
                        << "edges: [[0, 1], [1, 2], [2, 3], [3, 4]]}\n"
                        << Plugin(RELAY_PLUGIN) << "\nrobots:\n";
-  for (int i = 0; i < 5; ++i) std::ofstream(world, std::ios::app) << "  - {x: " << -i << ", y: 0, v: 0, omega: 0}\n";
+  for (int i = 0; i < 5; ++i)
+    std::ofstream(world, std::ios::app) << "  - {x: " << -i << ", y: 0, v: 0, omega: 0}\n";
   const RunResult r = TocsimRun(world, dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Trace t = ReadTrace(r.out / "trace.csv");
@@ -307,7 +310,8 @@ TEST(PluginController, MessagesTravelOneHopPerTickAlongADirectedPath) {
     const long k = std::lround(row[c_t] / 0.001);
     const long i = std::lround(row[c_robot]);
     // robot i hears tick k - i at tick k: one tick per hop, nothing before the first arrives
-    EXPECT_EQ(row[c_alpha], k >= i ? static_cast<double>(k - i) : -1.0) << "robot " << i << " k " << k;
+    EXPECT_EQ(row[c_alpha], k >= i ? static_cast<double>(k - i) : -1.0)
+        << "robot " << i << " k " << k;
     ++checked;
   }
   EXPECT_EQ(checked, 5 * 21);
@@ -356,7 +360,8 @@ TEST(IsolatedPlugin, ACrashIsACleanStopNamingThePluginAndTheTick) {
 }
 
 TEST(IsolatedPlugin, AnAbortIsACleanStop) {
-  ExpectCleanStop("isolated_abort", Isolated(ABORTS_PLUGIN), "crashed: killed by signal 6 (Aborted)");
+  ExpectCleanStop("isolated_abort", Isolated(ABORTS_PLUGIN),
+                  "crashed: killed by signal 6 (Aborted)");
 }
 
 TEST(IsolatedPlugin, AHangMeetsTheDeadline) {
@@ -382,10 +387,9 @@ TEST(IsolatedPlugin, LoadErrorsAreTheSameAsInProcess) {
 
 TEST(IsolatedPlugin, DeadlineWithoutIsolationIsRefused) {
   const fs::path dir = TempDir("deadline_alone");
-  const RunResult r =
-      TocsimRun(WriteWorld(dir, std::string("controller: {plugin: ") + TIMEOPT_LOCAL_C_PLUGIN +
-                                    ", deadline: 1}"),
-                dir);
+  const RunResult r = TocsimRun(WriteWorld(dir, std::string("controller: {plugin: ") +
+                                                    TIMEOPT_LOCAL_C_PLUGIN + ", deadline: 1}"),
+                                dir);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("controller.deadline: needs isolate: true"), std::string::npos) << r.err;
 }

@@ -1,12 +1,12 @@
 // The `relay` law (ALGORITHM.md section 8) one tick at a time: the deadbeat drive against hand
 // numbers, the hop counts of the reference relay, the message delivery of the tick loop.
-#include <gtest/gtest.h>
-
-#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <vector>
+
+#include <Eigen/LU>
+#include <gtest/gtest.h>
 
 #include "control/controller.h"
 
@@ -124,7 +124,8 @@ TEST(Relay, HopCountsAreTheGraphDistanceOnRandomDirectedGraphs) {
     b.q_r = Eigen::Vector2d(0.02, -0.01);
     for (int k = 0; k < n; ++k) b.Tick();
     const std::vector<int> hops = g.HopsFromPinned();
-    for (int i = 0; i < n; ++i) EXPECT_EQ(b.hops(i), hops[i]) << "trial " << trial << " robot " << i;
+    for (int i = 0; i < n; ++i)
+      EXPECT_EQ(b.hops(i), hops[i]) << "trial " << trial << " robot " << i;
   }
 }
 

@@ -1,9 +1,9 @@
 // Output files appear whole or not at all: a temporary sibling renamed into place on Commit.
 #include "core/atomic_file.h"
 
-#include <gtest/gtest.h>
-
 #include <fstream>
+
+#include <gtest/gtest.h>
 
 #include "test_util.h"
 

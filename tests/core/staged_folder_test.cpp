@@ -1,12 +1,11 @@
 // Output folders appear whole or not at all; a lock keeps a second writer out.
 #include "core/staged_folder.h"
 
-#include <sys/wait.h>
-#include <unistd.h>
+#include <fstream>
 
 #include <gtest/gtest.h>
-
-#include <fstream>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "test_util.h"
 
@@ -90,8 +89,9 @@ TEST(StagedFolder, ASecondWriterIsRefusedWithThePid) {
   auto second = StagedFolder::Open(dir.path() / "run");
   ASSERT_FALSE(second.ok());
   EXPECT_EQ(second.error().exit_code(), 2);
-  EXPECT_NE(second.error().ToString().find("another tocsim (pid " + std::to_string(::getpid()) + ")"),
-            std::string::npos)
+  EXPECT_NE(
+      second.error().ToString().find("another tocsim (pid " + std::to_string(::getpid()) + ")"),
+      std::string::npos)
       << second.error().ToString();
 }
 

@@ -32,7 +32,8 @@ model::RunSummary RunOn(model::World w, const std::string& engine) {
 }
 
 TEST(BulletVsIdeal, PaperWorldConvergesWithinFivePercentOfTheModelWithWheelInertia) {
-  auto w = io::LoadWorld((testing::SourceDir() / "worlds" / "paper" / "fig6_8_six_robots.yaml").string());
+  auto w = io::LoadWorld(
+      (testing::SourceDir() / "worlds" / "paper" / "fig6_8_six_robots.yaml").string());
   ASSERT_TRUE(w) << w.error().ToString();
   ASSERT_EQ(w->spec.controller.law, "timeopt");
   ASSERT_LE(w->spec.tau_max_Nm, kBelowTraction_Nm);

@@ -29,9 +29,11 @@ constexpr double kAtRest_mps = 1.0e-3;
 model::World Load(const std::string& robots, double duration_s) {
   const std::string text =
       "name: islands\nrobot: ../models/burger/burger.urdf\ntau_max: 0.02\ndt: 0.001\n"
-      "duration: " + std::to_string(duration_s) +
+      "duration: " +
+      std::to_string(duration_s) +
       "\nreference: {v: 0.2, omega: 0.0}\ncontroller: {law: timeopt}\n"
-      "graph: {topology: ring, pinned: [0]}\nengine: bullet\nrobots:\n" + robots;
+      "graph: {topology: ring, pinned: [0]}\nengine: bullet\nrobots:\n" +
+      robots;
   auto w = io::LoadWorldFromText(text, (testing::SourceDir() / "worlds" / "islands.yaml").string());
   if (!w) ADD_FAILURE() << w.error().ToString();
   return *w;

@@ -34,8 +34,8 @@ constexpr double kOnsetRelTol = 0.05;
 struct PointMass {
   double m, x, z;
 };
-const PointMass kPioneerLinks[] = {{7.6, -0.040, 0.070}, {0.5, 0, 0}, {0.5, 0, 0},
-                                   {0.4, -0.200, -0.0575}};
+const PointMass kPioneerLinks[] = {
+    {7.6, -0.040, 0.070}, {0.5, 0, 0}, {0.5, 0, 0}, {0.4, -0.200, -0.0575}};
 constexpr double kPioneerR = 0.0975, kPioneerIw = 0.00237656, kPioneerCasterX = -0.200;
 
 struct Whole {
@@ -58,11 +58,12 @@ std::string Urdf(const std::string& name) {
 }
 
 /// One pioneer-class robot from rest (or at v0), torque-saturated toward reference v.
-std::string World(const std::string& urdf, double tau_max, double v_ref, double v0,
-                  double duration, const std::string& extra = "") {
+std::string World(const std::string& urdf, double tau_max, double v_ref, double v0, double duration,
+                  const std::string& extra = "") {
   return "name: t\nrobot: " + urdf + "\nengine: bullet\ntau_max: " + std::to_string(tau_max) +
-         "\nduration: " + std::to_string(duration) + "\ndt: 0.001\nreference: {v: " +
-         std::to_string(v_ref) + ", omega: 0}\ncontroller: {law: timeopt}\n"
+         "\nduration: " + std::to_string(duration) +
+         "\ndt: 0.001\nreference: {v: " + std::to_string(v_ref) +
+         ", omega: 0}\ncontroller: {law: timeopt}\n"
          "graph: {topology: complete, pinned: [0]}\nrobots:\n  - {x: 0, y: 0, v: " +
          std::to_string(v0) + "}\n" + extra;
 }
@@ -214,7 +215,6 @@ TEST(RigidSlip, RollingRobotWhoseChassisPitchesShowsNoSlip) {
   EXPECT_LT(slip_max, kRollingSlipMax_mps);
 }
 
-
 // --- the energy audit ---
 
 struct EnergyCase {
@@ -223,9 +223,8 @@ struct EnergyCase {
 };
 // rolling (under the 1.99 N m slip onset), sliding (torque saturated toward a far reference),
 // and the controller reversing the torque every tick while the wheels slip and grip
-const EnergyCase kEnergyCases[] = {{"rolling", 1.0, 400.0, 0.5},
-                                   {"sliding", 4.0, 400.0, 0.3},
-                                   {"slip_reversing", 9.0, 0.5, 0.5}};
+const EnergyCase kEnergyCases[] = {
+    {"rolling", 1.0, 400.0, 0.5}, {"sliding", 4.0, 400.0, 0.3}, {"slip_reversing", 9.0, 0.5, 0.5}};
 
 TEST(RigidEnergy, AuditBalancesTheMotorWorkAndNeverCreatesEnergy) {
   for (const EnergyCase& c : kEnergyCases) {
@@ -318,7 +317,8 @@ TEST(RigidSupport, ShippedRobotsReportTheirWheelShareAndSlipTorque) {
     ASSERT_EQ(o.summary.rigid->support.size(), 1u);
     const model::Support& s = o.summary.rigid->support[0];
     const double share = OneCasterWheelShare(w);
-    RecordProperty(std::string("wheel_load_fraction_") + name, std::to_string(s.wheel_load_fraction));
+    RecordProperty(std::string("wheel_load_fraction_") + name,
+                   std::to_string(s.wheel_load_fraction));
     RecordProperty(std::string("slip_torque_Nm_") + name, std::to_string(s.slip_torque_Nm));
     EXPECT_NEAR(s.wheel_load_fraction / share, 1.0, kSupportRelTol);
     // mu N r per wheel, mu = ground.friction = 1

@@ -1,7 +1,7 @@
 // The ideal engine against closed forms (ALGORITHM.md section 3).
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "engine/engine.h"
 #include "sim_fixtures.h"
@@ -32,7 +32,8 @@ TEST(IdealEngine, ConstantVelocityCircleIsAccurate) {
   const model::World w = MakeWorld({}, {0}, {{v, omega}}, "timeopt");
   auto engine = engine::MakeIdealEngine(w);
   const double dt = 0.01;
-  for (int k = 0; k < 300; ++k) ASSERT_TRUE(engine->Step(std::vector{Eigen::Vector2d(0, 0)}, dt).ok());
+  for (int k = 0; k < 300; ++k)
+    ASSERT_TRUE(engine->Step(std::vector{Eigen::Vector2d(0, 0)}, dt).ok());
   std::vector<model::RobotSample> s(1);
   engine->Sample(s);
   const double t = 300 * dt, R = v / omega;

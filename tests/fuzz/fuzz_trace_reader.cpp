@@ -1,11 +1,11 @@
 // libFuzzer harness: arbitrary bytes as a trace.csv, read as render and plot read it.
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <string>
+
+#include <unistd.h>
 
 #include "io/trace_reader.h"
 

@@ -12,18 +12,23 @@ namespace {
 struct SweepFile : ::testing::Test {
   testing::TempDir dir;
   void SetUp() override { dir.Write("w.yaml", "not read by the sweep reader\n"); }
-  core::Result<SweepSpec> Parse(const std::string& text) { return ReadSweepFile(dir.Write("s.yaml", text)); }
+  core::Result<SweepSpec> Parse(const std::string& text) {
+    return ReadSweepFile(dir.Write("s.yaml", text));
+  }
   void ExpectError(const std::string& text, int line, const std::string& part) {
     auto s = Parse(text);
     ASSERT_FALSE(s.ok()) << part;
     EXPECT_EQ(s.error().exit_code(), 2);
     const std::string msg = s.error().ToString();
-    EXPECT_NE(msg.find("s.yaml:" + std::to_string(line) + ": error: " + part), std::string::npos) << msg;
+    EXPECT_NE(msg.find("s.yaml:" + std::to_string(line) + ": error: " + part), std::string::npos)
+        << msg;
   }
 };
 
 TEST_F(SweepFile, RunsAreTheProductLastAxisFastestSeedFastestOfAll) {
-  auto s = Parse("world: w.yaml\naxes:\n  tau_max: [0.1, 0.2]\n  graph.topology: [ring, path, star]\nseeds: [4, 8]\n");
+  auto s = Parse(
+      "world: w.yaml\naxes:\n  tau_max: [0.1, 0.2]\n  graph.topology: [ring, path, star]\nseeds: "
+      "[4, 8]\n");
   ASSERT_TRUE(s.ok()) << s.error().ToString();
   EXPECT_EQ(s->name, "s");
   EXPECT_EQ(s->run_count(), 12u);
@@ -46,37 +51,45 @@ TEST_F(SweepFile, SeedCountMeansOneToN) {
 }
 
 TEST_F(SweepFile, ListAndMapValuesKeepTheirShape) {
-  auto s = Parse("world: w.yaml\naxes:\n  graph.pinned: [[0, 2], [1]]\n  controller: [{law: timeopt}]\n");
+  auto s = Parse(
+      "world: w.yaml\naxes:\n  graph.pinned: [[0, 2], [1]]\n  controller: [{law: timeopt}]\n");
   ASSERT_TRUE(s.ok()) << s.error().ToString();
   EXPECT_EQ(s->axes[0].values[0], "[0, 2]");
   EXPECT_EQ(s->axes[1].values[0], "{law: timeopt}");
 }
 
 TEST_F(SweepFile, UnknownKeyGetsDidYouMean) {
-  ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\nseed: 3\n", 3, "seed: unknown key (did you mean 'seeds'?)");
+  ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\nseed: 3\n", 3,
+              "seed: unknown key (did you mean 'seeds'?)");
 }
 
 TEST_F(SweepFile, EmptyAxisIsRefused) {
-  ExpectError("world: w.yaml\naxes:\n  tau_max: []\n", 3, "axes.tau_max: an empty axis gives no runs");
+  ExpectError("world: w.yaml\naxes:\n  tau_max: []\n", 3,
+              "axes.tau_max: an empty axis gives no runs");
 }
 
 TEST_F(SweepFile, AxisMustBeAList) {
-  ExpectError("world: w.yaml\naxes:\n  tau_max: 0.1\n", 3, "axes.tau_max: expected a list of values");
+  ExpectError("world: w.yaml\naxes:\n  tau_max: 0.1\n", 3,
+              "axes.tau_max: expected a list of values");
 }
 
 TEST_F(SweepFile, MoreThanAMillionRunsIsRefused) {
-  ExpectError("world: w.yaml\naxes:\n  tau_max: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\nseeds: 100001\n", 3,
-              "axes: the sweep has 10 x 100001 seeds = 1000010 runs, more than the 1000000 allowed");
+  ExpectError(
+      "world: w.yaml\naxes:\n  tau_max: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\nseeds: 100001\n", 3,
+      "axes: the sweep has 10 x 100001 seeds = 1000010 runs, more than the 1000000 allowed");
 }
 
 TEST_F(SweepFile, BadSeeds) {
   ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\nseeds: 0\n", 3, "seeds: must be at least 1");
-  ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\nseeds: [1, -2]\n", 3, "seeds[1]: must be at least 0");
-  ExpectError("world: w.yaml\naxes: {noise.seed: [1]}\nseeds: 2\n", 3, "seeds: axes.noise.seed and seeds both");
+  ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\nseeds: [1, -2]\n", 3,
+              "seeds[1]: must be at least 0");
+  ExpectError("world: w.yaml\naxes: {noise.seed: [1]}\nseeds: 2\n", 3,
+              "seeds: axes.noise.seed and seeds both");
 }
 
 TEST_F(SweepFile, MissingWorldAndKeys) {
-  ExpectError("world: nowhere.yaml\naxes: {tau_max: [0.1]}\n", 1, "world: the world 'nowhere.yaml' does not exist");
+  ExpectError("world: nowhere.yaml\naxes: {tau_max: [0.1]}\n", 1,
+              "world: the world 'nowhere.yaml' does not exist");
   ExpectError("world: w.yaml\n", 1, "axes: missing required key");
   ExpectError("world: w.yaml\naxes: {}\n", 2, "axes: expected a map of world keys");
 }
@@ -94,8 +107,10 @@ TEST_F(SweepFile, ResolvedSweepRoundTrips) {
 }
 
 TEST_F(SweepFile, NamedVariantsSetSeveralKeysTogether) {
-  auto s = Parse("world: w.yaml\naxes:\n  law:\n    raw: {controller.law: timeopt, controller.alpha_max: inf}\n"
-                 "    linear: {controller.law: consensus}\n  tau_max: [0.1]\n");
+  auto s = Parse(
+      "world: w.yaml\naxes:\n  law:\n    raw: {controller.law: timeopt, controller.alpha_max: "
+      "inf}\n"
+      "    linear: {controller.law: consensus}\n  tau_max: [0.1]\n");
   ASSERT_TRUE(s.ok()) << s.error().ToString();
   EXPECT_EQ(s->axes[0].kind, SweepAxis::Kind::kVariants);
   EXPECT_EQ(s->axes[0].values, (std::vector<std::string>{"raw", "linear"}));
@@ -111,7 +126,8 @@ TEST_F(SweepFile, NamedVariantsSetSeveralKeysTogether) {
 
 TEST_F(SweepFile, VariantErrors) {
   ExpectError("world: w.yaml\naxes:\n  law: {}\n", 3, "axes.law: an empty axis gives no runs");
-  ExpectError("world: w.yaml\naxes:\n  law:\n    raw: timeopt\n", 4, "axes.law.raw: expected a map of the world keys");
+  ExpectError("world: w.yaml\naxes:\n  law:\n    raw: timeopt\n", 4,
+              "axes.law.raw: expected a map of the world keys");
 }
 
 TEST_F(SweepFile, AWorldListIsTheFirstAxis) {
@@ -125,8 +141,10 @@ TEST_F(SweepFile, AWorldListIsTheFirstAxis) {
   EXPECT_EQ(std::filesystem::path(WorldOf(*s, 1)).filename(), "w.yaml");
   EXPECT_EQ(std::filesystem::path(WorldOf(*s, 2)).filename(), "v.yaml");
   EXPECT_EQ(RunOverrides(*s, 2).size(), 1u);  // the world is no override
-  ExpectError("world: [w.yaml, nowhere.yaml]\naxes: {tau_max: [0.1]}\n", 1, "world[1]: the world 'nowhere.yaml' does not exist");
-  ExpectError("world: [w.yaml]\naxes: {world: [0.1]}\n", 2, "axes.world: the world list is the axis world already");
+  ExpectError("world: [w.yaml, nowhere.yaml]\naxes: {tau_max: [0.1]}\n", 1,
+              "world[1]: the world 'nowhere.yaml' does not exist");
+  ExpectError("world: [w.yaml]\naxes: {world: [0.1]}\n", 2,
+              "axes.world: the world list is the axis world already");
 }
 
 TEST_F(SweepFile, ExtendAndItsDurationChain) {
@@ -135,13 +153,16 @@ TEST_F(SweepFile, ExtendAndItsDurationChain) {
   EXPECT_EQ(DurationChain(3.0, s->extend), (std::vector<double>{3.0, 12.0, 48.0, 120.0}));
   EXPECT_EQ(DurationChain(200.0, s->extend), (std::vector<double>{200.0}));
   EXPECT_EQ(DurationChain(3.0, SweepExtend{}), (std::vector<double>{3.0}));
-  ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\nextend: {factor: 1, max_duration: 120}\n", 3, "extend.factor: must be > 1");
+  ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\nextend: {factor: 1, max_duration: 120}\n", 3,
+              "extend.factor: must be > 1");
   ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\nextend: {factor: 4, max_duraton: 1}\n", 3,
               "extend.max_duraton: unknown key (did you mean 'max_duration'?)");
 }
 
 TEST_F(SweepFile, ResolvedSweepKeepsVariantsWorldsAndExtend) {
-  auto s = Parse("world: [w.yaml]\naxes:\n  law: {raw: {controller.alpha_max: inf}}\nextend: {factor: 2, max_duration: 9}\n");
+  auto s = Parse(
+      "world: [w.yaml]\naxes:\n  law: {raw: {controller.alpha_max: inf}}\nextend: {factor: 2, "
+      "max_duration: 9}\n");
   ASSERT_TRUE(s.ok()) << s.error().ToString();
   dir.Write("sweep.json", SweepJson(*s));
   auto back = ReadSweepJson(dir.path() / "sweep.json");
@@ -151,7 +172,8 @@ TEST_F(SweepFile, ResolvedSweepKeepsVariantsWorldsAndExtend) {
   EXPECT_EQ(back->axes[1].kind, SweepAxis::Kind::kVariants);
   EXPECT_EQ(back->axes[1].settings[0][0].value, "inf");
   EXPECT_EQ(back->extend.max_duration_s, 9.0);
-  EXPECT_EQ(WorldOf(*back, 0), std::filesystem::absolute(WorldOf(*s, 0)).lexically_normal().string());
+  EXPECT_EQ(WorldOf(*back, 0),
+            std::filesystem::absolute(WorldOf(*s, 0)).lexically_normal().string());
 }
 
 }  // namespace
@@ -161,12 +183,14 @@ TEST_F(SweepFile, Latin1IsRefusedWithTheLine) {
 }
 
 TEST_F(SweepFile, SecondDocumentIsRefused) {
-  ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\n---\nworld: w.yaml\n", 3, "a second YAML document");
+  ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\n---\nworld: w.yaml\n", 3,
+              "a second YAML document");
 }
 
 TEST_F(SweepFile, DeepNestingSaysSo) {
-  ExpectError("world: w.yaml\naxes: {tau_max: " + std::string(100, '[') + std::string(100, ']') + "}\n", 2,
-              "collections nested more than 64 deep");
+  ExpectError(
+      "world: w.yaml\naxes: {tau_max: " + std::string(100, '[') + std::string(100, ']') + "}\n", 2,
+      "collections nested more than 64 deep");
 }
 
 TEST_F(SweepFile, AFifoIsRefusedWithoutBlocking) {
@@ -175,7 +199,8 @@ TEST_F(SweepFile, AFifoIsRefusedWithoutBlocking) {
   auto s = ReadSweepFile(fifo);
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.error().exit_code(), 2);
-  EXPECT_NE(s.error().ToString().find("not a regular file"), std::string::npos) << s.error().ToString();
+  EXPECT_NE(s.error().ToString().find("not a regular file"), std::string::npos)
+      << s.error().ToString();
 }
 
 }  // namespace tocsim::io

@@ -1,11 +1,10 @@
 // The checks every input text passes: regular files only, a size cap, UTF-8, XML shape.
 #include "io/text_file.h"
 
-#include <sys/stat.h>
+#include <fstream>
 
 #include <gtest/gtest.h>
-
-#include <fstream>
+#include <sys/stat.h>
 
 #include "test_util.h"
 

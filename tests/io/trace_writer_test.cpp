@@ -1,12 +1,12 @@
-// trace.csv: the header's columns in order, rows that read back exactly, log_every and the last tick,
-// nothing on disk before Commit.
+// trace.csv: the header's columns in order, rows that read back exactly, log_every and the last
+// tick, nothing on disk before Commit.
 #include "io/trace_writer.h"
-
-#include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "io/trace_reader.h"
 #include "test_util.h"

@@ -23,7 +23,8 @@ TEST(UrdfReader, MeshIsRejectedNamingTheLink) {
   u.replace(u.find(box), box.size(), "<mesh filename=\"body.stl\"/>");
   auto r = ParseUrdf(u, "m.urdf");
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().ToString().rfind("m.urdf:3: error: link base_link: <collision> uses a mesh", 0), 0u)
+  EXPECT_EQ(
+      r.error().ToString().rfind("m.urdf:3: error: link base_link: <collision> uses a mesh", 0), 0u)
       << r.error().ToString();
 }
 
@@ -46,7 +47,8 @@ TEST(UrdfReader, MalformedXmlHasALine) {
 TEST(UrdfReader, SidewaysAxisRequired) {
   std::string u = testing::SimpleUrdf();
   // a wheel spinning about the vertical cannot drive
-  const std::string from = "<origin xyz=\"0 0.1 0\" rpy=\"-1.5707963267948966 0 0\"/><axis xyz=\"0 0 1\"/>";
+  const std::string from =
+      "<origin xyz=\"0 0.1 0\" rpy=\"-1.5707963267948966 0 0\"/><axis xyz=\"0 0 1\"/>";
   u.replace(u.find(from), from.size(), "<origin xyz=\"0 0.1 0\"/><axis xyz=\"0 0 1\"/>");
   auto r = ParseUrdf(u, "v.urdf");
   ASSERT_FALSE(r.ok());
@@ -58,7 +60,8 @@ TEST(UrdfReader, SidewaysAxisRequired) {
 TEST(UrdfReader, ContactBlockIsRead) {
   std::string u = testing::SimpleUrdf();
   u.replace(u.find("</link>"), 7,
-            "<contact><lateral_friction value=\"0.7\"/><rolling_friction value=\"0.01\"/></contact></link>");
+            "<contact><lateral_friction value=\"0.7\"/><rolling_friction "
+            "value=\"0.01\"/></contact></link>");
   auto r = ParseUrdf(u, "c.urdf");
   ASSERT_TRUE(r.ok()) << r.error().ToString();
   ASSERT_TRUE(r->links[0].contact.lateral.has_value());
@@ -130,7 +133,8 @@ TEST(UrdfHardening, BadContactFrictionIsRefused) {
     auto r = ParseUrdf(u, "r.urdf");
     ASSERT_FALSE(r.ok()) << v;
     EXPECT_EQ(r.error().line, 7);
-    EXPECT_NE(r.error().ToString().find(std::string("link base_link: <contact><lateral_friction> value '") + v),
+    EXPECT_NE(r.error().ToString().find(
+                  std::string("link base_link: <contact><lateral_friction> value '") + v),
               std::string::npos)
         << r.error().ToString();
   }
@@ -158,7 +162,8 @@ TEST(UrdfHardening, DoctypeSaysDtdsAreNotAccepted) {
   u.insert(u.find("<robot"), "<!DOCTYPE robot [<!ENTITY x \"y\">]>\n");
   auto r = ParseUrdf(u, "r.urdf");
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().ToString().find("r.urdf:2: error: <!DOCTYPE> and other declarations are not accepted"),
+  EXPECT_NE(r.error().ToString().find(
+                "r.urdf:2: error: <!DOCTYPE> and other declarations are not accepted"),
             std::string::npos)
       << r.error().ToString();
 }

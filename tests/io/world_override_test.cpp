@@ -65,7 +65,8 @@ TEST_F(Overrides, ListValueAndListItem) {
 }
 
 TEST_F(Overrides, WholeListReplacedByAGenerator) {
-  const model::World w = Load({{"robots", "{count: 200, columns: 20}"}, {"graph.topology", "ring"}});
+  const model::World w =
+      Load({{"robots", "{count: 200, columns: 20}"}, {"graph.topology", "ring"}});
   EXPECT_EQ(w.n_robots(), 200);
 }
 
@@ -81,21 +82,24 @@ TEST_F(Overrides, SourceTextIsThePatchedWorld) {
 }
 
 TEST_F(Overrides, UnknownKeyGetsDidYouMean) {
-  EXPECT_EQ(Error({{"graph.topolgy", "ring"}}).rfind(
-                "--set graph.topolgy=ring: error: graph.topolgy: unknown key (did you mean "
-                "'topology'?)",
-                0),
+  EXPECT_EQ(Error({{"graph.topolgy", "ring"}})
+                .rfind("--set graph.topolgy=ring: error: graph.topolgy: unknown key (did you mean "
+                       "'topology'?)",
+                       0),
             0u);
 }
 
 TEST_F(Overrides, BadValueNamesKeyAndFlag) {
-  EXPECT_EQ(Error({{"tau_max", "-1"}}), "--set tau_max=-1: error: tau_max: must be positive, got -1");
-  EXPECT_NE(Error({{"graph.pinned", "[0, 7]"}}).find("--set graph.pinned=[0, 7]: error: graph.pinned[1]: robot 7 does not exist"),
+  EXPECT_EQ(Error({{"tau_max", "-1"}}),
+            "--set tau_max=-1: error: tau_max: must be positive, got -1");
+  EXPECT_NE(Error({{"graph.pinned", "[0, 7]"}})
+                .find("--set graph.pinned=[0, 7]: error: graph.pinned[1]: robot 7 does not exist"),
             std::string::npos);
 }
 
 TEST_F(Overrides, PathThroughAListOrPastItsEnd) {
-  EXPECT_NE(Error({{"robots.count", "3"}}).find("robots is a list in the world"), std::string::npos);
+  EXPECT_NE(Error({{"robots.count", "3"}}).find("robots is a list in the world"),
+            std::string::npos);
   EXPECT_NE(Error({{"robots[5].x", "3"}}).find("index 5 is past the end of robots (3 items)"),
             std::string::npos);
   EXPECT_NE(Error({{"tau_max.x", "3"}}).find("tau_max is a single value"), std::string::npos);
@@ -104,13 +108,19 @@ TEST_F(Overrides, PathThroughAListOrPastItsEnd) {
 TEST_F(Overrides, MalformedKeyOrValue) {
   EXPECT_NE(Error({{"graph..topology", "ring"}}).find("not a key path"), std::string::npos);
   EXPECT_NE(Error({{"robots[x]", "1"}}).find("not a key path"), std::string::npos);
-  EXPECT_NE(Error({{"graph.pinned", "[0, 2"}}).find("the value is not valid YAML"), std::string::npos);
+  EXPECT_NE(Error({{"graph.pinned", "[0, 2"}}).find("the value is not valid YAML"),
+            std::string::npos);
 }
 
 TEST_F(Overrides, GraphErrorAfterAGraphOverrideNamesIt) {
   // robot 0 is pinned but the custom edges never reach it from 0: the override made that
   const std::string msg = Error({{"graph", "{topology: custom, edges: [[1, 2]]}"}});
-  EXPECT_EQ(msg.rfind("--set graph={topology: custom, edges: [[1, 2]]}: error: graph: consensus is impossible", 0), 0u) << msg;
+  EXPECT_EQ(
+      msg.rfind(
+          "--set graph={topology: custom, edges: [[1, 2]]}: error: graph: consensus is impossible",
+          0),
+      0u)
+      << msg;
 }
 
 TEST_F(Overrides, ErrorsElsewhereKeepTheFileLine) {

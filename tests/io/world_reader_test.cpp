@@ -11,18 +11,21 @@ namespace {
 using testing::TempDir;
 
 // a valid three-robot world; tests break one thing at a time
-std::string World(const std::string& extra = "", const std::string& graph = "{topology: complete}") {
-  return "name: t\n"                                          // line 1
-         "robot: robot.urdf\n"                                // line 2
-         "tau_max: 0.5\n"                                     // line 3
-         "duration: 1.0\n"                                    // line 4
-         "dt: 0.001\n"                                        // line 5
-         "reference: {v: 0.3, omega: 0.2}\n"                  // line 6
-         "graph: " + graph + "\n"                             // line 7
-         "robots:\n"                                          // line 8
-         "  - {x: 0, y: 0}\n"                                 // line 9
-         "  - {x: 1, y: 0, v: 0.1}\n"                         // line 10
-         "  - {x: 2, y: 0, omega: 0.5}\n" +                   // line 11
+std::string World(const std::string& extra = "",
+                  const std::string& graph = "{topology: complete}") {
+  return "name: t\n"                          // line 1
+         "robot: robot.urdf\n"                // line 2
+         "tau_max: 0.5\n"                     // line 3
+         "duration: 1.0\n"                    // line 4
+         "dt: 0.001\n"                        // line 5
+         "reference: {v: 0.3, omega: 0.2}\n"  // line 6
+         "graph: " +
+         graph +
+         "\n"                                // line 7
+         "robots:\n"                         // line 8
+         "  - {x: 0, y: 0}\n"                // line 9
+         "  - {x: 1, y: 0, v: 0.1}\n"        // line 10
+         "  - {x: 2, y: 0, omega: 0.5}\n" +  // line 11
          extra;
 }
 
@@ -64,7 +67,8 @@ TEST_F(Fixture, UnknownKeyWithDidYouMean) {
 }
 
 TEST_F(Fixture, UnknownNestedKey) {
-  ExpectError(World("noise: {seed: 1, sped_std: 0.1}\n"), 12, "noise.sped_std: unknown key (did you mean 'speed_std'?)");
+  ExpectError(World("noise: {seed: 1, sped_std: 0.1}\n"), 12,
+              "noise.sped_std: unknown key (did you mean 'speed_std'?)");
 }
 
 TEST_F(Fixture, WrongType) {
@@ -135,7 +139,8 @@ TEST_F(Fixture, UnreachableRobotsAreNamed) {
 }
 
 TEST_F(Fixture, BadChoiceSuggestsTheNearest) {
-  ExpectError(World("", "{topology: rnig}"), 7, "'rnig' is not one of: complete, ring, path, star, custom (did you mean 'ring'?)");
+  ExpectError(World("", "{topology: rnig}"), 7,
+              "'rnig' is not one of: complete, ring, path, star, custom (did you mean 'ring'?)");
 }
 
 TEST_F(Fixture, YamlSyntaxErrorHasALine) {
@@ -152,7 +157,8 @@ TEST_F(Fixture, RemovedUndirectedEdgesGoBothWays) {
 
 TEST_F(Fixture, RobotGridGeneratesSpreadVelocities) {
   std::string text = World();
-  text = text.substr(0, text.find("robots:")) + "robots: {count: 5, columns: 2, spacing: 0.5, v: [0, 0.4]}\n";
+  text = text.substr(0, text.find("robots:")) +
+         "robots: {count: 5, columns: 2, spacing: 0.5, v: [0, 0.4]}\n";
   auto w = Load(text);
   ASSERT_TRUE(w.ok()) << w.error().ToString();
   ASSERT_EQ(w->spec.robots.size(), 5u);
@@ -162,9 +168,7 @@ TEST_F(Fixture, RobotGridGeneratesSpreadVelocities) {
   EXPECT_DOUBLE_EQ(w->spec.robots[2].v_mps, 0.2);
 }
 
-TEST_F(Fixture, DuplicateKey) {
-  ExpectError(World("dt: 0.002\n"), 12, "dt: duplicate key");
-}
+TEST_F(Fixture, DuplicateKey) { ExpectError(World("dt: 0.002\n"), 12, "dt: duplicate key"); }
 
 TEST_F(Fixture, IntegerOutOfRange) {
   // 2^32 would wrap to 0 in an int and divide by zero in the trace writer
@@ -239,7 +243,8 @@ TEST_F(Fixture, DeepNestingSaysSo) {
 TEST_F(Fixture, AliasBombIsRefused) {
   std::string text = World() + "x0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
   for (int k = 1; k < 9; ++k) {
-    text += "x" + std::to_string(k) + ": &a" + std::to_string(k) + " [";
+    text += 'x';  // appended: "x" + std::string&& trips GCC 12's false -Wrestrict
+    text += std::to_string(k) + ": &a" + std::to_string(k) + " [";
     for (int j = 0; j < 10; ++j) text += std::string(j ? ", " : "") + "*a" + std::to_string(k - 1);
     text += "]\n";
   }
@@ -273,7 +278,8 @@ TEST_F(Fixture, HugeSpeedIsBadInput) {
 TEST_F(Fixture, DurationNotAWholeNumberOfTicksSaysSo) {
   std::string text = World();
   text.replace(text.find("duration: 1.0"), 13, "duration: 0.2005");
-  ExpectError(text, 4, "duration: duration 0.2005 s is 200.5 ticks of dt 0.001 s, not a whole number");
+  ExpectError(text, 4,
+              "duration: duration 0.2005 s is 200.5 ticks of dt 0.001 s, not a whole number");
 }
 
 TEST_F(Fixture, HugeOrInfiniteGainIsBadInput) {
@@ -292,7 +298,9 @@ TEST_F(Fixture, WorldFileThatIsADeviceIsRefused) {
 
 TEST_F(Fixture, Latin1InTheUrdfIsRefusedNamingTheUrdf) {
   std::string urdf = testing::SimpleUrdf();
-  urdf.replace(urdf.find("left_wheel_joint"), 16, "left_wh\xEB" "el_joint");
+  urdf.replace(urdf.find("left_wheel_joint"), 16,
+               "left_wh\xEB"
+               "el_joint");
   dir.Write("robot.urdf", urdf);
   auto w = Load(World());
   ASSERT_FALSE(w.ok());

@@ -3,11 +3,11 @@
 // reader allows exactly the table's keys under each map) and README.md's key reference block.
 #include "io/world_schema.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <fstream>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "io/world_reader.h"
 
@@ -63,11 +63,11 @@ std::string Fingerprint(const model::WorldSpec& s) {
   }
   o << '|' << s.noise.seed << '|' << s.noise.speed_std_radps << '|' << s.noise.torque_std_Nm << '|'
     << s.tol << '|' << s.wheel_inertia << '|' << s.engine << '|' << s.ground.friction << '|'
-    << s.ground.rolling_friction << '|' << s.ground.spinning_friction << '|'
-    << s.ground.restitution << '|' << s.bullet.solver_iterations << '|'
-    << s.bullet.solver_tolerance_mps << '|' << s.bullet.substeps << '|' << s.bullet.contact_erp
-    << '|' << s.bullet.max_joint_speed_radps << '|' << s.bullet.robot_friction << '|'
-    << s.bullet.refine_substeps << '|' << s.topology << '|' << s.directed << '|';
+    << s.ground.rolling_friction << '|' << s.ground.spinning_friction << '|' << s.ground.restitution
+    << '|' << s.bullet.solver_iterations << '|' << s.bullet.solver_tolerance_mps << '|'
+    << s.bullet.substeps << '|' << s.bullet.contact_erp << '|' << s.bullet.max_joint_speed_radps
+    << '|' << s.bullet.robot_friction << '|' << s.bullet.refine_substeps << '|' << s.topology << '|'
+    << s.directed << '|';
   for (const auto& [i, j] : s.edges) o << i << '>' << j << ';';
   for (int p : s.pinned) o << p << ';';
   return o.str();
@@ -93,7 +93,8 @@ TEST(WorldSchema, EveryKeyWithAValueDefaultLoadsWithIt) {
     auto spec = Parse(o);
     ASSERT_TRUE(spec.ok()) << k.path << " = " << k.default_value << ": " << spec.error().ToString();
     EXPECT_EQ(Fingerprint(*spec), Fingerprint(*absent))
-        << k.path << ": the table's default " << k.default_value << " is not what an absent key gives";
+        << k.path << ": the table's default " << k.default_value
+        << " is not what an absent key gives";
     ++tried;
   }
   EXPECT_GE(tried, 36);
@@ -109,7 +110,8 @@ TEST(WorldSchema, EveryRequiredKeyIsRequired) {
     erase.erase = true;
     o.push_back(erase);
     auto spec = Parse(o);
-    ASSERT_FALSE(spec.ok()) << k.path << " is required in the table but the reader does not need it";
+    ASSERT_FALSE(spec.ok()) << k.path
+                            << " is required in the table but the reader does not need it";
     EXPECT_NE(spec.error().ToString().find("missing required key"), std::string::npos)
         << spec.error().ToString();
   }
@@ -128,7 +130,8 @@ TEST(WorldSchema, ReaderAllowsExactlyTheTableKeys) {
     auto spec = Parse(o);
     ASSERT_FALSE(spec.ok()) << key << " was accepted";
     std::string allowed;
-    for (const std::string& c : WorldChildKeys(parent)) allowed += (allowed.empty() ? "" : ", ") + c;
+    for (const std::string& c : WorldChildKeys(parent))
+      allowed += (allowed.empty() ? "" : ", ") + c;
     EXPECT_FALSE(allowed.empty()) << parent;
     EXPECT_NE(spec.error().ToString().find("allowed here: " + allowed), std::string::npos)
         << parent << ": " << spec.error().ToString();
@@ -154,7 +157,8 @@ TEST(WorldSchema, ReadmeBlockIsGeneratedFromTheTable) {
 
 TEST(WorldSchema, TextHasOneLinePerKey) {
   const std::string text = WorldKeysText();
-  EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')), WorldKeys().size());
+  EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')),
+            WorldKeys().size());
   EXPECT_NE(text.find("  tau_max"), std::string::npos);
   EXPECT_NE(text.find("bullet.refine_substeps"), std::string::npos);
 }

@@ -97,8 +97,10 @@ TEST(DeriveParams, WheelSpeedsInvertEquations5And6) {
 TEST(DeriveParams, MirroredAxisGivesForwardSign) {
   std::string urdf = kUrdf;
   // flip the right wheel's joint axis: a positive joint rate now drives it backwards
-  const std::string from = "<origin xyz=\"0.05 -0.12 0\" rpy=\"-1.5707963267948966 0 0\"/><axis xyz=\"0 0 1\"/>";
-  const std::string to = "<origin xyz=\"0.05 -0.12 0\" rpy=\"-1.5707963267948966 0 0\"/><axis xyz=\"0 0 -1\"/>";
+  const std::string from =
+      "<origin xyz=\"0.05 -0.12 0\" rpy=\"-1.5707963267948966 0 0\"/><axis xyz=\"0 0 1\"/>";
+  const std::string to =
+      "<origin xyz=\"0.05 -0.12 0\" rpy=\"-1.5707963267948966 0 0\"/><axis xyz=\"0 0 -1\"/>";
   urdf.replace(urdf.find(from), from.size(), to);
   auto robot = io::ParseUrdf(urdf, "hand.urdf");
   ASSERT_TRUE(robot.ok()) << robot.error().ToString();
@@ -108,7 +110,8 @@ TEST(DeriveParams, MirroredAxisGivesForwardSign) {
 
 TEST(DeriveParams, ShippedModelsHavePlausibleParameters) {
   for (const char* name : {"burger", "pioneer"}) {
-    const std::string path = std::string(TOCSIM_SOURCE_DIR) + "/models/" + name + "/" + name + ".urdf";
+    const std::string path =
+        std::string(TOCSIM_SOURCE_DIR) + "/models/" + name + "/" + name + ".urdf";
     auto robot = io::ReadUrdfFile(path, path);
     ASSERT_TRUE(robot.ok()) << robot.error().ToString();
     auto p = DeriveParams(*robot);

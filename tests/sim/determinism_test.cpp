@@ -1,11 +1,10 @@
 // Same world and seed, same trace bytes; and every shipped model and world loads and runs.
-#include <gtest/gtest.h>
-
-#include <sys/wait.h>
-
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include "io/world_reader.h"
 #include "sim_fixtures.h"
@@ -24,7 +23,8 @@ std::string RunToTrace(const std::string& world_path, const std::filesystem::pat
 TEST(Determinism, SameWorldAndSeedGiveTheSameTraceBytes) {
   testing::TempDir dir;
   const std::string world = dir.Write("noisy.yaml", R"(name: noisy
-robot: )" + (testing::SourceDir() / "models/burger/burger.urdf").string() + R"(
+robot: )" + (testing::SourceDir() / "models/burger/burger.urdf").string() +
+                                                        R"(
 tau_max: 0.05
 duration: 1.0
 dt: 0.001
@@ -60,16 +60,16 @@ TEST(Determinism, GoldenHashOfThePaperNoiseWorld) {
   // re-pin the hash and say why in the commit.
   constexpr std::uint64_t kGolden = 0xdb590b1a2eb6b49aull;  // issue 10: z, roll, pitch columns
   testing::TempDir dir;
-  const std::string trace =
-      RunToTrace((testing::SourceDir() / "worlds/paper/fig9_noise.yaml").string(), dir.path() / "g",
-                 "0.3");
+  const std::string trace = RunToTrace(
+      (testing::SourceDir() / "worlds/paper/fig9_noise.yaml").string(), dir.path() / "g", "0.3");
   EXPECT_EQ(Fnv1a(trace), kGolden) << "trace of " << trace.size() << " bytes";
 }
 
 TEST(Interrupt, SigtermStopsTheRunAndLeavesNoFiles) {
   testing::TempDir dir;
   const std::string world = dir.Write("long.yaml", R"(name: long
-robot: )" + (testing::SourceDir() / "models/burger/burger.urdf").string() + R"(
+robot: )" + (testing::SourceDir() / "models/burger/burger.urdf").string() +
+                                                       R"(
 tau_max: 0.02
 duration: 100000
 dt: 0.001
@@ -79,8 +79,8 @@ robots: {count: 200, v: [0, 0.2]}
 )");
   const std::filesystem::path out = dir.path() / "out";
   // a run of hours, sent SIGTERM after a second: exit 1 and an empty folder
-  const std::string cmd = "timeout --preserve-status -s TERM 1 " + std::string(TOCSIM_BINARY) + " run " + world +
-                          " -q --out " + out.string() + " > /dev/null 2>&1";
+  const std::string cmd = "timeout --preserve-status -s TERM 1 " + std::string(TOCSIM_BINARY) +
+                          " run " + world + " -q --out " + out.string() + " > /dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 1);
@@ -96,7 +96,8 @@ robots: {count: 200, v: [0, 0.2]}
 
 TEST(Smoke, EveryShippedWorldLoadsAndRunsBrieflyWithoutNaN) {
   int worlds = 0;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(testing::SourceDir() / "worlds")) {
+  for (const auto& entry :
+       std::filesystem::recursive_directory_iterator(testing::SourceDir() / "worlds")) {
     if (entry.path().extension() != ".yaml" || testing::IsSweepOrManifest(entry.path())) continue;
     auto w = io::LoadWorld(entry.path().string());
     ASSERT_TRUE(w.ok()) << w.error().ToString();

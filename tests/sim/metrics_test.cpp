@@ -1,9 +1,9 @@
 // The measures of ALGORITHM.md section 5 on hand-made tick records, and the resolved gains.
 #include "sim/metrics.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "sim/simulation.h"
 #include "sim_fixtures.h"
@@ -43,8 +43,8 @@ TEST(Metrics, SaturatedFractionCountsTheTicksBeforeConvergence) {
 
 TEST(ResolveGains, AutoCapIsTheNoOvershootGainAndConsensusIsOne) {
   // undirected path 0 - 1 - 2 pinned at 0: H diag (2, 2, 1), dt 1 ms, k = 2
-  model::World w = MakeWorld({{0, 1}, {1, 0}, {1, 2}, {2, 1}}, {0}, {{0, 0}, {0, 0}, {0, 0}},
-                             "timeopt");
+  model::World w =
+      MakeWorld({{0, 1}, {1, 0}, {1, 2}, {2, 1}}, {0}, {{0, 0}, {0, 0}, {0, 0}}, "timeopt");
   w.spec.controller.gain = 2.0;
   EXPECT_DOUBLE_EQ(ResolveGains(w).alpha_max, 1.0 / (0.001 * 2.0 * 2.0));
   w.spec.controller.alpha_max_mode = model::ControllerSpec::AlphaMax::kInf;

@@ -2,8 +2,6 @@
 // relay bound T* + d_max dt on the paper's worlds and on random worlds, never exceeds tau_max, is
 // still after landing, never lets E grow; with noise its filter keeps it from chattering; after a
 // reference step it re-converges at the bound from the state at the switch.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,6 +9,8 @@
 #include <filesystem>
 #include <limits>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "factory/factory.h"
 #include "io/world_reader.h"
@@ -46,7 +46,7 @@ struct TorqueRecorder : model::TickObserver {
 };
 
 model::RunSummary RunRelay(const model::World& w, model::TickObserver* obs,
-                      std::unique_ptr<control::Controller> law = nullptr) {
+                           std::unique_ptr<control::Controller> law = nullptr) {
   auto engine = MakeEngine(w, "ideal");
   if (!law) {
     auto made = MakeController(w);
@@ -87,7 +87,8 @@ void ExpectLandsWithinTheRelayBound(const model::World& w, const std::string& wh
       EXPECT_LE(rec.max_tau(k), kStill * tau_max) << what << " tick " << k;
     }
     if (k > 0) {
-      EXPECT_LE(rec.error[k], rec.error[k - 1] + 1e-12 * rec.error.front()) << what << " tick " << k;
+      EXPECT_LE(rec.error[k], rec.error[k - 1] + 1e-12 * rec.error.front())
+          << what << " tick " << k;
     }
   }
   EXPECT_EQ(s.reversals, 0) << what;
@@ -143,7 +144,8 @@ model::World RandomRelayWorld(std::mt19937_64& rng) {
   std::vector<std::pair<double, double>> vw;
   for (int i = 0; i < n; ++i) vw.emplace_back(-0.3 + 0.9 * u(rng), -2.0 + 4.0 * u(rng));
   const double tau_max = 0.02 + 0.3 * u(rng);
-  const double dt = std::array<double, 4>{0.0005, 0.001, 0.002, 0.005}[static_cast<int>(u(rng) * 4)];
+  const double dt =
+      std::array<double, 4>{0.0005, 0.001, 0.002, 0.005}[static_cast<int>(u(rng) * 4)];
   model::World w = MakeWorld(edges, pinned, vw, "relay", tau_max, dt, 1.0);
   w.spec.reference = {{0.0, -0.2 + 0.6 * u(rng), -1.0 + 2.0 * u(rng)}};
   // long enough to land and then sit still for a while
@@ -156,8 +158,8 @@ TEST(RelayWorld, LandsWithinOneTickOfTheRelayBoundOn300RandomWorlds) {
   std::mt19937_64 rng(2026);
   for (int trial = 0; trial < 300; ++trial) {
     const model::World w = RandomRelayWorld(rng);
-    ExpectLandsWithinTheRelayBound(w, "trial " + std::to_string(trial) + " (" +
-                                          std::to_string(w.n_robots()) + " robots)");
+    ExpectLandsWithinTheRelayBound(
+        w, "trial " + std::to_string(trial) + " (" + std::to_string(w.n_robots()) + " robots)");
     if (HasFailure()) break;  // one world's report is enough
   }
 }
@@ -182,7 +184,8 @@ TEST(RelayWorld, WithNoiseItConvergesByTStarAndNeverChattersOver20Seeds) {
     EXPECT_EQ(s.reversals, 0) << "seed " << seed;
     // after the relay bound (every robot has landed once) E stays under a fifth of the band and
     // the torque is a small correction: rms under 3 % of tau_max
-    const std::size_t kc = static_cast<std::size_t>(std::llround(*s.convergence_time_s / w.spec.dt_s));
+    const std::size_t kc =
+        static_cast<std::size_t>(std::llround(*s.convergence_time_s / w.spec.dt_s));
     const std::size_t kl = static_cast<std::size_t>(std::ceil(s.relay_bound_s / w.spec.dt_s)) + 1;
     double e_max = 0.0, tau_sq = 0.0;
     std::size_t count = 0;
@@ -219,7 +222,8 @@ TEST(RelayWorld, TheKalmanFilterIsWhatKeepsItFromChattering) {
   const model::RunSummary unfiltered = RunRelay(w, nullptr, std::move(*unfiltered_law));
   const model::RunSummary filtered = RunRelay(w, nullptr, std::move(*filtered_law));
   std::printf("reversals: %lld unfiltered, %lld filtered\n",
-              static_cast<long long>(unfiltered.reversals), static_cast<long long>(filtered.reversals));
+              static_cast<long long>(unfiltered.reversals),
+              static_cast<long long>(filtered.reversals));
   EXPECT_EQ(filtered.reversals, 0);
   EXPECT_GT(unfiltered.reversals, 1000);
 }
@@ -238,7 +242,8 @@ TEST(RelayWorld, AfterAReferenceStepItReconvergesWithin102PercentOfTheNewBound) 
   const Eigen::Matrix2d C = w.params.C();
   const Eigen::Vector2d q_r = w.ReferenceWheelSpeeds(t_step);
   double worst = 0.0;
-  for (const Eigen::Vector2d& q : rec.q[ks]) worst = std::max(worst, (C * (q_r - q)).cwiseAbs().maxCoeff());
+  for (const Eigen::Vector2d& q : rec.q[ks])
+    worst = std::max(worst, (C * (q_r - q)).cwiseAbs().maxCoeff());
   const double t_star = worst / w.spec.tau_max_Nm;
   // re-convergence: from the switch, the first tick after which E <= tol E(t_step) for good
   const double band = w.spec.tol * rec.error[ks];
@@ -268,12 +273,13 @@ TEST(RelayWorld, SlippingPioneerOnBulletConvergesWithoutChatterWhereThePaperLawC
   };
   const model::RunSummary relay = run("relay");
   const model::RunSummary paper = run("timeopt");
-  std::printf("pioneer slip, Bullet: relay t_c %s s (T* %.4f s), reversals %lld, slip max %.3f m/s;"
-              " timeopt t_c %s, reversals %lld, final E %.3f of E0\n",
-              relay.convergence_time_s ? std::to_string(*relay.convergence_time_s).c_str() : "none",
-              relay.lower_bound_s, static_cast<long long>(relay.reversals), relay.slip_max_mps,
-              paper.convergence_time_s ? std::to_string(*paper.convergence_time_s).c_str() : "none",
-              static_cast<long long>(paper.reversals), paper.final_error / paper.E0);
+  std::printf(
+      "pioneer slip, Bullet: relay t_c %s s (T* %.4f s), reversals %lld, slip max %.3f m/s;"
+      " timeopt t_c %s, reversals %lld, final E %.3f of E0\n",
+      relay.convergence_time_s ? std::to_string(*relay.convergence_time_s).c_str() : "none",
+      relay.lower_bound_s, static_cast<long long>(relay.reversals), relay.slip_max_mps,
+      paper.convergence_time_s ? std::to_string(*paper.convergence_time_s).c_str() : "none",
+      static_cast<long long>(paper.reversals), paper.final_error / paper.E0);
   RecordProperty("timeopt_reversals", std::to_string(paper.reversals));
   // the wheels do slip (the case is real), relay settles and stays quiet
   EXPECT_GT(relay.slip_max_mps, 0.1);

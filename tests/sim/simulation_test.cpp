@@ -1,11 +1,11 @@
 // The tick loop and the laws together: bounds and invariants of ALGORITHM.md sections 4 and 5.
 #include "sim/simulation.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "control/controller.h"
 #include "engine/engine.h"
@@ -24,7 +24,8 @@ model::World RandomWorld(std::mt19937_64& rng, const std::string& law) {
   std::uniform_real_distribution<double> v_dist(-0.3, 0.6), w_dist(-2.0, 2.0), u(0.0, 1.0);
   const int n = n_dist(rng);
   std::vector<model::Edge> edges;
-  for (int j = 1; j < n; ++j) edges.emplace_back(std::uniform_int_distribution<int>(0, j - 1)(rng), j);
+  for (int j = 1; j < n; ++j)
+    edges.emplace_back(std::uniform_int_distribution<int>(0, j - 1)(rng), j);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       if (i != j && u(rng) < 0.3) edges.emplace_back(i, j);
@@ -46,8 +47,8 @@ TEST(Simulate, NoLawBeatsTheLowerBoundOnRandomWorlds) {
       ++converged;
       // C (q_r - q_i) moves by at most tau_max per second per wheel; inside the band it can still
       // be (c1 + |c2|) tol E0 away, so t_c >= T* - (c1 + |c2|) tol E0 / tau_max
-      const double band = (w.params.c1() + std::abs(w.params.c2())) * w.spec.tol * s.E0 /
-                          w.spec.tau_max_Nm;
+      const double band =
+          (w.params.c1() + std::abs(w.params.c2())) * w.spec.tol * s.E0 / w.spec.tau_max_Nm;
       EXPECT_GE(*s.convergence_time_s, s.lower_bound_s - band - 1e-12)
           << law << " trial " << trial << " n " << s.n_robots;
     }
@@ -67,7 +68,8 @@ double ExactConsensusTime(const Recorder& rec, double dt) {
 }
 
 TEST(TimeOpt, SingleRobotReachesTheLowerBoundWithinTwoTicks) {
-  for (const auto& [v, w] : std::vector<std::pair<double, double>>{{0.0, 0.0}, {-0.2, 1.5}, {0.6, -2.0}}) {
+  for (const auto& [v, w] :
+       std::vector<std::pair<double, double>>{{0.0, 0.0}, {-0.2, 1.5}, {0.6, -2.0}}) {
     const model::World world = MakeWorld({}, {0}, {{v, w}}, "timeopt", 0.1, 0.001, 1.0);
     Recorder rec;
     const model::RunSummary s = RunIdeal(world, &rec);
@@ -80,9 +82,9 @@ TEST(TimeOpt, SingleRobotReachesTheLowerBoundWithinTwoTicks) {
 TEST(TimeOpt, StarWithEveryRobotPinnedReachesTheLowerBoundWithinTwoTicks) {
   // the reference is the hub of the star and every robot a pinned leaf: H = I, so one global
   // alpha shrinks every error in proportion and all reach zero together at T* (ALGORITHM.md 5)
-  const model::World world = MakeWorld({}, {0, 1, 2, 3, 4},
-                                       {{0.0, 0.0}, {0.1, 1.0}, {-0.2, -1.0}, {0.5, 0.2}, {0.3, 2.5}},
-                                       "timeopt", 0.1, 0.001, 1.5);
+  const model::World world =
+      MakeWorld({}, {0, 1, 2, 3, 4}, {{0.0, 0.0}, {0.1, 1.0}, {-0.2, -1.0}, {0.5, 0.2}, {0.3, 2.5}},
+                "timeopt", 0.1, 0.001, 1.5);
   Recorder rec;
   const model::RunSummary s = RunIdeal(world, &rec);
   const double t = ExactConsensusTime(rec, world.spec.dt_s);
@@ -91,9 +93,9 @@ TEST(TimeOpt, StarWithEveryRobotPinnedReachesTheLowerBoundWithinTwoTicks) {
 }
 
 TEST(TimeOpt, SomeMotorSitsAtTauMaxOnEveryTickUntilTheCapTakesOver) {
-  const model::World world = MakeWorld(Complete(6), {0},
-                                       {{0, 0}, {0.1, 1}, {0.2, -1}, {0.3, 0.5}, {0.4, -0.5}, {0.25, 1.5}},
-                                       "timeopt", 0.1, 0.001, 2.0);
+  const model::World world = MakeWorld(
+      Complete(6), {0}, {{0, 0}, {0.1, 1}, {0.2, -1}, {0.3, 0.5}, {0.4, -0.5}, {0.25, 1.5}},
+      "timeopt", 0.1, 0.001, 2.0);
   const double alpha_max = ResolveGains(world).alpha_max;
   Recorder rec;
   const model::RunSummary s = RunIdeal(world, &rec);
@@ -101,7 +103,8 @@ TEST(TimeOpt, SomeMotorSitsAtTauMaxOnEveryTickUntilTheCapTakesOver) {
   for (std::size_t k = 0; k < rec.error.size(); ++k) {
     EXPECT_LE(rec.max_tau[k], world.spec.tau_max_Nm + kTorqueSlack);
     if (rec.alpha0[k] < alpha_max) {
-      EXPECT_NEAR(rec.max_tau[k], world.spec.tau_max_Nm, 1e-9 * world.spec.tau_max_Nm) << "tick " << k;
+      EXPECT_NEAR(rec.max_tau[k], world.spec.tau_max_Nm, 1e-9 * world.spec.tau_max_Nm)
+          << "tick " << k;
       ++saturated_ticks;
     }
   }
@@ -118,8 +121,8 @@ TEST(TimeOpt, UncappedLawChattersWithinOneTickOfAcceleration) {
   Recorder rec;
   RunIdeal(world, &rec);
   // one tick at tau_max moves a wheel speed by at most dt tau_max / (c1 - |c2|)
-  const double bound = world.spec.dt_s * world.spec.tau_max_Nm /
-                       (world.params.c1() - std::abs(world.params.c2()));
+  const double bound =
+      world.spec.dt_s * world.spec.tau_max_Nm / (world.params.c1() - std::abs(world.params.c2()));
   const std::size_t half = rec.error.size() / 2;
   double worst = 0.0;
   for (std::size_t k = half; k < rec.error.size(); ++k) worst = std::max(worst, rec.error[k]);
@@ -130,9 +133,9 @@ TEST(TimeOpt, UncappedLawChattersWithinOneTickOfAcceleration) {
 }
 
 TEST(TimeOpt, WithTheAutoCapErrorNeverGrowsAfterEnteringTheBand) {
-  const model::World world = MakeWorld(Complete(6), {0},
-                                       {{0, 0}, {0.1, 1}, {0.2, -1}, {0.3, 0.5}, {0.4, -0.5}, {0.25, 1.5}},
-                                       "timeopt", 0.1, 0.001, 2.0);
+  const model::World world = MakeWorld(
+      Complete(6), {0}, {{0, 0}, {0.1, 1}, {0.2, -1}, {0.3, 0.5}, {0.4, -0.5}, {0.25, 1.5}},
+      "timeopt", 0.1, 0.001, 2.0);
   Recorder rec;
   RunIdeal(world, &rec);
   const double band = world.spec.tol * rec.error.front();
@@ -145,7 +148,8 @@ TEST(TimeOpt, WithTheAutoCapErrorNeverGrowsAfterEnteringTheBand) {
 }
 
 TEST(TimeOptLocal, ConvergesOnADirectedChainAndADirectedRing) {
-  const std::vector<std::pair<double, double>> vw = {{0, 0}, {0.5, 1}, {-0.2, -1}, {0.3, 2}, {0.1, -2}};
+  const std::vector<std::pair<double, double>> vw = {
+      {0, 0}, {0.5, 1}, {-0.2, -1}, {0.3, 2}, {0.1, -2}};
   std::vector<model::Edge> chain, ring;
   for (int i = 0; i + 1 < 5; ++i) chain.emplace_back(i, i + 1);
   for (int i = 0; i < 5; ++i) ring.emplace_back(i, (i + 1) % 5);

@@ -143,7 +143,8 @@ double RobotReach(const model::RobotDescription& robot, const Eigen::Isometry3d&
   for (std::size_t k = 1; k < robot.links.size(); ++k) {
     const model::Joint& j = robot.joints[robot.links[k].parent_joint];
     double travel = 0.0;
-    if (j.type == model::JointType::kPrismatic) travel = std::max(std::abs(j.lower), std::abs(j.upper));
+    if (j.type == model::JointType::kPrismatic)
+      travel = std::max(std::abs(j.lower), std::abs(j.upper));
     origin_reach[k] = origin_reach[j.parent_link] + j.X_PJ.translation().norm() + travel;
     reach = std::max(reach, origin_reach[k] + LinkExtent(robot.links[k]));
   }
@@ -203,8 +204,7 @@ class BulletEngine final : public Engine {
   core::Status CheckRobot(int i, const Eigen::Vector2d& tau);
   // `steps` steps of h on every island (in parallel), the contacts scanned after each
   // (only_island >= 0: that island alone)
-  void StepPhysics(std::span<const Eigen::Vector2d> tau, double h, int steps,
-                   int only_island = -1);
+  void StepPhysics(std::span<const Eigen::Vector2d> tau, double h, int steps, int only_island = -1);
   // the islands, from robots that may touch within the next tick of dt (issue 8)
   std::vector<ReachSphere> ReachSpheres(double dt_s, double gap_m) const;
   std::vector<int> TouchGroups(double dt_s) const;
@@ -227,8 +227,8 @@ class BulletEngine final : public Engine {
   // the energy audit and its re-run of ticks that create energy (issue 10)
   void SaveTick(TickStart* out) const;
   void RestoreTick(const TickStart& start);
-  double TickCreated(std::span<const Eigen::Vector2d> tau, const TickStart& start,
-                     double* work_J, double* energy_change_J, double* potential_change_J) const;
+  double TickCreated(std::span<const Eigen::Vector2d> tau, const TickStart& start, double* work_J,
+                     double* energy_change_J, double* potential_change_J) const;
   bool SlipReversed(const TickStart& start) const;
   // contacts of the last step with impulses over h, merged into *out: robots touching and robot
   // pairs over all steps since `out` was cleared, ground loads of the last step
@@ -574,7 +574,8 @@ double BulletEngine::Energy(const btMultiBody& mb, double* potential_J) const {
   double potential = mb.getBaseMass() * kGravity_mps2 * mb.getBasePos().z();
   for (int k = 0; k < n; ++k) {
     kinetic += 0.5 * mb.getLinkMass(k) * v[k + 1].length2();
-    for (int a = 0; a < 3; ++a) kinetic += 0.5 * mb.getLinkInertia(k)[a] * w[k + 1][a] * w[k + 1][a];
+    for (int a = 0; a < 3; ++a)
+      kinetic += 0.5 * mb.getLinkInertia(k)[a] * w[k + 1][a] * w[k + 1][a];
     potential += mb.getLinkMass(k) * kGravity_mps2 * mb.localPosToWorld(k, btVector3(0, 0, 0)).z();
   }
   if (potential_J != nullptr) *potential_J = potential;
@@ -701,7 +702,8 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
   // the audit: a tick where slip reversed, or that gained energy, is re-run in finer steps
   const int refine = bullet_.refine_substeps;
   model::EnergyAudit& audit = report_.energy;
-  if (refine > 1 && std::isfinite(created) && (created > kRefineCreated_J || SlipReversed(tick_start_))) {
+  if (refine > 1 && std::isfinite(created) &&
+      (created > kRefineCreated_J || SlipReversed(tick_start_))) {
     const auto start = std::chrono::steady_clock::now();
     RestoreTick(tick_start_);
     ClearContacts(&contacts_);
@@ -822,7 +824,8 @@ void BulletEngine::RecordContacts(const ContactState& c) {
     // a new touch: a pair that was apart after the last tick
     if (std::find(touching_.begin(), touching_.end(), pair) != touching_.end()) continue;
     ++rc.count;
-    if (std::find(rc.pairs.begin(), rc.pairs.end(), pair) == rc.pairs.end()) rc.pairs.push_back(pair);
+    if (std::find(rc.pairs.begin(), rc.pairs.end(), pair) == rc.pairs.end())
+      rc.pairs.push_back(pair);
     if (!rc.first_t_s) {
       rc.first_t_s = t_s_;
       report_.warnings.push_back(
@@ -1043,8 +1046,8 @@ core::Status BulletEngine::CheckRobot(int i, const Eigen::Vector2d& tau) {
   // the tilt first: a pitching robot also moves its base origin up or down
   const double tilt_deg = std::acos(std::clamp(R(2, 2), -1.0, 1.0)) * kRadToDeg;
   if (tilt_deg > kMaxTilt_deg) {
-    return stop(st, "tilt " + std::to_string(tilt_deg) + " deg > " + std::to_string(kMaxTilt_deg) +
-                        " deg");
+    return stop(
+        st, "tilt " + std::to_string(tilt_deg) + " deg > " + std::to_string(kMaxTilt_deg) + " deg");
   }
   if (std::abs(st.z_m - rest_height_m_) > kMaxHeightError_r * params_.r_m) {
     return stop(st, "base height " + std::to_string(st.z_m) + " m, at rest " +

@@ -20,20 +20,20 @@ namespace tocsim::engine {
 /// starts without slip. Solver settings come from world.spec.bullet.
 /// Fails with a bad-input diagnostic (URDF file and line) for geometry or joints Bullet cannot
 /// model (a mesh, a planar or floating joint).
-/// Robots that cannot touch within the next tick are stepped in separate Bullet worlds (islands), on
-/// options.threads threads; islands merge when their robots come within contact distance and split
-/// again when they are well apart, so the trace does not depend on the thread count.
+/// Robots that cannot touch within the next tick are stepped in separate Bullet worlds (islands),
+/// on options.threads threads; islands merge when their robots come within contact distance and
+/// split again when they are well apart, so the trace does not depend on the thread count.
 core::Result<std::unique_ptr<Engine>> MakeBulletEngine(const model::World& world,
                                                        const EngineOptions& options = {});
 
 /// Bullet's solver work and the island layout so far, for benchmarks and tests (nullopt when
 /// `engine` is not the Bullet engine).
 struct BulletStats {
-  int islands = 0;                    ///< Bullet worlds holding robots now
-  int largest_island = 0;             ///< robots in the largest of them
-  std::int64_t island_steps = 0;      ///< stepSimulation calls so far, over all islands
-  std::int64_t solver_iterations = 0; ///< Gauss-Seidel sweeps so far, over all islands
-  int threads = 1;                    ///< threads the engine steps islands on
+  int islands = 0;                     ///< Bullet worlds holding robots now
+  int largest_island = 0;              ///< robots in the largest of them
+  std::int64_t island_steps = 0;       ///< stepSimulation calls so far, over all islands
+  std::int64_t solver_iterations = 0;  ///< Gauss-Seidel sweeps so far, over all islands
+  int threads = 1;                     ///< threads the engine steps islands on
 };
 std::optional<BulletStats> GetBulletStats(const Engine& engine);
 

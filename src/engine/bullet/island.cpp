@@ -14,8 +14,8 @@ btScalar CountingSolver::solveSingleIteration(int iteration, btCollisionObject**
                                               btIDebugDraw* debugDrawer) {
   ++sweeps;
   return btMultiBodyConstraintSolver::solveSingleIteration(iteration, bodies, numBodies,
-                                                          manifoldPtr, numManifolds, constraints,
-                                                          numConstraints, infoGlobal, debugDrawer);
+                                                           manifoldPtr, numManifolds, constraints,
+                                                           numConstraints, infoGlobal, debugDrawer);
 }
 
 // an island holds a few robots: Bullet's default pools of 4096 manifolds and algorithms would

@@ -34,8 +34,8 @@ struct RobotHandles {
 struct IslandSetup {
   model::BulletSpec bullet;
   double gravity_mps2 = 9.81;
-  btCollisionShape* ground_shape = nullptr;   ///< the plane z = 0
-  double ground_restitution = 0.0;            ///< sqrt of the world's; the links carry the other
+  btCollisionShape* ground_shape = nullptr;  ///< the plane z = 0
+  double ground_restitution = 0.0;           ///< sqrt of the world's; the links carry the other
   RoundPlaneCollision::CreateFunc* round_plane = nullptr;
   RoundPlaneCollision::CreateFunc* plane_round = nullptr;
 };

@@ -3,9 +3,10 @@
 /// each robot is a sphere that holds every point it can reach before the next check, and robots
 /// whose spheres overlap, directly or through others, form one group.
 
-#include <Eigen/Core>
 #include <span>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace tocsim::engine {
 

@@ -42,7 +42,8 @@ TipTorques ComputeTipTorques(const MassInBase& m, const model::DiffDriveParams& 
   const double M = m.mass_kg, R = p.r_m, spin = 2.0 * p.Iw_kgm2 / R;
   const double weight = M * kG_mps2;
   // a support on the centre of mass's side unloads under rolling acceleration (header)
-  const double unload = std::abs(weight * m.x_m * (M * R + spin) / (2.0 * (M * m.z_ground_m + spin)));
+  const double unload =
+      std::abs(weight * m.x_m * (M * R + spin) / (2.0 * (M * m.z_ground_m + spin)));
   TipTorques t;
   if (front_x && m.x_m > 0.0) {
     t.wheelie_Nm = unload;
@@ -64,13 +65,15 @@ model::Anomaly ClassifyStop(const StopState& s, const TipTorques& tips, const st
   a.z_m = s.z_m;
   if (!s.finite) {
     a.kind = model::AnomalyKind::kNan;
-    a.detail = "the rigid-body state became NaN or infinite; use a smaller dt or more "
-               "bullet.substeps, or a lower tau_max";
+    a.detail =
+        "the rigid-body state became NaN or infinite; use a smaller dt or more "
+        "bullet.substeps, or a lower tau_max";
     return a;
   }
   if (!s.touches_anything) {
     a.kind = model::AnomalyKind::kAirborne;
-    a.detail = what + " with no contact left: launched off the ground (a collision or a contact "
+    a.detail = what +
+               " with no contact left: launched off the ground (a collision or a contact "
                "impulse threw it); use a smaller dt or more bullet.substeps, or a lower tau_max";
     return a;
   }
@@ -100,9 +103,10 @@ model::Anomaly ClassifyStop(const StopState& s, const TipTorques& tips, const st
 
 std::string TiltWarning(int robot, double t_s, double roll_rad, double pitch_rad,
                         const TipTorques& tips) {
-  std::string w = "robot " + std::to_string(robot) + " passed 5 deg of tilt at t = " +
-                  Fixed(t_s, 4) + " s (pitch " + Fixed(pitch_rad * kRadToDeg, 2) + " deg, roll " +
-                  Fixed(roll_rad * kRadToDeg, 2) + " deg): ";
+  std::string w = "robot " + std::to_string(robot) +
+                  " passed 5 deg of tilt at t = " + Fixed(t_s, 4) + " s (pitch " +
+                  Fixed(pitch_rad * kRadToDeg, 2) + " deg, roll " + Fixed(roll_rad * kRadToDeg, 2) +
+                  " deg): ";
   if (std::abs(roll_rad) > std::abs(pitch_rad)) return w + "it is rolling onto one wheel";
   if (pitch_rad > 0.0) {
     return w + "nose down, " + Onset(tips.nose_dive_Nm, "a braking torque tips it") +

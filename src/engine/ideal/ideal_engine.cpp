@@ -96,7 +96,8 @@ class IdealEngine final : public Engine {
   // one tick for robots [lo, hi); returns the first robot whose state is not finite, or -1
   int StepRange(std::span<const Eigen::Vector2d> tau, double dt, int lo, int hi) {
     // 3-point Gauss-Legendre nodes and weights on [0, 1]: exact for polynomials of degree 5
-    static const double kNode[3] = {0.5 - std::sqrt(15.0) / 10.0, 0.5, 0.5 + std::sqrt(15.0) / 10.0};
+    static const double kNode[3] = {0.5 - std::sqrt(15.0) / 10.0, 0.5,
+                                    0.5 + std::sqrt(15.0) / 10.0};
     static const double kWeight[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
     int bad = -1;
     for (int i = lo; i < hi; ++i) {

@@ -2,6 +2,7 @@
 // summary.json text (which must equal what `tocsim run` writes for the same world), after
 // checking the trace it got back.
 #include <cstdio>
+
 #include <tocsim/tocsim.h>
 
 int main(int argc, char** argv) {
