@@ -5,7 +5,9 @@ find_package(benchmark REQUIRED)
 add_executable(tocsim_render_bench render_bench.cpp)
 target_link_libraries(tocsim_render_bench PRIVATE tocsim_app_lib tocsim_render tocsim_io
                       benchmark::benchmark)
-target_compile_definitions(tocsim_render_bench PRIVATE TOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(tocsim_render_bench PRIVATE TOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                  TOCSIM_EXE="$<TARGET_FILE:tocsim>")
+add_dependencies(tocsim_render_bench tocsim)
 
 # Bullet: 100 and 1000 robots against a raw-Bullet loop, threads, solver early exit, trace cost
 add_executable(tocsim_bullet_bench bullet_bench.cpp raw_bullet_loop.cpp)

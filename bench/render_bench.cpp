@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <string>
 
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include "app/run_pipeline.h"
 #include "io/urdf_reader.h"
@@ -143,6 +145,56 @@ BENCHMARK(BM_SimulateAndRenderMp4SixRobots)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1);
+
+// CPU seconds of the children waited for so far (the tocsim command and its ffmpeg)
+double ChildrenCpuS() {
+  rusage u{};
+  getrusage(RUSAGE_CHILDREN, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// `tocsim render` of the six-robot world's run folder to 1280x720 30 fps MP4, end to end (trace
+// reading, rendering, ffmpeg), as a multiple of real time; range(0): --msaa
+void BM_RenderCommandSixRobots(benchmark::State& state) {
+  auto world = app::LoadWorldWithOverrides(kSource + "/worlds/six_robots.yaml", {});
+  if (!world) {
+    state.SkipWithError(world.error().ToString().c_str());
+    return;
+  }
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "tocsim_render_command_bench";
+  app::RunRequest req;
+  req.out_dir = dir;
+  req.quiet = true;
+  if (auto summary = app::RunWorld(*world, req); !summary) {
+    state.SkipWithError(summary.error().ToString().c_str());
+    return;
+  }
+  const std::string cmd = std::string(TOCSIM_EXE) + " render " + dir.string() + " -q --msaa " +
+                          std::to_string(state.range(0)) + " > /dev/null";
+  double wall_s = 0.0, cpu_s = 0.0;
+  for (auto _ : state) {
+    const double cpu0 = ChildrenCpuS();
+    const auto t0 = std::chrono::steady_clock::now();
+    if (std::system(cmd.c_str()) != 0) {
+      state.SkipWithError(("failed: " + cmd).c_str());
+      return;
+    }
+    wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cpu_s += ChildrenCpuS() - cpu0;
+  }
+  const double video_s = world->spec.duration_s * static_cast<double>(state.iterations());
+  state.counters["realtime_x"] = video_s / wall_s;
+  // CPU seconds (all threads, tocsim and ffmpeg) per second of video: what a loaded machine hides
+  state.counters["cpu_s_per_video_s"] = cpu_s / video_s;
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_RenderCommandSixRobots)
+    ->Arg(4)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 }  // namespace
 

@@ -45,6 +45,15 @@ inline CLI::Validator NonNegativeInteger() {
       "UINT");
 }
 
+/// `--msaa N` for the commands that render: multisample anti-aliasing samples per pixel, 0 (off)
+/// or a power of two up to 16 (clamped to what OSMesa offers; llvmpipe has 4).
+inline void AddMsaaOption(CLI::App* cmd, int* samples) {
+  cmd->add_option("--msaa", *samples,
+                  "Anti-aliasing samples per pixel: 0 (off, about 3x faster on llvmpipe), 2, 4 "
+                  "(default), 8 or 16")
+      ->check(CLI::IsMember({0, 2, 4, 8, 16}));
+}
+
 void RegisterRun(CLI::App& app, Action* action);
 void RegisterCompare(CLI::App& app, Action* action);
 void RegisterPaper(CLI::App& app, Action* action);

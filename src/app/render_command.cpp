@@ -23,7 +23,7 @@ namespace {
 
 struct RenderArgs {
   std::string run_dir, out, frames, gif, camera = "follow";
-  int width = 1280, height = 720;
+  int width = 1280, height = 720, msaa = render::RenderSettings{}.msaa_samples;
   double fps = 30.0, speed = 1.0;
   bool quiet = false;
 };
@@ -91,6 +91,7 @@ int RenderRun(const RenderArgs& a) {
   render::RenderSettings rs;
   rs.width = a.width;
   rs.height = a.height;
+  rs.msaa_samples = a.msaa;
   render::PlaybackSettings playback;
   playback.fps = a.fps;
   playback.speed = a.speed;
@@ -249,6 +250,7 @@ void RegisterRender(CLI::App& app, Action* action) {
   cmd->add_option("--speed", args->speed,
                   "Simulated seconds per video second (default 1; 0.25 = four times slower)");
   cmd->add_option("--camera", args->camera, "follow (whole formation, default) | top | chase");
+  AddMsaaOption(cmd, &args->msaa);
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   cmd->callback([args, action] { *action = [args]() -> int { return RenderRun(*args); }; });
 }

@@ -22,7 +22,7 @@ struct RunArgs {
   std::vector<std::string> set;
   // --video: rendered while simulating
   std::string video, camera = "follow";
-  int width = 1280, height = 720;
+  int width = 1280, height = 720, msaa = render::RenderSettings{}.msaa_samples;
   double fps = 30.0, speed = 1.0;
 };
 
@@ -125,6 +125,7 @@ void RegisterRun(CLI::App& app, Action* action) {
   cmd->add_option("--fps", args->fps, "Video frames per second (default 30)");
   cmd->add_option("--speed", args->speed, "Simulated seconds per video second (default 1)");
   cmd->add_option("--camera", args->camera, "follow (default) | top | chase");
+  AddMsaaOption(cmd, &args->msaa);
   cmd->footer(
       "World file keys (for --set KEY=VALUE; `tocsim schema --markdown` prints them as a "
       "table):\n" +
@@ -158,7 +159,8 @@ void RegisterRun(CLI::App& app, Action* action) {
         auto camera = render::ParseCameraMode(args->camera);
         if (!camera) return Report(camera.error());
         auto r = render::VideoRecorder::Open(
-            *world, args->video, {.width = args->width, .height = args->height},
+            *world, args->video,
+            {.width = args->width, .height = args->height, .msaa_samples = args->msaa},
             {.fps = args->fps, .speed = args->speed, .camera = *camera});
         if (!r) return Report(r.error());
         recorder = std::move(*r);

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cctype>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 #include <sys/wait.h>
@@ -141,7 +144,79 @@ class FfmpegPipe final : public FrameSink {
   void (*old_sigpipe_)(int) = SIG_DFL;
 };
 
+// frames copied into a ring of `depth` images; a worker thread writes them to the inner sink
+class AsyncSink final : public FrameSink {
+ public:
+  AsyncSink(std::unique_ptr<FrameSink> inner, int depth)
+      : inner_(std::move(inner)), slots_(static_cast<std::size_t>(std::max(1, depth))) {
+    worker_ = std::thread([this] { Run(); });
+  }
+  // the frames still queued are written, then the inner sink removes what it wrote
+  ~AsyncSink() override { Stop(); }
+
+  core::Status Write(const Image& frame) override {
+    std::unique_lock lock(mu_);
+    free_.wait(lock, [&] { return queued_ < slots_.size() || !status_; });
+    if (!status_) return status_;
+    // no queued slot: the worker does not touch it until it is counted
+    Image& slot = slots_[(head_ + queued_) % slots_.size()];
+    lock.unlock();
+    slot.width = frame.width;
+    slot.height = frame.height;
+    slot.rgb.assign(frame.rgb.begin(), frame.rgb.end());
+    lock.lock();
+    ++queued_;
+    ready_.notify_one();
+    return core::Ok{};
+  }
+
+  core::Status Finish() override {
+    Stop();
+    if (!status_) return status_;
+    return inner_->Finish();
+  }
+
+ private:
+  void Run() {
+    std::unique_lock lock(mu_);
+    for (;;) {
+      ready_.wait(lock, [&] { return queued_ > 0 || stop_; });
+      if (queued_ == 0) return;
+      const bool ok = static_cast<bool>(status_);
+      lock.unlock();
+      core::Status s = ok ? inner_->Write(slots_[head_]) : core::Status(core::Ok{});
+      lock.lock();
+      if (!s) status_ = std::move(s);
+      head_ = (head_ + 1) % slots_.size();
+      --queued_;
+      free_.notify_all();
+    }
+  }
+
+  void Stop() {
+    {
+      std::lock_guard lock(mu_);
+      stop_ = true;
+    }
+    ready_.notify_one();
+    if (worker_.joinable()) worker_.join();
+  }
+
+  std::unique_ptr<FrameSink> inner_;
+  std::vector<Image> slots_;
+  std::mutex mu_;
+  std::condition_variable ready_, free_;
+  std::size_t head_ = 0, queued_ = 0;
+  bool stop_ = false;
+  core::Status status_ = core::Ok{};
+  std::thread worker_;
+};
+
 }  // namespace
+
+std::unique_ptr<FrameSink> MakeAsync(std::unique_ptr<FrameSink> inner, int depth) {
+  return std::make_unique<AsyncSink>(std::move(inner), depth);
+}
 
 VideoFormat FormatForPath(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
@@ -177,7 +252,7 @@ core::Result<std::unique_ptr<FrameSink>> OpenPngFrames(const std::filesystem::pa
   std::filesystem::remove_all(tmp, ec);
   std::filesystem::create_directories(tmp, ec);
   if (ec) return core::Internal("cannot create " + tmp.string() + ": " + ec.message());
-  return std::unique_ptr<FrameSink>(new PngFrames(dir, tmp));
+  return MakeAsync(std::make_unique<PngFrames>(dir, tmp));
 }
 
 core::Result<std::unique_ptr<FrameSink>> OpenVideo(const std::filesystem::path& path,
@@ -217,7 +292,9 @@ core::Result<std::unique_ptr<FrameSink>> OpenVideo(const std::filesystem::path& 
                 width, height, fps);
   std::string cmd = Quote(ffmpeg->string()) + input;
   if (format == VideoFormat::kMp4) {
-    cmd += " -c:v libx264 -preset medium -crf 20 -pix_fmt yuv420p -movflags +faststart -f mp4 ";
+    // veryfast: about 0.6x the CPU of x264's default preset for a file a few percent smaller here
+    // (bench/render_bench.cpp); libx264 picks its own thread count
+    cmd += " -c:v libx264 -preset veryfast -crf 20 -pix_fmt yuv420p -movflags +faststart -f mp4 ";
   } else {
     cmd +=
         " -vf \"split[a][b];[a]palettegen=stats_mode=diff[p];[b][p]paletteuse=dither=bayer:"
@@ -226,7 +303,7 @@ core::Result<std::unique_ptr<FrameSink>> OpenVideo(const std::filesystem::path& 
   cmd += Quote(tmp.string());
   std::FILE* pipe = popen(cmd.c_str(), "w");
   if (pipe == nullptr) return core::Internal("cannot start ffmpeg: " + cmd);
-  return std::unique_ptr<FrameSink>(new FfmpegPipe(pipe, path, tmp, width, height));
+  return MakeAsync(std::make_unique<FfmpegPipe>(pipe, path, tmp, width, height));
 }
 
 }  // namespace tocsim::render

@@ -27,16 +27,22 @@ enum class VideoFormat { kMp4, kGif };
 VideoFormat FormatForPath(const std::filesystem::path& path);
 
 /// PNG frames DIR/frame_00000.png, ... Written into a temporary sibling folder; Finish() replaces
-/// the frame_*.png files already in DIR (created if missing) with the new ones.
+/// the frame_*.png files already in DIR (created if missing) with the new ones. Encoded on a
+/// worker thread (MakeAsync).
 core::Result<std::unique_ptr<FrameSink>> OpenPngFrames(const std::filesystem::path& dir);
 
-/// An ffmpeg process fed raw RGB frames on its standard input: H.264 (libx264, yuv420p,
-/// +faststart) for MP4, a palette-optimised looping GIF otherwise. Fails (internal) when ffmpeg is
-/// not on PATH, naming the Debian package to install; fails (bad input) for an odd width or
-/// height in an MP4.
+/// An ffmpeg process fed raw RGB frames on its standard input from a worker thread (MakeAsync):
+/// H.264 (libx264 preset veryfast, CRF 20, yuv420p, +faststart) for MP4, a palette-optimised
+/// looping GIF otherwise. Fails (internal) when ffmpeg is not on PATH, naming the Debian package to
+/// install; fails (bad input) for an odd width or height in an MP4.
 core::Result<std::unique_ptr<FrameSink>> OpenVideo(const std::filesystem::path& path,
                                                    VideoFormat format, int width, int height,
                                                    double fps);
+
+/// Wraps `inner` so that Write() only copies the frame into one of `depth` buffers and returns;
+/// a worker thread hands the frames to `inner` in order, so the next frame renders while the last
+/// one is encoded. A failure of `inner` is returned by the next Write() or by Finish().
+std::unique_ptr<FrameSink> MakeAsync(std::unique_ptr<FrameSink> inner, int depth = 3);
 
 /// Writes one PNG atomically.
 core::Status WritePng(const std::filesystem::path& path, const Image& image);

@@ -1,5 +1,5 @@
 # Renderer tests: headless (OSMesa), run in CI.
-add_executable(render_test render_test.cpp)
+add_executable(render_test render_test.cpp frame_sink_test.cpp)
 target_link_libraries(render_test PRIVATE tocsim_render tocsim_io GTest::gtest_main)
 gtest_discover_tests(render_test)
 
