@@ -84,129 +84,145 @@ core::Result<RunFolder> ReadRunFolder(const std::filesystem::path& dir) {
   return f;
 }
 
-int RenderRun(const RenderArgs& a) {
-  const std::filesystem::path dir = a.run_dir;
-  auto camera = render::ParseCameraMode(a.camera);
-  if (!camera) return Report(camera.error());
+// the frame size and the playback the flags ask for, checked
+struct Playback {
   render::RenderSettings rs;
-  rs.width = a.width;
-  rs.height = a.height;
-  rs.msaa_samples = a.msaa;
   render::PlaybackSettings playback;
-  playback.fps = a.fps;
-  playback.speed = a.speed;
-  playback.camera = *camera;
-  if (auto s = render::CheckPlayback(playback, rs); !s) return Report(s.error());
+};
 
-  // the run folder: a trace first, so that the common mistake gets the plain message
-  const std::filesystem::path trace_path = dir / "trace.csv";
+core::Result<Playback> PlaybackFor(const RenderArgs& a) {
+  auto camera = render::ParseCameraMode(a.camera);
+  if (!camera) return camera.error();
+  Playback p;
+  p.rs.width = a.width;
+  p.rs.height = a.height;
+  p.rs.msaa_samples = a.msaa;
+  p.playback.fps = a.fps;
+  p.playback.speed = a.speed;
+  p.playback.camera = *camera;
+  if (auto s = render::CheckPlayback(p.playback, p.rs); !s) return s.error();
+  return p;
+}
+
+// the run folder: a trace first, so that the common mistake gets the plain message
+core::Status CheckHasTrace(const std::filesystem::path& dir,
+                           const std::filesystem::path& trace_path) {
   if (!std::filesystem::is_directory(dir)) {
-    return Report(core::BadInput(dir.string(), 0, "", "no such run folder"));
+    return core::BadInput(dir.string(), 0, "", "no such run folder");
   }
   if (!std::filesystem::exists(trace_path)) {
-    return Report(core::BadInput(trace_path.string(), 0, "",
-                                 "the run folder has no trace to render (run `tocsim run WORLD "
-                                 "--out " +
-                                     dir.string() + "` first)"));
+    return core::BadInput(trace_path.string(), 0, "",
+                          "the run folder has no trace to render (run `tocsim run WORLD "
+                          "--out " +
+                              dir.string() + "` first)");
   }
-  auto folder = ReadRunFolder(dir);
-  if (!folder) return Report(folder.error());
-  const render::SceneSetup& setup = folder->setup;
-  const int n = setup.n_robots;
-  auto trace = io::ReadTrace(trace_path);
-  if (!trace) return Report(trace.error());
-  const io::CsvTable& T = *trace;
+  return core::Ok{};
+}
+
+// every tick lists robots 0..n-1 at one time, and time moves forward; the longest gap between
+// two logged ticks (s)
+core::Result<double> CheckTicks(const io::CsvTable& T, int n,
+                                const std::filesystem::path& trace_path) {
   if (T.rows() == 0 || T.rows() % n != 0) {
-    return Report(core::BadInput(trace_path.string(), 0, "",
-                                 std::to_string(T.rows()) + " rows do not make whole ticks of " +
-                                     std::to_string(n) + " robots"));
+    return core::BadInput(trace_path.string(), 0, "",
+                          std::to_string(T.rows()) + " rows do not make whole ticks of " +
+                              std::to_string(n) + " robots");
   }
   const auto& t = T.column("t");
   const auto& robot = T.column("robot");
   const std::size_t ticks = T.rows() / n;
-  // every tick lists robots 0..n-1 at one time, and time moves forward
   double max_gap = 0.0;
   for (std::size_t k = 0; k < ticks; ++k) {
     for (int i = 0; i < n; ++i) {
       const std::size_t row = k * n + i;
       if (robot[row] != i || t[row] != t[k * n]) {
-        return Report(core::BadInput(
+        return core::BadInput(
             trace_path.string(), T.line_of_row(row), "",
-            "expected robot " + std::to_string(i) + " at t = " + std::to_string(t[k * n])));
+            "expected robot " + std::to_string(i) + " at t = " + std::to_string(t[k * n]));
       }
     }
     if (k > 0) {
       const double gap = t[k * n] - t[(k - 1) * n];
       if (!(gap > 0.0)) {
-        return Report(core::BadInput(trace_path.string(), T.line_of_row(k * n), "t",
-                                     "time does not increase"));
+        return core::BadInput(trace_path.string(), T.line_of_row(k * n), "t",
+                              "time does not increase");
       }
       max_gap = std::max(max_gap, gap);
     }
   }
-  const double interval = render::FrameInterval(playback);
-  if (max_gap > interval * (1.0 + 1e-6)) {
-    char msg[400];
-    std::snprintf(msg, sizeof(msg),
-                  "logged every %.4g s, too coarse for %g fps at --speed %g (a pose every %.4g s); "
-                  "rerun with --log-every %d or less, or render with a lower --fps or higher "
-                  "--speed",
-                  max_gap, a.fps, a.speed, interval,
-                  std::max(1, static_cast<int>(std::floor(interval / folder->dt_s + 1e-9))));
-    return Report(core::BadInput(trace_path.string(), 0, "", msg));
-  }
+  return max_gap;
+}
 
-  // the output
-  std::filesystem::path out_path;
+// a pose at least every frame: a coarser log would make the video jump
+core::Status CheckLogInterval(double max_gap, const RenderArgs& a, const Playback& p, double dt_s,
+                              const std::filesystem::path& trace_path) {
+  const double interval = render::FrameInterval(p.playback);
+  if (max_gap <= interval * (1.0 + 1e-6)) return core::Ok{};
+  char msg[400];
+  std::snprintf(msg, sizeof(msg),
+                "logged every %.4g s, too coarse for %g fps at --speed %g (a pose every %.4g s); "
+                "rerun with --log-every %d or less, or render with a lower --fps or higher "
+                "--speed",
+                max_gap, a.fps, a.speed, interval,
+                std::max(1, static_cast<int>(std::floor(interval / dt_s + 1e-9))));
+  return core::BadInput(trace_path.string(), 0, "", msg);
+}
+
+// where the frames go: PNG frames, a GIF or a video (default RUN_DIR/video.mp4)
+struct Output {
+  std::filesystem::path path;
   std::unique_ptr<render::FrameSink> sink;
-  {
-    core::Result<std::unique_ptr<render::FrameSink>> s = core::Internal("no output");
-    if (!a.frames.empty()) {
-      out_path = a.frames;
-      s = render::OpenPngFrames(out_path);
-    } else {
-      out_path = !a.gif.empty()   ? std::filesystem::path(a.gif)
-                 : !a.out.empty() ? std::filesystem::path(a.out)
-                                  : dir / "video.mp4";
-      const render::VideoFormat format =
-          !a.gif.empty() ? render::VideoFormat::kGif : render::FormatForPath(out_path);
-      s = render::OpenVideo(out_path, format, rs.width, rs.height, playback.fps);
-    }
-    if (!s) return Report(s.error());
-    sink = std::move(*s);
-  }
-  auto renderer = render::Renderer::Create(setup, rs);
-  if (!renderer) return Report(renderer.error());
-  render::FramePlayer player(setup, playback, renderer->get(), sink.get());
+};
 
-  const auto& x = T.column("x");
-  const auto& y = T.column("y");
-  const auto& yaw = T.column("yaw");
-  const auto& wR = T.column("wR");
-  const auto& wL = T.column("wL");
-  const auto& tauR = T.column("tauR");
-  const auto& tauL = T.column("tauL");
-  const auto& alpha = T.column("alpha");
-  // the 3-D pose columns (traces before issue 10 have none: those robots are drawn resting flat)
-  const bool has_pose = T.has("z") && T.has("roll") && T.has("pitch");
-  const auto column_or_empty = [&](const char* name) -> const std::vector<double>& {
+core::Result<Output> OpenOutput(const RenderArgs& a, const std::filesystem::path& dir,
+                                const Playback& p) {
+  Output o;
+  core::Result<std::unique_ptr<render::FrameSink>> s = core::Internal("no output");
+  if (!a.frames.empty()) {
+    o.path = a.frames;
+    s = render::OpenPngFrames(o.path);
+  } else {
+    o.path = !a.gif.empty()   ? std::filesystem::path(a.gif)
+             : !a.out.empty() ? std::filesystem::path(a.out)
+                              : dir / "video.mp4";
+    const render::VideoFormat format =
+        !a.gif.empty() ? render::VideoFormat::kGif : render::FormatForPath(o.path);
+    s = render::OpenVideo(o.path, format, p.rs.width, p.rs.height, p.playback.fps);
+  }
+  if (!s) return s.error();
+  o.sink = std::move(*s);
+  return o;
+}
+
+// the trace's columns a frame needs, looked up once
+struct TraceColumns {
+  explicit TraceColumns(const io::CsvTable& T)
+      : t(T.column("t")),
+        x(T.column("x")),
+        y(T.column("y")),
+        yaw(T.column("yaw")),
+        wR(T.column("wR")),
+        wL(T.column("wL")),
+        tauR(T.column("tauR")),
+        tauL(T.column("tauL")),
+        alpha(T.column("alpha")),
+        // the 3-D pose columns (traces before issue 10 have none: those robots rest flat)
+        has_pose(T.has("z") && T.has("roll") && T.has("pitch")),
+        z(ColumnOrEmpty(T, "z")),
+        roll(ColumnOrEmpty(T, "roll")),
+        pitch(ColumnOrEmpty(T, "pitch")) {}
+
+  const std::vector<double>& ColumnOrEmpty(const io::CsvTable& T, const char* name) const {
     static const std::vector<double> kEmpty;
     return has_pose ? T.column(name) : kEmpty;
-  };
-  const auto& z = column_or_empty("z");
-  const auto& roll = column_or_empty("roll");
-  const auto& pitch = column_or_empty("pitch");
-  const double t_end = t[(ticks - 1) * n];
-  Progress progress("[render " + setup.title + "]", a.quiet);
-  render::TeamSample sample;
-  sample.robots.resize(n);
-  sample.tau.resize(n);
-  sample.alpha.resize(n);
-  for (std::size_t k = 0; k < ticks; ++k) {
-    sample.t_s = t[k * n];
+  }
+
+  // tick k of a team of n into `sample`
+  void Fill(std::size_t k, int n, render::TeamSample* sample) const {
+    sample->t_s = t[k * n];
     for (int i = 0; i < n; ++i) {
       const std::size_t row = k * n + i;
-      model::RobotSample& r = sample.robots[i];
+      model::RobotSample& r = sample->robots[i];
       r.x_m = x[row];
       r.y_m = y[row];
       r.yaw_rad = yaw[row];
@@ -214,18 +230,64 @@ int RenderRun(const RenderArgs& a) {
       r.roll_rad = has_pose ? roll[row] : 0.0;
       r.pitch_rad = has_pose ? pitch[row] : 0.0;
       r.q = {wR[row], wL[row]};
-      sample.tau[i] = {tauR[row], tauL[row]};
-      sample.alpha[i] = alpha[row];
+      sample->tau[i] = {tauR[row], tauL[row]};
+      sample->alpha[i] = alpha[row];
     }
+  }
+
+  const std::vector<double>&t, &x, &y, &yaw, &wR, &wL, &tauR, &tauL, &alpha;
+  const bool has_pose;
+  const std::vector<double>&z, &roll, &pitch;
+};
+
+// every logged tick through the player, which draws the frames that fall due
+core::Status PlayTrace(const io::CsvTable& T, const RunFolder& folder, bool quiet,
+                       render::FramePlayer* player) {
+  const int n = folder.setup.n_robots;
+  const std::size_t ticks = T.rows() / n;
+  const TraceColumns cols(T);
+  const double t_end = cols.t[(ticks - 1) * n];
+  Progress progress("[render " + folder.setup.title + "]", quiet);
+  render::TeamSample sample;
+  sample.robots.resize(n);
+  sample.tau.resize(n);
+  sample.alpha.resize(n);
+  for (std::size_t k = 0; k < ticks; ++k) {
+    cols.Fill(k, n, &sample);
     // the summary's convergence time: the team stays in the band from then on
-    sample.converged = folder->convergence_time_s && sample.t_s >= *folder->convergence_time_s;
-    if (auto s = player.Push(sample); !s) return Report(s.error());
+    sample.converged = folder.convergence_time_s && sample.t_s >= *folder.convergence_time_s;
+    if (auto s = player->Push(sample); !s) return s.error();
     progress.Update(t_end > 0 ? sample.t_s / t_end : 1.0);
   }
   progress.Done();
-  if (auto s = sink->Finish(); !s) return Report(s.error());
-  std::printf("wrote %s (%lld frames, %dx%d, %g fps, speed %g)\n", out_path.string().c_str(),
-              static_cast<long long>(player.frames_written()), rs.width, rs.height, a.fps, a.speed);
+  return core::Ok{};
+}
+
+int RenderRun(const RenderArgs& a) {
+  const std::filesystem::path dir = a.run_dir;
+  const std::filesystem::path trace_path = dir / "trace.csv";
+  auto p = PlaybackFor(a);
+  if (!p) return Report(p.error());
+  if (auto s = CheckHasTrace(dir, trace_path); !s) return Report(s.error());
+  auto folder = ReadRunFolder(dir);
+  if (!folder) return Report(folder.error());
+  auto trace = io::ReadTrace(trace_path);
+  if (!trace) return Report(trace.error());
+  auto max_gap = CheckTicks(*trace, folder->setup.n_robots, trace_path);
+  if (!max_gap) return Report(max_gap.error());
+  if (auto s = CheckLogInterval(*max_gap, a, *p, folder->dt_s, trace_path); !s) {
+    return Report(s.error());
+  }
+  auto out = OpenOutput(a, dir, *p);
+  if (!out) return Report(out.error());
+  auto renderer = render::Renderer::Create(folder->setup, p->rs);
+  if (!renderer) return Report(renderer.error());
+  render::FramePlayer player(folder->setup, p->playback, renderer->get(), out->sink.get());
+  if (auto s = PlayTrace(*trace, *folder, a.quiet, &player); !s) return Report(s.error());
+  if (auto s = out->sink->Finish(); !s) return Report(s.error());
+  std::printf("wrote %s (%lld frames, %dx%d, %g fps, speed %g)\n", out->path.string().c_str(),
+              static_cast<long long>(player.frames_written()), p->rs.width, p->rs.height, a.fps,
+              a.speed);
   return 0;
 }
 

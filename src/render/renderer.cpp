@@ -293,6 +293,221 @@ struct Renderer::Impl {
                     GL_STREAM_DRAW);
     gl().DrawArrays(GL_TRIANGLES, 0, 6);
   }
+  // the multisampled target cleared to the sky, depth on, blending off
+  void BeginFrame() {
+    const int W = settings.width, H = settings.height;
+    gl().BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+    gl().Viewport(0, 0, W, H);
+    gl().ClearColor(kSky[0], kSky[1], kSky[2], 1.0f);
+    gl().Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl().Enable(GL_DEPTH_TEST);
+    gl().DepthFunc(GL_LEQUAL);
+    gl().DepthMask(GL_TRUE);
+    gl().Disable(GL_BLEND);
+  }
+
+  // ground, pushed back in depth so the marks on it win
+  void DrawGroundLayer(const Camera& cam, const Eigen::Matrix4f& vp) {
+    gl().Enable(GL_POLYGON_OFFSET_FILL);
+    gl().PolygonOffset(2.0f, 2.0f);
+    DrawGround(cam, vp);
+    gl().Disable(GL_POLYGON_OFFSET_FILL);
+  }
+
+  // marks on the ground: blended, depth-tested against robots but not written
+  void DrawMarks(const FrameState& frame, const Camera& cam, const Eigen::Matrix4f& vp, int n) {
+    gl().Enable(GL_BLEND);
+    gl().BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    gl().DepthMask(GL_FALSE);
+    scratch.clear();
+    // ribbon widths: at least about 1.5 pixels at the formation's distance
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i)
+      centre += Eigen::Vector3d(frame.robots[i].x_m, frame.robots[i].y_m, 0);
+    if (n > 0) centre /= n;
+    const double px_m = 2.0 * (cam.p_WE - centre).norm() / (cam.proj(1, 1) * settings.height);
+    const double line_w = std::max(0.1 * extent.radius_m, 1.5 * px_m);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector2d p(frame.robots[i].x_m, frame.robots[i].y_m);
+      AppendDisc(p, 0.0, 1.25 * extent.radius_m, 0.001, {0.1f, 0.1f, 0.12f, 0.35f},
+                 {0.1f, 0.1f, 0.12f, 0.0f}, 32, &scratch);
+    }
+    AppendTrails(frame, n, line_w);
+    for (const auto& [a, b] : drawn_edges) {
+      if (a >= n || b >= n) continue;
+      const Eigen::Vector4f c(0.22f, 0.27f, 0.38f, 0.6f);
+      AppendRibbon(
+          {{frame.robots[a].x_m, frame.robots[a].y_m}, {frame.robots[b].x_m, frame.robots[b].y_m}},
+          {c, c}, 0.8 * line_w, 0.003, &scratch);
+    }
+    for (int p : setup.pinned) {
+      if (p < 0 || p >= n) continue;
+      const Eigen::Vector4f gold(1.0f, 0.75f, 0.05f, 0.95f);
+      AppendDisc({frame.robots[p].x_m, frame.robots[p].y_m}, 1.35 * extent.radius_m,
+                 1.35 * extent.radius_m + std::max(0.25 * extent.radius_m, 2.0 * px_m), 0.004, gold,
+                 gold, 48, &scratch);
+    }
+    DrawScratch(vp);
+    gl().DepthMask(GL_TRUE);
+    gl().Disable(GL_BLEND);
+  }
+
+  // each robot's recent path, fading with age
+  void AppendTrails(const FrameState& frame, int n, double line_w) {
+    for (int i = 0; i < n && i < static_cast<int>(frame.trails.size()); ++i) {
+      const auto& trail = frame.trails[i];
+      std::vector<Eigen::Vector2d> pts;
+      std::vector<Eigen::Vector4f> cols;
+      const Eigen::Vector3f c = RobotColor(i);
+      for (const TrailPoint& tp : trail) {
+        const double age = frame.t_s - tp.t_s;
+        if (age > frame.trail_s || age < 0) continue;
+        pts.emplace_back(tp.x_m, tp.y_m);
+        cols.emplace_back(c.x(), c.y(), c.z(),
+                          static_cast<float>(0.8 * (1.0 - age / frame.trail_s)));
+      }
+      AppendRibbon(pts, cols, 2.0 * line_w, 0.002, &scratch);
+    }
+  }
+
+  // robots from their URDF visuals, wheels turned by their joint angles
+  void DrawRobots(const FrameState& frame, const Camera& cam, const Eigen::Matrix4f& vp, int n) {
+    gl().UseProgram(mesh_prog);
+    gl().UniformMatrix4fv(gl().GetUniformLocation(mesh_prog, "u_view_proj"), 1, GL_FALSE,
+                          vp.data());
+    const Eigen::Vector3f eye = cam.p_WE.cast<float>();
+    gl().Uniform3fv(gl().GetUniformLocation(mesh_prog, "u_eye"), 1, eye.data());
+    std::vector<Eigen::Isometry3d> X_BL(setup.robot.links.size(), Eigen::Isometry3d::Identity());
+    for (int i = 0; i < n; ++i) {
+      const RobotPose& pose = frame.robots[i];
+      LinkPoses(pose, &X_BL);
+      DrawVisuals(BasePose(pose), X_BL);
+      // identity marker: an unlit disc in the robot's colour on top, centred over the base origin
+      Eigen::Affine3d M = Eigen::Affine3d::Identity();
+      M.translate(Eigen::Vector3d(pose.x_m, pose.y_m, extent.top_m + 0.002));
+      M.scale(Eigen::Vector3d(0.3 * extent.radius_m, 0.3 * extent.radius_m, 0.004));
+      const Eigen::Vector3f c = RobotColor(i);
+      DrawMesh(cylinder, M.matrix(), Eigen::Vector4f(c.x(), c.y(), c.z(), 1.0f), true);
+    }
+  }
+
+  // the full base pose: height, yaw, pitch, roll (URDF rpy); resting when the height is unknown
+  Eigen::Isometry3d BasePose(const RobotPose& pose) const {
+    Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+    const double z = std::isfinite(pose.z_m) ? pose.z_m : extent.base_height_m;
+    X_WB.translate(Eigen::Vector3d(pose.x_m, pose.y_m, z));
+    X_WB.rotate(Eigen::AngleAxisd(pose.yaw_rad, Eigen::Vector3d::UnitZ()));
+    X_WB.rotate(Eigen::AngleAxisd(pose.pitch_rad, Eigen::Vector3d::UnitY()));
+    X_WB.rotate(Eigen::AngleAxisd(pose.roll_rad, Eigen::Vector3d::UnitX()));
+    return X_WB;
+  }
+
+  // every link's pose in the base frame; links are ordered parents first, so each parent's pose
+  // is ready
+  void LinkPoses(const RobotPose& pose, std::vector<Eigen::Isometry3d>* X_BL) const {
+    const model::RobotDescription& robot = setup.robot;
+    for (std::size_t l = 0; l < robot.links.size(); ++l) {
+      const int j = robot.links[l].parent_joint;
+      if (j < 0) {
+        (*X_BL)[l] = robot.X_BL_zero[l];
+        continue;
+      }
+      const model::Joint& joint = robot.joints[j];
+      double q = 0.0;
+      if (j == robot.left_wheel_joint) q = pose.left_wheel_rad;
+      if (j == robot.right_wheel_joint) q = pose.right_wheel_rad;
+      (*X_BL)[l] = (*X_BL)[joint.parent_link] * joint.X_PJ * Eigen::AngleAxisd(q, joint.axis_J);
+    }
+  }
+
+  // one robot's visuals: the unit box, cylinder or sphere scaled to each geometry
+  void DrawVisuals(const Eigen::Isometry3d& X_WB, const std::vector<Eigen::Isometry3d>& X_BL) {
+    const model::RobotDescription& robot = setup.robot;
+    for (std::size_t l = 0; l < robot.links.size(); ++l) {
+      for (const model::Visual& v : robot.links[l].visuals) {
+        Eigen::Affine3d M = Eigen::Affine3d(X_WB * X_BL[l] * v.X_LG);
+        const GpuMesh* mesh = nullptr;
+        switch (v.geometry.type) {
+          case model::GeometryType::kBox:
+            mesh = &box;
+            M.scale(v.geometry.box_size_m);
+            break;
+          case model::GeometryType::kCylinder:
+            mesh = &cylinder;
+            M.scale(Eigen::Vector3d(v.geometry.radius_m, v.geometry.radius_m, v.geometry.length_m));
+            break;
+          case model::GeometryType::kSphere:
+            mesh = &sphere;
+            M.scale(v.geometry.radius_m);
+            break;
+        }
+        DrawMesh(*mesh, M.matrix(), v.rgba.cast<float>(), false);
+      }
+    }
+  }
+
+  // HUD: a translucent panel with the run's numbers, in pixels from the top-left corner
+  void DrawHud(const FrameState& frame) {
+    const int W = settings.width, H = settings.height;
+    gl().Disable(GL_DEPTH_TEST);
+    gl().Enable(GL_BLEND);
+    const float scale = std::max(1.0f, std::round(H / 360.0f));
+    const std::vector<std::string> lines = HudLines(frame);
+    const float pad = 6.0f * scale, lh = TextLineHeight(scale);
+    scratch.clear();
+    std::vector<float> text;
+    const float white[4] = {1.0f, 1.0f, 1.0f, 1.0f};
+    float width = 0.0f;
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      width = std::max(width, AppendText(lines[k], 2 * pad, 2 * pad + lh * k, scale, white, &text));
+    }
+    const float x0 = pad, y0 = pad, x1 = 3 * pad + width,
+                y1 = 3 * pad + lh * lines.size() - 3 * scale;
+    for (const auto& [x, y] : std::initializer_list<std::pair<float, float>>{
+             {x0, y0}, {x1, y0}, {x1, y1}, {x0, y0}, {x1, y1}, {x0, y1}}) {
+      scratch.insert(scratch.end(), {x, y, 0.0f, 0.08f, 0.10f, 0.14f, 0.6f});
+    }
+    scratch.insert(scratch.end(), text.begin(), text.end());
+    Eigen::Matrix4f ortho = Eigen::Matrix4f::Identity();
+    ortho(0, 0) = 2.0f / W;
+    ortho(0, 3) = -1.0f;
+    ortho(1, 1) = -2.0f / H;
+    ortho(1, 3) = 1.0f;
+    DrawScratch(ortho);
+    gl().Disable(GL_BLEND);
+    gl().Enable(GL_DEPTH_TEST);
+  }
+
+  // the HUD's text: title, time, law and alpha, torque use, convergence
+  std::vector<std::string> HudLines(const FrameState& frame) const {
+    std::string alpha =
+        frame.alpha_min == frame.alpha_max
+            ? Format("%.3g", frame.alpha_min)
+            : Format("%.3g", frame.alpha_min) + ".." + Format("%.3g", frame.alpha_max);
+    const double tau_ratio = setup.tau_max_Nm > 0 ? frame.max_abs_tau_Nm / setup.tau_max_Nm : 0.0;
+    return {setup.title + "  " + std::to_string(setup.n_robots) + " robots",
+            "t = " + Format("%.3f", frame.t_s) + " s", "law " + setup.law + "   alpha " + alpha,
+            "max|tau| / tau_max " + Format("%.3f", tau_ratio),
+            std::string("converged: ") + (frame.converged ? "yes" : "no")};
+  }
+
+  // resolve the samples and read back, bottom row first in GL
+  void ReadBack() {
+    const int W = settings.width, H = settings.height;
+    gl().BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);
+    gl().BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
+    gl().BlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    gl().BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo);
+    gl().ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl().PixelStorei(GL_PACK_ALIGNMENT, 1);
+    rows.resize(static_cast<std::size_t>(W) * H * 3);
+    gl().ReadPixels(0, 0, W, H, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
+    const std::size_t stride = static_cast<std::size_t>(W) * 3;
+    for (int y = 0; y < H; ++y) {
+      std::copy_n(rows.data() + (H - 1 - y) * stride, stride, image.rgb.data() + y * stride);
+    }
+    TOCSIM_CHECK(gl().GetError() == GL_NO_ERROR);
+  }
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
@@ -391,191 +606,14 @@ const Image& Renderer::Render(const FrameState& frame, const Camera& cam) {
   Impl& d = *impl_;
   TOCSIM_CHECK(d.ctx->MakeCurrent());
   TOCSIM_CHECK(cam.width == d.settings.width && cam.height == d.settings.height);
-  const GlApi& gl = d.gl();
-  const int W = d.settings.width, H = d.settings.height;
   const int n = std::min<int>(d.setup.n_robots, static_cast<int>(frame.robots.size()));
-  const RobotExtent& ext = d.extent;
   const Eigen::Matrix4f vp = ToFloat(cam.proj * cam.view);
-
-  gl.BindFramebuffer(GL_FRAMEBUFFER, d.msaa_fbo);
-  gl.Viewport(0, 0, W, H);
-  gl.ClearColor(kSky[0], kSky[1], kSky[2], 1.0f);
-  gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  gl.Enable(GL_DEPTH_TEST);
-  gl.DepthFunc(GL_LEQUAL);
-  gl.DepthMask(GL_TRUE);
-  gl.Disable(GL_BLEND);
-
-  // ground, pushed back in depth so the marks on it win
-  gl.Enable(GL_POLYGON_OFFSET_FILL);
-  gl.PolygonOffset(2.0f, 2.0f);
-  d.DrawGround(cam, vp);
-  gl.Disable(GL_POLYGON_OFFSET_FILL);
-
-  // marks on the ground: blended, depth-tested against robots but not written
-  gl.Enable(GL_BLEND);
-  gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  gl.DepthMask(GL_FALSE);
-  d.scratch.clear();
-  // ribbon widths: at least about 1.5 pixels at the formation's distance
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (int i = 0; i < n; ++i)
-    centre += Eigen::Vector3d(frame.robots[i].x_m, frame.robots[i].y_m, 0);
-  if (n > 0) centre /= n;
-  const double px_m = 2.0 * (cam.p_WE - centre).norm() / (cam.proj(1, 1) * H);
-  const double line_w = std::max(0.1 * ext.radius_m, 1.5 * px_m);
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector2d p(frame.robots[i].x_m, frame.robots[i].y_m);
-    AppendDisc(p, 0.0, 1.25 * ext.radius_m, 0.001, {0.1f, 0.1f, 0.12f, 0.35f},
-               {0.1f, 0.1f, 0.12f, 0.0f}, 32, &d.scratch);
-  }
-  for (int i = 0; i < n && i < static_cast<int>(frame.trails.size()); ++i) {
-    const auto& trail = frame.trails[i];
-    std::vector<Eigen::Vector2d> pts;
-    std::vector<Eigen::Vector4f> cols;
-    const Eigen::Vector3f c = RobotColor(i);
-    for (const TrailPoint& tp : trail) {
-      const double age = frame.t_s - tp.t_s;
-      if (age > frame.trail_s || age < 0) continue;
-      pts.emplace_back(tp.x_m, tp.y_m);
-      cols.emplace_back(c.x(), c.y(), c.z(), static_cast<float>(0.8 * (1.0 - age / frame.trail_s)));
-    }
-    AppendRibbon(pts, cols, 2.0 * line_w, 0.002, &d.scratch);
-  }
-  for (const auto& [a, b] : d.drawn_edges) {
-    if (a >= n || b >= n) continue;
-    const Eigen::Vector4f c(0.22f, 0.27f, 0.38f, 0.6f);
-    AppendRibbon(
-        {{frame.robots[a].x_m, frame.robots[a].y_m}, {frame.robots[b].x_m, frame.robots[b].y_m}},
-        {c, c}, 0.8 * line_w, 0.003, &d.scratch);
-  }
-  for (int p : d.setup.pinned) {
-    if (p < 0 || p >= n) continue;
-    const Eigen::Vector4f gold(1.0f, 0.75f, 0.05f, 0.95f);
-    AppendDisc({frame.robots[p].x_m, frame.robots[p].y_m}, 1.35 * ext.radius_m,
-               1.35 * ext.radius_m + std::max(0.25 * ext.radius_m, 2.0 * px_m), 0.004, gold, gold,
-               48, &d.scratch);
-  }
-  d.DrawScratch(vp);
-  gl.DepthMask(GL_TRUE);
-  gl.Disable(GL_BLEND);
-
-  // robots from their URDF visuals, wheels turned by their joint angles
-  gl.UseProgram(d.mesh_prog);
-  gl.UniformMatrix4fv(gl.GetUniformLocation(d.mesh_prog, "u_view_proj"), 1, GL_FALSE, vp.data());
-  const Eigen::Vector3f eye = cam.p_WE.cast<float>();
-  gl.Uniform3fv(gl.GetUniformLocation(d.mesh_prog, "u_eye"), 1, eye.data());
-  const model::RobotDescription& robot = d.setup.robot;
-  std::vector<Eigen::Isometry3d> X_BL(robot.links.size(), Eigen::Isometry3d::Identity());
-  for (int i = 0; i < n; ++i) {
-    const RobotPose& pose = frame.robots[i];
-    Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-    // the full base pose: height, yaw, pitch, roll (URDF rpy); resting when the height is unknown
-    const double z = std::isfinite(pose.z_m) ? pose.z_m : ext.base_height_m;
-    X_WB.translate(Eigen::Vector3d(pose.x_m, pose.y_m, z));
-    X_WB.rotate(Eigen::AngleAxisd(pose.yaw_rad, Eigen::Vector3d::UnitZ()));
-    X_WB.rotate(Eigen::AngleAxisd(pose.pitch_rad, Eigen::Vector3d::UnitY()));
-    X_WB.rotate(Eigen::AngleAxisd(pose.roll_rad, Eigen::Vector3d::UnitX()));
-    // links are ordered parents first, so each parent's pose is ready
-    for (std::size_t l = 0; l < robot.links.size(); ++l) {
-      const int j = robot.links[l].parent_joint;
-      if (j < 0) {
-        X_BL[l] = robot.X_BL_zero[l];
-        continue;
-      }
-      const model::Joint& joint = robot.joints[j];
-      double q = 0.0;
-      if (j == robot.left_wheel_joint) q = pose.left_wheel_rad;
-      if (j == robot.right_wheel_joint) q = pose.right_wheel_rad;
-      X_BL[l] = X_BL[joint.parent_link] * joint.X_PJ * Eigen::AngleAxisd(q, joint.axis_J);
-    }
-    for (std::size_t l = 0; l < robot.links.size(); ++l) {
-      for (const model::Visual& v : robot.links[l].visuals) {
-        Eigen::Affine3d M = Eigen::Affine3d(X_WB * X_BL[l] * v.X_LG);
-        const GpuMesh* mesh = nullptr;
-        switch (v.geometry.type) {
-          case model::GeometryType::kBox:
-            mesh = &d.box;
-            M.scale(v.geometry.box_size_m);
-            break;
-          case model::GeometryType::kCylinder:
-            mesh = &d.cylinder;
-            M.scale(Eigen::Vector3d(v.geometry.radius_m, v.geometry.radius_m, v.geometry.length_m));
-            break;
-          case model::GeometryType::kSphere:
-            mesh = &d.sphere;
-            M.scale(v.geometry.radius_m);
-            break;
-          case model::GeometryType::kMesh:
-            break;  // the URDF reader rejects meshes
-        }
-        if (mesh == nullptr) continue;
-        d.DrawMesh(*mesh, M.matrix(), v.rgba.cast<float>(), false);
-      }
-    }
-    // identity marker: an unlit disc in the robot's colour on top, centred over the base origin
-    Eigen::Affine3d M = Eigen::Affine3d::Identity();
-    M.translate(Eigen::Vector3d(pose.x_m, pose.y_m, ext.top_m + 0.002));
-    M.scale(Eigen::Vector3d(0.3 * ext.radius_m, 0.3 * ext.radius_m, 0.004));
-    const Eigen::Vector3f c = RobotColor(i);
-    d.DrawMesh(d.cylinder, M.matrix(), Eigen::Vector4f(c.x(), c.y(), c.z(), 1.0f), true);
-  }
-
-  // HUD: a translucent panel with the run's numbers, in pixels from the top-left corner
-  if (d.settings.hud) {
-    gl.Disable(GL_DEPTH_TEST);
-    gl.Enable(GL_BLEND);
-    const float scale = std::max(1.0f, std::round(H / 360.0f));
-    std::string alpha =
-        frame.alpha_min == frame.alpha_max
-            ? Format("%.3g", frame.alpha_min)
-            : Format("%.3g", frame.alpha_min) + ".." + Format("%.3g", frame.alpha_max);
-    const double tau_ratio =
-        d.setup.tau_max_Nm > 0 ? frame.max_abs_tau_Nm / d.setup.tau_max_Nm : 0.0;
-    const std::vector<std::string> lines = {
-        d.setup.title + "  " + std::to_string(d.setup.n_robots) + " robots",
-        "t = " + Format("%.3f", frame.t_s) + " s", "law " + d.setup.law + "   alpha " + alpha,
-        "max|tau| / tau_max " + Format("%.3f", tau_ratio),
-        std::string("converged: ") + (frame.converged ? "yes" : "no")};
-    const float pad = 6.0f * scale, lh = TextLineHeight(scale);
-    d.scratch.clear();
-    std::vector<float> text;
-    const float white[4] = {1.0f, 1.0f, 1.0f, 1.0f};
-    float width = 0.0f;
-    for (std::size_t k = 0; k < lines.size(); ++k) {
-      width = std::max(width, AppendText(lines[k], 2 * pad, 2 * pad + lh * k, scale, white, &text));
-    }
-    const float x0 = pad, y0 = pad, x1 = 3 * pad + width,
-                y1 = 3 * pad + lh * lines.size() - 3 * scale;
-    for (const auto& [x, y] : std::initializer_list<std::pair<float, float>>{
-             {x0, y0}, {x1, y0}, {x1, y1}, {x0, y0}, {x1, y1}, {x0, y1}}) {
-      d.scratch.insert(d.scratch.end(), {x, y, 0.0f, 0.08f, 0.10f, 0.14f, 0.6f});
-    }
-    d.scratch.insert(d.scratch.end(), text.begin(), text.end());
-    Eigen::Matrix4f ortho = Eigen::Matrix4f::Identity();
-    ortho(0, 0) = 2.0f / W;
-    ortho(0, 3) = -1.0f;
-    ortho(1, 1) = -2.0f / H;
-    ortho(1, 3) = 1.0f;
-    d.DrawScratch(ortho);
-    gl.Disable(GL_BLEND);
-    gl.Enable(GL_DEPTH_TEST);
-  }
-
-  // resolve the samples and read back, bottom row first in GL
-  gl.BindFramebuffer(GL_READ_FRAMEBUFFER, d.msaa_fbo);
-  gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, d.resolve_fbo);
-  gl.BlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  gl.BindFramebuffer(GL_READ_FRAMEBUFFER, d.resolve_fbo);
-  gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
-  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  d.rows.resize(static_cast<std::size_t>(W) * H * 3);
-  gl.ReadPixels(0, 0, W, H, GL_RGB, GL_UNSIGNED_BYTE, d.rows.data());
-  const std::size_t stride = static_cast<std::size_t>(W) * 3;
-  for (int y = 0; y < H; ++y) {
-    std::copy_n(d.rows.data() + (H - 1 - y) * stride, stride, d.image.rgb.data() + y * stride);
-  }
-  TOCSIM_CHECK(gl.GetError() == GL_NO_ERROR);
+  d.BeginFrame();
+  d.DrawGroundLayer(cam, vp);
+  d.DrawMarks(frame, cam, vp, n);
+  d.DrawRobots(frame, cam, vp, n);
+  if (d.settings.hud) d.DrawHud(frame);
+  d.ReadBack();
   return d.image;
 }
 
