@@ -108,6 +108,241 @@ core::Result<Geometry> ToGeometry(const urdf::GeometrySharedPtr& g, const std::s
 
 bool Contains(const std::string& s, const char* part) { return s.find(part) != std::string::npos; }
 
+int LineOf(const std::map<std::string, int>& lines, const std::string& name) {
+  auto it = lines.find(name);
+  return it == lines.end() ? 0 : it->second;
+}
+
+// urdfdom's model of the text; it goes on after an error with a half-parsed element, so any error
+// it reports fails the load
+core::Result<urdf::ModelInterfaceSharedPtr> ParseWithUrdfdom(const std::string& xml,
+                                                             const std::string& file,
+                                                             const XmlFacts& facts) {
+  urdf::ModelInterfaceSharedPtr urdf;
+  const std::string urdfdom_error = CaptureUrdfdomErrors([&] { urdf = urdf::parseURDF(xml); });
+  if (!urdfdom_error.empty()) {
+    int line = 0;
+    const std::size_t open = urdfdom_error.find('['), close = urdfdom_error.find(']', open);
+    if (open != std::string::npos && close != std::string::npos) {
+      const std::string name = urdfdom_error.substr(open + 1, close - open - 1);
+      line = LineOf(facts.link_line, name) > 0 ? LineOf(facts.link_line, name)
+                                               : LineOf(facts.joint_line, name);
+    }
+    return BadInput(file, line, "", "urdfdom: " + urdfdom_error);
+  }
+  if (!urdf || !urdf->getRoot()) {
+    return BadInput(file, 0, "",
+                    "urdfdom rejected the robot (its message is printed above): check that every "
+                    "link and joint has a name, joints name existing parent and child links, and "
+                    "the links form one tree");
+  }
+  return urdf;
+}
+
+// links in tree order (parents first), by depth-first walk from the root
+std::vector<urdf::LinkConstSharedPtr> TreeOrder(const urdf::LinkConstSharedPtr& root) {
+  std::vector<urdf::LinkConstSharedPtr> order;
+  std::vector<urdf::LinkConstSharedPtr> stack{root};
+  while (!stack.empty()) {
+    urdf::LinkConstSharedPtr l = stack.back();
+    stack.pop_back();
+    order.push_back(l);
+    for (auto it = l->child_links.rbegin(); it != l->child_links.rend(); ++it) stack.push_back(*it);
+  }
+  return order;
+}
+
+// mass, centre of mass and inertia tensor, when the link has an <inertial>
+core::Status ReadInertial(const urdf::Link& ul, const std::string& file, model::Link* link) {
+  if (!ul.inertial) return core::Ok{};
+  const urdf::Inertial& in = *ul.inertial;
+  if (!(in.mass > 0.0) || !std::isfinite(in.mass)) {
+    return BadInput(file, link->line, "link " + link->name,
+                    "mass " + std::to_string(in.mass) + " kg: a link's mass must be positive");
+  }
+  link->mass_kg = in.mass;
+  link->X_LI = ToIsometry(in.origin);
+  link->inertia_I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(link->inertia_I);
+  if (eig.eigenvalues().minCoeff() < -1e-12) {
+    return BadInput(file, link->line, "link " + link->name,
+                    "inertia tensor is not positive semi-definite");
+  }
+  return core::Ok{};
+}
+
+// the link's <collision> and <visual> shapes, the visuals with their material's colour
+core::Status ReadShapes(const urdf::Link& ul, const urdf::ModelInterface& urdf,
+                        const std::string& file, model::Link* link) {
+  for (const auto& uc : ul.collision_array) {
+    model::Collision c;
+    c.X_LG = ToIsometry(uc->origin);
+    auto g = ToGeometry(uc->geometry, file, link->line, link->name, "<collision>");
+    if (!g) return g.error();
+    c.geometry = *g;
+    link->collisions.push_back(c);
+  }
+  for (const auto& uv : ul.visual_array) {
+    model::Visual v;
+    v.X_LG = ToIsometry(uv->origin);
+    auto g = ToGeometry(uv->geometry, file, link->line, link->name, "<visual>");
+    if (!g) return g.error();
+    v.geometry = *g;
+    urdf::MaterialSharedPtr mat = uv->material;
+    if (!mat && !uv->material_name.empty()) mat = urdf.getMaterial(uv->material_name);
+    if (mat) v.rgba = Eigen::Vector4d(mat->color.r, mat->color.g, mat->color.b, mat->color.a);
+    link->visuals.push_back(v);
+  }
+  return core::Ok{};
+}
+
+core::Status ReadLinks(const std::vector<urdf::LinkConstSharedPtr>& order,
+                       const urdf::ModelInterface& urdf, const XmlFacts& facts,
+                       const std::string& file, model::RobotDescription* robot) {
+  for (const auto& ul : order) {
+    model::Link link;
+    link.name = ul->name;
+    link.line = LineOf(facts.link_line, ul->name);
+    if (auto s = ReadInertial(*ul, file, &link); !s) return s;
+    if (auto s = ReadShapes(*ul, urdf, file, &link); !s) return s;
+    if (auto it = facts.contact.find(link.name); it != facts.contact.end())
+      link.contact = it->second;
+    robot->links.push_back(std::move(link));
+  }
+  return core::Ok{};
+}
+
+// the joint above link li: its frames, and a type a diff-drive robot may have
+core::Result<model::Joint> ReadJoint(const urdf::Joint& uj, std::size_t li, const XmlFacts& facts,
+                                     const std::string& file,
+                                     const model::RobotDescription& robot) {
+  model::Joint j;
+  j.name = uj.name;
+  j.line = LineOf(facts.joint_line, uj.name);
+  j.parent_link = robot.FindLink(uj.parent_link_name);
+  j.child_link = static_cast<int>(li);
+  j.X_PJ = ToIsometry(uj.parent_to_joint_origin_transform);
+  j.axis_J = Eigen::Vector3d(uj.axis.x, uj.axis.y, uj.axis.z);
+  switch (uj.type) {
+    case urdf::Joint::FIXED:
+      j.type = JointType::kFixed;
+      break;
+    case urdf::Joint::CONTINUOUS:
+      j.type = JointType::kContinuous;
+      break;
+    case urdf::Joint::REVOLUTE:
+      j.type = JointType::kRevolute;
+      break;
+    default:
+      return BadInput(file, j.line, "joint " + j.name,
+                      "only fixed, continuous and revolute joints are supported in a "
+                      "diff-drive robot");
+  }
+  if (j.type != JointType::kFixed) {
+    if (!(j.axis_J.norm() > 1e-9)) {
+      return BadInput(file, j.line, "joint " + j.name, "joint axis is zero");
+    }
+    j.axis_J.normalize();
+    if (robot.links[li].mass_kg <= 0.0) {
+      return BadInput(file, robot.links[li].line, "link " + robot.links[li].name,
+                      "a link on a moving joint needs an <inertial> with a positive mass");
+    }
+  }
+  if (uj.limits) {
+    j.lower = uj.limits->lower;
+    j.upper = uj.limits->upper;
+  }
+  return j;
+}
+
+// joints, indexed by child link; X_BL_zero accumulated down the tree
+core::Status ReadJoints(const std::vector<urdf::LinkConstSharedPtr>& order, const XmlFacts& facts,
+                        const std::string& file, model::RobotDescription* robot) {
+  robot->X_BL_zero.assign(robot->links.size(), Eigen::Isometry3d::Identity());
+  for (std::size_t li = 1; li < order.size(); ++li) {
+    auto j = ReadJoint(*order[li]->parent_joint, li, facts, file, *robot);
+    if (!j) return j.error();
+    robot->links[li].parent_joint = static_cast<int>(robot->joints.size());
+    robot->X_BL_zero[li] = robot->X_BL_zero[j->parent_link] * j->X_PJ;
+    robot->joints.push_back(*j);
+  }
+  if (robot->links[0].mass_kg <= 0.0) {
+    return BadInput(file, robot->links[0].line, "link " + robot->links[0].name,
+                    "the base link needs an <inertial> with a positive mass");
+  }
+  return core::Ok{};
+}
+
+// one wheel joint: by the name the world gives, else by "left" / "right" in the name
+core::Result<int> ResolveWheel(const model::RobotDescription& robot, const std::string& wanted,
+                               const char* side, const std::string& file) {
+  int out = -1;
+  if (!wanted.empty()) {
+    const int k = robot.FindJoint(wanted);
+    if (k < 0) {
+      return BadInput(file, 0, "wheels." + std::string(side) + "_joint",
+                      "the URDF has no joint named '" + wanted + "'");
+    }
+    out = k;
+  } else {
+    std::vector<int> found;
+    for (std::size_t k = 0; k < robot.joints.size(); ++k) {
+      if (robot.joints[k].type == JointType::kContinuous && Contains(robot.joints[k].name, side)) {
+        found.push_back(static_cast<int>(k));
+      }
+    }
+    if (found.size() != 1) {
+      return BadInput(file, 0, "",
+                      "cannot find the " + std::string(side) +
+                          " wheel joint: expected exactly one "
+                          "continuous joint whose name contains '" +
+                          side + "', found " + std::to_string(found.size()) +
+                          " (name them in the world: wheels: {left_joint: .., right_joint: ..})");
+    }
+    out = found[0];
+  }
+  const model::Joint& j = robot.joints[out];
+  if (j.type != JointType::kContinuous && j.type != JointType::kRevolute) {
+    return BadInput(file, j.line, "joint " + j.name, "a wheel joint must be continuous");
+  }
+  return out;
+}
+
+core::Status ResolveWheels(const std::string& left_joint, const std::string& right_joint,
+                           const std::string& file, model::RobotDescription* robot) {
+  auto left = ResolveWheel(*robot, left_joint, "left", file);
+  if (!left) return left.error();
+  robot->left_wheel_joint = *left;
+  auto right = ResolveWheel(*robot, right_joint, "right", file);
+  if (!right) return right.error();
+  robot->right_wheel_joint = *right;
+  if (robot->left_wheel_joint == robot->right_wheel_joint) {
+    return BadInput(file, robot->joints[robot->left_wheel_joint].line, "",
+                    "the left and right wheel joints are the same joint");
+  }
+  return core::Ok{};
+}
+
+// forward sign: a rotation +w about axis a (base frame) at radius r above the contact moves
+// the wheel centre at w (a x z) r, whose forward (+x) part is w a_y r
+core::Status WheelSigns(const std::string& file, model::RobotDescription* robot) {
+  for (int side = 0; side < 2; ++side) {
+    const int k = side == 0 ? robot->left_wheel_joint : robot->right_wheel_joint;
+    const model::Joint& j = robot->joints[k];
+    const Eigen::Vector3d a_B = (robot->X_BL_zero[j.parent_link] * j.X_PJ).linear() * j.axis_J;
+    if (std::abs(a_B.y()) < 0.9) {
+      return BadInput(
+          file, j.line, "joint " + j.name,
+          "a wheel axis must point sideways (along the base link's y axis); in the base "
+          "frame it is (" +
+              std::to_string(a_B.x()) + ", " + std::to_string(a_B.y()) + ", " +
+              std::to_string(a_B.z()) + ")");
+    }
+    (side == 0 ? robot->left_sign : robot->right_sign) = a_B.y() > 0 ? 1.0 : -1.0;
+  }
+  return core::Ok{};
+}
+
 }  // namespace
 
 core::Result<model::RobotDescription> ParseUrdf(const std::string& xml,
@@ -118,199 +353,19 @@ core::Result<model::RobotDescription> ParseUrdf(const std::string& xml,
   // the text itself: UTF-8, no DTD, bounded nesting (io/text_file.h)
   if (auto s = CheckUtf8(xml, file); !s) return s.error();
   if (auto s = CheckXmlShape(xml, file); !s) return s.error();
-  auto facts_or = ScanXml(xml, file);
-  if (!facts_or) return facts_or.error();
-  const XmlFacts& facts = *facts_or;
-  const auto link_line = [&](const std::string& n) {
-    auto it = facts.link_line.find(n);
-    return it == facts.link_line.end() ? 0 : it->second;
-  };
-  const auto joint_line = [&](const std::string& n) {
-    auto it = facts.joint_line.find(n);
-    return it == facts.joint_line.end() ? 0 : it->second;
-  };
-
-  urdf::ModelInterfaceSharedPtr urdf;
-  // urdfdom goes on after an error with a half-parsed element: any error it reports fails the load
-  const std::string urdfdom_error = CaptureUrdfdomErrors([&] { urdf = urdf::parseURDF(xml); });
-  if (!urdfdom_error.empty()) {
-    int line = 0;
-    const std::size_t open = urdfdom_error.find('['), close = urdfdom_error.find(']', open);
-    if (open != std::string::npos && close != std::string::npos) {
-      const std::string name = urdfdom_error.substr(open + 1, close - open - 1);
-      line = link_line(name) > 0 ? link_line(name) : joint_line(name);
-    }
-    return BadInput(file, line, "", "urdfdom: " + urdfdom_error);
-  }
-  if (!urdf || !urdf->getRoot()) {
-    return BadInput(file, 0, "",
-                    "urdfdom rejected the robot (its message is printed above): check that every "
-                    "link and joint has a name, joints name existing parent and child links, and "
-                    "the links form one tree");
-  }
+  auto facts = ScanXml(xml, file);
+  if (!facts) return facts.error();
+  auto urdf = ParseWithUrdfdom(xml, file, *facts);
+  if (!urdf) return urdf.error();
 
   model::RobotDescription robot;
-  robot.name = urdf->getName();
+  robot.name = (*urdf)->getName();
   robot.file = file;
-
-  // links in tree order (parents first), by depth-first walk from the root
-  std::vector<urdf::LinkConstSharedPtr> order;
-  std::vector<urdf::LinkConstSharedPtr> stack{urdf->getRoot()};
-  while (!stack.empty()) {
-    urdf::LinkConstSharedPtr l = stack.back();
-    stack.pop_back();
-    order.push_back(l);
-    for (auto it = l->child_links.rbegin(); it != l->child_links.rend(); ++it) stack.push_back(*it);
-  }
-
-  for (const auto& ul : order) {
-    model::Link link;
-    link.name = ul->name;
-    link.line = link_line(ul->name);
-    if (ul->inertial) {
-      const urdf::Inertial& in = *ul->inertial;
-      if (!(in.mass > 0.0) || !std::isfinite(in.mass)) {
-        return BadInput(file, link.line, "link " + link.name,
-                        "mass " + std::to_string(in.mass) + " kg: a link's mass must be positive");
-      }
-      link.mass_kg = in.mass;
-      link.X_LI = ToIsometry(in.origin);
-      link.inertia_I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(link.inertia_I);
-      if (eig.eigenvalues().minCoeff() < -1e-12) {
-        return BadInput(file, link.line, "link " + link.name,
-                        "inertia tensor is not positive semi-definite");
-      }
-    }
-    for (const auto& uc : ul->collision_array) {
-      model::Collision c;
-      c.X_LG = ToIsometry(uc->origin);
-      auto g = ToGeometry(uc->geometry, file, link.line, link.name, "<collision>");
-      if (!g) return g.error();
-      c.geometry = *g;
-      link.collisions.push_back(c);
-    }
-    for (const auto& uv : ul->visual_array) {
-      model::Visual v;
-      v.X_LG = ToIsometry(uv->origin);
-      auto g = ToGeometry(uv->geometry, file, link.line, link.name, "<visual>");
-      if (!g) return g.error();
-      v.geometry = *g;
-      urdf::MaterialSharedPtr mat = uv->material;
-      if (!mat && !uv->material_name.empty()) mat = urdf->getMaterial(uv->material_name);
-      if (mat) v.rgba = Eigen::Vector4d(mat->color.r, mat->color.g, mat->color.b, mat->color.a);
-      link.visuals.push_back(v);
-    }
-    if (auto it = facts.contact.find(link.name); it != facts.contact.end())
-      link.contact = it->second;
-    robot.links.push_back(std::move(link));
-  }
-
-  // joints, indexed by child link; X_BL_zero accumulated down the tree
-  robot.X_BL_zero.assign(robot.links.size(), Eigen::Isometry3d::Identity());
-  for (std::size_t li = 1; li < order.size(); ++li) {
-    const urdf::JointSharedPtr& uj = order[li]->parent_joint;
-    model::Joint j;
-    j.name = uj->name;
-    j.line = joint_line(uj->name);
-    j.parent_link = robot.FindLink(uj->parent_link_name);
-    j.child_link = static_cast<int>(li);
-    j.X_PJ = ToIsometry(uj->parent_to_joint_origin_transform);
-    j.axis_J = Eigen::Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);
-    switch (uj->type) {
-      case urdf::Joint::FIXED:
-        j.type = JointType::kFixed;
-        break;
-      case urdf::Joint::CONTINUOUS:
-        j.type = JointType::kContinuous;
-        break;
-      case urdf::Joint::REVOLUTE:
-        j.type = JointType::kRevolute;
-        break;
-      default:
-        return BadInput(file, j.line, "joint " + j.name,
-                        "only fixed, continuous and revolute joints are supported in a "
-                        "diff-drive robot");
-    }
-    if (j.type != JointType::kFixed) {
-      if (!(j.axis_J.norm() > 1e-9)) {
-        return BadInput(file, j.line, "joint " + j.name, "joint axis is zero");
-      }
-      j.axis_J.normalize();
-      if (robot.links[li].mass_kg <= 0.0) {
-        return BadInput(file, robot.links[li].line, "link " + robot.links[li].name,
-                        "a link on a moving joint needs an <inertial> with a positive mass");
-      }
-    }
-    if (uj->limits) {
-      j.lower = uj->limits->lower;
-      j.upper = uj->limits->upper;
-    }
-    robot.links[li].parent_joint = static_cast<int>(robot.joints.size());
-    robot.X_BL_zero[li] = robot.X_BL_zero[j.parent_link] * j.X_PJ;
-    robot.joints.push_back(j);
-  }
-  if (robot.links[0].mass_kg <= 0.0) {
-    return BadInput(file, robot.links[0].line, "link " + robot.links[0].name,
-                    "the base link needs an <inertial> with a positive mass");
-  }
-
-  // the wheel joints: by the names the world gives, else by "left" / "right" in the name
-  const auto resolve = [&](const std::string& wanted, const char* side, int* out) -> core::Status {
-    if (!wanted.empty()) {
-      const int k = robot.FindJoint(wanted);
-      if (k < 0) {
-        return BadInput(file, 0, "wheels." + std::string(side) + "_joint",
-                        "the URDF has no joint named '" + wanted + "'");
-      }
-      *out = k;
-    } else {
-      std::vector<int> found;
-      for (std::size_t k = 0; k < robot.joints.size(); ++k) {
-        if (robot.joints[k].type == JointType::kContinuous &&
-            Contains(robot.joints[k].name, side)) {
-          found.push_back(static_cast<int>(k));
-        }
-      }
-      if (found.size() != 1) {
-        return BadInput(file, 0, "",
-                        "cannot find the " + std::string(side) +
-                            " wheel joint: expected exactly one "
-                            "continuous joint whose name contains '" +
-                            side + "', found " + std::to_string(found.size()) +
-                            " (name them in the world: wheels: {left_joint: .., right_joint: ..})");
-      }
-      *out = found[0];
-    }
-    const model::Joint& j = robot.joints[*out];
-    if (j.type != JointType::kContinuous && j.type != JointType::kRevolute) {
-      return BadInput(file, j.line, "joint " + j.name, "a wheel joint must be continuous");
-    }
-    return core::Ok{};
-  };
-  if (auto s = resolve(left_joint, "left", &robot.left_wheel_joint); !s) return s.error();
-  if (auto s = resolve(right_joint, "right", &robot.right_wheel_joint); !s) return s.error();
-  if (robot.left_wheel_joint == robot.right_wheel_joint) {
-    return BadInput(file, robot.joints[robot.left_wheel_joint].line, "",
-                    "the left and right wheel joints are the same joint");
-  }
-
-  // forward sign: a rotation +w about axis a (base frame) at radius r above the contact moves
-  // the wheel centre at w (a x z) r, whose forward (+x) part is w a_y r
-  for (int side = 0; side < 2; ++side) {
-    const int k = side == 0 ? robot.left_wheel_joint : robot.right_wheel_joint;
-    const model::Joint& j = robot.joints[k];
-    const Eigen::Vector3d a_B = (robot.X_BL_zero[j.parent_link] * j.X_PJ).linear() * j.axis_J;
-    if (std::abs(a_B.y()) < 0.9) {
-      return BadInput(
-          file, j.line, "joint " + j.name,
-          "a wheel axis must point sideways (along the base link's y axis); in the base "
-          "frame it is (" +
-              std::to_string(a_B.x()) + ", " + std::to_string(a_B.y()) + ", " +
-              std::to_string(a_B.z()) + ")");
-    }
-    (side == 0 ? robot.left_sign : robot.right_sign) = a_B.y() > 0 ? 1.0 : -1.0;
-  }
+  const std::vector<urdf::LinkConstSharedPtr> order = TreeOrder((*urdf)->getRoot());
+  if (auto s = ReadLinks(order, **urdf, *facts, file, &robot); !s) return s.error();
+  if (auto s = ReadJoints(order, *facts, file, &robot); !s) return s.error();
+  if (auto s = ResolveWheels(left_joint, right_joint, file, &robot); !s) return s.error();
+  if (auto s = WheelSigns(file, &robot); !s) return s.error();
   return robot;
 }
 

@@ -11,7 +11,9 @@
 
 namespace tocsim::model {
 
-enum class GeometryType { kBox, kCylinder, kSphere, kMesh };
+/// The shapes a robot may have: the URDF reader rejects meshes (io/urdf_reader.h), so no engine or
+/// renderer meets one.
+enum class GeometryType { kBox, kCylinder, kSphere };
 
 /// A collision or visual shape. URDF's cylinder axis is the shape frame's z axis.
 struct Geometry {
@@ -19,7 +21,6 @@ struct Geometry {
   Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();  ///< full extents along x, y, z
   double radius_m = 0.0;                                 ///< cylinder or sphere
   double length_m = 0.0;                                 ///< cylinder, along z
-  std::string mesh_file;                                 ///< mesh only (not supported by engines)
 };
 
 struct Visual {
@@ -54,7 +55,9 @@ struct Link {
   int parent_joint = -1;  ///< -1 for the root link
 };
 
-enum class JointType { kFixed, kContinuous, kRevolute, kPrismatic, kOther };
+/// The joints a diff-drive robot may have: the URDF reader rejects prismatic, planar and floating
+/// joints (io/urdf_reader.h), so no engine meets one.
+enum class JointType { kFixed, kContinuous, kRevolute };
 
 struct Joint {
   std::string name;

@@ -38,8 +38,6 @@ Eigen::Vector3d HalfExtents(const model::Geometry& g, const Eigen::Isometry3d& X
     }
     case model::GeometryType::kSphere:
       return Eigen::Vector3d::Constant(g.radius_m);
-    case model::GeometryType::kMesh:
-      break;
   }
   return Eigen::Vector3d::Zero();
 }

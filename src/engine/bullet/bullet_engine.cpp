@@ -136,16 +136,13 @@ double LinkExtent(const model::Link& link) {
 
 // the radius about the base's centre of mass of a sphere that holds the robot in every joint
 // configuration: a link's origin lies on its joint's axis, so it stays within the sum of the joint
-// offsets down the tree (plus prismatic travel) from the base origin
+// offsets down the tree from the base origin
 double RobotReach(const model::RobotDescription& robot, const Eigen::Isometry3d& X_BP) {
   std::vector<double> origin_reach(robot.links.size(), 0.0);
   double reach = LinkExtent(robot.links[0]);
   for (std::size_t k = 1; k < robot.links.size(); ++k) {
     const model::Joint& j = robot.joints[robot.links[k].parent_joint];
-    double travel = 0.0;
-    if (j.type == model::JointType::kPrismatic)
-      travel = std::max(std::abs(j.lower), std::abs(j.upper));
-    origin_reach[k] = origin_reach[j.parent_link] + j.X_PJ.translation().norm() + travel;
+    origin_reach[k] = origin_reach[j.parent_link] + j.X_PJ.translation().norm();
     reach = std::max(reach, origin_reach[k] + LinkExtent(robot.links[k]));
   }
   return reach + X_BP.translation().norm();
@@ -199,8 +196,17 @@ class BulletEngine final : public Engine {
   BulletStats stats() const;
 
  private:
-  core::Status BuildShapes();
+  // each link's principal inertia and compound collision shape; the URDF reader has rejected
+  // meshes already (model::GeometryType has none)
+  void BuildShapes();
+  // one robot at its initial state: its multibody, colliders and joint limits
   RobotHandles BuildRobot(const model::InitialState& s);
+  // the robot's tree of links and joints, without pose or colliders
+  std::unique_ptr<btMultiBody> MakeMultiBody() const;
+  // resting on the ground at s's pose, base and wheels moving at s's (v, omega) without slip
+  void SetInitialState(const model::InitialState& s, const RobotHandles& h) const;
+  void AddColliders(RobotHandles* h);
+  void AddJointLimits(RobotHandles* h);
   core::Status CheckRobot(int i, const Eigen::Vector2d& tau);
   // `steps` steps of h on every island (in parallel), the contacts scanned after each
   // (only_island >= 0: that island alone)
@@ -277,7 +283,7 @@ class BulletEngine final : public Engine {
   std::vector<btTransform> last_step_pose_;  // base COM poses before the last step, for slip
 };
 
-core::Status BulletEngine::BuildShapes() {
+void BulletEngine::BuildShapes() {
   inertia_.reserve(robot_.links.size());
   link_shape_.assign(robot_.links.size(), nullptr);
   for (std::size_t li = 0; li < robot_.links.size(); ++li) {
@@ -307,10 +313,6 @@ core::Status BulletEngine::BuildShapes() {
         case model::GeometryType::kSphere:
           shape = std::make_unique<btSphereShape>(g.radius_m);  // margin = radius, exact
           break;
-        case model::GeometryType::kMesh:
-          return core::BadInput(robot_.file, link.line, "link " + link.name,
-                                "the Bullet engine has no mesh collision (" + g.mesh_file +
-                                    "); use box, cylinder or sphere geometry");
       }
       compound->addChildShape(ToBt(X_PL * c.X_LG), shape.get());
       shapes_.push_back(std::move(shape));
@@ -318,17 +320,23 @@ core::Status BulletEngine::BuildShapes() {
     link_shape_[li] = compound.get();
     shapes_.push_back(std::move(compound));
   }
-  for (const model::Joint& j : robot_.joints) {
-    if (j.type == model::JointType::kOther) {
-      return core::BadInput(robot_.file, j.line, "joint " + j.name,
-                            "the Bullet engine supports fixed, continuous, revolute and prismatic "
-                            "joints only");
-    }
-  }
-  return core::Ok{};
 }
 
 RobotHandles BulletEngine::BuildRobot(const model::InitialState& s) {
+  std::unique_ptr<btMultiBody> mb = MakeMultiBody();
+  RobotHandles h;
+  h.body = mb.get();
+  h.right_link = robot_.joints[robot_.right_wheel_joint].child_link - 1;
+  h.left_link = robot_.joints[robot_.left_wheel_joint].child_link - 1;
+  SetInitialState(s, h);
+  // the robot's objects join a Bullet world when Regroup puts them into an island
+  AddColliders(&h);
+  AddJointLimits(&h);
+  bodies_.push_back(std::move(mb));
+  return h;
+}
+
+std::unique_ptr<btMultiBody> BulletEngine::MakeMultiBody() const {
   const int n_links = static_cast<int>(robot_.links.size()) - 1;  // Bullet's links exclude the base
   const PrincipalInertia& base = inertia_[0];
   auto mb = std::make_unique<btMultiBody>(n_links, robot_.links[0].mass_kg, ToBt(base.moments_kgm2),
@@ -354,13 +362,8 @@ RobotHandles BulletEngine::BuildRobot(const model::InitialState& s) {
         mb->setupFixed(k - 1, mass, ToBt(child.moments_kgm2), parent_index, rot_parent_to_this,
                        parent_com_to_pivot, pivot_to_com);
         break;
-      case model::JointType::kPrismatic:
-        mb->setupPrismatic(k - 1, mass, ToBt(child.moments_kgm2), parent_index, rot_parent_to_this,
-                           axis, parent_com_to_pivot, pivot_to_com, true);
-        break;
       case model::JointType::kContinuous:
       case model::JointType::kRevolute:
-      case model::JointType::kOther:  // rejected in BuildShapes
         mb->setupRevolute(k - 1, mass, ToBt(child.moments_kgm2), parent_index, rot_parent_to_this,
                           axis, parent_com_to_pivot, pivot_to_com, true);
         break;
@@ -377,12 +380,16 @@ RobotHandles BulletEngine::BuildRobot(const model::InitialState& s) {
   mb->setCanSleep(false);
   mb->setMaxCoordinateVelocity(bullet_.max_joint_speed_radps);
   mb->setMaxAppliedImpulse(kMaxAppliedImpulse_Ns);
+  return mb;
+}
 
+void BulletEngine::SetInitialState(const model::InitialState& s, const RobotHandles& h) const {
+  btMultiBody* mb = h.body;
   // pose: base link resting on the ground (its origin, the axle midpoint, one wheel radius up)
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.translation() = Eigen::Vector3d(s.x_m, s.y_m, rest_height_m_);
   X_WB.linear() = Eigen::AngleAxisd(s.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Isometry3d X_WP = X_WB * base.X_LP;
+  const Eigen::Isometry3d X_WP = X_WB * inertia_[0].X_LP;
   mb->setBaseWorldTransform(ToBt(X_WP));
 
   // velocity: the base moves at (v, omega) and the wheels roll without slip (eqs. 3, 4)
@@ -391,23 +398,21 @@ RobotHandles BulletEngine::BuildRobot(const model::InitialState& s) {
   const Eigen::Vector3d p_BoPo_W = X_WP.translation() - X_WB.translation();
   mb->setBaseVel(ToBt(Eigen::Vector3d(v_WBo + w_W.cross(p_BoPo_W))));
   mb->setBaseOmega(ToBt(w_W));
-  RobotHandles h;
-  h.body = mb.get();
-  h.right_link = robot_.joints[robot_.right_wheel_joint].child_link - 1;
-  h.left_link = robot_.joints[robot_.left_wheel_joint].child_link - 1;
   const Eigen::Vector2d q = params_.WheelSpeeds(s.v_mps, s.omega_radps);
   mb->setJointVel(h.right_link, robot_.right_sign * q[0]);
   mb->setJointVel(h.left_link, robot_.left_sign * q[1]);
+}
 
-  // the robot's objects join a Bullet world when Regroup puts them into an island
-
+void BulletEngine::AddColliders(RobotHandles* h) {
+  btMultiBody* mb = h->body;
+  const int n_links = static_cast<int>(robot_.links.size()) - 1;
   // colliders, one per link with shapes, each with its own friction (PyBullet's <contact>)
   const model::GroundSpec& gs = ground_spec_;
   const double restitution = std::sqrt(gs.restitution);  // the ground carries the other factor
   for (int k = 0; k <= n_links; ++k) {
     if (!link_shape_[k]) continue;
     const model::Link& link = robot_.links[k];
-    auto col = std::make_unique<btMultiBodyLinkCollider>(mb.get(), k - 1);
+    auto col = std::make_unique<btMultiBodyLinkCollider>(mb, k - 1);
     col->setCollisionShape(link_shape_[k]);
     // Bullet multiplies the two bodies' friction; the ground's is 1, so the link's value rules
     col->setFriction(link.contact.lateral.value_or(gs.friction));
@@ -420,7 +425,7 @@ RobotHandles BulletEngine::BuildRobot(const model::InitialState& s) {
     col->setUserPointer(&bullet_.robot_friction);
     col->setCollisionFlags(col->getCollisionFlags() |
                            btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
-    h.colliders.push_back(col.get());
+    h->colliders.push_back(col.get());
     if (k == 0) {
       mb->setBaseCollider(col.get());
     } else {
@@ -428,26 +433,26 @@ RobotHandles BulletEngine::BuildRobot(const model::InitialState& s) {
     }
     colliders_.push_back(std::move(col));
   }
-  // revolute limits of joints other than the wheels
-  for (int k = 1; k <= n_links; ++k) {
+}
+
+// revolute limits of joints other than the wheels
+void BulletEngine::AddJointLimits(RobotHandles* h) {
+  for (int k = 1; k < static_cast<int>(robot_.links.size()); ++k) {
     const model::Joint& j = robot_.joints[robot_.links[k].parent_joint];
     if (j.type == model::JointType::kRevolute && j.lower < j.upper &&
         robot_.links[k].parent_joint != robot_.left_wheel_joint &&
         robot_.links[k].parent_joint != robot_.right_wheel_joint) {
       auto limit =
-          std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), k - 1, j.lower, j.upper);
-      h.limits.push_back(limit.get());
+          std::make_unique<btMultiBodyJointLimitConstraint>(h->body, k - 1, j.lower, j.upper);
+      h->limits.push_back(limit.get());
       limits_.push_back(std::move(limit));
     }
   }
-
-  bodies_.push_back(std::move(mb));
-  return h;
 }
 
 core::Status BulletEngine::Build(const model::World& world) {
   ground_spec_ = world.spec.ground;
-  if (auto s = BuildShapes(); !s) return s;
+  BuildShapes();
 
   // rest height: the wheel centres sit one radius above the ground
   const model::Joint& jr = robot_.joints[robot_.right_wheel_joint];

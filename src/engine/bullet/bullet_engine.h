@@ -18,8 +18,8 @@ namespace tocsim::engine {
 /// sphere collision shapes, per-link friction defaulting from world.spec.ground), resting on the
 /// ground at its initial pose with base and wheel velocities matching its initial (v, omega), so it
 /// starts without slip. Solver settings come from world.spec.bullet.
-/// Fails with a bad-input diagnostic (URDF file and line) for geometry or joints Bullet cannot
-/// model (a mesh, a planar or floating joint).
+/// Every robot the URDF reader accepts can be built: it rejects what Bullet could not model here
+/// (meshes; prismatic, planar and floating joints), so model::RobotDescription cannot hold them.
 /// Robots that cannot touch within the next tick are stepped in separate Bullet worlds (islands),
 /// on options.threads threads; islands merge when their robots come within contact distance and
 /// split again when they are well apart, so the trace does not depend on the thread count.
