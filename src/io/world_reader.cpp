@@ -3,17 +3,19 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <set>
-#include <sstream>
+#include <type_traits>
+#include <utility>
 
 #include <yaml-cpp/yaml.h>
 
+#include "core/check.h"
 #include "core/text.h"
 #include "io/text_file.h"
 #include "io/urdf_reader.h"
 #include "io/world_checks.h"
+#include "io/world_patch.h"
 #include "io/world_schema.h"
 #include "io/yaml_document.h"
 
@@ -28,9 +30,6 @@ namespace fs = std::filesystem;
 // edge
 constexpr double kMaxTicks = 1e8;
 constexpr double kMaxEdges = 5e7;
-// a consensus gain k (1/s) beyond this overflows k e in the law (eq. 20) long before it means
-// anything
-constexpr double kMaxGain = 1e9;
 
 using core::DidYouMean;
 
@@ -44,7 +43,34 @@ std::string Join(const std::vector<std::string>& items) {
   return out;
 }
 
-// Walks the YAML tree and keeps the first error; every accessor is a no-op after it.
+// the table's row of a key the reader reads: a key missing from the table is a programmer error
+const WorldKey& Row(const std::string& key) {
+  const WorldKey* row = FindWorldKey(key);
+  TOCSIM_CHECK(row != nullptr);
+  return *row;
+}
+
+// what `v` breaks of the key's numeric range (io/world_schema.h), "" when it is inside; an upper
+// bound is said with the key's note (its unit, what it is a fraction of)
+std::string OutOfRange(const WorldKey& k, double v) {
+  const NumericRange r = RangeOf(k);
+  if (r.interval && (v < r.lo->value || v > r.hi->value)) {
+    return "must be between " + std::string(r.lo->text) + " and " + std::string(r.hi->text);
+  }
+  if (r.lo && (r.lo->inclusive ? v < r.lo->value : !(v > r.lo->value))) {
+    if (r.lo->value == 0.0) return r.lo->inclusive ? "must not be negative" : "must be positive";
+    return (r.lo->inclusive ? "must be at least " : "must be above ") + std::string(r.lo->text);
+  }
+  if (r.hi && (r.hi->inclusive ? v > r.hi->value : !(v < r.hi->value))) {
+    const std::string_view note = RangeNote(k);
+    return (r.hi->inclusive ? "must be at most " : "must be below ") + std::string(r.hi->text) +
+           (note.empty() ? "" : " (" + std::string(note) + ")");
+  }
+  return "";
+}
+
+// Walks the YAML tree and keeps the first error; every accessor is a no-op after it. Plain keys
+// are read through Key, which takes the type, range and default from the schema table.
 class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
@@ -92,8 +118,36 @@ class Reader {
     return true;
   }
 
+  // the map `path` of the world (its keys checked against the table), or an empty map when the
+  // file has none: its keys then take the table's defaults
+  YAML::Node Block(const YAML::Node& root, const std::string& path) {
+    const YAML::Node n = root[path];
+    if (!n) return YAML::Node(YAML::NodeType::Map);
+    Keys(n, path, Allowed(path), Required(path));
+    return n;
+  }
+
   static std::string Dotted(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
+  }
+
+  // key `name` of `map` (at `path`), or the table's default when it is absent: an undefined node
+  // when the default is computed, or there is none
+  static YAML::Node Value(const YAML::Node& map, const std::string& path, const std::string& name) {
+    if (const YAML::Node n = map[name]) return n;
+    const WorldKey& row = Row(Dotted(path, name));
+    if (!HasValueDefault(row)) return YAML::Node(YAML::NodeType::Undefined);
+    return YAML::Load(std::string(row.default_value));
+  }
+
+  // key `name` of `map` (at `path`) read as the table's type, checked against its range; when
+  // absent, its table default (a computed default or none leaves *out as it is)
+  template <typename T>
+  bool Key(const YAML::Node& map, const std::string& path, const std::string& name, T* out) {
+    if (failed()) return false;
+    const YAML::Node n = Value(map, path, name);
+    if (!n.IsDefined()) return true;
+    return Read(n, Dotted(path, name), out);
   }
 
   bool Number(const YAML::Node& n, const std::string& key, double* out) {
@@ -104,24 +158,6 @@ class Reader {
       return false;
     }
     *out = v;
-    return true;
-  }
-
-  bool Positive(const YAML::Node& n, const std::string& key, double* out) {
-    if (!Number(n, key, out)) return false;
-    if (!(*out > 0.0)) {
-      Fail(n, key, "must be positive, got " + Text(n));
-      return false;
-    }
-    return true;
-  }
-
-  bool NonNegative(const YAML::Node& n, const std::string& key, double* out) {
-    if (!Number(n, key, out)) return false;
-    if (*out < 0.0) {
-      Fail(n, key, "must not be negative, got " + Text(n));
-      return false;
-    }
     return true;
   }
 
@@ -136,22 +172,44 @@ class Reader {
     return true;
   }
 
-  // an integer in [lo, hi]
-  bool IntegerIn(const YAML::Node& n, const std::string& key, long long lo, long long hi,
-                 int* out) {
-    long long v = 0;
-    if (!Integer(n, key, &v)) return false;
-    if (v < lo || v > hi) {
-      Fail(n, key,
-           "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " +
-               std::to_string(v));
-      return false;
-    }
-    *out = static_cast<int>(v);
+  // the table's numeric range of `key` (io/world_schema.h); `written` is the value as the file
+  // has it
+  bool InRange(const YAML::Node& n, const std::string& key, double v, const std::string& written) {
+    const std::string wrong = OutOfRange(Row(key), v);
+    if (wrong.empty()) return true;
+    Fail(n, key, wrong + ", got " + written);
+    return false;
+  }
+
+  bool Read(const YAML::Node& n, const std::string& key, double* out) {
+    double v = 0.0;
+    if (!Number(n, key, &v) || !InRange(n, key, v, Text(n))) return false;
+    *out = v;
     return true;
   }
 
-  bool Bool(const YAML::Node& n, const std::string& key, bool* out) {
+  bool Read(const YAML::Node& n, const std::string& key, long long* out) {
+    long long v = 0;
+    if (!Integer(n, key, &v) || !InRange(n, key, static_cast<double>(v), std::to_string(v))) {
+      return false;
+    }
+    *out = v;
+    return true;
+  }
+
+  // int and std::uint64_t keys: their table ranges lie within the type
+  template <typename T>
+  requires(std::is_integral_v<T> && !std::is_same_v<T, bool> &&
+           !std::is_same_v<T, long long>) bool Read(const YAML::Node& n, const std::string& key,
+                                                    T* out) {
+    long long v = 0;
+    if (!Read(n, key, &v)) return false;
+    TOCSIM_CHECK(std::in_range<T>(v));
+    *out = static_cast<T>(v);
+    return true;
+  }
+
+  bool Read(const YAML::Node& n, const std::string& key, bool* out) {
     if (failed()) return false;
     bool v = false;
     if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
@@ -162,23 +220,13 @@ class Reader {
     return true;
   }
 
-  bool String(const YAML::Node& n, const std::string& key, std::string* out) {
+  bool Read(const YAML::Node& n, const std::string& key, std::string* out) {
     if (failed()) return false;
     if (!n.IsScalar() || n.Scalar().empty()) {
       Fail(n, key, "expected a non-empty string");
       return false;
     }
     *out = n.Scalar();
-    return true;
-  }
-
-  bool Choice(const YAML::Node& n, const std::string& key, const std::vector<std::string>& options,
-              std::string* out) {
-    if (!String(n, key, out)) return false;
-    if (std::find(options.begin(), options.end(), *out) == options.end()) {
-      Fail(n, key, "'" + *out + "' is not one of: " + Join(options) + DidYouMean(*out, options));
-      return false;
-    }
     return true;
   }
 
@@ -223,8 +271,8 @@ void ReadReference(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   if (node.IsMap()) {
     if (!rd.Keys(node, "reference", Allowed("reference"), Required("reference"))) return;
     model::ReferenceSegment seg;
-    rd.Number(node["v"], "reference.v", &seg.v_mps);
-    rd.Number(node["omega"], "reference.omega", &seg.omega_radps);
+    rd.Key(node, "reference", "v", &seg.v_mps);
+    rd.Key(node, "reference", "omega", &seg.omega_radps);
     spec->reference = {seg};
     return;
   }
@@ -238,9 +286,9 @@ void ReadReference(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
     const YAML::Node item = node[k];
     if (!rd.Keys(item, key, Allowed("reference[]"), Required("reference[]"))) return;
     model::ReferenceSegment seg;
-    rd.NonNegative(item["t"], key + ".t", &seg.t_s);
-    rd.Number(item["v"], key + ".v", &seg.v_mps);
-    rd.Number(item["omega"], key + ".omega", &seg.omega_radps);
+    rd.Key(item, key, "t", &seg.t_s);
+    rd.Key(item, key, "v", &seg.v_mps);
+    rd.Key(item, key, "omega", &seg.omega_radps);
     if (rd.failed()) return;
     if (k == 0 && seg.t_s != 0.0) {
       rd.Fail(item["t"], key + ".t", "the first reference segment must start at t: 0");
@@ -269,49 +317,40 @@ bool ReadSpread(Reader& rd, const YAML::Node& node, const std::string& key, doub
   return true;
 }
 
-void ReadRobots(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
-  if (node.IsSequence()) {
-    if (node.size() == 0) {
-      rd.Fail(node, "robots", "the world needs at least one robot");
-      return;
-    }
-    for (std::size_t k = 0; k < node.size(); ++k) {
-      const std::string key = "robots[" + std::to_string(k) + "]";
-      const YAML::Node item = node[k];
-      if (!rd.Keys(item, key, Allowed("robots[]"), Required("robots[]"))) return;
-      model::InitialState s;
-      rd.Number(item["x"], key + ".x", &s.x_m);
-      rd.Number(item["y"], key + ".y", &s.y_m);
-      if (item["yaw"]) rd.Number(item["yaw"], key + ".yaw", &s.yaw_rad);
-      if (item["v"]) rd.Number(item["v"], key + ".v", &s.v_mps);
-      if (item["omega"]) rd.Number(item["omega"], key + ".omega", &s.omega_radps);
-      spec->robots.push_back(s);
-    }
+// robots as a list of initial states
+void ReadRobotList(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
+  if (node.size() == 0) {
+    rd.Fail(node, "robots", "the world needs at least one robot");
     return;
   }
-  // a grid generator for large teams
-  if (!rd.Keys(node, "robots", Allowed("robots"), Required("robots"))) {
-    return;
+  for (std::size_t k = 0; k < node.size(); ++k) {
+    const std::string key = "robots[" + std::to_string(k) + "]";
+    const YAML::Node item = node[k];
+    if (!rd.Keys(item, key, Allowed("robots[]"), Required("robots[]"))) return;
+    model::InitialState s;
+    rd.Key(item, key, "x", &s.x_m);
+    rd.Key(item, key, "y", &s.y_m);
+    rd.Key(item, key, "yaw", &s.yaw_rad);
+    rd.Key(item, key, "v", &s.v_mps);
+    rd.Key(item, key, "omega", &s.omega_radps);
+    spec->robots.push_back(s);
   }
-  long long count = 0, columns = 0;
-  double spacing = 1.0, yaw = 0.0, v_lo = 0.0, v_hi = 0.0, w_lo = 0.0, w_hi = 0.0;
-  if (!rd.Integer(node["count"], "robots.count", &count)) return;
-  if (count < 1 || count > 1000000) {
-    rd.Fail(node["count"], "robots.count", "must be between 1 and 1000000");
-    return;
+}
+
+// a grid generator for large teams
+void ReadRobotGrid(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
+  if (!rd.Keys(node, "robots", Allowed("robots"), Required("robots"))) return;
+  long long count = 0;
+  double spacing = 0.0, yaw = 0.0, v_lo = 0.0, v_hi = 0.0, w_lo = 0.0, w_hi = 0.0;
+  if (!rd.Key(node, "robots", "count", &count)) return;
+  long long columns = static_cast<long long>(std::ceil(std::sqrt(static_cast<double>(count))));
+  rd.Key(node, "robots", "columns", &columns);
+  rd.Key(node, "robots", "spacing", &spacing);
+  rd.Key(node, "robots", "yaw", &yaw);
+  if (!rd.failed()) ReadSpread(rd, Reader::Value(node, "robots", "v"), "robots.v", &v_lo, &v_hi);
+  if (!rd.failed()) {
+    ReadSpread(rd, Reader::Value(node, "robots", "omega"), "robots.omega", &w_lo, &w_hi);
   }
-  columns = static_cast<long long>(std::ceil(std::sqrt(static_cast<double>(count))));
-  if (node["columns"]) {
-    if (!rd.Integer(node["columns"], "robots.columns", &columns)) return;
-    if (columns < 1) {
-      rd.Fail(node["columns"], "robots.columns", "must be at least 1");
-      return;
-    }
-  }
-  if (node["spacing"]) rd.Positive(node["spacing"], "robots.spacing", &spacing);
-  if (node["yaw"]) rd.Number(node["yaw"], "robots.yaw", &yaw);
-  if (node["v"]) ReadSpread(rd, node["v"], "robots.v", &v_lo, &v_hi);
-  if (node["omega"]) ReadSpread(rd, node["omega"], "robots.omega", &w_lo, &w_hi);
   if (rd.failed()) return;
   for (long long k = 0; k < count; ++k) {
     const double f = count > 1 ? static_cast<double>(k) / static_cast<double>(count - 1) : 0.0;
@@ -325,73 +364,85 @@ void ReadRobots(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   }
 }
 
-void ReadGraph(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
-  const int n = static_cast<int>(spec->robots.size());
+void ReadRobots(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
+  if (node.IsSequence()) {
+    ReadRobotList(rd, node, spec);
+  } else {
+    ReadRobotGrid(rd, node, spec);
+  }
+}
+
+// what the graph block says, before the topology is expanded
+struct GraphKeys {
   std::vector<int> pinned{0};
   std::vector<model::Edge> extra, remove;
   int center = 0;
-  if (node) {
-    spec->graph_line = Reader::Line(node);
-    if (!rd.Keys(node, "graph", Allowed("graph"), {})) {
-      return;
-    }
-    if (node["topology"]) {
-      rd.Choice(node["topology"], "graph.topology", {"complete", "ring", "path", "star", "custom"},
-                &spec->topology);
-    }
-    if (node["directed"]) rd.Bool(node["directed"], "graph.directed", &spec->directed);
-    if (node["center"]) rd.Robot(node["center"], "graph.center", n, &center);
-    if (const YAML::Node p = node["pinned"]) {
-      if (!p.IsSequence() || p.size() == 0) {
-        rd.Fail(p, "graph.pinned", "expected a non-empty list of robot indices");
-        return;
-      }
-      pinned.clear();
-      for (std::size_t k = 0; k < p.size(); ++k) {
-        int i = 0;
-        if (!rd.Robot(p[k], "graph.pinned[" + std::to_string(k) + "]", n, &i)) return;
-        pinned.push_back(i);
-      }
-    }
-    for (const char* list : {"edges", "remove"}) {
-      const YAML::Node e = node[list];
-      if (!e) continue;
-      if (!e.IsSequence()) {
-        rd.Fail(e, std::string("graph.") + list, "expected a list of [i, j] pairs");
-        return;
-      }
-      for (std::size_t k = 0; k < e.size(); ++k) {
-        model::Edge pair;
-        if (!rd.Pair(e[k], std::string("graph.") + list + "[" + std::to_string(k) + "]", n,
-                     &pair)) {
-          return;
-        }
-        if (pair.first == pair.second) {
-          rd.Fail(e[k], std::string("graph.") + list + "[" + std::to_string(k) + "]",
-                  "an edge needs two different robots");
-          return;
-        }
-        (std::string(list) == "edges" ? extra : remove).push_back(pair);
-      }
-    }
-    if (spec->topology == "custom" && extra.empty()) {
-      rd.Fail(node, "graph.edges", "topology custom needs a non-empty edge list");
-      return;
-    }
-  }
-  if (rd.failed()) return;
+};
 
-  // expand the topology into directed edges {i, j}: j receives i
-  std::vector<model::Edge> edges;
-  const std::string& t = spec->topology;
-  if (t == "complete" && static_cast<double>(n) * (n - 1) > kMaxEdges) {
-    rd.FailAt(spec->graph_line > 0 ? spec->graph_line : spec->robots_line, "graph.topology",
-              "a complete graph of " + std::to_string(n) + " robots has " +
-                  std::to_string(static_cast<double>(n) * (n - 1)) + " edges, more than the " +
-                  std::to_string(static_cast<long long>(kMaxEdges)) +
-                  " allowed; use ring, path, star or custom for large teams");
-    return;
+// graph.edges or graph.remove: pairs of two different robots
+bool ReadEdgeList(Reader& rd, const YAML::Node& node, const std::string& list, int n,
+                  std::vector<model::Edge>* out) {
+  const YAML::Node e = node[list];
+  if (!e) return true;
+  const std::string key = "graph." + list;
+  if (!e.IsSequence()) {
+    rd.Fail(e, key, "expected a list of [i, j] pairs");
+    return false;
   }
+  for (std::size_t k = 0; k < e.size(); ++k) {
+    model::Edge pair;
+    const std::string item = key + "[" + std::to_string(k) + "]";
+    if (!rd.Pair(e[k], item, n, &pair)) return false;
+    if (pair.first == pair.second) {
+      rd.Fail(e[k], item, "an edge needs two different robots");
+      return false;
+    }
+    out->push_back(pair);
+  }
+  return true;
+}
+
+bool ReadGraphKeys(Reader& rd, const YAML::Node& node, model::WorldSpec* spec, GraphKeys* g) {
+  const int n = static_cast<int>(spec->robots.size());
+  spec->graph_line = Reader::Line(node);
+  if (!rd.Keys(node, "graph", Allowed("graph"), {})) return false;
+  if (const YAML::Node t = node["topology"]) {
+    const std::vector<std::string> options = ChoicesOf(Row("graph.topology"));
+    if (rd.Read(t, "graph.topology", &spec->topology) &&
+        std::find(options.begin(), options.end(), spec->topology) == options.end()) {
+      rd.Fail(t, "graph.topology",
+              "'" + spec->topology + "' is not one of: " + Join(options) +
+                  DidYouMean(spec->topology, options));
+    }
+  }
+  rd.Key(node, "graph", "directed", &spec->directed);
+  if (node["center"]) rd.Robot(node["center"], "graph.center", n, &g->center);
+  if (const YAML::Node p = node["pinned"]; p && !rd.failed()) {
+    if (!p.IsSequence() || p.size() == 0) {
+      rd.Fail(p, "graph.pinned", "expected a non-empty list of robot indices");
+      return false;
+    }
+    g->pinned.clear();
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      int i = 0;
+      if (!rd.Robot(p[k], "graph.pinned[" + std::to_string(k) + "]", n, &i)) return false;
+      g->pinned.push_back(i);
+    }
+  }
+  if (rd.failed() || !ReadEdgeList(rd, node, "edges", n, &g->extra) ||
+      !ReadEdgeList(rd, node, "remove", n, &g->remove)) {
+    return false;
+  }
+  if (spec->topology == "custom" && g->extra.empty()) {
+    rd.Fail(node, "graph.edges", "topology custom needs a non-empty edge list");
+    return false;
+  }
+  return true;
+}
+
+// the topology's directed edges {i, j} (j receives i), before the extra and removed ones
+std::vector<model::Edge> TopologyEdges(const std::string& t, int n, int center) {
+  std::vector<model::Edge> edges;
   if (t == "complete") {
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
@@ -407,18 +458,35 @@ void ReadGraph(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
       if (j != center) edges.emplace_back(center, j);
     }
   }
-  edges.insert(edges.end(), extra.begin(), extra.end());
+  return edges;
+}
+
+void ReadGraph(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
+  const int n = static_cast<int>(spec->robots.size());
+  GraphKeys g;
+  if (node && !ReadGraphKeys(rd, node, spec, &g)) return;
+  if (rd.failed()) return;
+  if (spec->topology == "complete" && static_cast<double>(n) * (n - 1) > kMaxEdges) {
+    rd.FailAt(spec->graph_line > 0 ? spec->graph_line : spec->robots_line, "graph.topology",
+              "a complete graph of " + std::to_string(n) + " robots has " +
+                  std::to_string(static_cast<double>(n) * (n - 1)) + " edges, more than the " +
+                  std::to_string(static_cast<long long>(kMaxEdges)) +
+                  " allowed; use ring, path, star or custom for large teams");
+    return;
+  }
+  std::vector<model::Edge> edges = TopologyEdges(spec->topology, n, g.center);
+  edges.insert(edges.end(), g.extra.begin(), g.extra.end());
   if (!spec->directed) {
     const std::size_t m = edges.size();
     for (std::size_t k = 0; k < m; ++k) edges.emplace_back(edges[k].second, edges[k].first);
   }
-  std::set<model::Edge> removed(remove.begin(), remove.end());
+  std::set<model::Edge> removed(g.remove.begin(), g.remove.end());
   if (!spec->directed) {
-    for (const auto& [i, j] : remove) removed.emplace(j, i);
+    for (const auto& [i, j] : g.remove) removed.emplace(j, i);
   }
   std::erase_if(edges, [&](const model::Edge& e) { return removed.count(e) > 0; });
   spec->edges = std::move(edges);
-  spec->pinned = std::move(pinned);
+  spec->pinned = std::move(g.pinned);
 }
 
 // controller.isolate and controller.deadline: a plugin in a child process
@@ -430,181 +498,67 @@ void ReadIsolation(Reader& rd, const YAML::Node& node, model::ControllerSpec* c)
       return;
     }
   }
-  if (node["isolate"]) rd.Bool(node["isolate"], "controller.isolate", &c->plugin_isolate);
-  if (node["deadline"]) {
-    if (!c->plugin_isolate) {
-      rd.Fail(node["deadline"], "controller.deadline", "needs isolate: true");
-      return;
-    }
-    if (rd.Positive(node["deadline"], "controller.deadline", &c->plugin_deadline_s) &&
-        c->plugin_deadline_s > 3600.0) {
-      rd.Fail(node["deadline"], "controller.deadline", "must be at most 3600 s");
-    }
-  }
-}
-
-void ReadController(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
-  model::ControllerSpec& c = spec->controller;
-  if (!node) return;
-  if (!rd.Keys(node, "controller", Allowed("controller"), {})) {
+  rd.Key(node, "controller", "isolate", &c->plugin_isolate);
+  if (node["deadline"] && !c->plugin_isolate) {
+    rd.Fail(node["deadline"], "controller.deadline", "needs isolate: true");
     return;
   }
+  rd.Key(node, "controller", "deadline", &c->plugin_deadline_s);
+}
+
+// controller.plugin: a law from a shared library instead of controller.law
+void ReadPlugin(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
+  model::ControllerSpec& c = spec->controller;
+  std::string path;
+  spec->plugin_line = Reader::Line(node["plugin"]);
+  if (!rd.Read(node["plugin"], "controller.plugin", &path)) return;
+  // a bare name (no '/') stays as written: the loader looks it up (control/plugin_controller.h)
+  c.plugin_path = fs::path(path).is_absolute() || path.find('/') == std::string::npos
+                      ? path
+                      : (fs::path(spec->file).parent_path() / path).lexically_normal().string();
+  c.law = "plugin";
+  if (node["law"]) rd.Fail(node["law"], "controller.law", "give either law or plugin, not both");
+}
+
+// controller.gain: auto or a number in the table's range
+void ReadGain(Reader& rd, const YAML::Node& node, model::ControllerSpec* c) {
+  const YAML::Node g = Reader::Value(node, "controller", "gain");
+  if (g.IsScalar() && g.Scalar() == "auto") {
+    c->gain_auto = true;
+  } else {
+    rd.Read(g, "controller.gain", &c->gain);
+  }
+}
+
+// controller.alpha_max: auto, inf (or .inf) or a positive number
+void ReadAlphaMax(Reader& rd, const YAML::Node& node, model::ControllerSpec* c) {
+  const YAML::Node a = Reader::Value(node, "controller", "alpha_max");
+  const std::string s = a.IsScalar() ? a.Scalar() : "";
+  double v = 0.0;
+  const bool number = a.IsScalar() && YAML::convert<double>::decode(a, v);
+  if (s == "auto") {
+    c->alpha_max_mode = model::ControllerSpec::AlphaMax::kAuto;
+  } else if (s == "inf" || s == ".inf" || (number && std::isinf(v) && v > 0)) {
+    c->alpha_max_mode = model::ControllerSpec::AlphaMax::kInf;
+  } else if (!number || !(v > 0.0)) {
+    rd.Fail(a, "controller.alpha_max",
+            "expected auto, inf or a positive number, got '" + Reader::Text(a) + "'");
+  } else {
+    c->alpha_max_mode = model::ControllerSpec::AlphaMax::kValue;
+    c->alpha_max_value = v;
+  }
+}
+
+void ReadController(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
+  model::ControllerSpec& c = spec->controller;
+  const YAML::Node node = rd.Block(root, "controller");
+  if (rd.failed()) return;
   ReadIsolation(rd, node, &c);
-  if (node["law"]) {
-    spec->law_line = Reader::Line(node["law"]);
-    rd.String(node["law"], "controller.law", &c.law);
-  }
-  if (node["plugin"]) {
-    std::string path;
-    spec->plugin_line = Reader::Line(node["plugin"]);
-    if (!rd.String(node["plugin"], "controller.plugin", &path)) return;
-    // a bare name (no '/') stays as written: the loader looks it up (control/plugin_controller.h)
-    c.plugin_path = fs::path(path).is_absolute() || path.find('/') == std::string::npos
-                        ? path
-                        : (fs::path(spec->file).parent_path() / path).lexically_normal().string();
-    c.law = "plugin";
-    if (node["law"]) {
-      rd.Fail(node["law"], "controller.law", "give either law or plugin, not both");
-      return;
-    }
-  }
-  if (const YAML::Node g = node["gain"]) {
-    if (g.IsScalar() && g.Scalar() == "auto") {
-      c.gain_auto = true;
-    } else {
-      if (rd.Positive(g, "controller.gain", &c.gain) && c.gain > kMaxGain) {
-        rd.Fail(g, "controller.gain", "must be at most 1e9 (1/s), got " + g.Scalar());
-      }
-    }
-  }
-  if (const YAML::Node a = node["alpha_max"]) {
-    const std::string s = a.IsScalar() ? a.Scalar() : "";
-    if (s == "auto") {
-      c.alpha_max_mode = model::ControllerSpec::AlphaMax::kAuto;
-    } else if (s == "inf" || s == ".inf") {
-      c.alpha_max_mode = model::ControllerSpec::AlphaMax::kInf;
-    } else {
-      c.alpha_max_mode = model::ControllerSpec::AlphaMax::kValue;
-      if (a.IsScalar()) {
-        double v = 0.0;
-        if (YAML::convert<double>::decode(a, v) && std::isinf(v) && v > 0) {
-          c.alpha_max_mode = model::ControllerSpec::AlphaMax::kInf;
-          return;
-        }
-      }
-      double v = 0.0;
-      if (!a.IsScalar() || !YAML::convert<double>::decode(a, v) || !(v > 0.0)) {
-        rd.Fail(a, "controller.alpha_max",
-                "expected auto, inf or a positive number, got '" + Reader::Text(a) + "'");
-        return;
-      }
-      c.alpha_max_value = v;
-    }
-  }
-}
-
-// one step of a dotted key: a map key or a list index
-struct KeyStep {
-  std::string name;
-  long long index = -1;  ///< >= 0: a list index
-};
-
-// `graph.pinned`, `robots[2].x` -> steps; nullopt when malformed
-std::optional<std::vector<KeyStep>> SplitKey(const std::string& key) {
-  std::vector<KeyStep> steps;
-  std::size_t i = 0;
-  while (i < key.size()) {
-    if (key[i] == '[') {
-      const std::size_t close = key.find(']', i);
-      if (close == std::string::npos || close == i + 1 || steps.empty()) return std::nullopt;
-      const std::string digits = key.substr(i + 1, close - i - 1);
-      if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) {
-        return std::nullopt;
-      }
-      steps.push_back({"", std::stoll(digits)});
-      i = close + 1;
-      if (i < key.size() && key[i] != '.' && key[i] != '[') return std::nullopt;
-      if (i < key.size() && key[i] == '.') ++i;
-      continue;
-    }
-    const std::size_t end = key.find_first_of(".[", i);
-    const std::string name = key.substr(i, end == std::string::npos ? std::string::npos : end - i);
-    if (name.empty()) return std::nullopt;
-    steps.push_back({name, -1});
-    i = end == std::string::npos ? key.size() : end;
-    if (i < key.size() && key[i] == '.') {
-      ++i;
-      if (i == key.size()) return std::nullopt;
-    }
-  }
-  if (steps.empty()) return std::nullopt;
-  return steps;
-}
-
-std::string Describe(const YAML::Node& n) {
-  if (n.IsSequence()) return "a list";
-  if (n.IsMap()) return "a map";
-  return "a single value";
-}
-
-// sets (or erases) one dotted key in the YAML tree; maps on the way are created when missing
-core::Status ApplyOverride(YAML::Node root, const model::WorldOverride& o) {
-  const auto fail = [&](const std::string& msg) -> core::Status {
-    return model::Relocate(BadInput("", 0, o.key, msg), {o});
-  };
-  const auto steps = SplitKey(o.key);
-  if (!steps)
-    return fail(
-        "not a key path (expected names joined by '.', such as graph.topology or robots[2].x)");
-  YAML::Node value;
-  if (!o.erase) {
-    try {
-      value = YAML::Load(o.value);
-    } catch (const YAML::Exception& e) {
-      return fail("the value is not valid YAML: " + e.msg);
-    }
-  }
-  YAML::Node cur = root;
-  std::string walked;
-  for (std::size_t k = 0; k < steps->size(); ++k) {
-    const KeyStep& step = (*steps)[k];
-    const bool last = k + 1 == steps->size();
-    YAML::Node next;
-    if (step.index >= 0) {
-      if (!cur.IsSequence()) {
-        return fail(walked + " is " + Describe(cur) + " in the world, not a list");
-      }
-      if (static_cast<std::size_t>(step.index) >= cur.size()) {
-        return fail("index " + std::to_string(step.index) + " is past the end of " + walked + " (" +
-                    std::to_string(cur.size()) + " items)");
-      }
-      walked += "[" + std::to_string(step.index) + "]";
-      if (last && o.erase) return cur.remove(static_cast<std::size_t>(step.index)), core::Ok{};
-      if (last) {
-        cur[static_cast<std::size_t>(step.index)] = value;
-        return core::Ok{};
-      }
-      next.reset(cur[static_cast<std::size_t>(step.index)]);
-    } else {
-      if (cur.IsSequence() || cur.IsScalar()) {
-        return fail(walked + " is " + Describe(cur) + " in the world, so it has no key '" +
-                    step.name + "'; set " + walked + " as a whole");
-      }
-      walked += (walked.empty() ? "" : ".") + step.name;
-      // erasing what is not there is done already (and must not create the maps on the way)
-      if (o.erase && (!cur.IsMap() || !static_cast<const YAML::Node&>(cur)[step.name])) {
-        return core::Ok{};
-      }
-      if (last && o.erase) return cur.remove(step.name), core::Ok{};
-      if (last) {
-        cur[step.name] = value;
-        return core::Ok{};
-      }
-      next.reset(cur[step.name]);
-    }
-    cur.reset(next);
-  }
-  return core::Ok{};
+  if (node["law"]) spec->law_line = Reader::Line(node["law"]);
+  rd.Key(node, "controller", "law", &c.law);
+  if (node["plugin"] && !rd.failed()) ReadPlugin(rd, node, spec);
+  if (!rd.failed()) ReadGain(rd, node, &c);
+  if (!rd.failed()) ReadAlphaMax(rd, node, &c);
 }
 
 core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::string& source,
@@ -637,6 +591,100 @@ core::Result<model::WorldSpec> ParseWorldSpec(const std::string& yaml_text, cons
 
 namespace {
 
+// the run's name: it becomes a folder under runs/, so it must not climb out of it
+void ReadName(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
+  spec->name = fs::path(spec->file).stem().string();
+  if (!root["name"] || !rd.Read(root["name"], "name", &spec->name)) return;
+  if (spec->name.find('/') != std::string::npos || spec->name.find('\\') != std::string::npos ||
+      spec->name == "." || spec->name == "..") {
+    rd.Fail(root["name"], "name",
+            "'" + spec->name + "' is used as a folder name: no '/', '\\', '.' or '..'");
+  } else if (HasControlCharacter(spec->name)) {
+    rd.Fail(root["name"], "name",
+            "holds a control character (a newline, a tab, an escape); a name is one line of text");
+  }
+}
+
+// the robot's URDF, relative to the world file, and its wheel joints
+void ReadRobotFile(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
+  std::string robot;
+  spec->robot_line = Reader::Line(root["robot"]);
+  if (rd.Key(root, "", "robot", &robot)) {
+    spec->robot_urdf_as_written = robot;
+    spec->robot_urdf =
+        fs::path(robot).is_absolute()
+            ? robot
+            : (fs::path(spec->file).parent_path() / robot).lexically_normal().string();
+  }
+  const YAML::Node w = rd.Block(root, "wheels");
+  rd.Key(w, "wheels", "left_joint", &spec->left_joint);
+  rd.Key(w, "wheels", "right_joint", &spec->right_joint);
+}
+
+// tau_max, duration, dt and log_every; dt no longer than duration, a whole and bounded number of
+// ticks
+core::Status ReadTiming(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
+  rd.Key(root, "", "tau_max", &spec->tau_max_Nm);
+  rd.Key(root, "", "duration", &spec->duration_s);
+  rd.Key(root, "", "dt", &spec->dt_s);
+  if (!rd.failed() && spec->dt_s > spec->duration_s) {
+    rd.Fail(root["dt"], "dt",
+            "dt (" + root["dt"].Scalar() + " s) is longer than duration (" +
+                root["duration"].Scalar() + " s)");
+  }
+  if (!rd.failed() && spec->duration_s / spec->dt_s > kMaxTicks) {
+    rd.Fail(root["dt"], "dt",
+            "duration / dt is " + std::to_string(spec->duration_s / spec->dt_s) +
+                " ticks; at most " + std::to_string(static_cast<long long>(kMaxTicks)) +
+                " are allowed (use a longer dt or a shorter duration)");
+  }
+  if (!rd.failed()) {
+    if (auto st = CheckWholeTicks(spec->duration_s, spec->dt_s, spec->file,
+                                  Reader::Line(root["duration"]), "duration");
+        !st) {
+      return st;
+    }
+  }
+  rd.Key(root, "", "log_every", &spec->log_every);
+  return core::Ok{};
+}
+
+// engine: one of the table's choices
+void ReadEngine(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
+  const std::vector<std::string> engines = ChoicesOf(Row("engine"));
+  if (rd.Key(root, "", "engine", &spec->engine) &&
+      std::find(engines.begin(), engines.end(), spec->engine) == engines.end()) {
+    rd.Fail(root["engine"], "engine",
+            "unknown engine '" + spec->engine + "'; engines: " + Join(engines) +
+                DidYouMean(spec->engine, engines));
+  }
+}
+
+// the maps of plain keys: noise, convergence, model, ground and bullet
+void ReadOptionBlocks(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
+  const YAML::Node nz = rd.Block(root, "noise");
+  rd.Key(nz, "noise", "seed", &spec->noise.seed);
+  rd.Key(nz, "noise", "speed_std", &spec->noise.speed_std_radps);
+  rd.Key(nz, "noise", "torque_std", &spec->noise.torque_std_Nm);
+  rd.Key(rd.Block(root, "convergence"), "convergence", "tol", &spec->tol);
+  rd.Key(rd.Block(root, "model"), "model", "wheel_inertia", &spec->wheel_inertia);
+  ReadEngine(rd, root, spec);
+  const YAML::Node g = rd.Block(root, "ground");
+  rd.Key(g, "ground", "friction", &spec->ground.friction);
+  rd.Key(g, "ground", "rolling_friction", &spec->ground.rolling_friction);
+  rd.Key(g, "ground", "spinning_friction", &spec->ground.spinning_friction);
+  rd.Key(g, "ground", "restitution", &spec->ground.restitution);
+  const YAML::Node bt = rd.Block(root, "bullet");
+  model::BulletSpec& b = spec->bullet;
+  rd.Key(bt, "bullet", "solver_iterations", &b.solver_iterations);
+  rd.Key(bt, "bullet", "solver_tolerance", &b.solver_tolerance_mps);
+  rd.Key(bt, "bullet", "substeps", &b.substeps);
+  rd.Key(bt, "bullet", "contact_erp", &b.contact_erp);
+  rd.Key(bt, "bullet", "max_joint_speed", &b.max_joint_speed_radps);
+  rd.Key(bt, "bullet", "robot_friction", &b.robot_friction);
+  rd.Key(bt, "bullet", "refine_substeps", &b.refine_substeps);
+}
+
 core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::string& source,
                                              const std::string& file) {
   Reader rd(file);
@@ -644,146 +692,16 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
   spec.file = file;
   spec.source_text = source;
   if (!root.IsMap()) return BadInput(file, 1, "", "a world file must be a YAML map of keys");
-  if (!rd.Keys(root, "", Allowed(""), Required(""))) {
-    return rd.error();
-  }
-
-  spec.name = fs::path(file).stem().string();
-  if (root["name"] && rd.String(root["name"], "name", &spec.name)) {
-    // the name becomes a folder under runs/: it must not climb out of it
-    if (spec.name.find('/') != std::string::npos || spec.name.find('\\') != std::string::npos ||
-        spec.name == "." || spec.name == "..") {
-      rd.Fail(root["name"], "name",
-              "'" + spec.name + "' is used as a folder name: no '/', '\\', '.' or '..'");
-    } else if (HasControlCharacter(spec.name)) {
-      rd.Fail(
-          root["name"], "name",
-          "holds a control character (a newline, a tab, an escape); a name is one line of text");
-    }
-  }
-  {
-    std::string robot;
-    spec.robot_line = Reader::Line(root["robot"]);
-    if (rd.String(root["robot"], "robot", &robot)) {
-      spec.robot_urdf_as_written = robot;
-      spec.robot_urdf = fs::path(robot).is_absolute()
-                            ? robot
-                            : (fs::path(file).parent_path() / robot).lexically_normal().string();
-    }
-  }
-  if (const YAML::Node w = root["wheels"]) {
-    if (rd.Keys(w, "wheels", Allowed("wheels"), {})) {
-      if (w["left_joint"]) rd.String(w["left_joint"], "wheels.left_joint", &spec.left_joint);
-      if (w["right_joint"]) rd.String(w["right_joint"], "wheels.right_joint", &spec.right_joint);
-    }
-  }
-  rd.Positive(root["tau_max"], "tau_max", &spec.tau_max_Nm);
-  rd.Positive(root["duration"], "duration", &spec.duration_s);
-  rd.Positive(root["dt"], "dt", &spec.dt_s);
-  if (!rd.failed() && spec.dt_s > spec.duration_s) {
-    rd.Fail(root["dt"], "dt",
-            "dt (" + root["dt"].Scalar() + " s) is longer than duration (" +
-                root["duration"].Scalar() + " s)");
-  }
-  if (!rd.failed() && spec.duration_s / spec.dt_s > kMaxTicks) {
-    rd.Fail(root["dt"], "dt",
-            "duration / dt is " + std::to_string(spec.duration_s / spec.dt_s) + " ticks; at most " +
-                std::to_string(static_cast<long long>(kMaxTicks)) +
-                " are allowed (use a longer dt or a shorter duration)");
-  }
-  if (!rd.failed()) {
-    if (auto st = CheckWholeTicks(spec.duration_s, spec.dt_s, file, Reader::Line(root["duration"]),
-                                  "duration");
-        !st) {
-      return st.error();
-    }
-  }
-  if (const YAML::Node le = root["log_every"]) {
-    rd.IntegerIn(le, "log_every", 1, 1000000000, &spec.log_every);
-  }
+  if (!rd.Keys(root, "", Allowed(""), Required(""))) return rd.error();
+  ReadName(rd, root, &spec);
+  ReadRobotFile(rd, root, &spec);
+  if (auto st = ReadTiming(rd, root, &spec); !st) return st.error();
   if (!rd.failed()) ReadReference(rd, root["reference"], &spec);
   spec.robots_line = Reader::Line(root["robots"]);
   if (!rd.failed()) ReadRobots(rd, root["robots"], &spec);
-  if (!rd.failed()) ReadController(rd, root["controller"], &spec);
+  if (!rd.failed()) ReadController(rd, root, &spec);
   if (!rd.failed()) ReadGraph(rd, root["graph"], &spec);
-  if (const YAML::Node nz = root["noise"]; nz && !rd.failed()) {
-    if (rd.Keys(nz, "noise", Allowed("noise"), {})) {
-      if (nz["seed"]) {
-        long long seed = 0;
-        if (rd.Integer(nz["seed"], "noise.seed", &seed)) {
-          if (seed < 0) rd.Fail(nz["seed"], "noise.seed", "must not be negative");
-          spec.noise.seed = static_cast<std::uint64_t>(seed);
-        }
-      }
-      if (nz["speed_std"])
-        rd.NonNegative(nz["speed_std"], "noise.speed_std", &spec.noise.speed_std_radps);
-      if (nz["torque_std"])
-        rd.NonNegative(nz["torque_std"], "noise.torque_std", &spec.noise.torque_std_Nm);
-    }
-  }
-  if (const YAML::Node cv = root["convergence"]; cv && !rd.failed()) {
-    if (rd.Keys(cv, "convergence", Allowed("convergence"), {}) && cv["tol"]) {
-      if (rd.Positive(cv["tol"], "convergence.tol", &spec.tol) && spec.tol >= 1.0) {
-        rd.Fail(cv["tol"], "convergence.tol", "must be below 1 (a fraction of the initial error)");
-      }
-    }
-  }
-  if (const YAML::Node md = root["model"]; md && !rd.failed()) {
-    if (rd.Keys(md, "model", Allowed("model"), {}) && md["wheel_inertia"]) {
-      rd.Bool(md["wheel_inertia"], "model.wheel_inertia", &spec.wheel_inertia);
-    }
-  }
-  if (root["engine"] && !rd.failed()) {
-    const std::vector<std::string> engines = {"ideal", "bullet"};
-    if (rd.String(root["engine"], "engine", &spec.engine) &&
-        std::find(engines.begin(), engines.end(), spec.engine) == engines.end()) {
-      rd.Fail(root["engine"], "engine",
-              "unknown engine '" + spec.engine + "'; engines: " + Join(engines) +
-                  DidYouMean(spec.engine, engines));
-    }
-  }
-  if (const YAML::Node g = root["ground"]; g && !rd.failed()) {
-    if (rd.Keys(g, "ground", Allowed("ground"), {})) {
-      if (g["friction"]) rd.NonNegative(g["friction"], "ground.friction", &spec.ground.friction);
-      if (g["rolling_friction"]) {
-        rd.NonNegative(g["rolling_friction"], "ground.rolling_friction",
-                       &spec.ground.rolling_friction);
-      }
-      if (g["spinning_friction"]) {
-        rd.NonNegative(g["spinning_friction"], "ground.spinning_friction",
-                       &spec.ground.spinning_friction);
-      }
-      if (g["restitution"])
-        rd.NonNegative(g["restitution"], "ground.restitution", &spec.ground.restitution);
-    }
-  }
-  if (const YAML::Node bt = root["bullet"]; bt && !rd.failed()) {
-    if (rd.Keys(bt, "bullet", Allowed("bullet"), {})) {
-      if (bt["solver_iterations"]) {
-        rd.IntegerIn(bt["solver_iterations"], "bullet.solver_iterations", 1, 10000,
-                     &spec.bullet.solver_iterations);
-      }
-      if (bt["solver_tolerance"]) {
-        rd.NonNegative(bt["solver_tolerance"], "bullet.solver_tolerance",
-                       &spec.bullet.solver_tolerance_mps);
-      }
-      if (bt["substeps"])
-        rd.IntegerIn(bt["substeps"], "bullet.substeps", 1, 1000, &spec.bullet.substeps);
-      if (bt["contact_erp"])
-        rd.Positive(bt["contact_erp"], "bullet.contact_erp", &spec.bullet.contact_erp);
-      if (bt["max_joint_speed"]) {
-        rd.Positive(bt["max_joint_speed"], "bullet.max_joint_speed",
-                    &spec.bullet.max_joint_speed_radps);
-      }
-      if (bt["robot_friction"]) {
-        rd.NonNegative(bt["robot_friction"], "bullet.robot_friction", &spec.bullet.robot_friction);
-      }
-      if (bt["refine_substeps"]) {
-        rd.IntegerIn(bt["refine_substeps"], "bullet.refine_substeps", 0, 10000,
-                     &spec.bullet.refine_substeps);
-      }
-    }
-  }
+  if (!rd.failed()) ReadOptionBlocks(rd, root, &spec);
   if (rd.failed()) return rd.error();
   return spec;
 }

@@ -1,6 +1,9 @@
 #include "io/world_schema.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <optional>
 #include <utility>
 
 namespace tocsim::io {
@@ -101,12 +104,41 @@ const std::vector<WorldKey> kKeys = {
      "substeps per substep when a tick is re-run (slip reversal, energy gain); 0: never"},
 };
 
+// what a range error adds for the keys whose bound needs a word more
+const std::vector<std::pair<std::string_view, std::string_view>> kRangeNotes = {
+    {"controller.gain", "1/s"},
+    {"controller.deadline", "s"},
+    {"convergence.tol", "a fraction of the initial error"},
+};
+
 // the key's parent path and own name: "graph.pinned" -> ("graph", "pinned"), "robots[].x" ->
 // ("robots[]", "x")
 std::pair<std::string_view, std::string_view> Split(std::string_view path) {
   const std::size_t dot = path.rfind('.');
   if (dot == std::string_view::npos) return {"", path};
   return {path.substr(0, dot), path.substr(dot + 1)};
+}
+
+// the parts of `text` between the separators
+std::vector<std::string_view> SplitOn(std::string_view text, std::string_view sep) {
+  std::vector<std::string_view> out;
+  while (!text.empty()) {
+    const std::size_t at = text.find(sep);
+    out.push_back(text.substr(0, at));
+    if (at == std::string_view::npos) break;
+    text.remove_prefix(at + sep.size());
+  }
+  return out;
+}
+
+// the whole of `text` as a number
+std::optional<double> NumberText(std::string_view text) {
+  if (text.empty() || text.size() > 32) return std::nullopt;
+  const std::string s(text);
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
 }
 
 std::string Cell(std::string_view text) {
@@ -140,6 +172,60 @@ std::vector<std::string> WorldChildKeys(std::string_view parent, bool required_o
     if (p == parent && (!required_only || k.required)) out.emplace_back(name);
   }
   return out;
+}
+
+NumericRange RangeOf(const WorldKey& k) {
+  NumericRange r;
+  for (const std::string_view clause : SplitOn(k.range, ", ")) {
+    if (const std::size_t dots = clause.find(".."); dots != std::string_view::npos) {
+      const std::string_view lo = clause.substr(0, dots), hi = clause.substr(dots + 2);
+      if (NumberText(lo) && NumberText(hi)) {
+        r.lo = RangeBound{*NumberText(lo), true, lo};
+        r.hi = RangeBound{*NumberText(hi), true, hi};
+        r.interval = true;
+      }
+      continue;
+    }
+    const std::size_t space = clause.find(' ');
+    if (space == std::string_view::npos) continue;
+    const std::string_view op = clause.substr(0, space), number = clause.substr(space + 1);
+    const std::optional<double> v = NumberText(number);
+    if (!v) continue;
+    if (op == ">" || op == ">=") r.lo = RangeBound{*v, op == ">=", number};
+    if (op == "<" || op == "<=") r.hi = RangeBound{*v, op == "<=", number};
+  }
+  return r;
+}
+
+std::string_view RangeNote(const WorldKey& k) {
+  for (const auto& [path, note] : kRangeNotes) {
+    if (path == k.path) return note;
+  }
+  return "";
+}
+
+std::vector<std::string> ChoicesOf(const WorldKey& k) {
+  const std::vector<std::string_view> parts = SplitOn(k.range, " | ");
+  if (parts.size() < 2) return {};
+  return {parts.begin(), parts.end()};
+}
+
+const WorldKey* FindWorldKey(std::string_view path) {
+  // list indices stand as [] in the table
+  std::string pattern;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    pattern += path[i];
+    if (path[i] != '[') continue;
+    while (i + 1 < path.size() && path[i + 1] != ']') ++i;
+  }
+  for (const WorldKey& k : kKeys) {
+    if (k.path == pattern) return &k;
+  }
+  return nullptr;
+}
+
+bool HasValueDefault(const WorldKey& k) {
+  return !k.required && !k.default_value.empty() && k.default_value.front() != '(';
 }
 
 std::string WorldKeysMarkdown() {

@@ -1,8 +1,11 @@
 #pragma once
 /// \file The world file's keys as one table: path, type, range, required or default, and a one-line
-/// doc. The world reader takes its allowed and required key lists from it; the README's key
-/// reference and `tocsim run --help`'s key list are generated from it (`tocsim schema`).
+/// doc. The world reader takes from it the keys allowed and required under each map, the numeric
+/// ranges it enforces (RangeOf), the engine and topology choices and the defaults of absent keys;
+/// the README's key reference and `tocsim run --help`'s key list are generated from it
+/// (`tocsim schema`).
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -19,6 +22,36 @@ struct WorldKey {
   std::string_view default_value;  ///< when absent ("" with required, or when there is none)
   std::string_view doc;            ///< one line, SI units
 };
+
+/// One numeric bound of a key's range.
+struct RangeBound {
+  double value = 0.0;
+  bool inclusive = true;  ///< ">=" / "<=" / an interval's end, not ">" / "<"
+  std::string_view text;  ///< the number as the range writes it ("1e9")
+};
+
+/// The numeric part of a key's range text, which the world reader enforces: clauses "> 0",
+/// ">= 0", "< 1", "<= 1e9" joined by ", ", or an integer interval "1..1000". Clauses that name
+/// no number ("<= duration", "increasing", "a robot") are checked by the reader's own code.
+struct NumericRange {
+  std::optional<RangeBound> lo, hi;
+  bool interval = false;  ///< written as "lo..hi"
+};
+NumericRange RangeOf(const WorldKey& k);
+
+/// What an upper-bound error on the key adds in parentheses (a unit, "a fraction of the initial
+/// error"); "" for none.
+std::string_view RangeNote(const WorldKey& k);
+
+/// The names a key's range lists as "a | b | c" (empty when the range is not such a list).
+std::vector<std::string> ChoicesOf(const WorldKey& k);
+
+/// The row of a concrete key path (`robots[2].x` finds `robots[].x`); nullptr when none.
+const WorldKey* FindWorldKey(std::string_view path);
+
+/// True when the key's default is a value one could write in the file (so the reader uses it
+/// for an absent key); false for a required key, a computed default "(...)" or none.
+bool HasValueDefault(const WorldKey& k);
 
 /// Every key of the world file, in the order of the README (parents before children).
 const std::vector<WorldKey>& WorldKeys();

@@ -4,6 +4,7 @@
 #include "io/world_schema.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -135,6 +136,83 @@ TEST(WorldSchema, ReaderAllowsExactlyTheTableKeys) {
     EXPECT_FALSE(allowed.empty()) << parent;
     EXPECT_NE(spec.error().ToString().find("allowed here: " + allowed), std::string::npos)
         << parent << ": " << spec.error().ToString();
+  }
+}
+
+TEST(WorldSchema, RangeTextGivesTheBoundsTheReaderEnforces) {
+  const NumericRange gain = RangeOf(*FindWorldKey("controller.gain"));
+  ASSERT_TRUE(gain.lo && gain.hi);
+  EXPECT_EQ(gain.lo->value, 0.0);
+  EXPECT_FALSE(gain.lo->inclusive);
+  EXPECT_EQ(gain.hi->value, 1e9);
+  EXPECT_TRUE(gain.hi->inclusive);
+  EXPECT_EQ(gain.hi->text, "1e9");
+  const NumericRange log_every = RangeOf(*FindWorldKey("log_every"));
+  EXPECT_TRUE(log_every.interval);
+  EXPECT_EQ(log_every.hi->value, 1e9);
+  // "<= duration" names no number: the reader checks it by hand
+  const NumericRange dt = RangeOf(*FindWorldKey("dt"));
+  EXPECT_TRUE(dt.lo && !dt.hi);
+  EXPECT_FALSE(RangeOf(*FindWorldKey("name")).lo);
+  EXPECT_EQ(FindWorldKey("robots[12].x"), FindWorldKey("robots[].x"));
+  EXPECT_EQ(FindWorldKey("graph.nothing"), nullptr);
+  EXPECT_EQ(ChoicesOf(*FindWorldKey("engine")), (std::vector<std::string>{"ideal", "bullet"}));
+  EXPECT_TRUE(ChoicesOf(*FindWorldKey("tau_max")).empty());
+}
+
+std::string Written(double v) {
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.17g", v);
+  return text;
+}
+
+// every numeric bound of the table rejects a value just beyond it, and an inclusive lower bound
+// is accepted: the table is what the reader checks
+TEST(WorldSchema, EveryNumericRangeIsEnforced) {
+  int bounds = 0;
+  for (const WorldKey& k : WorldKeys()) {
+    const NumericRange r = RangeOf(k);
+    const bool integer = k.type == "integer";
+    const std::string key = Concrete(k.path);
+    const auto parse = [&](const std::string& value) {
+      model::WorldOverrides o = Base(k.path);
+      o.emplace_back(key, value);
+      return Parse(o);
+    };
+    const double step = integer ? 1.0 : 1e-3;
+    if (r.lo) {
+      const double below = r.lo->inclusive ? r.lo->value - step : r.lo->value;
+      auto spec = parse(Written(below));
+      ASSERT_FALSE(spec.ok()) << key << " = " << below << " was accepted";
+      EXPECT_NE(spec.error().ToString().find(key + ": "), std::string::npos)
+          << spec.error().ToString();
+      if (r.lo->inclusive) {
+        auto at = parse(Written(r.lo->value));
+        EXPECT_TRUE(at.ok()) << key << " = " << r.lo->value << ": " << at.error().ToString();
+      }
+      ++bounds;
+    }
+    if (r.hi) {
+      const double above = r.hi->inclusive ? r.hi->value + step : r.hi->value;
+      auto spec = parse(Written(above));
+      ASSERT_FALSE(spec.ok()) << key << " = " << above << " was accepted";
+      EXPECT_NE(spec.error().ToString().find(key + ": must be"), std::string::npos)
+          << spec.error().ToString();
+      ++bounds;
+    }
+  }
+  EXPECT_GE(bounds, 30);
+}
+
+TEST(WorldSchema, RangeErrorsCarryTheKeysNote) {
+  auto spec = Parse({{"convergence.tol", "1.5"}});
+  ASSERT_FALSE(spec.ok());
+  EXPECT_NE(spec.error().ToString().find(
+                "convergence.tol: must be below 1 (a fraction of the initial error), got 1.5"),
+            std::string::npos)
+      << spec.error().ToString();
+  for (const char* path : {"controller.gain", "controller.deadline", "convergence.tol"}) {
+    EXPECT_FALSE(RangeNote(*FindWorldKey(path)).empty()) << path;
   }
 }
 
