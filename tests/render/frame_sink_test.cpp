@@ -1,11 +1,11 @@
 // The asynchronous frame sink: frames reach the inner sink whole and in order although the caller
 // reuses its image at once, and a failure of the inner sink reaches the caller.
+#include "render/frame_sink.h"
+
 #include <memory>
 #include <vector>
 
 #include <gtest/gtest.h>
-
-#include "render/frame_sink.h"
 
 namespace tocsim::render {
 namespace {
