@@ -121,6 +121,8 @@ def functions(path):
                 stack.append(("init", header_start))  # `: a_{x}`: still the header
             else:
                 stack.append((block_kind(header), header_start))
+                if stack[-1][0] == "scope":
+                    header_start = i + 1  # a namespace's or class's body starts the next header
         elif ch == "{":
             stack.append(("inner", i))
         elif ch == "}" and stack:
