@@ -101,6 +101,21 @@ TEST(WorldSchema, EveryKeyWithAValueDefaultLoadsWithIt) {
   EXPECT_GE(tried, 36);
 }
 
+// the reader fills absent keys from the table; model::WorldSpec's own initializers (used by code
+// that builds a spec without a file) must say the same
+TEST(WorldSchema, WorldSpecInitializersAreTheTableDefaults) {
+  auto read = Parse({});
+  ASSERT_TRUE(read.ok()) << read.error().ToString();
+  model::WorldSpec built;
+  built.tau_max_Nm = read->tau_max_Nm;
+  built.duration_s = read->duration_s;
+  built.dt_s = read->dt_s;
+  built.reference = read->reference;
+  built.robots = read->robots;
+  built.edges = read->edges;
+  EXPECT_EQ(Fingerprint(built), Fingerprint(*read));
+}
+
 TEST(WorldSchema, EveryRequiredKeyIsRequired) {
   for (const WorldKey& k : WorldKeys()) {
     if (!k.required) continue;
