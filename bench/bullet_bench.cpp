@@ -6,20 +6,30 @@
 //                                       every `log` ticks, 0 = none) on the Bullet engine
 //   BM_Accuracy/tol                     what the early exit costs in accuracy: the straight-line
 //                                       closed form of issue 3 (ppm) and the heading drift (rad)
+//   BM_TraceWriter/N/log                trace.csv alone: ticks of a 100-robot Bullet run replayed
+//                                       into io::TraceWriter (us per tick), against
+//   BM_TraceWriterBefore/N/log          the writer as it was before issue 8 (same bytes)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
 #include <memory>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "core/atomic_file.h"
 #include "engine/bullet/bullet_engine.h"
 #include "factory/factory.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
+#include "model/trace_column.h"
 #include "raw_bullet_loop.h"
 #include "sim/simulation.h"
 
@@ -163,6 +173,152 @@ void BM_Accuracy(benchmark::State& state) {
   state.counters["heading_drift_rad"] = heading;
 }
 BENCHMARK(BM_Accuracy)->Arg(0)->Arg(100)->Arg(1000)->Arg(3000)->Arg(10000)->Iterations(1);
+
+// the ticks of a run, copied as the loop showed them
+class TickRecorder final : public model::TickObserver {
+ public:
+  struct Tick {
+    std::int64_t k;
+    double t_s;
+    std::vector<model::RobotSample> robots;
+    std::vector<Eigen::Vector2d> tau, accel;
+    std::vector<double> alpha;
+  };
+  void OnTick(const model::TickView& v) override {
+    ticks.push_back({v.k,
+                     v.t_s,
+                     {v.robots.begin(), v.robots.end()},
+                     {v.tau.begin(), v.tau.end()},
+                     {v.accel.begin(), v.accel.end()},
+                     {v.alpha.begin(), v.alpha.end()}});
+  }
+  static model::TickView View(const Tick& t) {
+    return {.k = t.k,
+            .t_s = t.t_s,
+            .robots = t.robots,
+            .tau = t.tau,
+            .alpha = t.alpha,
+            .accel = t.accel};
+  }
+  std::vector<Tick> ticks;
+};
+
+// 200 ticks of n robots on Bullet, recorded once per process
+const std::vector<TickRecorder::Tick>& RecordedTicks(int n) {
+  static std::map<int, TickRecorder> runs;
+  TickRecorder& rec = runs[n];
+  if (!rec.ticks.empty()) return rec.ticks;
+  const model::World world = GridWorld(n, 200, 1e-6);
+  auto made = sim::MakeEngine(world, "bullet", {.threads = 1});
+  auto controller = sim::MakeController(world);
+  if (!made || !controller) std::abort();
+  sim::SimOptions options;
+  options.observers.push_back(&rec);
+  if (!sim::Simulate(world, **made, **controller, options)) std::abort();
+  return rec.ticks;
+}
+
+// the trace writer before issue 8: a number at a time appended to a string, robot index by
+// std::to_string, flushed after a tick once over 1 MB
+class TraceWriterBefore final : public model::TickObserver {
+ public:
+  TraceWriterBefore(const std::filesystem::path& path, int log_every, std::int64_t last_tick)
+      : file_(path), log_every_(log_every), last_tick_(last_tick) {
+    file_.Write(io::TraceHeader(true));
+  }
+  void OnTick(const model::TickView& view) override {
+    if (view.k % log_every_ != 0 && view.k != last_tick_) return;
+    for (std::size_t i = 0; i < view.robots.size(); ++i) {
+      for (std::size_t c = 0; c < model::TraceColumnCount(true); ++c) {
+        if (c > 0) buffer_ += ',';
+        const model::TraceColumnInfo& col = model::kTraceColumns[c];
+        if (col.column == model::TraceColumn::kRobot) {
+          buffer_ += std::to_string(i);
+        } else {
+          io::AppendNumber(&buffer_, col.get(view, i));
+        }
+      }
+      buffer_ += '\n';
+    }
+    if (buffer_.size() > (1u << 20) || view.k == last_tick_) {
+      file_.Write(buffer_);
+      buffer_.clear();
+    }
+  }
+  core::Status Commit() {
+    file_.Write(buffer_);
+    return file_.Commit();
+  }
+
+ private:
+  core::AtomicFile file_;
+  int log_every_;
+  std::int64_t last_tick_;
+  std::string buffer_;
+};
+
+std::string ReadAll(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// range(0): robots; range(1): log_every. Counts every tick of the run, logged or not, so the
+// figure compares with a Bullet tick directly.
+template <class Writer>
+void TraceWriterBench(benchmark::State& state, const char* name) {
+  const int n = static_cast<int>(state.range(0));
+  const int log_every = static_cast<int>(state.range(1));
+  const auto& ticks = RecordedTicks(n);
+  const std::int64_t last = ticks.back().k;
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / (std::string("tocsim_") + name + ".csv");
+  for (auto _ : state) {
+    std::unique_ptr<Writer> w;
+    if constexpr (std::is_same_v<Writer, io::TraceWriter>) {
+      w = std::make_unique<io::TraceWriter>(path, log_every, last, true);
+    } else {
+      w = std::make_unique<TraceWriterBefore>(path, log_every, last);
+    }
+    for (const auto& t : ticks) w->OnTick(TickRecorder::View(t));
+    if (!w->Commit()) state.SkipWithError("cannot write the trace");
+  }
+  state.counters["us_per_tick"] = benchmark::Counter(
+      static_cast<double>(ticks.size()) * 1e-6,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["bytes_per_tick"] =
+      static_cast<double>(std::filesystem::file_size(path)) / static_cast<double>(ticks.size());
+  std::filesystem::remove(path);
+}
+
+void BM_TraceWriter(benchmark::State& state) {
+  TraceWriterBench<io::TraceWriter>(state, "trace_now");
+}
+void BM_TraceWriterBefore(benchmark::State& state) {
+  TraceWriterBench<TraceWriterBefore>(state, "trace_before");
+}
+BENCHMARK(BM_TraceWriterBefore)->Args({100, 1})->Args({100, 10})->UseRealTime();
+BENCHMARK(BM_TraceWriter)->Args({100, 1})->Args({100, 10})->UseRealTime();
+
+// the writer's bytes are the old writer's bytes, tick for tick (checked before timing anything)
+void BM_TraceWriterSameBytes(benchmark::State& state) {
+  const auto& ticks = RecordedTicks(100);
+  const auto dir = std::filesystem::temp_directory_path();
+  for (auto _ : state) {
+    io::TraceWriter now(dir / "tocsim_same_now.csv", 1, ticks.back().k, true);
+    TraceWriterBefore before(dir / "tocsim_same_before.csv", 1, ticks.back().k);
+    for (const auto& t : ticks) {
+      now.OnTick(TickRecorder::View(t));
+      before.OnTick(TickRecorder::View(t));
+    }
+    if (!now.Commit() || !before.Commit()) state.SkipWithError("cannot write the trace");
+  }
+  const bool same = ReadAll(dir / "tocsim_same_now.csv") == ReadAll(dir / "tocsim_same_before.csv");
+  state.counters["identical"] = same ? 1 : 0;
+  if (!same) state.SkipWithError("trace bytes differ from the writer before issue 8");
+  std::filesystem::remove(dir / "tocsim_same_now.csv");
+  std::filesystem::remove(dir / "tocsim_same_before.csv");
+}
+BENCHMARK(BM_TraceWriterSameBytes)->Iterations(1);
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <string>
 
@@ -62,12 +63,21 @@ render::SceneSetup GridTeam(int n, render::FrameState* frame) {
   return s;
 }
 
-// range(0): robots; range(1): MSAA samples (4 is what the commands use)
+// CPU time of the whole process, llvmpipe's rasteriser threads included (ms)
+double ProcessCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+// range(0): robots; range(1): MSAA samples (4 is what the commands use); range(2): 0 for the
+// baseline, a frame that is only cleared, resolved and read back
 void BM_Frame1280x720(benchmark::State& state) {
   render::FrameState frame;
   const render::SceneSetup setup = GridTeam(static_cast<int>(state.range(0)), &frame);
   render::RenderSettings rs;
   rs.msaa_samples = static_cast<int>(state.range(1));
+  rs.scene = state.range(2) != 0;
   auto renderer = render::Renderer::Create(setup, rs);
   if (!renderer) {
     state.SkipWithError(renderer.error().ToString().c_str());
@@ -75,17 +85,22 @@ void BM_Frame1280x720(benchmark::State& state) {
   }
   const render::Camera cam =
       render::FrameCamera(render::CameraMode::kFollow, setup, frame, 1280, 720);
+  const double cpu0 = ProcessCpuMs();
   for (auto _ : state) {
     const render::Image& image = (*renderer)->Render(frame, cam);
     benchmark::DoNotOptimize(image.rgb.data());
   }
+  // what a loaded machine does not change much: CPU per frame over all threads
+  state.counters["cpu_ms"] = (ProcessCpuMs() - cpu0) / static_cast<double>(state.iterations());
 }
 // llvmpipe rasterises on worker threads: wall time is the measure
 BENCHMARK(BM_Frame1280x720)
-    ->Args({6, 4})
-    ->Args({100, 4})
-    ->Args({6, 0})
-    ->Args({100, 0})
+    ->Args({6, 4, 0})
+    ->Args({6, 4, 1})
+    ->Args({100, 4, 1})
+    ->Args({6, 0, 0})
+    ->Args({6, 0, 1})
+    ->Args({100, 0, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(2.0);

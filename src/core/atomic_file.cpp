@@ -27,7 +27,7 @@ AtomicFile::~AtomicFile() {
   }
 }
 
-void AtomicFile::Write(const std::string& bytes) {
+void AtomicFile::Write(std::string_view bytes) {
   if (file_ == nullptr) return;
   if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) failed_ = true;
 }

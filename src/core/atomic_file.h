@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "core/diagnostic.h"
 
@@ -23,7 +24,7 @@ class AtomicFile {
   bool ok() const { return file_ != nullptr; }
   std::FILE* get() { return file_; }
   /// Appends bytes.
-  void Write(const std::string& bytes);
+  void Write(std::string_view bytes);
   /// Flushes, closes and renames into place; an internal diagnostic on any I/O failure.
   Status Commit();
 

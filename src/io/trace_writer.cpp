@@ -1,9 +1,11 @@
 #include "io/trace_writer.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
@@ -21,49 +23,66 @@ std::string TraceHeader(bool with_slip) {
   return h + "\n";
 }
 
+namespace {
+
+// room for any number to_chars writes ("-2.2250738585072014e-308" is 24) or a robot index, and
+// the comma after it
+constexpr std::size_t kNumberRoom = 32;
+constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
+
+// the shortest decimal that reads back as `value`, at `p`; returns the end
+char* WriteNumber(char* p, double value) {
+  // to_chars would write a NaN with its sign bit as "-nan"; the trace has one word for NaN
+  if (std::isnan(value)) return std::copy_n("nan", 3, p);
+  // infinities come out as "inf" and "-inf"
+  return std::to_chars(p, p + kNumberRoom, value).ptr;
+}
+
+}  // namespace
+
 void AppendNumber(std::string* out, double value) {
-  if (std::isnan(value)) {
-    *out += "nan";
-    return;
-  }
-  if (std::isinf(value)) {
-    *out += value > 0 ? "inf" : "-inf";
-    return;
-  }
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof(buf), value);
-  out->append(buf, res.ptr);
+  char buf[kNumberRoom];
+  out->append(buf, WriteNumber(buf, value));
 }
 
 TraceWriter::TraceWriter(const std::filesystem::path& path, int log_every, std::int64_t last_tick,
                          bool with_slip)
     : file_(path), log_every_(log_every), last_tick_(last_tick), with_slip_(with_slip) {
   file_.Write(TraceHeader(with_slip_));
+  buffer_.resize(kChunkBytes + kNumberRoom * model::kTraceColumns.size());
+}
+
+void TraceWriter::Flush() {
+  file_.Write(std::string_view(buffer_.data(), used_));
+  used_ = 0;
 }
 
 void TraceWriter::OnTick(const model::TickView& view) {
   if (view.k % log_every_ != 0 && view.k != last_tick_) return;
+  const std::size_t columns = model::TraceColumnCount(with_slip_);
+  // the time is the same on every row of the tick: formatted once
+  char t_text[kNumberRoom];
+  const std::size_t t_size = static_cast<std::size_t>(WriteNumber(t_text, view.t_s) - t_text);
   for (std::size_t i = 0; i < view.robots.size(); ++i) {
-    // the columns of model::kTraceColumns; the robot index as an integer
-    for (std::size_t c = 0; c < model::TraceColumnCount(with_slip_); ++c) {
-      if (c > 0) buffer_ += ',';
+    if (used_ > kChunkBytes) Flush();
+    // the columns of model::kTraceColumns in place, each followed by a comma; the robot index as
+    // an integer; the last comma becomes the end of the line
+    char* p = buffer_.data() + used_;
+    for (std::size_t c = 0; c < columns; ++c) {
       const model::TraceColumnInfo& col = model::kTraceColumns[c];
-      if (col.column == model::TraceColumn::kRobot) {
-        buffer_ += std::to_string(i);
+      if (col.column == model::TraceColumn::kT) {
+        p = std::copy_n(t_text, t_size, p);
+      } else if (col.column == model::TraceColumn::kRobot) {
+        p = std::to_chars(p, p + kNumberRoom, i).ptr;
       } else {
-        AppendNumber(&buffer_, col.get(view, i));
+        p = WriteNumber(p, col.get(view, i));
       }
+      *p++ = ',';
     }
-    buffer_ += '\n';
+    p[-1] = '\n';
+    used_ = static_cast<std::size_t>(p - buffer_.data());
   }
-  if (buffer_.size() > (1u << 20)) {
-    file_.Write(buffer_);
-    buffer_.clear();
-  }
-  if (view.k == last_tick_) {
-    file_.Write(buffer_);
-    buffer_.clear();
-  }
+  if (view.k == last_tick_) Flush();
 }
 
 namespace {

@@ -26,8 +26,7 @@ class TraceWriter final : public model::TickObserver {
   void OnTick(const model::TickView& view) override;
   /// Writes what is buffered (a run stopped early ends before its last tick) and publishes.
   core::Status Commit() {
-    file_.Write(buffer_);
-    buffer_.clear();
+    Flush();
     return file_.Commit();
   }
 
@@ -36,7 +35,10 @@ class TraceWriter final : public model::TickObserver {
   int log_every_;
   std::int64_t last_tick_;
   bool with_slip_;
+  // rows are formatted in place into buffer_[0, used_) and written out in chunks of about 1 MB
+  void Flush();
   std::string buffer_;
+  std::size_t used_ = 0;
 };
 
 /// Appends the shortest decimal that reads back as exactly `value` ("inf", "-inf", "nan" too).

@@ -65,6 +65,8 @@ namespace tocsim::render {
   X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer, "glVertexAttribPointer")             \
   X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray, "glEnableVertexAttribArray") \
   X(PFNGLDRAWARRAYSPROC, DrawArrays, "glDrawArrays")                                        \
+  X(PFNGLDRAWELEMENTSINSTANCEDPROC, DrawElementsInstanced, "glDrawElementsInstanced")       \
+  X(PFNGLVERTEXATTRIBDIVISORPROC, VertexAttribDivisor, "glVertexAttribDivisor")             \
   X(PFNGLDRAWELEMENTSPROC, DrawElements, "glDrawElements")
 
 /// The loaded entry points; every member is non-null once GlContext::Create succeeded.

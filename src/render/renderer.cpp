@@ -1,14 +1,19 @@
 #include "render/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <malloc.h>
 
 #include "core/check.h"
 #include "render/gl_context.h"
@@ -25,23 +30,30 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr const char* kMeshVs = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_normal;
-uniform mat4 u_model;
+// one instance: a robot's visual or marker (model matrix, normal matrix, colour, unlit)
+layout(location = 2) in mat4 i_model;
+layout(location = 6) in mat3 i_normal;
+layout(location = 9) in vec4 i_color;
+layout(location = 10) in float i_unlit;
 uniform mat4 u_view_proj;
-uniform mat3 u_normal;
 out vec3 v_normal;
 out vec3 v_world;
+flat out vec4 v_color;
+flat out float v_unlit;
 void main() {
-  vec4 w = u_model * vec4(a_pos, 1.0);
+  vec4 w = i_model * vec4(a_pos, 1.0);
   v_world = w.xyz;
-  v_normal = u_normal * a_normal;
+  v_normal = i_normal * a_normal;
+  v_color = i_color;
+  v_unlit = i_unlit;
   gl_Position = u_view_proj * w;
 }
 )";
 constexpr const char* kMeshFs = R"(#version 330 core
 in vec3 v_normal;
 in vec3 v_world;
-uniform vec4 u_color;
-uniform float u_unlit;
+flat in vec4 v_color;
+flat in float v_unlit;
 uniform vec3 u_eye;
 out vec4 frag;
 void main() {
@@ -51,8 +63,8 @@ void main() {
   float diffuse = max(dot(n, l), 0.0);
   float hemi = 0.5 + 0.5 * n.z;
   float spec = pow(max(dot(n, normalize(l + v)), 0.0), 32.0) * 0.2;
-  vec3 lit = u_color.rgb * (0.22 + 0.18 * hemi + 0.65 * diffuse) + vec3(spec);
-  frag = vec4(mix(lit, u_color.rgb, u_unlit), u_color.a);
+  vec3 lit = v_color.rgb * (0.22 + 0.18 * hemi + 0.65 * diffuse) + vec3(spec);
+  frag = vec4(mix(lit, v_color.rgb, v_unlit), v_color.a);
 }
 )";
 
@@ -112,9 +124,14 @@ void main() { frag = v_color; }
 
 Eigen::Matrix4f ToFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
 
+// floats per instance: model matrix, normal matrix, colour, unlit
+constexpr int kInstanceFloats = 16 + 9 + 4 + 1;
+
+// a unit mesh and the instances of it queued for this frame (all robots: one draw call)
 struct GpuMesh {
-  GLuint vao = 0, vbo = 0;
-  int count = 0;
+  GLuint vao = 0, vbo = 0, ebo = 0, instance_vbo = 0;
+  int count = 0;                 // indices
+  std::vector<float> instances;  // kInstanceFloats per instance
 };
 
 // ribbon of `width` along a ground polyline at height z, one colour per point
@@ -182,7 +199,6 @@ struct Renderer::Impl {
   RobotExtent extent;
   std::vector<std::pair<int, int>> drawn_edges;  // unordered pairs, i < j
   GLuint mesh_prog = 0, ground_prog = 0, color_prog = 0;
-  GLint u_model = -1, u_normal = -1, u_color = -1, u_unlit = -1;  // mesh_prog's, set per draw
   GpuMesh box, cylinder, sphere;
   GLuint dyn_vao = 0, dyn_vbo = 0;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0, resolve_fbo = 0, resolve_color = 0;
@@ -229,19 +245,51 @@ struct Renderer::Impl {
 
   GpuMesh Upload(const MeshData& m) {
     GpuMesh g;
+    std::vector<float> unique;
+    std::vector<GLuint> indices;
+    Index(m, &unique, &indices);
     gl().GenVertexArrays(1, &g.vao);
     gl().GenBuffers(1, &g.vbo);
+    gl().GenBuffers(1, &g.ebo);
     gl().BindVertexArray(g.vao);
     gl().BindBuffer(GL_ARRAY_BUFFER, g.vbo);
-    gl().BufferData(GL_ARRAY_BUFFER, m.vertices.size() * sizeof(float), m.vertices.data(),
+    gl().BufferData(GL_ARRAY_BUFFER, unique.size() * sizeof(float), unique.data(), GL_STATIC_DRAW);
+    gl().BindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
+    gl().BufferData(GL_ELEMENT_ARRAY_BUFFER, indices.size() * sizeof(GLuint), indices.data(),
                     GL_STATIC_DRAW);
     gl().VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
     gl().EnableVertexAttribArray(0);
     gl().VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
                              reinterpret_cast<void*>(3 * sizeof(float)));
     gl().EnableVertexAttribArray(1);
-    g.count = m.vertex_count();
+    // per-instance attributes, advanced once per instance
+    gl().GenBuffers(1, &g.instance_vbo);
+    gl().BindBuffer(GL_ARRAY_BUFFER, g.instance_vbo);
+    const auto instanced = [&](GLuint location, int size, int offset) {
+      gl().VertexAttribPointer(location, size, GL_FLOAT, GL_FALSE, kInstanceFloats * sizeof(float),
+                               reinterpret_cast<void*>(offset * sizeof(float)));
+      gl().EnableVertexAttribArray(location);
+      gl().VertexAttribDivisor(location, 1);
+    };
+    for (int c = 0; c < 4; ++c) instanced(2 + c, 4, 4 * c);       // model matrix columns
+    for (int c = 0; c < 3; ++c) instanced(6 + c, 3, 16 + 3 * c);  // normal matrix columns
+    instanced(9, 4, 25);                                          // colour
+    instanced(10, 1, 29);                                         // unlit
+    g.count = static_cast<int>(indices.size());
     return g;
+  }
+
+  // the same triangles over bit-identical vertices shared: llvmpipe shades a shared vertex once
+  static void Index(const MeshData& m, std::vector<float>* unique, std::vector<GLuint>* indices) {
+    std::map<std::array<std::uint32_t, 6>, GLuint> seen;
+    for (int v = 0; v < m.vertex_count(); ++v) {
+      const float* vertex = m.vertices.data() + 6 * v;
+      std::array<std::uint32_t, 6> bits;
+      std::memcpy(bits.data(), vertex, sizeof(bits));
+      const auto [it, added] = seen.try_emplace(bits, static_cast<GLuint>(seen.size()));
+      if (added) unique->insert(unique->end(), vertex, vertex + 6);
+      indices->push_back(it->second);
+    }
   }
 
   // draws `scratch` (7 floats a vertex) as triangles with the colour program
@@ -256,16 +304,30 @@ struct Renderer::Impl {
     gl().DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(scratch.size() / 7));
   }
 
-  void DrawMesh(const GpuMesh& mesh, const Eigen::Matrix4d& model, const Eigen::Vector4f& rgba,
-                bool unlit) {
+  // queues one instance of `mesh`; DrawInstances() draws them
+  static void AddInstance(GpuMesh* mesh, const Eigen::Matrix4d& model, const Eigen::Vector4f& rgba,
+                          bool unlit) {
     const Eigen::Matrix4f m = ToFloat(model);
     const Eigen::Matrix3f normal = model.block<3, 3>(0, 0).inverse().transpose().cast<float>();
-    gl().UniformMatrix4fv(u_model, 1, GL_FALSE, m.data());
-    gl().UniformMatrix3fv(u_normal, 1, GL_FALSE, normal.data());
-    gl().Uniform4fv(u_color, 1, rgba.data());
-    gl().Uniform1f(u_unlit, unlit ? 1.0f : 0.0f);
-    gl().BindVertexArray(mesh.vao);
-    gl().DrawArrays(GL_TRIANGLES, 0, mesh.count);
+    std::vector<float>& out = mesh->instances;
+    out.insert(out.end(), m.data(), m.data() + 16);
+    out.insert(out.end(), normal.data(), normal.data() + 9);
+    out.insert(out.end(), rgba.data(), rgba.data() + 4);
+    out.push_back(unlit ? 1.0f : 0.0f);
+  }
+
+  // one instanced draw call per mesh for every queued instance
+  void DrawInstances() {
+    for (GpuMesh* mesh : {&box, &cylinder, &sphere}) {
+      const auto n = static_cast<GLsizei>(mesh->instances.size() / kInstanceFloats);
+      if (n == 0) continue;
+      gl().BindVertexArray(mesh->vao);
+      gl().BindBuffer(GL_ARRAY_BUFFER, mesh->instance_vbo);
+      gl().BufferData(GL_ARRAY_BUFFER, mesh->instances.size() * sizeof(float),
+                      mesh->instances.data(), GL_STREAM_DRAW);
+      gl().DrawElementsInstanced(GL_TRIANGLES, mesh->count, GL_UNSIGNED_INT, nullptr, n);
+      mesh->instances.clear();
+    }
   }
 
   void DrawGround(const Camera& cam, const Eigen::Matrix4f& vp) {
@@ -387,8 +449,9 @@ struct Renderer::Impl {
       M.translate(Eigen::Vector3d(pose.x_m, pose.y_m, extent.top_m + 0.002));
       M.scale(Eigen::Vector3d(0.3 * extent.radius_m, 0.3 * extent.radius_m, 0.004));
       const Eigen::Vector3f c = RobotColor(i);
-      DrawMesh(cylinder, M.matrix(), Eigen::Vector4f(c.x(), c.y(), c.z(), 1.0f), true);
+      AddInstance(&cylinder, M.matrix(), Eigen::Vector4f(c.x(), c.y(), c.z(), 1.0f), true);
     }
+    DrawInstances();
   }
 
   // the full base pose: height, yaw, pitch, roll (URDF rpy); resting when the height is unknown
@@ -426,7 +489,7 @@ struct Renderer::Impl {
     for (std::size_t l = 0; l < robot.links.size(); ++l) {
       for (const model::Visual& v : robot.links[l].visuals) {
         Eigen::Affine3d M = Eigen::Affine3d(X_WB * X_BL[l] * v.X_LG);
-        const GpuMesh* mesh = nullptr;
+        GpuMesh* mesh = nullptr;
         switch (v.geometry.type) {
           case model::GeometryType::kBox:
             mesh = &box;
@@ -441,7 +504,7 @@ struct Renderer::Impl {
             M.scale(v.geometry.radius_m);
             break;
         }
-        DrawMesh(*mesh, M.matrix(), v.rgba.cast<float>(), false);
+        AddInstance(mesh, M.matrix(), v.rgba.cast<float>(), false);
       }
     }
   }
@@ -519,6 +582,10 @@ const RobotExtent& Renderer::extent() const { return impl_->extent; }
 core::Result<std::unique_ptr<Renderer>> Renderer::Create(const SceneSetup& setup,
                                                          const RenderSettings& settings) {
   TOCSIM_CHECK(settings.width > 0 && settings.height > 0);
+  // llvmpipe allocates and frees its vertex and bin buffers (several MB) every frame; served by
+  // mmap, each frame would fault its pages in afresh (a third of a 100-robot frame's CPU)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   std::unique_ptr<Renderer> r(new Renderer());
   Impl& d = *r->impl_;
   d.settings = settings;
@@ -544,10 +611,6 @@ core::Result<std::unique_ptr<Renderer>> Renderer::Create(const SceneSetup& setup
   d.mesh_prog = *mesh;
   d.ground_prog = *ground;
   d.color_prog = *color;
-  d.u_model = gl.GetUniformLocation(d.mesh_prog, "u_model");
-  d.u_normal = gl.GetUniformLocation(d.mesh_prog, "u_normal");
-  d.u_color = gl.GetUniformLocation(d.mesh_prog, "u_color");
-  d.u_unlit = gl.GetUniformLocation(d.mesh_prog, "u_unlit");
 
   d.box = d.Upload(UnitBox());
   d.cylinder = d.Upload(UnitCylinder(40));
@@ -609,10 +672,12 @@ const Image& Renderer::Render(const FrameState& frame, const Camera& cam) {
   const int n = std::min<int>(d.setup.n_robots, static_cast<int>(frame.robots.size()));
   const Eigen::Matrix4f vp = ToFloat(cam.proj * cam.view);
   d.BeginFrame();
-  d.DrawGroundLayer(cam, vp);
-  d.DrawMarks(frame, cam, vp, n);
-  d.DrawRobots(frame, cam, vp, n);
-  if (d.settings.hud) d.DrawHud(frame);
+  if (d.settings.scene) {
+    d.DrawGroundLayer(cam, vp);
+    d.DrawMarks(frame, cam, vp, n);
+    d.DrawRobots(frame, cam, vp, n);
+    if (d.settings.hud) d.DrawHud(frame);
+  }
   d.ReadBack();
   return d.image;
 }

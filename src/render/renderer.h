@@ -16,6 +16,9 @@ struct RenderSettings {
   int height = 720;      ///< pixels
   int msaa_samples = 4;  ///< multisample anti-aliasing; clamped to what the context offers
   bool hud = true;       ///< draw the text overlay
+  /// false: clear, resolve and read back only, no ground, marks, robots or HUD (the benchmarks'
+  /// baseline frame)
+  bool scene = true;
 };
 
 /// Draws frames of one team. Not thread-safe; the context is current on the creating thread.
