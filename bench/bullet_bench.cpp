@@ -296,8 +296,9 @@ void BM_TraceWriter(benchmark::State& state) {
 void BM_TraceWriterBefore(benchmark::State& state) {
   TraceWriterBench<TraceWriterBefore>(state, "trace_before");
 }
-BENCHMARK(BM_TraceWriterBefore)->Args({100, 1})->Args({100, 10})->UseRealTime();
-BENCHMARK(BM_TraceWriter)->Args({100, 1})->Args({100, 10})->UseRealTime();
+// one thread writes: its CPU time (file writes included) is the cost
+BENCHMARK(BM_TraceWriterBefore)->Args({100, 1})->Args({100, 10});
+BENCHMARK(BM_TraceWriter)->Args({100, 1})->Args({100, 10});
 
 // the writer's bytes are the old writer's bytes, tick for tick (checked before timing anything)
 void BM_TraceWriterSameBytes(benchmark::State& state) {

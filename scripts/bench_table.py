@@ -47,6 +47,7 @@ def main():
     bullet, ctx = load(folder, "bullet")
     ideal, _ = load(folder, "ideal")
     render, _ = load(folder, "render")
+    trace, _ = load(folder, "trace")
     out = []
     out.append("# Speed (issue 8)\n")
     out.append("Written by `scripts/bench.sh`. Every ratio is against a baseline measured in the same "
@@ -56,6 +57,12 @@ def main():
                f"load average {load_avg[0]:.1f} when the table was written "
                f"(benchmarks started {ctx.get('date', '?')}; build {ctx.get('library_build_type', '?')} "
                "Google Benchmark).\n")
+    for part in ("bullet", "ideal", "render", "trace"):
+        path = os.path.join(folder, part + ".load")
+        if os.path.exists(path):
+            with open(path) as f:
+                out.append(f"- `{part}` ran at {f.read().strip()}")
+    out.append("")
     out.append("| # | figure | value | baseline (same run) | baseline value | ratio |")
     out.append("|---|---|---|---|---|---|")
 
@@ -101,10 +108,24 @@ def main():
     row("4d", "whole tick loop, 1 M robots, 2 threads", fmt(tl2), "1 thread", fmt(tl1), ratio(tl2, tl1))
 
     vid = get(render, "BM_SimulateAndRenderMp4SixRobots", "realtime_x")
-    f6 = get(render, "BM_Frame1280x720/6/4", "real_time")
-    f100 = get(render, "BM_Frame1280x720/100/4", "real_time")
-    row(5, "video: six robots to 720p 30 fps MP4, x real time", fmt(vid), "real time", "1", fmt(vid) + "x" if vid else "n/a")
-    row("5b", "1280x720 frame, 100 robots (ms)", fmt(f100), "6 robots (ms)", fmt(f6), ratio(f100, f6))
+    cmd4 = get(render, "BM_RenderCommandSixRobots/4", "realtime_x")
+    cmd0 = get(render, "BM_RenderCommandSixRobots/0", "realtime_x")
+    cpu4 = get(render, "BM_RenderCommandSixRobots/4", "cpu_s_per_video_s")
+    cpu0 = get(render, "BM_RenderCommandSixRobots/0", "cpu_s_per_video_s")
+    cores = ctx.get("num_cpus")
+    row(5, "video: `tocsim render` six robots to 720p 30 fps MP4, --msaa 4, x real time", fmt(cmd4), "real time", "1", fmt(cmd4) + "x" if cmd4 else "n/a")
+    row("5a", "same, --msaa 0", fmt(cmd0), "real time", "1", fmt(cmd0) + "x" if cmd0 else "n/a")
+    row("5b", "same, CPU-s per video-s (tocsim + ffmpeg), --msaa 4", fmt(cpu4), f"cores of the machine", f"{cores}", ratio(cpu4, cores))
+    row("5c", "same, CPU-s per video-s, --msaa 0", fmt(cpu0), f"cores of the machine", f"{cores}", ratio(cpu0, cores))
+    row("5d", "video while simulating (`run --video`, Bullet), x real time", fmt(vid), "real time", "1", fmt(vid) + "x" if vid else "n/a")
+    for msaa in (4, 0):
+        f6 = get(render, f"BM_Frame1280x720/6/{msaa}/1", "real_time")
+        c6 = get(render, f"BM_Frame1280x720/6/{msaa}/1", "cpu_ms")
+        c0 = get(render, f"BM_Frame1280x720/6/{msaa}/0", "cpu_ms")
+        f100 = get(render, f"BM_Frame1280x720/100/{msaa}/1", "real_time")
+        c100 = get(render, f"BM_Frame1280x720/100/{msaa}/1", "cpu_ms")
+        row("5e" if msaa else "5g", f"1280x720 frame, 6 robots, {msaa}x MSAA: wall ms / CPU ms", f"{fmt(f6)} / {fmt(c6)}", "clear-only frame (CPU ms)", fmt(c0), ratio(c6, c0))
+        row("5f" if msaa else "5h", f"1280x720 frame, 100 robots, {msaa}x MSAA: wall ms / CPU ms", f"{fmt(f100)} / {fmt(c100)}", "6 robots (CPU ms)", fmt(c6), ratio(c100, c6))
 
     with_trace = get(bullet, "BM_Bullet/100/200/2/1000/1", "robot_ticks_per_s")
     every10 = get(bullet, "BM_Bullet/100/200/2/1000/10", "robot_ticks_per_s")
@@ -112,6 +133,17 @@ def main():
     share = lambda w: None if w is None or none is None else 1.0 - w / none
     row(6, "trace.csv every tick: share of a 100-robot tick", fmt(share(with_trace)), "no trace", fmt(none), ratio(with_trace, none))
     row("6b", "trace.csv with --log-every 10: share", fmt(share(every10)), "no trace", fmt(none), ratio(every10, none))
+    # the writer alone, replaying recorded ticks, against the Bullet tick of the same run
+    tick1 = get(trace, "BM_Bullet/100/200/1/1000/0", "robot_ticks_per_s")
+    tick2 = get(trace, "BM_Bullet/100/200/2/1000/0", "robot_ticks_per_s")
+    for n, le in (("6c", 1), ("6d", 10)):
+        now = get(trace, f"BM_TraceWriter/100/{le}", "us_per_tick")
+        before = get(trace, f"BM_TraceWriterBefore/100/{le}", "us_per_tick")
+        for threads, tick in ((1, tick1), (2, tick2)):
+            tick_us = 100 / tick * 1e6 if tick else None
+            row(n, f"trace writer, log every {le}, us per tick / share of a 100-robot tick on {threads} thread(s)",
+                f"{fmt(now)} / {fmt(now / tick_us if now and tick_us else None)}", "Bullet tick (us)", fmt(tick_us), ratio(now, tick_us))
+        row(n, f"trace writer, log every {le}, us per tick", fmt(now), "the writer before issue 8 (same bytes)", fmt(before), ratio(now, before))
 
     out.append("\nWhat the solver's early exit costs (`bullet.solver_tolerance`, one robot, equal "
                "torques for 0.2 s; the tests allow 1 % and 1e-6 rad):\n")
