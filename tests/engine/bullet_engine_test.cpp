@@ -9,10 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include "factory/factory.h"
-#include "io/trace_writer.h"
+#include "engine_trace.h"
 #include "io/world_reader.h"
-#include "sim/simulation.h"
 #include "test_util.h"
 
 namespace tocsim::engine {
@@ -261,26 +259,13 @@ TEST(BulletEngineLoading, ZeroOrNegativeMassNamesTheLine) {
 
 // --- determinism: the same world gives the same trace bytes ---
 
-std::string TraceOnce(const model::World& w, const testing::TempDir& dir, const std::string& name) {
-  auto e = sim::MakeEngine(w, "bullet");
-  auto c = sim::MakeController(w);
-  if (!e || !c) return "";
-  io::TraceWriter trace(dir.path() / name, 1, w.spec.tick_count(), true);
-  sim::SimOptions options;
-  options.observers.push_back(&trace);
-  auto summary = sim::Simulate(w, **e, **c, options);
-  if (!summary) ADD_FAILURE() << summary.error().ToString();
-  if (!trace.Commit()) ADD_FAILURE() << "trace commit";
-  return testing::ReadFile(dir.path() / name);
-}
-
 TEST(BulletEngine, SameWorldGivesTheSameTraceBytes) {
   auto w = io::LoadWorld((testing::SourceDir() / "worlds" / "six_robots.yaml").string());
   ASSERT_TRUE(w) << w.error().ToString();
   w->spec.duration_s = 0.3;
   testing::TempDir dir;
-  const std::string a = TraceOnce(*w, dir, "a.csv");
-  const std::string b = TraceOnce(*w, dir, "b.csv");
+  const std::string a = BulletTrace(*w, dir, "a.csv");
+  const std::string b = BulletTrace(*w, dir, "b.csv");
   EXPECT_GT(a.size(), 1000u);
   EXPECT_TRUE(a == b);
 }

@@ -8,10 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "engine/bullet/bullet_engine.h"
-#include "factory/factory.h"
-#include "io/trace_writer.h"
+#include "engine_trace.h"
 #include "io/world_reader.h"
-#include "sim/simulation.h"
 #include "test_util.h"
 
 namespace tocsim::engine {
@@ -94,22 +92,6 @@ TEST(BulletIslands, HeadOnRobotsOnTwoThreadsStopWhereTheyDoOnOne) {
   EXPECT_NEAR(gap, kFaceToFace_m, kFaceToFaceTol_m);
 }
 
-std::string Trace(const model::World& w, int threads, const testing::TempDir& dir,
-                  BulletStats* stats) {
-  const std::string name = "trace_" + std::to_string(threads) + ".csv";
-  auto e = sim::MakeEngine(w, "bullet", EngineOptions{.threads = threads});
-  auto c = sim::MakeController(w);
-  if (!e || !c) return "";
-  io::TraceWriter trace(dir.path() / name, 1, w.spec.tick_count(), true);
-  sim::SimOptions options;
-  options.observers.push_back(&trace);
-  auto summary = sim::Simulate(w, **e, **c, options);
-  if (!summary) ADD_FAILURE() << summary.error().ToString();
-  if (!trace.Commit()) ADD_FAILURE() << "trace commit";
-  *stats = *GetBulletStats(**e);
-  return testing::ReadFile(dir.path() / name);
-}
-
 TEST(BulletIslands, TraceBytesDoNotDependOnTheThreadCount) {
   // a head-on pair that meets, a pair that starts in contact, and lone robots
   const std::string robots = std::string(kHeadOn) +
@@ -121,9 +103,9 @@ TEST(BulletIslands, TraceBytesDoNotDependOnTheThreadCount) {
   const model::World w = Load(robots, 1.2);
   testing::TempDir dir;
   BulletStats s1, s2, s8;
-  const std::string one = Trace(w, 1, dir, &s1);
-  const std::string two = Trace(w, 2, dir, &s2);
-  const std::string eight = Trace(w, 8, dir, &s8);
+  const std::string one = BulletTrace(w, dir, "trace_1.csv", 1, &s1);
+  const std::string two = BulletTrace(w, dir, "trace_2.csv", 2, &s2);
+  const std::string eight = BulletTrace(w, dir, "trace_8.csv", 8, &s8);
   ASSERT_GT(one.size(), 10000u);
   EXPECT_TRUE(one == two);
   EXPECT_TRUE(one == eight);

@@ -1,7 +1,10 @@
-// Same world and seed, same trace bytes; and every shipped model and world loads and runs.
+// Same world and seed, same trace bytes and the same state on every tick (hashed in process); and
+// every shipped model and world loads and runs.
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <string_view>
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -44,14 +47,68 @@ robots:
             testing::ReadFile(dir.path() / "b/summary.json"));
 }
 
-// FNV-1a, 64 bits
-std::uint64_t Fnv1a(const std::string& bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
+// FNV-1a, 64 bits, continued from `h` (its offset basis for a fresh hash)
+constexpr std::uint64_t kFnvBasis = 0xcbf29ce484222325ull;
+std::uint64_t Fnv1a(std::string_view bytes, std::uint64_t h = kFnvBasis) {
   for (unsigned char c : bytes) {
     h ^= c;
     h *= 0x100000001b3ull;
   }
   return h;
+}
+
+/// FNV-1a over the bytes of every robot's true state (pose, height, roll, pitch, body and wheel
+/// speeds, slip) and the applied torques, tick by tick: Box2D's determinism test, in process, so
+/// it pins the simulation itself and not the trace format.
+class StateHash final : public model::TickObserver {
+ public:
+  void OnTick(const model::TickView& v) override {
+    for (const model::RobotSample& s : v.robots) {
+      for (const double d : {s.x_m, s.y_m, s.yaw_rad, s.z_m, s.roll_rad, s.pitch_rad, s.v_mps,
+                             s.omega_radps, s.q[0], s.q[1], s.slip_mps[0], s.slip_mps[1]}) {
+        Mix(d);
+      }
+    }
+    for (const Eigen::Vector2d& t : v.tau) {
+      Mix(t[0]);
+      Mix(t[1]);
+    }
+    ++ticks_;
+  }
+  std::uint64_t hash() const { return hash_; }
+  std::int64_t ticks() const { return ticks_; }
+
+ private:
+  void Mix(double d) {
+    char bytes[sizeof d];
+    std::memcpy(bytes, &d, sizeof d);
+    hash_ = Fnv1a(std::string_view(bytes, sizeof d), hash_);
+  }
+  std::uint64_t hash_ = kFnvBasis;
+  std::int64_t ticks_ = 0;
+};
+
+/// Loads `world` (a path under the repository) with `overrides`, runs it in process on its engine
+/// with `threads` and returns the state hash of every tick.
+StateHash HashRun(const std::string& world, const model::WorldOverrides& overrides,
+                  int threads = 1) {
+  StateHash hash;
+  auto w = io::LoadWorld((testing::SourceDir() / world).string(), overrides);
+  if (!w) {
+    ADD_FAILURE() << w.error().ToString();
+    return hash;
+  }
+  auto engine = MakeEngine(*w, w->spec.engine, engine::EngineOptions{.threads = threads});
+  auto controller = MakeController(*w);
+  if (!engine || !controller) {
+    ADD_FAILURE() << "cannot build the engine or the controller of " << world;
+    return hash;
+  }
+  SimOptions options;
+  options.observers.push_back(&hash);
+  auto summary = Simulate(*w, **engine, **controller, options);
+  if (!summary) ADD_FAILURE() << summary.error().ToString();
+  return hash;
 }
 
 TEST(Determinism, GoldenHashOfThePaperNoiseWorld) {
@@ -63,6 +120,39 @@ TEST(Determinism, GoldenHashOfThePaperNoiseWorld) {
   const std::string trace = RunToTrace(
       (testing::SourceDir() / "worlds/paper/fig9_noise.yaml").string(), dir.path() / "g", "0.3");
   EXPECT_EQ(Fnv1a(trace), kGolden) << "trace of " << trace.size() << " bytes";
+}
+
+// The golden state hashes below pin this build's bit-exact simulation: the same source built by
+// the same compiler, flags and Bullet gives the same doubles on every tick. They change
+// legitimately when the physics, the law or the noise stream changes on purpose, or with another
+// compiler or libm (floating-point contraction, sin/cos last bits) or another Bullet version (the
+// rigid-body hash only). To update: run `build/tests/sim/sim_test --gtest_filter='Determinism.*'`,
+// copy the hash the failure prints, and say in the commit message why it moved.
+
+TEST(Determinism, GoldenStateHashOnTheIdealEngine) {
+  // the figure-9 world (speed and torque noise on) for 0.3 s on the paper's model
+  constexpr std::uint64_t kGolden = 0xe352dbe474893aa3ull;
+  const StateHash h = HashRun("worlds/paper/fig9_noise.yaml", {{"duration", "0.3"}});
+  EXPECT_EQ(h.ticks(), 301);
+  EXPECT_EQ(h.hash(), kGolden) << std::hex << "0x" << h.hash();
+}
+
+TEST(Determinism, GoldenStateHashOnBullet) {
+  // the README's six robots for 0.3 s on rigid bodies
+  constexpr std::uint64_t kGolden = 0x4cac0df76942bf97ull;
+  const StateHash h =
+      HashRun("worlds/six_robots.yaml", {{"engine", "bullet"}, {"duration", "0.3"}});
+  EXPECT_EQ(h.ticks(), 301);
+  EXPECT_EQ(h.hash(), kGolden) << std::hex << "0x" << h.hash();
+}
+
+TEST(Determinism, BulletStateHashDoesNotDependOnTheThreadCount) {
+  // six robots 0.5 m apart are six islands, stepped by one thread or shared by two
+  const model::WorldOverrides bullet = {{"engine", "bullet"}, {"duration", "0.2"}};
+  const StateHash one = HashRun("worlds/six_robots.yaml", bullet, 1);
+  const StateHash two = HashRun("worlds/six_robots.yaml", bullet, 2);
+  EXPECT_EQ(one.ticks(), 201);
+  EXPECT_EQ(one.hash(), two.hash());
 }
 
 TEST(Interrupt, SigtermStopsTheRunAndLeavesNoFiles) {
