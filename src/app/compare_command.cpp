@@ -15,6 +15,8 @@
 #include "core/atomic_file.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
+#include "model/engine_kind.h"
+#include "model/law.h"
 
 namespace tocsim::app {
 namespace {
@@ -95,11 +97,24 @@ nlohmann::ordered_json DiffJson(const Difference& d) {
           {"pose_divergence_max_m", d.pose_max_m}};
 }
 
+constexpr std::size_t kVariants = model::kCompareVariants.size();
+static_assert(model::kCompareVariants.back().engine == model::EngineKind::kBullet,
+              "compare.csv ends with the slip of the last variant, the rigid-body one");
+
+// compare.csv's header: t, robot, each variant's wR, wL, x, y, then the rigid body's slip
+std::string CompareCsvHeader() {
+  std::string out = "t,robot";
+  for (const model::EngineVariant& v : model::kCompareVariants) {
+    for (const char* column : {"wR_", "wL_", "x_", "y_"})
+      out += "," + (column + std::string(v.name));
+  }
+  const std::string rigid(model::kCompareVariants.back().name);
+  return out + ",slipR_" + rigid + ",slipL_" + rigid + "\n";
+}
+
 // compare.csv: t, robot, then each engine's wR, wL, x, y side by side, then Bullet's slip
 std::string CompareCsv(const Recorder& ideal, const Recorder& ideal_iw, const Recorder& bullet) {
-  std::string out =
-      "t,robot,wR_ideal,wL_ideal,x_ideal,y_ideal,wR_ideal_iw,wL_ideal_iw,x_ideal_iw,y_ideal_iw,"
-      "wR_bullet,wL_bullet,x_bullet,y_bullet,slipR_bullet,slipL_bullet\n";
+  std::string out = CompareCsvHeader();
   const std::size_t ticks = std::min({ideal.ticks(), ideal_iw.ticks(), bullet.ticks()});
   for (std::size_t k = 0; k < ticks; ++k) {
     for (int i = 0; i < ideal.n(); ++i) {
@@ -131,27 +146,24 @@ int RunCompare(const CompareArgs& args, const RunOverrides& o) {
       args.out.empty() ? std::filesystem::path("runs") / (base->spec.name + "-compare")
                        : std::filesystem::path(args.out);
 
-  // three runs of one world and law: ideal, ideal with wheel inertia, Bullet (as the world says)
-  struct Variant {
-    const char* folder;
-    std::string engine;
-    bool wheel_inertia;
-  };
+  // one run of the world and law per variant: ideal, ideal with wheel inertia, Bullet
   const bool world_iw = base->params.wheel_inertia;
-  const Variant variants[3] = {
-      {"ideal", "ideal", false}, {"ideal_iw", "ideal", true}, {"bullet", "bullet", world_iw}};
-  Recorder recorders[3];
-  model::RunSummary summaries[3];
-  for (int v = 0; v < 3; ++v) {
+  Recorder recorders[kVariants];
+  model::RunSummary summaries[kVariants];
+  for (std::size_t v = 0; v < kVariants; ++v) {
+    const model::EngineVariant& variant = model::kCompareVariants[v];
+    const bool iw = variant.wheel_inertia == model::WheelInertia::kAsTheWorld
+                        ? world_iw
+                        : variant.wheel_inertia == model::WheelInertia::kOn;
     // each variant is read with its engine as an override, so its world.yaml is the world that ran
     auto patches = ToWorldOverrides(o);
     if (!patches) return Report(patches.error());
-    patches->emplace_back("engine", variants[v].engine);
-    patches->emplace_back("model.wheel_inertia", variants[v].wheel_inertia ? "true" : "false");
+    patches->emplace_back("engine", std::string(model::EngineName(variant.engine)));
+    patches->emplace_back("model.wheel_inertia", iw ? "true" : "false");
     auto world = io::LoadWorld(args.world, *patches);
     if (!world) return Report(world.error());
     RunRequest req;
-    req.out_dir = out / variants[v].folder;
+    req.out_dir = out / variant.name;
     req.quiet = args.quiet;
     req.extra_observers.push_back(&recorders[v]);
     auto summary = RunWorld(*world, req);
@@ -233,7 +245,7 @@ void RegisterCompare(CLI::App& app, Action* action) {
   cmd->add_option("world", args->world, "World file (YAML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "Output folder (default runs/<world name>-compare/)");
   cmd->add_option("--law", args->law,
-                  "Override controller.law: consensus | timeopt | timeopt-local | relay");
+                  "Override controller.law: " + model::JoinNames(model::kLaws, " | "));
   cmd->add_option("--duration", args->duration, "Override duration (s)")->check(Positive());
   cmd->add_option("--dt", args->dt, "Override the control tick dt (s)")->check(Positive());
   AddSetOption(cmd, &args->set);

@@ -6,6 +6,8 @@
 #include "app/run_pipeline.h"
 #include "io/trace_writer.h"
 #include "io/world_schema.h"
+#include "model/engine_kind.h"
+#include "model/law.h"
 #include "render/video_recorder.h"
 
 namespace tocsim::app {
@@ -18,7 +20,7 @@ struct RunArgs {
   std::uint64_t seed = 0;
   int log_every = 0;
   int threads = 0;  // 0: all hardware threads
-  bool quiet = false, wheel_inertia = false;
+  bool quiet = false, wheel_inertia = false, profile = false;
   std::vector<std::string> set;
   // --video: rendered while simulating
   std::string video, camera = "follow";
@@ -85,6 +87,17 @@ void PrintSummary(const model::RunSummary& s, const std::filesystem::path& dir) 
   }
 }
 
+// --profile: the loop's wall time by phase, as profile.json has it
+void PrintProfile(const model::RunSummary& s) {
+  std::fprintf(stderr, "profile: %.4g s of wall time over %lld ticks\n", s.wall_time_s,
+               static_cast<long long>(s.ticks));
+  std::fprintf(stderr, "  %-8s %12s %8s\n", "phase", "seconds", "share");
+  for (const model::PhaseTime& p : model::ProfileRows(s.profile, s.wall_time_s)) {
+    const double share = s.wall_time_s > 0.0 ? 100.0 * p.seconds / s.wall_time_s : 0.0;
+    std::fprintf(stderr, "  %-8s %12.6f %7.1f%%\n", p.name, p.seconds, share);
+  }
+}
+
 }  // namespace
 
 void RegisterRun(CLI::App& app, Action* action) {
@@ -97,13 +110,14 @@ void RegisterRun(CLI::App& app, Action* action) {
       "lower bound T*, optimality ratio, saturated fraction, ...).");
   cmd->add_option("world", args->world, "World file (YAML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--law", args->law,
-                  "Override controller.law: consensus | timeopt | timeopt-local | relay");
+                  "Override controller.law: " + model::JoinNames(model::kLaws, " | "));
   cmd->add_option("--gain", args->gain, "Override controller.gain k: a positive number or auto");
   cmd->add_option(
       "--alpha-max", args->alpha_max,
       "Override controller.alpha_max: auto (no-overshoot cap), inf (the raw law) or a number");
   cmd->add_option("--engine", args->engine,
-                  "ideal (the paper's equations) or bullet (rigid bodies)");
+                  "Override engine: " + model::JoinNames(model::kEngines, " | ") +
+                      " (ideal: the paper's equations; bullet: rigid bodies)");
   cmd->add_option("--out", args->out, "Output folder (default runs/<world name>/)");
   cmd->add_option("--duration", args->duration, "Override duration (s)")->check(Positive());
   cmd->add_option("--dt", args->dt, "Override the control tick dt (s)")->check(Positive());
@@ -118,6 +132,9 @@ void RegisterRun(CLI::App& app, Action* action) {
                   "not depend on it")
       ->check(NonNegativeInteger() & CLI::Range(0, 1024));
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  cmd->add_flag("--profile", args->profile,
+                "Print the tick loop's wall time by phase (sense, control, clamp, measure, log, "
+                "engine) to stderr and write DIR/profile.json");
   cmd->add_option("--video", args->video,
                   "Render while simulating to FILE.mp4 (H.264; .gif gives a GIF)");
   cmd->add_option("--width", args->width, "Video width in pixels (default 1280)");
@@ -153,6 +170,7 @@ void RegisterRun(CLI::App& app, Action* action) {
       }
       req.out_dir = args->out.empty() ? DefaultOutDir(*world) : std::filesystem::path(args->out);
       req.quiet = args->quiet;
+      req.write_profile = args->profile;
       req.engine_options.threads = args->threads;
       std::unique_ptr<render::VideoRecorder> recorder;
       if (!args->video.empty()) {
@@ -174,6 +192,7 @@ void RegisterRun(CLI::App& app, Action* action) {
                     static_cast<long long>(recorder->frames_written()));
       }
       PrintSummary(*summary, req.out_dir);
+      if (args->profile) PrintProfile(*summary);
       return 0;
     };
   });

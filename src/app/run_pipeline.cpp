@@ -177,6 +177,12 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
     if (auto s = trace->Commit(); !s) return s.error();
   }
   if (auto s = io::WriteRunFolder(staging, *summary, world); !s) return s.error();
+  if (request.write_profile) {
+    if (auto s = core::WriteFileAtomically(staging / "profile.json", io::ProfileJson(*summary));
+        !s) {
+      return s.error();
+    }
+  }
   if (g_interrupted.load()) return core::Internal("interrupted; no output was written");
   if (auto s = (*folder)->Commit(); !s) return s.error();
   return summary;

@@ -49,6 +49,8 @@ struct RunRequest {
   std::filesystem::path out_dir;  ///< created if missing
   bool write_trace = true;
   bool quiet = false;
+  /// Also write profile.json (the loop's wall time by phase, io::ProfileJson) into out_dir.
+  bool write_profile = false;
   /// How the engine runs: engine_options.threads = 1 keeps a run on one core (a parallel sweep sets
   /// it); 0 (default) uses all cores. Never changes the result.
   engine::EngineOptions engine_options;

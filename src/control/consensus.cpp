@@ -4,6 +4,7 @@
 
 #include "control/consensus_law.h"
 #include "control/laws.h"
+#include "model/law.h"
 
 namespace tocsim::control {
 namespace {
@@ -11,7 +12,7 @@ namespace {
 class Consensus final : public Controller {
  public:
   explicit Consensus(const ControlSetup& setup) : setup_(setup), C_(setup.params.C()) {}
-  std::string name() const override { return "consensus"; }
+  std::string name() const override { return std::string(model::LawName(model::Law::kConsensus)); }
   void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override {
     NominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_r, in.qdot_r, tau);

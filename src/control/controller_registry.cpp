@@ -3,24 +3,34 @@
 #include "control/controller.h"
 #include "control/laws.h"
 #include "core/check.h"
+#include "model/law.h"
 
 namespace tocsim::control {
 
-std::vector<std::string> BuiltinLaws() {
-  return {"consensus", "timeopt", "timeopt-local", "relay"};
-}
+std::vector<std::string> BuiltinLaws() { return model::Names(model::kLaws); }
 
 core::Result<std::unique_ptr<Controller>> MakeBuiltinController(const std::string& law,
                                                                 const ControlSetup& setup) {
   TOCSIM_CHECK(setup.graph != nullptr);
-  if (law == "consensus") return MakeConsensus(setup);
-  if (law == "timeopt") return MakeTimeOpt(setup);
-  if (law == "timeopt-local") return MakeTimeOptLocal(setup);
-  if (law == "relay") return MakeRelay(setup);
-  return core::BadInput("", 0, "controller.law",
-                        "unknown law '" + law +
-                            "'; built-in laws: consensus, timeopt, "
-                            "timeopt-local, relay (or controller: {plugin: path/to/lib.so})");
+  const std::optional<model::Law> id = model::FindLaw(law);
+  if (!id) {
+    return core::BadInput("", 0, "controller.law",
+                          "unknown law '" + law +
+                              "'; built-in laws: " + model::JoinNames(model::kLaws, ", ") +
+                              " (or controller: {plugin: path/to/lib.so})");
+  }
+  switch (*id) {
+    case model::Law::kConsensus:
+      return MakeConsensus(setup);
+    case model::Law::kTimeOpt:
+      return MakeTimeOpt(setup);
+    case model::Law::kTimeOptLocal:
+      return MakeTimeOptLocal(setup);
+    case model::Law::kRelay:
+      return MakeRelay(setup);
+  }
+  TOCSIM_CHECK(false);
+  return MakeTimeOpt(setup);
 }
 
 void DeliverMessages(const model::Graph& graph, int size, std::span<const double> outbox,

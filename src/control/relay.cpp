@@ -9,6 +9,7 @@
 
 #include "control/laws.h"
 #include "core/check.h"
+#include "model/law.h"
 
 namespace tocsim::control {
 namespace {
@@ -64,7 +65,7 @@ class Relay final : public Controller {
     }
   }
 
-  std::string name() const override { return "relay"; }
+  std::string name() const override { return std::string(model::LawName(model::Law::kRelay)); }
   int message_size() const override { return kMessage; }
 
   void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,

@@ -5,6 +5,7 @@
 
 #include "control/consensus_law.h"
 #include "control/laws.h"
+#include "model/law.h"
 
 namespace tocsim::control {
 namespace {
@@ -13,7 +14,7 @@ class TimeOpt final : public Controller {
  public:
   explicit TimeOpt(const ControlSetup& setup)
       : setup_(setup), C_(setup.params.C()), tau0_(setup.graph->size()) {}
-  std::string name() const override { return "timeopt"; }
+  std::string name() const override { return std::string(model::LawName(model::Law::kTimeOpt)); }
   void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override {
     NominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_r, in.qdot_r, tau0_);

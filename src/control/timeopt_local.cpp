@@ -6,6 +6,7 @@
 
 #include "control/consensus_law.h"
 #include "control/laws.h"
+#include "model/law.h"
 
 namespace tocsim::control {
 namespace {
@@ -13,7 +14,9 @@ namespace {
 class TimeOptLocal final : public Controller {
  public:
   explicit TimeOptLocal(const ControlSetup& setup) : setup_(setup), C_(setup.params.C()) {}
-  std::string name() const override { return "timeopt-local"; }
+  std::string name() const override {
+    return std::string(model::LawName(model::Law::kTimeOptLocal));
+  }
   void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override {
     NominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_r, in.qdot_r, tau);

@@ -5,6 +5,7 @@
 #include "control/isolated_plugin.h"
 #include "control/plugin_controller.h"
 #include "engine/bullet/bullet_engine.h"
+#include "model/engine_kind.h"
 #include "sim/simulation.h"
 
 namespace tocsim::sim {
@@ -39,9 +40,19 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
 core::Result<std::unique_ptr<engine::Engine>> MakeEngine(const model::World& world,
                                                          const std::string& name,
                                                          const engine::EngineOptions& options) {
-  if (name == "ideal") return engine::MakeIdealEngine(world, options);
-  if (name == "bullet") return engine::MakeBulletEngine(world, options);
-  return core::BadInput("", 0, "engine", "unknown engine '" + name + "'; engines: ideal, bullet");
+  const std::optional<model::EngineKind> kind = model::FindEngine(name);
+  if (!kind) {
+    return core::BadInput(
+        "", 0, "engine",
+        "unknown engine '" + name + "'; engines: " + model::JoinNames(model::kEngines, ", "));
+  }
+  switch (*kind) {
+    case model::EngineKind::kIdeal:
+      return engine::MakeIdealEngine(world, options);
+    case model::EngineKind::kBullet:
+      return engine::MakeBulletEngine(world, options);
+  }
+  return core::Internal("engine kind without a factory: " + name);
 }
 
 }  // namespace tocsim::sim

@@ -211,6 +211,23 @@ std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
   return j.dump(2) + "\n";
 }
 
+std::string ProfileJson(const model::RunSummary& s) {
+  nlohmann::ordered_json j;
+  j["world"] = s.world;
+  j["engine"] = s.engine;
+  j["law"] = s.law;
+  j["n_robots"] = s.n_robots;
+  j["ticks"] = s.ticks;
+  j["wall_time_s"] = s.wall_time_s;
+  nlohmann::ordered_json phases = nlohmann::ordered_json::array();
+  for (const model::PhaseTime& p : model::ProfileRows(s.profile, s.wall_time_s)) {
+    const double share = s.wall_time_s > 0.0 ? p.seconds / s.wall_time_s : 0.0;
+    phases.push_back({{"phase", p.name}, {"seconds", p.seconds}, {"share", share}});
+  }
+  j["phases"] = std::move(phases);
+  return j.dump(2) + "\n";
+}
+
 core::Result<std::string> RunFolderWorldYaml(const model::World& world) {
   std::string text;
   try {

@@ -48,6 +48,11 @@ void AppendNumber(std::string* out, double value);
 std::string SummaryJson(const model::RunSummary& summary, const model::World& world);
 
 /// The run folder's world.yaml: the world that ran, pointing at the copied robot.urdf.
+/// profile.json: the tick loop's wall time by phase (model::ProfileRows: seconds and share of the
+/// loop's wall time), with the world, engine, law and tick count. Timing, so it differs between
+/// runs; written only when asked (`tocsim run --profile`), never part of summary.json.
+std::string ProfileJson(const model::RunSummary& summary);
+
 core::Result<std::string> RunFolderWorldYaml(const model::World& world);
 
 /// Writes summary.json, trace (already committed) companions: a copy of the robot URDF as

@@ -18,6 +18,7 @@
 #include "io/world_patch.h"
 #include "io/world_schema.h"
 #include "io/yaml_document.h"
+#include "model/topology.h"
 
 namespace tocsim::io {
 namespace {
@@ -433,7 +434,7 @@ bool ReadGraphKeys(Reader& rd, const YAML::Node& node, model::WorldSpec* spec, G
       !ReadEdgeList(rd, node, "remove", n, &g->remove)) {
     return false;
   }
-  if (spec->topology == "custom" && g->extra.empty()) {
+  if (model::FindTopology(spec->topology) == model::Topology::kCustom && g->extra.empty()) {
     rd.Fail(node, "graph.edges", "topology custom needs a non-empty edge list");
     return false;
   }
@@ -441,22 +442,29 @@ bool ReadGraphKeys(Reader& rd, const YAML::Node& node, model::WorldSpec* spec, G
 }
 
 // the topology's directed edges {i, j} (j receives i), before the extra and removed ones
-std::vector<model::Edge> TopologyEdges(const std::string& t, int n, int center) {
+std::vector<model::Edge> TopologyEdges(model::Topology t, int n, int center) {
   std::vector<model::Edge> edges;
-  if (t == "complete") {
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < n; ++j) {
-        if (i != j) edges.emplace_back(i, j);
+  switch (t) {
+    case model::Topology::kComplete:
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          if (i != j) edges.emplace_back(i, j);
+        }
       }
-    }
-  } else if (t == "ring") {
-    for (int i = 0; i < n && n > 1; ++i) edges.emplace_back(i, (i + 1) % n);
-  } else if (t == "path") {
-    for (int i = 0; i + 1 < n; ++i) edges.emplace_back(i, i + 1);
-  } else if (t == "star") {
-    for (int j = 0; j < n; ++j) {
-      if (j != center) edges.emplace_back(center, j);
-    }
+      break;
+    case model::Topology::kRing:
+      for (int i = 0; i < n && n > 1; ++i) edges.emplace_back(i, (i + 1) % n);
+      break;
+    case model::Topology::kPath:
+      for (int i = 0; i + 1 < n; ++i) edges.emplace_back(i, i + 1);
+      break;
+    case model::Topology::kStar:
+      for (int j = 0; j < n; ++j) {
+        if (j != center) edges.emplace_back(center, j);
+      }
+      break;
+    case model::Topology::kCustom:
+      break;  // the edges alone
   }
   return edges;
 }
@@ -466,7 +474,8 @@ void ReadGraph(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   GraphKeys g;
   if (node && !ReadGraphKeys(rd, node, spec, &g)) return;
   if (rd.failed()) return;
-  if (spec->topology == "complete" && static_cast<double>(n) * (n - 1) > kMaxEdges) {
+  const model::Topology topology = *model::FindTopology(spec->topology);  // checked above
+  if (topology == model::Topology::kComplete && static_cast<double>(n) * (n - 1) > kMaxEdges) {
     rd.FailAt(spec->graph_line > 0 ? spec->graph_line : spec->robots_line, "graph.topology",
               "a complete graph of " + std::to_string(n) + " robots has " +
                   std::to_string(static_cast<double>(n) * (n - 1)) + " edges, more than the " +
@@ -474,7 +483,7 @@ void ReadGraph(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
                   " allowed; use ring, path, star or custom for large teams");
     return;
   }
-  std::vector<model::Edge> edges = TopologyEdges(spec->topology, n, g.center);
+  std::vector<model::Edge> edges = TopologyEdges(topology, n, g.center);
   edges.insert(edges.end(), g.extra.begin(), g.extra.end());
   if (!spec->directed) {
     const std::size_t m = edges.size();

@@ -6,8 +6,17 @@
 #include <optional>
 #include <utility>
 
+#include "model/engine_kind.h"
+#include "model/law.h"
+#include "model/topology.h"
+
 namespace tocsim::io {
 namespace {
+
+// the choices of the keys that name a table's row (laws, topologies, engines)
+const std::string kLawRange = model::JoinNames(model::kLaws, " | ");
+const std::string kTopologyRange = model::JoinNames(model::kTopologies, " | ");
+const std::string kEngineRange = model::JoinNames(model::kEngines, " | ");
 
 // a default in parentheses is computed, not a value one could write
 const std::vector<WorldKey> kKeys = {
@@ -32,7 +41,7 @@ const std::vector<WorldKey> kKeys = {
     {"reference[].v", "number", "", true, "", "segment's forward speed (m/s)"},
     {"reference[].omega", "number", "", true, "", "segment's turn rate (rad/s)"},
     {"controller", "map", "", false, "", "the law and its parameters"},
-    {"controller.law", "string", "consensus | timeopt | timeopt-local | relay", false, "timeopt",
+    {"controller.law", "string", kLawRange, false, "timeopt",
      "built-in law (docs/ALGORITHM.md section 4)"},
     {"controller.gain", "number or auto", "> 0, <= 1e9", false, "1.0",
      "consensus gain k (1/s, eq. 20)"},
@@ -44,7 +53,7 @@ const std::vector<WorldKey> kKeys = {
     {"controller.deadline", "number", "> 0, <= 3600", false, "1.0",
      "isolated plugin: longest a tick may take (s)"},
     {"graph", "map", "", false, "", "who hears whom"},
-    {"graph.topology", "string", "complete | ring | path | star | custom", false, "complete",
+    {"graph.topology", "string", kTopologyRange, false, "complete",
      "the edge pattern (custom: edges only)"},
     {"graph.directed", "bool", "", false, "false", "edges one way only"},
     {"graph.pinned", "list of robots", "non-empty", false, "[0]", "robots that hear the leader"},
@@ -77,7 +86,7 @@ const std::vector<WorldKey> kKeys = {
      "t_c: first time after which E <= tol E0 for good"},
     {"model", "map", "", false, "", "the ideal model's options"},
     {"model.wheel_inertia", "bool", "", false, "false", "add each wheel's spin inertia to c1"},
-    {"engine", "string", "ideal | bullet", false, "ideal",
+    {"engine", "string", kEngineRange, false, "ideal",
      "the paper's equations or Bullet rigid bodies"},
     {"ground", "map", "", false, "", "Bullet: ground contact for links whose URDF gives none"},
     {"ground.friction", "number", ">= 0", false, "1.0", "Coulomb mu: tangential force <= mu N"},

@@ -1,6 +1,8 @@
 #pragma once
 /// \file What a run measured (ALGORITHM.md section 5); written to summary.json by io.
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -28,6 +30,26 @@ struct PhaseProfile {
   double log_s = 0;      ///< the observers (trace, video, progress)
   double engine_s = 0;   ///< actuate and step: the torque disturbance and engine.Step
 };
+
+/// One row of a profile: a phase's name, as profile.json and `tocsim run --profile` spell it, and
+/// its wall time (s).
+struct PhaseTime {
+  const char* name;
+  double seconds;
+};
+
+/// The profile's rows in loop order, then "other": what the loop's wall time `wall_time_s` spent
+/// outside the phases (progress, the loop itself, the summary), never below 0.
+inline std::array<PhaseTime, 7> ProfileRows(const PhaseProfile& p, double wall_time_s) {
+  const double phases = p.sense_s + p.control_s + p.clamp_s + p.measure_s + p.log_s + p.engine_s;
+  return {{{"sense", p.sense_s},
+           {"control", p.control_s},
+           {"clamp", p.clamp_s},
+           {"measure", p.measure_s},
+           {"log", p.log_s},
+           {"engine", p.engine_s},
+           {"other", std::max(0.0, wall_time_s - phases)}}};
+}
 
 struct RunSummary {
   std::string world, engine, law;

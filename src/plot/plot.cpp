@@ -5,6 +5,8 @@
 #include <cstdio>
 
 #include "core/check.h"
+#include "model/engine_kind.h"
+#include "model/law.h"
 #include "plot/gnuplot.h"
 #include "plot/run_data.h"
 
@@ -330,17 +332,16 @@ Figure OverlayErrorFigure(const std::string& name, const std::string& title,
 
 // the dash that figure 8 gives each law: dashed baseline, solid time-optimal
 std::string LawDash(const std::string& law, int fallback) {
-  if (law == "consensus") return "2";
-  if (law == "timeopt") return "1";
-  if (law == "timeopt-local") return "4";
+  const model::LawInfo* row = model::FindByName(model::kLaws, law);
+  if (row && !row->plot_dash.empty()) return std::string(row->plot_dash);
   return std::to_string(5 + fallback % 4);
 }
 
+// the law table's order; relay and laws of plugins after the others (stable among themselves)
 int LawOrder(const std::string& law) {
-  if (law == "consensus") return 0;
-  if (law == "timeopt") return 1;
-  if (law == "timeopt-local") return 2;
-  return 3;
+  const model::LawInfo* row = model::FindByName(model::kLaws, law);
+  const int relay = static_cast<int>(model::Law::kRelay);
+  return row ? std::min(static_cast<int>(row - model::kLaws.data()), relay) : relay;
 }
 
 bool IsRunDir(const std::filesystem::path& dir) {
@@ -398,7 +399,10 @@ core::Result<FolderKind> ClassifyFolder(const std::filesystem::path& dir) {
                           "folder of runs)");
   }
   if (std::filesystem::is_regular_file(dir / "trace.csv", ec)) return FolderKind::kRun;
-  if (IsRunDir(dir / "ideal") && IsRunDir(dir / "bullet")) return FolderKind::kCompare;
+  if (IsRunDir(dir / model::kCompareVariants.front().name) &&
+      IsRunDir(dir / model::kCompareVariants.back().name)) {
+    return FolderKind::kCompare;
+  }
   if (!RunSubfolders(dir).empty()) return FolderKind::kLaws;
   return core::BadInput(dir.string(), 0, "",
                         "no trace.csv here and no run subfolders (folders holding trace.csv and "
@@ -424,18 +428,14 @@ core::Result<std::vector<std::filesystem::path>> PlotFolder(const std::filesyste
   // the layers: compare folders in a fixed order, law folders baseline first
   std::vector<Layer> layers;
   if (*kind == FolderKind::kCompare) {
-    static const std::pair<const char*, const char*> kCompareRuns[] = {
-        {"ideal", "ideal model"},
-        {"ideal_iw", "ideal model + wheel inertia"},
-        {"bullet", "Bullet rigid bodies"}};
-    static const char* kDash[] = {"2", "4", "1"};
-    for (int i = 0; i < 3; ++i) {
-      const std::filesystem::path sub = dir / kCompareRuns[i].first;
+    for (const model::EngineVariant& v : model::kCompareVariants) {
+      const std::filesystem::path sub = dir / v.name;
       if (!IsRunDir(sub)) continue;
       auto run = LoadRun(sub);
       if (!run) return run.error();
       if (options.t_max_s) TrimToTime(&*run, *options.t_max_s);
-      layers.push_back({kCompareRuns[i].first, kCompareRuns[i].second, kDash[i], std::move(*run)});
+      layers.push_back(
+          {std::string(v.name), std::string(v.label), std::string(v.plot_dash), std::move(*run)});
     }
   } else {
     int index = 0;

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/check.h"
+#include "model/law.h"
 #include "sim/metrics.h"
 
 namespace tocsim::sim {
@@ -28,7 +29,7 @@ ResolvedGains ResolveGains(const model::World& world) {
       g.alpha_max = std::numeric_limits<double>::infinity();
       break;
   }
-  if (c.law == "consensus") g.alpha_max = 1.0;
+  if (model::FindLaw(c.law) == model::Law::kConsensus) g.alpha_max = 1.0;
   return g;
 }
 

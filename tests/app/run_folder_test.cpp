@@ -161,6 +161,31 @@ void ExpectInterruptLeavesThePreviousRun(int signal) {
   EXPECT_EQ(Listing(out), "robot.urdf summary.json trace.csv world.yaml ");
 }
 
+TEST(RunFolder, ProfileIsPrintedAndWrittenOnlyWhenAsked) {
+  TempDir dir;
+  const std::string world = WriteWorld(dir, "short", "0.05");
+  const fs::path plain = dir.path() / "plain", profiled = dir.path() / "profiled";
+  const Outcome a = Shell(Tocsim() + " run " + world + " -q --out " + plain.string());
+  const Outcome b = Shell(Tocsim() + " run " + world + " -q --profile --out " + profiled.string());
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  EXPECT_FALSE(fs::exists(plain / "profile.json"));
+  EXPECT_EQ(a.output.find("profile:"), std::string::npos) << a.output;
+  // timing stays out of summary.json: the same bytes with or without the profile
+  EXPECT_EQ(ReadFile(plain / "summary.json"), ReadFile(profiled / "summary.json"));
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(profiled / "profile.json"));
+  EXPECT_EQ(j["ticks"], 50);
+  double share = 0.0;
+  for (const auto& p : j["phases"]) {
+    const std::string name = p["phase"];
+    EXPECT_GE(p["seconds"].get<double>(), 0.0) << name;
+    share += p["share"].get<double>();
+    EXPECT_NE(b.output.find("  " + name + " "), std::string::npos) << name << "\n" << b.output;
+  }
+  EXPECT_EQ(j["phases"].size(), 7u);
+  EXPECT_NEAR(share, 1.0, 1e-9);
+}
+
 TEST(RunFolder, SigtermLeavesThePreviousRunAsItWas) {
   ExpectInterruptLeavesThePreviousRun(SIGTERM);
 }

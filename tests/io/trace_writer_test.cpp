@@ -1,5 +1,5 @@
 // trace.csv: the header's columns in order, rows that read back exactly, log_every and the last
-// tick, nothing on disk before Commit.
+// tick, nothing on disk before Commit; profile.json's phases.
 #include "io/trace_writer.h"
 
 #include <cmath>
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "io/trace_reader.h"
 #include "test_util.h"
@@ -157,6 +158,45 @@ TEST(AppendNumber, WritesTheShortestDecimalThatReadsBackAndTheNonFiniteWords) {
   std::string tenth;
   AppendNumber(&tenth, 0.1);
   EXPECT_EQ(tenth, "0.1");
+}
+
+TEST(ProfileJson, ListsThePhasesInLoopOrderWithTheirShareOfTheWallTime) {
+  model::RunSummary s;
+  s.world = "w";
+  s.ticks = 10;
+  s.wall_time_s = 2.0;
+  s.profile = {.sense_s = 0.1,
+               .control_s = 0.2,
+               .clamp_s = 0.05,
+               .measure_s = 0.15,
+               .log_s = 0.25,
+               .engine_s = 1.0};
+  const nlohmann::json j = nlohmann::json::parse(ProfileJson(s));
+  EXPECT_EQ(j["world"], "w");
+  EXPECT_EQ(j["ticks"], 10);
+  EXPECT_EQ(j["wall_time_s"], 2.0);
+  const std::vector<std::string> names = {"sense", "control", "clamp", "measure",
+                                          "log",   "engine",  "other"};
+  const std::vector<double> seconds = {0.1, 0.2, 0.05, 0.15, 0.25, 1.0, 0.25};
+  ASSERT_EQ(j["phases"].size(), names.size());
+  double share = 0.0;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    EXPECT_EQ(j["phases"][k]["phase"], names[k]);
+    EXPECT_NEAR(j["phases"][k]["seconds"].get<double>(), seconds[k], 1e-15) << names[k];
+    EXPECT_NEAR(j["phases"][k]["share"].get<double>(), seconds[k] / 2.0, 1e-15) << names[k];
+    share += j["phases"][k]["share"].get<double>();
+  }
+  EXPECT_NEAR(share, 1.0, 1e-12);
+}
+
+TEST(ProfileJson, OtherNeverGoesNegative) {
+  // timer granularity can make the phases add up to a hair more than the wall time
+  model::RunSummary s;
+  s.wall_time_s = 1.0;
+  s.profile.engine_s = 1.0 + 1e-9;
+  const nlohmann::json j = nlohmann::json::parse(ProfileJson(s));
+  EXPECT_EQ(j["phases"].back()["phase"], "other");
+  EXPECT_EQ(j["phases"].back()["seconds"].get<double>(), 0.0);
 }
 
 }  // namespace
