@@ -141,14 +141,20 @@ void AddRigidReport(const model::RigidReport& r, const std::optional<model::Anom
   (*j)["warnings"] = r.warnings;
 }
 
-}  // namespace
-
-std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
+// which run it is: the first keys of summary.json and profile.json
+nlohmann::ordered_json RunIdentity(const model::RunSummary& s) {
   nlohmann::ordered_json j;
   j["world"] = s.world;
   j["engine"] = s.engine;
   j["law"] = s.law;
   j["n_robots"] = s.n_robots;
+  return j;
+}
+
+}  // namespace
+
+std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
+  nlohmann::ordered_json j = RunIdentity(s);
   j["dt"] = s.dt_s;
   j["duration"] = s.duration_s;
   j["ticks"] = s.ticks;
@@ -212,11 +218,7 @@ std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
 }
 
 std::string ProfileJson(const model::RunSummary& s) {
-  nlohmann::ordered_json j;
-  j["world"] = s.world;
-  j["engine"] = s.engine;
-  j["law"] = s.law;
-  j["n_robots"] = s.n_robots;
+  nlohmann::ordered_json j = RunIdentity(s);
   j["ticks"] = s.ticks;
   j["wall_time_s"] = s.wall_time_s;
   nlohmann::ordered_json phases = nlohmann::ordered_json::array();
