@@ -38,7 +38,8 @@ model::World RingWorld(int n, int ticks) {
 // the engine before issue 8: one struct per robot, sampled by copy, one core
 class AosReference {
  public:
-  explicit AosReference(const model::World& w) : params_(w.params), Cinv_(w.params.Cinv()) {
+  explicit AosReference(const model::World& w)
+      : params_(w.params), Cinv_(w.params.Cinv(w.spec.wheel_inertia)) {
     for (const model::InitialState& s : w.spec.robots) {
       model::RobotSample r;
       r.x_m = s.x_m;

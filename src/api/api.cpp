@@ -60,7 +60,7 @@ std::string World::law() const {
 
 RobotParams World::params() const {
   const model::DiffDriveParams& p = impl_->world.params;
-  return {p.m_kg, p.J_kgm2, p.r_m, p.b_m, p.c1(), p.c2(), p.Iw_kgm2};
+  return {p.m_kg, p.J_kgm2, p.r_m, p.b_m, p.c1(impl_->world.spec.wheel_inertia), p.c2(), p.Iw_kgm2};
 }
 
 std::vector<std::pair<int, int>> World::edges() const { return impl_->world.graph.edges(); }

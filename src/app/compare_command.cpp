@@ -147,7 +147,7 @@ int RunCompare(const CompareArgs& args, const RunOverrides& o) {
                        : std::filesystem::path(args.out);
 
   // one run of the world and law per variant: ideal, ideal with wheel inertia, Bullet
-  const bool world_iw = base->params.wheel_inertia;
+  const bool world_iw = base->spec.wheel_inertia;
   Recorder recorders[kVariants];
   model::RunSummary summaries[kVariants];
   for (std::size_t v = 0; v < kVariants; ++v) {

@@ -12,6 +12,7 @@
 #include "app/commands.h"
 #include "app/run_pipeline.h"
 #include "core/staged_folder.h"
+#include "model/law.h"
 
 namespace {
 
@@ -45,9 +46,11 @@ extern "C" void OnSignal(int) {
 int main(int argc, char** argv) {
   CLI::App app{
       "tocsim: time-optimal velocity consensus of torque-limited differential-drive robots.\n"
-      "Runs a world file (YAML) on the paper's ideal model or on Bullet rigid bodies, under the\n"
-      "consensus, timeopt, timeopt-local or relay law, and writes trace.csv and summary.json.\n"
-      "Units are SI throughout (m, s, rad, kg, N m).",
+      "Runs a world file (YAML) on the paper's ideal model or on Bullet rigid bodies, under a\n"
+      "built-in law (" +
+          tocsim::model::JoinNames(tocsim::model::kLaws, ", ") +
+          ") or a plugin's, and writes trace.csv and summary.json.\n"
+          "Units are SI throughout (m, s, rad, kg, N m).",
       "tocsim"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "tocsim 0.1.0");

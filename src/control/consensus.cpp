@@ -11,7 +11,8 @@ namespace {
 
 class Consensus final : public Controller {
  public:
-  explicit Consensus(const ControlSetup& setup) : setup_(setup), C_(setup.params.C()) {}
+  explicit Consensus(const ControlSetup& setup)
+      : setup_(setup), C_(setup.params.C(setup.wheel_inertia)) {}
   std::string name() const override { return std::string(model::LawName(model::Law::kConsensus)); }
   void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override {

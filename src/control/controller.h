@@ -20,6 +20,7 @@ namespace tocsim::control {
 struct ControlSetup {
   const model::Graph* graph = nullptr;
   model::DiffDriveParams params;  ///< the model the law believes (its C matrix)
+  bool wheel_inertia = false;     ///< its C includes Iw (the world's model.wheel_inertia)
   double tau_max_Nm = 1.0;
   double dt_s = 0.001;
   double gain = 1.0;             ///< k of eq. 20, resolved (never "auto" here)

@@ -212,7 +212,7 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
   s.in_ptr = g.in_ptr().data();
   s.in_idx = g.in_idx().data();
   s.pinned = g.pinned_flags().data();
-  s.c1 = setup.params.c1();
+  s.c1 = setup.params.c1(setup.wheel_inertia);
   s.c2 = setup.params.c2();
   s.tau_max = setup.tau_max_Nm;
   s.dt = setup.dt_s;

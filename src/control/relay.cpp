@@ -43,8 +43,8 @@ class Relay final : public Controller {
  public:
   explicit Relay(const ControlSetup& setup)
       : setup_(setup),
-        C_(setup.params.C()),
-        Cinv_(setup.params.Cinv()),
+        C_(setup.params.C(setup.wheel_inertia)),
+        Cinv_(setup.params.Cinv(setup.wheel_inertia)),
         h_cap_(setup.graph->size()),
         robots_(static_cast<std::size_t>(setup.graph->size())) {
     for (RelayRobot& r : robots_) {

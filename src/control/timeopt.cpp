@@ -13,7 +13,7 @@ namespace {
 class TimeOpt final : public Controller {
  public:
   explicit TimeOpt(const ControlSetup& setup)
-      : setup_(setup), C_(setup.params.C()), tau0_(setup.graph->size()) {}
+      : setup_(setup), C_(setup.params.C(setup.wheel_inertia)), tau0_(setup.graph->size()) {}
   std::string name() const override { return std::string(model::LawName(model::Law::kTimeOpt)); }
   void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override {

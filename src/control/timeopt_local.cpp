@@ -13,7 +13,8 @@ namespace {
 
 class TimeOptLocal final : public Controller {
  public:
-  explicit TimeOptLocal(const ControlSetup& setup) : setup_(setup), C_(setup.params.C()) {}
+  explicit TimeOptLocal(const ControlSetup& setup)
+      : setup_(setup), C_(setup.params.C(setup.wheel_inertia)) {}
   std::string name() const override {
     return std::string(model::LawName(model::Law::kTimeOptLocal));
   }

@@ -15,6 +15,7 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
   control::ControlSetup setup;
   setup.graph = &world.graph;
   setup.params = world.params;
+  setup.wheel_inertia = world.spec.wheel_inertia;
   setup.tau_max_Nm = world.spec.tau_max_Nm;
   setup.dt_s = world.spec.dt_s;
   setup.gain = g.gain;

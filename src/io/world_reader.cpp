@@ -749,7 +749,6 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text, const
   auto params = model::DeriveParams(world.robot);
   if (!params) return params.error();
   world.params = *params;
-  world.params.wheel_inertia = s.wheel_inertia;
   if (auto st = CheckWorldScales(world); !st) return st.error();
 
   // the graph, and Theorem 1's condition: every robot reachable from a pinned robot

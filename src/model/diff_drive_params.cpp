@@ -4,7 +4,7 @@
 
 namespace tocsim::model {
 
-double DiffDriveParams::c1() const {
+double DiffDriveParams::c1(bool wheel_inertia) const {
   const double r2 = r_m * r_m;
   return r2 * m_kg / 4.0 + r2 * J_kgm2 / (4.0 * b_m * b_m) + (wheel_inertia ? Iw_kgm2 : 0.0);
 }
@@ -14,14 +14,14 @@ double DiffDriveParams::c2() const {
   return r2 * m_kg / 4.0 - r2 * J_kgm2 / (4.0 * b_m * b_m);
 }
 
-Eigen::Matrix2d DiffDriveParams::C() const {
+Eigen::Matrix2d DiffDriveParams::C(bool wheel_inertia) const {
   Eigen::Matrix2d c;
-  c << c1(), c2(), c2(), c1();
+  c << c1(wheel_inertia), c2(), c2(), c1(wheel_inertia);
   return c;
 }
 
-Eigen::Matrix2d DiffDriveParams::Cinv() const {
-  const double a = c1(), b = c2();
+Eigen::Matrix2d DiffDriveParams::Cinv(bool wheel_inertia) const {
+  const double a = c1(wheel_inertia), b = c2();
   const double det = a * a - b * b;
   Eigen::Matrix2d ci;
   ci << a / det, -b / det, -b / det, a / det;

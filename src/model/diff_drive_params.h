@@ -11,21 +11,25 @@ namespace tocsim::model {
 
 /// Mass, yaw inertia and wheel geometry of one diff-drive robot (SI units).
 struct DiffDriveParams {
-  double m_kg = 0.0;           ///< total mass, all links
-  double J_kgm2 = 0.0;         ///< yaw inertia about the vertical through the axle midpoint
-  double r_m = 0.0;            ///< wheel radius
-  double b_m = 0.0;            ///< HALF the wheel separation (ALGORITHM.md section 1)
-  double Iw_kgm2 = 0.0;        ///< one wheel's spin inertia about its axle
-  bool wheel_inertia = false;  ///< when true, c1 includes Iw (ALGORITHM.md section 1 refinement)
+  double m_kg = 0.0;     ///< total mass, all links
+  double J_kgm2 = 0.0;   ///< yaw inertia about the vertical through the axle midpoint
+  double r_m = 0.0;      ///< wheel radius
+  double b_m = 0.0;      ///< HALF the wheel separation (ALGORITHM.md section 1)
+  double Iw_kgm2 = 0.0;  ///< one wheel's spin inertia about its axle
 
-  /// c1 = r^2 m / 4 + r^2 J / (4 b^2) (+ Iw when wheel_inertia) (paper eq. 10).
-  double c1() const;
-  /// c2 = r^2 m / 4 - r^2 J / (4 b^2) (paper eq. 10).
+  // The model's choice of adding Iw to c1 is the world's model.wheel_inertia
+  // (WorldSpec::wheel_inertia), its one place; callers pass it. The default is the paper's
+  // eq. 10, without Iw.
+
+  /// c1 = r^2 m / 4 + r^2 J / (4 b^2) (+ Iw when wheel_inertia: ALGORITHM.md section 1
+  /// refinement) (paper eq. 10).
+  double c1(bool wheel_inertia = false) const;
+  /// c2 = r^2 m / 4 - r^2 J / (4 b^2) (paper eq. 10); Iw does not enter it.
   double c2() const;
   /// tau = C qdot (paper eq. 10).
-  Eigen::Matrix2d C() const;
+  Eigen::Matrix2d C(bool wheel_inertia = false) const;
   /// C^-1, exact for the symmetric 2x2 form.
-  Eigen::Matrix2d Cinv() const;
+  Eigen::Matrix2d Cinv(bool wheel_inertia = false) const;
 
   /// Wheel speeds [wR, wL] (rad/s) for body velocities v (m/s), omega (rad/s) (eqs. 3, 4).
   Eigen::Vector2d WheelSpeeds(double v, double omega) const;

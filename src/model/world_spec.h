@@ -89,8 +89,10 @@ struct WorldSpec {
   ControllerSpec controller;
   std::vector<InitialState> robots;
   NoiseSpec noise;
-  double tol = 0.02;           ///< convergence band, fraction of E0
-  bool wheel_inertia = false;  ///< ideal model: add Iw to c1
+  double tol = 0.02;  ///< convergence band, fraction of E0
+  /// model.wheel_inertia: the model adds each wheel's spin inertia Iw to c1 (the law's C and the
+  /// ideal engine's). The one place this choice is stored; DiffDriveParams::C takes it.
+  bool wheel_inertia = false;
   GroundSpec ground;
   BulletSpec bullet;
   std::string engine = "ideal";

@@ -338,7 +338,8 @@ model::RunSummary TickLoop::Summary() {
   const ResolvedGains g = ResolveGains(world_);
   const model::DiffDriveParams& p = world_.params;
   model::RunSummary summary;
-  summary.lower_bound_s = LowerBound(world_, p.C());
+  const bool iw = spec_.wheel_inertia;
+  summary.lower_bound_s = LowerBound(world_, p.C(iw));
   summary.max_abs_torque_Nm = max_abs_torque_;
   summary.world = spec_.name;
   summary.engine = engine_.name();
@@ -351,10 +352,10 @@ model::RunSummary TickLoop::Summary() {
   summary.J = p.J_kgm2;
   summary.r = p.r_m;
   summary.b = p.b_m;
-  summary.c1 = p.c1();
+  summary.c1 = p.c1(iw);
   summary.c2 = p.c2();
   summary.Iw = p.Iw_kgm2;
-  summary.wheel_inertia = p.wheel_inertia;
+  summary.wheel_inertia = iw;
   summary.gain = g.gain;
   summary.alpha_max = g.alpha_max;
   summary.has_noise = spec_.noise.speed_std_radps > 0.0 || spec_.noise.torque_std_Nm > 0.0;

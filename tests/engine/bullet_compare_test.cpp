@@ -39,7 +39,6 @@ TEST(BulletVsIdeal, PaperWorldConvergesWithinFivePercentOfTheModelWithWheelInert
   ASSERT_LE(w->spec.tau_max_Nm, kBelowTraction_Nm);
   // the same controller (it knows Iw) on both plants
   w->spec.wheel_inertia = true;
-  w->params.wheel_inertia = true;
   const model::RunSummary ideal = RunOn(*w, "ideal");
   const model::RunSummary bullet = RunOn(*w, "bullet");
   ASSERT_TRUE(ideal.convergence_time_s && bullet.convergence_time_s);

@@ -76,9 +76,7 @@ TEST(DeriveParams, MatchesHandComputedValuesWithRotatedFrames) {
   EXPECT_NEAR(p->c1(), r2 * m / 4 + r2 * J / (4 * 0.12 * 0.12), kTol);
   EXPECT_NEAR(p->c2(), r2 * m / 4 - r2 * J / (4 * 0.12 * 0.12), kTol);
   EXPECT_TRUE((p->C() * p->Cinv()).isApprox(Eigen::Matrix2d::Identity(), 1e-12));
-  DiffDriveParams with_iw = *p;
-  with_iw.wheel_inertia = true;
-  EXPECT_NEAR(with_iw.c1() - p->c1(), 0.000125, kTol);
+  EXPECT_NEAR(p->c1(true) - p->c1(), 0.000125, kTol);
 }
 
 TEST(DeriveParams, WheelSpeedsInvertEquations5And6) {

@@ -24,7 +24,8 @@ class IdealEngine final : public Engine {
  public:
   IdealEngine(const model::World& world, const EngineOptions& options)
       : params_(world.params),
-        Cinv_(world.params.Cinv()),
+        wheel_inertia_(world.spec.wheel_inertia),
+        Cinv_(world.params.Cinv(wheel_inertia_)),
         z_m_(world.robot.BaseRestHeight(world.params.r_m)) {
     const std::size_t n = world.spec.robots.size();
     for (std::vector<double>* a : {&x_, &y_, &yaw_, &qR_, &qL_}) a->resize(n);
@@ -41,7 +42,7 @@ class IdealEngine final : public Engine {
     if (threads > 1) pool_ = std::make_unique<core::WorkerPool>(threads);
   }
 
-  std::string name() const override { return params_.wheel_inertia ? "ideal+Iw" : "ideal"; }
+  std::string name() const override { return wheel_inertia_ ? "ideal+Iw" : "ideal"; }
   int size() const override { return static_cast<int>(x_.size()); }
 
   void Sample(std::span<model::RobotSample> out) const override {
@@ -129,6 +130,7 @@ class IdealEngine final : public Engine {
   }
 
   model::DiffDriveParams params_;
+  bool wheel_inertia_;  // c1 includes Iw (the world's model.wheel_inertia)
   Eigen::Matrix2d Cinv_;
   double z_m_;  // base height at rest: the ideal robots never leave the plane
   std::vector<double> x_, y_, yaw_, qR_, qL_;  // per robot (m, m, rad, rad/s, rad/s)
