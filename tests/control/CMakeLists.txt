@@ -10,6 +10,9 @@ foreach(mode WRONG_ABI MISSING_SYMBOL CREATE_FAILS COMPUTE_FAILS HUGE_MESSAGE IN
   add_library(broken_plugin_${lower} MODULE ${PROJECT_SOURCE_DIR}/tests/data/control/broken_plugin.c)
   target_include_directories(broken_plugin_${lower} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(broken_plugin_${lower} PRIVATE BROKEN_${mode})
+  # under scripts/sanitize.sh, UBSan would report the deliberate NULL store as "store to null
+  # pointer" and exit instead of dying by SIGSEGV, which is the failure these plugins stand for
+  target_compile_options(broken_plugin_${lower} PRIVATE $<$<BOOL:${TOCSIM_SANITIZE}>:-fno-sanitize=all>)
   list(APPEND plugin_defs ${mode}_PLUGIN="$<TARGET_FILE:broken_plugin_${lower}>")
   list(APPEND plugin_targets broken_plugin_${lower})
 endforeach()
