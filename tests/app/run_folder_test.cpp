@@ -206,6 +206,49 @@ TEST(RunFolder, InterruptedFirstRunLeavesNoFolder) {
   EXPECT_EQ(Listing(dir.path()), "long.yaml ");
 }
 
+// CPU seconds the process has used (utime + stime of /proc/PID/stat); -1 once it is gone
+double CpuSeconds(pid_t pid) {
+  std::istringstream stat(ReadFile("/proc/" + std::to_string(pid) + "/stat"));
+  std::string field;
+  std::vector<std::string> fields;
+  while (stat >> field) fields.push_back(field);
+  if (fields.size() < 15) return -1.0;
+  return (std::stod(fields[13]) + std::stod(fields[14])) /
+         static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
+// issue 11: a world of a million robots (28 MB, under the 64 MB cap) takes seconds to parse; a
+// SIGTERM in the middle of it ends the process at once (exit 1) and nothing is written
+TEST(RunFolder, ASignalWhileAWorldLoadsExitsAtOnceAndWritesNothing) {
+  TempDir dir;
+  std::string world =
+      "name: big\nrobot: " + (testing::SourceDir() / "models/burger/burger.urdf").string() +
+      "\ntau_max: 0.02\nduration: 0.01\ndt: 0.001\nreference: {v: 0.2, omega: 0}\n"
+      "graph: {topology: ring}\nrobots:\n";
+  for (int k = 0; k < 1'000'000; ++k) world += "  - {x: " + std::to_string(k) + ", y: 0, v: 0}\n";
+  const std::string path = dir.Write("big.yaml", world);
+  const fs::path out = dir.path() / "out";
+  const pid_t pid = Spawn(Tocsim() + " run " + path + " -q --out " + out.string());
+  // a quarter of a CPU second in, the process is past its start (the handler is installed) and
+  // reading the world
+  ASSERT_TRUE(WaitFor([&] { return CpuSeconds(pid) >= 0.25; }));
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  bool exited = false;
+  for (int k = 0; k < 500 && !exited; ++k) {  // 5 s: a fraction of what the parse takes
+    exited = ::waitpid(pid, &status, WNOHANG) == pid;
+    if (!exited) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!exited) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+  }
+  ASSERT_TRUE(exited) << "SIGTERM was not honoured while the world was loading";
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_EQ(Listing(dir.path()), "big.yaml ");
+}
+
 // the issue-10 wheelie world: 7 N m on the pioneer toward v = 400 lifts the wheels within a second
 TEST(RunFolder, PhysicsStopWritesTheRunUpToTheStopWithWhyWhenAndWho) {
   TempDir dir;
