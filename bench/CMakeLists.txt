@@ -22,3 +22,10 @@ target_compile_definitions(tocsim_bullet_bench PRIVATE TOCSIM_SOURCE_DIR="${PROJ
 add_executable(tocsim_ideal_bench ideal_bench.cpp)
 target_link_libraries(tocsim_ideal_bench PRIVATE tocsim_factory tocsim_io benchmark::benchmark)
 target_compile_definitions(tocsim_ideal_bench PRIVATE TOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# a controller plugin's per-tick cost: built in, loaded into the process, isolated in a child
+add_executable(tocsim_plugin_bench plugin_bench.cpp)
+target_link_libraries(tocsim_plugin_bench PRIVATE tocsim_factory tocsim_io benchmark::benchmark)
+target_compile_definitions(tocsim_plugin_bench PRIVATE TOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           TIMEOPT_LOCAL_C_PLUGIN="$<TARGET_FILE:timeopt_local_c>")
+add_dependencies(tocsim_plugin_bench timeopt_local_c)

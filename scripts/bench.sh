@@ -2,12 +2,12 @@
 # The speed figures of issue 8: builds the benchmarks, runs them, and writes
 # renders/bench/results.md (figure, value, same-run baseline, ratio, machine). Every figure is a
 # ratio against a baseline measured in the same run, because the machine may be shared.
-# Usage: scripts/bench.sh [PART ...]   PART: bullet ideal render trace (default: all four; a part
+# Usage: scripts/bench.sh [PART ...]   PART: bullet ideal render trace plugin (default: all five; a part
 # left out keeps its JSON from the last run, and the table says when each part ran and at what load)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 parts=("$@")
-[ ${#parts[@]} -eq 0 ] && parts=(bullet ideal render trace)
+[ ${#parts[@]} -eq 0 ] && parts=(bullet ideal render trace plugin)
 scripts/build.sh
 out=renders/bench
 mkdir -p "$out"
@@ -16,9 +16,9 @@ for p in "${parts[@]}"; do
     bullet) exe=bullet filter=-BM_Trace ;;
     # the trace writer against the Bullet tick it is a share of, in one run
     trace) exe=bullet filter='BM_Trace|BM_Bullet/100/200/[12]/1000/0/' ;;
-    ideal | render) exe=$p filter=. ;;
+    ideal | render | plugin) exe=$p filter=. ;;
     *)
-      echo "bench.sh: unknown part '$p' (bullet, ideal, render, trace)" >&2
+      echo "bench.sh: unknown part '$p' (bullet, ideal, render, trace, plugin)" >&2
       exit 2
       ;;
   esac

@@ -153,6 +153,16 @@ def main():
         key = f"BM_Accuracy/{arg}"
         out.append(f"| {tol} | {fmt(get(bullet, key, 'forward_accel_err_ppm'))} | "
                    f"{fmt(get(bullet, key, 'heading_drift_rad'))} |")
+    plugin, _ = load(folder, "plugin")
+    out.append("\nWhat a controller plugin costs per tick (issue 11; ideal engine, timeopt-local on a "
+               "ring, 1 thread):\n")
+    out.append("| robots | built in (us/tick) | plugin in the process (us/tick) | "
+               "isolated plugin (us/tick) | isolation's cost per tick (us) |")
+    out.append("|---|---|---|---|---|")
+    for n in (6, 100):
+        us = [get(plugin, f"BM_PluginTick/{n}/{m}", "us_per_tick") for m in (0, 1, 2)]
+        extra = None if None in (us[1], us[2]) else us[2] - us[1]
+        out.append(f"| {n} | {fmt(us[0])} | {fmt(us[1])} | {fmt(us[2])} | {fmt(extra)} |")
     print("\n".join(out))
 
 
