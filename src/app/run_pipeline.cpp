@@ -173,14 +173,21 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
     return d;
   }
   if (!summary) return summary;
+  // a failed write (a full disk) leaves the run folder as it was: say so, with the folder's name
+  const auto left_as_it_was = [&](core::Diagnostic d) {
+    d.message += " (" + request.out_dir.string() + " is left as it was)";
+    return d;
+  };
   if (trace) {
-    if (auto s = trace->Commit(); !s) return s.error();
+    if (auto s = trace->Commit(); !s) return left_as_it_was(s.error());
   }
-  if (auto s = io::WriteRunFolder(staging, *summary, world); !s) return s.error();
+  if (auto s = io::WriteRunFolder(staging, *summary, world); !s) {
+    return left_as_it_was(s.error());
+  }
   if (request.write_profile) {
     if (auto s = core::WriteFileAtomically(staging / "profile.json", io::ProfileJson(*summary));
         !s) {
-      return s.error();
+      return left_as_it_was(s.error());
     }
   }
   if (g_interrupted.load()) return core::Internal("interrupted; no output was written");

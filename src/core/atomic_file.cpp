@@ -1,5 +1,7 @@
 #include "core/atomic_file.h"
 
+#include <cerrno>
+#include <cstring>
 #include <system_error>
 
 #include <unistd.h>
@@ -29,18 +31,24 @@ AtomicFile::~AtomicFile() {
 
 void AtomicFile::Write(std::string_view bytes) {
   if (file_ == nullptr) return;
-  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) failed_ = true;
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size() && !failed_) {
+    failed_ = true;
+    write_errno_ = errno;
+  }
 }
 
 Status AtomicFile::Commit() {
   if (file_ == nullptr) return Internal("cannot open " + tmp_path_.string() + " for writing");
   const bool close_failed = std::fclose(file_) != 0;
+  if (close_failed && !failed_) write_errno_ = errno;
   file_ = nullptr;
   OutputsInProgress().fetch_sub(1);
   std::error_code ec;
   if (failed_ || close_failed) {
     std::filesystem::remove(tmp_path_, ec);
-    return Internal("write to " + path_.string() + " failed (disk full?)");
+    std::string message = "write to " + path_.string() + " failed: ";
+    message += write_errno_ != 0 ? std::strerror(write_errno_) : "unknown error";
+    return Internal(message);
   }
   std::filesystem::rename(tmp_path_, path_, ec);
   if (ec) {

@@ -33,6 +33,7 @@ class AtomicFile {
   std::filesystem::path tmp_path_;
   std::FILE* file_ = nullptr;
   bool failed_ = false;
+  int write_errno_ = 0;  ///< errno of the first failed write or close (ENOSPC, EFBIG, EIO, ...)
 };
 
 /// Writes `bytes` to `path` atomically.
