@@ -158,14 +158,22 @@ Result<std::unique_ptr<StagedFolder>> StagedFolder::Open(const fs::path& final_d
     return BadInput("", 0, flag,
                     "cannot create the folder " + parent.string() + ": " + ec.message());
   }
+  // from the lock file on, a signal must let the run clean up (main's handler exits at once only
+  // while nothing is in progress); the StagedFolder made below takes this count over
+  OutputsInProgress().fetch_add(1);
   auto fd = Lock(parent / Hidden(name, ".lock"), dir, flag);
-  if (!fd) return fd.error();
+  if (!fd) {
+    OutputsInProgress().fetch_sub(1);
+    return fd.error();
+  }
   RemoveStale(parent, name, dir);
   const fs::path staging = parent / Hidden(name, ".staging." + std::to_string(::getpid()));
   fs::remove_all(staging, ec);
   if (!fs::create_directory(staging, ec)) {
     const std::string why = ec ? ec.message() : "it exists";
+    ::unlink((parent / Hidden(name, ".lock")).c_str());
     ::close(*fd);
+    OutputsInProgress().fetch_sub(1);
     return BadInput("", 0, flag, "cannot write into " + parent.string() + ": " + why);
   }
   return std::unique_ptr<StagedFolder>(
@@ -176,9 +184,7 @@ StagedFolder::StagedFolder(fs::path final_dir, fs::path staging, int lock_fd, fs
     : final_(std::move(final_dir)),
       staging_(std::move(staging)),
       lock_fd_(lock_fd),
-      lock_path_(std::move(lock_path)) {
-  OutputsInProgress().fetch_add(1);
-}
+      lock_path_(std::move(lock_path)) {}  // Open counted this output in progress already
 
 StagedFolder::~StagedFolder() {
   std::error_code ec;

@@ -251,10 +251,13 @@ case("sweep: empty axis", 2, {"w.yaml": W, "robot.urdf": URDF,
      args=["sweep", "s.yaml", "--out", "sw"], says="s.yaml")
 
 # --- signals ---------------------------------------------------------------------------------
-case("signal: SIGTERM during a long run", 1,
-     {"w.yaml": world(duration="100000"), "robot.urdf": URDF}, signal_after=signal.SIGTERM)
-case("signal: SIGINT during a long run", 1,
-     {"w.yaml": world(duration="100000"), "robot.urdf": URDF}, signal_after=signal.SIGINT)
+# sent the moment the staging folder appears, ten times each: the signal then lands while the
+# folder is being set up (a lock file and a staging folder, not yet counted as in progress, were
+# once left behind that way)
+for k in range(10):
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        case(f"signal: {sig.name} as a long run starts writing ({k + 1})", 1,
+             {"w.yaml": world(duration="100000"), "robot.urdf": URDF}, signal_after=sig)
 
 # --- a full disk: a 1 MB tmpfs (root only); the run fails and leaves the folder as it was -----
 def small_disk(d):
