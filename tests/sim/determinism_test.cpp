@@ -168,9 +168,13 @@ graph: {topology: ring}
 robots: {count: 200, v: [0, 0.2]}
 )");
   const std::filesystem::path out = dir.path() / "out";
-  // a run of hours, sent SIGTERM after a second: exit 1 and an empty folder
-  const std::string cmd = "timeout --preserve-status -s TERM 1 " + std::string(TOCSIM_BINARY) +
-                          " run " + world + " -q --out " + out.string() + " > /dev/null 2>&1";
+  // a run of hours, sent SIGTERM once it has started writing (its staging folder exists; a fixed
+  // delay could land before main installs its handler on a loaded machine): exit 1, no folder
+  const std::string staging = (dir.path() / ".out.staging.").string();
+  const std::string cmd = std::string(TOCSIM_BINARY) + " run " + world + " -q --out " +
+                          out.string() + " > /dev/null 2>&1 & pid=$!; for k in $(seq 6000); do " +
+                          "[ -d " + staging + "$pid ] && break; sleep 0.01; done; " +
+                          "kill -TERM $pid; wait $pid";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 1);
