@@ -1,12 +1,15 @@
 #pragma once
 // Small helpers shared by the test suites: temporary folders and inline robot files.
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -107,6 +110,33 @@ inline std::string SimpleUrdf(double m_base = 2.0, double com_x = 0.0, double r 
   }
   u << "</robot>\n";
   return u.str();
+}
+
+// `cmd` through /bin/sh in a child process, its output discarded; the child's pid
+inline pid_t Spawn(const std::string& cmd) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + cmd + " > /dev/null 2>&1").c_str(), nullptr);
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// polls `ready` every 10 ms; false after 60 s
+inline bool WaitFor(const std::function<bool()>& ready) {
+  for (int k = 0; k < 6000; ++k) {
+    if (ready()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+// whether a run has started writing beside `parent`'s run folders (a .NAME.staging.PID folder)
+inline bool HasStaging(const std::filesystem::path& parent) {
+  for (const auto& e : std::filesystem::directory_iterator(parent)) {
+    if (e.path().filename().string().find(".staging.") != std::string::npos) return true;
+  }
+  return false;
 }
 
 }  // namespace tocsim::testing

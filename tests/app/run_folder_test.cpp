@@ -24,8 +24,11 @@ namespace tocsim::app {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::HasStaging;
 using testing::ReadFile;
+using testing::Spawn;
 using testing::TempDir;
+using testing::WaitFor;
 
 struct Outcome {
   int exit_code = -1;
@@ -60,31 +63,6 @@ std::string Listing(const fs::path& dir) {
 }
 
 // starts `cmd` in the background and returns its pid
-pid_t Spawn(const std::string& cmd) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::execl("/bin/sh", "sh", "-c", ("exec " + cmd + " > /dev/null 2>&1").c_str(), nullptr);
-    ::_exit(127);
-  }
-  return pid;
-}
-
-// waits until `path` exists (the run has started writing); false after 60 s
-bool WaitFor(const std::function<bool()>& ready) {
-  for (int k = 0; k < 6000; ++k) {
-    if (ready()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
-
-bool HasStaging(const fs::path& parent) {
-  for (const auto& e : fs::directory_iterator(parent)) {
-    if (e.path().filename().string().find(".staging.") != std::string::npos) return true;
-  }
-  return false;
-}
-
 TEST(RunFolder, EmptyOutIsRefused) {
   TempDir dir;
   const Outcome o = Shell("cd " + dir.path().string() + " && " + Tocsim() + " run " +

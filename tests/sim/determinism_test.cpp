@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 
 #include "io/world_reader.h"
@@ -168,14 +169,14 @@ graph: {topology: ring}
 robots: {count: 200, v: [0, 0.2]}
 )");
   const std::filesystem::path out = dir.path() / "out";
-  // a run of hours, sent SIGTERM once it has started writing (its staging folder exists; a fixed
-  // delay could land before main installs its handler on a loaded machine): exit 1, no folder
-  const std::string staging = (dir.path() / ".out.staging.").string();
-  const std::string cmd = std::string(TOCSIM_BINARY) + " run " + world + " -q --out " +
-                          out.string() + " > /dev/null 2>&1 & pid=$!; for k in $(seq 6000); do " +
-                          "[ -d " + staging + "$pid ] && break; sleep 0.01; done; " +
-                          "kill -TERM $pid; wait $pid";
-  const int status = std::system(cmd.c_str());
+  // a run of hours, sent SIGTERM once it has started writing (a fixed delay could land before
+  // main installs its handler on a loaded machine): exit 1 and no folder
+  const pid_t pid =
+      testing::Spawn(std::string(TOCSIM_BINARY) + " run " + world + " -q --out " + out.string());
+  ASSERT_TRUE(testing::WaitFor([&] { return testing::HasStaging(dir.path()); }));
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 1);
   int files = 0;
