@@ -184,15 +184,15 @@ TEST(RunFolder, InterruptedFirstRunLeavesNoFolder) {
   EXPECT_EQ(Listing(dir.path()), "long.yaml ");
 }
 
-// CPU seconds the process has used (utime + stime of /proc/PID/stat); -1 once it is gone
-double CpuSeconds(pid_t pid) {
-  std::istringstream stat(ReadFile("/proc/" + std::to_string(pid) + "/stat"));
-  std::string field;
-  std::vector<std::string> fields;
-  while (stat >> field) fields.push_back(field);
-  if (fields.size() < 15) return -1.0;
-  return (std::stod(fields[13]) + std::stod(fields[14])) /
-         static_cast<double>(::sysconf(_SC_CLK_TCK));
+// bytes the process has read so far (rchar of /proc/PID/io); -1 once it is gone
+double BytesRead(pid_t pid) {
+  std::istringstream io(ReadFile("/proc/" + std::to_string(pid) + "/io"));
+  std::string key;
+  double value = 0.0;
+  while (io >> key >> value) {
+    if (key == "rchar:") return value;
+  }
+  return -1.0;
 }
 
 // issue 11: a world of a million robots (28 MB, under the 64 MB cap) takes seconds to parse; a
@@ -207,9 +207,10 @@ TEST(RunFolder, ASignalWhileAWorldLoadsExitsAtOnceAndWritesNothing) {
   const std::string path = dir.Write("big.yaml", world);
   const fs::path out = dir.path() / "out";
   const pid_t pid = Spawn(Tocsim() + " run " + path + " -q --out " + out.string());
-  // a quarter of a CPU second in, the process is past its start (the handler is installed) and
-  // reading the world
-  ASSERT_TRUE(WaitFor([&] { return CpuSeconds(pid) >= 0.25; }));
+  // once it has read a megabyte, the process is in main (whose first act installs the handler)
+  // and reading the world: start-up reads only ELF headers and /proc files, far less (a CPU-time
+  // threshold was not a sign of this: a sanitizer's start-up alone can use more)
+  ASSERT_TRUE(WaitFor([&] { return BytesRead(pid) >= 1e6; }));
   ::kill(pid, SIGTERM);
   int status = 0;
   bool exited = false;
