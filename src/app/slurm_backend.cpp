@@ -387,11 +387,12 @@ core::Result<std::vector<std::string>> SubmitArray(const ArrayJob& job,
     core::Result<std::string> id = ParseJobId(out.output);
     if (!id) return id.error();
     job_ids.push_back(*id);
+    // after each array, so that a later refusal leaves the ids already submitted on record
+    std::string ids_text;
+    for (const std::string& submitted : job_ids) ids_text += submitted + "\n";
+    if (core::Status s = core::WriteFileAtomically(dir / "job_ids.txt", ids_text); !s)
+      return s.error();
   }
-  std::string ids_text;
-  for (const std::string& id : job_ids) ids_text += id + "\n";
-  if (core::Status s = core::WriteFileAtomically(dir / "job_ids.txt", ids_text); !s)
-    return s.error();
   return job_ids;
 }
 

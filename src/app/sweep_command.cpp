@@ -57,8 +57,9 @@ int RunSweep(const SweepArgs& args) {
   auto spec = io::ReadSweepFile(args.target);
   if (!spec) return Report(spec.error());
   if (auto s = ValidateSweep(*spec); !s) return Report(s.error());
-  auto prepared = PrepareSweep(
-      *spec, args.out.empty() ? fs::path("sweeps") / spec->name : fs::path(args.out), args.force);
+  const fs::path dir = args.out.empty() ? fs::path("sweeps") / spec->name : fs::path(args.out);
+  const bool dir_existed = fs::exists(dir), slurm_dir_existed = fs::exists(SlurmDir(dir));
+  auto prepared = PrepareSweep(*spec, dir, args.force);
   if (!prepared) return Report(prepared.error());
   SweepLaunch& launch = *prepared;
   launch.jobs = args.jobs > 0 ? args.jobs : DefaultJobs();
@@ -73,6 +74,13 @@ int RunSweep(const SweepArgs& args) {
                                 : " on Slurm");
   }
   if (auto s = args.backend == "slurm" ? RunSlurm(launch) : RunLocal(launch); !s) {
+    if (s.error().exit_code() == 2 && !fs::exists(SlurmDir(dir) / "job_ids.txt")) {
+      // refused before anything ran or was submitted (sbatch said no): nothing is left behind
+      std::error_code ec;
+      if (!dir_existed) fs::remove_all(dir, ec);
+      if (dir_existed && !slurm_dir_existed) fs::remove_all(SlurmDir(dir), ec);
+      return Report(s.error());
+    }
     // what finished is kept and gathered; the next start goes on from there
     (void)GatherSweep(launch.dir, false, true);
     return Report(s.error());

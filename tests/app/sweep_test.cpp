@@ -113,6 +113,34 @@ TEST(Sweep, BadPointIsRefusedBeforeAnythingIsWritten) {
   EXPECT_FALSE(fs::exists(dir.path() / "a"));
 }
 
+// issue 11's rule for refused input: sbatch refusing the array (here a fake sbatch that always
+// refuses) exits 2 and leaves no sweep folder; into an existing sweep folder it adds nothing
+TEST(Sweep, ASubmitSbatchRefusesLeavesNothingBehind) {
+  testing::TempDir dir;
+  const std::string sbatch =
+      dir.Write("bin/sbatch",
+                "#!/bin/sh\necho 'sbatch: error: invalid partition specified: nope' >&2\nexit 1\n");
+  fs::permissions(sbatch, fs::perms::owner_all);
+  const std::string sweep =
+      dir.Write("s.yaml", "name: t\nworld: " + World() + "\naxes:\n  duration: [0.02]\nseeds: 2\n");
+  const std::string slurm = "PATH=" + (dir.path() / "bin").string() + ":$PATH " TOCSIM_BINARY +
+                            std::string(" sweep ") + sweep + " -q --backend slurm --out ";
+  std::string out;
+  const fs::path fresh = dir.path() / "fresh";
+  EXPECT_EQ(testing::RunCommand(slurm + fresh.string(), &out), 2);
+  EXPECT_NE(out.find("sbatch refused the job array: sbatch: error: invalid partition"),
+            std::string::npos)
+      << out;
+  EXPECT_FALSE(fs::exists(fresh));
+  // a sweep folder that a local sweep wrote: the refused submit leaves it as it was
+  const fs::path done = dir.path() / "done";
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots --out " + done.string()), 0);
+  const std::string csv = testing::ReadFile(done / "sweep.csv");
+  EXPECT_EQ(testing::RunCommand(slurm + done.string() + " --force", &out), 2) << out;
+  EXPECT_FALSE(fs::exists(done / "slurm"));
+  EXPECT_EQ(testing::ReadFile(done / "sweep.csv"), csv);
+}
+
 TEST(Sweep, ResumeRunsOnlyWhatIsMissing) {
   testing::TempDir dir;
   const std::string sweep = dir.Write("s.yaml", SweepText());
