@@ -489,6 +489,16 @@ void ReadGraph(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
     const std::size_t m = edges.size();
     for (std::size_t k = 0; k < m; ++k) edges.emplace_back(edges[k].second, edges[k].first);
   }
+  const std::set<model::Edge> present(edges.begin(), edges.end());
+  for (std::size_t k = 0; k < g.remove.size(); ++k) {
+    const auto [i, j] = g.remove[k];
+    if (present.count(g.remove[k]) > 0) continue;
+    rd.Fail(node["remove"][k], "graph.remove[" + std::to_string(k) + "]",
+            "[" + std::to_string(i) + ", " + std::to_string(j) + "] is not an edge of the " +
+                spec->topology + " graph of " + std::to_string(n) +
+                " robots (with graph.edges), so there is nothing to remove");
+    return;
+  }
   std::set<model::Edge> removed(g.remove.begin(), g.remove.end());
   if (!spec->directed) {
     for (const auto& [i, j] : g.remove) removed.emplace(j, i);

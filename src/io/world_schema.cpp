@@ -58,7 +58,7 @@ const std::vector<WorldKey> kKeys = {
     {"graph.directed", "bool", "", false, "false", "edges one way only"},
     {"graph.pinned", "list of robots", "non-empty", false, "[0]", "robots that hear the leader"},
     {"graph.edges", "list of [i, j]", "i != j", false, "[]", "extra edges: robot j hears robot i"},
-    {"graph.remove", "list of [i, j]", "i != j", false, "[]", "edges taken out of the topology"},
+    {"graph.remove", "list of [i, j]", "i != j", false, "[]", "edges taken out of the graph (each one of its edges)"},
     {"graph.center", "integer", "a robot", false, "0", "the hub of a star"},
     {"robots", "list or map", "", true, "",
      "initial states, one per robot, or a grid {count, ...}"},

@@ -155,6 +155,15 @@ TEST_F(Fixture, RemovedUndirectedEdgesGoBothWays) {
   for (int j : w->graph.in_neighbors(2)) EXPECT_NE(j, 0);
 }
 
+// removing an edge the graph does not have is a mistake (a wrong index or direction), not a no-op
+TEST_F(Fixture, RemovingAnAbsentEdgeIsRefused) {
+  ExpectError(World("", "{topology: path, remove: [[0, 1], [0, 2]]}"), 7,
+              "graph.remove[1]: [0, 2] is not an edge of the path graph of 3 robots");
+  // directed: only the direction the graph has
+  ExpectError(World("", "{topology: path, directed: true, remove: [[1, 0]]}"), 7,
+              "graph.remove[0]: [1, 0] is not an edge of the path graph of 3 robots");
+}
+
 TEST_F(Fixture, RobotGridGeneratesSpreadVelocities) {
   std::string text = World();
   text = text.substr(0, text.find("robots:")) +
