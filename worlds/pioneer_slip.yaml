@@ -1,5 +1,5 @@
 # One Pioneer-3DX-class robot on Bullet with 9 N m motors: on the first tick both wheels slip (at
-# rest its wheels grip up to about 2 N m each on Bullet; the load shifts onto the caster). The
+# rest its wheels grip up to about 3.4 N m each on Bullet: summary.json's support block). The
 # paper's law, a deadbeat step on C, then overshoots every tick (a slipping wheel's inertia is 18x
 # below C) and chatters between +-9 N m for the whole run; `relay` learns the traction limit and
 # converges (ALGORITHM.md section 8, step 4).
