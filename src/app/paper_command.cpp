@@ -125,7 +125,13 @@ core::Result<PaperPictures> MakePlots(const io::PaperManifest& m, const PaperDat
 
 int RunPaper(const PaperArgs& args) {
   auto manifest = io::ReadPaperManifest(args.manifest);
-  if (!manifest) return Report(manifest.error());
+  if (!manifest) {
+    core::Diagnostic d = manifest.error();
+    if (!fs::exists(args.manifest)) {
+      d.message += " (run it from the repository's top folder, or give --manifest PATH)";
+    }
+    return Report(d);
+  }
   auto failed = RunSweeps(*manifest, args);
   if (!failed) return Report(failed.error());
   const PaperData data = LoadPaperData(*manifest, args.runs);

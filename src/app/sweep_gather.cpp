@@ -180,15 +180,20 @@ std::string MeanCell(const std::vector<double>& v, bool ci) {
   return buf;
 }
 
+// "1 run", "8 runs"
+std::string Count(std::uint64_t n, const std::string& noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
 std::string SweepMd(const io::SweepSpec& spec, const std::vector<PointStats>& points,
                     const GatherResult& g) {
   std::string md = "# Sweep " + spec.name + "\n\n";
   const bool worlds = !spec.axes.empty() && spec.axes.front().kind == io::SweepAxis::Kind::kWorld;
   md +=
       (worlds ? std::string("Base worlds: the axis `world`") : "Base world `" + spec.world + "`") +
-      "; " + std::to_string(spec.run_count()) + " runs (" + std::to_string(spec.point_count()) +
-      " points x " + std::to_string(spec.seeds_per_point()) + " seeds): " + std::to_string(g.ok) +
-      " ok, " + std::to_string(g.failed) + " failed" +
+      "; " + Count(spec.run_count(), "run") + " (" + Count(spec.point_count(), "point") + " x " +
+      Count(spec.seeds_per_point(), "seed") + "): " + std::to_string(g.ok) + " ok, " +
+      std::to_string(g.failed) + " failed" +
       (g.missing ? ", " + std::to_string(g.missing) + " not finished" : std::string()) + ".\n\n";
   md +=
       "Mean over the converged runs of each point; the interval is the 95 % Student-t confidence\n"

@@ -3,6 +3,7 @@
 #include "control/controller.h"
 #include "control/laws.h"
 #include "core/check.h"
+#include "core/text.h"
 #include "model/law.h"
 
 namespace tocsim::control {
@@ -15,8 +16,8 @@ core::Result<std::unique_ptr<Controller>> MakeBuiltinController(const std::strin
   const std::optional<model::Law> id = model::FindLaw(law);
   if (!id) {
     return core::BadInput("", 0, "controller.law",
-                          "unknown law '" + law +
-                              "'; built-in laws: " + model::JoinNames(model::kLaws, ", ") +
+                          "unknown law '" + law + "'" + core::DidYouMean(law, BuiltinLaws()) +
+                              "; built-in laws: " + model::JoinNames(model::kLaws, ", ") +
                               " (or controller: {plugin: path/to/lib.so})");
   }
   switch (*id) {

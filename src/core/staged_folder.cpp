@@ -88,8 +88,10 @@ Result<int> Lock(const fs::path& path, const fs::path& folder, const std::string
   for (int attempt = 0; attempt < 100; ++attempt) {
     const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd < 0) {
+      // the file named too: "cannot write into /proc: No such file or directory" alone puzzles
       return BadInput("", 0, flag,
-                      "cannot write into " + path.parent_path().string() + ": " + Errno());
+                      "cannot write into " + path.parent_path().string() + " (creating " +
+                          path.filename().string() + "): " + Errno());
     }
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       char buf[32] = {};

@@ -77,6 +77,7 @@ TEST(Sweep, OneAndTwoProcessesGiveTheSameCsv) {
             testing::ReadFile(dir.path() / "a/runs/0001/trace.csv"));
   const std::string md = testing::ReadFile(dir.path() / "a/sweep.md");
   EXPECT_NE(md.find("| 0.05 | timeopt-local | 0.2 | 0.02 | 2 | 0 | 2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("; 8 runs (4 points x 2 seeds): 8 ok, 0 failed."), std::string::npos) << md;
 }
 
 TEST(Sweep, RunFolderRepeatsWithTocsimRun) {
@@ -136,6 +137,8 @@ TEST(Sweep, ASubmitSbatchRefusesLeavesNothingBehind) {
   const fs::path done = dir.path() / "done";
   ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots --out " + done.string()), 0);
   const std::string csv = testing::ReadFile(done / "sweep.csv");
+  const std::string md = testing::ReadFile(done / "sweep.md");
+  EXPECT_NE(md.find("; 2 runs (1 point x 2 seeds): 2 ok"), std::string::npos) << md;
   EXPECT_EQ(testing::RunCommand(slurm + done.string() + " --force", &out), 2) << out;
   EXPECT_FALSE(fs::exists(done / "slurm"));
   EXPECT_EQ(testing::ReadFile(done / "sweep.csv"), csv);

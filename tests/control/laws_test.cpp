@@ -110,6 +110,13 @@ TEST(Registry, UnknownLawIsBadInput) {
   ASSERT_FALSE(c.ok());
   EXPECT_EQ(c.error().exit_code(), 2);
   EXPECT_NE(c.error().message.find("unknown law 'timeoptimal'"), std::string::npos);
+  // a near miss gets the nearest name
+  auto near = MakeBuiltinController("timeopt_local", MakeSetup(g));
+  ASSERT_FALSE(near.ok());
+  EXPECT_NE(
+      near.error().message.find("unknown law 'timeopt_local' (did you mean 'timeopt-local'?)"),
+      std::string::npos)
+      << near.error().message;
 }
 
 TEST(Gains, NoOvershootGainIsOneOverDtMaxH) {
