@@ -175,8 +175,10 @@ std::string ErrorData(const RunData& run) {
   return out;
 }
 
-// the tol band, and T* (and t_c when `with_tc`) as vertical lines with key entries
-std::string ErrorSetup(const RunData& run, bool with_tc, std::vector<std::string>* curves) {
+// the tol band, and T* (unless `with_lower_bound` is false: runs whose T* differ) and t_c (when
+// `with_tc`) as vertical lines with key entries
+std::string ErrorSetup(const RunData& run, bool with_tc, bool with_lower_bound,
+                       std::vector<std::string>* curves) {
   std::string b;
   b += "set logscale y\nset format y \"10^{%L}\"\n";
   b += "set ylabel \"error E(t) / E_0  (E = max_i max(|ω_R - q_{r,R}|, |ω_L - q_{r,L}|))\"\n";
@@ -185,9 +187,11 @@ std::string ErrorSetup(const RunData& run, bool with_tc, std::vector<std::string
        " fillcolor rgb \"#2ca02c\" fillstyle solid 0.15 noborder behind\n";
   curves->push_back(Num(run.tol) + " with lines lc rgb \"#2ca02c\" dt 2 lw 1.5 title " +
                     Quote("tol band E/E_0 ≤ " + Fmt("%g", run.tol)));
-  b += VerticalLine(run.lower_bound_s, "lc rgb \"#d62728\" dt 2 lw 2");
-  curves->push_back("NaN with lines lc rgb \"#d62728\" dt 2 lw 2 title " +
-                    Quote("T* = " + Fmt("%.4g", run.lower_bound_s) + " s (lower bound)"));
+  if (with_lower_bound) {
+    b += VerticalLine(run.lower_bound_s, "lc rgb \"#d62728\" dt 2 lw 2");
+    curves->push_back("NaN with lines lc rgb \"#d62728\" dt 2 lw 2 title " +
+                      Quote("T* = " + Fmt("%.4g", run.lower_bound_s) + " s (lower bound)"));
+  }
   if (with_tc && run.convergence_time_s) {
     b += VerticalLine(*run.convergence_time_s, "lc \"black\" dt 4 lw 1.5");
     curves->push_back("NaN with lines lc \"black\" dt 4 lw 1.5 title " +
@@ -208,7 +212,7 @@ Figure ErrorFigure(const RunData& run) {
                   (run.convergence_time_s ? std::string("") : std::string(", not converged"))) +
             " noenhanced\n";
   f.body += TimeAxis(run);
-  f.body += ErrorSetup(run, true, &curves);
+  f.body += ErrorSetup(run, true, true, &curves);
   f.body += "plot ";
   for (std::size_t c = 0; c < curves.size(); ++c) f.body += (c ? ", \\\n     " : "") + curves[c];
   f.body += "\n";
@@ -299,11 +303,17 @@ Figure OverlayWheelsFigure(const std::string& name, const std::string& title,
   return f;
 }
 
-// E(t)/E0 of every layer on one log axis, with the first layer's tol band and T*
+// E(t)/E0 of every layer on one log axis, with the first layer's tol band, and T* as one line
+// when the layers share it (else each curve's key gives its own: runs of different tau_max or
+// wheel inertia)
 Figure OverlayErrorFigure(const std::string& name, const std::string& title,
                           const std::vector<Layer>& layers) {
   Figure f;
   f.name = name;
+  const double bound = layers.front().run.lower_bound_s;
+  const bool one_bound = std::all_of(layers.begin(), layers.end(), [&](const Layer& l) {
+    return std::abs(l.run.lower_bound_s - bound) <= 1e-9 * std::abs(bound);
+  });
   std::vector<std::string> curves;
   int colour = 1;
   for (const Layer& l : layers) {
@@ -313,6 +323,7 @@ Figure OverlayErrorFigure(const std::string& name, const std::string& title,
     std::string label = l.label;
     label += l.run.convergence_time_s ? ": t_c = " + Fmt("%.4g", *l.run.convergence_time_s) + " s"
                                       : std::string(": not converged");
+    if (!one_bound) label += ", T* = " + Fmt("%.4g", l.run.lower_bound_s) + " s";
     curves.push_back(Quote(data) + " using 1:2 with lines lc " + std::to_string(colour++) + " dt " +
                      l.dash + " lw 2 title " + Quote(label) + " noenhanced");
   }
@@ -323,7 +334,7 @@ Figure OverlayErrorFigure(const std::string& name, const std::string& title,
   for (const Layer& l : layers) t1 = std::max(t1, l.run.error_t_s.back());
   f.body += "set xlabel \"time t (s)\"\nset xrange [" + Num(first.error_t_s.front()) + ":" +
             Num(t1) + "]\n";
-  f.body += ErrorSetup(first, false, &curves);
+  f.body += ErrorSetup(first, false, one_bound, &curves);
   f.body += "plot ";
   for (std::size_t c = 0; c < curves.size(); ++c) f.body += (c ? ", \\\n     " : "") + curves[c];
   f.body += "\n";

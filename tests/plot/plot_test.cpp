@@ -144,6 +144,34 @@ TEST_F(PlotTest, LawsFolderGetsOverlaysAndEachRunsPlots) {
   EXPECT_NE(script.find("dt 1 title \"timeopt\""), std::string::npos) << script;
 }
 
+// T* = max |C (q_r - q0)| / tau_max: runs of two tau_max have two lower bounds, so the overlay
+// marks none as the one T* and gives each curve its own in the key
+TEST_F(PlotTest, OverlayOfRunsWithDifferentLowerBoundsMarksEachOne) {
+  Run(dir_ / "same/timeopt");
+  app::RunOverrides consensus;
+  consensus.law = "consensus";
+  Run(dir_ / "same/consensus", consensus);
+  app::RunOverrides more_torque;
+  more_torque.set = {"tau_max=1.0"};
+  const double t1 = Run(dir_ / "mixed/a").lower_bound_s;
+  const double t2 = Run(dir_ / "mixed/b", more_torque).lower_bound_s;
+  ASSERT_GT(t1, t2);
+  for (const char* folder : {"same", "mixed"}) {
+    auto pngs = PlotFolder(dir_ / folder, dir_ / folder / "plots", PlotOptions{});
+    ASSERT_TRUE(pngs.ok()) << pngs.error().ToString();
+  }
+  const std::string same = ReadText(dir_ / "same/plots/gnuplot/laws_error.gp");
+  EXPECT_NE(same.find("s (lower bound)"), std::string::npos) << same;
+  EXPECT_EQ(same.find(", T* = "), std::string::npos) << same;
+  const std::string mixed = ReadText(dir_ / "mixed/plots/gnuplot/laws_error.gp");
+  EXPECT_EQ(mixed.find("(lower bound)"), std::string::npos) << mixed;
+  char key[64];
+  for (const double t : {t1, t2}) {
+    std::snprintf(key, sizeof(key), ", T* = %.4g s", t);
+    EXPECT_NE(mixed.find(key), std::string::npos) << key << "\n" << mixed;
+  }
+}
+
 TEST_F(PlotTest, CompareFolderOverlaysIdealAndRigidBodyRuns) {
   // a compare-like folder from three runs (the ideal engine stands in for bullet/ here: the
   // layout, not the engine, is what `plot` reads)
