@@ -127,7 +127,8 @@ int RunPaper(const PaperArgs& args) {
   auto manifest = io::ReadPaperManifest(args.manifest);
   if (!manifest) {
     core::Diagnostic d = manifest.error();
-    if (!fs::exists(args.manifest)) {
+    std::error_code absent;
+    if (!fs::exists(args.manifest, absent)) {
       d.message += " (run it from the repository's top folder, or give --manifest PATH)";
     }
     return Report(d);

@@ -58,7 +58,8 @@ int RunSweep(const SweepArgs& args) {
   if (!spec) return Report(spec.error());
   if (auto s = ValidateSweep(*spec); !s) return Report(s.error());
   const fs::path dir = args.out.empty() ? fs::path("sweeps") / spec->name : fs::path(args.out);
-  const bool dir_existed = fs::exists(dir), slurm_dir_existed = fs::exists(SlurmDir(dir));
+  std::error_code ec;  // a path the OS refuses counts as absent; PrepareSweep then names why
+  const bool dir_existed = fs::exists(dir, ec), slurm_dir_existed = fs::exists(SlurmDir(dir), ec);
   auto prepared = PrepareSweep(*spec, dir, args.force);
   if (!prepared) return Report(prepared.error());
   SweepLaunch& launch = *prepared;
@@ -74,9 +75,8 @@ int RunSweep(const SweepArgs& args) {
                                 : " on Slurm");
   }
   if (auto s = args.backend == "slurm" ? RunSlurm(launch) : RunLocal(launch); !s) {
-    if (s.error().exit_code() == 2 && !fs::exists(SlurmDir(dir) / "job_ids.txt")) {
+    if (s.error().exit_code() == 2 && !fs::exists(SlurmDir(dir) / "job_ids.txt", ec)) {
       // refused before anything ran or was submitted (sbatch said no): nothing is left behind
-      std::error_code ec;
       if (!dir_existed) fs::remove_all(dir, ec);
       if (dir_existed && !slurm_dir_existed) fs::remove_all(SlurmDir(dir), ec);
       return Report(s.error());

@@ -145,6 +145,9 @@ TEST_F(SweepFile, AWorldListIsTheFirstAxis) {
               "world[1]: the world 'nowhere.yaml' does not exist");
   ExpectError("world: [w.yaml]\naxes: {world: [0.1]}\n", 2,
               "axes.world: the world list is the axis world already");
+  // a name the OS refuses (over 255 bytes) is a world that does not exist, not a filesystem throw
+  ExpectError("world: [w.yaml, " + std::string(300, 'x') + ".yaml]\naxes: {tau_max: [0.1]}\n", 1,
+              "world[1]: the world '" + std::string(300, 'x') + ".yaml' does not exist");
 }
 
 TEST_F(SweepFile, ExtendAndItsDurationChain) {

@@ -127,6 +127,14 @@ TEST_F(Fixture, UrdfWithoutTwoWheelJoints) {
   EXPECT_EQ(w.error().exit_code(), 2);
 }
 
+// found by fuzz_world_reader: a robot path the OS refuses (a name over 255 bytes: ENAMETOOLONG)
+// made std::filesystem throw instead of the usual "does not exist" (exit 2, the world's line)
+TEST_F(Fixture, RobotPathTheOsRefusesIsBadInput) {
+  std::string text = World();
+  text.replace(text.find("robot.urdf"), 10, std::string(300, 'x') + "/robot.urdf");
+  ExpectError(text, 2, "does not exist or is not a file");
+}
+
 TEST_F(Fixture, NamedWheelJointMissingPointsAtTheWorld) {
   ExpectError(World("wheels: {left_joint: left_wheel_joint, right_joint: rightwheel}\n"), 2,
               "wheels.right_joint: the URDF has no joint named 'rightwheel'");
