@@ -461,8 +461,7 @@ core::Result<std::vector<PaperSweep>> ReadSweeps(const Reader& r, const YAML::No
     s.file = fs::path(*f).is_absolute()
                  ? *f
                  : (fs::path(r.file).parent_path() / *f).lexically_normal().string();
-    std::error_code not_a_file;  // a path the OS refuses (too long) is not a file, not a throw
-    if (!fs::is_regular_file(s.file, not_a_file))
+    if (!IsRegularFile(s.file))
       return r.Error(n[k], key,
                      "the sweep file '" + *f + "' does not exist (looked for " + s.file + ")");
     auto spec = ReadSweepFile(s.file);

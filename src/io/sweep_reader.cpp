@@ -152,8 +152,7 @@ core::Result<SweepAxis> ReadWorlds(const YAML::Node& n, const std::string& file)
         fs::path(w.Scalar()).is_absolute()
             ? w.Scalar()
             : (fs::path(file).parent_path() / w.Scalar()).lexically_normal().string();
-    std::error_code not_a_file;  // a path the OS refuses (too long) is not a file, not a throw
-    if (!fs::is_regular_file(path, not_a_file)) {
+    if (!IsRegularFile(path)) {
       return BadInput(file, Line(w), key,
                       "the world '" + w.Scalar() +
                           "' does not exist or is not a file (looked for " + path + ")");

@@ -24,6 +24,10 @@ inline constexpr int kMaxNestingDepth = 64;
 core::Result<std::string> ReadInputFile(const std::string& path, const std::string& display_path,
                                         const std::string& what);
 
+/// True when `path` names a regular file (symlinks followed). A path the OS refuses (a name over
+/// 255 bytes: ENAMETOOLONG) is not one; std::filesystem's throwing form would throw instead.
+bool IsRegularFile(const std::string& path);
+
 /// Fails with `file:line: error: ...` at the first byte that is not part of valid UTF-8
 /// (overlong forms, surrogates and code points above U+10FFFF included) and at a NUL byte.
 core::Status CheckUtf8(std::string_view text, const std::string& file);

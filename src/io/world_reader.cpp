@@ -736,9 +736,7 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text, const
   const model::WorldSpec& s = world.spec;
 
   // the robot: the URDF path is relative to the world file
-  // the error_code form: a path the OS refuses (a name over 255 bytes) is "not a file", not a throw
-  std::error_code not_a_file;
-  if (!fs::is_regular_file(s.robot_urdf, not_a_file)) {
+  if (!IsRegularFile(s.robot_urdf)) {
     return model::Relocate(
         BadInput(s.file, s.robot_line, "robot",
                  "the URDF '" + s.robot_urdf_as_written + "' does not exist or is not a file" +
