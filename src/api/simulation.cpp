@@ -38,9 +38,9 @@ struct Simulation::Impl {
     engine = std::move(*made);
     controller =
         std::make_unique<api::HandoverController>(o.controller_name, model_world.n_robots());
-    recorder =
-        std::make_unique<api::TraceRecorder>(model_world.n_robots(), model_world.spec.log_every,
-                                             model_world.spec.tick_count(), engine->reports_slip());
+    recorder = std::make_unique<api::TraceRecorder>(
+        model_world.n_robots(), model_world.spec.log_every, model_world.spec.tick_count(),
+        engine->reports_slip(), model_world.spec.formation.enabled);
     samples.resize(model_world.n_robots());
     worker = std::thread([this, o] { Work(o); });
     std::unique_lock lock(controller->mutex());

@@ -47,7 +47,17 @@ void PrintSummary(const model::RunSummary& s, const std::filesystem::path& dir) 
   } else {
     std::printf("  convergence time t_c  %s\n", opt(s.convergence_time_s, "%.4f s").c_str());
   }
-  std::printf("  lower bound T*        %.4f s\n", s.lower_bound_s);
+  if (s.formation) {
+    // a formation's targets move: T* (a bound for a fixed target) does not apply
+    const model::FormationReport& f = *s.formation;
+    std::printf("  formation settled t_f %s (F <= %.3g m for good)\n",
+                f.settle_time_s ? opt(f.settle_time_s, "%.3f s").c_str() : "never", f.tol_m);
+    std::printf("  formation error F     final %.4g m, max %.4g m, rms last second %.4g m\n",
+                f.final_error_m, f.max_error_m, f.rms_error_last_s_m);
+    std::printf("  lower bound T*        - (none under a formation: its targets move)\n");
+  } else {
+    std::printf("  lower bound T*        %.4f s\n", s.lower_bound_s);
+  }
   std::printf("  t_c / T*              %s\n",
               s.optimality_ratio ? opt(s.optimality_ratio, "%.3f").c_str() : "-");
   std::printf("  saturated fraction    %s\n",

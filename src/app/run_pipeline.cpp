@@ -140,7 +140,8 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
   sim::SimOptions options;
   if (request.write_trace) {
     trace = std::make_unique<io::TraceWriter>(staging / "trace.csv", world.spec.log_every,
-                                              world.spec.tick_count(), (*engine)->reports_slip());
+                                              world.spec.tick_count(), (*engine)->reports_slip(),
+                                              world.spec.formation.enabled);
     if (!trace->ok()) {
       return core::Internal("cannot write into " + staging.string() + ": " + std::strerror(errno));
     }

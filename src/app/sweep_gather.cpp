@@ -29,6 +29,8 @@ constexpr const char* kColumns[] = {
 struct RunRow {
   enum class Status { kOk, kFailed, kMissing } status = Status::kMissing;
   std::vector<std::optional<double>> values;  ///< per kColumns
+  bool formation = false;                     ///< the summary has a formation block
+  std::optional<double> formation_settle, formation_final;
   std::string message;
   std::optional<double> wall_s;
 };
@@ -62,6 +64,11 @@ RunRow ReadRun(const fs::path& folder) {
     try {
       const nlohmann::json j = nlohmann::json::parse(in);
       for (const char* c : kColumns) row.values.push_back(Field(j, c));
+      if (j.contains("formation") && j["formation"].is_object()) {
+        row.formation = true;
+        row.formation_settle = Field(j["formation"], "settle_time");
+        row.formation_final = Field(j["formation"], "final_error_m");
+      }
       row.status = RunRow::Status::kOk;
       return row;
     } catch (const std::exception&) {
@@ -109,6 +116,10 @@ std::string SweepCsv(const io::SweepSpec& spec, const fs::path& dir,
   for (const io::SweepAxis& a : spec.axes) out += "," + CsvField(a.key);
   out += ",seed,status";
   for (const char* c : kColumns) out += std::string(",") + c;
+  // formation studies: F's settle time and final value (ALGORITHM.md section 9)
+  const bool formation =
+      std::any_of(rows.begin(), rows.end(), [](const RunRow& row) { return row.formation; });
+  if (formation) out += ",formation_settle_time,formation_final_error";
   out += ",message\n";
   for (std::uint64_t run = 0; run < rows.size(); ++run) {
     const RunRow& row = rows[run];
@@ -124,6 +135,11 @@ std::string SweepCsv(const io::SweepSpec& spec, const fs::path& dir,
     for (std::size_t c = 0; c < std::size(kColumns); ++c) {
       out += ',';
       if (row.status == RunRow::Status::kOk) out += Number(row.values[c]);
+    }
+    if (formation) {
+      const bool ok = row.status == RunRow::Status::kOk;
+      out += "," + (ok ? Number(row.formation_settle) : std::string());
+      out += "," + (ok ? Number(row.formation_final) : std::string());
     }
     out += "," + CsvField(row.message) + "\n";
   }

@@ -16,8 +16,16 @@ class Consensus final : public Controller {
   std::string name() const override { return std::string(model::LawName(model::Law::kConsensus)); }
   void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override {
-    NominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_r, in.qdot_r, tau);
     std::fill(alpha.begin(), alpha.end(), 1.0);
+    if (in.q_ref.empty()) {
+      NominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_r, in.qdot_r, tau);
+      return;
+    }
+    // the inner loop of a formation: per-robot references, the feedforward unscaled
+    FormationNominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_ref, tau);
+    for (std::size_t i = 0; i < tau.size(); ++i) {
+      tau[i] = WithFeedforward(C_, in.qdot_ref[i], 1.0, tau[i]);
+    }
   }
 
  private:

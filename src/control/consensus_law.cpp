@@ -20,6 +20,25 @@ void NominalTorques(const model::Graph& graph, const Eigen::Matrix2d& C, double 
   }
 }
 
+void FormationNominalTorques(const model::Graph& graph, const Eigen::Matrix2d& C, double k,
+                             std::span<const Eigen::Vector2d> q,
+                             std::span<const Eigen::Vector2d> q_ref,
+                             std::span<Eigen::Vector2d> tau0) {
+  const int n = graph.size();
+  for (int i = 0; i < n; ++i) {
+    // the pinning and neighbour terms on each robot's error against its own reference
+    const Eigen::Vector2d e_i = q[i] - q_ref[i];
+    Eigen::Vector2d s = graph.pinned(i) ? e_i : Eigen::Vector2d::Zero();
+    for (int j : graph.in_neighbors(i)) s += e_i - (q[j] - q_ref[j]);
+    tau0[i] = C * (-k * s);
+  }
+}
+
+Eigen::Vector2d WithFeedforward(const Eigen::Matrix2d& C, const Eigen::Vector2d& qdot_ref,
+                                double alpha, const Eigen::Vector2d& tau0) {
+  return C * qdot_ref + Scaled(alpha, tau0);
+}
+
 double SaturatingGain(double max_abs_tau0, double tau_max, double alpha_max) {
   if (!(max_abs_tau0 > 0.0)) return alpha_max;
   return std::min(tau_max / max_abs_tau0, alpha_max);

@@ -15,6 +15,18 @@ void NominalTorques(const model::Graph& graph, const Eigen::Matrix2d& C, double 
                     std::span<const Eigen::Vector2d> q, const Eigen::Vector2d& q_r,
                     const Eigen::Vector2d& qdot_r, std::span<Eigen::Vector2d> tau0);
 
+/// The inner loop of a formation (ALGORITHM.md section 9): tau_i^0 = C (-k [p_i e_i + sum_{j in
+/// N_i} (e_i - e_j)]) with each robot's own reference, e_i = q_i - q_i*, and no feedforward (it is
+/// added unscaled by WithFeedforward).
+void FormationNominalTorques(const model::Graph& graph, const Eigen::Matrix2d& C, double k,
+                             std::span<const Eigen::Vector2d> q,
+                             std::span<const Eigen::Vector2d> q_ref,
+                             std::span<Eigen::Vector2d> tau0);
+
+/// C qdot_i* + alpha tau_i^0: the formation's feedforward enters unscaled (ALGORITHM.md section 9).
+Eigen::Vector2d WithFeedforward(const Eigen::Matrix2d& C, const Eigen::Vector2d& qdot_ref,
+                                double alpha, const Eigen::Vector2d& tau0);
+
 /// alpha that puts the largest of |tau0| at tau_max, capped at alpha_max; alpha_max when the
 /// largest is zero (nothing to do).
 double SaturatingGain(double max_abs_tau0, double tau_max, double alpha_max);

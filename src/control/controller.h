@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "control/formation.h"
 #include "core/diagnostic.h"
 #include "model/diff_drive_params.h"
 #include "model/graph.h"
@@ -28,6 +29,9 @@ struct ControlSetup {
   double speed_std_radps = 0.0;  ///< the world's measurement noise on wheel speeds (1 sigma)
   double torque_std_Nm = 0.0;    ///< the world's torque disturbance (1 sigma)
   bool slip_backoff = true;      ///< relay: learn a traction limit (ALGORITHM.md 8, step 4)
+  /// The run's formation, resolved (ALGORITHM.md section 9); empty without a `formation` block.
+  /// With one, every law runs as the inner loop on the per-robot references TickInput::q_ref.
+  std::shared_ptr<const Formation> formation;
 };
 
 /// The most doubles a law may put in one robot's message.
@@ -48,6 +52,15 @@ struct TickInput {
   /// doubles at offset i * message_size(), NaN-filled before Compute. Empty when message_size() is
   /// 0.
   std::span<double> outbox;
+  /// The measured pose of every robot (the true pose plus noise.pose_std), world frame.
+  std::span<const model::Pose2> pose{};
+  /// With a formation: robot i's own wheel-speed reference q_i* (rad/s) and its rate qdot_i*
+  /// ((q_i*(k) - q_i*(k-1)) / dt, 0 at tick 0), from the shared plan (every robot knows the
+  /// schedule and the origin). Empty without a formation: then q_r is every robot's reference.
+  std::span<const Eigen::Vector2d> q_ref{};
+  std::span<const Eigen::Vector2d> qdot_ref{};
+  /// With a formation: the virtual leader at this tick (what a pinned robot knows); else nullptr.
+  const model::LeaderState* leader = nullptr;
 };
 
 class Controller {

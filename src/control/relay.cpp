@@ -14,8 +14,10 @@
 namespace tocsim::control {
 namespace {
 
-// a message: the relayed reference r_i (2 doubles), then the hop count h_i
+// a message: the relayed reference r_i (2 doubles), then the hop count h_i; with a formation the
+// virtual leader (x_L, y_L, yaw_L, v_r, omega_r), then h_i (ALGORITHM.md section 9)
 constexpr int kMessage = 3;
+constexpr int kFormationMessage = 6;
 
 // slip back-off (step 4): a wheel "did not respond as C predicts" when its measured speed change
 // misses dt C^-1 tau by more than kSlipRel of the prediction plus kSlipAbs of a full tick at
@@ -37,6 +39,10 @@ struct RelayRobot {
   Eigen::Vector2d y_prev = Eigen::Vector2d::Zero();  ///< last tick's measured speeds (rad/s)
   Eigen::Vector2d tau_prev = Eigen::Vector2d::Zero();  ///< last tick's torque (N m)
   Eigen::Vector2d limit = Eigen::Vector2d::Zero();     ///< learned traction limit (N m)
+  // formation only: the leader as this robot knows it, and its last wheel-speed reference q_i*
+  model::LeaderState leader;
+  Eigen::Vector2d q_star_prev = Eigen::Vector2d::Zero();
+  bool have_q_star = false;
 };
 
 class Relay final : public Controller {
@@ -66,17 +72,22 @@ class Relay final : public Controller {
   }
 
   std::string name() const override { return std::string(model::LawName(model::Law::kRelay)); }
-  int message_size() const override { return kMessage; }
+  int message_size() const override { return setup_.formation ? kFormationMessage : kMessage; }
 
   void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override {
-    TOCSIM_DCHECK(in.outbox.size() == robots_.size() * kMessage);
+    TOCSIM_DCHECK(in.outbox.size() == robots_.size() * static_cast<std::size_t>(message_size()));
     for (int i = 0; i < static_cast<int>(robots_.size()); ++i) {
       RelayRobot& rb = robots_[static_cast<std::size_t>(i)];
-      UpdateRelay(i, in, &rb);
-      in.outbox[3 * i] = rb.r[0];
-      in.outbox[3 * i + 1] = rb.r[1];
-      in.outbox[3 * i + 2] = rb.h;
+      if (setup_.formation) {
+        UpdateLeader(i, in, &rb);
+        FormationTarget(i, in, &rb);
+      } else {
+        UpdateRelay(i, in, &rb);
+        in.outbox[3 * i] = rb.r[0];
+        in.outbox[3 * i + 1] = rb.r[1];
+        in.outbox[3 * i + 2] = rb.h;
+      }
       const Eigen::Vector2d& y = in.q[static_cast<std::size_t>(i)];
       LearnTraction(y, &rb);
       Estimate(y, &rb);
@@ -117,6 +128,65 @@ class Relay final : public Controller {
     } else {
       rb->h = h_cap_;
     }
+  }
+
+  // the in-neighbour with the fewest hops heard (lowest index on a tie), or -1; its hop count
+  int BestNeighbour(int i, const TickInput& in, int size, double* best_h) const {
+    const int first = setup_.graph->in_ptr()[static_cast<std::size_t>(i)];
+    const auto neighbours = setup_.graph->in_neighbors(i);
+    *best_h = h_cap_;
+    int best = -1;
+    for (std::size_t s = 0; s < neighbours.size(); ++s) {
+      const double h = in.inbox[(first + s) * size + size - 1];  // NaN: nothing heard yet
+      if (h < *best_h) {
+        *best_h = h;
+        best = static_cast<int>(first + s);
+      }
+    }
+    return best;
+  }
+
+  // formation, step 1: pinned robots know the virtual leader; the others take the fewest-hop
+  // neighbour's and carry it one tick forward with the twist it heard (exact until a step)
+  void UpdateLeader(int i, const TickInput& in, RelayRobot* rb) const {
+    if (setup_.graph->pinned(i)) {
+      rb->leader = *in.leader;
+      rb->h = 0;
+    } else {
+      double best_h = h_cap_;
+      const int best = BestNeighbour(i, in, kFormationMessage, &best_h);
+      if (best >= 0 && best_h + 1 < h_cap_) {
+        const double* m = &in.inbox[static_cast<std::size_t>(best) * kFormationMessage];
+        const model::Pose2 heard{m[0], m[1], m[2]};
+        rb->leader = {model::AdvancePose(heard, m[3], m[4], setup_.dt_s), m[3], m[4]};
+        rb->h = static_cast<int>(best_h) + 1;
+      } else {
+        rb->h = h_cap_;
+      }
+    }
+    double* out = &in.outbox[static_cast<std::size_t>(i) * kFormationMessage];
+    const model::LeaderState& l = rb->leader;
+    const double msg[kFormationMessage] = {l.pose.x_m, l.pose.y_m,    l.pose.yaw_rad,
+                                           l.v_mps,    l.omega_radps, static_cast<double>(rb->h)};
+    std::copy(msg, msg + kFormationMessage, out);
+  }
+
+  // formation: the robot's own slot and tracker give q_i*; the drive aims at where it will be at
+  // the end of the tick, q_i* + dt qdot_i* (the feedforward of section 9)
+  void FormationTarget(int i, const TickInput& in, RelayRobot* rb) const {
+    if (rb->h == h_cap_) {
+      rb->have_q_star = false;
+      return;
+    }
+    const Formation& f = *setup_.formation;
+    const model::Slot slot = model::SlotOf(rb->leader, f.offsets[static_cast<std::size_t>(i)]);
+    const Eigen::Vector2d q_star = TrackSlot(f, slot, in.pose[static_cast<std::size_t>(i)]);
+    const Eigen::Vector2d qdot = rb->have_q_star
+                                     ? Eigen::Vector2d((q_star - rb->q_star_prev) / setup_.dt_s)
+                                     : Eigen::Vector2d::Zero();
+    rb->r = q_star + setup_.dt_s * qdot;
+    rb->q_star_prev = q_star;
+    rb->have_q_star = true;
   }
 
   // step 2: q_hat = y without noise; with it, a per-wheel Kalman update against y

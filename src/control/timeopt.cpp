@@ -17,13 +17,18 @@ class TimeOpt final : public Controller {
   std::string name() const override { return std::string(model::LawName(model::Law::kTimeOpt)); }
   void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override {
-    NominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_r, in.qdot_r, tau0_);
+    const bool formation = !in.q_ref.empty();
+    if (formation) {
+      FormationNominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_ref, tau0_);
+    } else {
+      NominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_r, in.qdot_r, tau0_);
+    }
     // scale so the busiest motor of the team sits at tau_max, capped at alpha_max
     double peak = 0.0;
     for (const Eigen::Vector2d& t : tau0_) peak = std::max(peak, t.cwiseAbs().maxCoeff());
     const double a = SaturatingGain(peak, setup_.tau_max_Nm, setup_.alpha_max);
     for (std::size_t i = 0; i < tau0_.size(); ++i) {
-      tau[i] = Scaled(a, tau0_[i]);
+      tau[i] = formation ? WithFeedforward(C_, in.qdot_ref[i], a, tau0_[i]) : Scaled(a, tau0_[i]);
       alpha[i] = a;
     }
   }

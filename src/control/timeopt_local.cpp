@@ -20,12 +20,17 @@ class TimeOptLocal final : public Controller {
   }
   void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override {
-    NominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_r, in.qdot_r, tau);
+    const bool formation = !in.q_ref.empty();
+    if (formation) {
+      FormationNominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_ref, tau);
+    } else {
+      NominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_r, in.qdot_r, tau);
+    }
     // per robot: scale so this robot's busiest motor sits at tau_max, capped at alpha_max
     for (std::size_t i = 0; i < tau.size(); ++i) {
       const double a =
           SaturatingGain(tau[i].cwiseAbs().maxCoeff(), setup_.tau_max_Nm, setup_.alpha_max);
-      tau[i] = Scaled(a, tau[i]);
+      tau[i] = formation ? WithFeedforward(C_, in.qdot_ref[i], a, tau[i]) : Scaled(a, tau[i]);
       alpha[i] = a;
     }
   }

@@ -22,6 +22,7 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
   setup.alpha_max = g.alpha_max;
   setup.speed_std_radps = world.spec.noise.speed_std_radps;
   setup.torque_std_Nm = world.spec.noise.torque_std_Nm;
+  setup.formation = ResolveRunFormation(world);
   const bool plugin = !world.spec.controller.plugin_path.empty();
   const std::string world_dir = std::filesystem::path(world.spec.file).parent_path().string();
   const model::ControllerSpec& cs = world.spec.controller;

@@ -14,11 +14,12 @@
 
 namespace tocsim::io {
 
-std::string TraceHeader(bool with_slip) {
+std::string TraceHeader(bool with_slip, bool with_formation) {
   std::string h;
-  for (std::size_t c = 0; c < model::TraceColumnCount(with_slip); ++c) {
-    if (c > 0) h += ',';
-    h += model::kTraceColumns[c].name;
+  for (const model::TraceColumnInfo& c : model::kTraceColumns) {
+    if (!model::InTrace(c, with_slip, with_formation)) continue;
+    if (!h.empty()) h += ',';
+    h += c.name;
   }
   return h + "\n";
 }
@@ -46,9 +47,12 @@ void AppendNumber(std::string* out, double value) {
 }
 
 TraceWriter::TraceWriter(const std::filesystem::path& path, int log_every, std::int64_t last_tick,
-                         bool with_slip)
-    : file_(path), log_every_(log_every), last_tick_(last_tick), with_slip_(with_slip) {
-  file_.Write(TraceHeader(with_slip_));
+                         bool with_slip, bool with_formation)
+    : file_(path), log_every_(log_every), last_tick_(last_tick) {
+  file_.Write(TraceHeader(with_slip, with_formation));
+  for (const model::TraceColumnInfo& c : model::kTraceColumns) {
+    if (model::InTrace(c, with_slip, with_formation)) columns_.push_back(&c);
+  }
   buffer_.resize(kChunkBytes + kNumberRoom * model::kTraceColumns.size());
 }
 
@@ -59,7 +63,6 @@ void TraceWriter::Flush() {
 
 void TraceWriter::OnTick(const model::TickView& view) {
   if (view.k % log_every_ != 0 && view.k != last_tick_) return;
-  const std::size_t columns = model::TraceColumnCount(with_slip_);
   // the time is the same on every row of the tick: formatted once
   char t_text[kNumberRoom];
   const std::size_t t_size = static_cast<std::size_t>(WriteNumber(t_text, view.t_s) - t_text);
@@ -68,8 +71,8 @@ void TraceWriter::OnTick(const model::TickView& view) {
     // the columns of model::kTraceColumns in place, each followed by a comma; the robot index as
     // an integer; the last comma becomes the end of the line
     char* p = buffer_.data() + used_;
-    for (std::size_t c = 0; c < columns; ++c) {
-      const model::TraceColumnInfo& col = model::kTraceColumns[c];
+    for (const model::TraceColumnInfo* column : columns_) {
+      const model::TraceColumnInfo& col = *column;
       if (col.column == model::TraceColumn::kT) {
         p = std::copy_n(t_text, t_size, p);
       } else if (col.column == model::TraceColumn::kRobot) {
@@ -151,6 +154,27 @@ nlohmann::ordered_json RunIdentity(const model::RunSummary& s) {
   return j;
 }
 
+// the formation block: what was asked, as resolved, and F(t)'s summary (ALGORITHM.md section 9)
+nlohmann::ordered_json FormationJson(const model::FormationReport& f,
+                                     const model::FormationSpec& spec) {
+  nlohmann::ordered_json j;
+  j["settle_time"] = OptionalNumber(f.settle_time_s);
+  j["final_error_m"] = f.final_error_m;
+  j["rms_error_last_s_m"] = f.rms_error_last_s_m;
+  j["max_error_m"] = f.max_error_m;
+  j["heading_error_max_rad"] = f.heading_error_max_rad;
+  j["tol"] = f.tol_m;
+  j["shape"] = spec.shape_kind;
+  j["bandwidth"] = f.bandwidth_radps;
+  j["v_bound"] = f.v_bound_mps;
+  j["w_bound"] = f.w_bound_radps;
+  nlohmann::json offsets = nlohmann::json::array();
+  for (const Eigen::Vector2d& d : spec.offsets) offsets.push_back({d[0], d[1]});
+  j["offsets"] = std::move(offsets);
+  j["origin"] = {spec.origin.x_m, spec.origin.y_m, spec.origin.yaw_rad};
+  return j;
+}
+
 }  // namespace
 
 std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
@@ -166,7 +190,9 @@ std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
   j["E0"] = s.E0;
   j["tol"] = world.spec.tol;
   j["convergence_time"] = OptionalNumber(s.convergence_time_s);
-  j["lower_bound"] = s.lower_bound_s;
+  // a formation's targets move: T* (a bound for a fixed target) does not apply
+  const bool formation = s.formation.has_value();
+  j["lower_bound"] = formation ? nlohmann::json(nullptr) : nlohmann::json(s.lower_bound_s);
   j["optimality_ratio"] = OptionalNumber(s.optimality_ratio);
   j["saturated_fraction"] = OptionalNumber(s.saturated_fraction);
   j["max_abs_torque"] = s.max_abs_torque_Nm;
@@ -174,7 +200,7 @@ std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
   j["overshoot"] = s.overshoot_rel;
   j["max_crossings"] = s.max_crossings;
   j["max_hops"] = s.max_hops;
-  j["relay_bound"] = s.relay_bound_s;
+  j["relay_bound"] = formation ? nlohmann::json(nullptr) : nlohmann::json(s.relay_bound_s);
   j["reversals"] = s.reversals;
   j["steady_state"] = {{"from_t", s.steady.from_t_s},
                        {"speed_error_max_rel", s.steady.speed_error_max_rel},
@@ -185,6 +211,10 @@ std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
   j["noise"] = {{"seed", world.spec.noise.seed},
                 {"speed_std", world.spec.noise.speed_std_radps},
                 {"torque_std", world.spec.noise.torque_std_Nm}};
+  if (world.spec.noise.pose_std_m > 0.0 || world.spec.noise.pose_std_rad > 0.0) {
+    j["noise"]["pose_std"] = {world.spec.noise.pose_std_m, world.spec.noise.pose_std_rad};
+  }
+  if (s.formation) j["formation"] = FormationJson(*s.formation, world.spec.formation);
   if (s.has_slip) j["slip"] = {{"max", s.slip_max_mps}, {"rms", s.slip_rms_mps}};
   if (s.rigid) {
     AddRigidReport(*s.rigid, s.stop, &j);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -704,6 +705,101 @@ void ReadOptionBlocks(Reader& rd, const YAML::Node& root, model::WorldSpec* spec
   rd.Key(bt, "bullet", "refine_substeps", &b.refine_substeps);
 }
 
+// noise.pose_std: [m, rad], both >= 0
+void ReadPoseStd(Reader& rd, const YAML::Node& nz, model::NoiseSpec* noise) {
+  if (!nz || !nz.IsMap() || rd.failed()) return;
+  const YAML::Node n = nz["pose_std"];
+  if (!n) return;
+  if (!n.IsSequence() || n.size() != 2) {
+    rd.Fail(n, "noise.pose_std", "expected [position std (m), heading std (rad)]");
+    return;
+  }
+  if (rd.Number(n[0], "noise.pose_std[0]", &noise->pose_std_m) &&
+      rd.Number(n[1], "noise.pose_std[1]", &noise->pose_std_rad) &&
+      (noise->pose_std_m < 0.0 || noise->pose_std_rad < 0.0)) {
+    rd.Fail(n, "noise.pose_std", "must not be negative");
+  }
+}
+
+// formation.shape: explicit [forward, left] offsets, one per robot, or a generator
+void ReadShape(Reader& rd, const YAML::Node& node, int n, model::FormationSpec* f) {
+  f->shape_line = Reader::Line(node);
+  if (node.IsSequence()) {
+    f->shape_kind = "offsets";
+    if (static_cast<int>(node.size()) != n) {
+      rd.Fail(node, "formation.shape",
+              "gives " + std::to_string(node.size()) + " offsets for " + std::to_string(n) +
+                  " robots; give one [forward, left] pair per robot");
+      return;
+    }
+    for (std::size_t k = 0; k < node.size(); ++k) {
+      const std::string key = "formation.shape[" + std::to_string(k) + "]";
+      if (!node[k].IsSequence() || node[k].size() != 2) {
+        rd.Fail(node[k], key, "expected a [forward, left] pair (m)");
+        return;
+      }
+      Eigen::Vector2d d;
+      if (!rd.Number(node[k][0], key + "[0]", &d[0]) || !rd.Number(node[k][1], key + "[1]", &d[1]))
+        return;
+      f->offsets.push_back(d);
+    }
+    return;
+  }
+  if (!rd.Keys(node, "formation.shape", Allowed("formation.shape"), Required("formation.shape")))
+    return;
+  const std::vector<std::string> kinds = ChoicesOf(Row("formation.shape.kind"));
+  if (rd.Key(node, "formation.shape", "kind", &f->shape_kind) &&
+      std::find(kinds.begin(), kinds.end(), f->shape_kind) == kinds.end()) {
+    rd.Fail(node["kind"], "formation.shape.kind",
+            "unknown shape '" + f->shape_kind + "'; shapes: " + Join(kinds) +
+                DidYouMean(f->shape_kind, kinds));
+    return;
+  }
+  rd.Key(node, "formation.shape", "spacing", &f->spacing_m);
+  if (node["columns"] && f->shape_kind != "grid") {
+    rd.Fail(node["columns"], "formation.shape.columns", "applies only to kind: grid");
+    return;
+  }
+  rd.Key(node, "formation.shape", "columns", &f->columns);
+  if (!rd.failed()) f->offsets = model::ShapeOffsets(f->shape_kind, n, f->spacing_m, f->columns);
+}
+
+// formation: the shape, the leader's origin, the tracker's gains and where the robots start
+void ReadFormation(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
+  if (!root["formation"]) return;
+  const YAML::Node node = rd.Block(root, "formation");
+  if (rd.failed()) return;
+  model::FormationSpec& f = spec->formation;
+  f.enabled = true;
+  f.line = Reader::Line(root["formation"]);
+  ReadShape(rd, node["shape"], static_cast<int>(spec->robots.size()), &f);
+  if (rd.failed()) return;
+  // the leader starts at the first pinned robot unless told otherwise
+  const model::InitialState& first = spec->robots[static_cast<std::size_t>(spec->pinned.front())];
+  f.origin = {first.x_m, first.y_m, first.yaw_rad};
+  if (const YAML::Node o = node["origin"]) {
+    if (!rd.Keys(o, "formation.origin", Allowed("formation.origin"), {})) return;
+    f.origin = {};
+    rd.Key(o, "formation.origin", "x", &f.origin.x_m);
+    rd.Key(o, "formation.origin", "y", &f.origin.y_m);
+    rd.Key(o, "formation.origin", "yaw", &f.origin.yaw_rad);
+  }
+  const YAML::Node bw = Reader::Value(node, "formation", "bandwidth");
+  f.bandwidth_auto = bw.IsScalar() && bw.Scalar() == "auto";
+  if (!f.bandwidth_auto) rd.Read(bw, "formation.bandwidth", &f.bandwidth_radps);
+  rd.Key(node, "formation", "damping", &f.damping);
+  rd.Key(node, "formation", "v_min", &f.v_min_mps);
+  rd.Key(node, "formation", "tol", &f.tol_m);
+  std::string start;
+  const std::vector<std::string> starts = ChoicesOf(Row("formation.start"));
+  if (rd.Key(node, "formation", "start", &start) &&
+      std::find(starts.begin(), starts.end(), start) == starts.end()) {
+    rd.Fail(node["start"], "formation.start",
+            "unknown start '" + start + "'; expected " + Join(starts) + DidYouMean(start, starts));
+  }
+  f.start_at_slots = start == "slots";
+}
+
 core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::string& source,
                                              const std::string& file) {
   Reader rd(file);
@@ -721,8 +817,44 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
   if (!rd.failed()) ReadController(rd, root, &spec);
   if (!rd.failed()) ReadGraph(rd, root["graph"], &spec);
   if (!rd.failed()) ReadOptionBlocks(rd, root, &spec);
+  if (!rd.failed()) ReadPoseStd(rd, root["noise"], &spec.noise);
+  if (!rd.failed()) ReadFormation(rd, root, &spec);
   if (rd.failed()) return rd.error();
   return spec;
+}
+
+// a length as "0.123"
+std::string Meters(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// a formation's slots at least a wheel track (2 b) apart, and with `start: slots` every robot at
+// its slot, heading along it at its speed (ALGORITHM.md section 9)
+core::Status PlaceFormation(model::World* world) {
+  model::WorldSpec& s = world->spec;
+  model::FormationSpec& f = s.formation;
+  if (!f.enabled) return core::Ok{};
+  const double track = 2.0 * world->params.b_m;
+  for (std::size_t i = 0; i < f.offsets.size(); ++i) {
+    for (std::size_t j = i + 1; j < f.offsets.size(); ++j) {
+      const double d = (f.offsets[i] - f.offsets[j]).norm();
+      if (d >= track) continue;
+      return BadInput(s.file, f.shape_line, "formation.shape",
+                      "the slots of robots " + std::to_string(i) + " and " + std::to_string(j) +
+                          " are " + Meters(d) + " m apart, closer than the robot's wheel track (" +
+                          Meters(track) + " m): the robots would collide");
+    }
+  }
+  if (!f.start_at_slots) return core::Ok{};
+  const model::ReferenceSegment& ref = s.ReferenceAt(0.0);
+  const model::LeaderState leader{f.origin, ref.v_mps, ref.omega_radps};
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const model::Slot slot = model::SlotOf(leader, f.offsets[i]);
+    s.robots[i] = {slot.pose.x_m, slot.pose.y_m, slot.pose.yaw_rad, slot.v_mps, slot.omega_radps};
+  }
+  return core::Ok{};
 }
 
 }  // namespace
@@ -760,6 +892,7 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text, const
   if (!params) return params.error();
   world.params = *params;
   if (auto st = CheckWorldScales(world); !st) return st.error();
+  if (auto st = PlaceFormation(&world); !st) return model::Relocate(st.error(), s.overrides);
 
   // the graph, and Theorem 1's condition: every robot reachable from a pinned robot
   world.graph = model::Graph::FromEdges(static_cast<int>(s.robots.size()), s.edges, s.pinned);

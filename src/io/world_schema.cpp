@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "model/engine_kind.h"
+#include "model/formation_spec.h"
 #include "model/law.h"
 #include "model/topology.h"
 
@@ -17,6 +18,11 @@ namespace {
 const std::string kLawRange = model::JoinNames(model::kLaws, " | ");
 const std::string kTopologyRange = model::JoinNames(model::kTopologies, " | ");
 const std::string kEngineRange = model::JoinNames(model::kEngines, " | ");
+const std::string kShapeRange = [] {
+  std::string out;
+  for (const char* k : model::kShapeKinds) out += (out.empty() ? "" : " | ") + std::string(k);
+  return out;
+}();
 
 // a default in parentheses is computed, not a value one could write
 const std::vector<WorldKey> kKeys = {
@@ -61,6 +67,29 @@ const std::vector<WorldKey> kKeys = {
     {"graph.remove", "list of [i, j]", "i != j", false, "[]",
      "edges taken out of the graph (each one of its edges)"},
     {"graph.center", "integer", "a robot", false, "0", "the hub of a star"},
+    {"formation", "map", "", false, "",
+     "a shape the team holds around a virtual leader (docs/ALGORITHM.md section 9)"},
+    {"formation.shape", "list of [forward, left] or map", "one per robot", true, "",
+     "slot offsets in the leader's frame (m), or a generator {kind, spacing}"},
+    {"formation.shape.kind", "string", kShapeRange, true, "", "generator: the pattern"},
+    {"formation.shape.spacing", "number", "> 0, <= 1e6", false, "0.5",
+     "generator: distance between neighbouring slots (m)"},
+    {"formation.shape.columns", "integer", "1..1000000", false, "(ceil(sqrt(count)))",
+     "grid generator: slots per row"},
+    {"formation.origin", "map", "", false, "(the first pinned robot's start pose)",
+     "the virtual leader's pose at t = 0"},
+    {"formation.origin.x", "number", "", false, "0.0", "leader's start position (m)"},
+    {"formation.origin.y", "number", "", false, "0.0", "leader's start position (m)"},
+    {"formation.origin.yaw", "number", "", false, "0.0", "leader's start heading (rad)"},
+    {"formation.bandwidth", "number or auto", "> 0, <= 1000", false, "auto",
+     "tracker bandwidth w_n (1/s); auto: min(2, inner law rate / 2, what tau_max allows)"},
+    {"formation.damping", "number", "> 0, <= 100", false, "0.7", "tracker damping zeta"},
+    {"formation.v_min", "number", "> 0, <= 1e3", false, "0.05",
+     "floor on the slot speed in the tracker's gains (m/s)"},
+    {"formation.tol", "number", "> 0, <= 1e6", false, "0.02",
+     "settle band on the formation error F (m)"},
+    {"formation.start", "string", "robots | slots", false, "robots",
+     "slots: every robot starts at its slot with its slot's heading and speed"},
     {"robots", "list or map", "", true, "",
      "initial states, one per robot, or a grid {count, ...}"},
     {"robots[].x", "number", "", true, "", "initial position (m)"},
@@ -82,6 +111,8 @@ const std::vector<WorldKey> kKeys = {
      "std of the noise on measured wheel speeds (rad/s)"},
     {"noise.torque_std", "number", ">= 0", false, "0.0",
      "std of the noise added to the clamped torque (N m)"},
+    {"noise.pose_std", "[m, rad]", "each >= 0", false, "[0.0, 0.0]",
+     "std of the noise on the measured pose a law sees: position (m), heading (rad)"},
     {"convergence", "map", "", false, "", "when the team counts as converged"},
     {"convergence.tol", "number", "> 0, < 1", false, "0.02",
      "t_c: first time after which E <= tol E0 for good"},
@@ -119,6 +150,8 @@ const std::vector<std::pair<std::string_view, std::string_view>> kRangeNotes = {
     {"controller.gain", "1/s"},
     {"controller.deadline", "s"},
     {"convergence.tol", "a fraction of the initial error"},
+    {"formation.bandwidth", "1/s"},
+    {"formation.tol", "m"},
 };
 
 // the key's parent path and own name: "graph.pinned" -> ("graph", "pinned"), "robots[].x" ->

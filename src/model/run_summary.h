@@ -51,6 +51,18 @@ inline std::array<PhaseTime, 7> ProfileRows(const PhaseProfile& p, double wall_t
            {"other", std::max(0.0, wall_time_s - phases)}}};
 }
 
+/// What a formation run measured on the true poses (ALGORITHM.md section 9).
+struct FormationReport {
+  std::optional<double> settle_time_s;        ///< t_f: F <= tol from here on; empty when never
+  double final_error_m = 0;                   ///< F at the last tick
+  double rms_error_last_s_m = 0;              ///< RMS of F over the last second
+  double max_error_m = 0;                     ///< largest F
+  double heading_error_max_rad = 0;           ///< largest |wrap(yaw_i - yaw_i*)|
+  double tol_m = 0;                           ///< the settle band
+  double bandwidth_radps = 0;                 ///< the tracker's w_n as resolved
+  double v_bound_mps = 0, w_bound_radps = 0;  ///< the correction bounds as resolved
+};
+
 struct RunSummary {
   std::string world, engine, law;
   int n_robots = 0;
@@ -89,6 +101,9 @@ struct RunSummary {
   /// Why the run stopped before its duration, on any engine: the rigid report's anomaly, an
   /// ideal-model state that became NaN, or a controller failure (README: what a run leaves behind)
   std::optional<Anomaly> stop;
+  /// With a formation: F(t) and its settle time; then E and t_c are against each robot's own
+  /// reference q_i*, and T* (lower_bound, relay_bound, optimality_ratio) does not apply (null).
+  std::optional<FormationReport> formation;
   double wall_time_s = 0;  ///< the whole loop (timing, not in summary.json)
   PhaseProfile profile;    ///< the loop's wall time by phase (timing, not in summary.json)
 };

@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "model/formation_spec.h"
+
 namespace tocsim::model {
 
 /// The true state of one robot at a tick, in the world frame (z up).
@@ -31,6 +33,11 @@ struct TickView {
   std::span<const Eigen::Vector2d> accel;  ///< (q_k - q_{k-1}) / dt (rad/s^2); 0 at k = 0
   double error = 0.0;                      ///< E(t) on the true speeds (rad/s)
   bool converged = false;                  ///< E <= tol E0 at this tick (not yet final)
+  // formation only (ALGORITHM.md section 9); empty spans and NaN without one
+  std::span<const Pose2> slots{};            ///< each robot's slot s_i with its heading yaw_i*
+  std::span<const Eigen::Vector2d> q_ref{};  ///< each robot's wheel-speed reference q_i* (rad/s)
+  Pose2 leader{};                            ///< the virtual leader
+  double formation_error = 0.0;              ///< F(t) = max_i ||p_i - s_i|| on true poses (m)
 };
 
 /// Sees every tick of a run, in order. Observers filter for themselves (log_every, frame rate).

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "model/diff_drive_params.h"
+#include "model/formation_spec.h"
 #include "model/graph.h"
 #include "model/robot_description.h"
 #include "model/world_override.h"
@@ -46,6 +47,8 @@ struct NoiseSpec {
   std::uint64_t seed = 1;
   double speed_std_radps = 0.0;  ///< added to the wheel speeds the controller sees
   double torque_std_Nm = 0.0;    ///< added to the applied torque after the clamp
+  double pose_std_m = 0.0;       ///< added to the x and y a law sees (m)
+  double pose_std_rad = 0.0;     ///< added to the yaw a law sees (rad)
 };
 
 /// Ground contact defaults for links whose URDF gives none (rigid-body engine only).
@@ -101,6 +104,7 @@ struct WorldSpec {
   bool directed = false;
   std::vector<Edge> edges;  ///< expanded directed edges {i, j}: j receives i
   std::vector<int> pinned{0};
+  FormationSpec formation;   ///< the `formation` block (ALGORITHM.md section 9); off when absent
   int graph_line = 0;        ///< line of the `graph:` key (or 0), for reachability errors
   int law_line = 0;          ///< line of `controller.law`, for unknown-law errors
   int robots_line = 0;       ///< line of `robots:`

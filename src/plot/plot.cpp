@@ -187,7 +187,7 @@ std::string ErrorSetup(const RunData& run, bool with_tc, bool with_lower_bound,
        " fillcolor rgb \"#2ca02c\" fillstyle solid 0.15 noborder behind\n";
   curves->push_back(Num(run.tol) + " with lines lc rgb \"#2ca02c\" dt 2 lw 1.5 title " +
                     Quote("tol band E/E_0 ≤ " + Fmt("%g", run.tol)));
-  if (with_lower_bound) {
+  if (with_lower_bound && run.lower_bound_s > 0.0) {
     b += VerticalLine(run.lower_bound_s, "lc rgb \"#d62728\" dt 2 lw 2");
     curves->push_back("NaN with lines lc rgb \"#d62728\" dt 2 lw 2 title " +
                       Quote("T* = " + Fmt("%.4g", run.lower_bound_s) + " s (lower bound)"));

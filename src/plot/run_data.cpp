@@ -47,7 +47,9 @@ core::Status ReadSummary(const std::filesystem::path& path, RunData* run) {
   auto tau_max = Number(j, "tau_max", file);
   auto e0 = Number(j, "E0", file);
   auto tol = Number(j, "tol", file);
-  auto lower = Number(j, "lower_bound", file);
+  // null under a formation: T* does not apply (ALGORITHM.md section 9)
+  const bool no_bound = j.contains("lower_bound") && j.at("lower_bound").is_null();
+  auto lower = no_bound ? core::Result<double>(0.0) : Number(j, "lower_bound", file);
   for (const core::Diagnostic* d :
        {world.ok() ? nullptr : &world.error(), law.ok() ? nullptr : &law.error(),
         engine.ok() ? nullptr : &engine.error(), n.ok() ? nullptr : &n.error(),

@@ -32,18 +32,18 @@ void Metrics::Record(double error, bool saturated, double accel_error, double sl
 }
 
 void Metrics::RecordWheelErrors(const std::vector<model::RobotSample>& state,
-                                const Eigen::Vector2d& q_r, double E) {
+                                std::span<const Eigen::Vector2d> q_ref, double E) {
   const std::size_t n = state.size();
   if (!have_e0_) {
     have_e0_ = true;
     wheel_e0_ = E;
     e0_sign_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) e0_sign_[i] = (state[i].q - q_r).cwiseSign();
+    for (std::size_t i = 0; i < n; ++i) e0_sign_[i] = (state[i].q - q_ref[i]).cwiseSign();
     side_.assign(2 * n, 0);
     crossings_.assign(2 * n, 0);
   }
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d e = state[i].q - q_r;
+    const Eigen::Vector2d e = state[i].q - q_ref[i];
     overshoot_ = std::max(overshoot_, (-e.cwiseProduct(e0_sign_[i])).maxCoeff());
     for (std::size_t w = 0; w < 2; ++w) {
       const double band = tol_ * wheel_e0_;
@@ -55,6 +55,33 @@ void Metrics::RecordWheelErrors(const std::vector<model::RobotSample>& state,
       if (now != 0) side = now;
     }
   }
+}
+
+void Metrics::RecordFormation(double error_m, double heading_error_rad) {
+  formation_errors_.push_back(error_m);
+  heading_error_max_ = std::max(heading_error_max_, heading_error_rad);
+}
+
+void Metrics::FinishFormation(double tol_m, model::FormationReport* f) const {
+  const std::vector<double>& F = formation_errors_;
+  const std::int64_t n = static_cast<std::int64_t>(F.size());
+  f->tol_m = tol_m;
+  f->heading_error_max_rad = heading_error_max_;
+  if (n == 0) return;
+  f->final_error_m = F.back();
+  f->max_error_m = *std::max_element(F.begin(), F.end());
+  // settled: the first tick after which F <= tol for the rest of the run
+  std::int64_t k = n;
+  while (k > 0 && F[static_cast<std::size_t>(k - 1)] <= tol_m) --k;
+  f->settle_time_s.reset();
+  if (k < n) f->settle_time_s = static_cast<double>(k) * dt_;
+  // RMS over the last second (the whole run when shorter)
+  const std::int64_t from =
+      std::max<std::int64_t>(0, n - static_cast<std::int64_t>(std::llround(1.0 / dt_)));
+  double sq = 0.0;
+  for (std::int64_t j = from; j < n; ++j)
+    sq += F[static_cast<std::size_t>(j)] * F[static_cast<std::size_t>(j)];
+  f->rms_error_last_s_m = std::sqrt(sq / static_cast<double>(n - from));
 }
 
 void Metrics::Finish(model::RunSummary* s) const {

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,12 +28,20 @@ class Metrics {
   /// call once per tick, alongside Record.
   void RecordReversal(bool reversed) { reversed_.push_back(reversed ? 1 : 0); }
 
-  /// Records tick k's wheel-speed errors e_i = q_i - q_r on the true speeds (rad/s), E being the
-  /// largest |e_i| (call once per tick, in order): the overshoot (how far a component has crossed
-  /// zero against its sign at tick 0) and the crossings (swings from one side of the tol E0 band to
-  /// the other, per wheel).
-  void RecordWheelErrors(const std::vector<model::RobotSample>& state, const Eigen::Vector2d& q_r,
-                         double E);
+  /// Records tick k's wheel-speed errors e_i = q_i - q_i* (q_r for every robot without a formation)
+  /// on the true speeds (rad/s), E being the largest |e_i| (call once per tick, in order): the
+  /// overshoot (how far a component has crossed zero against its sign at tick 0) and the crossings
+  /// (swings from one side of the tol E0 band to the other, per wheel).
+  void RecordWheelErrors(const std::vector<model::RobotSample>& state,
+                         std::span<const Eigen::Vector2d> q_ref, double E);
+
+  /// Records tick k's formation error F = max_i ||p_i - s_i|| (m) and heading error
+  /// max_i |wrap(yaw_i - yaw_i*)| (rad) on the true poses (ALGORITHM.md section 9).
+  void RecordFormation(double error_m, double heading_error_rad);
+
+  /// Fills the formation report: settle time (first tick after which F <= tol_m for good), final,
+  /// largest and last-second RMS F, the largest heading error.
+  void FinishFormation(double tol_m, model::FormationReport* f) const;
 
   /// Fills convergence_time, saturated_fraction, final_error, steady-state, reversal, slip,
   /// overshoot and crossing fields.
@@ -54,6 +63,8 @@ class Metrics {
   std::vector<Eigen::Vector2d> e0_sign_;
   std::vector<int> side_, crossings_;
   int max_crossings_ = 0;
+  std::vector<double> formation_errors_;  // F per tick (m), formation only
+  double heading_error_max_ = 0.0;
 };
 
 /// The first tick index after which E <= tol E0 for the rest of the run; 0 when E0 = 0; nullopt

@@ -33,6 +33,29 @@ ResolvedGains ResolveGains(const model::World& world) {
   return g;
 }
 
+std::shared_ptr<const control::Formation> ResolveRunFormation(const model::World& world) {
+  if (!world.spec.formation.enabled) return nullptr;
+  // the inner law's rate: k for the baseline (alpha = 1: a pinned robot's own error dies out at
+  // k), k alpha_max for the time-optimal laws, at most 1 / dt (relay and plugins: deadbeat as far
+  // as the tracker can tell). With the feedforward unscaled the cascade is robust beyond it
+  // (README, formations), so this bound is a margin, not a stability limit.
+  const ResolvedGains g = ResolveGains(world);
+  const double per_tick = 1.0 / world.spec.dt_s;
+  double rate = per_tick;
+  switch (model::FindLaw(world.spec.controller.law).value_or(model::Law::kRelay)) {
+    case model::Law::kConsensus:
+      rate = std::min(g.gain, per_tick);
+      break;
+    case model::Law::kTimeOpt:
+    case model::Law::kTimeOptLocal:
+      rate = std::min(g.gain * g.alpha_max, per_tick);
+      break;
+    default:
+      break;
+  }
+  return std::make_shared<const control::Formation>(control::ResolveFormation(world, rate));
+}
+
 double LowerBound(const model::World& world, const Eigen::Matrix2d& C) {
   const Eigen::Vector2d q_r = world.ReferenceWheelSpeeds(0.0);
   double worst = 0.0;
@@ -118,7 +141,19 @@ class TickLoop {
         // messages: what robots broadcast at tick k is heard at tick k + 1 (ALGORITHM.md 8)
         inbox_(static_cast<std::size_t>(world.graph.edge_count() * msg_), kNothing),
         outbox_(static_cast<std::size_t>(n_ * msg_)),
-        metrics_(dt_, tau_max_, world.spec.tol) {
+        metrics_(dt_, tau_max_, world.spec.tol),
+        pose_meas_(n_),
+        formation_(ResolveRunFormation(world)) {
+    if (formation_) {
+      leader_ = world.spec.formation.origin;
+      slots_.resize(n_);
+      slot_poses_.resize(n_);
+      q_ref_.resize(n_);
+      q_ref_prev_.resize(n_);
+      qdot_ref_.assign(n_, Eigen::Vector2d::Zero());
+    } else {
+      q_ref_.resize(n_);  // q_r for every robot: the metrics' per-robot reference
+    }
     TOCSIM_CHECK(engine.size() == n_);
     TOCSIM_CHECK(msg_ >= 0 && msg_ <= control::kMaxMessageSize);
   }
@@ -127,6 +162,7 @@ class TickLoop {
 
  private:
   void Sense();
+  void Plan(std::int64_t k, double t);
   core::Status Control(std::int64_t k, double t);
   core::Status Clamp(std::int64_t k, std::int64_t end, double t);
   void Measure(std::int64_t k, const Eigen::Vector2d& q_r);
@@ -151,6 +187,16 @@ class TickLoop {
   std::vector<double> inbox_, outbox_;
   Metrics metrics_;
   model::PhaseProfile profile_;
+  // formation (ALGORITHM.md section 9): measured poses, the virtual leader, each robot's slot and
+  // wheel-speed reference; without a formation q_ref_ holds q_r for every robot
+  std::vector<model::Pose2> pose_meas_;
+  std::shared_ptr<const control::Formation> formation_;
+  model::Pose2 leader_;
+  model::LeaderState leader_state_;
+  std::vector<model::Slot> slots_;
+  std::vector<model::Pose2> slot_poses_;
+  std::vector<Eigen::Vector2d> q_ref_, q_ref_prev_, qdot_ref_;
+  double F_ = 0.0;                      // this tick's formation error (m)
   std::optional<model::Anomaly> stop_;  ///< why the run stopped (summary.stop)
   double max_abs_torque_ = 0.0;         // over the applied ticks (N m)
   double E_ = 0.0, E0_ = 0.0;           // this tick's E and the first tick's (rad/s)
@@ -169,15 +215,50 @@ void TickLoop::Sense() {
       q_meas_[i][1] += speed_std * gauss_(rng_);
     }
   }
+  // the pose a law sees: drawn after the speeds, so a world without pose noise keeps its stream
+  const double pos_std = spec_.noise.pose_std_m, yaw_std = spec_.noise.pose_std_rad;
+  for (int i = 0; i < n_; ++i) {
+    model::Pose2& p = pose_meas_[i];
+    p = {state_[i].x_m, state_[i].y_m, state_[i].yaw_rad};
+    if (pos_std > 0.0) {
+      p.x_m += pos_std * gauss_(rng_);
+      p.y_m += pos_std * gauss_(rng_);
+    }
+    if (yaw_std > 0.0) p.yaw_rad += yaw_std * gauss_(rng_);
+  }
+}
+
+// plan (formation only): each robot's slot on the virtual leader and the tracker's wheel-speed
+// reference q_i* from the measured pose, with its rate (ALGORITHM.md section 9)
+void TickLoop::Plan(std::int64_t k, double t) {
+  if (!formation_) return;
+  const model::ReferenceSegment& ref = spec_.ReferenceAt(t);
+  leader_state_ = {leader_, ref.v_mps, ref.omega_radps};
+  for (int i = 0; i < n_; ++i) {
+    slots_[i] = model::SlotOf(leader_state_, formation_->offsets[i]);
+    slot_poses_[i] = slots_[i].pose;
+    q_ref_[i] = control::TrackSlot(*formation_, slots_[i], pose_meas_[i]);
+    qdot_ref_[i] =
+        k == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d((q_ref_[i] - q_ref_prev_[i]) / dt_);
+    q_ref_prev_[i] = q_ref_[i];
+  }
 }
 
 // control: the law (or plugin) on the measured speeds; its broadcasts go out for the next tick
 core::Status TickLoop::Control(std::int64_t k, double t) {
   const PhaseTimer timer(&profile_.control_s);
+  Plan(k, t);
   const Eigen::Vector2d q_r = world_.ReferenceWheelSpeeds(t);
   const Eigen::Vector2d qdot_r = Eigen::Vector2d::Zero();  // piecewise-constant reference
   std::fill(outbox_.begin(), outbox_.end(), kNothing);
-  controller_.Compute(control::TickInput{t, q_meas_, q_r, qdot_r, inbox_, outbox_}, tau_, alpha_);
+  control::TickInput in{t, q_meas_, q_r, qdot_r, inbox_, outbox_};
+  in.pose = pose_meas_;
+  if (formation_) {
+    in.q_ref = q_ref_;
+    in.qdot_ref = qdot_ref_;
+    in.leader = &leader_state_;
+  }
+  controller_.Compute(in, tau_, alpha_);
   if (std::optional<std::string> failure = controller_.failure()) {
     // a signal that cut an isolated plugin's tick short, or a caller who closed the run, is an
     // interrupt, not a stop
@@ -231,27 +312,45 @@ core::Status TickLoop::Clamp(std::int64_t k, std::int64_t end, double t) {
 // overshoot and crossings
 void TickLoop::Measure(std::int64_t k, const Eigen::Vector2d& q_r) {
   const PhaseTimer timer(&profile_.measure_s);
-  const Eigen::Vector2d qdot_r = Eigen::Vector2d::Zero();
+  const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
+  if (!formation_) std::fill(q_ref_.begin(), q_ref_.end(), q_r);
   double E = 0.0, accel_err = 0.0, slip_max = 0.0, slip_sq = 0.0;
   for (int i = 0; i < n_; ++i) {
-    E = std::max(E, (state_[i].q - q_r).cwiseAbs().maxCoeff());
+    E = std::max(E, (state_[i].q - q_ref_[i]).cwiseAbs().maxCoeff());
     accel_[i] =
         k == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d((state_[i].q - q_prev_[i]) / dt_);
-    accel_err = std::max(accel_err, (accel_[i] - qdot_r).cwiseAbs().maxCoeff());
+    const Eigen::Vector2d& qdot_ref = formation_ ? qdot_ref_[i] : zero;
+    accel_err = std::max(accel_err, (accel_[i] - qdot_ref).cwiseAbs().maxCoeff());
     slip_max = std::max(slip_max, state_[i].slip_mps.cwiseAbs().maxCoeff());
     slip_sq += state_[i].slip_mps.squaredNorm() / (2.0 * n_);
     q_prev_[i] = state_[i].q;
   }
   if (k == 0) E0_ = E;
   E_ = E;
-  metrics_.RecordWheelErrors(state_, q_r, E);
+  metrics_.RecordWheelErrors(state_, q_ref_, E);
   metrics_.Record(E, saturated_, accel_err, slip_max, slip_sq);
+  if (!formation_) return;
+  // the formation error on the true poses
+  double F = 0.0, heading = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    const model::Pose2& sl = slot_poses_[i];
+    F = std::max(F, std::hypot(state_[i].x_m - sl.x_m, state_[i].y_m - sl.y_m));
+    heading = std::max(heading, std::abs(model::WrapAngle(state_[i].yaw_rad - sl.yaw_rad)));
+  }
+  F_ = F;
+  metrics_.RecordFormation(F, heading);
 }
 
 // log: every observer sees every tick
 void TickLoop::Log(std::int64_t k, double t) {
   const PhaseTimer timer(&profile_.log_s);
-  const model::TickView view{k, t, state_, tau_, alpha_, accel_, E_, E_ <= spec_.tol * E0_};
+  model::TickView view{k, t, state_, tau_, alpha_, accel_, E_, E_ <= spec_.tol * E0_};
+  if (formation_) {
+    view.slots = slot_poses_;
+    view.q_ref = q_ref_;
+    view.leader = leader_;
+    view.formation_error = F_;
+  }
   for (model::TickObserver* o : options_.observers) o->OnTick(view);
 }
 
@@ -267,6 +366,9 @@ core::Status TickLoop::ActuateAndStep(double t) {
     }
   }
   core::Status s = engine_.Step(tau_applied_, dt_);
+  // the virtual leader moves with the twist in force over the tick: an exact arc
+  if (formation_)
+    leader_ = model::AdvancePose(leader_, leader_state_.v_mps, leader_state_.omega_radps, dt_);
   if (!s) {
     core::Diagnostic d = s.error();
     d.message = "at t = " + std::to_string(t + dt_) + " s: " + d.message;
@@ -363,6 +465,15 @@ model::RunSummary TickLoop::Summary() {
   metrics_.Finish(&summary);
   summary.max_hops = world_.graph.max_hops();
   summary.relay_bound_s = summary.lower_bound_s + summary.max_hops * dt_;
+  if (formation_) {
+    // T* is a bound for a fixed target; a formation's targets move (ALGORITHM.md section 9)
+    summary.formation.emplace();
+    metrics_.FinishFormation(formation_->tol_m, &*summary.formation);
+    summary.formation->bandwidth_radps = formation_->bandwidth_radps;
+    summary.formation->v_bound_mps = formation_->v_bound_mps;
+    summary.formation->w_bound_radps = formation_->w_bound_radps;
+    summary.optimality_ratio.reset();
+  }
   if (const model::RigidReport* rigid = engine_.rigid_report()) summary.rigid = *rigid;
   summary.profile = profile_;
   summary.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start_).count();

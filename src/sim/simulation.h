@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "control/controller.h"
@@ -20,6 +21,10 @@ struct ResolvedGains {
   double alpha_max = 1.0;  ///< +inf for `alpha_max: inf`; 1 for the consensus law
 };
 ResolvedGains ResolveGains(const model::World& world);
+
+/// The world's formation resolved for its law (the auto bandwidth sits below the inner law's
+/// rate: ALGORITHM.md section 9); empty without a `formation` block.
+std::shared_ptr<const control::Formation> ResolveRunFormation(const model::World& world);
 
 struct SimOptions {
   /// Called now and then with the fraction done (0..1); may be empty.

@@ -1,6 +1,8 @@
 // World file errors: one test per error class, each checking the message and the line.
 #include "io/world_reader.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "test_util.h"
@@ -324,6 +326,66 @@ TEST_F(Fixture, Latin1InTheUrdfIsRefusedNamingTheUrdf) {
   EXPECT_EQ(w.error().exit_code(), 2);
   EXPECT_NE(w.error().ToString().find("robot.urdf:7: error: invalid UTF-8"), std::string::npos)
       << w.error().ToString();
+}
+
+// formation (docs/ALGORITHM.md section 9): every refusal names the key and its line
+TEST_F(Fixture, FormationShapeOfTheWrongLength) {
+  ExpectError(World("formation:\n  shape: [[0, 0], [-1, 0]]\n"), 13,
+              "formation.shape: gives 2 offsets for 3 robots");
+}
+
+TEST_F(Fixture, FormationOffsetThatIsNotFinite) {
+  ExpectError(World("formation:\n  shape: [[0, 0], [-1, .nan], [-2, 0]]\n"), 13,
+              "formation.shape[1][1]: expected a finite number");
+}
+
+TEST_F(Fixture, FormationSlotsCloserThanTheWheelTrack) {
+  // the simple robot's track is 2 b = 0.2 m
+  ExpectError(World("formation:\n  shape: [[0, 0], [-0.1, 0], [-1, 0]]\n"), 13,
+              "formation.shape: the slots of robots 0 and 1 are 0.1 m apart, closer than the "
+              "robot's wheel track (0.2 m)");
+}
+
+TEST_F(Fixture, FormationGainOutOfRange) {
+  ExpectError(World("formation: {shape: {kind: line}, bandwidth: 0}\n"), 12,
+              "formation.bandwidth: must be positive");
+  ExpectError(World("formation: {shape: {kind: line}, damping: -1}\n"), 12,
+              "formation.damping: must be positive");
+}
+
+TEST_F(Fixture, FormationUnknownShapeKind) {
+  ExpectError(World("formation: {shape: {kind: wedgee}}\n"), 12,
+              "unknown shape 'wedgee'; shapes: line, column, wedge, circle, grid (did you mean "
+              "'wedge'?)");
+}
+
+TEST_F(Fixture, FormationColumnsOnlyForAGrid) {
+  ExpectError(World("formation: {shape: {kind: line, columns: 2}}\n"), 12,
+              "formation.shape.columns: applies only to kind: grid");
+}
+
+TEST_F(Fixture, FormationStartsAtTheSlots) {
+  auto w =
+      Load(World("formation: {shape: {kind: column, spacing: 0.5}, start: slots,\n"
+                 "            origin: {x: 1, y: 2, yaw: 0.5}}\n"));
+  ASSERT_TRUE(w.ok()) << w.error().ToString();
+  // robot 2 sits one metre behind the leader along its heading, moving like a point of its body
+  const model::InitialState& r = w->spec.robots[2];
+  EXPECT_NEAR(r.x_m, 1.0 - std::cos(0.5), 1e-15);
+  EXPECT_NEAR(r.y_m, 2.0 - std::sin(0.5), 1e-15);
+  EXPECT_NEAR(r.yaw_rad, 0.5 + std::atan2(0.2 * -1.0, 0.3), 1e-15);
+  EXPECT_NEAR(r.v_mps, std::hypot(0.3, 0.2), 1e-15);
+  EXPECT_DOUBLE_EQ(r.omega_radps, 0.2);
+}
+
+TEST_F(Fixture, PoseNoiseIsAPairOfStandardDeviations) {
+  ExpectError(World("noise: {pose_std: 0.01}\n"), 12,
+              "noise.pose_std: expected [position std (m), heading std (rad)]");
+  ExpectError(World("noise: {pose_std: [0.01, -0.1]}\n"), 12,
+              "noise.pose_std: must not be negative");
+  auto w = Load(World("noise: {pose_std: [0.01, 0.02]}\n"));
+  ASSERT_TRUE(w.ok()) << w.error().ToString();
+  EXPECT_EQ(w->spec.noise.pose_std_rad, 0.02);
 }
 
 }  // namespace

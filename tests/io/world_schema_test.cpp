@@ -39,6 +39,7 @@ model::WorldOverrides Base(std::string_view path) {
   const std::string p(path);
   if (p.rfind("reference[]", 0) == 0) return {{"reference", "[{t: 0, v: 0.3, omega: 0.2}]"}};
   if (p.rfind("robots.", 0) == 0) return {{"robots", "{count: 3}"}};
+  if (p.rfind("formation", 0) == 0) return {{"formation", "{shape: {kind: grid, spacing: 0.5}}"}};
   if (p == "controller.isolate" || p == "controller.deadline") {
     return {{"controller.plugin", "libmy_law.so"}, {"controller.isolate", "true"}};
   }
@@ -71,6 +72,13 @@ std::string Fingerprint(const model::WorldSpec& s) {
     << s.directed << '|';
   for (const auto& [i, j] : s.edges) o << i << '>' << j << ';';
   for (int p : s.pinned) o << p << ';';
+  const model::FormationSpec& f = s.formation;
+  o << '|' << s.noise.pose_std_m << ',' << s.noise.pose_std_rad << '|' << f.enabled << '|'
+    << f.shape_kind << '|' << f.spacing_m << '|' << f.columns << '|';
+  for (const Eigen::Vector2d& d : f.offsets) o << d[0] << ',' << d[1] << ';';
+  o << '|' << f.origin.x_m << ',' << f.origin.y_m << ',' << f.origin.yaw_rad << '|'
+    << f.bandwidth_auto << ',' << f.bandwidth_radps << '|' << f.damping << '|' << f.v_min_mps << '|'
+    << f.tol_m << '|' << f.start_at_slots;
   return o.str();
 }
 
