@@ -558,7 +558,12 @@ const std::vector<std::string>& SummaryMetrics() {
                                                     "noise.torque_std",
                                                     "graph.edge_count",
                                                     "slip.max",
-                                                    "slip.rms"};
+                                                    "slip.rms",
+                                                    "formation.settle_time",
+                                                    "formation.final_error_m",
+                                                    "formation.rms_error_last_s_m",
+                                                    "formation.max_error_m",
+                                                    "formation.heading_error_max_rad"};
   return kMetrics;
 }
 

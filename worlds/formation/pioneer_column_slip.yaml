@@ -7,6 +7,7 @@ robot: ../../models/pioneer/pioneer.urdf
 tau_max: 9.0           # N m per wheel
 duration: 12.0         # s
 dt: 0.001              # s
+log_every: 10          # trace.csv every 10 ms (the metrics see every tick)
 reference:
   - {t: 0.0, v: 0.4, omega: 0.0}
   - {t: 5.0, v: 0.4, omega: 0.3}

@@ -8,6 +8,7 @@ sweeps:
   - seeds.sweep.yaml         # figure 9's noise world over 20 seeds (name: fig9-seeds)
   - rigid.sweep.yaml         # figures 6-8 on ideal, ideal + wheel inertia, Bullet (name: fig6-8-rigid)
   - bullet.sweep.yaml        # timeopt and relay on Bullet, also where the wheels slip (name: bullet)
+  - formation.sweep.yaml     # beyond the paper: formations on both engines (name: formation)
 facts: laws                  # {tau_max}, {dt}, ... in text: the values over this sweep's runs
 
 sections:
@@ -265,3 +266,43 @@ sections:
           group_by: world
           groups: {fig11a-complete: complete, fig11b-minus-2: "without 6-4, 6-5", fig11c-minus-4: without four pairs}
           series: law
+
+  - text: |
+      ## Formations (beyond the paper)
+
+      The paper's title asks for robots that form and hold a shape; its laws only agree on a
+      velocity. `formation:` (docs/ALGORITHM.md section 9) adds a virtual leader that moves with
+      the reference twist, one slot per robot on it, and a Kanayama tracker that turns each
+      robot's slot and measured pose into its own wheel-speed reference q_i*; the velocity law is
+      the inner loop on q_i*, its feedforward unscaled. `wedge-figure8`: six burgers in a wedge on
+      a figure eight of radius 1 m; `grid20-turn`: twenty burgers close a loose grid into a tight
+      5 x 4 one that then turns; `pioneer-column-slip`: four pioneers in a column at tau_max 9 N m,
+      where the wheels slip (path graph: under relay each robot learns the leader one hop later).
+      F is the formation error max_i |p_i - s_i| on the true poses; t_f the first time after which
+      F stays within tol (0.02 m); `n.s.` = never settled in the run. T* does not apply (the
+      targets move). `saturated` is the share of ticks before t_c with some motor at tau_max.
+
+  - table:
+      sweep: formation
+      rows: [world, controller.law, engine]
+      columns:
+        - {head: robots, metric: n_robots, format: "%.0f"}
+        - {head: "t_f (s)", metric: formation.settle_time, format: "%.2f", none: n.s.}
+        - {head: "final F (m)", metric: formation.final_error_m, format: "%.3g"}
+        - {head: "max F (m)", metric: formation.max_error_m, format: "%.3g"}
+        - {head: "F rms last s (m)", metric: formation.rms_error_last_s_m, format: "%.2g"}
+        - {head: saturated, metric: saturated_fraction, scale: 100, format: "%.0f%%"}
+        - {head: "slip max (m/s)", metric: slip.max, format: "%.2g"}
+
+  - text: |
+      On the ideal model both laws settle every world, within a few milliseconds of each other:
+      the shape's own dynamics (bandwidth w_n = min(2, inner rate / 2, sqrt(a_max / L)) 1/s,
+      corrections bounded by what tau_max gives) set the pace, not the inner law. On Bullet
+      timeopt-local holds the wedge and the grid as on the model (final F within a few mm), and
+      relay holds the slipping pioneers, where timeopt-local, whose gain is near 1/dt on C,
+      chatters on wheels that slip. relay does not hold the burger formations on Bullet: its slip
+      detector reads the chassis' own motion in a turn as slip and backs the torque limit off
+      (the defect the "Honest yardsticks" issue names); the robots then fall behind, meet, and
+      push each other. With the back-off switched off in a test build, relay on Bullet settled the
+      wedge like timeopt-local (final F 3.2 mm, no contact). A still of the wedge, its slots (rings) and the leader's path:
+      `renders/formation/wedge_figure8.png`.
