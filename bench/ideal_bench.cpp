@@ -148,6 +148,35 @@ void BM_TickLoop(benchmark::State& state) {
       static_cast<double>(n) * (kTicks + 1) * static_cast<double>(state.iterations()) / total_s;
 }
 
+// the formation layer's cost (docs/ALGORITHM.md section 9): the tick loop under timeopt-local on a
+// ring, with a grid formation (arg 1 = 1) against the same world without one (arg 1 = 0), in the
+// same run; wall time of the loop alone, one thread. Straight ahead: a 1,000-robot grid 16 m
+// wide cannot turn at tau_max 0.02 N m (its outer slots would need metres per second)
+void BM_FormationTickLoop(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const bool formation = state.range(1) != 0;
+  const int ticks = 2000;
+  const std::string yaml =
+      "name: bench\nrobot: models/burger/burger.urdf\ntau_max: 0.02\ndt: 0.001\nduration: " +
+      std::to_string(ticks * 0.001) +
+      "\nreference: {v: 0.2, omega: 0.0}\ncontroller: {law: timeopt-local}\n"
+      "graph: {topology: ring, pinned: [0]}\nrobots: {count: " +
+      std::to_string(n) + ", spacing: 0.6, yaw: 1.5707963267948966}\n" +
+      (formation ? "formation: {shape: {kind: grid, spacing: 0.5}}\n" : "");
+  auto w = io::LoadWorldFromText(yaml, std::string(TOCSIM_SOURCE_DIR) + "/bench.yaml");
+  if (!w) std::abort();
+  double total_s = 0.0;
+  for (auto _ : state) {
+    auto e = sim::MakeEngine(*w, "ideal", {.threads = 1});
+    auto c = sim::MakeController(*w);
+    auto summary = sim::Simulate(*w, **e, **c, {});
+    if (!summary) std::abort();
+    total_s += summary->wall_time_s;
+  }
+  state.counters["robot_ticks_per_s"] =
+      static_cast<double>(n) * (ticks + 1) * static_cast<double>(state.iterations()) / total_s;
+}
+
 // the memory-bandwidth baseline: a = b + s c over arrays far larger than the caches, on
 // `threads` threads; 24 bytes per element (two reads, one write; plus the write's read for
 // ownership, which the counter leaves out, as STREAM does)
@@ -173,6 +202,13 @@ BENCHMARK(BM_EngineAosReference)->Arg(1000000)->UseRealTime()->Unit(benchmark::k
 BENCHMARK(BM_EngineSoa)
     ->Args({1000000, 1})
     ->Args({1000000, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FormationTickLoop)
+    ->Args({6, 0})
+    ->Args({6, 1})
+    ->Args({1000, 0})
+    ->Args({1000, 1})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TickLoop)

@@ -8,26 +8,33 @@
 
 namespace tocsim::control {
 
+namespace {
+
+// a smooth bound: x for small x, tending to +-1 (tanh's shape at a square root's cost)
+double Saturate(double x) { return x / std::sqrt(1.0 + x * x); }
+
+}  // namespace
+
 Eigen::Vector2d TrackSlot(const Formation& f, const model::Slot& slot,
                           const model::Pose2& measured) {
-  // the slot in the robot's frame, and the heading error (Kanayama et al., 1990)
+  // the slot in the robot's frame, and the heading error e_yaw through its cos and sin
+  // (Kanayama et al., 1990)
   const double c = std::cos(measured.yaw_rad), s = std::sin(measured.yaw_rad);
   const double dx = slot.pose.x_m - measured.x_m, dy = slot.pose.y_m - measured.y_m;
   const double e_x = c * dx + s * dy;
   const double e_y = -s * dx + c * dy;
-  const double e_yaw = model::WrapAngle(slot.pose.yaw_rad - measured.yaw_rad);
+  const double cos_e = slot.cos_yaw * c + slot.sin_yaw * s;
+  const double sin_e = slot.sin_yaw * c - slot.cos_yaw * s;
   // gains from one bandwidth and damping, on a slot speed floored at v_min
   const double v = std::max(slot.v_mps, f.v_min_mps);
   const double k_x = 2.0 * f.damping * f.bandwidth_radps;
   const double k_yaw = 2.0 * f.damping * f.bandwidth_radps / v;
   const double k_y = f.bandwidth_radps * f.bandwidth_radps / (v * v);
   // corrections bounded smoothly by what the torque can deliver (section 9, "Authority")
-  const double v_c =
-      slot.v_mps * std::cos(e_yaw) + f.v_bound_mps * std::tanh(k_x * e_x / f.v_bound_mps);
+  const double v_c = slot.v_mps * cos_e + f.v_bound_mps * Saturate(k_x * e_x / f.v_bound_mps);
   const double w_c =
       slot.omega_radps +
-      f.w_bound_radps *
-          std::tanh(slot.v_mps * (k_y * e_y + k_yaw * std::sin(e_yaw)) / f.w_bound_radps);
+      f.w_bound_radps * Saturate(slot.v_mps * (k_y * e_y + k_yaw * sin_e) / f.w_bound_radps);
   return {(v_c + f.b_m * w_c) / f.r_m, (v_c - f.b_m * w_c) / f.r_m};
 }
 

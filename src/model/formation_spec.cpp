@@ -7,6 +7,8 @@
 namespace tocsim::model {
 
 double WrapAngle(double a_rad) {
+  // what remainder gives inside (-pi, pi], without its cost
+  if (a_rad > -std::numbers::pi && a_rad <= std::numbers::pi) return a_rad;
   const double two_pi = 2.0 * std::numbers::pi;
   double a = std::remainder(a_rad, two_pi);  // in [-pi, pi]
   if (a <= -std::numbers::pi) a += two_pi;
@@ -23,19 +25,36 @@ Pose2 AdvancePose(const Pose2& p, double v_mps, double omega_radps, double dt_s)
           p.yaw_rad + omega_radps * dt_s};
 }
 
-Slot SlotOf(const LeaderState& leader, const Eigen::Vector2d& d) {
-  const double c = std::cos(leader.pose.yaw_rad), s = std::sin(leader.pose.yaw_rad);
-  Slot slot;
-  slot.pose.x_m = leader.pose.x_m + c * d[0] - s * d[1];
-  slot.pose.y_m = leader.pose.y_m + s * d[0] + c * d[1];
+SlotMotion SlotMotionOf(double v_mps, double omega_radps, const Eigen::Vector2d& d) {
   // the slot's velocity in the leader frame: (v_r - omega_r c_i, omega_r a_i)
-  const double vx = leader.v_mps - leader.omega_radps * d[1];
-  const double vy = leader.omega_radps * d[0];
-  slot.v_mps = std::hypot(vx, vy);
+  const double vx = v_mps - omega_radps * d[1];
+  const double vy = omega_radps * d[0];
+  SlotMotion m;
+  m.v_mps = std::hypot(vx, vy);
+  m.heading_rad = m.v_mps > 0.0 ? std::atan2(vy, vx) : 0.0;
+  m.cos_heading = std::cos(m.heading_rad);
+  m.sin_heading = std::sin(m.heading_rad);
+  return m;
+}
+
+Slot SlotAt(const LeaderState& leader, double cos_yaw, double sin_yaw, const Eigen::Vector2d& d,
+            const SlotMotion& motion) {
+  Slot slot;
+  slot.pose.x_m = leader.pose.x_m + cos_yaw * d[0] - sin_yaw * d[1];
+  slot.pose.y_m = leader.pose.y_m + sin_yaw * d[0] + cos_yaw * d[1];
+  slot.v_mps = motion.v_mps;
   slot.pose.yaw_rad =
-      slot.v_mps > 0.0 ? leader.pose.yaw_rad + std::atan2(vy, vx) : leader.pose.yaw_rad;
+      motion.v_mps > 0.0 ? leader.pose.yaw_rad + motion.heading_rad : leader.pose.yaw_rad;
   slot.omega_radps = leader.omega_radps;
+  // the heading's cos and sin by rotating the leader's (no trigonometry per robot and tick)
+  slot.cos_yaw = cos_yaw * motion.cos_heading - sin_yaw * motion.sin_heading;
+  slot.sin_yaw = sin_yaw * motion.cos_heading + cos_yaw * motion.sin_heading;
   return slot;
+}
+
+Slot SlotOf(const LeaderState& leader, const Eigen::Vector2d& d) {
+  return SlotAt(leader, std::cos(leader.pose.yaw_rad), std::sin(leader.pose.yaw_rad), d,
+                SlotMotionOf(leader.v_mps, leader.omega_radps, d));
 }
 
 std::vector<Eigen::Vector2d> ShapeOffsets(const std::string& kind, int n, double spacing_m,

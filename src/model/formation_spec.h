@@ -34,10 +34,6 @@ struct FormationSpec {
   int shape_line = 0;            ///< line of `formation.shape`
 };
 
-}  // namespace tocsim::model
-
-namespace tocsim::model {
-
 /// The leader's pose and the reference twist in force (m/s, rad/s): what the relay passes on.
 struct LeaderState {
   model::Pose2 pose;
@@ -49,6 +45,7 @@ struct LeaderState {
 struct Slot {
   model::Pose2 pose;
   double v_mps = 0.0, omega_radps = 0.0;
+  double cos_yaw = 1.0, sin_yaw = 0.0;  ///< of its heading yaw_i*
 };
 
 /// The angle in (-pi, pi].
@@ -58,9 +55,24 @@ double WrapAngle(double a_rad);
 /// written so that it stays exact as omega tends to 0.
 Pose2 AdvancePose(const Pose2& p, double v_mps, double omega_radps, double dt_s);
 
+/// How the slot at offset d moves under the twist (v_r, omega_r), constant while the twist is:
+/// its speed v_i* = |(v_r - omega_r c_i, omega_r a_i)| (m/s) and its heading relative to the
+/// leader's, the direction of that velocity (0 when the slot is at rest).
+struct SlotMotion {
+  double v_mps = 0.0;
+  double heading_rad = 0.0;
+  double cos_heading = 1.0, sin_heading = 0.0;
+};
+SlotMotion SlotMotionOf(double v_mps, double omega_radps, const Eigen::Vector2d& d);
+
 /// Slot s_i = p_L + R(yaw_L) d of a leader moving with (v_r, omega_r): a point of the leader's
 /// rigid body. Its heading is that of its velocity (the leader's when it is at rest).
 Slot SlotOf(const LeaderState& leader, const Eigen::Vector2d& d);
+
+/// The same slot from parts a team shares: cos and sin of the leader's yaw (once per tick) and
+/// the slot's motion (once per twist). Bit for bit SlotOf.
+Slot SlotAt(const LeaderState& leader, double cos_yaw, double sin_yaw, const Eigen::Vector2d& d,
+            const SlotMotion& motion);
 
 /// The shape generators' names, as `formation.shape.kind` spells them.
 inline constexpr const char* kShapeKinds[] = {"line", "column", "wedge", "circle", "grid"};

@@ -147,6 +147,7 @@ class TickLoop {
     if (formation_) {
       leader_ = world.spec.formation.origin;
       slots_.resize(n_);
+      motions_.resize(n_);
       slot_poses_.resize(n_);
       q_ref_.resize(n_);
       q_ref_prev_.resize(n_);
@@ -194,6 +195,8 @@ class TickLoop {
   model::Pose2 leader_;
   model::LeaderState leader_state_;
   std::vector<model::Slot> slots_;
+  std::vector<model::SlotMotion> motions_;  // each slot's motion under the twist in force
+  double motion_v_ = 0.0, motion_omega_ = 0.0;
   std::vector<model::Pose2> slot_poses_;
   std::vector<Eigen::Vector2d> q_ref_, q_ref_prev_, qdot_ref_;
   double F_ = 0.0;                      // this tick's formation error (m)
@@ -234,8 +237,17 @@ void TickLoop::Plan(std::int64_t k, double t) {
   if (!formation_) return;
   const model::ReferenceSegment& ref = spec_.ReferenceAt(t);
   leader_state_ = {leader_, ref.v_mps, ref.omega_radps};
+  // how each slot moves changes only with the twist; the leader's heading once per tick
+  if (k == 0 || ref.v_mps != motion_v_ || ref.omega_radps != motion_omega_) {
+    motion_v_ = ref.v_mps;
+    motion_omega_ = ref.omega_radps;
+    for (int i = 0; i < n_; ++i) {
+      motions_[i] = model::SlotMotionOf(ref.v_mps, ref.omega_radps, formation_->offsets[i]);
+    }
+  }
+  const double c = std::cos(leader_.yaw_rad), s = std::sin(leader_.yaw_rad);
   for (int i = 0; i < n_; ++i) {
-    slots_[i] = model::SlotOf(leader_state_, formation_->offsets[i]);
+    slots_[i] = model::SlotAt(leader_state_, c, s, formation_->offsets[i], motions_[i]);
     slot_poses_[i] = slots_[i].pose;
     q_ref_[i] = control::TrackSlot(*formation_, slots_[i], pose_meas_[i]);
     qdot_ref_[i] =
@@ -331,12 +343,14 @@ void TickLoop::Measure(std::int64_t k, const Eigen::Vector2d& q_r) {
   metrics_.Record(E, saturated_, accel_err, slip_max, slip_sq);
   if (!formation_) return;
   // the formation error on the true poses
-  double F = 0.0, heading = 0.0;
+  double F_sq = 0.0, heading = 0.0;
   for (int i = 0; i < n_; ++i) {
     const model::Pose2& sl = slot_poses_[i];
-    F = std::max(F, std::hypot(state_[i].x_m - sl.x_m, state_[i].y_m - sl.y_m));
+    const double dx = state_[i].x_m - sl.x_m, dy = state_[i].y_m - sl.y_m;
+    F_sq = std::max(F_sq, dx * dx + dy * dy);
     heading = std::max(heading, std::abs(model::WrapAngle(state_[i].yaw_rad - sl.yaw_rad)));
   }
+  const double F = std::sqrt(F_sq);
   F_ = F;
   metrics_.RecordFormation(F, heading);
 }
