@@ -34,11 +34,15 @@ constexpr char kLoaded = 'L', kLoadFailed = 'E', kDone = 'D', kFailed = 'F';
 constexpr double kMinLoadDeadline_s = 10.0;
 constexpr std::size_t kTextBytes = 4096;
 
-/// The shared page(s): a header, then q, tau (2n doubles each) and alpha (n doubles).
+/// The shared page(s): a header, then q, tau (2n doubles each), alpha (n doubles), the poses (3n
+/// doubles: x, y, yaw) and, with a formation, q_ref and qdot_ref (2n doubles each).
 struct Header {
   double t = 0.0;
   double q_r[2] = {0, 0}, qdot_r[2] = {0, 0};
-  int kind = 0;    ///< ErrorKind of a load failure
+  double leader[5] = {0, 0, 0, 0, 0};  ///< x, y, yaw, v, omega of the virtual leader
+  int poses = 0;                       ///< 1: the poses are this tick's
+  int formation = 0;                   ///< 1: q_ref, qdot_ref and leader are this tick's
+  int kind = 0;                        ///< ErrorKind of a load failure
   int robot = -1;  ///< the robot a failed tick is about (Controller::failure_robot)
   char key[128] = {};
   char text[kTextBytes] = {};  ///< the plugin's name, or what went wrong
@@ -79,12 +83,15 @@ class IsolatedPlugin final : public Controller {
 
  private:
   std::size_t Bytes() const {
-    return sizeof(Header) + 5 * static_cast<std::size_t>(n_) * sizeof(double);
+    return sizeof(Header) + 12 * static_cast<std::size_t>(n_) * sizeof(double);
   }
   Header* header() { return static_cast<Header*>(shm_); }
   double* q() { return reinterpret_cast<double*>(static_cast<char*>(shm_) + sizeof(Header)); }
   double* tau() { return q() + 2 * n_; }
   double* alpha() { return tau() + 2 * n_; }
+  double* pose() { return alpha() + n_; }
+  double* q_ref() { return pose() + 3 * n_; }
+  double* qdot_ref() { return q_ref() + 2 * n_; }
   [[noreturn]] void ChildMain(const std::string& path_or_name, const std::string& world_dir,
                               const ControlSetup& setup);
   /// The child's answer within `seconds`, or 0 with failure_ set (crash, hang, interrupt).
@@ -178,8 +185,13 @@ void IsolatedPlugin::ChildMain(const std::string& path_or_name, const std::strin
   CopyText(header()->text, kTextBytes, (*controller)->name());
   send(kLoaded);
   static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double));
+  static_assert(sizeof(model::Pose2) == 3 * sizeof(double));
   const auto* q = reinterpret_cast<const Eigen::Vector2d*>(this->q());
   auto* tau = reinterpret_cast<Eigen::Vector2d*>(this->tau());
+  const auto* pose = reinterpret_cast<const model::Pose2*>(this->pose());
+  const auto* q_ref = reinterpret_cast<const Eigen::Vector2d*>(this->q_ref());
+  const auto* qdot_ref = reinterpret_cast<const Eigen::Vector2d*>(this->qdot_ref());
+  model::LeaderState leader;
   char c = 0;
   while (::read(to_child_, &c, 1) == 1 && c == kTick) {
     const Header& h = *header();
@@ -189,6 +201,13 @@ void IsolatedPlugin::ChildMain(const std::string& path_or_name, const std::strin
                  Eigen::Vector2d(h.qdot_r[0], h.qdot_r[1]),
                  {},
                  {}};
+    if (h.poses) in.pose = std::span<const model::Pose2>(pose, n_);
+    if (h.formation) {
+      in.q_ref = std::span<const Eigen::Vector2d>(q_ref, n_);
+      in.qdot_ref = std::span<const Eigen::Vector2d>(qdot_ref, n_);
+      leader = {{h.leader[0], h.leader[1], h.leader[2]}, h.leader[3], h.leader[4]};
+      in.leader = &leader;
+    }
     (*controller)->Compute(in, std::span<Eigen::Vector2d>(tau, n_), std::span<double>(alpha(), n_));
     if (auto f = (*controller)->failure()) {
       CopyText(header()->text, kTextBytes, *f);
@@ -241,6 +260,18 @@ void IsolatedPlugin::Compute(const TickInput& in, std::span<Eigen::Vector2d> tau
   h.qdot_r[0] = in.qdot_r[0];
   h.qdot_r[1] = in.qdot_r[1];
   std::memcpy(q(), in.q.data(), 2 * n_ * sizeof(double));
+  // revision 2: the poses, and the formation's plan and leader
+  TOCSIM_DCHECK(in.pose.empty() || in.pose.size() == in.q.size());
+  h.poses = in.pose.empty() ? 0 : 1;
+  if (h.poses) std::memcpy(pose(), in.pose.data(), 3 * n_ * sizeof(double));
+  h.formation = in.leader != nullptr && !in.q_ref.empty() ? 1 : 0;
+  if (h.formation) {
+    std::memcpy(q_ref(), in.q_ref.data(), 2 * n_ * sizeof(double));
+    std::memcpy(qdot_ref(), in.qdot_ref.data(), 2 * n_ * sizeof(double));
+    const model::LeaderState& l = *in.leader;
+    const double leader[5] = {l.pose.x_m, l.pose.y_m, l.pose.yaw_rad, l.v_mps, l.omega_radps};
+    std::copy(std::begin(leader), std::end(leader), std::begin(h.leader));
+  }
   const std::string when = "at " + TickText(in.t_s, dt_s_);
   const char go = kTick;
   if (::write(to_child_, &go, 1) != 1) {

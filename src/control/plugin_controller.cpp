@@ -31,6 +31,9 @@ static_assert(sizeof(unsigned char) == sizeof(std::uint8_t));
 static_assert(TOCSIM_PLUGIN_MAX_MESSAGE == kMaxMessageSize);
 // the wheel speeds of robot i sit at q[2i], q[2i+1]
 static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double));
+// the pose of robot i sits at pose[3i] .. pose[3i+2] (revision 2)
+static_assert(sizeof(model::Pose2) == 3 * sizeof(double) &&
+              std::is_standard_layout_v<model::Pose2>);
 
 core::Diagnostic PluginError(const std::string& path, const std::string& what) {
   return core::BadInput("", 0, "controller.plugin", "'" + path + "': " + what);
@@ -61,7 +64,8 @@ bool Resolve(void* lib, const char* symbol, Fn* fn) {
 class PluginController final : public Controller {
  public:
   PluginController(Library lib, const PluginApi& api, void* handle, std::string name,
-                   std::string path, int n, int message_size, double dt_s)
+                   std::string path, int n, int message_size, double dt_s,
+                   std::vector<double> formation_offsets)
       : lib_(std::move(lib)),
         api_(api),
         handle_(handle),
@@ -69,7 +73,8 @@ class PluginController final : public Controller {
         path_(std::move(path)),
         tau_flat_(2 * static_cast<std::size_t>(n)),
         message_size_(message_size),
-        dt_s_(dt_s) {}
+        dt_s_(dt_s),
+        formation_offsets_(std::move(formation_offsets)) {}
   ~PluginController() override { api_.destroy(handle_); }  // before lib_ closes the library
   PluginController(const PluginController&) = delete;
   PluginController& operator=(const PluginController&) = delete;
@@ -93,6 +98,20 @@ class PluginController final : public Controller {
     tick.message_size = message_size_;
     tick.inbox = message_size_ > 0 ? in.inbox.data() : nullptr;
     tick.outbox = message_size_ > 0 ? in.outbox.data() : nullptr;
+    // revision 2: poses always, the plan and the leader with a formation (NULL / NaN without)
+    tick.pose = in.pose.empty() ? nullptr : &in.pose.data()->x_m;
+    tick.q_ref = in.q_ref.empty() ? nullptr : in.q_ref.data()->data();
+    tick.qdot_ref = in.qdot_ref.empty() ? nullptr : in.qdot_ref.data()->data();
+    std::fill(std::begin(tick.leader), std::end(tick.leader),
+              std::numeric_limits<double>::quiet_NaN());
+    if (in.leader != nullptr) {
+      const model::LeaderState& l = *in.leader;
+      tick.leader[0] = l.pose.x_m;
+      tick.leader[1] = l.pose.y_m;
+      tick.leader[2] = l.pose.yaw_rad;
+      tick.leader[3] = l.v_mps;
+      tick.leader[4] = l.omega_radps;
+    }
     // the plugin writes into a flat buffer; NaN marks anything it leaves unwritten
     std::fill(tau_flat_.begin(), tau_flat_.end(), std::numeric_limits<double>::quiet_NaN());
     const int status = api_.compute(handle_, &tick, tau_flat_.data(), alpha.data());
@@ -124,9 +143,36 @@ class PluginController final : public Controller {
   std::vector<double> tau_flat_;
   int message_size_;
   double dt_s_;
+  std::vector<double> formation_offsets_;  ///< what the setup's `offsets` points to, until destroy
   std::optional<std::string> failure_;
   int failure_robot_ = -1;
 };
+
+// the setup's revision-2 fields: the resolved formation, or 0 / NULL / NaN without one;
+// `offsets` receives the 2n flat offsets that s->offsets points to
+void FillFormation(const ControlSetup& setup, tocsim_plugin_setup* s,
+                   std::vector<double>* offsets) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  s->has_formation = 0;
+  s->offsets = nullptr;
+  s->r = s->b = s->bandwidth = s->damping = s->v_min = s->v_bound = s->w_bound = nan;
+  if (!setup.formation) return;
+  const Formation& f = *setup.formation;
+  offsets->clear();
+  for (const Eigen::Vector2d& d : f.offsets) {
+    offsets->push_back(d[0]);
+    offsets->push_back(d[1]);
+  }
+  s->has_formation = 1;
+  s->offsets = offsets->data();
+  s->r = f.r_m;
+  s->b = f.b_m;
+  s->bandwidth = f.bandwidth_radps;
+  s->damping = f.damping;
+  s->v_min = f.v_min_mps;
+  s->v_bound = f.v_bound_mps;
+  s->w_bound = f.w_bound_radps;
+}
 
 }  // namespace
 
@@ -218,6 +264,8 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
   s.dt = setup.dt_s;
   s.gain = setup.gain;
   s.alpha_max = setup.alpha_max;
+  std::vector<double> offsets;
+  FillFormation(setup, &s, &offsets);
   void* handle = api.create(&s);
   if (handle == nullptr) {
     return PluginError(path, "tocsim_plugin_create returned NULL: the plugin '" + name +
@@ -232,7 +280,7 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
                                  " doubles)");
   }
   return std::unique_ptr<Controller>(std::make_unique<PluginController>(
-      std::move(lib), api, handle, name, path, s.n, message_size, s.dt));
+      std::move(lib), api, handle, name, path, s.n, message_size, s.dt, std::move(offsets)));
 }
 
 }  // namespace tocsim::control

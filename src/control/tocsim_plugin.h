@@ -25,6 +25,13 @@
  * its out-neighbours' inboxes at tick k + 1; nothing else is shared. A plugin without the function
  * (every plugin built before revision 1) sends nothing and runs as before.
  *
+ * Poses and formations (revision 2, ALGORITHM.md section 9). Every tick also carries the measured
+ * pose of every robot and, in a world with a `formation` block, each robot's own wheel-speed
+ * reference q_i* from the shared plan, its rate and the virtual leader (the fields after outbox in
+ * tocsim_plugin_tick). The setup carries what a plugin needs to run the same slot geometry and
+ * Kanayama tracker itself (the fields after alpha_max in tocsim_plugin_setup). A plugin built
+ * before revision 2 never reads them and runs exactly as before.
+ *
  * The setup struct itself is valid only during create (copy what you need); the arrays it points
  * to stay valid until destroy returns. A tick and its arrays are valid only during that compute
  * call. The plugin owns nothing the host passes in. The torques the plugin returns are
@@ -36,8 +43,9 @@
 
 /* The ABI this header describes. */
 #define TOCSIM_PLUGIN_ABI_VERSION 1
-/* Append-only additions within version 1: 1 = messages between robots. */
-#define TOCSIM_PLUGIN_ABI_REVISION 1
+/* Append-only additions within version 1: 1 = messages between robots, 2 = poses and the
+ * formation (the plan's per-robot references, the virtual leader and the tracker's parameters). */
+#define TOCSIM_PLUGIN_ABI_REVISION 2
 /* The most doubles in one robot's message. */
 #define TOCSIM_PLUGIN_MAX_MESSAGE 64
 
@@ -68,6 +76,23 @@ typedef struct tocsim_plugin_setup {
   double dt;        /* control tick (s), > 0; the torque is held over each tick */
   double gain;      /* k of eq. 20 (1/s), > 0, already resolved from "auto" */
   double alpha_max; /* cap on the saturating gain alpha (dimensionless), > 0; may be +inf */
+  /* revision 2: the formation (read only when struct_size covers them). Without a `formation`
+   * block has_formation is 0, offsets is NULL and the doubles below are NaN. With one, they are
+   * the resolved values the host's own tracker uses (ALGORITHM.md section 9): slot i is the point
+   * p_L + R(yaw_L) d_i of the leader's rigid body, and the tracker steers robot i onto it. */
+  int32_t has_formation; /* 1 with a `formation` block, else 0 */
+  uint32_t reserved2;    /* 0 */
+  /* 2n doubles: the offset d_i = [forward, left] of robot i's slot in the leader's frame (m), at
+   * 2i, 2i+1 */
+  const double* offsets;
+  /* the wheels: v = r (wR + wL) / 2 and omega = r (wR - wL) / (2 b) */
+  double r;         /* wheel radius (m) */
+  double b;         /* HALF the wheel separation (m) */
+  double bandwidth; /* w_n of the tracker (1/s), > 0, already resolved from "auto" */
+  double damping;   /* zeta of the tracker (dimensionless), > 0 */
+  double v_min;     /* floor on the slot speed in the tracker's gains (m/s), > 0 */
+  double v_bound;   /* bound on the tracker's forward correction (m/s), > 0 */
+  double w_bound;   /* bound on the tracker's turn-rate correction (rad/s), > 0 */
 } tocsim_plugin_setup;
 
 /* What the plugin sees at one control tick. */
@@ -87,6 +112,18 @@ typedef struct tocsim_plugin_tick {
   const double* inbox;
   /* n * m doubles, NaN-filled: robot i writes its message for this tick at i * m. */
   double* outbox;
+  /* revision 2: poses and the formation (read only when struct_size covers them). */
+  /* 3n doubles, always given: the measured pose of robot i (the true pose plus noise.pose_std) in
+   * the world frame at 3i: x (m), y (m), yaw (rad). */
+  const double* pose;
+  /* With a formation, 2n doubles each (else NULL): robot i's own wheel-speed reference
+   * q_i* = [wR*, wL*] (rad/s) from the shared plan at 2i, and its rate qdot_i* (rad/s^2),
+   * (q_i*(k) - q_i*(k-1)) / dt, 0 at t = 0. A formation law tracks these instead of q_r. */
+  const double* q_ref;
+  const double* qdot_ref;
+  /* The virtual leader at this tick: x (m), y (m), yaw (rad) in the world frame, then the
+   * reference twist in force v (m/s) and omega (rad/s); all NaN without a formation. */
+  double leader[5];
 } tocsim_plugin_tick;
 
 /* Returns TOCSIM_PLUGIN_ABI_VERSION as the plugin was compiled against. */
