@@ -1,1 +1,2 @@
 add_subdirectory(timeopt_local_c)
+add_subdirectory(formation_timeopt_local)

@@ -24,9 +24,22 @@ if(MATH_LIBRARY)
 endif()
 list(APPEND plugin_defs RELAY_PLUGIN="$<TARGET_FILE:relay_plugin>")
 list(APPEND plugin_targets relay_plugin)
+# the example law built against the frozen revision-1 header (tests/data/control/rev1): a plugin
+# from before revision 2, whose smaller structs this host must still serve unchanged
+add_library(timeopt_local_c_rev1 MODULE ${PROJECT_SOURCE_DIR}/examples/plugins/timeopt_local_c/timeopt_local_c.c)
+target_include_directories(timeopt_local_c_rev1 PRIVATE ${PROJECT_SOURCE_DIR}/tests/data/control/rev1)
+if(MATH_LIBRARY)
+  target_link_libraries(timeopt_local_c_rev1 PRIVATE ${MATH_LIBRARY})
+endif()
+set_target_properties(timeopt_local_c_rev1 PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                      C_VISIBILITY_PRESET hidden)
+list(APPEND plugin_defs TIMEOPT_LOCAL_C_REV1_PLUGIN="$<TARGET_FILE:timeopt_local_c_rev1>")
+list(APPEND plugin_targets timeopt_local_c_rev1)
 add_executable(control_plugin_test plugin_test.cpp)
 target_link_libraries(control_plugin_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(control_plugin_test PRIVATE ${plugin_defs}
-  TOCSIM_EXE="$<TARGET_FILE:tocsim>" TIMEOPT_LOCAL_C_PLUGIN="$<TARGET_FILE:timeopt_local_c>")
-add_dependencies(control_plugin_test tocsim timeopt_local_c ${plugin_targets})
+  TOCSIM_EXE="$<TARGET_FILE:tocsim>" TIMEOPT_LOCAL_C_PLUGIN="$<TARGET_FILE:timeopt_local_c>"
+  FORMATION_PLUGIN="$<TARGET_FILE:formation_timeopt_local>")
+add_dependencies(control_plugin_test tocsim timeopt_local_c formation_timeopt_local
+                 ${plugin_targets})
 gtest_discover_tests(control_plugin_test)

@@ -406,4 +406,106 @@ TEST(IsolatedPlugin, SigtermStopsARunWhosePluginHangs) {
   ExpectNothingWritten(dir);
 }
 
+// revision 2 of the ABI: poses and the formation (ALGORITHM.md section 9)
+
+// six burgers on a wedge 0.4 m apart, each started up to 0.3 m and 0.4 rad off its slot, with
+// speed and pose noise, on the ideal engine; `controller` is the whole controller line
+fs::path WriteFormationWorld(const fs::path& dir, const std::string& controller) {
+  const fs::path p = dir / "world.yaml";
+  std::ofstream(p) << "name: formation-plugin-test\n"
+                   << "robot: " << TOCSIM_SOURCE_DIR << "/models/burger/burger.urdf\n"
+                   << "engine: ideal\n"
+                   << "tau_max: 0.02\n"
+                   << "duration: 3.0\n"
+                   << "dt: 0.001\n"
+                   << "reference: {v: 0.2, omega: 0.3}\n"
+                   << "graph: {topology: path, pinned: [0]}\n"
+                   << controller << "\n"
+                   << "formation: {shape: {kind: wedge, spacing: 0.4}}\n"
+                   << "noise: {seed: 5, speed_std: 0.01, pose_std: [0.002, 0.004]}\n"
+                   << "robots:\n"
+                   << "  - {x: 0.0, y: 0.0, yaw: 0.0}\n"
+                   << "  - {x: -0.45, y: 0.40, yaw: 0.3}\n"
+                   << "  - {x: -0.15, y: -0.45, yaw: -0.3}\n"
+                   << "  - {x: -0.75, y: 0.45, yaw: 0.0}\n"
+                   << "  - {x: -0.50, y: -0.80, yaw: 0.4}\n"
+                   << "  - {x: -1.05, y: 0.95, yaw: -0.4}\n";
+  return p;
+}
+
+// summary.json with the law's name replaced by `law`: the one line two runs of the same law
+// through different code may differ in
+std::string SummaryAs(const fs::path& out, const std::string& law) {
+  std::string text = ReadText(out / "summary.json");
+  const std::string key = "\"law\": \"";
+  const std::size_t at = text.find(key);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "no law in " << out / "summary.json";
+    return text;
+  }
+  const std::size_t from = at + key.size();
+  text.replace(from, text.find('"', from) - from, law);
+  return text;
+}
+
+// the plugin's run of `world` and the built-in timeopt-local's (--law, which refuses `isolate`,
+// so on `builtin_world`, the same world with the plugin in process): the same bytes in trace.csv
+// and in summary.json but for the law's name
+void ExpectSameBytesAsBuiltin(const fs::path& dir, const fs::path& world,
+                              const fs::path& builtin_world, const std::string& plugin_name) {
+  const RunResult plugin = TocsimRun(world, dir / "plugin");
+  ASSERT_EQ(plugin.exit_code, 0) << plugin.err;
+  const RunResult builtin = TocsimRun(builtin_world, dir / "builtin", "--law timeopt-local");
+  ASSERT_EQ(builtin.exit_code, 0) << builtin.err;
+  EXPECT_EQ(ReadSummary(plugin.out)["law"], plugin_name);
+  const std::string trace = ReadText(plugin.out / "trace.csv");
+  EXPECT_GT(trace.size(), 1000u);
+  EXPECT_TRUE(trace == ReadText(builtin.out / "trace.csv")) << "trace.csv differs";
+  EXPECT_EQ(SummaryAs(plugin.out, "timeopt-local"), ReadText(builtin.out / "summary.json"));
+}
+
+TEST(FormationPlugin, PlansItsOwnSlotsAndGivesTheBuiltinBytes) {
+  const fs::path dir = TempDir("formation_same");
+  const fs::path world = WriteFormationWorld(dir, Plugin(FORMATION_PLUGIN));
+  ExpectSameBytesAsBuiltin(dir, world, world, "formation-timeopt-local");
+  // not a trivial run: the robots started off their slots and the formation closed in
+  const nlohmann::json f = ReadSummary(dir / "plugin" / "out")["formation"];
+  EXPECT_GT(f["max_error_m"].get<double>(), 0.1) << f;
+  EXPECT_LT(f["final_error_m"].get<double>(), f["max_error_m"].get<double>()) << f;
+}
+
+TEST(FormationPlugin, IsolatedGivesTheBuiltinBytesToo) {
+  const fs::path dir = TempDir("formation_isolated");
+  fs::create_directories(dir / "iso");
+  ExpectSameBytesAsBuiltin(dir, WriteFormationWorld(dir / "iso", Isolated(FORMATION_PLUGIN)),
+                           WriteFormationWorld(dir, Plugin(FORMATION_PLUGIN)),
+                           "formation-timeopt-local");
+}
+
+TEST(FormationPlugin, RefusesAWorldWithoutAFormation) {
+  // has_formation is 0 and offsets NULL: the plugin's create returns NULL
+  ExpectRejected("formation_none", Plugin(FORMATION_PLUGIN), "tocsim_plugin_create returned NULL");
+}
+
+TEST(FormationPlugin, ARevisionOnePluginGivesItsOldBytes) {
+  // the example law built against the frozen revision-1 header reads none of revision 2, so it
+  // gives what it gave before: the built-in law's bytes, in process and isolated
+  const fs::path dir = TempDir("rev1");
+  const fs::path world = WriteWorld(dir, Plugin(TIMEOPT_LOCAL_C_REV1_PLUGIN));
+  ExpectSameBytesAsBuiltin(dir / "a", world, world, "timeopt-local-c");
+  fs::create_directories(dir / "iso");
+  ExpectSameBytesAsBuiltin(dir / "b",
+                           WriteWorld(dir / "iso", Isolated(TIMEOPT_LOCAL_C_REV1_PLUGIN)), world,
+                           "timeopt-local-c");
+  // and the same bytes as the law built against this header
+  fs::create_directories(dir / "new");
+  const RunResult now =
+      TocsimRun(WriteWorld(dir / "new", Plugin(TIMEOPT_LOCAL_C_PLUGIN)), dir / "new");
+  ASSERT_EQ(now.exit_code, 0) << now.err;
+  EXPECT_TRUE(ReadText(now.out / "trace.csv") ==
+              ReadText(dir / "a" / "plugin" / "out" / "trace.csv"));
+  EXPECT_EQ(ReadText(now.out / "summary.json"),
+            ReadText(dir / "a" / "plugin" / "out" / "summary.json"));
+}
+
 }  // namespace

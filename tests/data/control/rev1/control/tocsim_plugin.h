@@ -1,0 +1,133 @@
+/* Frozen: src/control/tocsim_plugin.h at revision 1 (commit 8394b97), for the test that a plugin
+ * built before revision 2 still runs unchanged (tests/control/plugin_test.cpp). Never edit. */
+/* The tocsim controller plugin ABI: a control law in a shared library, loaded by
+ * `controller: {plugin: path/to/libmylaw.so}` in a world file (ALGORITHM.md section 4 for the
+ * laws).
+ *
+ * Plain C (C99 or C++), no tocsim headers, no Eigen: a plugin includes only this file. Units are
+ * SI.
+ *
+ * A plugin exports five functions with C linkage (see the bottom of this file). The host:
+ *   1. dlopen()s the library and resolves all five symbols (a missing one rejects the library);
+ *   2. calls tocsim_plugin_abi_version() and rejects the library unless it equals the host's
+ *      TOCSIM_PLUGIN_ABI_VERSION;
+ *   3. calls tocsim_plugin_create() once with the run's setup (NULL rejects the library);
+ *   4. calls tocsim_plugin_compute() once per control tick, in tick order, from one thread;
+ *   5. calls tocsim_plugin_destroy() once, then dlclose()s the library.
+ *
+ * Evolution. The version changes only when a field changes meaning or moves. New fields are only
+ * ever appended to the structs, and every struct starts with struct_size (bytes, as the host built
+ * it): a plugin reads a field only when struct_size covers it, so a newer host still runs an older
+ * plugin, and a plugin can require a minimum size by returning NULL from create.
+ *
+ * Messages (revision 1, ALGORITHM.md section 8). A law that talks exports a sixth, optional
+ * function, tocsim_plugin_message_size(); the host calls it once after create and, when it returns
+ * m > 0, gives every tick an inbox and an outbox (the fields after qdot_r in tocsim_plugin_tick,
+ * present when tick->struct_size covers them). What robot i writes to its outbox at tick k reaches
+ * its out-neighbours' inboxes at tick k + 1; nothing else is shared. A plugin without the function
+ * (every plugin built before revision 1) sends nothing and runs as before.
+ *
+ * The setup struct itself is valid only during create (copy what you need); the arrays it points
+ * to stay valid until destroy returns. A tick and its arrays are valid only during that compute
+ * call. The plugin owns nothing the host passes in. The torques the plugin returns are
+ * clamped by the host to +-tau_max, and a NaN or infinite torque stops the run. */
+#ifndef TOCSIM_CONTROL_TOCSIM_PLUGIN_H_
+#define TOCSIM_CONTROL_TOCSIM_PLUGIN_H_
+
+#include <stdint.h>
+
+/* The ABI this header describes. */
+#define TOCSIM_PLUGIN_ABI_VERSION 1
+/* Append-only additions within version 1: 1 = messages between robots. */
+#define TOCSIM_PLUGIN_ABI_REVISION 1
+/* The most doubles in one robot's message. */
+#define TOCSIM_PLUGIN_MAX_MESSAGE 64
+
+#if defined(_WIN32)
+#define TOCSIM_PLUGIN_EXPORT __declspec(dllexport)
+#else
+#define TOCSIM_PLUGIN_EXPORT __attribute__((visibility("default")))
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Fixed for a run: the team, its communication graph and the law's parameters. */
+typedef struct tocsim_plugin_setup {
+  uint32_t struct_size; /* sizeof(tocsim_plugin_setup) as the host built it (bytes) */
+  uint32_t abi_version; /* the host's TOCSIM_PLUGIN_ABI_VERSION */
+  int32_t n;            /* number of robots, >= 1; robots are numbered 0 .. n-1 */
+  /* The graph as compressed sparse rows of in-neighbours (ALGORITHM.md section 2): robot i
+   * receives the wheel speeds of in_idx[in_ptr[i]] .. in_idx[in_ptr[i+1]-1], ascending, never i. */
+  const int32_t* in_ptr; /* n + 1 offsets into in_idx; in_ptr[0] = 0 */
+  const int32_t* in_idx; /* in_ptr[n] robot indices */
+  const uint8_t* pinned; /* n flags: 1 when robot i sees the reference (p_i = 1), else 0 */
+  /* The model the law believes: tau = C qdot with C = [[c1, c2], [c2, c1]] (paper eq. 10). */
+  double c1;        /* kg m^2; includes the wheel spin inertia when the world asks for it */
+  double c2;        /* kg m^2 */
+  double tau_max;   /* per-wheel torque limit (N m), > 0 */
+  double dt;        /* control tick (s), > 0; the torque is held over each tick */
+  double gain;      /* k of eq. 20 (1/s), > 0, already resolved from "auto" */
+  double alpha_max; /* cap on the saturating gain alpha (dimensionless), > 0; may be +inf */
+} tocsim_plugin_setup;
+
+/* What the plugin sees at one control tick. */
+typedef struct tocsim_plugin_tick {
+  uint32_t struct_size; /* sizeof(tocsim_plugin_tick) as the host built it (bytes) */
+  uint32_t reserved;    /* 0 */
+  double t;             /* time of this tick (s), from 0 in steps of dt */
+  const double* q;      /* 2n measured wheel speeds (rad/s), noise included: wR0, wL0, wR1, ... */
+  double q_r[2];        /* reference wheel speeds [wR, wL] (rad/s) */
+  double qdot_r[2];     /* reference wheel accelerations [wR, wL] (rad/s^2) */
+  /* revision 1: messages (read only when struct_size covers them; NULL and 0 when the plugin
+   * declared no messages). */
+  int32_t message_size; /* m: doubles per message, as tocsim_plugin_message_size returned */
+  uint32_t reserved1;   /* 0 */
+  /* in_ptr[n] * m doubles: at (in_ptr[i] + s) * m, what in_idx[in_ptr[i] + s] sent to robot i at
+   * the previous tick; NaN where nothing was sent (always at t = 0). */
+  const double* inbox;
+  /* n * m doubles, NaN-filled: robot i writes its message for this tick at i * m. */
+  double* outbox;
+} tocsim_plugin_tick;
+
+/* Returns TOCSIM_PLUGIN_ABI_VERSION as the plugin was compiled against. */
+TOCSIM_PLUGIN_EXPORT int tocsim_plugin_abi_version(void);
+
+/* The law's name as the summary spells it (a static NUL-terminated string, such as
+ * "timeopt-local-c"). */
+TOCSIM_PLUGIN_EXPORT const char* tocsim_plugin_name(void);
+
+/* Makes one controller for the run described by `setup` (never NULL). Returns an opaque handle,
+ * or NULL when the plugin cannot run this setup (the host then rejects the world). The plugin may
+ * keep the graph pointers (in_ptr, in_idx, pinned) until destroy, not `setup` itself. */
+TOCSIM_PLUGIN_EXPORT void* tocsim_plugin_create(const tocsim_plugin_setup* setup);
+
+/* One control tick: writes 2n wheel torques (N m) to `tau` in the order of tick->q
+ * (tauR0, tauL0, tauR1, ...) and n gains to `alpha` (dimensionless, logged in the trace; write 1
+ * for a law without one). Returns 0 on success; any other value stops the run with an internal
+ * error naming the status. */
+TOCSIM_PLUGIN_EXPORT int tocsim_plugin_compute(void* handle, const tocsim_plugin_tick* tick,
+                                               double* tau, double* alpha);
+
+/* Frees what create made. Called exactly once per successful create. */
+TOCSIM_PLUGIN_EXPORT void tocsim_plugin_destroy(void* handle);
+
+/* Optional (revision 1): the doubles in each robot's message, 0 .. TOCSIM_PLUGIN_MAX_MESSAGE, fixed
+ * for the run; called once after create. Missing: 0, no messages. Out of range: the host rejects
+ * the library. */
+TOCSIM_PLUGIN_EXPORT int tocsim_plugin_message_size(void* handle);
+
+/* The same functions as pointer types, for the host. */
+typedef int (*tocsim_plugin_abi_version_fn)(void);
+typedef const char* (*tocsim_plugin_name_fn)(void);
+typedef void* (*tocsim_plugin_create_fn)(const tocsim_plugin_setup*);
+typedef int (*tocsim_plugin_compute_fn)(void*, const tocsim_plugin_tick*, double*, double*);
+typedef void (*tocsim_plugin_destroy_fn)(void*);
+typedef int (*tocsim_plugin_message_size_fn)(void*);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* TOCSIM_CONTROL_TOCSIM_PLUGIN_H_ */
