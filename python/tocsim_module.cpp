@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
@@ -105,15 +106,44 @@ py::dict GraphDict(const tocsim::World& w) {
   return d;
 }
 
-// a Python law: controller(t, q, q_r) -> tau (n, 2), or (tau, alpha)
-tocsim::ControlFn PythonLaw(py::object fn, int n) {
-  return [fn, n](const tocsim::TickInput& in, std::span<double> tau, std::span<double> alpha) {
+// `values` as a numpy array of shape (rows, cols) (cols 0: a vector), or None when empty
+py::object ArrayOrNone(std::span<const double> values, py::ssize_t rows, py::ssize_t cols) {
+  if (values.empty()) return py::none();
+  Array a = cols > 0 ? Array({rows, cols}) : Array(rows);
+  std::copy(values.begin(), values.end(), a.mutable_data());
+  return a;
+}
+
+// the keyword arguments a Python law asked for (`names`, chosen by tocsim.run from its
+// signature): pose (n, 3); q_ref, qdot_ref (n, 2) and leader (5,) with a formation, else None
+py::dict PoseKeywords(const tocsim::TickInput& in, int n, const std::vector<std::string>& names) {
+  py::dict kw;
+  for (const std::string& name : names) {
+    if (name == "pose") {
+      kw["pose"] = ArrayOrNone(in.pose, n, 3);
+    } else if (name == "q_ref") {
+      kw["q_ref"] = ArrayOrNone(in.q_ref, n, 2);
+    } else if (name == "qdot_ref") {
+      kw["qdot_ref"] = ArrayOrNone(in.qdot_ref, n, 2);
+    } else if (name == "leader") {
+      kw["leader"] = ArrayOrNone(in.leader, 5, 0);
+    }
+  }
+  return kw;
+}
+
+// a Python law: controller(t, q, q_r) -> tau (n, 2), or (tau, alpha); with `kwargs` (a subset of
+// pose, q_ref, qdot_ref, leader) those are passed as keyword arguments too
+tocsim::ControlFn PythonLaw(py::object fn, int n, std::vector<std::string> kwargs) {
+  return [fn, n, kwargs](const tocsim::TickInput& in, std::span<double> tau,
+                         std::span<double> alpha) {
     Array q({n, 2});
     std::copy(in.q.begin(), in.q.end(), q.mutable_data());
     Array q_r(2);
     q_r.mutable_at(0) = in.q_r[0];
     q_r.mutable_at(1) = in.q_r[1];
-    py::object out = fn(in.t_s, q, q_r);
+    py::object out =
+        kwargs.empty() ? fn(in.t_s, q, q_r) : fn(in.t_s, q, q_r, **PoseKeywords(in, n, kwargs));
     py::object tau_obj = out, alpha_obj = py::none();
     if (py::isinstance<py::tuple>(out) && py::len(out) == 2) {
       tau_obj = out[py::int_(0)];
@@ -152,7 +182,8 @@ tocsim::ControlFn PythonLaw(py::object fn, int n) {
 
 py::tuple Run(const tocsim::World& w, const std::optional<std::string>& law,
               const std::optional<std::string>& engine, const std::optional<std::string>& out,
-              const py::object& controller, bool trace) {
+              const py::object& controller, bool trace,
+              const std::vector<std::string>& controller_kwargs) {
   tocsim::RunOptions o;
   o.law = law.value_or("");
   o.engine = engine.value_or("");
@@ -160,7 +191,7 @@ py::tuple Run(const tocsim::World& w, const std::optional<std::string>& law,
   o.keep_trace = trace;
   tocsim::RunResult r;
   if (!controller.is_none()) {
-    o.controller = PythonLaw(controller, w.n_robots());
+    o.controller = PythonLaw(controller, w.n_robots(), controller_kwargs);
     o.controller_name = "python";
     r = tocsim::Run(w, o);  // the law runs Python: keep the GIL
   } else {
@@ -254,7 +285,8 @@ PYBIND11_MODULE(_tocsim, m) {
       "Reads a world file; set={'tau_max': 0.05, 'graph.topology': 'ring'} overrides keys "
       "before the world is checked. Raises WorldError.");
   m.def("run", &Run, py::arg("world"), py::arg("law") = py::none(), py::arg("engine") = py::none(),
-        py::arg("out") = py::none(), py::arg("controller") = py::none(), py::arg("trace") = true);
+        py::arg("out") = py::none(), py::arg("controller") = py::none(), py::arg("trace") = true,
+        py::arg("controller_kwargs") = std::vector<std::string>{});
   m.def(
       "read_run", [](const std::string& dir) { return RunTuple(tocsim::ReadRun(dir)); },
       py::arg("path"));

@@ -119,6 +119,17 @@ struct TickInput {
   std::span<const double> q;       ///< 2n measured wheel speeds (rad/s), noise included
   std::array<double, 2> q_r{};     ///< reference wheel speeds (rad/s)
   std::array<double, 2> qdot_r{};  ///< reference wheel accelerations (rad/s^2)
+  /// 3n doubles, always given: the measured pose of robot i (the true pose plus noise.pose_std)
+  /// at 3i: x (m), y (m), yaw (rad), world frame.
+  std::span<const double> pose{};
+  /// With a `formation` block (ALGORITHM.md section 9), 2n doubles each: robot i's own
+  /// wheel-speed reference q_i* [wR*, wL*] (rad/s) from the shared plan at 2i, and its rate
+  /// (q_i*(k) - q_i*(k-1)) / dt (rad/s^2, 0 at tick 0). Empty without a formation.
+  std::span<const double> q_ref{};
+  std::span<const double> qdot_ref{};
+  /// With a formation, 5 doubles: the virtual leader's x (m), y (m), yaw (rad) and the reference
+  /// twist in force v (m/s), omega (rad/s). Empty without a formation.
+  std::span<const double> leader{};
 };
 
 /// A law of your own: writes 2n torques (N m) and n gains alpha (preset to 1, logged in the

@@ -7,6 +7,8 @@
 
 Arrays are numpy float64 in SI units; wheel pairs are [right, left] as in trace.csv.
 """
+import inspect
+
 from ._tocsim import World, Simulation, SimulationError, WorldError, load_world, __version__
 from . import _tocsim
 from .env import ConsensusEnv, register_with_gymnasium
@@ -29,6 +31,24 @@ class Run:
                 f"t_c = {s['convergence_time']} s>")
 
 
+# what a controller may take as keyword arguments besides (t, q, q_r)
+_POSE_KEYWORDS = ("pose", "q_ref", "qdot_ref", "leader")
+
+
+def _controller_keywords(controller):
+    """The names of _POSE_KEYWORDS that `controller` accepts as keyword arguments (all of them
+    with **kwargs); none for a plain f(t, q, q_r) or a callable without a signature."""
+    try:
+        params = inspect.signature(controller).parameters.values()
+    except (TypeError, ValueError):
+        return []
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params):
+        return list(_POSE_KEYWORDS)
+    names = {p.name for p in params
+             if p.kind in (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)}
+    return [k for k in _POSE_KEYWORDS if k in names]
+
+
 def run(world, law=None, engine=None, out=None, controller=None, trace=True):
     """Runs `world` to its duration and returns a Run.
 
@@ -40,11 +60,18 @@ def run(world, law=None, engine=None, out=None, controller=None, trace=True):
         (N m), or (torques, alpha) with alpha (n,) for the trace. The loop clamps to +-tau_max.
         A wrong shape or a NaN raises SimulationError naming the tick (and robot); an exception
         of its own propagates. Nothing is written when the run fails.
+        A controller that accepts the keyword arguments pose, q_ref, qdot_ref or leader (by
+        name, or **kwargs) also gets them: pose (n, 3) the measured [x, y, yaw] of every robot;
+        with a formation, q_ref and qdot_ref (n, 2) each robot's own wheel-speed reference q_i*
+        from the shared plan and its rate, and leader (5,) the virtual leader's [x, y, yaw, v,
+        omega]; without a formation those three are None (ALGORITHM.md section 9).
     Raises WorldError for bad input, SimulationError when the run fails.
     """
     summary, columns = _tocsim.run(world, law=law, engine=engine,
                                    out=None if out is None else str(out),
-                                   controller=controller, trace=trace)
+                                   controller=controller, trace=trace,
+                                   controller_kwargs=[] if controller is None
+                                   else _controller_keywords(controller))
     return Run(summary, columns)
 
 

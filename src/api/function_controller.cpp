@@ -43,16 +43,35 @@ FunctionController::FunctionController(ControlFn fn, std::string name, int n_rob
       dt_s_(dt_s),
       q_(2 * n_robots),
       tau_(2 * n_robots),
-      alpha_(n_robots) {}
+      alpha_(n_robots),
+      pose_(3 * n_robots),
+      q_ref_(2 * n_robots),
+      qdot_ref_(2 * n_robots) {}
 
 void FunctionController::Compute(const control::TickInput& in, std::span<Eigen::Vector2d> tau,
                                  std::span<double> alpha) {
-  TOCSIM_CHECK(tau.size() * 2 == tau_.size());
+  TOCSIM_CHECK(tau.size() * 2 == tau_.size() && (in.pose.empty() || in.pose.size() == tau.size()));
   const auto tick = static_cast<std::int64_t>(std::llround(in.t_s / dt_s_));
   Flatten(in.q, &q_);
   std::fill(tau_.begin(), tau_.end(), 0.0);
   std::fill(alpha_.begin(), alpha_.end(), 1.0);
-  const TickInput input{tick, in.t_s, q_, {in.q_r[0], in.q_r[1]}, {in.qdot_r[0], in.qdot_r[1]}};
+  TickInput input{tick, in.t_s, q_, {in.q_r[0], in.q_r[1]}, {in.qdot_r[0], in.qdot_r[1]}};
+  // the poses, and with a formation the plan and the leader (ALGORITHM.md section 9)
+  for (std::size_t i = 0; i < in.pose.size(); ++i) {
+    pose_[3 * i] = in.pose[i].x_m;
+    pose_[3 * i + 1] = in.pose[i].y_m;
+    pose_[3 * i + 2] = in.pose[i].yaw_rad;
+  }
+  if (!in.pose.empty()) input.pose = pose_;
+  if (!in.q_ref.empty() && in.leader != nullptr) {
+    Flatten(in.q_ref, &q_ref_);
+    Flatten(in.qdot_ref, &qdot_ref_);
+    const model::LeaderState& l = *in.leader;
+    leader_ = {l.pose.x_m, l.pose.y_m, l.pose.yaw_rad, l.v_mps, l.omega_radps};
+    input.q_ref = q_ref_;
+    input.qdot_ref = qdot_ref_;
+    input.leader = leader_;
+  }
   try {
     fn_(input, tau_, alpha_);
   } catch (const std::exception& e) {

@@ -2,6 +2,7 @@
 /// \file Controllers that the API's callers drive (private to src/api): a function called every
 /// tick, and the hand-over to a caller who steps the run (tocsim::Simulation).
 
+#include <array>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
@@ -31,6 +32,8 @@ class FunctionController final : public control::Controller {
   std::string name_;
   double dt_s_;
   std::vector<double> q_, tau_, alpha_;
+  std::vector<double> pose_, q_ref_, qdot_ref_;  ///< TickInput's flat pose (3n) and plan (2n)
+  std::array<double, 5> leader_{};
   std::optional<std::string> failure_;
   int failure_robot_ = -1;
   std::exception_ptr thrown_;

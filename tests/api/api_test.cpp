@@ -1,4 +1,5 @@
 // The C++ API of include/tocsim/tocsim.h, through the shared library as a user links it.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -74,6 +75,43 @@ TEST(Api, SteppingTheLoggedTorquesRepeatsTheRun) {
     EXPECT_EQ(sim.Step(tau, a), 0);
   }
   EXPECT_EQ(sim.result().summary_json, run.summary_json);
+}
+
+TEST(Api, OwnLawSeesThePosesAndWithAFormationThePlanAndTheLeader) {
+  // wedge_figure8.yaml: robot 1 starts at (-0.5, 0.5, 0.3); the leader at the first pinned
+  // robot's start (0, 0, 0) with the first reference segment {v: 0.2, omega: 0.5}
+  const tocsim::World w =
+      tocsim::World::Load(std::string(TOCSIM_SOURCE_DIR) + "/worlds/formation/wedge_figure8.yaml",
+                          {{"duration", "0.003"}});
+  const std::size_t n = 6;
+  std::int64_t ticks = 0;
+  tocsim::RunOptions o;
+  o.controller = [&](const tocsim::TickInput& in, std::span<double> tau, std::span<double>) {
+    ASSERT_EQ(in.pose.size(), 3 * n);
+    ASSERT_EQ(in.q_ref.size(), 2 * n);
+    ASSERT_EQ(in.qdot_ref.size(), 2 * n);
+    ASSERT_EQ(in.leader.size(), 5u);
+    if (in.tick == 0) {
+      EXPECT_EQ(in.pose[3], -0.5);
+      EXPECT_EQ(in.pose[4], 0.5);
+      EXPECT_EQ(in.pose[5], 0.3);
+      for (double v : in.qdot_ref) EXPECT_EQ(v, 0.0);  // the rate is 0 at tick 0
+      const std::vector<double> leader(in.leader.begin(), in.leader.end());
+      EXPECT_EQ(leader, (std::vector<double>{0.0, 0.0, 0.0, 0.2, 0.5}));
+    }
+    std::fill(tau.begin(), tau.end(), 0.0);
+    ++ticks;
+  };
+  tocsim::Run(w, o);
+  EXPECT_EQ(ticks, 4);
+  // without a formation: the poses, and no plan or leader
+  tocsim::RunOptions plain;
+  plain.controller = [&](const tocsim::TickInput& in, std::span<double> tau, std::span<double>) {
+    EXPECT_EQ(in.pose.size(), 3 * n);
+    EXPECT_TRUE(in.q_ref.empty() && in.qdot_ref.empty() && in.leader.empty());
+    std::fill(tau.begin(), tau.end(), 0.0);
+  };
+  tocsim::Run(tocsim::World::Load(kSix, kShort), plain);
 }
 
 TEST(Api, OwnLawSeesTheTickAndNonFiniteTorquesStopTheRun) {
