@@ -78,8 +78,8 @@ TEST(Api, SteppingTheLoggedTorquesRepeatsTheRun) {
 }
 
 TEST(Api, OwnLawSeesThePosesAndWithAFormationThePlanAndTheLeader) {
-  // wedge_figure8.yaml: robot 1 starts at (-0.5, 0.5, 0.3); the leader at the first pinned
-  // robot's start (0, 0, 0) with the first reference segment {v: 0.2, omega: 0.5}
+  // wedge_figure8.yaml: robot 1 starts at (-0.6, 0.45, 0.3); the leader at the first pinned
+  // robot's start (0, 0, 0) with the first reference segment {v: 0.25, omega: 0.25}
   const tocsim::World w =
       tocsim::World::Load(std::string(TOCSIM_SOURCE_DIR) + "/worlds/formation/wedge_figure8.yaml",
                           {{"duration", "0.003"}});
@@ -92,12 +92,12 @@ TEST(Api, OwnLawSeesThePosesAndWithAFormationThePlanAndTheLeader) {
     ASSERT_EQ(in.qdot_ref.size(), 2 * n);
     ASSERT_EQ(in.leader.size(), 5u);
     if (in.tick == 0) {
-      EXPECT_EQ(in.pose[3], -0.5);
-      EXPECT_EQ(in.pose[4], 0.5);
+      EXPECT_EQ(in.pose[3], -0.6);
+      EXPECT_EQ(in.pose[4], 0.45);
       EXPECT_EQ(in.pose[5], 0.3);
       for (double v : in.qdot_ref) EXPECT_EQ(v, 0.0);  // the rate is 0 at tick 0
       const std::vector<double> leader(in.leader.begin(), in.leader.end());
-      EXPECT_EQ(leader, (std::vector<double>{0.0, 0.0, 0.0, 0.2, 0.5}));
+      EXPECT_EQ(leader, (std::vector<double>{0.0, 0.0, 0.0, 0.25, 0.25}));
     }
     std::fill(tau.begin(), tau.end(), 0.0);
     ++ticks;

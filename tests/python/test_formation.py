@@ -37,42 +37,42 @@ robots:
 """
 
 
-def wrap_angle(a):
-    """model::WrapAngle: the angle in (-pi, pi]."""
-    two_pi = 2.0 * math.pi
-    a = math.remainder(a, two_pi)  # exact, as std::remainder
-    if a <= -math.pi:
-        a += two_pi
-    return a
-
-
 def slot_of(leader, d):
-    """model::SlotOf: (x, y, yaw, v, omega) of the point d of the leader's rigid body."""
+    """model::SlotOf (SlotMotionOf, then SlotAt): (x, y, yaw, v, omega, cos yaw, sin yaw) of the
+    point d of the leader's rigid body."""
     lx, ly, lyaw, lv, lw = leader
     c, s = math.cos(lyaw), math.sin(lyaw)
-    x = lx + c * d[0] - s * d[1]
-    y = ly + s * d[0] + c * d[1]
     vx = lv - lw * d[1]
     vy = lw * d[0]
     v = _LIBM.hypot(vx, vy)
-    yaw = lyaw + math.atan2(vy, vx) if v > 0.0 else lyaw
-    return x, y, yaw, v, lw
+    heading = math.atan2(vy, vx) if v > 0.0 else 0.0
+    ch, sh = math.cos(heading), math.sin(heading)
+    x = lx + c * d[0] - s * d[1]
+    y = ly + s * d[0] + c * d[1]
+    yaw = lyaw + heading if v > 0.0 else lyaw
+    return x, y, yaw, v, lw, c * ch - s * sh, s * ch + c * sh
+
+
+def saturate(x):
+    """control::Saturate: x / sqrt(1 + x^2)."""
+    return x / math.sqrt(1.0 + x * x)
 
 
 def track_slot(f, slot, pose):
     """control::TrackSlot: the Kanayama tracker's [wR*, wL*] onto `slot` from `pose`."""
-    sx, sy, syaw, sv, sw = slot
+    sx, sy, _, sv, sw, scos, ssin = slot
     c, s = math.cos(pose[2]), math.sin(pose[2])
     dx, dy = sx - pose[0], sy - pose[1]
     e_x = c * dx + s * dy
     e_y = -s * dx + c * dy
-    e_yaw = wrap_angle(syaw - pose[2])
+    cos_e = scos * c + ssin * s
+    sin_e = ssin * c - scos * s
     v = f["v_min"] if sv < f["v_min"] else sv
     k_x = 2.0 * f["damping"] * f["bandwidth"]
     k_yaw = 2.0 * f["damping"] * f["bandwidth"] / v
     k_y = f["bandwidth"] * f["bandwidth"] / (v * v)
-    v_c = sv * math.cos(e_yaw) + f["v_bound"] * math.tanh(k_x * e_x / f["v_bound"])
-    w_c = sw + f["w_bound"] * math.tanh(sv * (k_y * e_y + k_yaw * math.sin(e_yaw)) / f["w_bound"])
+    v_c = sv * cos_e + f["v_bound"] * saturate(k_x * e_x / f["v_bound"])
+    w_c = sw + f["w_bound"] * saturate(sv * (k_y * e_y + k_yaw * sin_e) / f["w_bound"])
     return (v_c + f["b"] * w_c) / f["r"], (v_c - f["b"] * w_c) / f["r"]
 
 

@@ -17,7 +17,6 @@
 #include "control/tocsim_plugin.h"
 
 /* std::numbers::pi as a double */
-static const double kPi = 3.14159265358979323846;
 
 typedef struct {
   int n;
@@ -34,53 +33,55 @@ typedef struct {
   int started;
 } Law;
 
-/* a slot: pose and motion of a point of the leader's rigid body */
+/* a slot: pose and motion of a point of the leader's rigid body, and its heading's cos and sin */
 typedef struct {
-  double x, y, yaw, v, omega;
+  double x, y, yaw, v, omega, cos_yaw, sin_yaw;
 } Slot;
 
-/* the angle in (-pi, pi] (model::WrapAngle) */
-static double WrapAngle(double a_rad) {
-  const double two_pi = 2.0 * kPi;
-  double a = remainder(a_rad, two_pi);
-  if (a <= -kPi) a += two_pi;
-  return a;
-}
-
-/* slot s_i = p_L + R(yaw_L) d of a leader [x, y, yaw, v, omega] (model::SlotOf) */
+/* slot s_i = p_L + R(yaw_L) d of a leader [x, y, yaw, v, omega] (model::SlotMotionOf, then
+ * model::SlotAt) */
 static Slot SlotOf(const double* leader, const double* d) {
   const double c = cos(leader[2]), s = sin(leader[2]);
   Slot slot;
-  double vx, vy;
-  slot.x = leader[0] + c * d[0] - s * d[1];
-  slot.y = leader[1] + s * d[0] + c * d[1];
-  /* the slot's velocity in the leader frame */
+  double vx, vy, heading, ch, sh;
+  /* the slot's velocity in the leader frame, and its direction */
   vx = leader[3] - leader[4] * d[1];
   vy = leader[4] * d[0];
   slot.v = hypot(vx, vy);
-  slot.yaw = slot.v > 0.0 ? leader[2] + atan2(vy, vx) : leader[2];
+  heading = slot.v > 0.0 ? atan2(vy, vx) : 0.0;
+  ch = cos(heading);
+  sh = sin(heading);
+  slot.x = leader[0] + c * d[0] - s * d[1];
+  slot.y = leader[1] + s * d[0] + c * d[1];
+  slot.yaw = slot.v > 0.0 ? leader[2] + heading : leader[2];
   slot.omega = leader[4];
+  slot.cos_yaw = c * ch - s * sh;
+  slot.sin_yaw = s * ch + c * sh;
   return slot;
 }
+
+/* a smooth bound: x for small x, tending to +-1 (control::Saturate) */
+static double Saturate(double x) { return x / sqrt(1.0 + x * x); }
 
 /* the Kanayama tracker with bounded corrections: [wR*, wL*] onto `slot` from the measured pose
  * [x, y, yaw] (control::TrackSlot) */
 static void TrackSlot(const Law* f, const Slot* slot, const double* pose, double* q_ref) {
-  /* the slot in the robot's frame, and the heading error */
+  /* the slot in the robot's frame, and the heading error through its cos and sin */
   const double c = cos(pose[2]), s = sin(pose[2]);
   const double dx = slot->x - pose[0], dy = slot->y - pose[1];
   const double e_x = c * dx + s * dy;
   const double e_y = -s * dx + c * dy;
-  const double e_yaw = WrapAngle(slot->yaw - pose[2]);
+  const double cos_e = slot->cos_yaw * c + slot->sin_yaw * s;
+  const double sin_e = slot->sin_yaw * c - slot->cos_yaw * s;
   /* gains from one bandwidth and damping, on a slot speed floored at v_min (std::max's order) */
   const double v = slot->v < f->v_min ? f->v_min : slot->v;
   const double k_x = 2.0 * f->damping * f->bandwidth;
   const double k_yaw = 2.0 * f->damping * f->bandwidth / v;
   const double k_y = f->bandwidth * f->bandwidth / (v * v);
   /* corrections bounded smoothly by what the torque can deliver */
-  const double v_c = slot->v * cos(e_yaw) + f->v_bound * tanh(k_x * e_x / f->v_bound);
+  const double v_c = slot->v * cos_e + f->v_bound * Saturate(k_x * e_x / f->v_bound);
   const double w_c =
-      slot->omega + f->w_bound * tanh(slot->v * (k_y * e_y + k_yaw * sin(e_yaw)) / f->w_bound);
+      slot->omega + f->w_bound * Saturate(slot->v * (k_y * e_y + k_yaw * sin_e) / f->w_bound);
   q_ref[0] = (v_c + f->b * w_c) / f->r;
   q_ref[1] = (v_c - f->b * w_c) / f->r;
 }
