@@ -1,11 +1,13 @@
 // `tocsim render RUN_DIR`: a finished run's formation as an MP4, a GIF or PNG frames, drawn from
 // the run folder alone (trace.csv, summary.json, robot.urdf).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -16,6 +18,7 @@
 #include "io/urdf_reader.h"
 #include "render/frame_player.h"
 #include "render/frame_sink.h"
+#include "render/leader_path.h"
 #include "render/renderer.h"
 
 namespace tocsim::app {
@@ -33,7 +36,17 @@ struct RunFolder {
   render::SceneSetup setup;
   std::optional<double> convergence_time_s;
   double dt_s = 0.0;
+  std::vector<Eigen::Vector2d> offsets;  ///< formation runs: each robot's [forward, left] (m)
 };
+
+// summary.json's `formation` object: the settle band and the offsets (ALGORITHM.md section 9)
+void ReadFormation(const nlohmann::json& f, RunFolder* folder) {
+  folder->setup.formation = true;
+  folder->setup.formation_tol_m = f.at("tol").get<double>();
+  for (const auto& d : f.at("offsets")) {
+    folder->offsets.emplace_back(d.at(0).get<double>(), d.at(1).get<double>());
+  }
+}
 
 core::Result<RunFolder> ReadRunFolder(const std::filesystem::path& dir) {
   const std::filesystem::path summary_path = dir / "summary.json";
@@ -63,12 +76,20 @@ core::Result<RunFolder> ReadRunFolder(const std::filesystem::path& dir) {
     robot_file = j.at("robot_file").get<std::string>();
     left = j.at("wheel_joints").at(0).get<std::string>();
     right = j.at("wheel_joints").at(1).get<std::string>();
+    if (j.contains("formation") && j.at("formation").is_object()) {
+      ReadFormation(j.at("formation"), &f);
+    }
   } catch (const nlohmann::json::exception& e) {
     return core::BadInput(summary_path.string(), 0, "",
                           std::string("not a tocsim summary: ") + e.what());
   }
   if (f.setup.n_robots < 1) {
     return core::BadInput(summary_path.string(), 0, "n_robots", "must be at least 1");
+  }
+  if (f.setup.formation && static_cast<int>(f.offsets.size()) != f.setup.n_robots) {
+    return core::BadInput(summary_path.string(), 0, "formation.offsets",
+                          "has " + std::to_string(f.offsets.size()) + " offsets for " +
+                              std::to_string(f.setup.n_robots) + " robots");
   }
   for (const auto& [a, b] : f.setup.edges) {
     if (a < 0 || b < 0 || a >= f.setup.n_robots || b >= f.setup.n_robots) {
@@ -210,11 +231,34 @@ struct TraceColumns {
         has_pose(T.has("z") && T.has("roll") && T.has("pitch")),
         z(ColumnOrEmpty(T, "z")),
         roll(ColumnOrEmpty(T, "roll")),
-        pitch(ColumnOrEmpty(T, "pitch")) {}
+        pitch(ColumnOrEmpty(T, "pitch")),
+        // the slot columns of a formation run
+        has_slots(T.has("sx") && T.has("sy") && T.has("syaw")),
+        sx(SlotColumnOrEmpty(T, "sx")),
+        sy(SlotColumnOrEmpty(T, "sy")),
+        syaw(SlotColumnOrEmpty(T, "syaw")) {}
 
   const std::vector<double>& ColumnOrEmpty(const io::CsvTable& T, const char* name) const {
     static const std::vector<double> kEmpty;
     return has_pose ? T.column(name) : kEmpty;
+  }
+  const std::vector<double>& SlotColumnOrEmpty(const io::CsvTable& T, const char* name) const {
+    static const std::vector<double> kEmpty;
+    return has_slots ? T.column(name) : kEmpty;
+  }
+
+  // the slots of tick k of a team of n, F(t) = max_i ||p_i - s_i|| and the leader behind them
+  void FillFormation(std::size_t k, int n, const std::vector<Eigen::Vector2d>& offsets,
+                     render::TeamSample* sample) const {
+    sample->slots.resize(n);
+    sample->formation_error_m = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const std::size_t row = k * n + i;
+      sample->slots[i] = {sx[row], sy[row], syaw[row]};
+      sample->formation_error_m =
+          std::max(sample->formation_error_m, std::hypot(x[row] - sx[row], y[row] - sy[row]));
+    }
+    sample->leader = render::LeaderFromSlots(offsets, sample->slots);
   }
 
   // tick k of a team of n into `sample`
@@ -238,7 +282,32 @@ struct TraceColumns {
   const std::vector<double>&t, &x, &y, &yaw, &wR, &wL, &tauR, &tauL, &alpha;
   const bool has_pose;
   const std::vector<double>&z, &roll, &pitch;
+  const bool has_slots;
+  const std::vector<double>&sx, &sy, &syaw;
 };
+
+// a formation run's summary needs the slot columns in its trace
+core::Status CheckFormationColumns(const io::CsvTable& T, const RunFolder& folder,
+                                   const std::filesystem::path& trace_path) {
+  if (!folder.setup.formation || (T.has("sx") && T.has("sy") && T.has("syaw"))) {
+    return core::Ok{};
+  }
+  return core::BadInput(trace_path.string(), 1, "",
+                        "the summary has a formation but the trace has no sx, sy, syaw columns");
+}
+
+// the virtual leader over the whole logged run, from each tick's slots
+std::vector<render::LeaderPoint> LeaderPathOfTrace(const io::CsvTable& T, const RunFolder& folder) {
+  const int n = folder.setup.n_robots;
+  const TraceColumns cols(T);
+  render::LeaderPathBuilder path;
+  render::TeamSample sample;
+  for (std::size_t k = 0; k < T.rows() / n; ++k) {
+    cols.FillFormation(k, n, folder.offsets, &sample);
+    path.Add(sample.leader, cols.t[k * n]);
+  }
+  return path.Finish();
+}
 
 // every logged tick through the player, which draws the frames that fall due
 core::Status PlayTrace(const io::CsvTable& T, const RunFolder& folder, bool quiet,
@@ -254,6 +323,7 @@ core::Status PlayTrace(const io::CsvTable& T, const RunFolder& folder, bool quie
   sample.alpha.resize(n);
   for (std::size_t k = 0; k < ticks; ++k) {
     cols.Fill(k, n, &sample);
+    if (folder.setup.formation) cols.FillFormation(k, n, folder.offsets, &sample);
     // the summary's convergence time: the team stays in the band from then on
     sample.converged = folder.convergence_time_s && sample.t_s >= *folder.convergence_time_s;
     if (auto s = player->Push(sample); !s) return s.error();
@@ -278,6 +348,8 @@ int RenderRun(const RenderArgs& a) {
   if (auto s = CheckLogInterval(*max_gap, a, *p, folder->dt_s, trace_path); !s) {
     return Report(s.error());
   }
+  if (auto s = CheckFormationColumns(*trace, *folder, trace_path); !s) return Report(s.error());
+  if (folder->setup.formation) folder->setup.leader_path = LeaderPathOfTrace(*trace, *folder);
   auto out = OpenOutput(a, dir, *p);
   if (!out) return Report(out.error());
   auto renderer = render::Renderer::Create(folder->setup, p->rs);

@@ -16,7 +16,8 @@ constexpr double kMinHalfSpan_m = 0.6;  // never frame less than a 1.2 m wide pa
 
 double Rad(double deg) { return deg * kPi / 180.0; }
 
-// centre and half extents (x, y) of the robots' ground positions, padded by the robot size
+// centre and half extents (x, y) of the robots' ground positions (and their slots' in a formation
+// run), padded by the robot size
 void FormationBox(const SceneSetup& setup, const FrameState& frame, Eigen::Vector2d* centre,
                   Eigen::Vector2d* half) {
   const RobotExtent ext = ComputeExtent(setup.robot);
@@ -29,6 +30,13 @@ void FormationBox(const SceneSetup& setup, const FrameState& frame, Eigen::Vecto
   for (const RobotPose& r : frame.robots) {
     lo = lo.cwiseMin(Eigen::Vector2d(r.x_m, r.y_m));
     hi = hi.cwiseMax(Eigen::Vector2d(r.x_m, r.y_m));
+  }
+  // a formation run frames the slots too: a robot far from its slot keeps its ring in view
+  if (setup.formation) {
+    for (const model::Pose2& s : frame.slots) {
+      lo = lo.cwiseMin(Eigen::Vector2d(s.x_m, s.y_m));
+      hi = hi.cwiseMax(Eigen::Vector2d(s.x_m, s.y_m));
+    }
   }
   *centre = 0.5 * (lo + hi);
   *half = (0.5 * (hi - lo)).array() + 1.5 * ext.radius_m;

@@ -16,6 +16,12 @@ double Slack(double t) { return 1e-9 * std::max(1.0, std::abs(t)); }
 
 double WrapPi(double a) { return a - 2.0 * kPi * std::floor((a + kPi) / (2.0 * kPi)); }
 
+// straight-line between two planar poses, the heading the short way round
+model::Pose2 Lerp(const model::Pose2& a, const model::Pose2& b, double u) {
+  return {a.x_m + u * (b.x_m - a.x_m), a.y_m + u * (b.y_m - a.y_m),
+          a.yaw_rad + u * WrapPi(b.yaw_rad - a.yaw_rad)};
+}
+
 }  // namespace
 
 core::Status CheckPlayback(const PlaybackSettings& p, const RenderSettings& r) {
@@ -135,12 +141,26 @@ core::Status FramePlayer::Emit(double t_s, double u) {
     frame_.max_abs_tau_Nm = std::max(frame_.max_abs_tau_Nm, tau.cwiseAbs().maxCoeff());
   }
   frame_.converged = held.converged;
+  if (setup_.formation) {
+    InterpolateFormation(u);
+    frame_.formation_error_m = held.formation_error_m;
+  }
   const RenderSettings& rs = renderer_->settings();
   const Camera cam = FrameCamera(playback_.camera, setup_, frame_, rs.width, rs.height);
   const Image& image = renderer_->Render(frame_, cam);
   for (auto& trail : frame_.trails) trail.pop_back();
   ++next_frame_;
   return sink_->Write(image);
+}
+
+// the slots and the leader at the frame's time, between the two samples like the poses
+void FramePlayer::InterpolateFormation(double u) {
+  TOCSIM_CHECK(prev_.slots.size() == cur_.slots.size());
+  frame_.slots.resize(cur_.slots.size());
+  for (std::size_t i = 0; i < cur_.slots.size(); ++i) {
+    frame_.slots[i] = Lerp(prev_.slots[i], cur_.slots[i], u);
+  }
+  frame_.leader = Lerp(prev_.leader, cur_.leader, u);
 }
 
 }  // namespace tocsim::render

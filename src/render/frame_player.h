@@ -34,6 +34,10 @@ struct TeamSample {
   std::vector<Eigen::Vector2d> tau;  ///< held over [t, next t) (N m)
   std::vector<double> alpha;
   bool converged = false;
+  // formation runs only (SceneSetup::formation); empty and ignored otherwise
+  std::vector<model::Pose2> slots;  ///< each robot's slot, interpolated like the poses
+  model::Pose2 leader;              ///< the virtual leader, interpolated like the poses
+  double formation_error_m = 0.0;   ///< F(t) (m), held like the torques
 };
 
 /// Simulated time between two frames: speed / fps (s).
@@ -57,6 +61,7 @@ class FramePlayer {
 
  private:
   core::Status Emit(double t_s, double u);
+  void InterpolateFormation(double u);
 
   SceneSetup setup_;
   PlaybackSettings playback_;

@@ -394,6 +394,7 @@ struct Renderer::Impl {
       AppendDisc(p, 0.0, 1.25 * extent.radius_m, 0.001, {0.1f, 0.1f, 0.12f, 0.35f},
                  {0.1f, 0.1f, 0.12f, 0.0f}, 32, &scratch);
     }
+    if (setup.formation) AppendLeaderPath(frame, line_w);
     AppendTrails(frame, n, line_w);
     for (const auto& [a, b] : drawn_edges) {
       if (a >= n || b >= n) continue;
@@ -402,6 +403,7 @@ struct Renderer::Impl {
           {{frame.robots[a].x_m, frame.robots[a].y_m}, {frame.robots[b].x_m, frame.robots[b].y_m}},
           {c, c}, 0.8 * line_w, 0.003, &scratch);
     }
+    if (setup.formation) AppendSlotRings(frame, n, px_m);
     for (int p : setup.pinned) {
       if (p < 0 || p >= n) continue;
       const Eigen::Vector4f gold(1.0f, 0.75f, 0.05f, 0.95f);
@@ -412,6 +414,35 @@ struct Renderer::Impl {
     DrawScratch(vp);
     gl().DepthMask(GL_TRUE);
     gl().Disable(GL_BLEND);
+  }
+
+  // the virtual leader's path (ALGORITHM.md section 9): a thin dark line up to the leader, faint
+  // ahead of it, and a small dot on the leader itself
+  void AppendLeaderPath(const FrameState& frame, double line_w) {
+    const Eigen::Vector4f past(0.15f, 0.17f, 0.22f, 0.75f), ahead(0.15f, 0.17f, 0.22f, 0.22f);
+    const Eigen::Vector2d leader(frame.leader.x_m, frame.leader.y_m);
+    std::vector<Eigen::Vector2d> done, todo;
+    for (const LeaderPoint& p : setup.leader_path) {
+      (p.t_s <= frame.t_s ? done : todo).emplace_back(p.x_m, p.y_m);
+    }
+    done.push_back(leader);
+    todo.insert(todo.begin(), leader);
+    AppendRibbon(done, std::vector<Eigen::Vector4f>(done.size(), past), line_w, 0.0015, &scratch);
+    AppendRibbon(todo, std::vector<Eigen::Vector4f>(todo.size(), ahead), line_w, 0.0015, &scratch);
+    AppendDisc(leader, 0.0, std::max(0.25 * extent.radius_m, 2.0 * line_w), 0.0016, past, past, 24,
+               &scratch);
+  }
+
+  // each robot's slot: an opaque ring in the robot's colour round the point it should be at
+  void AppendSlotRings(const FrameState& frame, int n, double px_m) {
+    const SlotRing ring = SlotRingRadii(extent);
+    const double outer = std::max(ring.outer_m, ring.inner_m + 2.0 * px_m);
+    for (int i = 0; i < n && i < static_cast<int>(frame.slots.size()); ++i) {
+      const Eigen::Vector3f c = RobotColor(i);
+      const Eigen::Vector4f rgba(c.x(), c.y(), c.z(), 1.0f);
+      AppendDisc({frame.slots[i].x_m, frame.slots[i].y_m}, ring.inner_m, outer, 0.0035, rgba, rgba,
+                 48, &scratch);
+    }
   }
 
   // each robot's recent path, fading with age
@@ -548,10 +579,17 @@ struct Renderer::Impl {
             ? Format("%.3g", frame.alpha_min)
             : Format("%.3g", frame.alpha_min) + ".." + Format("%.3g", frame.alpha_max);
     const double tau_ratio = setup.tau_max_Nm > 0 ? frame.max_abs_tau_Nm / setup.tau_max_Nm : 0.0;
-    return {setup.title + "  " + std::to_string(setup.n_robots) + " robots",
-            "t = " + Format("%.3f", frame.t_s) + " s", "law " + setup.law + "   alpha " + alpha,
-            "max|tau| / tau_max " + Format("%.3f", tau_ratio),
-            std::string("converged: ") + (frame.converged ? "yes" : "no")};
+    std::vector<std::string> lines = {
+        setup.title + "  " + std::to_string(setup.n_robots) + " robots",
+        "t = " + Format("%.3f", frame.t_s) + " s", "law " + setup.law + "   alpha " + alpha,
+        "max|tau| / tau_max " + Format("%.3f", tau_ratio),
+        std::string("converged: ") + (frame.converged ? "yes" : "no")};
+    // formation: F(t) against its settle band (ALGORITHM.md section 9)
+    if (setup.formation) {
+      lines.push_back("formation F = " + Format("%.4f", frame.formation_error_m) + " m  (tol " +
+                      Format("%.3g", setup.formation_tol_m) + " m)");
+    }
+    return lines;
   }
 
   // resolve the samples and read back, bottom row first in GL

@@ -67,4 +67,9 @@ RobotExtent ComputeExtent(const model::RobotDescription& robot) {
   return e;
 }
 
+SlotRing SlotRingRadii(const RobotExtent& extent) {
+  // the pinned ring starts at 1.35 radii; the robot's shadow fades out by 1.25
+  return {1.08 * extent.radius_m, 1.3 * extent.radius_m};
+}
+
 }  // namespace tocsim::render

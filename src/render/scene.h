@@ -8,10 +8,17 @@
 
 #include <Eigen/Core>
 
+#include "model/formation_spec.h"
 #include "model/graph.h"
 #include "model/robot_description.h"
 
 namespace tocsim::render {
+
+/// The virtual leader at one instant (formation runs).
+struct LeaderPoint {
+  double x_m = 0.0, y_m = 0.0, yaw_rad = 0.0;
+  double t_s = 0.0;  ///< simulated time
+};
 
 /// Everything about a team that stays fixed during a run.
 struct SceneSetup {
@@ -22,6 +29,14 @@ struct SceneSetup {
   std::string title;               ///< the world's name, shown in the HUD
   std::string law;                 ///< the control law's name, shown in the HUD
   double tau_max_Nm = 0.0;
+  /// Formation runs only (ALGORITHM.md section 9): the frames carry each robot's slot and the
+  /// virtual leader, drawn as rings and a path on the ground, and F(t) in the HUD. False: the
+  /// frames are drawn exactly as without the formation layer.
+  bool formation = false;
+  double formation_tol_m = 0.0;  ///< settle band on F(t), shown in the HUD
+  /// The virtual leader over the whole run, oldest first (may be empty): drawn solid up to the
+  /// frame's time and faint after it.
+  std::vector<LeaderPoint> leader_path;
 };
 
 /// One robot's pose at a frame.
@@ -51,9 +66,14 @@ struct FrameState {
   double alpha_max = 0.0;
   double max_abs_tau_Nm = 0.0;  ///< busiest motor of the team at this instant
   bool converged = false;       ///< the team is within the convergence band
+  // formation runs only (SceneSetup::formation); ignored otherwise
+  std::vector<model::Pose2> slots;  ///< each robot's slot s_i with its heading yaw_i*
+  model::Pose2 leader;              ///< the virtual leader at this frame
+  double formation_error_m = 0.0;   ///< F(t) = max_i ||p_i - s_i|| (m)
 };
 
-/// The identity colour of robot i (RGB in [0, 1]), drawn on its top marker and its trail.
+/// The identity colour of robot i (RGB in [0, 1]), drawn on its top marker, its trail and its
+/// slot ring.
 Eigen::Vector3f RobotColor(int i);
 
 /// Ground footprint of the robot: the radius (m) of the smallest vertical cylinder about the base
@@ -65,5 +85,12 @@ struct RobotExtent {
   double top_m = 0.0;
 };
 RobotExtent ComputeExtent(const model::RobotDescription& robot);
+
+/// Radii (m) of the ring that marks a robot's slot on the ground (formation runs): just outside
+/// the robot's footprint, inside the ring of a pinned robot, so a robot on its slot sits in it.
+struct SlotRing {
+  double inner_m = 0.0, outer_m = 0.0;
+};
+SlotRing SlotRingRadii(const RobotExtent& extent);
 
 }  // namespace tocsim::render

@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "render/leader_path.h"
+
 namespace tocsim::render {
 
 SceneSetup SetupFromWorld(const model::World& world) {
@@ -13,6 +15,12 @@ SceneSetup SetupFromWorld(const model::World& world) {
   s.title = world.spec.name;
   s.law = world.spec.controller.law;
   s.tau_max_Nm = world.spec.tau_max_Nm;
+  // formation: the leader's whole path is known ahead from the origin and the reference
+  s.formation = world.spec.formation.enabled;
+  if (s.formation) {
+    s.formation_tol_m = world.spec.formation.tol_m;
+    s.leader_path = LeaderPathOfWorld(world.spec);
+  }
   return s;
 }
 
@@ -44,6 +52,9 @@ void VideoRecorder::OnTick(const model::TickView& view) {
   sample_.tau.assign(view.tau.begin(), view.tau.end());
   sample_.alpha.assign(view.alpha.begin(), view.alpha.end());
   sample_.converged = view.converged;
+  sample_.slots.assign(view.slots.begin(), view.slots.end());
+  sample_.leader = view.leader;
+  sample_.formation_error_m = view.formation_error;
   status_ = player_->Push(sample_);
 }
 

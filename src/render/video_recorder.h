@@ -14,7 +14,8 @@
 
 namespace tocsim::render {
 
-/// The scene of a compiled world: its robot, graph, pinned robots, name, law and tau_max.
+/// The scene of a compiled world: its robot, graph, pinned robots, name, law and tau_max, and for
+/// a formation its settle band and the virtual leader's path over the whole run.
 SceneSetup SetupFromWorld(const model::World& world);
 
 class VideoRecorder final : public model::TickObserver {

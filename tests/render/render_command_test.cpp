@@ -1,18 +1,25 @@
 // `tocsim render` and `tocsim run --video` end to end: frame counts and sizes checked with
 // ffprobe and stb_image, and the errors for a folder without a trace, a too coarse trace and a
 // missing ffmpeg.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "io/urdf_reader.h"
+#include "render/camera.h"
 #include "render/frame_player.h"
+#include "render/scene.h"
 
 // third-party code: its own warnings are not ours
 #pragma GCC diagnostic push
@@ -127,6 +134,99 @@ TEST_F(RenderCommand, VideoWhileSimulatingHasTheExpectedFrames) {
             *dir_ / "live.log");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_EQ(Probe(video, *dir_ / "probe_live.log"), "h264,160,90,yuv420p,4");
+}
+
+// the rows of trace.csv at its first logged time, as name -> value per robot
+std::vector<std::map<std::string, double>> FirstTick(const fs::path& trace) {
+  std::ifstream in(trace);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::istringstream header(line);
+  for (std::string name; std::getline(header, name, ',');) names.push_back(name);
+  std::vector<std::map<std::string, double>> rows;
+  while (std::getline(in, line)) {
+    std::map<std::string, double> row;
+    std::istringstream cells(line);
+    std::string cell;
+    for (std::size_t c = 0; c < names.size() && std::getline(cells, cell, ','); ++c) {
+      row[names[c]] = std::strtod(cell.c_str(), nullptr);
+    }
+    if (!rows.empty() && row.at("t") != rows.front().at("t")) break;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST_F(RenderCommand, AFormationStartedAtItsSlotsShowsEachRingWhereTheCameraProjectsIt) {
+  // a world with `start: slots`: frame 0 has every robot on its slot, ringed in its colour
+  const fs::path run = *dir_ / "formation";
+  const Outcome r = Shell(kExe + " run " + kSource + "/tests/data/render/wedge_at_slots.yaml -q " +
+                              "--out " + run.string(),
+                          *dir_ / "formation_run.log");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path frames = *dir_ / "formation_frames";
+  const Outcome o = Shell(kExe + " render " + run.string() + " --frames " + frames.string() +
+                              " --width 640 --height 360 --fps 10 --camera top -q",
+                          *dir_ / "formation_png.log");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  // the camera the command used, from the same setup and the first tick of the trace
+  SceneSetup setup;
+  auto robot = io::ReadUrdfFile(kSource + "/models/burger/burger.urdf", "burger.urdf");
+  ASSERT_TRUE(robot.ok()) << robot.error().ToString();
+  setup.robot = *robot;
+  setup.formation = true;
+  FrameState frame;
+  for (const auto& row : FirstTick(run / "trace.csv")) {
+    frame.robots.push_back({row.at("x"), row.at("y"), row.at("yaw")});
+    frame.slots.push_back({row.at("sx"), row.at("sy"), row.at("syaw")});
+  }
+  setup.n_robots = static_cast<int>(frame.robots.size());
+  ASSERT_EQ(setup.n_robots, 4);
+  const Camera cam = FrameCamera(CameraMode::kTop, setup, frame, 640, 360);
+  int w = 0, h = 0, comp = 0;
+  stbi_uc* img = stbi_load((frames / "frame_00000.png").c_str(), &w, &h, &comp, 3);
+  ASSERT_NE(img, nullptr);
+  ASSERT_EQ(w, 640);
+  const SlotRing ring = SlotRingRadii(ComputeExtent(setup.robot));
+  // the unlit ring, within a few levels (multisampling, 8-bit rounding), one pixel of slack
+  constexpr int kRingColorTol = 10;
+  for (int i = 0; i < setup.n_robots; ++i) {
+    // half-way across the ring on the side towards the image centre, clear of the robot's body
+    const Eigen::Vector2d s(frame.slots[i].x_m, frame.slots[i].y_m);
+    Eigen::Vector2d dir = cam.p_WE.head<2>() - s;
+    dir = dir.norm() > 1e-6 ? Eigen::Vector2d(dir.normalized()) : Eigen::Vector2d(0, -1);
+    const Eigen::Vector2d q = s + 0.5 * (ring.inner_m + ring.outer_m) * dir;
+    const auto p = cam.Project({q.x(), q.y(), 0.0});
+    ASSERT_TRUE(p);
+    const Eigen::Vector3f c = RobotColor(i);
+    int best = 256;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = std::clamp(static_cast<int>(p->x()) + dx, 0, w - 1);
+        const int y = std::clamp(static_cast<int>(p->y()) + dy, 0, h - 1);
+        const stbi_uc* px = img + (static_cast<std::size_t>(y) * w + x) * 3;
+        int d = 0;
+        for (int k = 0; k < 3; ++k) {
+          d = std::max(d, std::abs(int(px[k]) - static_cast<int>(std::lround(255 * c[k]))));
+        }
+        best = std::min(best, d);
+      }
+    }
+    EXPECT_LE(best, kRingColorTol) << "robot " << i << " near pixel " << p->x() << "," << p->y();
+  }
+  stbi_image_free(img);
+}
+
+TEST_F(RenderCommand, AFormationVideoWhileSimulatingHasTheExpectedFrames) {
+  const fs::path video = *dir_ / "formation_live.mp4";
+  const Outcome o =
+      Shell(kExe + " run " + kSource + "/tests/data/render/wedge_at_slots.yaml -q --out " +
+                (*dir_ / "formation_live").string() + " --video " + video.string() +
+                " --width 160 --height 90 --fps 10",
+            *dir_ / "formation_live.log");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_EQ(Probe(video, *dir_ / "probe_formation_live.log"), "h264,160,90,yuv420p,6");
 }
 
 TEST_F(RenderCommand, AFolderWithoutATraceIsBadInput) {

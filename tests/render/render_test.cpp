@@ -1,16 +1,19 @@
 // The renderer against oracles: the camera's own projection says where each robot's marker must
 // appear, a robot outside the view changes no pixel, and a known scene matches its committed
 // reference image.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
 #include "io/urdf_reader.h"
 #include "render/camera.h"
 #include "render/frame_sink.h"
+#include "render/leader_path.h"
 #include "render/renderer.h"
 #include "render/scene.h"
 
@@ -33,6 +36,10 @@ constexpr int kMarkerColorTol = 10;
 // levels, and at most 0.5% of pixels may differ by more (a moved robot changes several percent)
 constexpr int kReferenceChannelTol = 16;
 constexpr double kReferenceOutlierFraction = 0.005;
+// the leader recovered from slots: a handful of double roundings of metre-sized numbers
+constexpr double kLeaderTol_m = 1e-12;
+// the integrated leader path against the closed-form circle: 2000 exact arcs, each rounded
+constexpr double kArcTol_m = 1e-9;
 
 model::RobotDescription Burger() {
   auto robot = io::ReadUrdfFile(kSource + "/models/burger/burger.urdf", "burger.urdf");
@@ -225,6 +232,149 @@ TEST(Renderer, AMovedRobotFailsTheReferenceComparison) {
     if (d > kReferenceChannelTol) ++outliers;
   }
   EXPECT_GT(static_cast<double>(outliers) / (a.width * a.height), kReferenceOutlierFraction);
+}
+
+// a team of four in a formation, every robot on its slot (a world with `start: slots` at t = 0)
+SceneSetup FormationTeam() {
+  SceneSetup s = Team(4);
+  s.formation = true;
+  s.formation_tol_m = 0.02;
+  s.leader_path = {{-1.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.5}, {1.0, 0.0, 0.0, 1.0}};
+  return s;
+}
+
+FrameState AtSlots(const FrameState& f) {
+  FrameState g = f;
+  for (const RobotPose& r : f.robots) g.slots.push_back({r.x_m, r.y_m, r.yaw_rad});
+  g.leader = {0.0, 0.0, 0.0};
+  g.formation_error_m = 0.0;
+  return g;
+}
+
+// a point half-way across robot i's slot ring, on the side that faces the eye (the robot's body
+// leans away from the eye in the picture, so that side of the ring is never behind it)
+Eigen::Vector3d RingPoint(const FrameState& f, int i, const Camera& cam, const RobotExtent& ext) {
+  const SlotRing ring = SlotRingRadii(ext);
+  const Eigen::Vector2d s(f.slots[i].x_m, f.slots[i].y_m);
+  Eigen::Vector2d to_eye = cam.p_WE.head<2>() - s;
+  to_eye = to_eye.norm() > 1e-6 ? Eigen::Vector2d(to_eye.normalized()) : Eigen::Vector2d(0, -1);
+  const Eigen::Vector2d p = s + 0.5 * (ring.inner_m + ring.outer_m) * to_eye;
+  return {p.x(), p.y(), 0.0};
+}
+
+// the pixel within `reach` pixels of (x, y) closest in colour to `rgb`, as its channel difference
+int BestMatchNear(const Image& img, int x, int y, int reach, const Eigen::Vector3f& rgb,
+                  const std::uint8_t** best) {
+  int d = 256;
+  for (int dy = -reach; dy <= reach; ++dy) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const int px = std::clamp(x + dx, 0, img.width - 1),
+                py = std::clamp(y + dy, 0, img.height - 1);
+      if (ChannelDiff(img.at(px, py), rgb) < d) {
+        d = ChannelDiff(img.at(px, py), rgb);
+        *best = img.at(px, py);
+      }
+    }
+  }
+  return d;
+}
+
+TEST(Renderer, EachSlotRingIsWhereTheCameraProjectsIt) {
+  const SceneSetup setup = FormationTeam();
+  const FrameState f = AtSlots(Frame(kPoses));
+  const RobotExtent ext = ComputeExtent(setup.robot);
+  auto renderer = MakeRenderer(setup, 640, 360, /*hud=*/false);
+  ASSERT_TRUE(renderer);
+  // looking straight down the ring is wide and the projected pixel itself is the ring's; in the
+  // oblique view a far ring is a couple of pixels wide, so the pixel may be off by one
+  for (const auto& [mode, reach] :
+       {std::pair{CameraMode::kTop, 0}, std::pair{CameraMode::kFollow, 1}}) {
+    const Camera cam = FrameCamera(mode, setup, f, 640, 360);
+    const Image& img = renderer->Render(f, cam);
+    for (int i = 0; i < 4; ++i) {
+      const auto p = cam.Project(RingPoint(f, i, cam, ext));
+      ASSERT_TRUE(p);
+      const int x = static_cast<int>(p->x()), y = static_cast<int>(p->y());
+      const std::uint8_t* best = nullptr;
+      EXPECT_LE(BestMatchNear(img, x, y, reach, RobotColor(i), &best), kMarkerColorTol)
+          << "slot ring of robot " << i << " near pixel " << x << "," << y << " (camera "
+          << static_cast<int>(mode) << ")";
+      // and not its neighbour's colour: the oracle can tell the rings apart
+      ASSERT_NE(best, nullptr);
+      EXPECT_GT(ChannelDiff(best, RobotColor(i + 1)), kMarkerColorTol);
+    }
+  }
+}
+
+TEST(Renderer, ARunWithoutAFormationDrawsNoRings) {
+  // the same frame, slots and all, in a setup without a formation: the slots are ignored, every
+  // byte is as if they were absent, and no ring colour sits where the rings would be
+  const SceneSetup setup = Team(4);
+  const FrameState plain = Frame(kPoses);
+  const FrameState with_slots = AtSlots(plain);
+  const RobotExtent ext = ComputeExtent(setup.robot);
+  auto renderer = MakeRenderer(setup, 640, 360);
+  ASSERT_TRUE(renderer);
+  for (CameraMode mode : {CameraMode::kTop, CameraMode::kFollow}) {
+    const Camera cam = FrameCamera(mode, setup, plain, 640, 360);
+    const Image without = renderer->Render(plain, cam);
+    const Image& img = renderer->Render(with_slots, cam);
+    EXPECT_EQ(img.rgb, without.rgb);
+    for (int i = 0; i < 4; ++i) {
+      const auto p = cam.Project(RingPoint(with_slots, i, cam, ext));
+      ASSERT_TRUE(p);
+      EXPECT_GT(
+          ChannelDiff(img.at(static_cast<int>(p->x()), static_cast<int>(p->y())), RobotColor(i)),
+          kMarkerColorTol)
+          << "robot " << i;
+    }
+  }
+}
+
+TEST(Renderer, TheFormationLayerChangesTheFrame) {
+  // control for the test above: the same frame with the formation on is a different picture
+  const FrameState f = AtSlots(Frame(kPoses));
+  auto plain = MakeRenderer(Team(4), 320, 180);
+  auto formation = MakeRenderer(FormationTeam(), 320, 180);
+  ASSERT_TRUE(plain && formation);
+  const Camera cam = FrameCamera(CameraMode::kFollow, Team(4), f, 320, 180);
+  EXPECT_NE(plain->Render(f, cam).rgb, formation->Render(f, cam).rgb);
+}
+
+TEST(LeaderPath, LeaderFromSlotsInvertsSlotOf) {
+  const std::vector<Eigen::Vector2d> wedge = model::ShapeOffsets("wedge", 6, 0.35, 0);
+  for (const model::LeaderState& leader : {model::LeaderState{{0.3, -1.2, 0.7}, 0.2, 0.5},
+                                           model::LeaderState{{-2.0, 4.0, -2.9}, 0.2, -0.5},
+                                           model::LeaderState{{1.0, 1.0, 3.1}, 0.0, 0.0}}) {
+    std::vector<model::Pose2> slots;
+    for (const Eigen::Vector2d& d : wedge) slots.push_back(model::SlotOf(leader, d).pose);
+    const model::Pose2 got = LeaderFromSlots(wedge, slots);
+    EXPECT_NEAR(got.x_m, leader.pose.x_m, kLeaderTol_m);
+    EXPECT_NEAR(got.y_m, leader.pose.y_m, kLeaderTol_m);
+    EXPECT_NEAR(model::WrapAngle(got.yaw_rad - leader.pose.yaw_rad), 0.0, kLeaderTol_m);
+  }
+}
+
+TEST(LeaderPath, AWorldsLeaderRunsTheReferenceCircle) {
+  // a constant twist (v, omega) from the origin: a circle of radius v / omega about (0, v / omega)
+  model::WorldSpec spec;
+  spec.dt_s = 0.001;
+  spec.duration_s = 2.0;
+  spec.reference = {{0.0, 0.2, 0.5}};
+  spec.formation.enabled = true;
+  const std::vector<LeaderPoint> path = LeaderPathOfWorld(spec);
+  ASSERT_GT(path.size(), 10u);
+  const double radius = 0.2 / 0.5;
+  for (const LeaderPoint& p : path) {
+    EXPECT_NEAR(std::hypot(p.x_m, p.y_m - radius), radius, kArcTol_m) << "t = " << p.t_s;
+  }
+  // thinned to about one point a centimetre of the 0.4 m of arc, and ending where the run ends
+  EXPECT_LE(path.size(), 42u);
+  EXPECT_DOUBLE_EQ(path.back().t_s, 2.0);
+  EXPECT_NEAR(path.back().x_m, radius * std::sin(0.5 * 2.0), kArcTol_m);
+  EXPECT_NEAR(path.back().yaw_rad, 0.5 * 2.0, kArcTol_m);
+  spec.formation.enabled = false;
+  EXPECT_TRUE(LeaderPathOfWorld(spec).empty());
 }
 
 }  // namespace
