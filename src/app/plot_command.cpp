@@ -48,7 +48,11 @@ void RegisterPlot(CLI::App& app, Action* action) {
       "wheel speeds, wheel accelerations, torques with +-tau_max and the error E(t)/E0 with the "
       "tol band, t_c and T*; a folder of runs of one world under different laws also gets them "
       "overlaid (dashed consensus, solid timeopt); a compare folder (ideal/, ideal_iw/, bullet/) "
-      "gets the ideal and rigid-body curves overlaid. Needs the Debian package gnuplot-nox.");
+      "gets the ideal and rigid-body curves overlaid. A formation run also gets "
+      "formation_error.png "
+      "(F(t) = max_i |p_i - s_i| with the tol band and the settle time t_f) and "
+      "formation_paths.png (each robot's x-y path solid over its slot's dashed, equal axes). Needs "
+      "the Debian package gnuplot-nox.");
   cmd->add_option("dir", args->dir, "Run folder, folder of runs, or compare folder")->required();
   cmd->add_option("--out", args->out, "Output folder (default DIR/plots/)");
   cmd->add_option("--size", args->size, "PNG size in pixels, WIDTHxHEIGHT (default 1000x600)");

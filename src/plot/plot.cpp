@@ -219,6 +219,105 @@ Figure ErrorFigure(const RunData& run) {
   return f;
 }
 
+// F(t) is drawn on a log axis; values below this fraction of the band are lifted to it (a run
+// started at its slots has F = 0 exactly at t = 0)
+constexpr double kFormationLogFloor = 1e-4;
+
+// t and F(t) (m) at each logged time, thinned like every curve; the values as computed, the log
+// axis's floor applied in the plot command only
+std::string FormationErrorData(const RunData& run) {
+  std::string out = "# t F(t) (m), F = max_i ||p_i - s_i||\n";
+  const std::size_t n = run.formation_error.size();
+  const std::size_t stride = Stride(n);
+  for (std::size_t k = 0; k < n; k += stride) {
+    const std::size_t row = (k + stride >= n) ? n - 1 : k;
+    out += Num(run.error_t_s[row]) + " " + Num(run.formation_error[row]) + "\n";
+    if (row == n - 1) break;
+  }
+  return out;
+}
+
+// F(t) on a log axis with the settle band and the settle time t_f (ALGORITHM.md section 9)
+Figure FormationErrorFigure(const RunData& run) {
+  const FormationSummary& fs = *run.formation;
+  Figure f;
+  f.name = "formation_error";
+  f.data_files.push_back({"formation_error.dat", FormationErrorData(run)});
+  const std::string floor = Num(kFormationLogFloor * fs.tol_m);
+  std::vector<std::string> curves = {"\"formation_error.dat\" using 1:($2 > " + floor + " ? $2 : " +
+                                     floor + ") with lines lc 1 lw 1.5 title \"F(t)\""};
+  std::string& b = f.body;
+  b += LineStyles();
+  b += "set title " +
+       Quote(RunTitle(run, "formation error") +
+             (fs.settle_time ? std::string("") : std::string(", never settled"))) +
+       " noenhanced\n";
+  b += TimeAxis(run);
+  b += "set logscale y\nset format y \"10^{%L}\"\n";
+  b += "set ylabel \"formation error F(t) (m)  (F = max_i ||p_i - s_i||)\"\n";
+  b += "set key outside right top spacing 1.1\n";
+  b += "set object 1 rect from graph 0, graph 0 to graph 1, first " + Num(fs.tol_m) +
+       " fillcolor rgb \"#2ca02c\" fillstyle solid 0.15 noborder behind\n";
+  curves.push_back(Num(fs.tol_m) + " with lines lc rgb \"#2ca02c\" dt 2 lw 1.5 title " +
+                   Quote("tol band F ≤ " + Fmt("%g", fs.tol_m) + " m"));
+  if (fs.settle_time) {
+    b += VerticalLine(*fs.settle_time, "lc \"black\" dt 4 lw 1.5");
+    curves.push_back("NaN with lines lc \"black\" dt 4 lw 1.5 title " +
+                     Quote("settled t_f = " + Fmt("%.4g", *fs.settle_time) + " s"));
+  }
+  b += "plot ";
+  for (std::size_t c = 0; c < curves.size(); ++c) b += (c ? ", \\\n     " : "") + curves[c];
+  b += "\n";
+  return f;
+}
+
+// the robots' paths (solid) over their slots' paths (dashed), one colour per robot, equal axes
+Figure FormationPathsFigure(const RunData& run) {
+  Figure f;
+  f.name = "formation_paths";
+  std::string data;
+  for (std::size_t i = 0; i < run.robots.size(); ++i) {
+    const RobotSeries& s = run.robots[i];
+    data += "# robot " + std::to_string(i) + ": x y sx sy (m)\n";
+    const std::size_t n = s.t_s.size();
+    const std::size_t stride = Stride(n);
+    for (std::size_t k = 0; k < n; k += stride) {
+      const std::size_t row = (k + stride >= n) ? n - 1 : k;
+      data +=
+          Num(s.x[row]) + " " + Num(s.y[row]) + " " + Num(s.sx[row]) + " " + Num(s.sy[row]) + "\n";
+      if (row == n - 1) break;
+    }
+    data += "\n\n";
+  }
+  f.data_files.push_back({"formation_paths.dat", data});
+  std::string& b = f.body;
+  b += LineStyles();
+  b += "set title " + Quote(RunTitle(run, "paths over their slots")) + " noenhanced\n";
+  b += "set size ratio -1\n";
+  b += "set xlabel \"x (m)\"\nset ylabel \"y (m)\"\n";
+  b += "set key outside right top spacing 1.1\n";
+  const bool name_robots = run.n_robots <= kMaxRobotsInKey;
+  std::vector<std::string> curves;
+  for (int i = 0; i < run.n_robots; ++i) {
+    const std::string lc = " lc " + std::to_string(i % 10 + 1);
+    const std::string source =
+        (i == 0 ? Quote("formation_paths.dat") : std::string("''")) + " index " + std::to_string(i);
+    curves.push_back(source + " using 1:2 with lines" + lc + " dt 1 lw 1.5 " +
+                     (name_robots ? "title " + Quote("robot " + std::to_string(i)) : "notitle"));
+    curves.push_back("'' index " + std::to_string(i) + " using 3:4 with lines" + lc +
+                     " dt 2 notitle");
+    // where each robot starts
+    curves.push_back("'' index " + std::to_string(i) + " every ::0::0 using 1:2 with points" + lc +
+                     " pt 7 ps 1 notitle");
+  }
+  curves.push_back("NaN with lines lc \"black\" dt 1 title \"robot (solid, dot: start)\"");
+  curves.push_back("NaN with lines lc \"black\" dt 2 title \"its slot (dashed)\"");
+  b += "plot ";
+  for (std::size_t c = 0; c < curves.size(); ++c) b += (c ? ", \\\n     " : "") + curves[c];
+  b += "\n";
+  return f;
+}
+
 core::Result<std::vector<std::filesystem::path>> PlotRun(const RunData& run,
                                                          const std::filesystem::path& out_dir,
                                                          const PlotOptions& options) {
@@ -226,6 +325,10 @@ core::Result<std::vector<std::filesystem::path>> PlotRun(const RunData& run,
   // E(t)/E0 is undefined when the team starts at consensus
   if (run.E0 > 0) figures.push_back(ErrorFigure(run));
   if (run.has_slip) figures.push_back(SlipFigure(run));
+  if (run.formation) {
+    figures.push_back(FormationErrorFigure(run));
+    figures.push_back(FormationPathsFigure(run));
+  }
   std::vector<std::filesystem::path> pngs;
   for (const Figure& f : figures) {
     auto png = Render(f, out_dir, options);

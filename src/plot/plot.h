@@ -35,7 +35,8 @@ core::Result<FolderKind> ClassifyFolder(const std::filesystem::path& dir);
 
 /// Writes every plot for `dir` into `out_dir` (created if missing) and returns the PNG paths in
 /// the order written. A run folder gets wheel_speeds.png, wheel_accelerations.png, torques.png,
-/// error.png (and slip.png for rigid-body runs); a laws folder gets laws_wheels.png and
+/// error.png (and slip.png for rigid-body runs; formation_error.png and formation_paths.png for
+/// runs with a formation, ALGORITHM.md section 9); a laws folder gets laws_wheels.png and
 /// laws_error.png plus each run's plots under `out_dir/<subfolder>/`; a compare folder gets
 /// compare_wheels.png and compare_error.png plus each run's plots. Fails with bad input (exit 2)
 /// on a missing or malformed trace or summary, and with an internal error (exit 1) naming the

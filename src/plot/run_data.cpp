@@ -68,6 +68,18 @@ core::Status ReadSummary(const std::filesystem::path& path, RunData* run) {
   run->E0 = *e0;
   run->tol = *tol;
   run->lower_bound_s = *lower;
+  if (j.contains("formation") && j.at("formation").is_object()) {
+    const json& f = j.at("formation");
+    auto tol_f = Number(f, "tol", file);
+    if (!tol_f) return tol_f.error();
+    FormationSummary fs;
+    fs.tol_m = *tol_f;
+    if (f.contains("settle_time") && f.at("settle_time").is_number()) {
+      fs.settle_time = f.at("settle_time").get<double>();
+    }
+    if (f.contains("shape") && f.at("shape").is_string()) fs.shape = f.at("shape");
+    run->formation = fs;
+  }
   if (j.contains("convergence_time") && j.at("convergence_time").is_number()) {
     run->convergence_time_s = j.at("convergence_time").get<double>();
   }
@@ -110,15 +122,32 @@ core::Result<RunData> LoadRun(const std::filesystem::path& dir) {
   const auto& aL = tr.column("aL");
   const auto& tauR = tr.column("tauR");
   const auto& tauL = tr.column("tauL");
+  const auto& x = tr.column("x");
+  const auto& y = tr.column("y");
   static const std::vector<double> kNone;
   const auto& slipR = run.has_slip ? tr.column("slipR") : kNone;
   const auto& slipL = run.has_slip ? tr.column("slipL") : kNone;
+  // a formation run: slots, and each robot's own wheel-speed reference for E(t)
+  const bool formation = run.formation.has_value();
+  if (formation) {
+    for (const char* c : {"sx", "sy", "wR_ref", "wL_ref"}) {
+      if (!tr.has(c)) {
+        return core::BadInput(tr.file(), 1, c,
+                              "missing: the summary has a formation, so the trace needs the "
+                              "formation columns sx, sy, syaw, wR_ref, wL_ref");
+      }
+    }
+  }
+  const auto& sx = formation ? tr.column("sx") : kNone;
+  const auto& sy = formation ? tr.column("sy") : kNone;
+  const auto& wR_ref = formation ? tr.column("wR_ref") : kNone;
+  const auto& wL_ref = formation ? tr.column("wL_ref") : kNone;
 
   // rows of one logged tick are consecutive: robots 0..N-1 at the same t
   std::size_t row = 0;
   while (row < tr.rows()) {
     const double tick_t = t[row];
-    double e = 0;
+    double e = 0, f = 0;
     int count = 0;
     for (; row < tr.rows() && t[row] == tick_t; ++row, ++count) {
       const double id = robot[row];
@@ -140,7 +169,15 @@ core::Result<RunData> LoadRun(const std::filesystem::path& dir) {
         s.slipR.push_back(slipR[row]);
         s.slipL.push_back(slipL[row]);
       }
-      const std::array<double, 2> q_r = run.ReferenceAt(tick_t);
+      s.x.push_back(x[row]);
+      s.y.push_back(y[row]);
+      std::array<double, 2> q_r = run.ReferenceAt(tick_t);
+      if (formation) {
+        s.sx.push_back(sx[row]);
+        s.sy.push_back(sy[row]);
+        q_r = {wR_ref[row], wL_ref[row]};
+        f = std::max(f, std::hypot(x[row] - sx[row], y[row] - sy[row]));
+      }
       e = std::max({e, std::abs(wR[row] - q_r[0]), std::abs(wL[row] - q_r[1])});
     }
     if (count != run.n_robots) {
@@ -151,6 +188,7 @@ core::Result<RunData> LoadRun(const std::filesystem::path& dir) {
     }
     run.error_t_s.push_back(tick_t);
     run.error.push_back(e);
+    if (formation) run.formation_error.push_back(f);
   }
   if (run.error.empty()) return core::BadInput(tr.file(), 0, "", "the trace has no rows");
   return run;
@@ -164,14 +202,15 @@ void TrimToTime(RunData* run, double t_max_s) {
   };
   for (RobotSeries& r : run->robots) {
     const std::size_t k = keep(r.t_s);
-    for (std::vector<double>* v :
-         {&r.t_s, &r.wR, &r.wL, &r.aR, &r.aL, &r.tauR, &r.tauL, &r.slipR, &r.slipL}) {
+    for (std::vector<double>* v : {&r.t_s, &r.wR, &r.wL, &r.aR, &r.aL, &r.tauR, &r.tauL, &r.slipR,
+                                   &r.slipL, &r.x, &r.y, &r.sx, &r.sy}) {
       if (v->size() > k) v->resize(k);
     }
   }
   const std::size_t k = keep(run->error_t_s);
   run->error_t_s.resize(k);
   run->error.resize(std::min(run->error.size(), k));
+  run->formation_error.resize(std::min(run->formation_error.size(), k));
 }
 
 std::array<double, 2> RunData::ReferenceAt(double t_s) const {

@@ -11,9 +11,18 @@
 
 namespace tocsim::plot {
 
-/// One robot's logged samples, in trace order (SI units: rad/s, rad/s^2, N m, m/s).
+/// One robot's logged samples, in trace order (SI units: rad/s, rad/s^2, N m, m/s, m).
 struct RobotSeries {
   std::vector<double> t_s, wR, wL, aR, aL, tauR, tauL, slipR, slipL;
+  std::vector<double> x, y;    ///< position (m)
+  std::vector<double> sx, sy;  ///< formation runs: the slot's position (m); empty otherwise
+};
+
+/// summary.json's `formation` object (ALGORITHM.md section 9).
+struct FormationSummary {
+  double tol_m = 0;                   ///< settle band on F(t)
+  std::optional<double> settle_time;  ///< t_f (s); none when F never stays in the band
+  std::string shape;
 };
 
 /// A run folder read for plotting; read-only once loaded.
@@ -33,8 +42,13 @@ struct RunData {
   std::array<double, 2> ReferenceAt(double t_s) const;
   bool has_slip = false;
   std::vector<RobotSeries> robots;  ///< indexed by robot
-  /// E(t) = max_i max(|wR_i - q_rR|, |wL_i - q_rL|) at each logged time (ALGORITHM.md section 5).
+  /// E(t) = max_i max(|wR_i - q_rR|, |wL_i - q_rL|) at each logged time (ALGORITHM.md section 5);
+  /// in a formation run against each robot's own reference wR_ref, wL_ref (section 9).
   std::vector<double> error_t_s, error;
+  /// Formation runs (a `formation` object in the summary, slot columns in the trace).
+  std::optional<FormationSummary> formation;
+  /// F(t) = max_i ||p_i - s_i|| (m) at each logged time (error_t_s); formation runs only.
+  std::vector<double> formation_error;
 };
 
 /// Reads `dir/trace.csv` and `dir/summary.json`. Bad input naming file and line on a malformed

@@ -3,13 +3,16 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include "app/run_pipeline.h"
+#include "plot/gnuplot.h"
 #include "png_util.h"
 
 namespace tocsim::plot {
@@ -19,6 +22,7 @@ namespace fs = std::filesystem;
 using testing::PngSize;
 
 const char* const kWorld = TOCSIM_SOURCE_DIR "/tests/data/plot/three_robots.yaml";
+const char* const kFormationWorld = TOCSIM_SOURCE_DIR "/tests/data/plot/formation_three.yaml";
 
 // a fresh scratch folder per test, removed afterwards
 class PlotTest : public ::testing::Test {
@@ -32,9 +36,10 @@ class PlotTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // runs the plot test world on the ideal engine into `out`
-  model::RunSummary Run(const fs::path& out, app::RunOverrides overrides = {}) {
-    auto world = app::LoadWorldWithOverrides(kWorld, overrides);
+  // runs the plot test world (or `world_file`) on the ideal engine into `out`
+  model::RunSummary Run(const fs::path& out, app::RunOverrides overrides = {},
+                        const char* world_file = kWorld) {
+    auto world = app::LoadWorldWithOverrides(world_file, overrides);
     EXPECT_TRUE(world.ok()) << (world.ok() ? "" : world.error().ToString());
     app::RunRequest request;
     request.out_dir = out;
@@ -122,6 +127,78 @@ TEST_F(PlotTest, ErrorCurveFromTheTraceMatchesTheSimulatorsConvergenceTime) {
   }
   // same tick times, so the same double
   EXPECT_EQ(t_c, *summary.convergence_time_s);
+}
+
+// F(t) = max_i ||(x, y) - (sx, sy)|| per logged time, recomputed from trace.csv's own columns
+std::map<double, double> FormationErrorOfTrace(const fs::path& trace) {
+  std::istringstream in(ReadText(trace));
+  std::string line;
+  std::getline(in, line);
+  std::map<std::string, std::size_t> col;
+  {
+    std::istringstream header(line);
+    std::string name;
+    for (std::size_t c = 0; std::getline(header, name, ','); ++c) col[name] = c;
+  }
+  std::map<double, double> F;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::istringstream row(line);
+    std::string cell;
+    while (std::getline(row, cell, ',')) v.push_back(std::strtod(cell.c_str(), nullptr));
+    const double d =
+        std::hypot(v.at(col.at("x")) - v.at(col.at("sx")), v.at(col.at("y")) - v.at(col.at("sy")));
+    double& f = F[v.at(col.at("t"))];
+    f = std::max(f, d);
+  }
+  return F;
+}
+
+TEST_F(PlotTest, FormationRunGetsItsErrorAndPathPlots) {
+  const model::RunSummary summary = Run(dir_ / "run", {}, kFormationWorld);
+  auto pngs = PlotFolder(dir_ / "run", dir_ / "out", PlotOptions{});
+  ASSERT_TRUE(pngs.ok()) << pngs.error().ToString();
+  EXPECT_EQ(Names(*pngs, dir_ / "out"),
+            (std::vector<std::string>{"wheel_speeds.png", "wheel_accelerations.png", "torques.png",
+                                      "error.png", "formation_error.png", "formation_paths.png"}));
+  ExpectPngs(*pngs, 1000, 600);
+  ExpectNoTemporaries(dir_);
+  // the x-y plot has equal axes; the F(t) plot marks the settle time the run measured
+  EXPECT_NE(ReadText(dir_ / "out/gnuplot/formation_paths.gp").find("set size ratio -1"),
+            std::string::npos);
+  auto settle = summary.formation;
+  ASSERT_TRUE(settle.has_value());
+  ASSERT_TRUE(settle->settle_time_s.has_value());
+  EXPECT_NE(ReadText(dir_ / "out/gnuplot/formation_error.gp")
+                .find("set arrow from first " + Num(*settle->settle_time_s) + ", graph 0"),
+            std::string::npos);
+}
+
+TEST_F(PlotTest, FormationErrorDataIsTheTracesF) {
+  // every row behind the F(t) plot is F at that logged time, recomputed here from x, y, sx, sy
+  Run(dir_ / "run", {}, kFormationWorld);
+  auto pngs = PlotFolder(dir_ / "run", dir_ / "out", PlotOptions{});
+  ASSERT_TRUE(pngs.ok()) << pngs.error().ToString();
+  const std::map<double, double> F = FormationErrorOfTrace(dir_ / "run/trace.csv");
+  std::istringstream data(ReadText(dir_ / "out/gnuplot/formation_error.dat"));
+  std::string line;
+  std::size_t rows = 0;
+  double last_t = -1;
+  while (std::getline(data, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    double t = 0, f = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf %lf", &t, &f), 2) << line;
+    const auto it = F.find(t);
+    ASSERT_NE(it, F.end()) << "t = " << t << " is not a logged time";
+    // the same doubles through the same hypot and max: exact
+    EXPECT_EQ(f, it->second) << "t = " << t;
+    last_t = t;
+    ++rows;
+  }
+  // thinned to at most 4000 rows over 6001 ticks, the first and the last kept
+  EXPECT_GT(rows, 2000u);
+  EXPECT_LE(rows, 4000u);
+  EXPECT_EQ(last_t, F.rbegin()->first);
 }
 
 TEST_F(PlotTest, LawsFolderGetsOverlaysAndEachRunsPlots) {
