@@ -297,18 +297,20 @@ Figure FormationPathsFigure(const RunData& run) {
   b += "set xlabel \"x (m)\"\nset ylabel \"y (m)\"\n";
   b += "set key outside right top spacing 1.1\n";
   const bool name_robots = run.n_robots <= kMaxRobotsInKey;
+  // every slot's path first, so that the robots' paths lie over them
   std::vector<std::string> curves;
   for (int i = 0; i < run.n_robots; ++i) {
+    curves.push_back((i == 0 ? Quote("formation_paths.dat") : std::string("''")) + " index " +
+                     std::to_string(i) + " using 3:4 with lines lc " + std::to_string(i % 10 + 1) +
+                     " dt 2 notitle");
+  }
+  for (int i = 0; i < run.n_robots; ++i) {
     const std::string lc = " lc " + std::to_string(i % 10 + 1);
-    const std::string source =
-        (i == 0 ? Quote("formation_paths.dat") : std::string("''")) + " index " + std::to_string(i);
+    const std::string source = "'' index " + std::to_string(i);
     curves.push_back(source + " using 1:2 with lines" + lc + " dt 1 lw 1.5 " +
                      (name_robots ? "title " + Quote("robot " + std::to_string(i)) : "notitle"));
-    curves.push_back("'' index " + std::to_string(i) + " using 3:4 with lines" + lc +
-                     " dt 2 notitle");
     // where each robot starts
-    curves.push_back("'' index " + std::to_string(i) + " every ::0::0 using 1:2 with points" + lc +
-                     " pt 7 ps 1 notitle");
+    curves.push_back(source + " every ::0::0 using 1:2 with points" + lc + " pt 7 ps 1 notitle");
   }
   curves.push_back("NaN with lines lc \"black\" dt 1 title \"robot (solid, dot: start)\"");
   curves.push_back("NaN with lines lc \"black\" dt 2 title \"its slot (dashed)\"");
