@@ -371,7 +371,10 @@ void RegisterRender(CLI::App& app, Action* action) {
       "render",
       "Render a finished run folder (trace.csv, summary.json, robot.urdf) to an H.264 MP4 "
       "(default RUN_DIR/video.mp4), a GIF or PNG frames. Frames are spaced in simulated time: "
-      "fps frames per video second, speed simulated seconds per video second.");
+      "fps frames per video second, speed simulated seconds per video second. A run with a "
+      "formation "
+      "also shows each robot's slot as a ring in its colour, the virtual leader's path (solid so "
+      "far, faint ahead) and the formation error F(t) in the HUD.");
   cmd->add_option("run_dir", args->run_dir, "Run folder written by `tocsim run`")->required();
   auto* out = cmd->add_option("--out", args->out, "Video file (.mp4; .gif gives a GIF)");
   auto* frames = cmd->add_option("--frames", args->frames, "Folder for frame_00000.png, ...");

@@ -229,6 +229,52 @@ TEST_F(RenderCommand, AFormationVideoWhileSimulatingHasTheExpectedFrames) {
   EXPECT_EQ(Probe(video, *dir_ / "probe_formation_live.log"), "h264,160,90,yuv420p,6");
 }
 
+// every frame of a video as RGB bytes, decoded by ffmpeg
+std::string DecodeRgb(const fs::path& video, const fs::path& log) {
+  const fs::path raw = log.string() + ".rgb";
+  const Outcome o = Shell("ffmpeg -v error -y -i '" + video.string() +
+                              "' -f rawvideo -pix_fmt rgb24 '" + raw.string() + "'",
+                          log);
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  std::ifstream in(raw, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+TEST_F(RenderCommand, AFormationRecordedLiveLooksLikeItsTraceRendered) {
+  // the live recorder (slots and leader from the tick, the leader's path integrated from the
+  // world) and `tocsim render` (slots from the trace, the leader recovered from them) draw the
+  // same frames; the encoder's rounding is the only difference allowed
+  constexpr int kChannelTol = 16;             // H.264 at CRF 20 on identical input: a few levels
+  constexpr double kOutlierFraction = 0.005;  // as the reference-image comparison
+  const fs::path live = *dir_ / "agree_live.mp4", offline = *dir_ / "agree_offline.mp4";
+  const std::string size = " --width 320 --height 180 --fps 10";
+  const Outcome run =
+      Shell(kExe + " run " + kSource + "/tests/data/render/wedge_at_slots.yaml -q --out " +
+                (*dir_ / "agree").string() + " --video " + live.string() + size,
+            *dir_ / "agree_run.log");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const Outcome render =
+      Shell(kExe + " render " + (*dir_ / "agree").string() + " -q --out " + offline.string() + size,
+            *dir_ / "agree_render.log");
+  ASSERT_EQ(render.exit_code, 0) << render.output;
+  const std::string a = DecodeRgb(live, *dir_ / "agree_live.log");
+  const std::string b = DecodeRgb(offline, *dir_ / "agree_offline.log");
+  ASSERT_EQ(a.size(), 6u * 320 * 180 * 3);
+  ASSERT_EQ(a.size(), b.size());
+  std::size_t outliers = 0;
+  for (std::size_t k = 0; k < a.size(); k += 3) {
+    int d = 0;
+    for (int c = 0; c < 3; ++c) {
+      d = std::max(d, std::abs(int(static_cast<unsigned char>(a[k + c])) -
+                               int(static_cast<unsigned char>(b[k + c]))));
+    }
+    if (d > kChannelTol) ++outliers;
+  }
+  EXPECT_LE(static_cast<double>(outliers) / (a.size() / 3), kOutlierFraction) << outliers;
+}
+
 TEST_F(RenderCommand, AFolderWithoutATraceIsBadInput) {
   const fs::path empty = *dir_ / "no_trace";
   fs::create_directories(empty);
