@@ -248,7 +248,7 @@ struct TraceColumns {
   }
 
   // the slots of tick k of a team of n, F(t) = max_i ||p_i - s_i|| and the leader behind them
-  void FillFormation(std::size_t k, int n, const std::vector<Eigen::Vector2d>& offsets,
+  void FillFormation(std::size_t k, int n, const render::LeaderFromSlots& leader,
                      render::TeamSample* sample) const {
     sample->slots.resize(n);
     sample->formation_error_m = 0.0;
@@ -258,7 +258,7 @@ struct TraceColumns {
       sample->formation_error_m =
           std::max(sample->formation_error_m, std::hypot(x[row] - sx[row], y[row] - sy[row]));
     }
-    sample->leader = render::LeaderFromSlots(offsets, sample->slots);
+    sample->leader = leader.Solve(sample->slots);
   }
 
   // tick k of a team of n into `sample`
@@ -300,10 +300,11 @@ core::Status CheckFormationColumns(const io::CsvTable& T, const RunFolder& folde
 std::vector<render::LeaderPoint> LeaderPathOfTrace(const io::CsvTable& T, const RunFolder& folder) {
   const int n = folder.setup.n_robots;
   const TraceColumns cols(T);
+  const render::LeaderFromSlots leader(folder.offsets);
   render::LeaderPathBuilder path;
   render::TeamSample sample;
   for (std::size_t k = 0; k < T.rows() / n; ++k) {
-    cols.FillFormation(k, n, folder.offsets, &sample);
+    cols.FillFormation(k, n, leader, &sample);
     path.Add(sample.leader, cols.t[k * n]);
   }
   return path.Finish();
@@ -317,13 +318,16 @@ core::Status PlayTrace(const io::CsvTable& T, const RunFolder& folder, bool quie
   const TraceColumns cols(T);
   const double t_end = cols.t[(ticks - 1) * n];
   Progress progress("[render " + folder.setup.title + "]", quiet);
+  // formation: the leader behind each tick's slots
+  std::optional<render::LeaderFromSlots> leader;
+  if (folder.setup.formation) leader.emplace(folder.offsets);
   render::TeamSample sample;
   sample.robots.resize(n);
   sample.tau.resize(n);
   sample.alpha.resize(n);
   for (std::size_t k = 0; k < ticks; ++k) {
     cols.Fill(k, n, &sample);
-    if (folder.setup.formation) cols.FillFormation(k, n, folder.offsets, &sample);
+    if (leader) cols.FillFormation(k, n, *leader, &sample);
     // the summary's convergence time: the team stays in the band from then on
     sample.converged = folder.convergence_time_s && sample.t_s >= *folder.convergence_time_s;
     if (auto s = player->Push(sample); !s) return s.error();
@@ -372,9 +376,8 @@ void RegisterRender(CLI::App& app, Action* action) {
       "Render a finished run folder (trace.csv, summary.json, robot.urdf) to an H.264 MP4 "
       "(default RUN_DIR/video.mp4), a GIF or PNG frames. Frames are spaced in simulated time: "
       "fps frames per video second, speed simulated seconds per video second. A run with a "
-      "formation "
-      "also shows each robot's slot as a ring in its colour, the virtual leader's path (solid so "
-      "far, faint ahead) and the formation error F(t) in the HUD.");
+      "formation also shows each robot's slot as a ring in its colour, the virtual leader's path "
+      "(solid so far, faint ahead) and the formation error F(t) in the HUD.");
   cmd->add_option("run_dir", args->run_dir, "Run folder written by `tocsim run`")->required();
   auto* out = cmd->add_option("--out", args->out, "Video file (.mp4; .gif gives a GIF)");
   auto* frames = cmd->add_option("--frames", args->frames, "Folder for frame_00000.png, ...");

@@ -48,35 +48,38 @@ std::vector<LeaderPoint> LeaderPathOfWorld(const model::WorldSpec& spec) {
   return path.Finish();
 }
 
-model::Pose2 LeaderFromSlots(std::span<const Eigen::Vector2d> offsets,
-                             std::span<const model::Pose2> slots) {
-  TOCSIM_CHECK(!slots.empty() && slots.size() == offsets.size());
-  const std::size_t n = slots.size();
+LeaderFromSlots::LeaderFromSlots(std::vector<Eigen::Vector2d> offsets)
+    : offsets_(std::move(offsets)) {
+  TOCSIM_CHECK(!offsets_.empty());
   // the widest pair of offsets fixes the heading best
-  std::size_t a = 0, b = 0;
   double widest = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const double d = (offsets[i] - offsets[j]).norm();
+  for (std::size_t i = 0; i < offsets_.size(); ++i) {
+    for (std::size_t j = i + 1; j < offsets_.size(); ++j) {
+      const double d = (offsets_[i] - offsets_[j]).norm();
       if (d > widest) {
         widest = d;
-        a = i;
-        b = j;
+        a_ = i;
+        b_ = j;
       }
     }
   }
+  has_baseline_ = widest > kMinBaseline_m;
+}
+
+model::Pose2 LeaderFromSlots::Solve(std::span<const model::Pose2> slots) const {
+  TOCSIM_CHECK(slots.size() == offsets_.size());
   double yaw = slots[0].yaw_rad;
-  if (widest > kMinBaseline_m) {
-    const Eigen::Vector2d ds(slots[a].x_m - slots[b].x_m, slots[a].y_m - slots[b].y_m);
-    const Eigen::Vector2d dd = offsets[a] - offsets[b];
+  if (has_baseline_) {
+    const Eigen::Vector2d ds(slots[a_].x_m - slots[b_].x_m, slots[a_].y_m - slots[b_].y_m);
+    const Eigen::Vector2d dd = offsets_[a_] - offsets_[b_];
     yaw = model::WrapAngle(std::atan2(ds.y(), ds.x()) - std::atan2(dd.y(), dd.x()));
   }
   const Eigen::Matrix2d R = Rot(yaw);
   Eigen::Vector2d p = Eigen::Vector2d::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    p += Eigen::Vector2d(slots[i].x_m, slots[i].y_m) - R * offsets[i];
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    p += Eigen::Vector2d(slots[i].x_m, slots[i].y_m) - R * offsets_[i];
   }
-  p /= static_cast<double>(n);
+  p /= static_cast<double>(slots.size());
   return {p.x(), p.y(), yaw};
 }
 

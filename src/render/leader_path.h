@@ -38,8 +38,18 @@ std::vector<LeaderPoint> LeaderPathOfWorld(const model::WorldSpec& spec);
 /// The leader pose behind a tick's slots, inverting s_i = p_L + R(yaw_L) d_i: the heading from the
 /// two slots whose offsets lie farthest apart (s_i - s_j = R(yaw_L)(d_i - d_j)), the position as
 /// the mean of s_i - R(yaw_L) d_i. With a single offset (or all equal) the heading is the first
-/// slot's, exact for a slot on the leader's axis. Precondition: as many slots as offsets, >= 1.
-model::Pose2 LeaderFromSlots(std::span<const Eigen::Vector2d> offsets,
-                             std::span<const model::Pose2> slots);
+/// slot's, exact for a slot on the leader's axis. The pair is chosen once, from the offsets.
+class LeaderFromSlots {
+ public:
+  /// Precondition: at least one offset [forward, left] (m), one per robot.
+  explicit LeaderFromSlots(std::vector<Eigen::Vector2d> offsets);
+  /// The leader of one tick; precondition: one slot per offset.
+  model::Pose2 Solve(std::span<const model::Pose2> slots) const;
+
+ private:
+  std::vector<Eigen::Vector2d> offsets_;
+  std::size_t a_ = 0, b_ = 0;  // the widest pair of offsets
+  bool has_baseline_ = false;  // false: no two offsets differ
+};
 
 }  // namespace tocsim::render

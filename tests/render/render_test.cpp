@@ -348,11 +348,17 @@ TEST(LeaderPath, LeaderFromSlotsInvertsSlotOf) {
                                            model::LeaderState{{1.0, 1.0, 3.1}, 0.0, 0.0}}) {
     std::vector<model::Pose2> slots;
     for (const Eigen::Vector2d& d : wedge) slots.push_back(model::SlotOf(leader, d).pose);
-    const model::Pose2 got = LeaderFromSlots(wedge, slots);
+    const model::Pose2 got = LeaderFromSlots(wedge).Solve(slots);
     EXPECT_NEAR(got.x_m, leader.pose.x_m, kLeaderTol_m);
     EXPECT_NEAR(got.y_m, leader.pose.y_m, kLeaderTol_m);
     EXPECT_NEAR(model::WrapAngle(got.yaw_rad - leader.pose.yaw_rad), 0.0, kLeaderTol_m);
   }
+  // a lone robot on the leader (a one-robot column): the slot is the leader
+  const model::Slot lone = model::SlotOf({{0.5, 0.25, 1.0}, 0.2, 0.5}, Eigen::Vector2d::Zero());
+  const model::Pose2 got = LeaderFromSlots({Eigen::Vector2d::Zero()}).Solve({&lone.pose, 1});
+  EXPECT_NEAR(got.x_m, 0.5, kLeaderTol_m);
+  EXPECT_NEAR(got.y_m, 0.25, kLeaderTol_m);
+  EXPECT_NEAR(got.yaw_rad, 1.0, kLeaderTol_m);
 }
 
 TEST(LeaderPath, AWorldsLeaderRunsTheReferenceCircle) {
