@@ -36,6 +36,9 @@ class Engine {
   virtual core::Status Step(std::span<const Eigen::Vector2d> tau, double dt_s) = 0;
   /// True when Sample() fills slip with measured values (rigid-body engines).
   virtual bool reports_slip() const { return false; }
+  /// True when the plant always has the wheels' spin inertia Iw (rigid bodies), whatever the
+  /// world's model.wheel_inertia says: its T* is then on C + Iw (ALGORITHM.md section 8).
+  virtual bool simulates_wheel_inertia() const { return false; }
   /// What a rigid-body engine measured so far (anomaly, energy, support, contacts, warnings);
   /// nullptr for the ideal model. After Step() fails, anomaly says why.
   virtual const model::RigidReport* rigid_report() const { return nullptr; }

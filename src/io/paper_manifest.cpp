@@ -537,6 +537,7 @@ const std::vector<std::string>& SummaryMetrics() {
                                                     "E0",
                                                     "tol",
                                                     "convergence_time",
+                                                    "landing_time",
                                                     "lower_bound",
                                                     "optimality_ratio",
                                                     "saturated_fraction",

@@ -190,6 +190,7 @@ std::string SummaryJson(const model::RunSummary& s, const model::World& world) {
   j["E0"] = s.E0;
   j["tol"] = world.spec.tol;
   j["convergence_time"] = OptionalNumber(s.convergence_time_s);
+  j["landing_time"] = OptionalNumber(s.landing_time_s);
   // a formation's targets move: T* (a bound for a fixed target) does not apply
   const bool formation = s.formation.has_value();
   j["lower_bound"] = formation ? nlohmann::json(nullptr) : nlohmann::json(s.lower_bound_s);

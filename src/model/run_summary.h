@@ -73,6 +73,8 @@ struct RunSummary {
   double alpha_max = 0;  ///< +inf for the raw law
   double E0 = 0;         ///< rad/s
   std::optional<double> convergence_time_s;
+  /// the first tick at which E <= 1e-9 E0 (0 when E0 = 0): landed, not merely inside the tol band
+  std::optional<double> landing_time_s;
   double lower_bound_s = 0;
   std::optional<double> optimality_ratio;
   std::optional<double> saturated_fraction;
@@ -86,7 +88,8 @@ struct RunSummary {
   int max_crossings = 0;
   /// d_max: the most hops from a pinned robot to any robot (ALGORITHM.md section 8)
   int max_hops = 0;
-  /// T* + d_max dt: no law whose information moves one hop per tick lands sooner in the worst case
+  /// T_d = max_i (d_i dt + T*_i): no law whose information moves one hop per tick lands sooner in
+  /// the worst case (ALGORITHM.md section 8; at most T* + d_max dt)
   double relay_bound_s = 0;
   /// ticks after t_c (or in the last second when the run never settles) on which some wheel's
   /// torque changes sign with |tau| >= tau_max / 2 on both sides: chatter

@@ -92,6 +92,14 @@ void Metrics::Finish(model::RunSummary* s) const {
   const std::optional<std::int64_t> kc = ConvergenceTick(errors_, tol_);
   s->convergence_time_s.reset();
   if (kc) s->convergence_time_s = static_cast<double>(*kc) * dt_;
+  // landed: the first tick at which E reaches 1e-9 E0 (a 2 % band reads 0.98 T* as beating T*)
+  s->landing_time_s.reset();
+  for (std::int64_t k = 0; k < n; ++k) {
+    if (errors_[k] <= kLandedFraction * s->E0) {
+      s->landing_time_s = static_cast<double>(k) * dt_;
+      break;
+    }
+  }
   if (s->convergence_time_s && s->lower_bound_s > 0.0) {
     s->optimality_ratio = *s->convergence_time_s / s->lower_bound_s;
   }

@@ -13,6 +13,9 @@
 
 namespace tocsim::sim {
 
+/// E at or below this share of E0 counts as landed (summary.landing_time).
+inline constexpr double kLandedFraction = 1e-9;
+
 /// Collects E(t), saturation and acceleration error on every tick, whatever the logging.
 class Metrics {
  public:

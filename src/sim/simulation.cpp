@@ -66,6 +66,19 @@ double LowerBound(const model::World& world, const Eigen::Matrix2d& C) {
   return worst / world.spec.tau_max_Nm;
 }
 
+double InformationBound(const model::World& world, const Eigen::Matrix2d& C) {
+  const Eigen::Vector2d q_r = world.ReferenceWheelSpeeds(0.0);
+  const std::vector<int> hops = world.graph.HopsFromPinned();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < world.spec.robots.size(); ++i) {
+    const model::InitialState& s = world.spec.robots[i];
+    const Eigen::Vector2d q0 = world.params.WheelSpeeds(s.v_mps, s.omega_radps);
+    const double t_star = (C * (q_r - q0)).cwiseAbs().maxCoeff() / world.spec.tau_max_Nm;
+    worst = std::max(worst, hops[i] * world.spec.dt_s + t_star);
+  }
+  return worst;
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -455,7 +468,9 @@ model::RunSummary TickLoop::Summary() {
   const model::DiffDriveParams& p = world_.params;
   model::RunSummary summary;
   const bool iw = spec_.wheel_inertia;
-  summary.lower_bound_s = LowerBound(world_, p.C(iw));
+  // the bound of the plant that runs: rigid bodies always have the wheels' spin inertia
+  const Eigen::Matrix2d C_plant = p.C(iw || engine_.simulates_wheel_inertia());
+  summary.lower_bound_s = LowerBound(world_, C_plant);
   summary.max_abs_torque_Nm = max_abs_torque_;
   summary.world = spec_.name;
   summary.engine = engine_.name();
@@ -478,7 +493,7 @@ model::RunSummary TickLoop::Summary() {
   summary.has_slip = engine_.reports_slip();
   metrics_.Finish(&summary);
   summary.max_hops = world_.graph.max_hops();
-  summary.relay_bound_s = summary.lower_bound_s + summary.max_hops * dt_;
+  summary.relay_bound_s = InformationBound(world_, C_plant);
   if (formation_) {
     // T* is a bound for a fixed target; a formation's targets move (ALGORITHM.md section 9)
     summary.formation.emplace();

@@ -50,4 +50,9 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
 /// T* = max_i ||C (q_r - q_i(0))||_inf / tau_max (ALGORITHM.md section 5).
 double LowerBound(const model::World& world, const Eigen::Matrix2d& C);
 
+/// The information bound T_d = max_i (d_i dt + T*_i), T*_i = ||C (q_r - q_i(0))||_inf / tau_max
+/// and d_i robot i's hops from the nearest pinned robot (ALGORITHM.md section 8): no law whose
+/// information moves one hop per tick lands every robot sooner in the worst case over references.
+double InformationBound(const model::World& world, const Eigen::Matrix2d& C);
+
 }  // namespace tocsim::sim

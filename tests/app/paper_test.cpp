@@ -127,13 +127,15 @@ TEST_F(Paper, ResultsHoldTheRowsOfTheRunsAndTheFactsOfTheData) {
   EXPECT_TRUE(fs::exists(out / "plots/o/laws_wheels.png"));
   EXPECT_TRUE(fs::exists(out / "b.png"));
   EXPECT_NE(md.find("- [plots/o/laws_wheels.png](plots/o/laws_wheels.png)"), std::string::npos);
-  // every metric a manifest may name is a number of summary.json (slip only on rigid bodies)
+  // every metric a manifest may name is a number of summary.json (slip only on rigid bodies,
+  // formation only with a formation block)
   for (const std::string& m : io::SummaryMetrics()) {
-    if (m.rfind("slip.", 0) == 0) continue;
+    if (m.rfind("slip.", 0) == 0 || m.rfind("formation.", 0) == 0) continue;
     const std::size_t dot = m.find('.');
     const nlohmann::json& v =
         dot == std::string::npos ? timeopt[m] : timeopt[m.substr(0, dot)][m.substr(dot + 1)];
-    EXPECT_TRUE(v.is_number()) << m;
+    // a law that approaches exponentially may never land to 1e-9 E0 (landing_time null)
+    EXPECT_TRUE(v.is_number() || (m == "landing_time" && v.is_null())) << m;
   }
 }
 

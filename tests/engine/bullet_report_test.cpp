@@ -117,6 +117,31 @@ bool HasWarning(const model::RunSummary& s, const std::string& part) {
                      [&](const std::string& w) { return w.find(part) != std::string::npos; });
 }
 
+// --- the bound of the plant that runs ---
+
+// Bullet always simulates the wheels' spin inertia: its T* is on C + Iw (issue "Honest
+// yardsticks", item 2), computed here from the pioneer's own figures: from rest to v on a straight
+// line both wheels need the same torque, (c1 + c2 + Iw) v / r, and T* = that over tau_max
+TEST(RigidBound, BulletsLowerBoundUsesTheWheelsSpinInertia) {
+  const std::string urdf = (testing::SourceDir() / "models/pioneer/pioneer.urdf").string();
+  const model::World w = Load(World(urdf, 1.0, 0.5, 0.0, 0.02));
+  const Outcome o = RunBullet(w);
+  ASSERT_TRUE(o.ok) << o.message;
+  const model::DiffDriveParams& p = w.params;
+  EXPECT_NEAR(p.Iw_kgm2, kPioneerIw, 1e-9);
+  const double c = p.c1() + p.c2();
+  const double expected = (c + kPioneerIw) * 0.5 / kPioneerR / 1.0;
+  EXPECT_NEAR(o.summary.lower_bound_s, expected, 1e-9);
+  // the ideal engine on the paper's model keeps C without Iw
+  auto e = sim::MakeEngine(w, "ideal");
+  auto law = sim::MakeController(w);
+  ASSERT_TRUE(e.ok() && law.ok());
+  auto ideal = sim::Simulate(w, **e, **law, {});
+  ASSERT_TRUE(ideal.ok());
+  EXPECT_NEAR(ideal->lower_bound_s, c * 0.5 / kPioneerR, 1e-9);
+  EXPECT_GT(o.summary.lower_bound_s / ideal->lower_bound_s, 1.0 + kPioneerIw / c - 1e-9);
+}
+
 // --- pose and stop reasons ---
 
 TEST(RigidPose, IdealEngineWritesItsRestHeightAndNoTilt) {

@@ -69,18 +69,45 @@ std::size_t LandingTick(const std::vector<double>& error) {
   return k;
 }
 
+// the information bound of section 8 computed here, robot by robot: T_d = max_i (d_i dt + T*_i),
+// and its tick-rounded value max_i (d_i + ceil(T*_i / dt)) dt
+struct Bounds {
+  double T_d = 0.0, on_ticks = 0.0;
+};
+Bounds InformationBounds(const model::World& w) {
+  const Eigen::Matrix2d C = w.params.C(w.spec.wheel_inertia);
+  const Eigen::Vector2d q_r = w.ReferenceWheelSpeeds(0.0);
+  const std::vector<int> hops = w.graph.HopsFromPinned();
+  const double dt = w.spec.dt_s;
+  Bounds b;
+  for (std::size_t i = 0; i < w.spec.robots.size(); ++i) {
+    const model::InitialState& r = w.spec.robots[i];
+    const Eigen::Vector2d e = q_r - w.params.WheelSpeeds(r.v_mps, r.omega_radps);
+    const double t_star = (C * e).cwiseAbs().maxCoeff() / w.spec.tau_max_Nm;
+    b.T_d = std::max(b.T_d, hops[i] * dt + t_star);
+    b.on_ticks = std::max(b.on_ticks, (hops[i] + std::ceil(t_star / dt - 1e-9)) * dt);
+  }
+  return b;
+}
+
 // the invariants of section 8 on a noiseless ideal run; `what` names the world in failures
 void ExpectLandsWithinTheRelayBound(const model::World& w, const std::string& what) {
   TorqueRecorder rec;
   const model::RunSummary s = RunRelay(w, &rec);
   const double dt = w.spec.dt_s, tau_max = w.spec.tau_max_Nm;
   EXPECT_EQ(s.max_hops, w.graph.max_hops());
-  EXPECT_DOUBLE_EQ(s.relay_bound_s, s.lower_bound_s + s.max_hops * dt);
+  const Bounds bounds = InformationBounds(w);
+  EXPECT_DOUBLE_EQ(s.relay_bound_s, bounds.T_d) << what;
+  EXPECT_LE(s.relay_bound_s, s.lower_bound_s + s.max_hops * dt + 1e-12) << what;
   const std::size_t land = LandingTick(rec.error);
   ASSERT_LT(land, rec.error.size()) << what << ": never lands";
   const double t_land = static_cast<double>(land) * dt;
-  EXPECT_LE(t_land, s.relay_bound_s + dt + 1e-12) << what;
-  EXPECT_GE(t_land, s.lower_bound_s - 1e-12) << what;
+  // relay lands exactly on the tick-rounded bound, never before T_d
+  EXPECT_NEAR(t_land, bounds.on_ticks, 1e-9) << what;
+  EXPECT_GE(t_land, s.relay_bound_s - 1e-12) << what;
+  ASSERT_TRUE(s.landing_time_s.has_value()) << what;
+  EXPECT_LE(*s.landing_time_s, t_land + 1e-12) << what;
+  EXPECT_GE(*s.landing_time_s, s.lower_bound_s - 1e-12) << what;
   EXPECT_LE(s.max_abs_torque_Nm, tau_max + kTorqueSlack) << what;
   for (std::size_t k = 0; k < rec.error.size(); ++k) {
     if (k >= land) {

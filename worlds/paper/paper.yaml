@@ -214,7 +214,10 @@ sections:
       `relay` (ALGORITHM.md section 8) passes the reference on one hop per tick in messages and
       drives each robot straight to it in minimum time, the last tick deadbeat. No law whose
       information moves one hop per tick can land every robot before the relay bound
-      T* + d_max dt (d_max: most hops from a pinned robot); relay lands within one tick of it.
+      T_d = max_i (d_i dt + T*_i) (d_i: robot i's hops from a pinned robot, T*_i its own bound;
+      at most T* + d_max dt); relay lands exactly on its tick-rounded value
+      max_i (d_i + ceil(T*_i / dt)) dt. `landed` is the first tick at which E <= 1e-9 E0: t_c's
+      2 % band lets a law read as faster than the bound it cannot beat.
 
   - table:
       sweep: laws
@@ -224,6 +227,7 @@ sections:
         - {head: "T* (s)", metric: lower_bound, format: "%.4f"}
         - {head: d_max, metric: max_hops, format: "%.0f"}
         - {head: "relay bound (s)", metric: relay_bound, format: "%.4f"}
+        - {head: "relay landed (s)", metric: landing_time, format: "%.4f", none: never}
         - {head: "timeopt t_c / T*", metric: optimality_ratio, where: {law: timeopt}, format: "%.3f"}
         - {head: "relay t_c / T*", metric: optimality_ratio, format: "%.3f"}
         - {head: relay reversals, metric: reversals, format: "%.0f"}

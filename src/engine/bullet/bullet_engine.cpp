@@ -189,6 +189,7 @@ class BulletEngine final : public Engine {
   std::string name() const override { return "bullet"; }
   int size() const override { return static_cast<int>(robots_.size()); }
   bool reports_slip() const override { return true; }
+  bool simulates_wheel_inertia() const override { return true; }
   const model::RigidReport* rigid_report() const override { return &report_; }
   void Sample(std::span<model::RobotSample> out) const override;
   core::Status Step(std::span<const Eigen::Vector2d> tau, double dt_s) override;
