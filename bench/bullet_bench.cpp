@@ -98,8 +98,8 @@ void BM_Bullet(benchmark::State& state) {
     std::unique_ptr<io::TraceWriter> trace;
     sim::SimOptions options;
     if (log_every > 0) {
-      trace =
-          std::make_unique<io::TraceWriter>(trace_path, log_every, world.spec.tick_count(), true);
+      trace = std::make_unique<io::TraceWriter>(trace_path, log_every, world.spec.tick_count(),
+                                                true, false);
       options.observers.push_back(trace.get());
     }
     state.ResumeTiming();
@@ -275,7 +275,7 @@ void TraceWriterBench(benchmark::State& state, const char* name) {
   for (auto _ : state) {
     std::unique_ptr<Writer> w;
     if constexpr (std::is_same_v<Writer, io::TraceWriter>) {
-      w = std::make_unique<io::TraceWriter>(path, log_every, last, true);
+      w = std::make_unique<io::TraceWriter>(path, log_every, last, true, false);
     } else {
       w = std::make_unique<TraceWriterBefore>(path, log_every, last);
     }
@@ -305,7 +305,7 @@ void BM_TraceWriterSameBytes(benchmark::State& state) {
   const auto& ticks = RecordedTicks(100);
   const auto dir = std::filesystem::temp_directory_path();
   for (auto _ : state) {
-    io::TraceWriter now(dir / "tocsim_same_now.csv", 1, ticks.back().k, true);
+    io::TraceWriter now(dir / "tocsim_same_now.csv", 1, ticks.back().k, true, false);
     TraceWriterBefore before(dir / "tocsim_same_before.csv", 1, ticks.back().k);
     for (const auto& t : ticks) {
       now.OnTick(TickRecorder::View(t));

@@ -99,7 +99,7 @@ RunResult Run(const World& w, const RunOptions& options) {
   auto controller = MakeRunController(world, options);
   if (!controller) throw api::ToError(controller.error());
   api::TraceRecorder recorder(world.n_robots(), world.spec.log_every, world.spec.tick_count(),
-                              (*engine)->reports_slip());
+                              (*engine)->reports_slip(), world.spec.formation.enabled);
 
   core::Result<model::RunSummary> summary = core::Internal("not run");
   if (options.out.empty()) {

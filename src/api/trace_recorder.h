@@ -14,7 +14,7 @@ namespace tocsim::api {
 class TraceRecorder final : public model::TickObserver {
  public:
   TraceRecorder(int n_robots, int log_every, std::int64_t last_tick, bool with_slip,
-                bool with_formation = false);
+                bool with_formation);
   void OnTick(const model::TickView& view) override;
   const Trace& trace() const { return trace_; }
   Trace Take() { return std::move(trace_); }

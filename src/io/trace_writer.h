@@ -24,7 +24,7 @@ std::string TraceHeader(bool with_slip, bool with_formation = false);
 class TraceWriter final : public model::TickObserver {
  public:
   TraceWriter(const std::filesystem::path& path, int log_every, std::int64_t last_tick,
-              bool with_slip, bool with_formation = false);
+              bool with_slip, bool with_formation);
   bool ok() const { return file_.ok(); }
   void OnTick(const model::TickView& view) override;
   /// Writes what is buffered (a run stopped early ends before its last tick) and publishes.

@@ -778,14 +778,20 @@ void ReadFormation(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
   const model::InitialState& first = spec->robots[static_cast<std::size_t>(spec->pinned.front())];
   f.origin = {first.x_m, first.y_m, first.yaw_rad};
   if (const YAML::Node o = node["origin"]) {
+    // the keys not given keep the first pinned robot's
     if (!rd.Keys(o, "formation.origin", Allowed("formation.origin"), {})) return;
-    f.origin = {};
     rd.Key(o, "formation.origin", "x", &f.origin.x_m);
     rd.Key(o, "formation.origin", "y", &f.origin.y_m);
     rd.Key(o, "formation.origin", "yaw", &f.origin.yaw_rad);
   }
   const YAML::Node bw = Reader::Value(node, "formation", "bandwidth");
   f.bandwidth_auto = bw.IsScalar() && bw.Scalar() == "auto";
+  double number = 0.0;
+  if (!f.bandwidth_auto && !YAML::convert<double>::decode(bw, number)) {
+    rd.Fail(bw, "formation.bandwidth",
+            "expected auto or a positive number, got '" + Reader::Text(bw) + "'");
+    return;
+  }
   if (!f.bandwidth_auto) rd.Read(bw, "formation.bandwidth", &f.bandwidth_radps);
   rd.Key(node, "formation", "damping", &f.damping);
   rd.Key(node, "formation", "v_min", &f.v_min_mps);

@@ -17,12 +17,13 @@ enum class AnomalyKind {
   kNoseDive,    ///< nose down: a braking (backward) torque lifted the rear support
   kTipped,      ///< rolled or pitched past recovery without the drive torque pitching it that way
   kAirborne,    ///< no contact with anything: launched
-  kNan,         ///< the state became NaN or infinite
+  kNan,         ///< the ideal model's state became NaN or infinite
+  kUnstable,    ///< the rigid-body state became non-finite or exploded: the step diverged
   kController,  ///< the controller failed (a plugin's status, crash or hang) or returned a
                 ///< non-finite torque or alpha; not physics, but a stop all the same
 };
 
-/// "wheelie", "nose_dive", "tipped", "airborne", "nan".
+/// "wheelie", "nose_dive", "tipped", "airborne", "nan", "unstable", "controller".
 inline const char* AnomalyName(AnomalyKind kind) {
   switch (kind) {
     case AnomalyKind::kWheelie:
@@ -35,6 +36,8 @@ inline const char* AnomalyName(AnomalyKind kind) {
       return "airborne";
     case AnomalyKind::kNan:
       return "nan";
+    case AnomalyKind::kUnstable:
+      return "unstable";
     case AnomalyKind::kController:
       return "controller";
   }

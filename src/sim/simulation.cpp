@@ -455,6 +455,10 @@ core::Result<model::RunSummary> TickLoop::Run() {
   if (options_.progress) options_.progress(1.0);
   model::RunSummary summary = Summary();
   if (stopped) {
+    // a run that stopped did not converge, whatever its last band crossing said
+    summary.convergence_time_s.reset();
+    summary.landing_time_s.reset();
+    summary.optimality_ratio.reset();
     summary.stop = stop_;
     *options_.stopped_summary = std::move(summary);
     return *stopped;

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/bullet/bullet_engine.h"
+#include "engine/bullet/tip_torques.h"
 #include "factory/factory.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"
@@ -186,6 +187,51 @@ TEST(RigidPose, WheelieWorldStopsAsAWheelieWithTheOnsetTorque) {
   std::snprintf(text, sizeof(text), "%.4f N m", onset);
   EXPECT_NE(o.message.find(text), std::string::npos) << text << " in " << o.message;
   EXPECT_EQ(o.message.find("more friction"), std::string::npos) << o.message;
+}
+
+// a stop names the physics by the state, tilt first (issue "Honest yardsticks", item 6): a
+// wheelie whose wheels hop off the ground is still a wheelie, a robot kilometres under the ground
+// did not tip over
+TEST(RigidPose, StopsAreClassifiedByTiltBeforeContactAndExplosionsAreUnstable) {
+  const TipTorques tips{1.0, 1.2};
+  StopState hop;
+  hop.tilted = true;
+  hop.touches_anything = false;
+  hop.pitch_rad = -0.6;  // nose up
+  hop.tau_sum_Nm = 10.0;
+  EXPECT_EQ(ClassifyStop(hop, tips, "tilt").kind, model::AnomalyKind::kWheelie);
+  StopState lift = hop;  // reversing: the wheels lift about the front caster, nose down
+  lift.pitch_rad = 0.6;
+  lift.tau_sum_Nm = -10.0;
+  EXPECT_EQ(ClassifyStop(lift, tips, "tilt").kind, model::AnomalyKind::kNoseDive);
+  StopState launched;
+  launched.touches_anything = false;
+  launched.z_m = 0.5;
+  EXPECT_EQ(ClassifyStop(launched, tips, "height").kind, model::AnomalyKind::kAirborne);
+  StopState exploded;
+  exploded.tilted = true;
+  exploded.z_m = -1e143;
+  const model::Anomaly a = ClassifyStop(exploded, tips, "tilt");
+  EXPECT_EQ(a.kind, model::AnomalyKind::kUnstable);
+  EXPECT_EQ(std::string(model::AnomalyName(a.kind)), "unstable");
+  EXPECT_EQ(a.detail.find("centre of mass"), std::string::npos) << a.detail;
+  StopState nan;
+  nan.finite = false;
+  EXPECT_EQ(ClassifyStop(nan, tips, "NaN").kind, model::AnomalyKind::kUnstable);
+}
+
+// the issue's reproduction: tau_max 1e150 N m blows the state up; the run says unstable, and a
+// run that stopped says it did not converge
+TEST(RigidPose, AnAbsurdTorqueIsUnstableAndAStoppedRunHasNoConvergenceTime) {
+  const Outcome o = RunBullet(Load(World(Urdf("pioneer"), 1e150, 0.5, 0.0, 0.5)));
+  ASSERT_FALSE(o.ok);
+  ASSERT_TRUE(o.summary.rigid && o.summary.rigid->anomaly);
+  EXPECT_EQ(o.summary.rigid->anomaly->kind, model::AnomalyKind::kUnstable) << o.message;
+  EXPECT_FALSE(o.summary.convergence_time_s.has_value());
+  const Outcome dive = RunBullet(Load(World(Urdf("pioneer"), 1.3, -50, 0.5, 1.5)));
+  ASSERT_FALSE(dive.ok);
+  EXPECT_FALSE(dive.summary.convergence_time_s.has_value());
+  EXPECT_FALSE(dive.summary.optimality_ratio.has_value());
 }
 
 /// Largest pitch (deg) within `ticks` under constant torque `tau` on both wheels, from rest.

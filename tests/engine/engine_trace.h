@@ -25,7 +25,7 @@ inline std::string BulletTrace(const model::World& w, const testing::TempDir& di
   auto e = sim::MakeEngine(w, "bullet", EngineOptions{.threads = threads});
   auto c = sim::MakeController(w);
   if (!e || !c) return "";
-  io::TraceWriter trace(dir.path() / name, 1, w.spec.tick_count(), true);
+  io::TraceWriter trace(dir.path() / name, 1, w.spec.tick_count(), true, false);
   sim::SimOptions options;
   options.observers.push_back(&trace);
   auto summary = sim::Simulate(w, **e, **c, options);

@@ -77,7 +77,7 @@ TEST(TraceHeader, StartsWithTheColumnsEveryReaderNeedsAndAddsSlipLast) {
 TEST(TraceWriter, NothingAppearsBeforeCommit) {
   TempDir dir;
   const fs::path path = dir.path() / "trace.csv";
-  TraceWriter w(path, 1, 0, false);
+  TraceWriter w(path, 1, 0, false, false);
   ASSERT_TRUE(w.ok());
   const Tick tick = MakeTick(0.0);
   w.OnTick(tick.View(0, 0.0));
@@ -91,7 +91,7 @@ TEST(TraceWriter, RowsReadBackExactlyUnderTheirHeaderNames) {
   const fs::path path = dir.path() / "trace.csv";
   const Tick tick = MakeTick(0.125);
   {
-    TraceWriter w(path, 1, 0, true);
+    TraceWriter w(path, 1, 0, true, false);
     w.OnTick(tick.View(0, 0.1));
     ASSERT_TRUE(w.Commit());
   }
@@ -128,7 +128,7 @@ TEST(TraceWriter, KeepsEveryLogEveryThTickAndAlwaysTheLast) {
   TempDir dir;
   const fs::path path = dir.path() / "trace.csv";
   {
-    TraceWriter w(path, 3, 7, false);
+    TraceWriter w(path, 3, 7, false, false);
     for (std::int64_t k = 0; k <= 7; ++k) {
       const Tick tick = MakeTick(static_cast<double>(k));
       w.OnTick(tick.View(k, 0.5 * static_cast<double>(k)));

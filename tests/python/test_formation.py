@@ -135,6 +135,9 @@ def test_a_controller_with_poses_gives_the_builtin_bytes(tmp_path):
     # not a trivial run: the robots started off their slots
     assert builtin.summary["formation"]["max_error_m"] > 0.1
     assert seen["max_q_ref_diff"] == 0.0
+    # the in-memory trace has the formation's columns, as trace.csv does
+    for column in ("sx", "sy", "syaw", "wR_ref", "wL_ref"):
+        assert builtin.trace[column].shape == builtin.trace["x"].shape
     assert (tmp_path / "python" / "trace.csv").read_bytes() == \
         (tmp_path / "builtin" / "trace.csv").read_bytes()
     ours = json.loads((tmp_path / "python" / "summary.json").read_text())

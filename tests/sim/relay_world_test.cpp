@@ -121,7 +121,7 @@ void ExpectLandsWithinTheRelayBound(const model::World& w, const std::string& wh
   EXPECT_EQ(s.reversals, 0) << what;
 }
 
-TEST(RelayWorld, LandsWithinOneTickOfTheRelayBoundOnEveryPaperWorld) {
+TEST(RelayWorld, LandsOnTheTickRoundedInformationBoundOnEveryPaperWorld) {
   int worlds = 0;
   for (const auto& f : std::filesystem::directory_iterator(testing::SourceDir() / "worlds/paper")) {
     if (testing::IsSweepOrManifest(f.path())) continue;  // the paper job's files, not worlds
@@ -181,7 +181,7 @@ model::World RandomRelayWorld(std::mt19937_64& rng) {
   return w;
 }
 
-TEST(RelayWorld, LandsWithinOneTickOfTheRelayBoundOn300RandomWorlds) {
+TEST(RelayWorld, LandsOnTheTickRoundedInformationBoundOn300RandomWorlds) {
   std::mt19937_64 rng(2026);
   for (int trial = 0; trial < 300; ++trial) {
     const model::World w = RandomRelayWorld(rng);

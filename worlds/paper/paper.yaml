@@ -308,5 +308,12 @@ sections:
       detector reads the chassis' own motion in a turn as slip and backs the torque limit off
       (the defect the "Honest yardsticks" issue names); the robots then fall behind, meet, and
       push each other. With the back-off switched off in a test build, relay on Bullet settled the
-      wedge like timeopt-local (final F 3.2 mm, no contact). A still of the wedge, its slots (rings) and the leader's path:
-      `renders/formation/wedge_figure8.png`.
+      wedge like timeopt-local (final F 3.2 mm, no contact).
+
+      ![wedge-figure8 at t = 24 s: each burger in its slot ring, the leader's path](../formation/wedge_figure8.png)
+
+      `wedge-figure8` under timeopt-local on the ideal model at t = 24 s (`renders/formation/`,
+      remade as the README says): each robot in the ring of its slot, the leader's path solid
+      behind and faint ahead; F(t) and the paths over the slots:
+      [formation_error.png](../formation/formation_error.png),
+      [formation_paths.png](../formation/formation_paths.png).

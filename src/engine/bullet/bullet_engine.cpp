@@ -1048,10 +1048,17 @@ core::Status BulletEngine::CheckRobot(int i, const Eigen::Vector2d& tau) {
   st.pitch_rad = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
   st.roll_rad = std::atan2(R(2, 1), R(2, 2));
   st.z_m = X_WB.translation().z();
+  st.speed_mps = mb.getBaseVel().length();
+  for (int k = 0; k < mb.getNumLinks(); ++k) {
+    if (mb.getLink(k).m_jointType == btMultibodyLink::eFixed) continue;
+    st.joint_speed_capped = st.joint_speed_capped ||
+                            std::abs(mb.getJointVel(k)) >= 0.999 * bullet_.max_joint_speed_radps;
+  }
   st.touches_anything = contacts_.touches[i] != 0;
   // the tilt first: a pitching robot also moves its base origin up or down
   const double tilt_deg = std::acos(std::clamp(R(2, 2), -1.0, 1.0)) * kRadToDeg;
-  if (tilt_deg > kMaxTilt_deg) {
+  st.tilted = tilt_deg > kMaxTilt_deg;
+  if (st.tilted) {
     return stop(
         st, "tilt " + std::to_string(tilt_deg) + " deg > " + std::to_string(kMaxTilt_deg) + " deg");
   }

@@ -63,14 +63,20 @@ model::Anomaly ClassifyStop(const StopState& s, const TipTorques& tips, const st
   a.pitch_deg = s.pitch_rad * kRadToDeg;
   a.roll_deg = s.roll_rad * kRadToDeg;
   a.z_m = s.z_m;
-  if (!s.finite) {
-    a.kind = model::AnomalyKind::kNan;
-    a.detail =
-        "the rigid-body state became NaN or infinite; use a smaller dt or more "
-        "bullet.substeps, or a lower tau_max";
+  if (!s.finite || !(std::abs(s.z_m) < kExplodedHeight_m) || !(s.speed_mps < kExplodedSpeed_mps) ||
+      s.joint_speed_capped) {
+    a.kind = model::AnomalyKind::kUnstable;
+    const char* how = !s.finite              ? "became NaN or infinite"
+                      : s.joint_speed_capped ? "ran a joint into bullet.max_joint_speed"
+                                             : "exploded";
+    a.detail = what + ": the rigid-body state " + how +
+               ", the step diverged (nothing tipped: no robot moves kilometres or kilometres per "
+               "second); "
+               "lower tau_max to what the robot's motors can give, or use a smaller dt or more "
+               "bullet.substeps";
     return a;
   }
-  if (!s.touches_anything) {
+  if (!s.tilted && !s.touches_anything) {
     a.kind = model::AnomalyKind::kAirborne;
     a.detail = what +
                " with no contact left: launched off the ground (a collision or a contact "
