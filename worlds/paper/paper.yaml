@@ -302,13 +302,14 @@ sections:
       On the ideal model both laws settle every world, within a few milliseconds of each other:
       the shape's own dynamics (bandwidth w_n = min(2, inner rate / 2, sqrt(a_max / L)) 1/s,
       corrections bounded by what tau_max gives) set the pace, not the inner law. On Bullet
-      timeopt-local holds the wedge and the grid as on the model (final F within a few mm), and
+      timeopt-local settles the wedge and the grid at the model's t_f (final F 8 mm and 11 mm:
+      the rigid body's own coupling, which the model C leaves out), and
       relay holds the slipping pioneers, where timeopt-local, whose gain is near 1/dt on C,
       chatters on wheels that slip. relay does not hold the burger formations on Bullet: its slip
       detector reads the chassis' own motion in a turn as slip and backs the torque limit off
       (the defect the "Honest yardsticks" issue names); the robots then fall behind, meet, and
-      push each other. With the back-off switched off in a test build, relay on Bullet settled the
-      wedge like timeopt-local (final F 3.2 mm, no contact).
+      push each other. With the back-off switched off in a test build, relay on Bullet settled an
+      earlier, 55 s version of the wedge world like timeopt-local (final F 3.2 mm, no contact).
 
       ![wedge-figure8 at t = 24 s: each burger in its slot ring, the leader's path](../formation/wedge_figure8.png)
 
