@@ -1,5 +1,6 @@
 #include "io/urdf_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -255,6 +256,26 @@ core::Result<model::Joint> ReadJoint(const urdf::Joint& uj, std::size_t li, cons
   return j;
 }
 
+// a link whose mass is a negligible share of the robot's: Bullet keeps it as an almost massless
+// body that a torque cannot turn sensibly (a 1e-30 kg wheel loads, never turns under 5 N m, and
+// the run "succeeds"), so it is refused rather than simulated
+constexpr double kNegligibleMassShare = 1e-6;
+core::Status CheckNegligibleMasses(const std::string& file, const model::RobotDescription& robot) {
+  double total = 0.0;
+  for (const model::Link& l : robot.links) total += std::max(0.0, l.mass_kg);
+  for (const model::Link& l : robot.links) {
+    if (l.mass_kg > 0.0 && l.mass_kg < kNegligibleMassShare * total) {
+      std::ostringstream msg;
+      msg << "mass " << l.mass_kg << " kg is negligible against the robot's " << total
+          << " kg (under " << kNegligibleMassShare
+          << " of it): the rigid-body solver cannot drive it; give the link its real mass, or "
+             "no <inertial> on a fixed link";
+      return BadInput(file, l.line, "link " + l.name, msg.str());
+    }
+  }
+  return core::Ok{};
+}
+
 // joints, indexed by child link; X_BL_zero accumulated down the tree
 core::Status ReadJoints(const std::vector<urdf::LinkConstSharedPtr>& order, const XmlFacts& facts,
                         const std::string& file, model::RobotDescription* robot) {
@@ -270,7 +291,7 @@ core::Status ReadJoints(const std::vector<urdf::LinkConstSharedPtr>& order, cons
     return BadInput(file, robot->links[0].line, "link " + robot->links[0].name,
                     "the base link needs an <inertial> with a positive mass");
   }
-  return core::Ok{};
+  return CheckNegligibleMasses(file, *robot);
 }
 
 // one wheel joint: by the name the world gives, else by "left" / "right" in the name

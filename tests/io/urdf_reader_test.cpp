@@ -37,6 +37,23 @@ TEST(UrdfReader, NonPositiveMassIsRejectedWithTheLine) {
   EXPECT_NE(msg.find("m.urdf:11: error: link left_wheel: mass -0.1"), std::string::npos) << msg;
 }
 
+// a wheel of 1e-30 kg loads, never turns under a torque and the run would "succeed": refused
+TEST(UrdfReader, NegligibleMassIsRejectedWithTheLine) {
+  std::string u = testing::SimpleUrdf();
+  u.replace(u.find("<mass value=\"0.1\"/>"), 19, "<mass value=\"1e-30\"/>");
+  auto r = ParseUrdf(u, "m.urdf");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().exit_code(), 2);
+  const std::string msg = r.error().ToString();
+  EXPECT_NE(msg.find("m.urdf:11: error: link left_wheel: mass 1e-30 kg is negligible"),
+            std::string::npos)
+      << msg;
+  // a light link is fine: a millionth of the robot and more
+  std::string light = testing::SimpleUrdf();
+  light.replace(light.find("<mass value=\"0.1\"/>"), 19, "<mass value=\"1e-4\"/>");
+  EXPECT_TRUE(ParseUrdf(light, "m.urdf").ok());
+}
+
 TEST(UrdfReader, MalformedXmlHasALine) {
   auto r = ParseUrdf("<robot name=\"x\">\n<link name=\"a\">\n</robot>\n", "bad.urdf");
   ASSERT_FALSE(r.ok());
