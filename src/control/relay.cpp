@@ -104,34 +104,10 @@ class Relay final : public Controller {
   }
 
  private:
-  // step 1: pinned robots read q_r; the others copy the in-neighbour with the fewest hops
-  void UpdateRelay(int i, const TickInput& in, RelayRobot* rb) const {
-    if (setup_.graph->pinned(i)) {
-      rb->r = in.q_r;
-      rb->h = 0;
-      return;
-    }
-    const int first = setup_.graph->in_ptr()[static_cast<std::size_t>(i)];
-    const auto neighbours = setup_.graph->in_neighbors(i);
-    double best_h = h_cap_;
-    int best = -1;
-    for (std::size_t s = 0; s < neighbours.size(); ++s) {
-      const double h = in.inbox[(first + s) * kMessage + 2];  // NaN: nothing heard yet
-      if (h < best_h) {  // strict: the lowest index wins a tie (in-neighbours ascend)
-        best_h = h;
-        best = static_cast<int>(first + s);
-      }
-    }
-    if (best >= 0 && best_h + 1 < h_cap_) {
-      rb->r = Eigen::Vector2d(in.inbox[best * kMessage], in.inbox[best * kMessage + 1]);
-      rb->h = static_cast<int>(best_h) + 1;
-    } else {
-      rb->h = h_cap_;
-    }
-  }
-
-  // the in-neighbour with the fewest hops heard (lowest index on a tie), or -1; its hop count
-  int BestNeighbour(int i, const TickInput& in, int size, double* best_h) const {
+  // the inbox slot (in_ptr[i] + s) of the in-neighbour with the fewest hops heard, its hop count
+  // the last double of a `size`-double message; -1 when nothing was heard. Strict: the lowest index
+  // wins a tie (in-neighbours ascend)
+  int BestInboxSlot(int i, const TickInput& in, int size, double* best_h) const {
     const int first = setup_.graph->in_ptr()[static_cast<std::size_t>(i)];
     const auto neighbours = setup_.graph->in_neighbors(i);
     *best_h = h_cap_;
@@ -146,6 +122,23 @@ class Relay final : public Controller {
     return best;
   }
 
+  // step 1: pinned robots read q_r; the others copy the in-neighbour with the fewest hops
+  void UpdateRelay(int i, const TickInput& in, RelayRobot* rb) const {
+    if (setup_.graph->pinned(i)) {
+      rb->r = in.q_r;
+      rb->h = 0;
+      return;
+    }
+    double best_h = h_cap_;
+    const int best = BestInboxSlot(i, in, kMessage, &best_h);
+    if (best >= 0 && best_h + 1 < h_cap_) {
+      rb->r = Eigen::Vector2d(in.inbox[best * kMessage], in.inbox[best * kMessage + 1]);
+      rb->h = static_cast<int>(best_h) + 1;
+    } else {
+      rb->h = h_cap_;
+    }
+  }
+
   // formation, step 1: pinned robots know the virtual leader; the others take the fewest-hop
   // neighbour's and carry it one tick forward with the twist it heard (exact until a step)
   void UpdateLeader(int i, const TickInput& in, RelayRobot* rb) const {
@@ -154,7 +147,7 @@ class Relay final : public Controller {
       rb->h = 0;
     } else {
       double best_h = h_cap_;
-      const int best = BestNeighbour(i, in, kFormationMessage, &best_h);
+      const int best = BestInboxSlot(i, in, kFormationMessage, &best_h);
       if (best >= 0 && best_h + 1 < h_cap_) {
         const double* m = &in.inbox[static_cast<std::size_t>(best) * kFormationMessage];
         const model::Pose2 heard{m[0], m[1], m[2]};

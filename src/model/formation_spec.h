@@ -25,7 +25,7 @@ struct FormationSpec {
   std::vector<Eigen::Vector2d> offsets;
   Pose2 origin;  ///< the virtual leader at t = 0 (default: the first pinned robot's start pose)
   bool bandwidth_auto = true;
-  double bandwidth_radps = 2.0;  ///< w_n (1/s) of the tracker; resolved when auto
+  double bandwidth_radps = 2.0;  ///< w_n (1/s) as written; control::ResolveFormation resolves auto
   double damping = 0.7;          ///< zeta of the tracker
   double v_min_mps = 0.05;       ///< floor on the slot speed in the gains (m/s)
   double tol_m = 0.02;           ///< settle band on F(t) (m)

@@ -33,7 +33,7 @@ struct TickView {
   std::span<const Eigen::Vector2d> accel;  ///< (q_k - q_{k-1}) / dt (rad/s^2); 0 at k = 0
   double error = 0.0;                      ///< E(t) on the true speeds (rad/s)
   bool converged = false;                  ///< E <= tol E0 at this tick (not yet final)
-  // formation only (ALGORITHM.md section 9); empty spans and NaN without one
+  // formation only (ALGORITHM.md section 9); empty spans and zeros without one
   std::span<const Pose2> slots{};            ///< each robot's slot s_i with its heading yaw_i*
   std::span<const Eigen::Vector2d> q_ref{};  ///< each robot's wheel-speed reference q_i* (rad/s)
   Pose2 leader{};                            ///< the virtual leader

@@ -42,16 +42,19 @@ std::shared_ptr<const control::Formation> ResolveRunFormation(const model::World
   const ResolvedGains g = ResolveGains(world);
   const double per_tick = 1.0 / world.spec.dt_s;
   double rate = per_tick;
-  switch (model::FindLaw(world.spec.controller.law).value_or(model::Law::kRelay)) {
-    case model::Law::kConsensus:
-      rate = std::min(g.gain, per_tick);
-      break;
-    case model::Law::kTimeOpt:
-    case model::Law::kTimeOptLocal:
-      rate = std::min(g.gain * g.alpha_max, per_tick);
-      break;
-    default:
-      break;
+  // a plugin's name is no law of the table: it keeps 1 / dt
+  if (const std::optional<model::Law> law = model::FindLaw(world.spec.controller.law)) {
+    switch (*law) {
+      case model::Law::kConsensus:
+        rate = std::min(g.gain, per_tick);
+        break;
+      case model::Law::kTimeOpt:
+      case model::Law::kTimeOptLocal:
+        rate = std::min(g.gain * g.alpha_max, per_tick);
+        break;
+      case model::Law::kRelay:
+        break;
+    }
   }
   return std::make_shared<const control::Formation>(control::ResolveFormation(world, rate));
 }
