@@ -1,14 +1,14 @@
-// Bullet engine speed (issue 8, figures 1, 2, 3 and 6). Every figure prints its baseline from the
+// Bullet engine speed. Every figure prints its baseline from the
 // same run: a minimal loop on raw Bullet with the same robots (raw_bullet_loop.cpp), one thread
 // against two, the solver's cap against its early exit, the loop without a trace.
 //   BM_RawBullet/N/ticks/tol_nm_per_s   the baseline: one Bullet world, one thread
 //   BM_Bullet/N/ticks/threads/tol/log   the whole tick loop (timeopt, clamp, metrics, trace.csv
 //                                       every `log` ticks, 0 = none) on the Bullet engine
 //   BM_Accuracy/tol                     what the early exit costs in accuracy: the straight-line
-//                                       closed form of issue 3 (ppm) and the heading drift (rad)
+//                                       closed form (ppm) and the heading drift (rad)
 //   BM_TraceWriter/N/log                trace.csv alone: ticks of a 100-robot Bullet run replayed
 //                                       into io::TraceWriter (us per tick), against
-//   BM_TraceWriterBefore/N/log          the writer as it was before issue 8 (same bytes)
+//   BM_TraceWriterBefore/N/log          the writer as it was in its first version (same bytes)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -136,7 +136,8 @@ BENCHMARK(BM_RawBullet)
 
 // (robots, ticks, threads, tol nm/s, log_every)
 BENCHMARK(BM_Bullet)
-    ->Args({100, 200, 1, 0, 0})  // the cap only, one thread (before issue 8, less the pair cache)
+    ->Args({100, 200, 1, 0,
+            0})  // the cap only, one thread (in its first version, less the pair cache)
     ->Args({100, 200, 1, 1000, 0})   // early exit, one thread
     ->Args({100, 200, 2, 1000, 0})   // early exit, two threads: figure 1
     ->Args({100, 200, 2, 1000, 1})   // with trace.csv of every tick: figure 6
@@ -218,7 +219,7 @@ const std::vector<TickRecorder::Tick>& RecordedTicks(int n) {
   return rec.ticks;
 }
 
-// the trace writer before issue 8: a number at a time appended to a string, robot index by
+// the trace writer in its first version: a number at a time appended to a string, robot index by
 // std::to_string, flushed after a tick once over 1 MB
 class TraceWriterBefore final : public model::TickObserver {
  public:
@@ -315,7 +316,7 @@ void BM_TraceWriterSameBytes(benchmark::State& state) {
   }
   const bool same = ReadAll(dir / "tocsim_same_now.csv") == ReadAll(dir / "tocsim_same_before.csv");
   state.counters["identical"] = same ? 1 : 0;
-  if (!same) state.SkipWithError("trace bytes differ from the writer before issue 8");
+  if (!same) state.SkipWithError("trace bytes differ from the writer in its first version");
   std::filesystem::remove(dir / "tocsim_same_now.csv");
   std::filesystem::remove(dir / "tocsim_same_before.csv");
 }

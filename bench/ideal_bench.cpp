@@ -1,6 +1,6 @@
-// Ideal engine speed at up to a million robots (issue 8, figure 4), against two baselines measured
+// Ideal engine speed at up to a million robots, against two baselines measured
 // in the same run: a memory-bandwidth triad (what the memory system can stream) and the engine as
-// it was before issue 8 (an array of per-robot structs, one core), kept below as a reference.
+// it was in its first version (an array of per-robot structs, one core), kept below as a reference.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -35,7 +35,7 @@ model::World RingWorld(int n, int ticks) {
   return *w;
 }
 
-// the engine before issue 8: one struct per robot, sampled by copy, one core
+// the engine in its first version: one struct per robot, sampled by copy, one core
 class AosReference {
  public:
   explicit AosReference(const model::World& w)

@@ -1,4 +1,4 @@
-// What a controller plugin costs per tick (issue 11): the same law (timeopt-local) built in, as the
+// What a controller plugin costs per tick: the same law (timeopt-local) built in, as the
 // C plugin of examples/plugins loaded into the process, and as that plugin isolated in a child
 // process (`controller: {plugin: ..., isolate: true}`, torques over a pipe). The ideal engine
 // steps, so the law's own cost and the plugin's transport are most of the tick.

@@ -1,4 +1,4 @@
-// The baseline for the Bullet benchmarks (issue 8): a minimal loop written straight on Bullet, with
+// The baseline for the Bullet benchmarks: a minimal loop written straight on Bullet, with
 // the same robots as tocsim's burger (base box, two wheel cylinders on revolute joints, a caster
 // sphere; the URDF's masses and inertias) on a grid, in ONE btMultiBodyDynamicsWorld on one
 // thread, Bullet's own contact algorithms, constant wheel torques. What tocsim adds or saves

@@ -106,7 +106,7 @@ BENCHMARK(BM_Frame1280x720)
     ->MinTime(2.0);
 
 // the six-robot world simulated alone, and simulated while recording 1280x720 MP4 at 30 fps in
-// real time (2 s simulated: 61 frames); realtime_x > 1 is faster than real time (issue 8, figure 5)
+// real time (2 s simulated: 61 frames); realtime_x > 1 is faster than real time
 void SixRobots(benchmark::State& state, bool video) {
   auto world = app::LoadWorldWithOverrides(kSource + "/worlds/six_robots.yaml", {});
   if (!world) {

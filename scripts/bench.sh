@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The speed figures of issue 8: builds the benchmarks, runs them, and writes
+# The speed figures of builds the benchmarks, runs them, and writes
 # renders/bench/results.md (figure, value, same-run baseline, ratio, machine). Every figure is a
 # ratio against a baseline measured in the same run, because the machine may be shared.
 # Usage: scripts/bench.sh [PART ...]   PART: bullet ideal render trace plugin (default: all five; a part

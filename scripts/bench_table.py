@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Formats the benchmark JSON of scripts/bench.sh as renders/bench/results.md (issue 8)."""
+"""Formats the benchmark JSON of scripts/bench.sh as renders/bench/results.md."""
 import json
 import os
 import sys
@@ -49,7 +49,7 @@ def main():
     render, _ = load(folder, "render")
     trace, _ = load(folder, "trace")
     out = []
-    out.append("# Speed (issue 8)\n")
+    out.append("# Speed\n")
     out.append("Written by `scripts/bench.sh`. Every ratio is against a baseline measured in the same "
                "run, on the same machine, at the same load.\n")
     load_avg = os.getloadavg()
@@ -78,7 +78,7 @@ def main():
     rtps = lambda k: get(bullet, k, "robot_ticks_per_s")
     row(1, "Bullet, 100 robots, 2 threads, x real time", fmt(rt(b100_2)), "raw Bullet loop, 1 world, 1 thread, no early exit",
         fmt(rt(raw100)), ratio(rt(b100_2), rt(raw100)))
-    row("1b", "same, robot-ticks/s", fmt(rtps(b100_2)), "tocsim, 1 thread, 50 sweeps always (the solver before issue 8)",
+    row("1b", "same, robot-ticks/s", fmt(rtps(b100_2)), "tocsim, 1 thread, 50 sweeps always (the solver in its first version)",
         fmt(rtps(b100_cap)), ratio(rtps(b100_2), rtps(b100_cap)))
     row("1c", "Bullet, 100 robots, 1 thread, early exit", fmt(rtps(b100_1)), "raw Bullet loop with the same early exit",
         fmt(rtps(raw100e)), ratio(rtps(b100_1), rtps(raw100e)))
@@ -100,8 +100,8 @@ def main():
     bw2 = get(ideal, "BM_Triad/2", "bytes_per_s")
     bpr = get(ideal, "BM_EngineSoa/1000000/2", "bytes_per_robot_tick")
     bound = bw2 / bpr if bw2 and bpr else None
-    row(4, "ideal engine, 1 M robots, 2 threads (robot-ticks/s)", fmt(soa2), "the engine before issue 8 (AoS, 1 thread)", fmt(aos), ratio(soa2, aos))
-    row("4b", "same, 1 thread", fmt(soa1), "the engine before issue 8", fmt(aos), ratio(soa1, aos))
+    row(4, "ideal engine, 1 M robots, 2 threads (robot-ticks/s)", fmt(soa2), "the engine in its first version (AoS, 1 thread)", fmt(aos), ratio(soa2, aos))
+    row("4b", "same, 1 thread", fmt(soa1), "the engine in its first version", fmt(aos), ratio(soa1, aos))
     row("4c", "same, 2 threads", fmt(soa2), f"bandwidth bound: triad {fmt(bw2, 'B/s')} / {fmt(bpr)} B per robot-tick", fmt(bound), ratio(soa2, bound))
     tl2 = get(ideal, "BM_TickLoop/1000000/2", "robot_ticks_per_s")
     tl1 = get(ideal, "BM_TickLoop/1000000/1", "robot_ticks_per_s")
@@ -143,7 +143,7 @@ def main():
             tick_us = 100 / tick * 1e6 if tick else None
             row(n, f"trace writer, log every {le}, us per tick / share of a 100-robot tick on {threads} thread(s)",
                 f"{fmt(now)} / {fmt(now / tick_us if now and tick_us else None)}", "Bullet tick (us)", fmt(tick_us), ratio(now, tick_us))
-        row(n, f"trace writer, log every {le}, us per tick", fmt(now), "the writer before issue 8 (same bytes)", fmt(before), ratio(now, before))
+        row(n, f"trace writer, log every {le}, us per tick", fmt(now), "the writer in its first version (same bytes)", fmt(before), ratio(now, before))
 
     out.append("\nWhat the solver's early exit costs (`bullet.solver_tolerance`, one robot, equal "
                "torques for 0.2 s; the tests allow 1 % and 1e-6 rad):\n")
@@ -154,7 +154,7 @@ def main():
         out.append(f"| {tol} | {fmt(get(bullet, key, 'forward_accel_err_ppm'))} | "
                    f"{fmt(get(bullet, key, 'heading_drift_rad'))} |")
     plugin, _ = load(folder, "plugin")
-    out.append("\nWhat a controller plugin costs per tick (issue 11; ideal engine, timeopt-local on a "
+    out.append("\nWhat a controller plugin costs per tick (ideal engine, timeopt-local on a "
                "ring, 1 thread):\n")
     out.append("| robots | built in (us/tick) | plugin in the process (us/tick) | "
                "isolated plugin (us/tick) | isolation's cost per tick (us) |")

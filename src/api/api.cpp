@@ -1,14 +1,13 @@
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 
 #include "api/api_internal.h"
 #include "api/function_controller.h"
 #include "api/trace_recorder.h"
 #include "app/run_pipeline.h"
 #include "factory/factory.h"
+#include "io/run_folder.h"
 #include "io/trace_reader.h"
-#include "io/trace_writer.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"
 
@@ -120,15 +119,9 @@ RunResult Run(const World& w, const RunOptions& options) {
 }
 
 RunResult ReadRun(const std::filesystem::path& dir) {
-  const std::filesystem::path summary_path = dir / "summary.json";
-  std::ifstream in(summary_path, std::ios::binary);
-  if (!in) {
-    throw Error(Error::Kind::kBadInput, summary_path.string(), 0, "",
-                summary_path.string() + ": error: cannot read (not a run folder?)");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  auto table = io::ReadTrace(dir / "trace.csv");
+  auto summary = io::Summary::Read(dir);
+  if (!summary) throw api::ToError(summary.error());
+  auto table = io::ReadTrace(io::In(dir, io::kTraceFile));
   if (!table) throw api::ToError(table.error());
 
   // rows are (tick, robot) in robot order; the robot column says how many robots there are
@@ -139,7 +132,7 @@ RunResult ReadRun(const std::filesystem::path& dir) {
     throw Error(Error::Kind::kBadInput, table->file(), 0, "robot",
                 table->file() + ": error: robot: rows are not one per robot per sample");
   }
-  RunResult result{text.str(), Trace{}};
+  RunResult result{summary->text(), Trace{}};
   result.trace.names = table->names();
   for (const std::string& name : table->names())
     result.trace.columns.push_back(table->column(name));

@@ -11,7 +11,7 @@
 #include "api/trace_recorder.h"
 #include "app/run_pipeline.h"
 #include "factory/factory.h"
-#include "io/trace_writer.h"
+#include "io/run_folder.h"
 
 namespace tocsim {
 

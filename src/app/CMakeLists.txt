@@ -7,5 +7,7 @@ target_link_libraries(tocsim_app_lib PUBLIC tocsim_render)
 target_link_libraries(tocsim_app_lib PUBLIC tocsim_factory tocsim_io CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
 add_executable(tocsim main.cpp)
 target_link_libraries(tocsim PRIVATE tocsim_app_lib)
+# the version is CMake's project version, written nowhere else
+target_compile_definitions(tocsim PRIVATE TOCSIM_VERSION="${PROJECT_VERSION}")
 # the program lands at build/tocsim
 set_target_properties(tocsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,5 +1,5 @@
 // `tocsim compare WORLD.yaml`: the same world and law on the ideal model, the ideal model with
-// wheel spin inertia, and Bullet; how far apart they end up (issue 3, part 5).
+// wheel spin inertia, and Bullet; how far apart they end up.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,8 +11,10 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "app/progress.h"
 #include "app/run_pipeline.h"
 #include "core/atomic_file.h"
+#include "io/run_folder.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
 #include "model/engine_kind.h"
@@ -168,6 +170,7 @@ int RunCompare(const CompareArgs& args, const RunOverrides& o) {
     req.extra_observers.push_back(&recorders[v]);
     auto summary = RunWorld(*world, req);
     if (!summary) return Report(summary.error());
+    PrintWarnings(summary->warnings, std::string(variant.name));
     summaries[v] = *summary;
   }
   const model::RunSummary& si = summaries[0];
@@ -197,10 +200,10 @@ int RunCompare(const CompareArgs& args, const RunOverrides& o) {
   j["slip_max"] = sb.slip_max_mps;
   j["slip_rms"] = sb.slip_rms_mps;
   j["bullet_controller_knows_Iw"] = world_iw;
-  if (auto s = core::WriteFileAtomically(out / "compare.json", j.dump(2) + "\n"); !s) {
+  if (auto s = core::WriteFileAtomically(io::In(out, io::kCompareJsonFile), j.dump(2) + "\n"); !s) {
     return Report(s.error());
   }
-  if (auto s = core::WriteFileAtomically(out / "compare.csv",
+  if (auto s = core::WriteFileAtomically(io::In(out, io::kCompareCsvFile),
                                          CompareCsv(recorders[0], recorders[1], recorders[2]));
       !s) {
     return Report(s.error());

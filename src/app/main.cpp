@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
           "Units are SI throughout (m, s, rad, kg, N m).",
       "tocsim"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "tocsim 0.1.0");
+  app.set_version_flag("--version", "tocsim " TOCSIM_VERSION);
   app.footer(
       "Run `tocsim COMMAND --help` for a command's options.\n"
       "Exit codes: 0 success, 2 bad input (world, URDF, flags), 1 internal failure.");

@@ -9,32 +9,14 @@
 #include <set>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
 #include "app/student_t.h"
 #include "app/sweep.h"
+#include "io/run_folder.h"
 
 namespace tocsim::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-// a dotted path into summary.json, when it holds a number
-std::optional<double> JsonNumber(const nlohmann::json& j, const std::string& path) {
-  const nlohmann::json* v = &j;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t dot = path.find('.', start);
-    const std::string part =
-        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (!v->is_object() || !v->contains(part)) return std::nullopt;
-    v = &(*v)[part];
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
-  if (!v->is_number()) return std::nullopt;
-  return v->get<double>();
-}
 
 PaperRun ReadRun(const io::PaperSweep& sweep, const fs::path& dir, std::uint64_t run) {
   PaperRun r;
@@ -50,16 +32,12 @@ PaperRun ReadRun(const io::PaperSweep& sweep, const fs::path& dir, std::uint64_t
     if (value == file) r.world_name = name;
   }
   r.folder = RunFolder(dir, sweep.spec, run);
-  std::ifstream in(r.folder / "summary.json");
-  if (!in) return r;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    for (const std::string& m : io::SummaryMetrics()) {
-      if (auto v = JsonNumber(j, m)) r.metrics[m] = *v;
-    }
-    r.ok = true;
-  } catch (const std::exception&) {
+  auto j = io::Summary::Read(r.folder);
+  if (!j) return r;
+  for (const std::string& m : io::SummaryNumberPaths()) {
+    if (auto v = j->Number(m)) r.metrics[m] = *v;
   }
+  r.ok = true;
   return r;
 }
 

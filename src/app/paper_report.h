@@ -19,7 +19,7 @@ struct PaperRun {
   std::string world_name;                 ///< the world's `name:`
   std::filesystem::path folder;           ///< DIR/runs/NNNN
   bool ok = false;                        ///< summary.json read
-  std::map<std::string, double> metrics;  ///< io::SummaryMetrics() present and not null
+  std::map<std::string, double> metrics;  ///< io::SummaryNumberPaths() present and not null
 };
 
 /// The runs of every sweep of a manifest, by sweep name.

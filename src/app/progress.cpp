@@ -32,4 +32,11 @@ void Progress::Done() {
   printed_ = false;
 }
 
+void PrintWarnings(const std::vector<model::Warning>& warnings, const std::string& prefix) {
+  for (const model::Warning& w : warnings) {
+    std::fprintf(stderr, "%swarning: [%s] %s\n", prefix.empty() ? "" : (prefix + ": ").c_str(),
+                 w.kind.c_str(), w.message.c_str());
+  }
+}
+
 }  // namespace tocsim::app

@@ -1,8 +1,11 @@
 #pragma once
-/// \file Progress lines on stderr for runs that take more than a second.
+/// \file Progress lines on stderr for runs that take more than a second, and a run's warnings.
 
 #include <chrono>
 #include <string>
+#include <vector>
+
+#include "model/warning.h"
 
 namespace tocsim::app {
 
@@ -23,5 +26,9 @@ class Progress {
   bool tty_;
   std::chrono::steady_clock::time_point start_, last_;
 };
+
+/// Prints each warning on stderr as `warning: [kind] message`, after `prefix` (a compare
+/// variant's name, say) when it is not empty.
+void PrintWarnings(const std::vector<model::Warning>& warnings, const std::string& prefix = "");
 
 }  // namespace tocsim::app

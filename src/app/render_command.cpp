@@ -9,11 +9,10 @@
 #include <optional>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "app/commands.h"
 #include "app/progress.h"
 #include "app/run_pipeline.h"
+#include "io/run_folder.h"
 #include "io/trace_reader.h"
 #include "io/urdf_reader.h"
 #include "render/frame_player.h"
@@ -39,50 +38,48 @@ struct RunFolder {
   std::vector<Eigen::Vector2d> offsets;  ///< formation runs: each robot's [forward, left] (m)
 };
 
-// summary.json's `formation` object: the settle band and the offsets (ALGORITHM.md section 9)
-void ReadFormation(const nlohmann::json& f, RunFolder* folder) {
-  folder->setup.formation = true;
-  folder->setup.formation_tol_m = f.at("tol").get<double>();
-  for (const auto& d : f.at("offsets")) {
-    folder->offsets.emplace_back(d.at(0).get<double>(), d.at(1).get<double>());
-  }
-}
-
 core::Result<RunFolder> ReadRunFolder(const std::filesystem::path& dir) {
-  const std::filesystem::path summary_path = dir / "summary.json";
-  std::ifstream in(summary_path);
-  if (!in) {
-    return core::BadInput(
-        summary_path.string(), 0, "",
-        "cannot read the run summary (is " + dir.string() + " a folder written by `tocsim run`?)");
-  }
+  auto j = io::Summary::Read(dir);
+  if (!j) return j.error();
   RunFolder f;
-  std::string left, right, robot_file;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    f.setup.title = j.at("world").get<std::string>();
-    f.setup.law = j.at("law").get<std::string>();
-    f.setup.n_robots = j.at("n_robots").get<int>();
-    f.setup.tau_max_Nm = j.at("tau_max").get<double>();
-    f.dt_s = j.at("dt").get<double>();
-    if (!j.at("convergence_time").is_null()) {
-      f.convergence_time_s = j.at("convergence_time").get<double>();
-    }
-    const nlohmann::json& g = j.at("graph");
-    f.setup.pinned = g.at("pinned").get<std::vector<int>>();
-    if (g.contains("edges")) {
-      for (const auto& e : g.at("edges")) f.setup.edges.push_back({e.at(0), e.at(1)});
-    }
-    robot_file = j.at("robot_file").get<std::string>();
-    left = j.at("wheel_joints").at(0).get<std::string>();
-    right = j.at("wheel_joints").at(1).get<std::string>();
-    if (j.contains("formation") && j.at("formation").is_object()) {
-      ReadFormation(j.at("formation"), &f);
-    }
-  } catch (const nlohmann::json::exception& e) {
-    return core::BadInput(summary_path.string(), 0, "",
-                          std::string("not a tocsim summary: ") + e.what());
+  auto title = j->RequireText("world");
+  auto law = j->RequireText("law");
+  auto n = j->RequireNumber("n_robots");
+  auto tau_max = j->RequireNumber("tau_max");
+  auto dt = j->RequireNumber("dt");
+  auto robot_file = j->RequireText("robot_file");
+  auto pinned = j->Numbers("graph.pinned");
+  auto edges = j->Pairs("graph.edges");
+  for (const core::Diagnostic* d :
+       {title.ok() ? nullptr : &title.error(), law.ok() ? nullptr : &law.error(),
+        n.ok() ? nullptr : &n.error(), tau_max.ok() ? nullptr : &tau_max.error(),
+        dt.ok() ? nullptr : &dt.error(), robot_file.ok() ? nullptr : &robot_file.error(),
+        pinned.ok() ? nullptr : &pinned.error(), edges.ok() ? nullptr : &edges.error()}) {
+    if (d) return *d;
   }
+  f.setup.title = *title;
+  f.setup.law = *law;
+  f.setup.n_robots = static_cast<int>(*n);
+  f.setup.tau_max_Nm = *tau_max;
+  f.dt_s = *dt;
+  f.convergence_time_s = j->Number("convergence_time");
+  for (const double p : *pinned) f.setup.pinned.push_back(static_cast<int>(p));
+  for (const auto& [a, b] : *edges)
+    f.setup.edges.push_back({static_cast<int>(a), static_cast<int>(b)});
+  auto wheels = j->Texts("wheel_joints");
+  if (!wheels || wheels->size() != 2) {
+    return core::BadInput(j->file(), 0, "wheel_joints", "must be a list of two joint names");
+  }
+  const std::string &left = (*wheels)[0], &right = (*wheels)[1];
+  // the formation: the settle band and the offsets (ALGORITHM.md section 9)
+  if (j->Has("formation.tol")) {
+    f.setup.formation = true;
+    f.setup.formation_tol_m = *j->Number("formation.tol");
+    auto offsets = j->Pairs("formation.offsets");
+    if (!offsets) return offsets.error();
+    for (const auto& [x, y] : *offsets) f.offsets.emplace_back(x, y);
+  }
+  const std::filesystem::path summary_path = j->file();
   if (f.setup.n_robots < 1) {
     return core::BadInput(summary_path.string(), 0, "n_robots", "must be at least 1");
   }
@@ -98,7 +95,7 @@ core::Result<RunFolder> ReadRunFolder(const std::filesystem::path& dir) {
                                 "} names a robot the run does not have");
     }
   }
-  const std::filesystem::path urdf = dir / robot_file;
+  const std::filesystem::path urdf = dir / *robot_file;
   auto robot = io::ReadUrdfFile(urdf.string(), urdf.string(), left, right);
   if (!robot) return robot.error();
   f.setup.robot = std::move(*robot);
@@ -227,7 +224,7 @@ struct TraceColumns {
         tauR(T.column("tauR")),
         tauL(T.column("tauL")),
         alpha(T.column("alpha")),
-        // the 3-D pose columns (traces before issue 10 have none: those robots rest flat)
+        // the 3-D pose columns (older traces have none: those robots rest flat)
         has_pose(T.has("z") && T.has("roll") && T.has("pitch")),
         z(ColumnOrEmpty(T, "z")),
         roll(ColumnOrEmpty(T, "roll")),
@@ -339,7 +336,7 @@ core::Status PlayTrace(const io::CsvTable& T, const RunFolder& folder, bool quie
 
 int RenderRun(const RenderArgs& a) {
   const std::filesystem::path dir = a.run_dir;
-  const std::filesystem::path trace_path = dir / "trace.csv";
+  const std::filesystem::path trace_path = io::In(dir, io::kTraceFile);
   auto p = PlaybackFor(a);
   if (!p) return Report(p.error());
   if (auto s = CheckHasTrace(dir, trace_path); !s) return Report(s.error());

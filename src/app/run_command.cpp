@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "app/progress.h"
 #include "app/run_pipeline.h"
 #include "io/trace_writer.h"
 #include "io/world_schema.h"
@@ -27,9 +28,6 @@ struct RunArgs {
   int width = 1280, height = 720, msaa = render::RenderSettings{}.msaa_samples;
   double fps = 30.0, speed = 1.0;
 };
-
-// slip above this (m/s) is worth a warning: rolling without slip keeps it near 1e-4 m/s
-constexpr double kSlipWarning_mps = 0.01;
 
 void PrintSummary(const model::RunSummary& s, const std::filesystem::path& dir) {
   const auto opt = [](const std::optional<double>& v, const char* fmt) {
@@ -84,17 +82,7 @@ void PrintSummary(const model::RunSummary& s, const std::filesystem::path& dir) 
     }
   }
   std::printf("  outputs               %s/{trace.csv,summary.json}\n", dir.string().c_str());
-  if (s.rigid) {
-    for (const std::string& w : s.rigid->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  }
-  // rigid bodies: a slipping wheel means the torque is above what friction transmits
-  if (s.has_slip && s.slip_max_mps > kSlipWarning_mps) {
-    std::fprintf(stderr,
-                 "warning: wheels slipped by up to %.3g m/s: tau_max (%.3g N m) is above what "
-                 "friction can transmit, so the paper's no-slip model does not hold; lower tau_max "
-                 "or raise ground.friction\n",
-                 s.slip_max_mps, s.tau_max_Nm);
-  }
+  PrintWarnings(s.warnings);
 }
 
 // --profile: the loop's wall time by phase, as profile.json has it

@@ -11,6 +11,7 @@
 #include "app/progress.h"
 #include "core/staged_folder.h"
 #include "factory/factory.h"
+#include "io/run_folder.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"
@@ -133,13 +134,13 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
 
   // the whole folder is written beside the final one and swapped in at the end
   // (core/staged_folder.h)
-  auto folder = core::StagedFolder::Open(request.out_dir);
+  auto folder = core::StagedFolder::Open(request.out_dir, io::RunOwnedFiles());
   if (!folder) return folder.error();
   const std::filesystem::path& staging = (*folder)->path();
   std::unique_ptr<io::TraceWriter> trace;
   sim::SimOptions options;
   if (request.write_trace) {
-    trace = std::make_unique<io::TraceWriter>(staging / "trace.csv", world.spec.log_every,
+    trace = std::make_unique<io::TraceWriter>(io::In(staging, io::kTraceFile), world.spec.log_every,
                                               world.spec.tick_count(), (*engine)->reports_slip(),
                                               world.spec.formation.enabled);
     if (!trace->ok()) {
@@ -166,10 +167,7 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
     if (auto s = io::WriteRunFolder(staging, stopped, world); !s) return s.error();
     if (auto s = (*folder)->Commit(); !s) return s.error();
     core::Diagnostic d = summary.error();
-    for (const std::string& w :
-         stopped.rigid ? stopped.rigid->warnings : std::vector<std::string>{}) {
-      std::fprintf(stderr, "warning: %s\n", w.c_str());
-    }
+    PrintWarnings(stopped.warnings);
     d.message += " (outputs up to the stop are in " + request.out_dir.string() + ")";
     return d;
   }
@@ -186,7 +184,8 @@ core::Result<model::RunSummary> RunWorld(const model::World& world, const RunReq
     return left_as_it_was(s.error());
   }
   if (request.write_profile) {
-    if (auto s = core::WriteFileAtomically(staging / "profile.json", io::ProfileJson(*summary));
+    if (auto s =
+            core::WriteFileAtomically(io::In(staging, io::kProfileFile), io::ProfileJson(*summary));
         !s) {
       return left_as_it_was(s.error());
     }

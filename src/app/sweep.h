@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,7 @@ core::Status RunSlurm(const SweepLaunch& launch);
 /// Counts from a gather.
 struct GatherResult {
   std::uint64_t ok = 0, failed = 0, missing = 0;
+  std::map<std::string, std::uint64_t> warnings;  ///< warning kind -> runs that had it
 };
 
 /// `tocsim sweep --gather DIR`: writes sweep.csv, timing.csv, sweep.md and plots/ from the run

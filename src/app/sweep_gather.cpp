@@ -12,6 +12,7 @@
 #include "app/student_t.h"
 #include "app/sweep.h"
 #include "core/atomic_file.h"
+#include "io/run_folder.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
 #include "plot/plot.h"
@@ -21,10 +22,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// the summary's scalars in sweep.csv, in column order; slip_max is slip.max
-constexpr const char* kColumns[] = {
-    "convergence_time", "lower_bound", "optimality_ratio", "saturated_fraction",
-    "max_abs_torque",   "final_error", "slip_max"};
+// the summary's scalars in sweep.csv, in column order: the column's name and the summary's field
+constexpr std::pair<const char*, const char*> kColumns[] = {
+    {"convergence_time", "convergence_time"},
+    {"lower_bound", "lower_bound"},
+    {"optimality_ratio", "optimality_ratio"},
+    {"saturated_fraction", "saturated_fraction"},
+    {"max_abs_torque", "max_abs_torque"},
+    {"final_error", "final_error"},
+    {"slip_max", "slip.max"}};
 
 struct RunRow {
   enum class Status { kOk, kFailed, kMissing } status = Status::kMissing;
@@ -33,47 +39,37 @@ struct RunRow {
   std::optional<double> formation_settle, formation_final;
   std::string message;
   std::optional<double> wall_s;
+  std::vector<std::string> warning_kinds;  ///< each kind of warning the run had, once
 };
-
-std::optional<double> Field(const nlohmann::json& j, const char* name) {
-  const nlohmann::json* v = nullptr;
-  if (std::string(name) == "slip_max") {
-    if (j.contains("slip") && j["slip"].contains("max")) v = &j["slip"]["max"];
-  } else if (j.contains(name)) {
-    v = &j[name];
-  }
-  if (v == nullptr || !v->is_number()) return std::nullopt;
-  return v->get<double>();
-}
 
 RunRow ReadRun(const fs::path& folder) {
   RunRow row;
-  if (std::ifstream t(folder / "timing.json"); t) {
+  if (std::ifstream t(io::In(folder, io::kSweepRunTimingFile)); t) {
     try {
       row.wall_s = nlohmann::json::parse(t).at("wall_s").get<double>();
     } catch (const std::exception&) {
     }
   }
   // a run that stopped at run time has a summary up to the stop and an error: it failed
-  if (std::ifstream in(folder / "error.txt"); in) {
+  if (std::ifstream in(io::In(folder, io::kErrorFile)); in) {
     std::getline(in, row.message);
     row.status = RunRow::Status::kFailed;
     return row;
   }
-  if (std::ifstream in(folder / "summary.json"); in) {
-    try {
-      const nlohmann::json j = nlohmann::json::parse(in);
-      for (const char* c : kColumns) row.values.push_back(Field(j, c));
-      if (j.contains("formation") && j["formation"].is_object()) {
-        row.formation = true;
-        row.formation_settle = Field(j["formation"], "settle_time");
-        row.formation_final = Field(j["formation"], "final_error_m");
-      }
-      row.status = RunRow::Status::kOk;
-      return row;
-    } catch (const std::exception&) {
-      row.values.clear();
+  if (auto j = io::Summary::Read(folder)) {
+    for (const auto& [column, field] : kColumns) row.values.push_back(j->Number(field));
+    if (j->Has("formation.tol")) {
+      row.formation = true;
+      row.formation_settle = j->Number("formation.settle_time");
+      row.formation_final = j->Number("formation.final_error_m");
     }
+    for (const model::Warning& w : j->Warnings()) {
+      if (std::find(row.warning_kinds.begin(), row.warning_kinds.end(), w.kind) ==
+          row.warning_kinds.end()) {
+        row.warning_kinds.push_back(w.kind);
+      }
+    }
+    row.status = RunRow::Status::kOk;
   }
   return row;
 }
@@ -99,11 +95,8 @@ std::string SeedOf(const io::SweepSpec& spec, const io::SweepRun& r, const fs::p
       return spec.axes[a].values[r.value_index[a]];
     }
   }
-  if (std::ifstream in(folder / "summary.json"); in) {
-    try {
-      return std::to_string(nlohmann::json::parse(in).at("noise").at("seed").get<std::uint64_t>());
-    } catch (const std::exception&) {
-    }
+  if (auto j = io::Summary::Read(folder); j && j->Unsigned("noise.seed")) {
+    return std::to_string(*j->Unsigned("noise.seed"));
   }
   // a failed run: the seed its world says
   auto spec_of_run = io::ReadWorldSpecFile(io::WorldOf(spec, r.run), io::RunOverrides(spec, r.run));
@@ -115,7 +108,7 @@ std::string SweepCsv(const io::SweepSpec& spec, const fs::path& dir,
   std::string out = "run";
   for (const io::SweepAxis& a : spec.axes) out += "," + CsvField(a.key);
   out += ",seed,status";
-  for (const char* c : kColumns) out += std::string(",") + c;
+  for (const auto& [column, field] : kColumns) out += std::string(",") + column;
   // formation studies: F's settle time and final value (ALGORITHM.md section 9)
   const bool formation =
       std::any_of(rows.begin(), rows.end(), [](const RunRow& row) { return row.formation; });
@@ -201,6 +194,15 @@ std::string Count(std::uint64_t n, const std::string& noun) {
   return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
 }
 
+// "slip in 12 runs, tilt in 1 run (each run's summary.json says more)"
+std::string WarningCounts(const GatherResult& g) {
+  std::string out;
+  for (const auto& [kind, runs] : g.warnings) {
+    out += (out.empty() ? "" : ", ") + kind + " in " + Count(runs, "run");
+  }
+  return out + " (each run's summary.json says more)";
+}
+
 std::string SweepMd(const io::SweepSpec& spec, const std::vector<PointStats>& points,
                     const GatherResult& g) {
   std::string md = "# Sweep " + spec.name + "\n\n";
@@ -211,6 +213,7 @@ std::string SweepMd(const io::SweepSpec& spec, const std::vector<PointStats>& po
       Count(spec.seeds_per_point(), "seed") + "): " + std::to_string(g.ok) + " ok, " +
       std::to_string(g.failed) + " failed" +
       (g.missing ? ", " + std::to_string(g.missing) + " not finished" : std::string()) + ".\n\n";
+  if (!g.warnings.empty()) md += "Warnings: " + WarningCounts(g) + ".\n\n";
   md +=
       "Mean over the converged runs of each point; the interval is the 95 % Student-t confidence\n"
       "interval of the mean (none for a single run).\n\n|";
@@ -302,12 +305,13 @@ std::vector<fs::path> Plots(const io::SweepSpec& spec, const std::vector<PointSt
 }  // namespace
 
 core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool quiet) {
-  auto spec = io::ReadSweepJson(dir / "sweep.json");
+  auto spec = io::ReadSweepJson(io::In(dir, io::kSweepSpecFile));
   if (!spec) return spec.error();
   std::vector<RunRow> rows;
   GatherResult g;
   for (std::uint64_t run = 0; run < spec->run_count(); ++run) {
     rows.push_back(ReadRun(RunFolder(dir, *spec, run)));
+    for (const std::string& kind : rows.back().warning_kinds) ++g.warnings[kind];
     switch (rows.back().status) {
       case RunRow::Status::kOk:
         ++g.ok;
@@ -320,13 +324,20 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
         break;
     }
   }
-  if (auto s = core::WriteFileAtomically(dir / "sweep.csv", SweepCsv(*spec, dir, rows)); !s)
+  if (auto s =
+          core::WriteFileAtomically(io::In(dir, io::kSweepCsvFile), SweepCsv(*spec, dir, rows));
+      !s)
     return s.error();
-  if (auto s = core::WriteFileAtomically(dir / "timing.csv", TimingCsv(rows)); !s) return s.error();
+  if (auto s = core::WriteFileAtomically(io::In(dir, io::kSweepTimingFile), TimingCsv(rows)); !s)
+    return s.error();
   const std::vector<PointStats> points = Points(*spec, rows);
-  if (auto s = core::WriteFileAtomically(dir / "sweep.md", SweepMd(*spec, points, g)); !s)
+  if (auto s =
+          core::WriteFileAtomically(io::In(dir, io::kSweepReportFile), SweepMd(*spec, points, g));
+      !s)
     return s.error();
   if (plots) Plots(*spec, points, dir, quiet);
+  if (!quiet && !g.warnings.empty())
+    std::fprintf(stderr, "warning: %s\n", WarningCounts(g).c_str());
   return g;
 }
 

@@ -16,6 +16,7 @@
 #include "app/run_pipeline.h"
 #include "app/sweep.h"
 #include "core/atomic_file.h"
+#include "io/run_folder.h"
 
 extern char** environ;
 
@@ -91,13 +92,14 @@ class SweepProgress {
 // a child that died without writing its folder (a crash) becomes a failed run
 void RecordCrash(const fs::path& folder, int status) {
   std::error_code ec;
-  if (fs::exists(folder / "error.txt") || fs::exists(folder / "summary.json")) return;
+  if (fs::exists(io::In(folder, io::kErrorFile)) || fs::exists(io::In(folder, io::kSummaryFile)))
+    return;
   fs::create_directories(folder, ec);
   const std::string what =
       WIFSIGNALED(status)
           ? "the run crashed (signal " + std::to_string(WTERMSIG(status)) + ")"
           : "the run exited with code " + std::to_string(WEXITSTATUS(status)) + " without a result";
-  (void)core::WriteFileAtomically(folder / "error.txt", "error: " + what + "\n");
+  (void)core::WriteFileAtomically(io::In(folder, io::kErrorFile), "error: " + what + "\n");
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The Slurm backend of `tocsim sweep` (issue 7 section 4): submits the pending runs as job arrays
+// The Slurm backend of `tocsim sweep` : submits the pending runs as job arrays
 // of `tocsim sweep DIR --task I` (slurm_backend.h), waits for them, and turns tasks that Slurm
 // ended before they wrote their run folder (time limit, cancel, node failure) into failed runs.
 #include <algorithm>
@@ -7,6 +7,7 @@
 #include "app/slurm_backend.h"
 #include "app/sweep.h"
 #include "core/atomic_file.h"
+#include "io/run_folder.h"
 
 namespace tocsim::app {
 namespace {
@@ -24,7 +25,7 @@ void WriteFailedRun(const fs::path& folder, const std::string& message) {
   std::error_code ec;
   fs::remove_all(tmp, ec);
   fs::create_directories(tmp, ec);
-  if (ec || !core::WriteFileAtomically(tmp / "error.txt", message + "\n")) return;
+  if (ec || !core::WriteFileAtomically(io::In(tmp, io::kErrorFile), message + "\n")) return;
   fs::rename(tmp, folder, ec);
   if (ec) fs::remove_all(tmp, ec);
 }

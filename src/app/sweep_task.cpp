@@ -15,7 +15,7 @@
 #include "app/sweep.h"
 #include "core/atomic_file.h"
 #include "factory/factory.h"
-#include "io/trace_writer.h"
+#include "io/run_folder.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"
 
@@ -34,16 +34,10 @@ std::string ReadText(const fs::path& p) {
 // the run folder holds a complete summary and the world of this point, and the run did not fail
 // (a run that stopped at run time has a summary up to the stop and error.txt: it runs again)
 bool RunIsDone(const fs::path& folder, const std::string& expected_world) {
-  if (fs::exists(folder / "error.txt")) return false;
-  std::ifstream in(folder / "summary.json", std::ios::binary);
-  if (!in) return false;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    if (!j.is_object() || !j.contains("convergence_time")) return false;
-  } catch (const std::exception&) {
-    return false;
-  }
-  return ReadText(folder / "world.yaml") == expected_world;
+  if (fs::exists(io::In(folder, io::kErrorFile))) return false;
+  auto summary = io::Summary::Read(folder);
+  if (!summary || !summary->Present("convergence_time")) return false;
+  return ReadText(io::In(folder, io::kWorldFile)) == expected_world;
 }
 
 // replaces `final` by `fresh` so that a reader sees the old folder or the new one, never a mix
@@ -113,7 +107,7 @@ fs::path RunFolder(const fs::path& dir, const io::SweepSpec& spec, std::uint64_t
   const std::size_t width = std::max<std::size_t>(4, std::to_string(spec.run_count() - 1).size());
   std::string n = std::to_string(run);
   if (n.size() < width) n.insert(0, width - n.size(), '0');
-  return dir / "runs" / n;
+  return io::In(dir, io::kSweepRunsDir) / n;
 }
 
 core::Status ValidateSweep(const io::SweepSpec& spec) {
@@ -138,7 +132,7 @@ std::vector<std::uint64_t> PendingRuns(const fs::path& dir, const io::SweepSpec&
     const fs::path folder = RunFolder(dir, spec, run);
     const std::string path = io::WorldOf(spec, run);
     bool done = false;
-    if (!force && fs::exists(folder / "summary.json")) {
+    if (!force && fs::exists(io::In(folder, io::kSummaryFile))) {
       if (!texts.count(path)) texts[path] = ReadText(path);
       // done at any duration of its chain: an extended run keeps the duration it converged at
       const std::vector<double> chain = ChainOf(spec, run, texts[path]);
@@ -160,16 +154,16 @@ core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const fs::path
   launch.dir = dir;
   launch.spec = spec;
   std::error_code ec;
-  fs::create_directories(dir / "runs", ec);
+  fs::create_directories(io::In(dir, io::kSweepRunsDir), ec);
   if (ec) return core::Internal("cannot create " + dir.string() + ": " + ec.message());
-  if (auto s = core::WriteFileAtomically(dir / "sweep.json", io::SweepJson(spec)); !s)
+  if (auto s = core::WriteFileAtomically(io::In(dir, io::kSweepSpecFile), io::SweepJson(spec)); !s)
     return s.error();
   launch.runs = PendingRuns(dir, spec, force);
   return launch;
 }
 
 int RunSweepTask(const fs::path& dir, std::uint64_t run) {
-  auto spec = io::ReadSweepJson(dir / "sweep.json");
+  auto spec = io::ReadSweepJson(io::In(dir, io::kSweepSpecFile));
   if (!spec) return Report(spec.error());
   if (run >= spec->run_count()) {
     return Report(core::BadInput("", 0, "--task",
@@ -195,12 +189,15 @@ int RunSweepTask(const fs::path& dir, std::uint64_t run) {
     return 130;
   }
   if (failure) {
-    if (auto s = core::WriteFileAtomically(tmp / "error.txt", failure->ToString() + "\n"); !s)
+    if (auto s = core::WriteFileAtomically(io::In(tmp, io::kErrorFile), failure->ToString() + "\n");
+        !s)
       return Report(s.error());
   }
   nlohmann::ordered_json timing;
   timing["wall_s"] = wall_s;
-  if (auto s = core::WriteFileAtomically(tmp / "timing.json", timing.dump() + "\n"); !s)
+  if (auto s =
+          core::WriteFileAtomically(io::In(tmp, io::kSweepRunTimingFile), timing.dump() + "\n");
+      !s)
     return Report(s.error());
   if (auto s = ReplaceFolder(tmp, final); !s) return Report(s.error());
   if (failure) {

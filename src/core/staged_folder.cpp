@@ -1,5 +1,6 @@
 #include "core/staged_folder.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -48,14 +49,18 @@ pid_t PidSuffix(const std::string& name) {
 
 bool IsDead(pid_t pid) { return pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH; }
 
-// entries of `from` that are not run outputs move into `to` (a video, plots); the rest go
-void CarryOver(const fs::path& from, const fs::path& to) {
+bool IsOwned(const std::vector<std::string>& owned, const std::string& name) {
+  return std::find(owned.begin(), owned.end(), name) != owned.end();
+}
+
+// entries of `from` that are not owned outputs move into `to` (a video, plots); the rest go
+void CarryOver(const fs::path& from, const fs::path& to, const std::vector<std::string>& owned) {
   std::error_code ec;
   if (fs::is_directory(to, ec)) {
     for (const auto& entry : fs::directory_iterator(from, ec)) {
       const std::string name = entry.path().filename().string();
       const bool stale_tmp = name.find(".tmp.") != std::string::npos && IsDead(PidSuffix(name));
-      if (StagedFolder::IsReplaced(name) || stale_tmp || fs::exists(to / name, ec)) continue;
+      if (IsOwned(owned, name) || stale_tmp || fs::exists(to / name, ec)) continue;
       fs::rename(entry.path(), to / name, ec);
     }
   }
@@ -63,7 +68,8 @@ void CarryOver(const fs::path& from, const fs::path& to) {
 }
 
 // removes what dead processes left beside the folder and inside it
-void RemoveStale(const fs::path& parent, const std::string& name, const fs::path& final_dir) {
+void RemoveStale(const fs::path& parent, const std::string& name, const fs::path& final_dir,
+                 const std::vector<std::string>& owned) {
   const std::string staging = "." + name + ".staging.", old = "." + name + ".old.";
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(parent, ec)) {
@@ -73,7 +79,8 @@ void RemoveStale(const fs::path& parent, const std::string& name, const fs::path
     if (is_staging) {
       fs::remove_all(entry.path(), ec);
     } else {
-      CarryOver(entry.path(), final_dir);  // a swap that was cut short: keep the user's files
+      CarryOver(entry.path(), final_dir,
+                owned);  // a swap that was cut short: keep the user's files
     }
   }
   // temporary files of an older tocsim that wrote file by file
@@ -127,12 +134,8 @@ std::atomic<int>& OutputsInProgress() {
   return count;
 }
 
-bool StagedFolder::IsReplaced(const std::string& name) {
-  return name == "trace.csv" || name == "summary.json" || name == "robot.urdf" ||
-         name == "world.yaml";
-}
-
 Result<std::unique_ptr<StagedFolder>> StagedFolder::Open(const fs::path& final_dir,
+                                                         std::vector<std::string> owned,
                                                          const std::string& flag) {
   if (final_dir.empty()) return BadInput("", 0, flag, "the output folder must not be empty");
   std::error_code ec;
@@ -168,7 +171,7 @@ Result<std::unique_ptr<StagedFolder>> StagedFolder::Open(const fs::path& final_d
     OutputsInProgress().fetch_sub(1);
     return fd.error();
   }
-  RemoveStale(parent, name, dir);
+  RemoveStale(parent, name, dir, owned);
   const fs::path staging = parent / Hidden(name, ".staging." + std::to_string(::getpid()));
   fs::remove_all(staging, ec);
   if (!fs::create_directory(staging, ec)) {
@@ -179,12 +182,14 @@ Result<std::unique_ptr<StagedFolder>> StagedFolder::Open(const fs::path& final_d
     return BadInput("", 0, flag, "cannot write into " + parent.string() + ": " + why);
   }
   return std::unique_ptr<StagedFolder>(
-      new StagedFolder(dir, staging, *fd, parent / Hidden(name, ".lock")));
+      new StagedFolder(dir, staging, *fd, parent / Hidden(name, ".lock"), std::move(owned)));
 }
 
-StagedFolder::StagedFolder(fs::path final_dir, fs::path staging, int lock_fd, fs::path lock_path)
+StagedFolder::StagedFolder(fs::path final_dir, fs::path staging, int lock_fd, fs::path lock_path,
+                           std::vector<std::string> owned)
     : final_(std::move(final_dir)),
       staging_(std::move(staging)),
+      owned_(std::move(owned)),
       lock_fd_(lock_fd),
       lock_path_(std::move(lock_path)) {}  // Open counted this output in progress already
 
@@ -226,7 +231,7 @@ Status StagedFolder::Commit() {
     }
   }
   committed_ = true;
-  CarryOver(old, final_);
+  CarryOver(old, final_, owned_);
   return Ok{};
 }
 

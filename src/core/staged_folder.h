@@ -5,6 +5,8 @@
 #include <atomic>
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "core/diagnostic.h"
 
@@ -17,18 +19,18 @@ std::atomic<int>& OutputsInProgress();
 /// One output folder being written. Open() locks `<parent>/.<name>.lock`, removes the staging
 /// folders of dead processes, and creates `<parent>/.<name>.staging.<pid>`; everything goes into
 /// path(). Commit() puts the staging folder at the final path in one rename (the folder it
-/// replaces keeps any files that are not `replaced` ones, such as a rendered video or plots: they
+/// replaces keeps any files that are not `owned` ones, such as a rendered video or plots: they
 /// move into the new folder). Destruction without Commit() removes the staging folder, so the
 /// final folder stays as it was.
 class StagedFolder {
  public:
-  /// The names a run writes; an older folder's copies of them are dropped on Commit().
-  static bool IsReplaced(const std::string& name);
-
+  /// `owned`: the names the folder's writer owns (io::RunOwnedFiles() for a run); an older
+  /// folder's copies of them are dropped on Commit() even when the new folder lacks them.
   /// Fails with a bad-input diagnostic naming `flag` when the final path is empty, exists and is
   /// not a folder, is a dangling symlink, cannot be created (with the reason), or is locked by
   /// another live process (naming its pid).
   static Result<std::unique_ptr<StagedFolder>> Open(const std::filesystem::path& final_dir,
+                                                    std::vector<std::string> owned,
                                                     const std::string& flag = "--out");
   ~StagedFolder();
   StagedFolder(const StagedFolder&) = delete;
@@ -43,8 +45,9 @@ class StagedFolder {
 
  private:
   StagedFolder(std::filesystem::path final_dir, std::filesystem::path staging, int lock_fd,
-               std::filesystem::path lock_path);
+               std::filesystem::path lock_path, std::vector<std::string> owned);
   std::filesystem::path final_, staging_;
+  std::vector<std::string> owned_;
   int lock_fd_;
   std::filesystem::path lock_path_;
   bool committed_ = false;

@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/text.h"
+#include "io/run_folder.h"
 #include "io/text_file.h"
 #include "io/world_reader.h"
 #include "io/yaml_document.h"
@@ -124,7 +125,7 @@ core::Result<PaperWhere> ReadWhere(const Reader& r, const PaperSweep& s, const Y
 core::Result<std::string> ReadMetric(const Reader& r, const YAML::Node& n, const std::string& key) {
   auto m = r.Text(n, key);
   if (!m) return m.error();
-  const auto& all = SummaryMetrics();
+  const auto& all = SummaryNumberPaths();
   if (std::find(all.begin(), all.end(), *m) == all.end()) {
     return r.Error(n, key,
                    "'" + *m + "' is not a number of summary.json" + core::DidYouMean(*m, all));
@@ -402,7 +403,7 @@ core::Result<PaperSection> ReadPlots(const Reader& r, const YAML::Node& n, const
 core::Status CheckPlaceholders(const Reader& r, const YAML::Node& n, const std::string& key) {
   static const std::regex kPlaceholder(R"(\{([a-z_.]+)\})");
   const std::string text = n.Scalar();
-  std::vector<std::string> known = SummaryMetrics();
+  std::vector<std::string> known = SummaryNumberPaths();
   known.insert(known.end(), {"extend.factor", "extend.max_duration"});
   for (auto it = std::sregex_iterator(text.begin(), text.end(), kPlaceholder);
        it != std::sregex_iterator(); ++it) {
@@ -518,55 +519,6 @@ core::Result<PaperManifest> Parse(const YAML::Node& root, const std::string& fil
 }
 
 }  // namespace
-
-const std::vector<std::string>& SummaryMetrics() {
-  static const std::vector<std::string> kMetrics = {"n_robots",
-                                                    "dt",
-                                                    "duration",
-                                                    "ticks",
-                                                    "tau_max",
-                                                    "params.m",
-                                                    "params.J",
-                                                    "params.r",
-                                                    "params.b",
-                                                    "params.c1",
-                                                    "params.c2",
-                                                    "params.Iw",
-                                                    "gain",
-                                                    "alpha_max",
-                                                    "E0",
-                                                    "tol",
-                                                    "convergence_time",
-                                                    "landing_time",
-                                                    "lower_bound",
-                                                    "optimality_ratio",
-                                                    "saturated_fraction",
-                                                    "max_abs_torque",
-                                                    "final_error",
-                                                    "overshoot",
-                                                    "max_crossings",
-                                                    "max_hops",
-                                                    "relay_bound",
-                                                    "reversals",
-                                                    "steady_state.from_t",
-                                                    "steady_state.speed_error_max_rel",
-                                                    "steady_state.speed_error_rms_rel",
-                                                    "steady_state.accel_error_max_rel",
-                                                    "steady_state.accel_error_rms_rel",
-                                                    "steady_state.torque_saturated_fraction",
-                                                    "noise.seed",
-                                                    "noise.speed_std",
-                                                    "noise.torque_std",
-                                                    "graph.edge_count",
-                                                    "slip.max",
-                                                    "slip.rms",
-                                                    "formation.settle_time",
-                                                    "formation.final_error_m",
-                                                    "formation.rms_error_last_s_m",
-                                                    "formation.max_error_m",
-                                                    "formation.heading_error_max_rad"};
-  return kMetrics;
-}
 
 const PaperSweep* PaperManifest::sweep(const std::string& name) const {
   for (const PaperSweep& s : sweeps) {

@@ -14,10 +14,6 @@
 
 namespace tocsim::io {
 
-/// The numeric fields of summary.json a manifest may name, as dotted paths (`steady_state.
-/// speed_error_max_rel`); `slip.*` exists for rigid-body runs only.
-const std::vector<std::string>& SummaryMetrics();
-
 /// A selection of runs: axis name -> value (a world axis also takes the world's `name:`).
 using PaperWhere = std::vector<std::pair<std::string, std::string>>;
 
@@ -25,7 +21,7 @@ using PaperWhere = std::vector<std::pair<std::string, std::string>>;
 /// by the same statistic of another selection (`over`) or by another metric of the same run
 /// (`per`), scaled and formatted.
 struct PaperCell {
-  std::string metric;  ///< a SummaryMetrics() path; empty for `count` and `converged`
+  std::string metric;  ///< an io::SummaryNumberPaths() path; empty for `count` and `converged`
   std::string stat =
       "value";       ///< value (exactly one run), mean, ci, min, max, sum, count, converged
   PaperWhere where;  ///< narrows (or replaces, key by key) the row's selection

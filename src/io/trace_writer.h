@@ -1,5 +1,6 @@
 #pragma once
-/// \file trace.csv (one row per robot per logged tick) and summary.json, written atomically.
+/// \file trace.csv: one row per robot per logged tick, written atomically (the rest of the run
+/// folder: io/run_folder.h).
 
 #include <filesystem>
 #include <memory>
@@ -46,21 +47,5 @@ class TraceWriter final : public model::TickObserver {
 
 /// Appends the shortest decimal that reads back as exactly `value` ("inf", "-inf", "nan" too).
 void AppendNumber(std::string* out, double value);
-
-/// summary.json text: the fields of RunSummary, plus the graph and robot file for renders.
-std::string SummaryJson(const model::RunSummary& summary, const model::World& world);
-
-/// The run folder's world.yaml: the world that ran, pointing at the copied robot.urdf.
-/// profile.json: the tick loop's wall time by phase (model::ProfileRows: seconds and share of the
-/// loop's wall time), with the world, engine, law and tick count. Timing, so it differs between
-/// runs; written only when asked (`tocsim run --profile`), never part of summary.json.
-std::string ProfileJson(const model::RunSummary& summary);
-
-core::Result<std::string> RunFolderWorldYaml(const model::World& world);
-
-/// Writes summary.json, trace (already committed) companions: a copy of the robot URDF as
-/// robot.urdf and the world text as world.yaml, so a run folder needs nothing else to render.
-core::Status WriteRunFolder(const std::filesystem::path& dir, const model::RunSummary& summary,
-                            const model::World& world);
 
 }  // namespace tocsim::io

@@ -1,5 +1,5 @@
 #pragma once
-/// \file What a rigid-body engine measures beyond the robots' state (issue 10): why a run stopped,
+/// \file What a rigid-body engine measures beyond the robots' state: why a run stopped,
 /// the energy audit, the weight the driven wheels carry at rest, contacts between robots, and the
 /// warnings worth telling the user. Written to summary.json by io.
 
@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "model/warning.h"
 
 namespace tocsim::model {
 
@@ -91,7 +93,7 @@ struct RigidReport {
   EnergyAudit energy;
   std::vector<Support> support;  ///< one per robot
   RobotContacts contacts;
-  std::vector<std::string> warnings;  ///< each once, in the order they arose
+  std::vector<Warning> warnings;  ///< the engine's, each once, in the order they arose
 };
 
 }  // namespace tocsim::model

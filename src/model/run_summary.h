@@ -100,13 +100,16 @@ struct RunSummary {
   // rigid-body engine only
   bool has_slip = false;
   double slip_max_mps = 0, slip_rms_mps = 0;
-  std::optional<RigidReport> rigid;  ///< anomaly, energy, support, contacts (issue 10)
+  std::optional<RigidReport> rigid;  ///< anomaly, energy, support, contacts
   /// Why the run stopped before its duration, on any engine: the rigid report's anomaly, an
   /// ideal-model state that became NaN, or a controller failure (README: what a run leaves behind)
   std::optional<Anomaly> stop;
   /// With a formation: F(t) and its settle time; then E and t_c are against each robot's own
   /// reference q_i*, and T* (lower_bound, relay_bound, optimality_ratio) does not apply (null).
   std::optional<FormationReport> formation;
+  /// Every warning of the run, the engine's (the rigid report's) first, then the loop's (slip):
+  /// summary.json lists them and every front end prints them (sim::RunWarnings).
+  std::vector<Warning> warnings;
   double wall_time_s = 0;  ///< the whole loop (timing, not in summary.json)
   PhaseProfile profile;    ///< the loop's wall time by phase (timing, not in summary.json)
 };

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/check.h"
+#include "io/run_folder.h"
 #include "model/engine_kind.h"
 #include "model/law.h"
 #include "plot/gnuplot.h"
@@ -462,8 +463,8 @@ int LawOrder(const std::string& law) {
 
 bool IsRunDir(const std::filesystem::path& dir) {
   std::error_code ec;
-  return std::filesystem::is_regular_file(dir / "trace.csv", ec) &&
-         std::filesystem::is_regular_file(dir / "summary.json", ec);
+  return std::filesystem::is_regular_file(io::In(dir, io::kTraceFile), ec) &&
+         std::filesystem::is_regular_file(io::In(dir, io::kSummaryFile), ec);
 }
 
 // the subfolders of `dir` that are run folders, sorted by name
@@ -481,14 +482,14 @@ std::vector<std::filesystem::path> RunSubfolders(const std::filesystem::path& di
 core::Status CheckSameTeam(const std::vector<Layer>& layers, bool same_world) {
   for (const Layer& l : layers) {
     if (same_world && l.run.world != layers.front().run.world) {
-      return core::BadInput((l.run.dir / "summary.json").string(), 0, "world",
+      return core::BadInput(io::In(l.run.dir, io::kSummaryFile).string(), 0, "world",
                             "this run is of world " + l.run.world + " but " +
                                 layers.front().run.dir.string() + " is of world " +
                                 layers.front().run.world +
                                 "; a folder of runs overlays one world under different laws");
     }
     if (l.run.n_robots != layers.front().run.n_robots) {
-      return core::BadInput((l.run.dir / "summary.json").string(), 0, "n_robots",
+      return core::BadInput(io::In(l.run.dir, io::kSummaryFile).string(), 0, "n_robots",
                             "this run has " + std::to_string(l.run.n_robots) + " robots but " +
                                 layers.front().run.dir.string() + " has " +
                                 std::to_string(layers.front().run.n_robots) +
@@ -514,7 +515,7 @@ core::Result<FolderKind> ClassifyFolder(const std::filesystem::path& dir) {
                           "no such folder (expected a run folder or a "
                           "folder of runs)");
   }
-  if (std::filesystem::is_regular_file(dir / "trace.csv", ec)) return FolderKind::kRun;
+  if (std::filesystem::is_regular_file(io::In(dir, io::kTraceFile), ec)) return FolderKind::kRun;
   if (IsRunDir(dir / model::kCompareVariants.front().name) &&
       IsRunDir(dir / model::kCompareVariants.back().name)) {
     return FolderKind::kCompare;

@@ -2,59 +2,28 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
-#include <nlohmann/json.hpp>
-
+#include "io/run_folder.h"
 #include "io/trace_reader.h"
 
 namespace tocsim::plot {
 namespace {
 
-using nlohmann::json;
-
-// a number field of summary.json; "inf" strings are how the writer spells infinity
-core::Result<double> Number(const json& j, const std::string& key, const std::string& file) {
-  if (!j.contains(key)) return core::BadInput(file, 0, key, "missing from the summary");
-  const json& v = j.at(key);
-  if (v.is_number()) return v.get<double>();
-  if (v.is_string() && v.get<std::string>() == "inf") return HUGE_VAL;
-  return core::BadInput(file, 0, key, "must be a number");
-}
-
-core::Result<std::string> Text(const json& j, const std::string& key, const std::string& file) {
-  if (!j.contains(key) || !j.at(key).is_string()) {
-    return core::BadInput(file, 0, key, "missing from the summary or not a string");
-  }
-  return j.at(key).get<std::string>();
-}
-
-core::Status ReadSummary(const std::filesystem::path& path, RunData* run) {
-  const std::string file = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return core::BadInput(file, 0, "", "cannot open the run summary for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  const json j = json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded() || !j.is_object()) {
-    return core::BadInput(file, 0, "", "not a JSON object (a summary.json from `tocsim run`)");
-  }
-  auto world = Text(j, "world", file);
-  auto law = Text(j, "law", file);
-  auto engine = Text(j, "engine", file);
-  auto n = Number(j, "n_robots", file);
-  auto tau_max = Number(j, "tau_max", file);
-  auto e0 = Number(j, "E0", file);
-  auto tol = Number(j, "tol", file);
-  // null under a formation: T* does not apply (ALGORITHM.md section 9)
-  const bool no_bound = j.contains("lower_bound") && j.at("lower_bound").is_null();
-  auto lower = no_bound ? core::Result<double>(0.0) : Number(j, "lower_bound", file);
+// the summary's fields a plot needs (io/run_folder.h declares them all)
+core::Status ReadSummary(const io::Summary& j, RunData* run) {
+  const std::string& file = j.file();
+  auto world = j.RequireText("world");
+  auto law = j.RequireText("law");
+  auto engine = j.RequireText("engine");
+  auto n = j.RequireNumber("n_robots");
+  auto tau_max = j.RequireNumber("tau_max");
+  auto e0 = j.RequireNumber("E0");
+  auto tol = j.RequireNumber("tol");
   for (const core::Diagnostic* d :
        {world.ok() ? nullptr : &world.error(), law.ok() ? nullptr : &law.error(),
         engine.ok() ? nullptr : &engine.error(), n.ok() ? nullptr : &n.error(),
         tau_max.ok() ? nullptr : &tau_max.error(), e0.ok() ? nullptr : &e0.error(),
-        tol.ok() ? nullptr : &tol.error(), lower.ok() ? nullptr : &lower.error()}) {
+        tol.ok() ? nullptr : &tol.error()}) {
     if (d) return *d;
   }
   if (*n < 1 || *n != std::floor(*n) || *n > 1e7) {
@@ -67,38 +36,30 @@ core::Status ReadSummary(const std::filesystem::path& path, RunData* run) {
   run->tau_max_Nm = *tau_max;
   run->E0 = *e0;
   run->tol = *tol;
-  run->lower_bound_s = *lower;
-  if (j.contains("formation") && j.at("formation").is_object()) {
-    const json& f = j.at("formation");
-    auto tol_f = Number(f, "tol", file);
-    if (!tol_f) return tol_f.error();
+  // null under a formation: T* does not apply (ALGORITHM.md section 9)
+  if (!j.Has("formation.tol")) {
+    auto lower = j.RequireNumber("lower_bound");
+    if (!lower) return lower.error();
+    run->lower_bound_s = *lower;
+  }
+  if (j.Has("formation.tol")) {
     FormationSummary fs;
-    fs.tol_m = *tol_f;
-    if (f.contains("settle_time") && f.at("settle_time").is_number()) {
-      fs.settle_time = f.at("settle_time").get<double>();
-    }
-    if (f.contains("shape") && f.at("shape").is_string()) fs.shape = f.at("shape");
+    fs.tol_m = *j.Number("formation.tol");
+    fs.settle_time = j.Number("formation.settle_time");
+    if (auto shape = j.Text("formation.shape")) fs.shape = *shape;
     run->formation = fs;
   }
-  if (j.contains("convergence_time") && j.at("convergence_time").is_number()) {
-    run->convergence_time_s = j.at("convergence_time").get<double>();
-  }
-  const json* q = j.contains("reference_wheel_speeds") ? &j.at("reference_wheel_speeds") : nullptr;
-  if (!q || !q->is_array() || q->size() != 2 || !(*q)[0].is_number() || !(*q)[1].is_number()) {
+  run->convergence_time_s = j.Number("convergence_time");
+  auto q = j.Numbers("reference_wheel_speeds");
+  if (!q || q->size() != 2) {
     return core::BadInput(file, 0, "reference_wheel_speeds",
                           "must be a list of two numbers (right, left wheel, rad/s)");
   }
-  run->q_r = {(*q)[0].get<double>(), (*q)[1].get<double>()};
-  if (j.contains("reference_schedule") && j.at("reference_schedule").is_array()) {
-    for (const json& seg : j.at("reference_schedule")) {
-      if (!seg.is_object() || !seg.contains("t") || !seg.contains("wR") || !seg.contains("wL") ||
-          !seg.at("t").is_number() || !seg.at("wR").is_number() || !seg.at("wL").is_number()) {
-        return core::BadInput(file, 0, "reference_schedule", "each entry needs numbers t, wR, wL");
-      }
-      run->schedule.push_back(
-          {seg.at("t").get<double>(), seg.at("wR").get<double>(), seg.at("wL").get<double>()});
-    }
-  }
+  run->q_r = {(*q)[0], (*q)[1]};
+  auto schedule = j.Rows("reference_schedule", {"t", "wR", "wL"});
+  if (!schedule) return schedule.error();
+  for (const std::vector<double>& seg : *schedule)
+    run->schedule.push_back({seg[0], seg[1], seg[2]});
   return core::Ok{};
 }
 
@@ -107,8 +68,10 @@ core::Status ReadSummary(const std::filesystem::path& path, RunData* run) {
 core::Result<RunData> LoadRun(const std::filesystem::path& dir) {
   RunData run;
   run.dir = dir;
-  if (auto s = ReadSummary(dir / "summary.json", &run); !s) return s.error();
-  auto table = io::ReadTrace(dir / "trace.csv");
+  auto summary = io::Summary::Read(dir);
+  if (!summary) return summary.error();
+  if (auto s = ReadSummary(*summary, &run); !s) return s.error();
+  auto table = io::ReadTrace(io::In(dir, io::kTraceFile));
   if (!table) return table.error();
   const io::CsvTable& tr = *table;
   run.has_slip = tr.has("slipR") && tr.has("slipL");

@@ -10,6 +10,7 @@
 #include "core/check.h"
 #include "model/law.h"
 #include "sim/metrics.h"
+#include "sim/warnings.h"
 
 namespace tocsim::sim {
 
@@ -511,6 +512,7 @@ model::RunSummary TickLoop::Summary() {
     summary.optimality_ratio.reset();
   }
   if (const model::RigidReport* rigid = engine_.rigid_report()) summary.rigid = *rigid;
+  summary.warnings = RunWarnings(summary);
   summary.profile = profile_;
   summary.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start_).count();
   return summary;

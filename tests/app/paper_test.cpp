@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 
 #include "io/paper_manifest.h"
+#include "io/run_folder.h"
 #include "test_util.h"
 
 namespace tocsim::app {
@@ -127,10 +128,10 @@ TEST_F(Paper, ResultsHoldTheRowsOfTheRunsAndTheFactsOfTheData) {
   EXPECT_TRUE(fs::exists(out / "plots/o/laws_wheels.png"));
   EXPECT_TRUE(fs::exists(out / "b.png"));
   EXPECT_NE(md.find("- [plots/o/laws_wheels.png](plots/o/laws_wheels.png)"), std::string::npos);
-  // every metric a manifest may name is a number of summary.json (slip only on rigid bodies,
-  // formation only with a formation block)
-  for (const std::string& m : io::SummaryMetrics()) {
-    if (m.rfind("slip.", 0) == 0 || m.rfind("formation.", 0) == 0) continue;
+  // every metric a manifest may name that every run writes is a number in an ideal run's summary
+  // (the anomaly's fields only when the run stopped)
+  for (const std::string& m : io::SummaryNumberPaths()) {
+    if (io::FindSummaryField(m)->engines != "all" || m.rfind("anomaly.", 0) == 0) continue;
     const std::size_t dot = m.find('.');
     const nlohmann::json& v =
         dot == std::string::npos ? timeopt[m] : timeopt[m.substr(0, dot)][m.substr(dot + 1)];

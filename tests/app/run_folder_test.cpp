@@ -195,7 +195,7 @@ double BytesRead(pid_t pid) {
   return -1.0;
 }
 
-// issue 11: a world of a million robots (28 MB, under the 64 MB cap) takes seconds to parse; a
+// a world of a million robots (28 MB, under the 64 MB cap) takes seconds to parse; a
 // SIGTERM in the middle of it ends the process at once (exit 1) and nothing is written
 TEST(RunFolder, ASignalWhileAWorldLoadsExitsAtOnceAndWritesNothing) {
   TempDir dir;

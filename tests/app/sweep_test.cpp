@@ -114,7 +114,7 @@ TEST(Sweep, BadPointIsRefusedBeforeAnythingIsWritten) {
   EXPECT_FALSE(fs::exists(dir.path() / "a"));
 }
 
-// issue 11's rule for refused input: sbatch refusing the array (here a fake sbatch that always
+// the rule for refused input: sbatch refusing the array (here a fake sbatch that always
 // refuses) exits 2 and leaves no sweep folder; into an existing sweep folder it adds nothing
 TEST(Sweep, ASubmitSbatchRefusesLeavesNothingBehind) {
   testing::TempDir dir;

@@ -284,7 +284,7 @@ TEST(PluginController, NonZeroComputeStatusStopsTheRunAsInternalError) {
   EXPECT_NE(r.err.find("returned status 7 from tocsim_plugin_compute at t = 0.01"),
             std::string::npos)
       << r.err;
-  // a run-time stop (issue 11): the folder holds the run up to the stop and says why
+  // a run-time stop: the folder holds the run up to the stop and says why
   ExpectStoppedFolder(dir, "returned status 7", -1);
 }
 
@@ -324,7 +324,7 @@ TEST(PluginController, MessageSizeOutOfRangeIsRejected) {
                  "tocsim_plugin_message_size returned 65");
 }
 
-// hardening (issue 11): what a plugin returns is checked before the clamp, and a plugin that
+// hardening: what a plugin returns is checked before the clamp, and a plugin that
 // crashes, aborts or hangs in its own process stops the run cleanly
 
 std::string Isolated(const char* path, const std::string& extra = "") {

@@ -16,6 +16,10 @@ namespace fs = std::filesystem;
 using testing::ReadFile;
 using testing::TempDir;
 
+// what a run owns (io::RunOwnedFiles() spells the real list; core cannot see io)
+const std::vector<std::string> kOwned = {"trace.csv", "summary.json", "robot.urdf", "world.yaml",
+                                         "profile.json"};
+
 void Put(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 int Entries(const fs::path& dir) {
@@ -36,7 +40,7 @@ TEST(StagedFolder, NothingAppearsBeforeCommit) {
   TempDir dir;
   const fs::path out = dir.path() / "run";
   {
-    auto f = StagedFolder::Open(out);
+    auto f = StagedFolder::Open(out, kOwned);
     ASSERT_TRUE(f.ok()) << f.error().ToString();
     Put((*f)->path() / "trace.csv", "t\n");
     EXPECT_FALSE(fs::exists(out));
@@ -50,12 +54,12 @@ TEST(StagedFolder, NothingAppearsBeforeCommit) {
 TEST(StagedFolder, CommitPutsTheWholeFolderInPlace) {
   TempDir dir;
   const fs::path out = dir.path() / "run";
-  auto f = StagedFolder::Open(out);
+  auto f = StagedFolder::Open(out, kOwned);
   ASSERT_TRUE(f.ok());
   Put((*f)->path() / "trace.csv", "new\n");
   Put((*f)->path() / "summary.json", "{}\n");
   ASSERT_TRUE((*f)->Commit().ok());
-  f = StagedFolder::Open(dir.path() / "other");  // releases the first lock
+  f = StagedFolder::Open(dir.path() / "other", kOwned);  // releases the first lock
   EXPECT_EQ(ReadFile(out / "trace.csv"), "new\n");
   EXPECT_EQ(Entries(out), 2);
 }
@@ -67,8 +71,9 @@ TEST(StagedFolder, ReplacingAnOldRunDropsItsFilesAndKeepsTheOthers) {
   Put(out / "trace.csv", "old\n");
   Put(out / "summary.json", "old\n");
   Put(out / "video.mp4", "video\n");
+  Put(out / "profile.json", "old\n");  // a run with --profile, replaced by one without
   {
-    auto f = StagedFolder::Open(out);
+    auto f = StagedFolder::Open(out, kOwned);
     ASSERT_TRUE(f.ok());
     Put((*f)->path() / "trace.csv", "new\n");
     // before the commit the old folder is untouched
@@ -77,6 +82,7 @@ TEST(StagedFolder, ReplacingAnOldRunDropsItsFilesAndKeepsTheOthers) {
   }
   EXPECT_EQ(ReadFile(out / "trace.csv"), "new\n");
   EXPECT_FALSE(fs::exists(out / "summary.json"));  // the old run's summary is not the new run's
+  EXPECT_FALSE(fs::exists(out / "profile.json"));  // nor its profile
   EXPECT_EQ(ReadFile(out / "video.mp4"), "video\n");
   EXPECT_TRUE(fs::is_directory(out / "plots"));
   EXPECT_EQ(Entries(dir.path()), 1);  // no staging, old or lock file beside it
@@ -84,9 +90,9 @@ TEST(StagedFolder, ReplacingAnOldRunDropsItsFilesAndKeepsTheOthers) {
 
 TEST(StagedFolder, ASecondWriterIsRefusedWithThePid) {
   TempDir dir;
-  auto first = StagedFolder::Open(dir.path() / "run");
+  auto first = StagedFolder::Open(dir.path() / "run", kOwned);
   ASSERT_TRUE(first.ok());
-  auto second = StagedFolder::Open(dir.path() / "run");
+  auto second = StagedFolder::Open(dir.path() / "run", kOwned);
   ASSERT_FALSE(second.ok());
   EXPECT_EQ(second.error().exit_code(), 2);
   EXPECT_NE(
@@ -104,7 +110,7 @@ TEST(StagedFolder, StagingOfADeadProcessIsRemoved) {
   // a live process's staging folder of another name is not ours to touch
   const fs::path live = dir.path() / (".other.staging." + std::to_string(::getppid()));
   fs::create_directories(live);
-  auto f = StagedFolder::Open(dir.path() / "run");
+  auto f = StagedFolder::Open(dir.path() / "run", kOwned);
   ASSERT_TRUE(f.ok());
   EXPECT_FALSE(fs::exists(stale));
   EXPECT_TRUE(fs::exists(live));
@@ -119,7 +125,7 @@ TEST(StagedFolder, ACutShortSwapKeepsTheUsersFiles) {
   Put(out / "trace.csv", "new\n");
   Put(old / "trace.csv", "old\n");
   Put(old / "notes.txt", "mine\n");
-  auto f = StagedFolder::Open(out);
+  auto f = StagedFolder::Open(out, kOwned);
   ASSERT_TRUE(f.ok());
   EXPECT_FALSE(fs::exists(old));
   EXPECT_EQ(ReadFile(out / "notes.txt"), "mine\n");
@@ -128,17 +134,17 @@ TEST(StagedFolder, ACutShortSwapKeepsTheUsersFiles) {
 
 TEST(StagedFolder, BadTargetsAreBadInputWithTheReason) {
   TempDir dir;
-  EXPECT_EQ(StagedFolder::Open("").error().exit_code(), 2);
+  EXPECT_EQ(StagedFolder::Open("", kOwned).error().exit_code(), 2);
   fs::create_symlink(dir.path() / "nowhere", dir.path() / "dangling");
-  auto d = StagedFolder::Open(dir.path() / "dangling");
+  auto d = StagedFolder::Open(dir.path() / "dangling", kOwned);
   ASSERT_FALSE(d.ok());
   EXPECT_NE(d.error().ToString().find("is a symbolic link to"), std::string::npos);
   EXPECT_NE(d.error().ToString().find("which does not exist"), std::string::npos);
   Put(dir.path() / "file", "x");
-  auto f = StagedFolder::Open(dir.path() / "file");
+  auto f = StagedFolder::Open(dir.path() / "file", kOwned);
   ASSERT_FALSE(f.ok());
   EXPECT_NE(f.error().ToString().find("exists and is not a folder"), std::string::npos);
-  auto under = StagedFolder::Open(dir.path() / "file" / "run");
+  auto under = StagedFolder::Open(dir.path() / "file" / "run", kOwned);
   ASSERT_FALSE(under.ok());
   EXPECT_NE(under.error().ToString().find("Not a directory"), std::string::npos)
       << under.error().ToString();

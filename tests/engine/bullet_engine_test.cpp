@@ -1,4 +1,4 @@
-// The Bullet engine against closed forms (issue 3): straight-line and spin-in-place accelerations
+// The Bullet engine against closed forms: straight-line and spin-in-place accelerations
 // with wheel inertia, rest, rolling, loading of the shipped robots, anomalies and determinism.
 #include "engine/bullet/bullet_engine.h"
 
@@ -21,7 +21,7 @@ namespace {
 constexpr double kForwardAccelRelTol = 0.01;
 /// Yaw acceleration in place: the issue's 2 %.
 constexpr double kYawAccelRelTol = 0.02;
-/// A robot at rest with no torque must not creep: under 1 mm over 10 s (issue 3).
+/// A robot at rest with no torque must not creep: under 1 mm over 10 s.
 constexpr double kRestDriftMax_m = 1.0e-3;
 /// Heading change under equal torques: the left-right symmetric contact gives round-off only.
 constexpr double kHeadingDriftMax_rad = 1.0e-6;
@@ -85,7 +85,7 @@ TEST(BulletEngine, EqualTorquesAccelerateAsTheClosedFormWithWheelInertia) {
     auto e = Make(w);
     const double T = 0.2;
     const model::RobotSample s = Drive(*e, c.tau_Nm, c.tau_Nm, 200, 0.001);
-    // v' = 2 tau / (m r + 2 Iw / r) (issue 3)
+    // v' = 2 tau / (m r + 2 Iw / r)
     const double expected = 2.0 * c.tau_Nm / (p.m_kg * p.r_m + 2.0 * p.Iw_kgm2 / p.r_m);
     const double measured = s.v_mps / T;
     RecordProperty(std::string("forward_accel_rel_error_") + w.robot.name,
@@ -106,7 +106,7 @@ TEST(BulletEngine, OppositeTorquesSpinInPlaceAsTheClosedForm) {
     auto e = Make(w);
     const double T = 0.05;
     const model::RobotSample s = Drive(*e, c.tau_Nm, -c.tau_Nm, 50, 0.001);
-    // omega' = 2 b tau / (r (J + 2 Iw b^2 / r^2)) (issue 3)
+    // omega' = 2 b tau / (r (J + 2 Iw b^2 / r^2))
     const double b = p.b_m, r = p.r_m;
     const double expected =
         2.0 * b * c.tau_Nm / (r * (p.J_kgm2 + 2.0 * p.Iw_kgm2 * b * b / (r * r)));

@@ -1,4 +1,4 @@
-// The Bullet engine's islands and threads (issue 8): robots that cannot touch are stepped in
+// The Bullet engine's islands and threads: robots that cannot touch are stepped in
 // separate worlds on all cores; robots that come within contact distance end up in one world; the
 // trace does not depend on the thread count.
 #include <cmath>

@@ -1,4 +1,4 @@
-// The rigid-body engine past the traction limit (issue 10): 3-D pose, stop reasons with the
+// The rigid-body engine past the traction limit: 3-D pose, stop reasons with the
 // physics named, the slip column with the chassis rotation, the energy audit, support at rest and
 // contacts between robots, each against a closed form or an invariant.
 #include <algorithm>
@@ -113,9 +113,9 @@ Outcome RunBullet(const model::World& w) {
 }
 
 bool HasWarning(const model::RunSummary& s, const std::string& part) {
-  if (!s.rigid) return false;
-  return std::any_of(s.rigid->warnings.begin(), s.rigid->warnings.end(),
-                     [&](const std::string& w) { return w.find(part) != std::string::npos; });
+  return std::any_of(s.warnings.begin(), s.warnings.end(), [&](const model::Warning& w) {
+    return w.message.find(part) != std::string::npos;
+  });
 }
 
 // --- the bound of the plant that runs ---

@@ -1,4 +1,4 @@
-// Grouping robots that may touch (issue 8): overlap of reach spheres, transitively.
+// Grouping robots that may touch: overlap of reach spheres, transitively.
 #include "engine/bullet/reach_groups.h"
 
 #include <vector>

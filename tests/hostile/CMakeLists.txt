@@ -1,4 +1,4 @@
-# The hostile-input campaign of issue 11 (campaign.py): bad worlds, URDFs, flags, plugins, run
+# The hostile-input campaign (campaign.py): bad worlds, URDFs, flags, plugins, run
 # folders, a full disk and signals against the real binary, each checked against the README's rule
 # for what a run leaves behind. It prints the counts: cases, crashes, hangs, partial outputs.
 add_test(NAME hostile.campaign

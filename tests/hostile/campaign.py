@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""A hostile-input campaign against the `tocsim` binary (issue 11): bad worlds, URDFs, flags,
+"""A hostile-input campaign against the `tocsim` binary: bad worlds, URDFs, flags,
 plugins, run folders and signals, each run in a fresh folder, each checked against the README's
 rule for what a run leaves behind:
 

@@ -119,12 +119,5 @@ TEST_F(Manifest, YamlSyntaxAndMissingFile) {
             std::string::npos);
 }
 
-// the list a manifest may name is the numbers summary.json holds (no drift: tests/app/paper_test)
-TEST(SummaryMetrics, HasNoDuplicates) {
-  std::vector<std::string> m = SummaryMetrics();
-  std::sort(m.begin(), m.end());
-  EXPECT_EQ(std::adjacent_find(m.begin(), m.end()), m.end());
-}
-
 }  // namespace
 }  // namespace tocsim::io

@@ -180,7 +180,7 @@ TEST_F(SweepFile, ResolvedSweepKeepsVariantsWorldsAndExtend) {
 }
 
 }  // namespace
-// hardening (issue 11): a sweep file passes the same text checks as a world file
+// hardening: a sweep file passes the same text checks as a world file
 TEST_F(SweepFile, Latin1IsRefusedWithTheLine) {
   ExpectError("world: w.yaml\nname: caf\xe9\naxes: {tau_max: [0.1]}\n", 2, "invalid UTF-8");
 }

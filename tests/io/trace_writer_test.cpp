@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "io/run_folder.h"
 #include "io/trace_reader.h"
 #include "test_util.h"
 

@@ -93,7 +93,7 @@ TEST(UrdfReader, ContactBlockIsRead) {
 namespace tocsim::io {
 namespace {
 
-// hardening (issue 11): values urdfdom accepts or half-parses are refused naming the link
+// hardening: values urdfdom accepts or half-parses are refused naming the link
 
 // replaces the first `from` in the simple robot with `to` and expects an error at `line`
 void ExpectUrdfError(const std::string& from, const std::string& to, int line,

@@ -225,7 +225,7 @@ TEST_F(Fixture, ReferenceScheduleMustStartAtZeroAndIncrease) {
 namespace tocsim::io {
 namespace {
 
-// hardening (issue 11): the text and the values at the boundary
+// hardening: the text and the values at the boundary
 
 TEST_F(Fixture, Latin1NameIsRefusedWithTheLine) {
   std::string text = World();

@@ -116,7 +116,7 @@ TEST(Determinism, GoldenHashOfThePaperNoiseWorld) {
   // the figure-9 world (noise on) for 0.3 s: any change to the law, the ZOH update, the noise
   // stream or its draw order, or the trace format changes these bytes. If a change is meant to,
   // re-pin the hash and say why in the commit.
-  constexpr std::uint64_t kGolden = 0xdb590b1a2eb6b49aull;  // issue 10: z, roll, pitch columns
+  constexpr std::uint64_t kGolden = 0xdb590b1a2eb6b49aull;  // z, roll, pitch columns
   testing::TempDir dir;
   const std::string trace = RunToTrace(
       (testing::SourceDir() / "worlds/paper/fig9_noise.yaml").string(), dir.path() / "g", "0.3");

@@ -835,10 +835,11 @@ void BulletEngine::RecordContacts(const ContactState& c) {
     if (!rc.first_t_s) {
       rc.first_t_s = t_s_;
       report_.warnings.push_back(
-          "robots " + std::to_string(pair.first) + " and " + std::to_string(pair.second) +
-          " touched at t = " + std::to_string(t_s_) +
-          " s: contact forces between robots are outside the paper's model (summary.json "
-          "robot_contacts counts them)");
+          {"robot_contact",
+           "robots " + std::to_string(pair.first) + " and " + std::to_string(pair.second) +
+               " touched at t = " + std::to_string(t_s_) +
+               " s: contact forces between robots are outside the paper's model (summary.json "
+               "robot_contacts counts them)"});
     }
   }
   touching_ = std::move(now);
@@ -851,7 +852,7 @@ void BulletEngine::RecordTilt(int i) {
   const double roll = std::atan2(R(2, 1), R(2, 2));
   if (std::max(std::abs(pitch), std::abs(roll)) * kRadToDeg <= kTiltWarning_deg) return;
   tilt_warned_[i] = 1;
-  report_.warnings.push_back(TiltWarning(i, t_s_, roll, pitch, tips_));
+  report_.warnings.push_back({"tilt", TiltWarning(i, t_s_, roll, pitch, tips_)});
 }
 
 void BulletEngine::MeasureSupport(const model::World& world) {
@@ -913,11 +914,12 @@ void BulletEngine::MeasureSupport(const model::World& world) {
   for (std::size_t i = 0; i < report_.support.size(); ++i) {
     if (tau_max <= report_.support[i].slip_torque_Nm) continue;
     report_.warnings.push_back(
-        "tau_max " + std::to_string(tau_max) + " N m is above the torque at which robot " +
-        std::to_string(i) + "'s wheels slip at rest (" +
-        std::to_string(report_.support[i].slip_torque_Nm) + " N m = mu N r, with " +
-        std::to_string(100.0 * report_.support[i].wheel_load_fraction) +
-        " % of its weight on the driven wheels): expect slip");
+        {"slip_at_rest",
+         "tau_max " + std::to_string(tau_max) + " N m is above the torque at which robot " +
+             std::to_string(i) + "'s wheels slip at rest (" +
+             std::to_string(report_.support[i].slip_torque_Nm) + " N m = mu N r, with " +
+             std::to_string(100.0 * report_.support[i].wheel_load_fraction) +
+             " % of its weight on the driven wheels): expect slip"});
     break;  // once: the robots are identical
   }
 }

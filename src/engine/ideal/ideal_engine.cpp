@@ -2,7 +2,7 @@
 //
 // The state is a structure of arrays (x, y, yaw, wheel speeds): a tick reads the torques and the
 // state once and writes the state once, in one fused pass per block of robots, and blocks run on
-// all cores (issue 8). v and omega are not stored: they are V(q) and Omega(q) of the stored wheel
+// all cores. v and omega are not stored: they are V(q) and Omega(q) of the stored wheel
 // speeds, the same numbers the array-of-structs engine carried.
 #include <algorithm>
 #include <cmath>
