@@ -164,7 +164,7 @@ model::World WithLawAndEngine(const model::World& world, const std::string& law,
   if (!law.empty()) {
     w.spec.controller.law = law;
     w.spec.controller.plugin_path.clear();
-    w.spec.law_line = 0;
+    w.spec.key_lines.erase("controller.law");
   }
   if (!engine.empty()) w.spec.engine = engine;
   return w;

@@ -33,7 +33,7 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
   if (!c) {
     core::Diagnostic d = c.error();
     d.file = world.spec.file;
-    d.line = plugin ? world.spec.plugin_line : world.spec.law_line;
+    d.line = world.spec.LineOf(plugin ? "controller.plugin" : "controller.law");
     return model::Relocate(d, world.spec.overrides);
   }
   return c;

@@ -21,12 +21,12 @@ core::Status CheckWorldScales(const model::World& world) {
     const model::InitialState& r = s.robots[i];
     const std::string key = "robots[" + std::to_string(i) + "]";
     if (!(std::hypot(r.x_m, r.y_m) <= kMaxStartDistance_m)) {
-      return core::BadInput(s.file, s.robots_line, key,
+      return core::BadInput(s.file, s.LineOf("robots"), key,
                             "starts at (" + Num(r.x_m) + ", " + Num(r.y_m) + ") m, farther than " +
                                 Num(kMaxStartDistance_m) + " m from the origin (check spacing)");
     }
     if (!world.params.WheelSpeeds(r.v_mps, r.omega_radps).allFinite()) {
-      return core::BadInput(s.file, s.robots_line, key,
+      return core::BadInput(s.file, s.LineOf("robots"), key,
                             "v " + Num(r.v_mps) + " m/s, omega " + Num(r.omega_radps) +
                                 " rad/s overflow the wheel speeds");
     }

@@ -406,7 +406,7 @@ bool ReadEdgeList(Reader& rd, const YAML::Node& node, const std::string& list, i
 
 bool ReadGraphKeys(Reader& rd, const YAML::Node& node, model::WorldSpec* spec, GraphKeys* g) {
   const int n = static_cast<int>(spec->robots.size());
-  spec->graph_line = Reader::Line(node);
+  spec->key_lines["graph"] = Reader::Line(node);
   if (!rd.Keys(node, "graph", Allowed("graph"), {})) return false;
   if (const YAML::Node t = node["topology"]) {
     const std::vector<std::string> options = ChoicesOf(Row("graph.topology"));
@@ -477,7 +477,8 @@ void ReadGraph(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   if (rd.failed()) return;
   const model::Topology topology = *model::FindTopology(spec->topology);  // checked above
   if (topology == model::Topology::kComplete && static_cast<double>(n) * (n - 1) > kMaxEdges) {
-    rd.FailAt(spec->graph_line > 0 ? spec->graph_line : spec->robots_line, "graph.topology",
+    rd.FailAt(spec->LineOf("graph") > 0 ? spec->LineOf("graph") : spec->LineOf("robots"),
+              "graph.topology",
               "a complete graph of " + std::to_string(n) + " robots has " +
                   std::to_string(static_cast<double>(n) * (n - 1)) + " edges, more than the " +
                   std::to_string(static_cast<long long>(kMaxEdges)) +
@@ -530,7 +531,7 @@ void ReadIsolation(Reader& rd, const YAML::Node& node, model::ControllerSpec* c)
 void ReadPlugin(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   model::ControllerSpec& c = spec->controller;
   std::string path;
-  spec->plugin_line = Reader::Line(node["plugin"]);
+  spec->key_lines["controller.plugin"] = Reader::Line(node["plugin"]);
   if (!rd.Read(node["plugin"], "controller.plugin", &path)) return;
   // a bare name (no '/') stays as written: the loader looks it up (control/plugin_controller.h)
   c.plugin_path = fs::path(path).is_absolute() || path.find('/') == std::string::npos
@@ -574,7 +575,7 @@ void ReadController(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) 
   const YAML::Node node = rd.Block(root, "controller");
   if (rd.failed()) return;
   ReadIsolation(rd, node, &c);
-  if (node["law"]) spec->law_line = Reader::Line(node["law"]);
+  if (node["law"]) spec->key_lines["controller.law"] = Reader::Line(node["law"]);
   rd.Key(node, "controller", "law", &c.law);
   if (node["plugin"] && !rd.failed()) ReadPlugin(rd, node, spec);
   if (!rd.failed()) ReadGain(rd, node, &c);
@@ -628,7 +629,7 @@ void ReadName(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
 // the robot's URDF, relative to the world file, and its wheel joints
 void ReadRobotFile(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
   std::string robot;
-  spec->robot_line = Reader::Line(root["robot"]);
+  spec->key_lines["robot"] = Reader::Line(root["robot"]);
   if (rd.Key(root, "", "robot", &robot)) {
     spec->robot_urdf_as_written = robot;
     spec->robot_urdf =
@@ -818,7 +819,7 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
   ReadRobotFile(rd, root, &spec);
   if (auto st = ReadTiming(rd, root, &spec); !st) return st.error();
   if (!rd.failed()) ReadReference(rd, root["reference"], &spec);
-  spec.robots_line = Reader::Line(root["robots"]);
+  spec.key_lines["robots"] = Reader::Line(root["robots"]);
   if (!rd.failed()) ReadRobots(rd, root["robots"], &spec);
   if (!rd.failed()) ReadController(rd, root, &spec);
   if (!rd.failed()) ReadGraph(rd, root["graph"], &spec);
@@ -876,7 +877,7 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text, const
   // the robot: the URDF path is relative to the world file
   if (!IsRegularFile(s.robot_urdf)) {
     return model::Relocate(
-        BadInput(s.file, s.robot_line, "robot",
+        BadInput(s.file, s.LineOf("robot"), "robot",
                  "the URDF '" + s.robot_urdf_as_written + "' does not exist or is not a file" +
                      (s.robot_urdf != s.robot_urdf_as_written ? " (looked for " + s.robot_urdf + ")"
                                                               : std::string())),
@@ -889,7 +890,7 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text, const
     if (d.key.rfind("wheels.", 0) == 0) {
       d.message += " (" + s.robot_urdf + ")";
       d.file = s.file;
-      d.line = s.robot_line;
+      d.line = s.LineOf("robot");
     }
     return model::Relocate(d, s.overrides);
   }
@@ -911,7 +912,7 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text, const
     if (unreachable.size() > 20)
       list += ", ... (" + std::to_string(unreachable.size()) + " in all)";
     return model::Relocate(
-        BadInput(s.file, s.graph_line, "graph",
+        BadInput(s.file, s.LineOf("graph"), "graph",
                  "consensus is impossible: robot(s) " + list +
                      " cannot be reached from a pinned robot; add edges or pin them"),
         s.overrides);

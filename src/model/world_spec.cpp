@@ -6,6 +6,11 @@
 
 namespace tocsim::model {
 
+int WorldSpec::LineOf(const std::string& key) const {
+  const auto it = key_lines.find(key);
+  return it == key_lines.end() ? 0 : it->second;
+}
+
 const ReferenceSegment& WorldSpec::ReferenceAt(double t_s) const {
   TOCSIM_CHECK(!reference.empty());
   std::size_t k = 0;

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -82,7 +83,6 @@ struct WorldSpec {
   std::string name;
   std::string robot_urdf;  ///< path resolved against the world file's folder
   std::string robot_urdf_as_written;
-  int robot_line = 0;                   ///< line of the `robot:` key
   std::string left_joint, right_joint;  ///< empty: by name (contains "left" / "right")
   double tau_max_Nm = 1.0;
   double duration_s = 1.0;
@@ -104,14 +104,16 @@ struct WorldSpec {
   bool directed = false;
   std::vector<Edge> edges;  ///< expanded directed edges {i, j}: j receives i
   std::vector<int> pinned{0};
-  FormationSpec formation;   ///< the `formation` block (ALGORITHM.md section 9); off when absent
-  int graph_line = 0;        ///< line of the `graph:` key (or 0), for reachability errors
-  int law_line = 0;          ///< line of `controller.law`, for unknown-law errors
-  int robots_line = 0;       ///< line of `robots:`
-  std::string source_text;   ///< the YAML that ran (overrides applied), kept in the run folder
-  int plugin_line = 0;       ///< line of `controller.plugin`, for plugin loading errors
+  FormationSpec formation;  ///< the `formation` block (ALGORITHM.md section 9); off when absent
+  std::string source_text;  ///< the YAML that ran (overrides applied), kept in the run folder
+  /// The line of each key that errors found after reading point at (`robot`, `robots`, `graph`,
+  /// `controller.law`, `controller.plugin`: a missing URDF, a far start, an unreachable robot, an
+  /// unknown law, a plugin that does not load); a key not in the file has none.
+  std::map<std::string, int> key_lines;
   WorldOverrides overrides;  ///< applied to the file before it was read, for later diagnostics
 
+  /// The line of `key` in the world file, or 0 when it is not there.
+  int LineOf(const std::string& key) const;
   /// The reference segment in force at time t.
   const ReferenceSegment& ReferenceAt(double t_s) const;
   /// Number of control ticks: round(duration / dt).
