@@ -1,5 +1,6 @@
 // The Python module tocsim._tocsim: the C++ API of include/tocsim/tocsim.h with numpy arrays.
 // The package tocsim (python/tocsim/__init__.py) re-exports it and adds the pure-Python parts.
+#include <chrono>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -9,6 +10,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include "tocsim/tocsim.h"
 
@@ -142,8 +144,15 @@ tocsim::ControlFn PythonLaw(py::object fn, int n, std::vector<std::string> kwarg
     Array q_r(2);
     q_r.mutable_at(0) = in.q_r[0];
     q_r.mutable_at(1) = in.q_r[1];
-    py::object out =
-        kwargs.empty() ? fn(in.t_s, q, q_r) : fn(in.t_s, q, q_r, **PoseKeywords(in, n, kwargs));
+    py::object out;
+    try {
+      out = kwargs.empty() ? fn(in.t_s, q, q_r) : fn(in.t_s, q, q_r, **PoseKeywords(in, n, kwargs));
+    } catch (py::error_already_set& e) {
+      // Ctrl-C inside the law interrupts the run (nothing written), as it does a built-in law
+      if (!e.matches(PyExc_KeyboardInterrupt)) throw;
+      e.restore();
+      throw tocsim::Interrupt();
+    }
     py::object tau_obj = out, alpha_obj = py::none();
     if (py::isinstance<py::tuple>(out) && py::len(out) == 2) {
       tau_obj = out[py::int_(0)];
@@ -195,6 +204,16 @@ py::tuple Run(const tocsim::World& w, const std::optional<std::string>& law,
     o.controller_name = "python";
     r = tocsim::Run(w, o);  // the law runs Python: keep the GIL
   } else {
+    // the GIL is released for the run; every 50 ms of it the loop takes the GIL to let Python
+    // handle a signal (Ctrl-C: KeyboardInterrupt stops the run, nothing written)
+    auto last = std::chrono::steady_clock::now();
+    o.interrupt = [last]() mutable {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last < std::chrono::milliseconds(50)) return false;
+      last = now;
+      py::gil_scoped_acquire gil;
+      return PyErr_CheckSignals() != 0;
+    };
     py::gil_scoped_release release;
     r = tocsim::Run(w, o);
   }
@@ -227,6 +246,9 @@ void RegisterErrors(py::module_& m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const tocsim::Interrupt&) {
+      // the KeyboardInterrupt that stopped the run is still pending: raise it
+      if (PyErr_Occurred() == nullptr) PyErr_SetNone(PyExc_KeyboardInterrupt);
     } catch (const tocsim::Error& e) {
       const bool bad_input = e.kind() == tocsim::Error::Kind::kBadInput;
       py::object type = bad_input ? py::object(world_error) : py::object(simulation_error);
@@ -278,17 +300,17 @@ PYBIND11_MODULE(_tocsim, m) {
 
   m.def(
       "load_world",
-      [](const std::string& path, const std::optional<py::dict>& set) {
+      [](const std::filesystem::path& path, const std::optional<py::dict>& set) {
         return tocsim::World::Load(path, ToSettings(set));
       },
       py::arg("path"), py::arg("set") = py::none(),
-      "Reads a world file; set={'tau_max': 0.05, 'graph.topology': 'ring'} overrides keys "
-      "before the world is checked. Raises WorldError.");
+      "Reads a world file (str or pathlib.Path); set={'tau_max': 0.05, 'graph.topology': "
+      "'ring'} overrides keys before the world is checked. Raises WorldError.");
   m.def("run", &Run, py::arg("world"), py::arg("law") = py::none(), py::arg("engine") = py::none(),
         py::arg("out") = py::none(), py::arg("controller") = py::none(), py::arg("trace") = true,
         py::arg("controller_kwargs") = std::vector<std::string>{});
   m.def(
-      "read_run", [](const std::string& dir) { return RunTuple(tocsim::ReadRun(dir)); },
+      "read_run", [](const std::filesystem::path& dir) { return RunTuple(tocsim::ReadRun(dir)); },
       py::arg("path"));
 
   py::class_<tocsim::Simulation>(m, "Simulation",

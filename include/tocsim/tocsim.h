@@ -47,6 +47,14 @@ class Error : public std::runtime_error {
   std::string key_;
 };
 
+/// A run stopped as Ctrl-C stops `tocsim run`: nothing is written. Thrown by Run() when
+/// RunOptions::interrupt said stop, and rethrown by Run() when a ControlFn threw it (a law that
+/// wants the run interrupted rather than failed).
+class Interrupt : public std::runtime_error {
+ public:
+  Interrupt() : std::runtime_error("interrupted; no output was written") {}
+};
+
 /// Overrides of a world's keys, as `tocsim run --set KEY=VALUE`: KEY a dotted path into the
 /// world file (`graph.topology`), VALUE read as YAML (`0.05`, `ring`, `[0, 2]`).
 using Settings = std::vector<std::pair<std::string, std::string>>;
@@ -146,6 +154,9 @@ struct RunOptions {
   ControlFn controller;       ///< your own law (overrides `law`); empty: a built-in law
   std::string controller_name = "custom";  ///< the law's name in the summary, with controller
   bool keep_trace = true;                  ///< fill RunResult::trace
+  /// When set, asked at the start of every tick on the run's thread; true stops the run, which
+  /// writes nothing and throws Interrupt (a caller that looks for signals itself, as Python).
+  std::function<bool()> interrupt;
 };
 
 /// Runs the world to its duration. Nothing is written unless options.out is set, and then only
@@ -158,7 +169,8 @@ RunResult ReadRun(const std::filesystem::path& dir);
 /// A run you drive tick by tick: read the wheel speeds, pass torques to Step(). The same loop as
 /// Run() (the same noise, clamp, metrics and trace), so the same torques give the same trace.
 /// Step() is called ticks() + 1 times: the last call gives the torques logged with the final
-/// state (they are not applied). Not thread-safe; one caller thread.
+/// state (they are not applied). Step() runs the tick on the caller's thread; a Step() while
+/// another thread's Step() on the same Simulation is under way throws Error (kSimulation).
 class Simulation {
  public:
   struct Options {

@@ -9,7 +9,8 @@ target_include_directories(tocsim_api PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(tocsim_api PUBLIC cxx_std_20)
 target_compile_definitions(tocsim_api PRIVATE TOCSIM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(tocsim_api PRIVATE tocsim_app_lib Threads::Threads)
+# the run library, not the command line: no CLI11, renderer or gnuplot in libtocsim
+target_link_libraries(tocsim_api PRIVATE tocsim_run Threads::Threads)
 target_link_options(tocsim_api PRIVATE -Wl,--exclude-libs,ALL)
 set_target_properties(tocsim_api PROPERTIES OUTPUT_NAME tocsim EXPORT_NAME tocsim
                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}

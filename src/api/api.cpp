@@ -5,11 +5,11 @@
 #include "api/api_internal.h"
 #include "api/function_controller.h"
 #include "api/trace_recorder.h"
-#include "app/run_pipeline.h"
 #include "factory/factory.h"
 #include "io/trace_reader.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
+#include "run/run_world.h"
 #include "sim/simulation.h"
 
 namespace tocsim {
@@ -82,11 +82,14 @@ core::Result<std::unique_ptr<control::Controller>> MakeRunController(const model
       o.controller, o.controller_name, world.n_robots(), world.spec.dt_s));
 }
 
-// after a failed run: the caller's own exception if its function threw, else the diagnostic
-[[noreturn]] void ThrowRunFailure(const core::Diagnostic& d, const control::Controller& c) {
+// after a failed run: the caller's own exception if its function threw, Interrupt if the
+// caller's interrupt stopped it, else the diagnostic
+[[noreturn]] void ThrowRunFailure(const core::Diagnostic& d, const control::Controller& c,
+                                  bool interrupted) {
   if (const auto* f = dynamic_cast<const api::FunctionController*>(&c); f && f->thrown()) {
     std::rethrow_exception(f->thrown());
   }
+  if (interrupted) throw Interrupt();
   throw api::ToError(d);
 }
 
@@ -101,21 +104,28 @@ RunResult Run(const World& w, const RunOptions& options) {
   api::TraceRecorder recorder(world.n_robots(), world.spec.log_every, world.spec.tick_count(),
                               (*engine)->reports_slip(), world.spec.formation.enabled);
 
+  bool interrupted = false;
+  std::function<bool()> poll;
+  if (options.interrupt) {
+    poll = [&] { return interrupted = interrupted || options.interrupt(); };
+  }
   core::Result<model::RunSummary> summary = core::Internal("not run");
   if (options.out.empty()) {
     sim::SimOptions sim_options;
     if (options.keep_trace) sim_options.observers.push_back(&recorder);
+    sim_options.poll_stop = poll;
     summary = sim::Simulate(world, **engine, **controller, sim_options);
   } else {
-    app::RunRequest request;
+    run::RunRequest request;
     request.out_dir = options.out;
     request.quiet = true;
     request.controller = controller->get();
     request.engine = engine->get();
     if (options.keep_trace) request.extra_observers.push_back(&recorder);
-    summary = app::RunWorld(world, request);
+    request.poll_stop = poll;
+    summary = run::RunWorld(world, request);
   }
-  if (!summary) ThrowRunFailure(summary.error(), **controller);
+  if (!summary) ThrowRunFailure(summary.error(), **controller, interrupted);
   return RunResult{io::SummaryJson(*summary, world), recorder.Take()};
 }
 

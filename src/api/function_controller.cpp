@@ -74,6 +74,10 @@ void FunctionController::Compute(const control::TickInput& in, std::span<Eigen::
   }
   try {
     fn_(input, tau_, alpha_);
+  } catch (const Interrupt& e) {
+    thrown_ = std::current_exception();
+    interrupted_ = true;
+    failure_ = "tick " + std::to_string(tick) + ": " + e.what();
   } catch (const std::exception& e) {
     thrown_ = std::current_exception();
     failure_ = "tick " + std::to_string(tick) + ": " + e.what();
@@ -91,52 +95,23 @@ void FunctionController::Compute(const control::TickInput& in, std::span<Eigen::
   std::copy(alpha_.begin(), alpha_.end(), alpha.begin());
 }
 
-HandoverController::HandoverController(std::string name, int n_robots)
-    : name_(std::move(name)), q_(2 * n_robots), tau_(2 * n_robots), alpha_(n_robots) {}
+GivenController::GivenController(std::string name, int n_robots)
+    : name_(std::move(name)), tau_(2 * n_robots), alpha_(n_robots, 1.0) {}
 
-void HandoverController::Compute(const control::TickInput& in, std::span<Eigen::Vector2d> tau,
-                                 std::span<double> alpha) {
-  std::unique_lock lock(mutex_);
-  ++tick_;
-  t_s_ = in.t_s;
-  Flatten(in.q, &q_);
-  waiting_ = true;
-  given_ = false;
-  cv_.notify_all();
-  cv_.wait(lock, [&] { return given_ || cancelled_; });
-  waiting_ = false;
-  if (cancelled_) {
-    closed_ = true;
-    failure_ = "the simulation was closed at tick " + std::to_string(tick_);
-    std::fill(tau_.begin(), tau_.end(), 0.0);
-  }
+void GivenController::Compute(const control::TickInput&, std::span<Eigen::Vector2d> tau,
+                              std::span<double> alpha) {
   Unflatten(tau_, tau);
   std::copy(alpha_.begin(), alpha_.end(), alpha.begin());
 }
 
-bool HandoverController::AwaitTick(std::unique_lock<std::mutex>& lock, const bool& finished) {
-  cv_.wait(lock, [&] { return waiting_ || finished; });
-  return waiting_;
-}
-
-void HandoverController::Give(std::span<const double> tau, std::span<const double> alpha) {
-  std::lock_guard lock(mutex_);
-  TOCSIM_CHECK(waiting_ && tau.size() == tau_.size());
+void GivenController::Give(std::span<const double> tau, std::span<const double> alpha) {
+  TOCSIM_CHECK(tau.size() == tau_.size() && (alpha.empty() || alpha.size() == alpha_.size()));
   std::copy(tau.begin(), tau.end(), tau_.begin());
   if (alpha.empty()) {
     std::fill(alpha_.begin(), alpha_.end(), 1.0);
   } else {
     std::copy(alpha.begin(), alpha.end(), alpha_.begin());
   }
-  given_ = true;
-  waiting_ = false;
-  cv_.notify_all();
-}
-
-void HandoverController::Cancel() {
-  std::lock_guard lock(mutex_);
-  cancelled_ = true;
-  cv_.notify_all();
 }
 
 }  // namespace tocsim::api

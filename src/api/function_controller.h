@@ -1,11 +1,9 @@
 #pragma once
 /// \file Controllers that the API's callers drive (private to src/api): a function called every
-/// tick, and the hand-over to a caller who steps the run (tocsim::Simulation).
+/// tick, and the torques of a caller who steps the run (tocsim::Simulation).
 
 #include <array>
-#include <condition_variable>
 #include <exception>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +23,8 @@ class FunctionController final : public control::Controller {
                std::span<double> alpha) override;
   std::optional<std::string> failure() const override { return failure_; }
   int failure_robot() const override { return failure_robot_; }
+  /// The function threw tocsim::Interrupt: the run is interrupted, not stopped.
+  bool interrupted() const override { return interrupted_; }
   std::exception_ptr thrown() const { return thrown_; }
 
  private:
@@ -36,6 +36,7 @@ class FunctionController final : public control::Controller {
   std::array<double, 5> leader_{};
   std::optional<std::string> failure_;
   int failure_robot_ = -1;
+  bool interrupted_ = false;
   std::exception_ptr thrown_;
 };
 
@@ -44,43 +45,20 @@ class FunctionController final : public control::Controller {
 std::optional<std::string> NonFiniteTorque(std::span<const double> tau, std::int64_t tick,
                                            double t_s);
 
-/// Hands every tick to another thread and waits for its torques (tocsim::Simulation runs the
-/// tick loop on a worker thread so that the loop stays the one function sim::Simulate).
-class HandoverController final : public control::Controller {
+/// Returns the torques its caller gave for this tick (tocsim::Simulation steps the tick loop
+/// itself and sets them before each sim::TickLoop::Finish()).
+class GivenController final : public control::Controller {
  public:
-  HandoverController(std::string name, int n_robots);
+  GivenController(std::string name, int n_robots);
   std::string name() const override { return name_; }
-  /// Worker side: publishes the tick, blocks until Give() or Cancel().
   void Compute(const control::TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override;
-  std::optional<std::string> failure() const override { return failure_; }
-  bool interrupted() const override { return closed_; }
-
-  /// Caller side: blocks until the worker waits in Compute (true) or `finished` becomes true
-  /// under the lock (false).
-  bool AwaitTick(std::unique_lock<std::mutex>& lock, const bool& finished);
-  /// Caller side, while the worker waits: the published tick.
-  std::int64_t tick() const { return tick_; }
-  double t_s() const { return t_s_; }
-  const std::vector<double>& q() const { return q_; }
-  /// Caller side: hands over 2n torques and n gains; the worker goes on.
+  /// 2n torques and n gains (empty: 1) for the next Compute.
   void Give(std::span<const double> tau, std::span<const double> alpha);
-  /// Caller side: makes a waiting (or the next) Compute fail, so the run ends.
-  void Cancel();
-
-  std::mutex& mutex() { return mutex_; }
-  std::condition_variable& cv() { return cv_; }
 
  private:
   std::string name_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool waiting_ = false, given_ = false, cancelled_ = false;
-  bool closed_ = false;  ///< the worker saw Cancel(): read by the worker only
-  std::int64_t tick_ = -1;
-  double t_s_ = 0.0;
-  std::vector<double> q_, tau_, alpha_;
-  std::optional<std::string> failure_;
+  std::vector<double> tau_, alpha_;
 };
 
 }  // namespace tocsim::api

@@ -1,17 +1,17 @@
-// tocsim::Simulation: the caller steps the run. The tick loop stays the one function
-// sim::Simulate, run on a worker thread whose controller hands each tick to the caller and waits
-// for the torques (HandoverController), so a stepped run and `tocsim run` share every line of
-// the loop: noise, clamp, metrics, trace, run folder. Only one side runs at a time.
+// tocsim::Simulation: the caller steps the run. It drives sim::TickLoop directly on the
+// caller's thread, Begin() and Finish() per tick with the caller's torques in between, so a
+// stepped run and `tocsim run` share every line of the loop: noise, clamp, metrics, trace, run
+// folder (run::RunFolder).
 #include "sim/simulation.h"
 
-#include <thread>
+#include <atomic>
 
 #include "api/api_internal.h"
 #include "api/function_controller.h"
 #include "api/trace_recorder.h"
-#include "app/run_pipeline.h"
 #include "factory/factory.h"
 #include "io/trace_writer.h"
+#include "run/run_world.h"
 
 namespace tocsim {
 
@@ -19,73 +19,75 @@ struct Simulation::Impl {
   World world;
   model::World model_world;
   std::unique_ptr<engine::Engine> engine;
-  std::unique_ptr<api::HandoverController> controller;
+  std::unique_ptr<api::GivenController> controller;
   std::unique_ptr<api::TraceRecorder> recorder;
-  std::thread worker;
-  // under controller->mutex(): set by the worker when the loop returns
-  bool finished = false;
-  std::optional<core::Result<model::RunSummary>> outcome;
-  // caller side, between steps
+  run::RunRequest request;
+  std::unique_ptr<run::RunFolder> folder;  ///< with Options::out: the run folder being written
+  sim::SimOptions sim_options;
+  model::RunSummary stopped;
+  std::unique_ptr<sim::TickLoop> loop;
+  std::vector<double> q;  ///< the measured speeds of the tick begun, flat
   bool done = false;
   std::optional<Error> failed;
   RunResult result;
   mutable std::vector<model::RobotSample> samples;
+  std::atomic<bool> stepping{false};  ///< a Step() under way (a second thread is refused)
 
   Impl(const World& w, const Options& o) : world(w) {
     model_world = api::WithLawAndEngine(world.impl().world, "", o.engine);
     auto made = sim::MakeEngine(model_world, model_world.spec.engine);
     if (!made) throw api::ToError(made.error());
     engine = std::move(*made);
-    controller =
-        std::make_unique<api::HandoverController>(o.controller_name, model_world.n_robots());
+    const int n = model_world.n_robots();
+    controller = std::make_unique<api::GivenController>(o.controller_name, n);
     recorder = std::make_unique<api::TraceRecorder>(
-        model_world.n_robots(), model_world.spec.log_every, model_world.spec.tick_count(),
-        engine->reports_slip(), model_world.spec.formation.enabled);
-    samples.resize(model_world.n_robots());
-    worker = std::thread([this, o] { Work(o); });
-    std::unique_lock lock(controller->mutex());
-    if (!controller->AwaitTick(lock, finished)) Finish(lock);
-  }
-
-  // the worker: the whole run, in memory or into the run folder
-  void Work(const Options& o) {
-    core::Result<model::RunSummary> summary = core::Internal("not run");
-    if (o.out.empty()) {
-      sim::SimOptions sim_options;
-      if (o.keep_trace) sim_options.observers.push_back(recorder.get());
-      summary = sim::Simulate(model_world, *engine, *controller, sim_options);
-    } else {
-      app::RunRequest request;
+        n, model_world.spec.log_every, model_world.spec.tick_count(), engine->reports_slip(),
+        model_world.spec.formation.enabled);
+    samples.resize(n);
+    q.resize(2 * static_cast<std::size_t>(n));
+    if (o.keep_trace) request.extra_observers.push_back(recorder.get());
+    if (!o.out.empty()) {
+      // as run::RunWorld: the trace writer first, then the recorder; a stop writes the folder
       request.out_dir = o.out;
       request.quiet = true;
-      request.controller = controller.get();
-      request.engine = engine.get();
-      if (o.keep_trace) request.extra_observers.push_back(recorder.get());
-      summary = app::RunWorld(model_world, request);
+      auto opened = run::RunFolder::Open(model_world, request, engine->reports_slip());
+      if (!opened) throw api::ToError(opened.error());
+      folder = std::move(*opened);
+      sim_options.observers = folder->observers();
+      sim_options.stopped_summary = &stopped;
+    } else {
+      sim_options.observers = request.extra_observers;
     }
-    std::lock_guard lock(controller->mutex());
-    outcome = std::move(summary);
-    finished = true;
-    controller->cv().notify_all();
+    loop = std::make_unique<sim::TickLoop>(model_world, *engine, *controller, sim_options);
+    Begin();
   }
 
-  // the loop has returned: keep its result or its error
-  void Finish(std::unique_lock<std::mutex>& lock) {
-    lock.unlock();
-    worker.join();
+  // begins the next tick, or ends the run
+  void Begin() {
+    if (core::Status s = loop->Begin(); !s) return End(s.error());
+    const std::span<const Eigen::Vector2d> q_meas = loop->measured_speeds();
+    for (std::size_t i = 0; i < q_meas.size(); ++i) {
+      q[2 * i] = q_meas[i][0];
+      q[2 * i + 1] = q_meas[i][1];
+    }
+  }
+
+  // the loop is over: keep its result (writing the run folder) or its error
+  void End(core::Result<model::RunSummary> summary) {
+    if (folder) summary = folder->Close(std::move(summary), stopped);
     done = true;
-    if (!*outcome) {
-      failed = api::ToError(outcome->error());
+    if (!summary) {
+      failed = api::ToError(summary.error());
       return;
     }
-    result = RunResult{io::SummaryJson(**outcome, model_world), recorder->Take()};
+    result = RunResult{io::SummaryJson(*summary, model_world), recorder->Take()};
   }
 
-  ~Impl() {
-    if (worker.joinable()) {
-      controller->Cancel();
-      worker.join();
-    }
+  // finishes the begun tick with the given torques, then begins the next
+  void Advance() {
+    if (core::Status s = loop->Finish(); !s) return End(s.error());
+    if (loop->done()) return End(loop->Summarize());
+    Begin();
   }
 };
 
@@ -99,16 +101,16 @@ Simulation::~Simulation() = default;
 const World& Simulation::world() const { return impl_->world; }
 
 std::int64_t Simulation::tick() const {
-  return impl_->done ? impl_->model_world.spec.tick_count() + 1 : impl_->controller->tick();
+  return impl_->done ? impl_->model_world.spec.tick_count() + 1 : impl_->loop->tick();
 }
 
 double Simulation::t_s() const {
-  return impl_->done ? impl_->model_world.spec.duration_s : impl_->controller->t_s();
+  return impl_->done ? impl_->model_world.spec.duration_s : impl_->loop->t_s();
 }
 
 bool Simulation::done() const { return impl_->done; }
 
-std::span<const double> Simulation::wheel_speeds() const { return impl_->controller->q(); }
+std::span<const double> Simulation::wheel_speeds() const { return impl_->q; }
 
 std::array<double, 5> Simulation::pose(int i) const {
   if (i < 0 || i >= impl_->model_world.n_robots()) {
@@ -133,6 +135,15 @@ double Simulation::error() const {
 
 int Simulation::Step(std::span<const double> tau, std::span<const double> alpha) {
   Impl& m = *impl_;
+  // one thread at a time: a second caller is told, never left to race the loop
+  if (m.stepping.exchange(true)) {
+    throw Error(Error::Kind::kSimulation, "", 0, "",
+                "Step: another thread is stepping this Simulation; step it from one thread");
+  }
+  struct Release {
+    std::atomic<bool>& flag;
+    ~Release() { flag.store(false); }
+  } release{m.stepping};
   const auto n = static_cast<std::size_t>(m.model_world.n_robots());
   if (m.failed) throw *m.failed;
   if (m.done) {
@@ -154,11 +165,8 @@ int Simulation::Step(std::span<const double> tau, std::span<const double> alpha)
   for (double t : tau) clamped += (t > tau_max || t < -tau_max) ? 1 : 0;
 
   m.controller->Give(tau, alpha);
-  std::unique_lock lock(m.controller->mutex());
-  if (!m.controller->AwaitTick(lock, m.finished)) {
-    m.Finish(lock);
-    if (m.failed) throw *m.failed;
-  }
+  m.Advance();
+  if (m.failed) throw *m.failed;
   return clamped;
 }
 

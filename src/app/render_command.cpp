@@ -12,7 +12,6 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
-#include "app/progress.h"
 #include "app/run_pipeline.h"
 #include "io/trace_reader.h"
 #include "io/urdf_reader.h"
@@ -20,6 +19,7 @@
 #include "render/frame_sink.h"
 #include "render/leader_path.h"
 #include "render/renderer.h"
+#include "run/progress.h"
 
 namespace tocsim::app {
 namespace {
@@ -317,7 +317,7 @@ core::Status PlayTrace(const io::CsvTable& T, const RunFolder& folder, bool quie
   const std::size_t ticks = T.rows() / n;
   const TraceColumns cols(T);
   const double t_end = cols.t[(ticks - 1) * n];
-  Progress progress("[render " + folder.setup.title + "]", quiet);
+  run::Progress progress("[render " + folder.setup.title + "]", quiet);
   // formation: the leader behind each tick's slots
   std::optional<render::LeaderFromSlots> leader;
   if (folder.setup.formation) leader.emplace(folder.offsets);

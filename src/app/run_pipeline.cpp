@@ -1,19 +1,10 @@
 #include "app/run_pipeline.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
-#include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <system_error>
 
-#include "app/progress.h"
-#include "core/staged_folder.h"
-#include "factory/factory.h"
-#include "io/trace_writer.h"
 #include "io/world_reader.h"
-#include "sim/simulation.h"
 
 namespace tocsim::app {
 
@@ -97,103 +88,10 @@ int Report(const core::Diagnostic& d) {
   return d.exit_code();
 }
 
-namespace {
-
-// the caller's engine, or the world's (owned by *own)
-core::Result<engine::Engine*> EngineFor(const model::World& world, engine::Engine* given,
-                                        const engine::EngineOptions& options,
-                                        std::unique_ptr<engine::Engine>* own) {
-  if (given != nullptr) return given;
-  auto made = sim::MakeEngine(world, world.spec.engine, options);
-  if (!made) return made.error();
-  *own = std::move(*made);
-  return own->get();
-}
-
-// the caller's controller, or the world's law (owned by *own)
-core::Result<control::Controller*> ControllerFor(const model::World& world,
-                                                 control::Controller* given,
-                                                 std::unique_ptr<control::Controller>* own) {
-  if (given != nullptr) return given;
-  auto made = sim::MakeController(world);
-  if (!made) return made.error();
-  *own = std::move(*made);
-  return own->get();
-}
-
-}  // namespace
-
 core::Result<model::RunSummary> RunWorld(const model::World& world, const RunRequest& request) {
-  std::unique_ptr<engine::Engine> own_engine;
-  std::unique_ptr<control::Controller> own_controller;
-  auto engine = EngineFor(world, request.engine, request.engine_options, &own_engine);
-  if (!engine) return engine.error();
-  auto controller = ControllerFor(world, request.controller, &own_controller);
-  if (!controller) return controller.error();
-
-  // the whole folder is written beside the final one and swapped in at the end
-  // (core/staged_folder.h)
-  auto folder = core::StagedFolder::Open(request.out_dir);
-  if (!folder) return folder.error();
-  const std::filesystem::path& staging = (*folder)->path();
-  std::unique_ptr<io::TraceWriter> trace;
-  sim::SimOptions options;
-  if (request.write_trace) {
-    trace = std::make_unique<io::TraceWriter>(staging / "trace.csv", world.spec.log_every,
-                                              world.spec.tick_count(), (*engine)->reports_slip(),
-                                              world.spec.formation.enabled);
-    if (!trace->ok()) {
-      return core::Internal("cannot write into " + staging.string() + ": " + std::strerror(errno));
-    }
-    options.observers.push_back(trace.get());
-  }
-  for (model::TickObserver* o : request.extra_observers) options.observers.push_back(o);
-  Progress progress(
-      "[" + world.spec.name + " " + (*controller)->name() + " " + (*engine)->name() + "]",
-      request.quiet);
-  options.progress = [&](double f) { progress.Update(f); };
-  options.stop = &g_interrupted;
-
-  model::RunSummary stopped;
-  options.stopped_summary = &stopped;
-  auto summary = sim::Simulate(world, **engine, **controller, options);
-  progress.Done();
-  if (!summary && stopped.stop) {
-    // an anomaly stops the run: the outputs up to the stop are written, then the failure told
-    if (trace) {
-      if (auto s = trace->Commit(); !s) return s.error();
-    }
-    if (auto s = io::WriteRunFolder(staging, stopped, world); !s) return s.error();
-    if (auto s = (*folder)->Commit(); !s) return s.error();
-    core::Diagnostic d = summary.error();
-    for (const std::string& w :
-         stopped.rigid ? stopped.rigid->warnings : std::vector<std::string>{}) {
-      std::fprintf(stderr, "warning: %s\n", w.c_str());
-    }
-    d.message += " (outputs up to the stop are in " + request.out_dir.string() + ")";
-    return d;
-  }
-  if (!summary) return summary;
-  // a failed write (a full disk) leaves the run folder as it was: say so, with the folder's name
-  const auto left_as_it_was = [&](core::Diagnostic d) {
-    d.message += " (" + request.out_dir.string() + " is left as it was)";
-    return d;
-  };
-  if (trace) {
-    if (auto s = trace->Commit(); !s) return left_as_it_was(s.error());
-  }
-  if (auto s = io::WriteRunFolder(staging, *summary, world); !s) {
-    return left_as_it_was(s.error());
-  }
-  if (request.write_profile) {
-    if (auto s = core::WriteFileAtomically(staging / "profile.json", io::ProfileJson(*summary));
-        !s) {
-      return left_as_it_was(s.error());
-    }
-  }
-  if (g_interrupted.load()) return core::Internal("interrupted; no output was written");
-  if (auto s = (*folder)->Commit(); !s) return s.error();
-  return summary;
+  run::RunRequest r = request;
+  if (r.stop == nullptr) r.stop = &g_interrupted;
+  return run::RunWorld(world, r);
 }
 
 }  // namespace tocsim::app

@@ -1,5 +1,6 @@
 #pragma once
-/// \file One run from a world file to its output folder; shared by run, compare and paper.
+/// \file The command line's side of a run: flags as world overrides, the signal flags, the
+/// exit code of a diagnostic; shared by run, compare, sweep and paper.
 
 #include <atomic>
 #include <cstdint>
@@ -10,12 +11,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include "control/controller.h"
 #include "core/diagnostic.h"
-#include "engine/engine.h"
 #include "model/run_summary.h"
-#include "model/tick_view.h"
 #include "model/world_spec.h"
+#include "run/run_world.h"
 
 namespace tocsim::app {
 
@@ -45,22 +44,9 @@ core::Result<model::World> LoadWorldWithOverrides(const std::string& path,
 /// Adds `--set KEY=VALUE` (repeatable) to a command that reads a world.
 void AddSetOption(CLI::App* cmd, std::vector<std::string>* set);
 
-struct RunRequest {
-  std::filesystem::path out_dir;  ///< created if missing
-  bool write_trace = true;
-  bool quiet = false;
-  /// Also write profile.json (the loop's wall time by phase, io::ProfileJson) into out_dir.
-  bool write_profile = false;
-  /// How the engine runs: engine_options.threads = 1 keeps a run on one core (a parallel sweep sets
-  /// it); 0 (default) uses all cores. Never changes the result.
-  engine::EngineOptions engine_options;
-  std::vector<model::TickObserver*> extra_observers;  ///< video recorder, comparisons
-  /// When set, used instead of the world's law / engine (the C++ and Python APIs); not owned.
-  control::Controller* controller = nullptr;
-  engine::Engine* engine = nullptr;
-};
-
-/// Runs the world and writes trace.csv, summary.json, robot.urdf and world.yaml into out_dir.
+/// A run into its folder (run/run_world.h), the command line's way: stopped by a signal
+/// (g_interrupted) unless the request names another stop.
+struct RunRequest : run::RunRequest {};
 core::Result<model::RunSummary> RunWorld(const model::World& world, const RunRequest& request);
 
 /// Set by SIGINT / SIGTERM (installed by main); runs stop at the next tick and leave no output.

@@ -128,11 +128,13 @@ model::Anomaly StateStop(const engine::Engine& engine, std::string detail, std::
   return a;
 }
 
+}  // namespace
+
 /// The tick loop: what one tick hands the next, and its phases in the order they run.
-class TickLoop {
+class TickLoop::Impl {
  public:
-  TickLoop(const model::World& world, engine::Engine& engine, control::Controller& controller,
-           const SimOptions& options)
+  Impl(const model::World& world, engine::Engine& engine, control::Controller& controller,
+       const SimOptions& options)
       : wall_start_(Clock::now()),
         world_(world),
         spec_(world.spec),
@@ -173,11 +175,20 @@ class TickLoop {
     }
     TOCSIM_CHECK(engine.size() == n_);
     TOCSIM_CHECK(msg_ >= 0 && msg_ <= control::kMaxMessageSize);
+    ticks_ = spec_.tick_count();
+    end_ = ticks_;
+    progress_every_ = std::max<std::int64_t>(1, ticks_ / 100);
   }
 
-  core::Result<model::RunSummary> Run();
+  core::Status Begin();
+  core::Status Finish();
+  core::Result<model::RunSummary> Summarize();
 
- private:
+  // the tick being stepped, and the loop's end: a run the engine stops ends one tick early
+  std::int64_t k_ = 0, ticks_ = 0, end_ = 0, progress_every_ = 1;
+  bool begun_ = false, done_ = false;
+  std::optional<core::Diagnostic> stopped_;  ///< a stop that still gives a summary
+
   void Sense();
   void Plan(std::int64_t k, double t);
   core::Status Control(std::int64_t k, double t);
@@ -223,7 +234,7 @@ class TickLoop {
 };
 
 // sense: the true state, and the wheel speeds the controller sees (with noise)
-void TickLoop::Sense() {
+void TickLoop::Impl::Sense() {
   const PhaseTimer timer(&profile_.sense_s);
   engine_.Sample(state_);
   const double speed_std = spec_.noise.speed_std_radps;
@@ -249,7 +260,7 @@ void TickLoop::Sense() {
 
 // plan (formation only): each robot's slot on the virtual leader and the tracker's wheel-speed
 // reference q_i* from the measured pose, with its rate (ALGORITHM.md section 9)
-void TickLoop::Plan(std::int64_t k, double t) {
+void TickLoop::Impl::Plan(std::int64_t k, double t) {
   if (!formation_) return;
   const model::ReferenceSegment& ref = spec_.ReferenceAt(t);
   leader_state_ = {leader_, ref.v_mps, ref.omega_radps};
@@ -273,7 +284,7 @@ void TickLoop::Plan(std::int64_t k, double t) {
 }
 
 // control: the law (or plugin) on the measured speeds; its broadcasts go out for the next tick
-core::Status TickLoop::Control(std::int64_t k, double t) {
+core::Status TickLoop::Impl::Control(std::int64_t k, double t) {
   const PhaseTimer timer(&profile_.control_s);
   Plan(k, t);
   const Eigen::Vector2d q_r = world_.ReferenceWheelSpeeds(t);
@@ -302,7 +313,7 @@ core::Status TickLoop::Control(std::int64_t k, double t) {
 }
 
 // clamp to +-tau_max (eq. 14); saturation, the largest torque and chatter on the clamped torques
-core::Status TickLoop::Clamp(std::int64_t k, std::int64_t end, double t) {
+core::Status TickLoop::Impl::Clamp(std::int64_t k, std::int64_t end, double t) {
   const PhaseTimer timer(&profile_.clamp_s);
   saturated_ = false;
   double max_abs_tau = 0.0;
@@ -338,7 +349,7 @@ core::Status TickLoop::Clamp(std::int64_t k, std::int64_t end, double t) {
 
 // measure on the true speeds: E, the wheel-acceleration error over the last tick, slip,
 // overshoot and crossings
-void TickLoop::Measure(std::int64_t k, const Eigen::Vector2d& q_r) {
+void TickLoop::Impl::Measure(std::int64_t k, const Eigen::Vector2d& q_r) {
   const PhaseTimer timer(&profile_.measure_s);
   const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
   if (!formation_) std::fill(q_ref_.begin(), q_ref_.end(), q_r);
@@ -372,7 +383,7 @@ void TickLoop::Measure(std::int64_t k, const Eigen::Vector2d& q_r) {
 }
 
 // log: every observer sees every tick
-void TickLoop::Log(std::int64_t k, double t) {
+void TickLoop::Impl::Log(std::int64_t k, double t) {
   const PhaseTimer timer(&profile_.log_s);
   model::TickView view{k, t, state_, tau_, alpha_, accel_, E_, E_ <= spec_.tol * E0_};
   if (formation_) {
@@ -385,7 +396,7 @@ void TickLoop::Log(std::int64_t k, double t) {
 }
 
 // actuate and step: the torque (plus disturbance) is held over [t, t + dt)
-core::Status TickLoop::ActuateAndStep(double t) {
+core::Status TickLoop::Impl::ActuateAndStep(double t) {
   const PhaseTimer timer(&profile_.engine_s);
   const double torque_std = spec_.noise.torque_std_Nm;
   for (int i = 0; i < n_; ++i) {
@@ -407,70 +418,86 @@ core::Status TickLoop::ActuateAndStep(double t) {
   return core::Ok{};
 }
 
-core::Result<model::RunSummary> TickLoop::Run() {
-  const std::int64_t ticks = spec_.tick_count();
-  const std::int64_t progress_every = std::max<std::int64_t>(1, ticks / 100);
-  // a run the engine stops ends one tick early: the failing state is sensed and logged last
-  std::int64_t end = ticks;
-  std::optional<core::Diagnostic> stopped;
-  for (std::int64_t k = 0; k <= end; ++k) {
-    const double t = static_cast<double>(k) * dt_;
-    Sense();
-    // a signal before the controller is asked (an isolated plugin would wait for its answer)
-    if (options_.stop != nullptr && options_.stop->load(std::memory_order_relaxed)) {
-      return core::Internal("interrupted at t = " + std::to_string(t) +
-                            " s; no output was written");
-    }
-    // a controller stop: the trace ends with the tick before (this one's torques are unusable)
-    if (core::Status s = Control(k, t); !s) {
-      if (!stop_ || options_.stopped_summary == nullptr) return s.error();
-      stopped = s.error();
-      break;
-    }
-    if (core::Status s = Clamp(k, end, t); !s) {
-      if (!stop_ || options_.stopped_summary == nullptr) return s.error();
-      stopped = s.error();
-      break;
-    }
-    Measure(k, world_.ReferenceWheelSpeeds(t));
-    Log(k, t);
-    if (k == end) break;
-    if (core::Status s = ActuateAndStep(t); !s) {
-      if (s.error().kind != core::ErrorKind::kInternal || options_.stopped_summary == nullptr) {
-        return s.error();
-      }
-      stopped = s.error();
-      const model::RigidReport* rigid = engine_.rigid_report();
-      if (rigid && rigid->anomaly) {
-        // physics: the failing state is sensed and logged as the last tick
-        stop_ = *rigid->anomaly;
-        stop_->tick = k + 1;
-        end = k + 1;
-        continue;
-      }
-      stop_ = StateStop(engine_, s.error().message, k + 1, t + dt_);  // not a state worth logging
-      break;
-    }
-    if (options_.progress && k % progress_every == 0) {
-      options_.progress(static_cast<double>(k) / static_cast<double>(ticks));
-    }
+// begin tick k: sense the state, then check for a signal before the controller is asked (an
+// isolated plugin would wait for its answer)
+core::Status TickLoop::Impl::Begin() {
+  TOCSIM_CHECK(!done_ && !begun_);
+  const double t = static_cast<double>(k_) * dt_;
+  Sense();
+  begun_ = true;
+  if ((options_.stop != nullptr && options_.stop->load(std::memory_order_relaxed)) ||
+      (options_.poll_stop && options_.poll_stop())) {
+    done_ = true;
+    return core::Internal("interrupted at t = " + std::to_string(t) + " s; no output was written");
   }
+  return core::Ok{};
+}
+
+// finish tick k: control, clamp, measure, log, then actuate and step unless it is the last
+core::Status TickLoop::Impl::Finish() {
+  TOCSIM_CHECK(begun_ && !done_);
+  begun_ = false;
+  const std::int64_t k = k_;
+  const double t = static_cast<double>(k) * dt_;
+  // a stop the summary tells (stopped_summary): the run is over, Summarize() returns the error
+  const auto end_with = [&](core::Diagnostic d) -> core::Status {
+    done_ = true;
+    if (!stop_ || options_.stopped_summary == nullptr) return d;
+    stopped_ = std::move(d);
+    return core::Ok{};
+  };
+  // a controller stop: the trace ends with the tick before (this one's torques are unusable)
+  if (core::Status s = Control(k, t); !s) return end_with(s.error());
+  if (core::Status s = Clamp(k, end_, t); !s) return end_with(s.error());
+  Measure(k, world_.ReferenceWheelSpeeds(t));
+  Log(k, t);
+  if (k == end_) {
+    done_ = true;
+    return core::Ok{};
+  }
+  ++k_;
+  if (core::Status s = ActuateAndStep(t); !s) {
+    if (s.error().kind != core::ErrorKind::kInternal || options_.stopped_summary == nullptr) {
+      done_ = true;
+      return s.error();
+    }
+    stopped_ = s.error();
+    const model::RigidReport* rigid = engine_.rigid_report();
+    if (rigid && rigid->anomaly) {
+      // physics: the failing state is sensed and logged as the last tick
+      stop_ = *rigid->anomaly;
+      stop_->tick = k + 1;
+      end_ = k + 1;
+      return core::Ok{};
+    }
+    stop_ = StateStop(engine_, s.error().message, k + 1, t + dt_);  // not a state worth logging
+    done_ = true;
+    return core::Ok{};
+  }
+  if (options_.progress && k % progress_every_ == 0) {
+    options_.progress(static_cast<double>(k) / static_cast<double>(ticks_));
+  }
+  return core::Ok{};
+}
+
+core::Result<model::RunSummary> TickLoop::Impl::Summarize() {
+  TOCSIM_CHECK(done_);
   if (options_.progress) options_.progress(1.0);
   model::RunSummary summary = Summary();
-  if (stopped) {
+  if (stopped_) {
     // a run that stopped did not converge, whatever its last band crossing said
     summary.convergence_time_s.reset();
     summary.landing_time_s.reset();
     summary.optimality_ratio.reset();
     summary.stop = stop_;
     *options_.stopped_summary = std::move(summary);
-    return *stopped;
+    return *stopped_;
   }
   return summary;
 }
 
 // the summary: the world's constants, then what the metrics measured
-model::RunSummary TickLoop::Summary() {
+model::RunSummary TickLoop::Impl::Summary() {
   const ResolvedGains g = ResolveGains(world_);
   const model::DiffDriveParams& p = world_.params;
   model::RunSummary summary;
@@ -516,13 +543,32 @@ model::RunSummary TickLoop::Summary() {
   return summary;
 }
 
-}  // namespace
+TickLoop::TickLoop(const model::World& world, engine::Engine& engine,
+                   control::Controller& controller, const SimOptions& options)
+    : impl_(std::make_unique<Impl>(world, engine, controller, options)) {}
+
+TickLoop::~TickLoop() = default;
+
+core::Status TickLoop::Begin() { return impl_->Begin(); }
+core::Status TickLoop::Finish() { return impl_->Finish(); }
+core::Result<model::RunSummary> TickLoop::Summarize() { return impl_->Summarize(); }
+bool TickLoop::done() const { return impl_->done_; }
+bool TickLoop::begun() const { return impl_->begun_; }
+std::int64_t TickLoop::tick() const { return impl_->k_; }
+double TickLoop::t_s() const { return static_cast<double>(impl_->k_) * impl_->dt_; }
+std::span<const Eigen::Vector2d> TickLoop::measured_speeds() const { return impl_->q_meas_; }
+std::span<const model::Pose2> TickLoop::measured_poses() const { return impl_->pose_meas_; }
+std::span<const model::RobotSample> TickLoop::state() const { return impl_->state_; }
 
 core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engine& engine,
                                          control::Controller& controller,
                                          const SimOptions& options) {
   TickLoop loop(world, engine, controller, options);
-  return loop.Run();
+  while (!loop.done()) {
+    if (core::Status s = loop.Begin(); !s) return s.error();
+    if (core::Status s = loop.Finish(); !s) return s.error();
+  }
+  return loop.Summarize();
 }
 
 }  // namespace tocsim::sim

@@ -1,9 +1,11 @@
 #pragma once
-/// \file The tick loop: sense -> control -> clamp -> actuate -> step -> log, and its metrics.
+/// \file The tick loop: sense -> control -> clamp -> measure -> log -> actuate and step, and its
+/// metrics; whole (Simulate) or a tick at a time (TickLoop).
 
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "control/controller.h"
@@ -33,11 +35,52 @@ struct SimOptions {
   std::vector<model::TickObserver*> observers;
   /// When set and true, the run stops at the next tick with an internal diagnostic (Ctrl-C).
   const std::atomic<bool>* stop = nullptr;
+  /// When set, asked at the start of every tick; true stops the run as `stop` does (a caller
+  /// that must look for signals itself, such as Python's).
+  std::function<bool()> poll_stop;
   /// When set, a run that stops at run time still fills this with what it measured, and
   /// summary.stop says why: an engine anomaly (wheelie, nose-dive, ...: up to and including the
   /// failing state, whose tick the observers saw last), an ideal-model NaN or a controller
   /// failure (up to the tick before). Simulate still returns the diagnostic.
   model::RunSummary* stopped_summary = nullptr;
+};
+
+/// The tick loop one tick at a time, split the way MuJoCo splits mj_step into mj_step1 and
+/// mj_step2: Begin() senses tick tick() and exposes what a law sees (the measured speeds and
+/// poses, the true state); Finish() asks the controller, clamps, measures, logs, and then
+/// actuates and steps unless it was the last tick. A caller that sets the torques itself hands
+/// the loop a controller that returns them. Begin and Finish alternate until done(); then
+/// Summarize(). A failure from either ends the run (done() is true, nothing to summarize); a stop
+/// the summary tells (SimOptions::stopped_summary) ends it with Ok, and Summarize() fills the
+/// summary and returns the diagnostic. The references passed in must outlive the loop.
+class TickLoop {
+ public:
+  TickLoop(const model::World& world, engine::Engine& engine, control::Controller& controller,
+           const SimOptions& options);
+  ~TickLoop();
+  TickLoop(const TickLoop&) = delete;
+  TickLoop& operator=(const TickLoop&) = delete;
+
+  core::Status Begin();
+  core::Status Finish();
+  /// The run's summary once done() (wall time counts from the loop's construction).
+  core::Result<model::RunSummary> Summarize();
+
+  bool done() const;
+  /// True between Begin() and Finish().
+  bool begun() const;
+  /// The tick begun (or to begin) and its time t = k dt.
+  std::int64_t tick() const;
+  double t_s() const;
+  /// After Begin(): what the law sees (noise included) and the true state, one entry per robot.
+  std::span<const Eigen::Vector2d> measured_speeds() const;
+  std::span<const model::Pose2> measured_poses() const;
+  std::span<const model::RobotSample> state() const;
+
+  class Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Runs the world for duration / dt ticks on `engine` under `controller` and measures it

@@ -6,3 +6,8 @@ add_test(NAME scripts.long_functions
                  ${CMAKE_CURRENT_SOURCE_DIR}/test_long_functions.py)
 set_tests_properties(scripts.long_functions PROPERTIES
   ENVIRONMENT "TOCSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+add_test(NAME scripts.module_graph
+         COMMAND ${TOCSIM_TEST_PYTHON} -m pytest -q -p no:cacheprovider
+                 ${CMAKE_CURRENT_SOURCE_DIR}/test_module_graph.py)
+set_tests_properties(scripts.module_graph PROPERTIES
+  ENVIRONMENT "TOCSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

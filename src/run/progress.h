@@ -4,7 +4,7 @@
 #include <chrono>
 #include <string>
 
-namespace tocsim::app {
+namespace tocsim::run {
 
 class Progress {
  public:
@@ -24,4 +24,4 @@ class Progress {
   std::chrono::steady_clock::time_point start_, last_;
 };
 
-}  // namespace tocsim::app
+}  // namespace tocsim::run

@@ -1,10 +1,10 @@
-#include "app/progress.h"
+#include "run/progress.h"
 
 #include <cstdio>
 
 #include <unistd.h>
 
-namespace tocsim::app {
+namespace tocsim::run {
 
 Progress::Progress(std::string label, bool quiet)
     : label_(std::move(label)),
@@ -32,4 +32,4 @@ void Progress::Done() {
   printed_ = false;
 }
 
-}  // namespace tocsim::app
+}  // namespace tocsim::run
