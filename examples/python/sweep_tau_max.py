@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Sweeps the torque limit of a world with the tocsim module and draws the convergence time t_c
 and the lower bound T* against it (gnuplot, PNG). Prints the table as CSV.
 

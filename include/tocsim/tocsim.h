@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// \file The tocsim C++ API for programs that embed the simulator (the library tocsim::tocsim):
 /// load a world, run it in memory or into a run folder, drive it tick by tick with your own

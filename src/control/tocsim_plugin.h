@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The tocsim controller plugin ABI: a control law in a shared library, loaded by
  * `controller: {plugin: path/to/libmylaw.so}` in a world file (ALGORITHM.md section 4 for the
  * laws).

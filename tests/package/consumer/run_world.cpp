@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Loads a world through the installed C++ API, with a setting, runs it in memory and prints its
 // summary.json text (which must equal what `tocsim run` writes for the same world), after
 // checking the trace it got back.

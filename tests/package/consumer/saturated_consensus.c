@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The paper's baseline consensus law (eq. 20 with alpha = 1, ALGORITHM.md section 4) as a plugin
  * built outside tocsim against the installed <tocsim/tocsim_plugin.h>:
  * tau_i = C (qdot_r - k [p_i e_i + sum_{j in N_i} (e_i - e_j)]), e_i = q_i - q_r; the host
