@@ -28,9 +28,14 @@ endforeach()
 set(TOCSIM_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE PATH
     "Where the Python package is installed, relative to the prefix")
 file(RELATIVE_PATH TOCSIM_PYTHON_TO_LIB /${TOCSIM_PYTHON_INSTALL_DIR}/tocsim /${CMAKE_INSTALL_LIBDIR})
+# and the data (share/tocsim: models, worlds, examples) relative to it (tocsim/_paths.py)
+file(RELATIVE_PATH TOCSIM_PYTHON_TO_SHARE /${TOCSIM_PYTHON_INSTALL_DIR}/tocsim
+     /${CMAKE_INSTALL_DATADIR}/tocsim)
+configure_file(tocsim/_paths.py.in ${PROJECT_BINARY_DIR}/python/tocsim/_paths.py @ONLY)
 set_target_properties(_tocsim PROPERTIES INSTALL_RPATH "$ORIGIN/${TOCSIM_PYTHON_TO_LIB}")
 install(TARGETS _tocsim LIBRARY DESTINATION ${TOCSIM_PYTHON_INSTALL_DIR}/tocsim)
-install(FILES ${TOCSIM_PYTHON_SOURCES} DESTINATION ${TOCSIM_PYTHON_INSTALL_DIR}/tocsim)
+install(FILES ${TOCSIM_PYTHON_SOURCES} ${PROJECT_BINARY_DIR}/python/tocsim/_paths.py
+        DESTINATION ${TOCSIM_PYTHON_INSTALL_DIR}/tocsim)
 
 # the .deb's module is built for this Python's ABI and imports numpy
 math(EXPR TOCSIM_PYTHON_NEXT_MINOR "${Python_VERSION_MINOR} + 1")

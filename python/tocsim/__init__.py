@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """tocsim from Python: load worlds, run them, step them from a loop, read run folders.
 
     import tocsim
@@ -11,10 +12,11 @@ import inspect
 
 from ._tocsim import World, Simulation, SimulationError, WorldError, load_world, __version__
 from . import _tocsim
+from ._paths import data_dir, find_world
 from .env import ConsensusEnv, register_with_gymnasium
 
 __all__ = ["World", "Simulation", "Run", "WorldError", "SimulationError", "ConsensusEnv",
-           "load_world", "run", "read_run", "__version__"]
+           "load_world", "run", "read_run", "data_dir", "find_world", "__version__"]
 
 
 class Run:
@@ -52,7 +54,8 @@ def _controller_keywords(controller):
 def run(world, law=None, engine=None, out=None, controller=None, trace=True):
     """Runs `world` to its duration and returns a Run.
 
-    law: a built-in law ("consensus", "timeopt", "timeopt-local") instead of the world's.
+    law: a built-in law ("consensus", "timeopt", "timeopt-local", "relay") instead of the
+        world's.
     engine: "ideal" or "bullet" instead of the world's.
     out: a run folder to write (as `tocsim run --out`); None: nothing is written.
     controller: a Python law called every tick as controller(t, q, q_r) with q (n, 2) the

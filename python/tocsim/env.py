@@ -1,9 +1,12 @@
-"""ConsensusEnv: a tocsim world as a Gymnasium-style environment. It needs only numpy; when
-gymnasium is installed it is a gymnasium.Env (with Box spaces) registered as
-"tocsim/Consensus-v0"."""
+# SPDX-License-Identifier: Apache-2.0
+"""ConsensusEnv: a tocsim world as a Gymnasium environment. It needs only numpy; when gymnasium
+is installed it is a gymnasium.Env (with gymnasium.spaces.Box spaces) registered as
+"tocsim/Consensus-v0", and without it the same class keeps Gymnasium's API: reset(seed=...)
+seeds np_random, the spaces have sample(), seed() and contains()."""
 import numpy as np
 
 from . import _tocsim
+from ._paths import find_world
 
 try:  # optional: the class works the same without it
     import gymnasium as _gym
@@ -11,20 +14,75 @@ except ImportError:  # pragma: no cover - depends on the machine
     _gym = None
 
 ENV_ID = "tocsim/Consensus-v0"
+DEFAULT_WORLD = "six_robots.yaml"
 
 
 class _Box:
-    """The shape and bounds of a space, when gymnasium is not there to provide one."""
+    """A Box space when gymnasium is not there: bounds, shape, dtype, contains(), and sample()
+    from its own seeded generator (seed() as gymnasium.spaces.Box)."""
 
-    def __init__(self, low, high, shape):
-        self.low = np.full(shape, low)
-        self.high = np.full(shape, high)
-        self.shape = shape
-        self.dtype = np.float64
+    def __init__(self, low, high, shape, dtype=np.float64):
+        self.dtype = np.dtype(dtype)
+        self.shape = tuple(shape)
+        self.low = np.full(self.shape, low, dtype=self.dtype)
+        self.high = np.full(self.shape, high, dtype=self.dtype)
+        self._np_random = None
+
+    @property
+    def np_random(self):
+        if self._np_random is None:
+            self.seed()
+        return self._np_random
+
+    def seed(self, seed=None):
+        seq = np.random.SeedSequence(seed)
+        self._np_random = np.random.Generator(np.random.PCG64(seq))
+        return [seq.entropy]
+
+    def sample(self, mask=None):
+        """A uniform draw within the bounds (a normal draw along unbounded axes)."""
+        bounded = np.isfinite(self.low) & np.isfinite(self.high)
+        x = self.np_random.normal(size=self.shape)
+        u = self.np_random.uniform(np.where(bounded, self.low, 0.0),
+                                   np.where(bounded, self.high, 1.0), size=self.shape)
+        return np.where(bounded, u, x).astype(self.dtype)
 
     def contains(self, x):
         x = np.asarray(x)
-        return x.shape == self.shape and bool(np.all(x >= self.low) and np.all(x <= self.high))
+        return (x.shape == self.shape and np.can_cast(x.dtype, self.dtype)
+                and bool(np.all(x >= self.low) and np.all(x <= self.high)))
+
+    __contains__ = contains
+
+    def __repr__(self):
+        return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
+
+
+class _Env:
+    """What gymnasium.Env gives when gymnasium is not installed: np_random seeded by
+    reset(seed=...), unwrapped, close(), and the attributes a wrapper reads."""
+
+    metadata = {"render_modes": []}
+    render_mode = None
+    spec = None
+    _np_random = None
+
+    @property
+    def np_random(self):
+        if self._np_random is None:
+            self._np_random = np.random.Generator(np.random.PCG64(np.random.SeedSequence()))
+        return self._np_random
+
+    def reset(self, *, seed=None, options=None):
+        if seed is not None:
+            self._np_random = np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed)))
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def close(self):
+        pass
 
 
 def _box(low, high, shape):
@@ -33,23 +91,42 @@ def _box(low, high, shape):
     return _Box(low, high, shape)
 
 
-class ConsensusEnv(*( (_gym.Env,) if _gym is not None else () )):
-    """Drive a team to the leader's velocity: each step applies wheel torques to every robot.
+class ConsensusEnv(_gym.Env if _gym is not None else _Env):
+    """Drive a team to the leader's velocity: each step holds wheel torques on every robot for
+    one control tick.
 
-    observation: the measured wheel speeds minus the reference, shape (n, 2) (rad/s)
+    observation: the measured wheel speeds minus the reference, shape (n, 2) (rad/s), float64
     action: torques (n, 2) [tauR, tauL] (N m); the loop clamps them to +-tau_max
     reward: -E/E0, E the largest wheel-speed error of the team (ALGORITHM.md section 5)
     terminated: E <= tol E0 (the team is in the convergence band)
-    truncated: the world's duration is reached
+    truncated: the world's duration is reached: an episode is world.ticks steps
     info: {"t", "error", "clamped"}, and "summary" (summary.json's fields) once truncated
+
+    Seeding follows Gymnasium: reset(seed=s) seeds np_random and runs with noise.seed = s; an
+    unseeded reset draws noise.seed from np_random, so the same seed gives the same episode and
+    later unseeded resets give new noise. A world without noise is deterministic: every episode
+    is then the same.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": [], "render_fps": 30}
 
-    def __init__(self, world="worlds/six_robots.yaml", engine=None, set=None):
-        """world: a world file; set: its overrides, as for load_world; engine: as for run."""
-        self._path, self._set = str(world), dict(set or {})
-        self.world = _tocsim.load_world(self._path, set=self._set)
+    def __init__(self, world=None, engine=None, set=None, render_mode=None):
+        """world: a world file (str or pathlib.Path) or a loaded World; default the package's
+        six_robots.yaml (tocsim.find_world). set: overrides, as for load_world. engine: as for
+        run. render_mode: None (the only one offered)."""
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode {render_mode!r} is not one of "
+                             f"{self.metadata['render_modes']}")
+        self.render_mode = render_mode
+        if world is None:
+            world = find_world(DEFAULT_WORLD)
+        self._set = dict(set or {})
+        if isinstance(world, _tocsim.World):
+            self._path = world.file
+            self.world = world if not self._set else _tocsim.load_world(self._path, set=self._set)
+        else:
+            self._path = str(world)
+            self.world = _tocsim.load_world(self._path, set=self._set)
         self.engine = engine
         n, tau_max = self.world.n_robots, self.world.tau_max
         self.observation_space = _box(-np.inf, np.inf, (n, 2))
@@ -58,13 +135,16 @@ class ConsensusEnv(*( (_gym.Env,) if _gym is not None else () )):
         self._e0 = None
 
     def _observation(self):
-        return np.array(self._sim.wheel_speeds) - self._sim.reference
+        return np.array(self._sim.wheel_speeds, dtype=np.float64) - self._sim.reference
 
-    def reset(self, seed=None, options=None):
-        """Starts a new run; `seed` sets the world's noise seed (noise.seed)."""
-        world = self.world
-        if seed is not None:
-            world = _tocsim.load_world(self._path, set={**self._set, "noise.seed": int(seed)})
+    def reset(self, *, seed=None, options=None):
+        """Starts a new episode; see the class for seeding. options: unused (accepted, as the
+        API requires)."""
+        super().reset(seed=seed)
+        # the run's noise: the seed itself when given (summary's noise.seed says it), else drawn
+        # from np_random, so unseeded resets after a seeded one are new but reproducible
+        noise_seed = int(seed) if seed is not None else int(self.np_random.integers(0, 2**63 - 1))
+        world = _tocsim.load_world(self._path, set={**self._set, "noise.seed": noise_seed})
         self._sim = _tocsim.Simulation(world, engine=self.engine)
         self._e0 = self._sim.error
         return self._observation(), {"t": self._sim.t, "error": self._e0}
@@ -72,17 +152,28 @@ class ConsensusEnv(*( (_gym.Env,) if _gym is not None else () )):
     def step(self, action):
         if self._sim is None:
             raise RuntimeError("call reset() before step()")
-        clamped = self._sim.step(action)
-        info = {"t": self._sim.t, "clamped": clamped}
         if self._sim.done:
-            # the last step logged the final state's torques: the run is over
-            info["summary"] = self._sim.summary()
+            raise RuntimeError("the episode is over (truncated): call reset()")
+        clamped = self._sim.step(np.asarray(action, dtype=np.float64))
+        info = {"t": self._sim.t, "clamped": clamped}
+        truncated = self._sim.tick == self.world.ticks
         error = self._sim.error
+        if truncated:
+            # the final state is sensed: the run's last (logged, never applied) torques close it
+            self._sim.step(np.zeros(self.action_space.shape))
+            info["summary"] = self._sim.summary()
         info["error"] = error
         reward = -error / self._e0 if self._e0 > 0 else 0.0
         terminated = bool(error <= self.world.tol * self._e0)
-        truncated = bool(self._sim.done)
-        return self._observation(), reward, terminated, truncated, info
+        obs = self._observation()
+        return obs, float(reward), terminated, bool(truncated), info
+
+    def render(self):
+        """No render mode is offered yet (metadata["render_modes"] is empty): None."""
+        return None
+
+    def close(self):
+        self._sim = None
 
 
 def register_with_gymnasium():
