@@ -1,8 +1,17 @@
 cmake_minimum_required(VERSION 3.22)
 project(tocsim VERSION 0.1.0 LANGUAGES C CXX)
 
-option(TOCSIM_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(TOCSIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# a developer build (the default) builds the tests, benchmarks and Python module; a package build
+# turns off what it does not ship: -DTOCSIM_DEVELOPER=OFF (or each option on its own)
+option(TOCSIM_DEVELOPER "Default the test and benchmark options on (a developer build)" ON)
+option(TOCSIM_BUILD_TESTS "Build the GoogleTest suites" ${TOCSIM_DEVELOPER})
+# TOCSIM_BUILD_BENCHMARKS: the option's older name, still honoured
+if(DEFINED TOCSIM_BUILD_BENCHMARKS)
+  set(TOCSIM_BENCH_DEFAULT ${TOCSIM_BUILD_BENCHMARKS})
+else()
+  set(TOCSIM_BENCH_DEFAULT ${TOCSIM_DEVELOPER})
+endif()
+option(TOCSIM_BUILD_BENCH "Build the Google Benchmark programs" ${TOCSIM_BENCH_DEFAULT})
 option(TOCSIM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(TOCSIM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(TOCSIM_BUILD_PYTHON "Build the Python module tocsim (pybind11, numpy)" ON)
@@ -56,7 +65,7 @@ add_subdirectory(examples)
 if(TOCSIM_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
-if(TOCSIM_BUILD_BENCHMARKS)
+if(TOCSIM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 

@@ -7,7 +7,21 @@
 #   LIBDIR/cmake/tocsim/                   tocsimConfig.cmake, its version file, the targets
 #   LIBDIR/pkgconfig/tocsim.pc             pkg-config, prefix relative to the file
 #   TOCSIM_PYTHON_INSTALL_DIR/tocsim/      the Python package (when built)
+#   LIBDIR/tocsim/plugins/                 the example plugins (a bare `plugin:` name finds them)
+#   share/tocsim/{models,worlds,examples}  the robots, the worlds, the examples to copy
+#   share/doc/tocsim/                      copyright (Debian's format), LICENSE, CITATION.cff
 include(CMakePackageConfigHelpers)
+
+# data: a world's `robot: ../models/...` resolves inside share/tocsim as in the source tree
+install(DIRECTORY models worlds DESTINATION ${CMAKE_INSTALL_DATADIR}/tocsim)
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tocsim/examples
+        PATTERN CMakeLists.txt EXCLUDE)
+# each example plugin's CMakeLists.txt builds it alone against the installed package
+foreach(plugin timeopt_local_c formation_timeopt_local)
+  install(FILES examples/plugins/${plugin}/CMakeLists.txt
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/tocsim/examples/plugins/${plugin})
+endforeach()
+install(FILES cmake/debian/copyright LICENSE CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 install(TARGETS tocsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS tocsim_api tocsim_plugin_api EXPORT tocsimTargets
@@ -46,7 +60,14 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
-# added to what dpkg-shlibdeps finds (python/CMakeLists.txt: the module's interpreter and numpy)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "${TOCSIM_PYTHON_DEB_DEPENDS}")
+# added to what dpkg-shlibdeps finds: the programs tocsim runs (ffmpeg for --video and render,
+# gnuplot for plot and every sweep's figures) and, with the module, its interpreter and numpy
+# (python/CMakeLists.txt)
+set(TOCSIM_DEB_DEPENDS "ffmpeg, gnuplot-nox | gnuplot")
+if(TOCSIM_PYTHON_DEB_DEPENDS)
+  string(APPEND TOCSIM_DEB_DEPENDS ", ${TOCSIM_PYTHON_DEB_DEPENDS}")
+endif()
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "${TOCSIM_DEB_DEPENDS}")
+set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_PACKAGE_DIRECTORY ${PROJECT_BINARY_DIR}/package)
 include(CPack)

@@ -7,8 +7,9 @@ add_library(tocsim_control_plugin plugin_controller.cpp plugin_checks.cpp isolat
 target_link_libraries(tocsim_control_plugin PUBLIC tocsim_control PRIVATE ${CMAKE_DL_LIBS})
 # bare plugin names (`controller: {plugin: timeopt_local_c}`) are also looked for where the build
 # puts examples/plugins
+# and, installed, in LIBDIR/tocsim/plugins under the prefix the program or libtocsim sits in
 set_source_files_properties(plugin_controller.cpp PROPERTIES COMPILE_DEFINITIONS
-                            TOCSIM_PLUGIN_DIR="${PROJECT_BINARY_DIR}/plugins")
+                            "TOCSIM_PLUGIN_DIR=\"${PROJECT_BINARY_DIR}/plugins\";TOCSIM_INSTALL_BINDIR=\"${CMAKE_INSTALL_BINDIR}\";TOCSIM_INSTALL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\"")
 
 # tocsim::plugin_api: the plugin ABI header alone (a plugin links nothing of tocsim). In the build
 # tree and once installed it is included as <tocsim/tocsim_plugin.h>.

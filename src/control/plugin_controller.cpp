@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <optional>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 
@@ -18,6 +20,12 @@
 
 #ifndef TOCSIM_PLUGIN_DIR
 #define TOCSIM_PLUGIN_DIR ""
+#endif
+#ifndef TOCSIM_INSTALL_BINDIR
+#define TOCSIM_INSTALL_BINDIR "bin"
+#endif
+#ifndef TOCSIM_INSTALL_LIBDIR
+#define TOCSIM_INSTALL_LIBDIR "lib"
 #endif
 
 namespace tocsim::control {
@@ -178,6 +186,39 @@ void FillFormation(const ControlSetup& setup, tocsim_plugin_setup* s,
 
 std::string BuiltPluginDir() { return TOCSIM_PLUGIN_DIR; }
 
+std::string InstalledPluginDir() {
+  // the file this function was loaded from: libtocsim, or the program (dladdr names it "")
+  Dl_info info{};
+  fs::path self;
+  if (dladdr(reinterpret_cast<void*>(&InstalledPluginDir), &info) != 0 &&
+      info.dli_fname != nullptr && info.dli_fname[0] == '/') {
+    self = info.dli_fname;
+  } else {
+    std::error_code ec;
+    self = fs::read_symlink("/proc/self/exe", ec);
+    if (ec) return "";
+  }
+  std::error_code ec;
+  const fs::path dir = fs::weakly_canonical(self, ec).parent_path();
+  if (ec) return "";
+  // PREFIX/BINDIR or PREFIX/LIBDIR: strip that suffix to find PREFIX
+  for (const char* suffix_text : {TOCSIM_INSTALL_BINDIR, TOCSIM_INSTALL_LIBDIR}) {
+    const fs::path suffix(suffix_text);
+    fs::path prefix = dir;
+    bool match = true;
+    for (auto part = std::distance(suffix.begin(), suffix.end()); part > 0; --part) {
+      auto it = suffix.begin();
+      std::advance(it, part - 1);
+      if (prefix.filename() != *it) match = false;
+      prefix = prefix.parent_path();
+    }
+    if (!match) continue;
+    const fs::path plugins = prefix / TOCSIM_INSTALL_LIBDIR / "tocsim" / "plugins";
+    if (fs::is_directory(plugins, ec)) return plugins.string();
+  }
+  return "";
+}
+
 std::vector<std::string> PluginCandidates(const std::string& path_or_name,
                                           const std::string& world_dir) {
   if (path_or_name.find('/') != std::string::npos) return {path_or_name};
@@ -185,6 +226,19 @@ std::vector<std::string> PluginCandidates(const std::string& path_or_name,
   const std::string lib_name = "lib" + path_or_name + ".so";
   std::vector<std::string> out = {(dir / path_or_name).lexically_normal().string(),
                                   (dir / lib_name).lexically_normal().string()};
+  // $TOCSIM_PLUGIN_PATH: folders, colon-separated (empty entries skipped)
+  if (const char* env = std::getenv("TOCSIM_PLUGIN_PATH"); env != nullptr) {
+    std::string_view rest(env);
+    while (!rest.empty()) {
+      const std::size_t colon = rest.find(':');
+      const std::string_view entry = rest.substr(0, colon);
+      if (!entry.empty()) out.push_back((fs::path(entry) / lib_name).string());
+      rest = colon == std::string_view::npos ? std::string_view() : rest.substr(colon + 1);
+    }
+  }
+  if (const std::string installed = InstalledPluginDir(); !installed.empty()) {
+    out.push_back((fs::path(installed) / lib_name).string());
+  }
   if (!BuiltPluginDir().empty()) out.push_back((fs::path(BuiltPluginDir()) / lib_name).string());
   return out;
 }

@@ -14,7 +14,8 @@ namespace tocsim::control {
 /// Where a plugin named in a world is looked for, in order. A value with a '/' is a path (the world
 /// reader has already resolved it against the world file) and is the only candidate. A bare name
 /// such as `timeopt_local_c` is looked for in `world_dir` as `NAME` and `libNAME.so`, then as
-/// `libNAME.so` in the build's plugin folder (where examples/plugins land).
+/// `libNAME.so` in each folder of $TOCSIM_PLUGIN_PATH (colon-separated), in the installed plugin
+/// folder (InstalledPluginDir) and in the build's plugin folder (where examples/plugins land).
 std::vector<std::string> PluginCandidates(const std::string& path_or_name,
                                           const std::string& world_dir);
 
@@ -30,5 +31,11 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
 
 /// The folder where the build puts example plugins (a compile-time path into the build tree).
 std::string BuiltPluginDir();
+
+/// LIBDIR/tocsim/plugins under the prefix the running code is installed in, found from the file
+/// this code was loaded from (the tocsim program in PREFIX/BINDIR or libtocsim in PREFIX/LIBDIR),
+/// so a moved install still finds its plugins; empty when the code runs from elsewhere (a build
+/// tree).
+std::string InstalledPluginDir();
 
 }  // namespace tocsim::control

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* formation-timeopt-local: the built-in `timeopt-local` law in a formation (ALGORITHM.md section 9)
  * re-implemented in plain C through revision 2 of the plugin ABI (tocsim_plugin.h). Instead of
  * taking the host's per-robot references (tick->q_ref), it plans them itself from what a robot
@@ -14,7 +15,7 @@
 #include <stddef.h>
 #include <stdlib.h>
 
-#include "control/tocsim_plugin.h"
+#include <tocsim/tocsim_plugin.h>
 
 /* std::numbers::pi as a double */
 

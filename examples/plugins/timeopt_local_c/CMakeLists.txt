@@ -1,8 +1,17 @@
-# A plain-C plugin: only the ABI header, no tocsim library. It lands in <build>/plugins/, where a
-# world's bare `plugin: timeopt_local_c` finds it.
+# A plain-C plugin: only the ABI header <tocsim/tocsim_plugin.h>, no tocsim library. Inside
+# tocsim's build it lands in <build>/plugins/, where a world's bare `plugin: timeopt_local_c` finds it.
+# Copied on its own (the installed share/tocsim/examples/plugins/timeopt_local_c/), it builds against the
+# installed tocsim: cmake -S . -B build && cmake --build build.
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  cmake_minimum_required(VERSION 3.22)
+  project(timeopt_local_c LANGUAGES C)
+  find_package(tocsim 0.1 REQUIRED)
+endif()
 add_library(timeopt_local_c MODULE timeopt_local_c.c)
-target_include_directories(timeopt_local_c PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(timeopt_local_c PRIVATE m)
+target_link_libraries(timeopt_local_c PRIVATE tocsim::plugin_api m)
 set_target_properties(timeopt_local_c PROPERTIES
-  C_STANDARD 99 C_STANDARD_REQUIRED ON C_VISIBILITY_PRESET hidden
-  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
+  C_STANDARD 99 C_STANDARD_REQUIRED ON C_VISIBILITY_PRESET hidden)
+if(TARGET tocsim_api)
+  set_target_properties(timeopt_local_c PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
+  install(TARGETS timeopt_local_c LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/tocsim/plugins)
+endif()

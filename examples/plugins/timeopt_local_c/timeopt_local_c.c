@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* timeopt-local-c: the distributed time-optimal law (ALGORITHM.md section 4, `timeopt-local`)
  * re-implemented in plain C through the plugin ABI of tocsim_plugin.h. Each robot scales its own
  * nominal consensus torque (paper eq. 20) so its own busiest motor sits at tau_max, with alpha
@@ -7,7 +8,7 @@
 #include <stddef.h>
 #include <stdlib.h>
 
-#include "control/tocsim_plugin.h"
+#include <tocsim/tocsim_plugin.h>
 
 typedef struct {
   int n;
