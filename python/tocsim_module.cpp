@@ -268,7 +268,9 @@ PYBIND11_MODULE(_tocsim, m) {
   m.attr("__version__") = tocsim::Version();
   RegisterErrors(m);
 
-  py::class_<tocsim::World>(m, "World", "A loaded, checked world (immutable).")
+  py::class_<tocsim::World>(m, "World",
+                            "A loaded, checked world (immutable). Pickles as its YAML text (a "
+                            "relative robot path is then found from the world's file).")
       .def_property_readonly("name", &tocsim::World::name)
       .def_property_readonly("file", &tocsim::World::file)
       .def_property_readonly("n_robots", &tocsim::World::n_robots)
@@ -294,6 +296,14 @@ PYBIND11_MODULE(_tocsim, m) {
             return a;
           },
           py::arg("t"), "reference wheel speeds [wR, wL] (rad/s) at time t")
+      .def_property_readonly("source_text", &tocsim::World::source_text,
+                             "the YAML that loads this world again (overrides applied)")
+      .def(py::pickle(
+          [](const tocsim::World& w) { return py::make_tuple(w.source_text(), w.file()); },
+          [](const py::tuple& t) {
+            return tocsim::World::FromText(t[0].cast<std::string>(),
+                                           std::filesystem::path(t[1].cast<std::string>()));
+          }))
       .def("__repr__", [](const tocsim::World& w) {
         return "<tocsim.World '" + w.name() + "': " + std::to_string(w.n_robots()) + " robots>";
       });
@@ -306,6 +316,34 @@ PYBIND11_MODULE(_tocsim, m) {
       py::arg("path"), py::arg("set") = py::none(),
       "Reads a world file (str or pathlib.Path); set={'tau_max': 0.05, 'graph.topology': "
       "'ring'} overrides keys before the world is checked. Raises WorldError.");
+  m.def(
+      "parse_world",
+      [](const std::string& text, const std::filesystem::path& path,
+         const std::optional<py::dict>& set) {
+        return tocsim::World::FromText(text, path, ToSettings(set));
+      },
+      py::arg("text"), py::arg("path"), py::arg("set") = py::none(),
+      "A world from YAML text claiming to live at `path` (errors name path:line; a relative "
+      "robot path is relative to path's folder). Raises WorldError.");
+  m.def(
+      "run_many",
+      [](const std::vector<tocsim::World>& worlds, const std::optional<std::string>& law,
+         const std::optional<std::string>& engine, bool trace, int threads) {
+        tocsim::RunOptions o;
+        o.law = law.value_or("");
+        o.engine = engine.value_or("");
+        o.keep_trace = trace;
+        std::vector<tocsim::RunResult> results;
+        {
+          py::gil_scoped_release release;
+          results = tocsim::RunMany(worlds, o, threads);
+        }
+        py::list out;
+        for (const tocsim::RunResult& r : results) out.append(RunTuple(r));
+        return out;
+      },
+      py::arg("worlds"), py::arg("law") = py::none(), py::arg("engine") = py::none(),
+      py::arg("trace") = true, py::arg("threads") = 0);
   m.def("run", &Run, py::arg("world"), py::arg("law") = py::none(), py::arg("engine") = py::none(),
         py::arg("out") = py::none(), py::arg("controller") = py::none(), py::arg("trace") = true,
         py::arg("controller_kwargs") = std::vector<std::string>{});
@@ -350,16 +388,11 @@ PYBIND11_MODULE(_tocsim, m) {
           "reference wheel speeds [wR, wL] (rad/s) now")
       .def_property_readonly(
           "poses",
-          [](const tocsim::Simulation& s) {
-            const int n = s.world().n_robots();
-            Array a({n, 5});
-            for (int i = 0; i < n; ++i) {
-              const auto p = s.pose(i);
-              std::copy(p.begin(), p.end(), a.mutable_data() + 5 * i);
-            }
-            return a;
+          [](py::object self) {
+            const auto& s = self.cast<const tocsim::Simulation&>();
+            return ReadOnlyView(s.poses().data(), s.world().n_robots(), 5, self);
           },
-          "true x, y, yaw, v, omega per robot (n, 5)")
+          "true x, y, yaw, v, omega per robot (n, 5): a read-only view that follows the run")
       .def_property_readonly("error", &tocsim::Simulation::error, "E now (rad/s), true speeds")
       .def(
           "step",

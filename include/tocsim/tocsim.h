@@ -73,6 +73,13 @@ class World {
   /// Reads the world file and its robot with `settings` applied; throws Error (bad input) naming
   /// the file, line and key.
   static World Load(const std::filesystem::path& path, const Settings& settings = {});
+  /// A world from YAML text (as a world file holds) that claims to live at `path`: errors name
+  /// `path` and the line in the text, and a relative `robot:` is relative to path's folder.
+  static World FromText(const std::string& yaml_text, const std::filesystem::path& path,
+                        const Settings& settings = {});
+  /// The YAML that loads this world again (settings applied): FromText(source_text(), file())
+  /// gives the same world (pickling in Python).
+  std::string source_text() const;
 
   std::string name() const;
   std::string file() const;
@@ -164,6 +171,12 @@ struct RunOptions {
 /// when the run succeeds. Throws Error.
 RunResult Run(const World& world, const RunOptions& options = {});
 
+/// Runs every world (each as Run(worlds[i], options), options.out and options.controller unset)
+/// on `threads` threads (0: all cores), each run on one core. The results are those of Run(), in
+/// order, whatever the thread count. Throws the first run's Error (by index) when runs fail.
+std::vector<RunResult> RunMany(const std::vector<World>& worlds, const RunOptions& options = {},
+                               int threads = 0);
+
 /// Reads a run folder written by `tocsim run` (summary.json and trace.csv). Throws Error.
 RunResult ReadRun(const std::filesystem::path& dir);
 
@@ -197,6 +210,8 @@ class Simulation {
   std::span<const double> wheel_speeds() const;
   /// The true state of robot i at this tick: {x (m), y (m), yaw (rad), v (m/s), omega (rad/s)}.
   std::array<double, 5> pose(int i) const;
+  /// pose(i) of every robot, 5n doubles (robot i at 5i); the same address for the whole run.
+  std::span<const double> poses() const;
   /// E at this tick: max_i ||q_i - q_r||_inf on the true wheel speeds (rad/s).
   double error() const;
   /// Holds 2n torques (N m) over this tick and advances; `alpha` (n values, empty: 1) is logged.

@@ -1,10 +1,13 @@
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "api/api_internal.h"
 #include "api/function_controller.h"
 #include "api/trace_recorder.h"
+#include "core/worker_pool.h"
 #include "factory/factory.h"
 #include "io/trace_reader.h"
 #include "io/trace_writer.h"
@@ -41,6 +44,20 @@ World World::Load(const std::filesystem::path& path, const Settings& settings) {
   if (!world) throw api::ToError(world.error());
   return World(std::make_shared<const Impl>(Impl{std::move(*world)}));
 }
+
+World World::FromText(const std::string& yaml_text, const std::filesystem::path& path,
+                      const Settings& settings) {
+  model::WorldOverrides overrides;
+  for (const auto& [key, value] : settings) {
+    overrides.emplace_back(key, value);
+    overrides.back().origin = path.string();
+  }
+  auto world = io::LoadWorldFromText(yaml_text, path.string(), overrides);
+  if (!world) throw api::ToError(world.error());
+  return World(std::make_shared<const Impl>(Impl{std::move(*world)}));
+}
+
+std::string World::source_text() const { return impl_->world.spec.source_text; }
 
 std::string World::name() const { return impl_->world.spec.name; }
 std::string World::file() const { return impl_->world.spec.file; }
@@ -93,11 +110,11 @@ core::Result<std::unique_ptr<control::Controller>> MakeRunController(const model
   throw api::ToError(d);
 }
 
-}  // namespace
-
-RunResult Run(const World& w, const RunOptions& options) {
+// Run() with the engine's threads chosen (RunMany keeps each run on one core)
+RunResult RunOn(const World& w, const RunOptions& options,
+                const engine::EngineOptions& engine_options) {
   const model::World world = api::WithLawAndEngine(w.impl().world, options.law, options.engine);
-  auto engine = sim::MakeEngine(world, world.spec.engine);
+  auto engine = sim::MakeEngine(world, world.spec.engine, engine_options);
   if (!engine) throw api::ToError(engine.error());
   auto controller = MakeRunController(world, options);
   if (!controller) throw api::ToError(controller.error());
@@ -127,6 +144,35 @@ RunResult Run(const World& w, const RunOptions& options) {
   }
   if (!summary) ThrowRunFailure(summary.error(), **controller, interrupted);
   return RunResult{io::SummaryJson(*summary, world), recorder.Take()};
+}
+
+}  // namespace
+
+RunResult Run(const World& w, const RunOptions& options) { return RunOn(w, options, {}); }
+
+std::vector<RunResult> RunMany(const std::vector<World>& worlds, const RunOptions& options,
+                               int threads) {
+  RunOptions one = options;
+  one.out.clear();
+  one.controller = nullptr;
+  const int n = static_cast<int>(worlds.size());
+  const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  core::WorkerPool pool(std::max(1, std::min(n, threads > 0 ? threads : hw)));
+  std::vector<RunResult> results(worlds.size());
+  std::vector<std::exception_ptr> failures(worlds.size());
+  pool.ParallelFor(n, [&](int i) {
+    try {
+      engine::EngineOptions single;
+      single.threads = 1;
+      results[i] = RunOn(worlds[i], one, single);
+    } catch (...) {
+      failures[i] = std::current_exception();
+    }
+  });
+  for (const std::exception_ptr& f : failures) {
+    if (f) std::rethrow_exception(f);
+  }
+  return results;
 }
 
 RunResult ReadRun(const std::filesystem::path& dir) {

@@ -4,6 +4,8 @@
 // folder (run::RunFolder).
 #include "sim/simulation.h"
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 
 #include "api/api_internal.h"
@@ -26,7 +28,8 @@ struct Simulation::Impl {
   sim::SimOptions sim_options;
   model::RunSummary stopped;
   std::unique_ptr<sim::TickLoop> loop;
-  std::vector<double> q;  ///< the measured speeds of the tick begun, flat
+  std::vector<double> q;      ///< the measured speeds of the tick begun, flat
+  std::vector<double> poses;  ///< the true x, y, yaw, v, omega of the tick begun, 5 per robot
   bool done = false;
   std::optional<Error> failed;
   RunResult result;
@@ -45,6 +48,7 @@ struct Simulation::Impl {
         model_world.spec.formation.enabled);
     samples.resize(n);
     q.resize(2 * static_cast<std::size_t>(n));
+    poses.resize(5 * static_cast<std::size_t>(n));
     if (o.keep_trace) request.extra_observers.push_back(recorder.get());
     if (!o.out.empty()) {
       // as run::RunWorld: the trace writer first, then the recorder; a stop writes the folder
@@ -66,9 +70,13 @@ struct Simulation::Impl {
   void Begin() {
     if (core::Status s = loop->Begin(); !s) return End(s.error());
     const std::span<const Eigen::Vector2d> q_meas = loop->measured_speeds();
+    const std::span<const model::RobotSample> state = loop->state();
     for (std::size_t i = 0; i < q_meas.size(); ++i) {
       q[2 * i] = q_meas[i][0];
       q[2 * i + 1] = q_meas[i][1];
+      const model::RobotSample& r = state[i];
+      std::copy_n(std::array<double, 5>{r.x_m, r.y_m, r.yaw_rad, r.v_mps, r.omega_radps}.begin(), 5,
+                  poses.begin() + 5 * static_cast<std::ptrdiff_t>(i));
     }
   }
 
@@ -111,6 +119,8 @@ double Simulation::t_s() const {
 bool Simulation::done() const { return impl_->done; }
 
 std::span<const double> Simulation::wheel_speeds() const { return impl_->q; }
+
+std::span<const double> Simulation::poses() const { return impl_->poses; }
 
 std::array<double, 5> Simulation::pose(int i) const {
   if (i < 0 || i >= impl_->model_world.n_robots()) {

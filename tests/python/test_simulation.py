@@ -48,7 +48,7 @@ def test_wheel_speeds_is_a_read_only_view_that_follows_the_run(six):
 def test_zero_torque_rolls_each_robot_on_its_circle(six):
     w = tocsim.load_world(six, set={"duration": 0.2})
     sim = tocsim.Simulation(w)
-    start = sim.poses
+    start = sim.poses.copy()  # a view that follows the run: keep tick 0
     q0 = np.array(sim.wheel_speeds)
     while not sim.done:
         sim.step(np.zeros((6, 2)))
