@@ -71,5 +71,13 @@ e = tocsim.ConsensusEnv(set={'duration': 0.01})
 assert str(tocsim.data_dir()).startswith('$p/'), tocsim.data_dir()
 assert tocsim._tocsim.__file__.startswith('$p/')
 " || fail "the installed Python package does not find its data"
+  # a venv made with --system-site-packages from the same interpreter (numpy from the system)
+  if /usr/bin/python3 -m venv --system-site-packages "$tmp/venv" >/dev/null 2>&1; then
+    PYTHONPATH=$pydir "$tmp/venv/bin/python" -c "
+import numpy, tocsim
+w = tocsim.load_world(tocsim.find_world('six_robots'), set={'duration': 0.05})
+assert tocsim.run(w).trace['wR'].shape == (51, 6)
+" || fail "the Python package does not run in a --system-site-packages venv"
+  fi
 fi
 echo "install_test: ok"
