@@ -12,7 +12,7 @@
 #include "api/function_controller.h"
 #include "api/trace_recorder.h"
 #include "factory/factory.h"
-#include "io/trace_writer.h"
+#include "io/run_folder.h"
 #include "run/run_world.h"
 
 namespace tocsim {

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "factory/factory.h"
+#include "io/run_folder.h"
 #include "io/trace_writer.h"
 #include "run/progress.h"
 #include "sim/simulation.h"
@@ -48,14 +49,14 @@ core::Result<std::unique_ptr<RunFolder>> RunFolder::Open(const model::World& wor
   std::unique_ptr<RunFolder> out(new RunFolder(world, request));
   // the whole folder is written beside the final one and swapped in at the end
   // (core/staged_folder.h)
-  auto folder = core::StagedFolder::Open(request.out_dir);
+  auto folder = core::StagedFolder::Open(request.out_dir, io::RunOwnedFiles());
   if (!folder) return folder.error();
   out->folder_ = std::move(*folder);
   const std::filesystem::path& staging = out->folder_->path();
   if (request.write_trace) {
-    out->trace_ = std::make_unique<io::TraceWriter>(staging / "trace.csv", world.spec.log_every,
-                                                    world.spec.tick_count(), reports_slip,
-                                                    world.spec.formation.enabled);
+    out->trace_ = std::make_unique<io::TraceWriter>(io::In(staging, io::kTraceFile),
+                                                    world.spec.log_every, world.spec.tick_count(),
+                                                    reports_slip, world.spec.formation.enabled);
     if (!out->trace_->ok()) {
       return core::Internal("cannot write into " + staging.string() + ": " + std::strerror(errno));
     }
@@ -81,10 +82,7 @@ core::Result<model::RunSummary> RunFolder::Close(core::Result<model::RunSummary>
     if (auto s = io::WriteRunFolder(staging, stopped, world_); !s) return s.error();
     if (auto s = folder_->Commit(); !s) return s.error();
     core::Diagnostic d = summary.error();
-    for (const std::string& w :
-         stopped.rigid ? stopped.rigid->warnings : std::vector<std::string>{}) {
-      std::fprintf(stderr, "warning: %s\n", w.c_str());
-    }
+    PrintWarnings(stopped.warnings);
     d.message += " (outputs up to the stop are in " + request_.out_dir.string() + ")";
     return d;
   }
@@ -101,7 +99,8 @@ core::Result<model::RunSummary> RunFolder::Close(core::Result<model::RunSummary>
     return left_as_it_was(s.error());
   }
   if (request_.write_profile) {
-    if (auto s = core::WriteFileAtomically(staging / "profile.json", io::ProfileJson(*summary));
+    if (auto s =
+            core::WriteFileAtomically(io::In(staging, io::kProfileFile), io::ProfileJson(*summary));
         !s) {
       return left_as_it_was(s.error());
     }
