@@ -1,5 +1,6 @@
 // The Python module tocsim._tocsim: the C++ API of include/tocsim/tocsim.h with numpy arrays.
 // The package tocsim (python/tocsim/__init__.py) re-exports it and adds the pure-Python parts.
+#include <chrono>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -9,6 +10,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include "tocsim/tocsim.h"
 
@@ -142,8 +144,15 @@ tocsim::ControlFn PythonLaw(py::object fn, int n, std::vector<std::string> kwarg
     Array q_r(2);
     q_r.mutable_at(0) = in.q_r[0];
     q_r.mutable_at(1) = in.q_r[1];
-    py::object out =
-        kwargs.empty() ? fn(in.t_s, q, q_r) : fn(in.t_s, q, q_r, **PoseKeywords(in, n, kwargs));
+    py::object out;
+    try {
+      out = kwargs.empty() ? fn(in.t_s, q, q_r) : fn(in.t_s, q, q_r, **PoseKeywords(in, n, kwargs));
+    } catch (py::error_already_set& e) {
+      // Ctrl-C inside the law interrupts the run (nothing written), as it does a built-in law
+      if (!e.matches(PyExc_KeyboardInterrupt)) throw;
+      e.restore();
+      throw tocsim::Interrupt();
+    }
     py::object tau_obj = out, alpha_obj = py::none();
     if (py::isinstance<py::tuple>(out) && py::len(out) == 2) {
       tau_obj = out[py::int_(0)];
@@ -195,6 +204,16 @@ py::tuple Run(const tocsim::World& w, const std::optional<std::string>& law,
     o.controller_name = "python";
     r = tocsim::Run(w, o);  // the law runs Python: keep the GIL
   } else {
+    // the GIL is released for the run; every 50 ms of it the loop takes the GIL to let Python
+    // handle a signal (Ctrl-C: KeyboardInterrupt stops the run, nothing written)
+    auto last = std::chrono::steady_clock::now();
+    o.interrupt = [last]() mutable {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last < std::chrono::milliseconds(50)) return false;
+      last = now;
+      py::gil_scoped_acquire gil;
+      return PyErr_CheckSignals() != 0;
+    };
     py::gil_scoped_release release;
     r = tocsim::Run(w, o);
   }
@@ -227,6 +246,9 @@ void RegisterErrors(py::module_& m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const tocsim::Interrupt&) {
+      // the KeyboardInterrupt that stopped the run is still pending: raise it
+      if (PyErr_Occurred() == nullptr) PyErr_SetNone(PyExc_KeyboardInterrupt);
     } catch (const tocsim::Error& e) {
       const bool bad_input = e.kind() == tocsim::Error::Kind::kBadInput;
       py::object type = bad_input ? py::object(world_error) : py::object(simulation_error);
@@ -246,7 +268,9 @@ PYBIND11_MODULE(_tocsim, m) {
   m.attr("__version__") = tocsim::Version();
   RegisterErrors(m);
 
-  py::class_<tocsim::World>(m, "World", "A loaded, checked world (immutable).")
+  py::class_<tocsim::World>(m, "World",
+                            "A loaded, checked world (immutable). Pickles as its YAML text (a "
+                            "relative robot path is then found from the world's file).")
       .def_property_readonly("name", &tocsim::World::name)
       .def_property_readonly("file", &tocsim::World::file)
       .def_property_readonly("n_robots", &tocsim::World::n_robots)
@@ -272,23 +296,59 @@ PYBIND11_MODULE(_tocsim, m) {
             return a;
           },
           py::arg("t"), "reference wheel speeds [wR, wL] (rad/s) at time t")
+      .def_property_readonly("source_text", &tocsim::World::source_text,
+                             "the YAML that loads this world again (overrides applied)")
+      .def(py::pickle(
+          [](const tocsim::World& w) { return py::make_tuple(w.source_text(), w.file()); },
+          [](const py::tuple& t) {
+            return tocsim::World::FromText(t[0].cast<std::string>(),
+                                           std::filesystem::path(t[1].cast<std::string>()));
+          }))
       .def("__repr__", [](const tocsim::World& w) {
         return "<tocsim.World '" + w.name() + "': " + std::to_string(w.n_robots()) + " robots>";
       });
 
   m.def(
       "load_world",
-      [](const std::string& path, const std::optional<py::dict>& set) {
+      [](const std::filesystem::path& path, const std::optional<py::dict>& set) {
         return tocsim::World::Load(path, ToSettings(set));
       },
       py::arg("path"), py::arg("set") = py::none(),
-      "Reads a world file; set={'tau_max': 0.05, 'graph.topology': 'ring'} overrides keys "
-      "before the world is checked. Raises WorldError.");
+      "Reads a world file (str or pathlib.Path); set={'tau_max': 0.05, 'graph.topology': "
+      "'ring'} overrides keys before the world is checked. Raises WorldError.");
+  m.def(
+      "parse_world",
+      [](const std::string& text, const std::filesystem::path& path,
+         const std::optional<py::dict>& set) {
+        return tocsim::World::FromText(text, path, ToSettings(set));
+      },
+      py::arg("text"), py::arg("path"), py::arg("set") = py::none(),
+      "A world from YAML text claiming to live at `path` (errors name path:line; a relative "
+      "robot path is relative to path's folder). Raises WorldError.");
+  m.def(
+      "run_many",
+      [](const std::vector<tocsim::World>& worlds, const std::optional<std::string>& law,
+         const std::optional<std::string>& engine, bool trace, int threads) {
+        tocsim::RunOptions o;
+        o.law = law.value_or("");
+        o.engine = engine.value_or("");
+        o.keep_trace = trace;
+        std::vector<tocsim::RunResult> results;
+        {
+          py::gil_scoped_release release;
+          results = tocsim::RunMany(worlds, o, threads);
+        }
+        py::list out;
+        for (const tocsim::RunResult& r : results) out.append(RunTuple(r));
+        return out;
+      },
+      py::arg("worlds"), py::arg("law") = py::none(), py::arg("engine") = py::none(),
+      py::arg("trace") = true, py::arg("threads") = 0);
   m.def("run", &Run, py::arg("world"), py::arg("law") = py::none(), py::arg("engine") = py::none(),
         py::arg("out") = py::none(), py::arg("controller") = py::none(), py::arg("trace") = true,
         py::arg("controller_kwargs") = std::vector<std::string>{});
   m.def(
-      "read_run", [](const std::string& dir) { return RunTuple(tocsim::ReadRun(dir)); },
+      "read_run", [](const std::filesystem::path& dir) { return RunTuple(tocsim::ReadRun(dir)); },
       py::arg("path"));
 
   py::class_<tocsim::Simulation>(m, "Simulation",
@@ -328,16 +388,11 @@ PYBIND11_MODULE(_tocsim, m) {
           "reference wheel speeds [wR, wL] (rad/s) now")
       .def_property_readonly(
           "poses",
-          [](const tocsim::Simulation& s) {
-            const int n = s.world().n_robots();
-            Array a({n, 5});
-            for (int i = 0; i < n; ++i) {
-              const auto p = s.pose(i);
-              std::copy(p.begin(), p.end(), a.mutable_data() + 5 * i);
-            }
-            return a;
+          [](py::object self) {
+            const auto& s = self.cast<const tocsim::Simulation&>();
+            return ReadOnlyView(s.poses().data(), s.world().n_robots(), 5, self);
           },
-          "true x, y, yaw, v, omega per robot (n, 5)")
+          "true x, y, yaw, v, omega per robot (n, 5): a read-only view that follows the run")
       .def_property_readonly("error", &tocsim::Simulation::error, "E now (rad/s), true speeds")
       .def(
           "step",

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// \file The tocsim C++ API for programs that embed the simulator (the library tocsim::tocsim):
 /// load a world, run it in memory or into a run folder, drive it tick by tick with your own
@@ -47,6 +48,14 @@ class Error : public std::runtime_error {
   std::string key_;
 };
 
+/// A run stopped as Ctrl-C stops `tocsim run`: nothing is written. Thrown by Run() when
+/// RunOptions::interrupt said stop, and rethrown by Run() when a ControlFn threw it (a law that
+/// wants the run interrupted rather than failed).
+class Interrupt : public std::runtime_error {
+ public:
+  Interrupt() : std::runtime_error("interrupted; no output was written") {}
+};
+
 /// Overrides of a world's keys, as `tocsim run --set KEY=VALUE`: KEY a dotted path into the
 /// world file (`graph.topology`), VALUE read as YAML (`0.05`, `ring`, `[0, 2]`).
 using Settings = std::vector<std::pair<std::string, std::string>>;
@@ -64,6 +73,13 @@ class World {
   /// Reads the world file and its robot with `settings` applied; throws Error (bad input) naming
   /// the file, line and key.
   static World Load(const std::filesystem::path& path, const Settings& settings = {});
+  /// A world from YAML text (as a world file holds) that claims to live at `path`: errors name
+  /// `path` and the line in the text, and a relative `robot:` is relative to path's folder.
+  static World FromText(const std::string& yaml_text, const std::filesystem::path& path,
+                        const Settings& settings = {});
+  /// The YAML that loads this world again (settings applied): FromText(source_text(), file())
+  /// gives the same world (pickling in Python).
+  std::string source_text() const;
 
   std::string name() const;
   std::string file() const;
@@ -146,11 +162,20 @@ struct RunOptions {
   ControlFn controller;       ///< your own law (overrides `law`); empty: a built-in law
   std::string controller_name = "custom";  ///< the law's name in the summary, with controller
   bool keep_trace = true;                  ///< fill RunResult::trace
+  /// When set, asked at the start of every tick on the run's thread; true stops the run, which
+  /// writes nothing and throws Interrupt (a caller that looks for signals itself, as Python).
+  std::function<bool()> interrupt;
 };
 
 /// Runs the world to its duration. Nothing is written unless options.out is set, and then only
 /// when the run succeeds. Throws Error.
 RunResult Run(const World& world, const RunOptions& options = {});
+
+/// Runs every world (each as Run(worlds[i], options), options.out and options.controller unset)
+/// on `threads` threads (0: all cores), each run on one core. The results are those of Run(), in
+/// order, whatever the thread count. Throws the first run's Error (by index) when runs fail.
+std::vector<RunResult> RunMany(const std::vector<World>& worlds, const RunOptions& options = {},
+                               int threads = 0);
 
 /// Reads a run folder written by `tocsim run` (summary.json and trace.csv). Throws Error.
 RunResult ReadRun(const std::filesystem::path& dir);
@@ -158,7 +183,8 @@ RunResult ReadRun(const std::filesystem::path& dir);
 /// A run you drive tick by tick: read the wheel speeds, pass torques to Step(). The same loop as
 /// Run() (the same noise, clamp, metrics and trace), so the same torques give the same trace.
 /// Step() is called ticks() + 1 times: the last call gives the torques logged with the final
-/// state (they are not applied). Not thread-safe; one caller thread.
+/// state (they are not applied). Step() runs the tick on the caller's thread; a Step() while
+/// another thread's Step() on the same Simulation is under way throws Error (kSimulation).
 class Simulation {
  public:
   struct Options {
@@ -184,6 +210,8 @@ class Simulation {
   std::span<const double> wheel_speeds() const;
   /// The true state of robot i at this tick: {x (m), y (m), yaw (rad), v (m/s), omega (rad/s)}.
   std::array<double, 5> pose(int i) const;
+  /// pose(i) of every robot, 5n doubles (robot i at 5i); the same address for the whole run.
+  std::span<const double> poses() const;
   /// E at this tick: max_i ||q_i - q_r||_inf on the true wheel speeds (rad/s).
   double error() const;
   /// Holds 2n torques (N m) over this tick and advances; `alpha` (n values, empty: 1) is logged.

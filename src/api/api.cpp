@@ -1,14 +1,17 @@
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <thread>
 
 #include "api/api_internal.h"
 #include "api/function_controller.h"
 #include "api/trace_recorder.h"
-#include "app/run_pipeline.h"
+#include "core/worker_pool.h"
 #include "factory/factory.h"
 #include "io/run_folder.h"
 #include "io/trace_reader.h"
 #include "io/world_reader.h"
+#include "run/run_world.h"
 #include "sim/simulation.h"
 
 namespace tocsim {
@@ -40,6 +43,20 @@ World World::Load(const std::filesystem::path& path, const Settings& settings) {
   if (!world) throw api::ToError(world.error());
   return World(std::make_shared<const Impl>(Impl{std::move(*world)}));
 }
+
+World World::FromText(const std::string& yaml_text, const std::filesystem::path& path,
+                      const Settings& settings) {
+  model::WorldOverrides overrides;
+  for (const auto& [key, value] : settings) {
+    overrides.emplace_back(key, value);
+    overrides.back().origin = path.string();
+  }
+  auto world = io::LoadWorldFromText(yaml_text, path.string(), overrides);
+  if (!world) throw api::ToError(world.error());
+  return World(std::make_shared<const Impl>(Impl{std::move(*world)}));
+}
+
+std::string World::source_text() const { return impl_->world.spec.source_text; }
 
 std::string World::name() const { return impl_->world.spec.name; }
 std::string World::file() const { return impl_->world.spec.file; }
@@ -81,41 +98,80 @@ core::Result<std::unique_ptr<control::Controller>> MakeRunController(const model
       o.controller, o.controller_name, world.n_robots(), world.spec.dt_s));
 }
 
-// after a failed run: the caller's own exception if its function threw, else the diagnostic
-[[noreturn]] void ThrowRunFailure(const core::Diagnostic& d, const control::Controller& c) {
+// after a failed run: the caller's own exception if its function threw, Interrupt if the
+// caller's interrupt stopped it, else the diagnostic
+[[noreturn]] void ThrowRunFailure(const core::Diagnostic& d, const control::Controller& c,
+                                  bool interrupted) {
   if (const auto* f = dynamic_cast<const api::FunctionController*>(&c); f && f->thrown()) {
     std::rethrow_exception(f->thrown());
   }
+  if (interrupted) throw Interrupt();
   throw api::ToError(d);
 }
 
-}  // namespace
-
-RunResult Run(const World& w, const RunOptions& options) {
+// Run() with the engine's threads chosen (RunMany keeps each run on one core)
+RunResult RunOn(const World& w, const RunOptions& options,
+                const engine::EngineOptions& engine_options) {
   const model::World world = api::WithLawAndEngine(w.impl().world, options.law, options.engine);
-  auto engine = sim::MakeEngine(world, world.spec.engine);
+  auto engine = sim::MakeEngine(world, world.spec.engine, engine_options);
   if (!engine) throw api::ToError(engine.error());
   auto controller = MakeRunController(world, options);
   if (!controller) throw api::ToError(controller.error());
   api::TraceRecorder recorder(world.n_robots(), world.spec.log_every, world.spec.tick_count(),
                               (*engine)->reports_slip(), world.spec.formation.enabled);
 
+  bool interrupted = false;
+  std::function<bool()> poll;
+  if (options.interrupt) {
+    poll = [&] { return interrupted = interrupted || options.interrupt(); };
+  }
   core::Result<model::RunSummary> summary = core::Internal("not run");
   if (options.out.empty()) {
     sim::SimOptions sim_options;
     if (options.keep_trace) sim_options.observers.push_back(&recorder);
+    sim_options.poll_stop = poll;
     summary = sim::Simulate(world, **engine, **controller, sim_options);
   } else {
-    app::RunRequest request;
+    run::RunRequest request;
     request.out_dir = options.out;
     request.quiet = true;
     request.controller = controller->get();
     request.engine = engine->get();
     if (options.keep_trace) request.extra_observers.push_back(&recorder);
-    summary = app::RunWorld(world, request);
+    request.poll_stop = poll;
+    summary = run::RunWorld(world, request);
   }
-  if (!summary) ThrowRunFailure(summary.error(), **controller);
+  if (!summary) ThrowRunFailure(summary.error(), **controller, interrupted);
   return RunResult{io::SummaryJson(*summary, world), recorder.Take()};
+}
+
+}  // namespace
+
+RunResult Run(const World& w, const RunOptions& options) { return RunOn(w, options, {}); }
+
+std::vector<RunResult> RunMany(const std::vector<World>& worlds, const RunOptions& options,
+                               int threads) {
+  RunOptions one = options;
+  one.out.clear();
+  one.controller = nullptr;
+  const int n = static_cast<int>(worlds.size());
+  const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  core::WorkerPool pool(std::max(1, std::min(n, threads > 0 ? threads : hw)));
+  std::vector<RunResult> results(worlds.size());
+  std::vector<std::exception_ptr> failures(worlds.size());
+  pool.ParallelFor(n, [&](int i) {
+    try {
+      engine::EngineOptions single;
+      single.threads = 1;
+      results[i] = RunOn(worlds[i], one, single);
+    } catch (...) {
+      failures[i] = std::current_exception();
+    }
+  });
+  for (const std::exception_ptr& f : failures) {
+    if (f) std::rethrow_exception(f);
+  }
+  return results;
 }
 
 RunResult ReadRun(const std::filesystem::path& dir) {

@@ -1,10 +1,10 @@
-#include "app/progress.h"
+#include "run/progress.h"
 
 #include <cstdio>
 
 #include <unistd.h>
 
-namespace tocsim::app {
+namespace tocsim::run {
 
 Progress::Progress(std::string label, bool quiet)
     : label_(std::move(label)),
@@ -39,4 +39,4 @@ void PrintWarnings(const std::vector<model::Warning>& warnings, const std::strin
   }
 }
 
-}  // namespace tocsim::app
+}  // namespace tocsim::run
