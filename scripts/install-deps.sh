@@ -3,6 +3,9 @@
 #   --slurm  also the Slurm daemons and munge, for scripts/slurm-local.sh and scripts/test-slurm.sh
 #   --fuzz   also clang and its sanitizer runtimes, for scripts/fuzz.sh
 #   --format also clang-format, for scripts/check-format.sh
+#   --view   also chromium, for the browser tests of `tocsim view` (scripts/test.sh passes it)
+# Options may be combined. node and npm (the viewer's build) are installed from Debian when the
+# machine has no `node` or `npm` command (a machine with Node.js from elsewhere keeps its own).
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -12,16 +15,20 @@ packages=(
   ffmpeg gnuplot-nox
   python3-dev python3-numpy python3-pytest pybind11-dev dpkg-dev
 )
-if [ "${1:-}" = --slurm ]; then
-  packages+=(slurm-wlm slurm-client munge)
-elif [ "${1:-}" = --fuzz ]; then
-  packages+=(clang libclang-rt-14-dev)
-elif [ "${1:-}" = --format ]; then
-  packages+=(clang-format-14)
-elif [ $# -gt 0 ]; then
-  echo "install-deps.sh: error: unknown option $1 (the options are --slurm, --fuzz and --format)" >&2
-  exit 2
-fi
+for option in "$@"; do
+  case "$option" in
+    --slurm) packages+=(slurm-wlm slurm-client munge) ;;
+    --fuzz) packages+=(clang libclang-rt-14-dev) ;;
+    --format) packages+=(clang-format-14) ;;
+    --view) packages+=(chromium) ;;
+    *)
+      echo "install-deps.sh: error: unknown option $option (the options are --slurm, --fuzz, --format and --view)" >&2
+      exit 2
+      ;;
+  esac
+done
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,5 +1,5 @@
 # One library per module; dependencies run one way:
-# app -> factory -> {sim, render, io} -> {engine, control} -> model -> core (see STYLE.md).
+# app -> factory -> {sim, render, io}; app -> view -> io -> {engine, control} -> model -> core (see STYLE.md).
 add_subdirectory(core)
 add_subdirectory(model)
 add_subdirectory(io)
@@ -9,5 +9,6 @@ add_subdirectory(sim)
 add_subdirectory(factory)
 add_subdirectory(plot)
 add_subdirectory(render)
+add_subdirectory(view)
 add_subdirectory(app)
 add_subdirectory(api)

@@ -1,9 +1,10 @@
 add_library(tocsim_app_lib run_pipeline.cpp progress.cpp run_command.cpp compare_command.cpp plot_command.cpp
             render_command.cpp paper_command.cpp paper_report.cpp slurm_backend.cpp
             student_t.cpp sweep_command.cpp sweep_gather.cpp sweep_local.cpp sweep_slurm.cpp sweep_task.cpp
-            schema_command.cpp)
+            schema_command.cpp view_command.cpp)
 target_link_libraries(tocsim_app_lib PUBLIC tocsim_plot)
 target_link_libraries(tocsim_app_lib PUBLIC tocsim_render)
+target_link_libraries(tocsim_app_lib PRIVATE tocsim_view)
 target_link_libraries(tocsim_app_lib PUBLIC tocsim_factory tocsim_io CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
 add_executable(tocsim main.cpp)
 target_link_libraries(tocsim PRIVATE tocsim_app_lib)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <string>
 
@@ -61,5 +62,9 @@ void RegisterPlot(CLI::App& app, Action* action);
 void RegisterRender(CLI::App& app, Action* action);
 void RegisterSweep(CLI::App& app, Action* action);
 void RegisterSchema(CLI::App& app, Action* action);
+void RegisterView(CLI::App& app, Action* action);
+
+/// `tocsim run --view`: writes RUN_DIR/view.html (view_command.cpp); the exit code.
+int WriteViewPage(const std::filesystem::path& run_dir, bool quiet);
 
 }  // namespace tocsim::app

@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   tocsim::app::RegisterRender(app, &action);
   tocsim::app::RegisterSweep(app, &action);
   tocsim::app::RegisterSchema(app, &action);
+  tocsim::app::RegisterView(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -21,6 +21,7 @@ struct RunArgs {
   int log_every = 0;
   int threads = 0;  // 0: all hardware threads
   bool quiet = false, wheel_inertia = false, profile = false;
+  bool view = false;  // --view: DIR/view.html after the run
   std::vector<std::string> set;
   // --video: rendered while simulating
   std::string video, camera = "follow";
@@ -153,6 +154,8 @@ void RegisterRun(CLI::App& app, Action* action) {
   cmd->add_option("--speed", args->speed, "Simulated seconds per video second (default 1)");
   cmd->add_option("--camera", args->camera, "follow (default) | top | chase");
   AddMsaaOption(cmd, &args->msaa);
+  cmd->add_flag("--view", args->view,
+                "Also write DIR/view.html, the run's page (as `tocsim view DIR`), after the run");
   cmd->footer(
       "World file keys (for --set KEY=VALUE; `tocsim schema --markdown` prints them as a "
       "table):\n" +
@@ -203,6 +206,7 @@ void RegisterRun(CLI::App& app, Action* action) {
       }
       PrintSummary(*summary, req.out_dir);
       if (args->profile) PrintProfile(*summary);
+      if (args->view) return WriteViewPage(req.out_dir, false);
       return 0;
     };
   });

@@ -1,0 +1,163 @@
+// A robot drawn from its URDF visuals, one InstancedMesh per visual for the whole team (instance i
+// is robot i), with the wheels turned by their joint angles: the same tree walk as the renderer's
+// LinkPoses (src/render/renderer.cpp). World frame: x, y on the ground, z up, metres.
+import * as THREE from 'three';
+
+// the identity colours of the renderer (src/render/scene.cpp, RobotColor: "tab10", cycled)
+const kPalette = [
+  [0.89, 0.1, 0.11], [1.0, 0.5, 0.0], [0.17, 0.63, 0.17], [0.58, 0.4, 0.74], [0.09, 0.75, 0.81],
+  [0.97, 0.51, 0.75], [0.74, 0.74, 0.13], [0.55, 0.34, 0.29], [0.12, 0.47, 0.71], [0.5, 0.5, 0.5],
+];
+
+export function robotColor(i) {
+  const c = kPalette[((i % 10) + 10) % 10];
+  return new THREE.Color().setRGB(c[0], c[1], c[2], THREE.SRGBColorSpace);
+}
+
+export function robotColorBytes(i) {
+  return kPalette[((i % 10) + 10) % 10].map((v) => Math.round(v * 255));
+}
+
+function matrixOf(a) {
+  return new THREE.Matrix4().fromArray(a);  // column-major, as the page data stores it
+}
+
+// unit shapes, scaled per visual: a cube, a cylinder along z (URDF's axis), a sphere
+const unitBox = new THREE.BoxGeometry(1, 1, 1);
+const unitCylinder = new THREE.CylinderGeometry(1, 1, 1, 32).rotateX(Math.PI / 2);
+const unitSphere = new THREE.SphereGeometry(1, 24, 16);
+
+function shapeOf(v) {
+  if (v.type === 'box') return { geom: unitBox, scale: new THREE.Vector3(...v.size) };
+  if (v.type === 'cylinder') {
+    return { geom: unitCylinder, scale: new THREE.Vector3(v.radius, v.radius, v.length) };
+  }
+  return { geom: unitSphere, scale: new THREE.Vector3(v.radius, v.radius, v.radius) };
+}
+
+// the robot's description, with each link's and visual's fixed transforms as matrices
+export class RobotModel {
+  constructor(desc) {
+    this.links = desc.links.map((l) => ({
+      parent: l.parent,
+      X_PJ: matrixOf(l.X_PJ),
+      axis: new THREE.Vector3(...l.axis),
+      wheel: l.wheel,
+      visuals: l.visuals.map((v) => {
+        const s = shapeOf(v);
+        const X_LG = matrixOf(v.X_LG).multiply(new THREE.Matrix4().makeScale(s.scale.x, s.scale.y, s.scale.z));
+        return { geom: s.geom, X_LGs: X_LG, rgba: v.rgba };
+      }),
+    }));
+    this.X_BL = this.links.map(() => new THREE.Matrix4());
+    this.extent = this.computeExtent();
+  }
+
+  // every link's pose in the base frame for the given wheel joint angles (rad); parents first
+  linkPoses(right, left) {
+    const q = new THREE.Matrix4();
+    for (let l = 0; l < this.links.length; ++l) {
+      const link = this.links[l];
+      if (link.parent < 0) {
+        this.X_BL[l].copy(link.X_PJ);
+        continue;
+      }
+      const angle = link.wheel === 'right' ? right : link.wheel === 'left' ? left : 0;
+      q.makeRotationAxis(link.axis, angle);
+      this.X_BL[l].multiplyMatrices(this.X_BL[link.parent], link.X_PJ).multiply(q);
+    }
+    return this.X_BL;
+  }
+
+  // footprint radius about the base z axis, lowest and highest visual point (m), at rest
+  computeExtent() {
+    const X_BL = this.linkPoses(0, 0);
+    let zMin = Infinity;
+    let zMax = -Infinity;
+    let radius = 0;
+    const box = new THREE.Box3();
+    for (let l = 0; l < this.links.length; ++l) {
+      for (const v of this.links[l].visuals) {
+        if (!v.geom.boundingBox) v.geom.computeBoundingBox();
+        box.copy(v.geom.boundingBox).applyMatrix4(new THREE.Matrix4().multiplyMatrices(X_BL[l], v.X_LGs));
+        zMin = Math.min(zMin, box.min.z);
+        zMax = Math.max(zMax, box.max.z);
+        const ax = Math.max(Math.abs(box.min.x), Math.abs(box.max.x));
+        const ay = Math.max(Math.abs(box.min.y), Math.abs(box.max.y));
+        radius = Math.max(radius, Math.hypot(ax, ay));
+      }
+    }
+    if (!Number.isFinite(zMin)) return { radius: 0.1, baseHeight: 0, top: 0.1 };
+    return { radius, baseHeight: -zMin, top: zMax - zMin };
+  }
+}
+
+// the base pose: height, yaw, pitch, roll (URDF rpy: Rz(yaw) Ry(pitch) Rx(roll))
+export function basePose(out, x, y, z, yaw, pitch, roll) {
+  const cy = Math.cos(yaw), sy = Math.sin(yaw);
+  const cp = Math.cos(pitch), sp = Math.sin(pitch);
+  const cr = Math.cos(roll), sr = Math.sin(roll);
+  out.set(
+    cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, x,
+    sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, y,
+    -sp, cp * sr, cp * cr, z,
+    0, 0, 0, 1,
+  );
+  return out;
+}
+
+// the team's meshes: one InstancedMesh per visual and one for the colour markers on top
+export class TeamMeshes {
+  constructor(model, n, { ghost = false } = {}) {
+    this.model = model;
+    this.n = n;
+    this.group = new THREE.Group();
+    this.visualMeshes = [];
+    for (const link of model.links) {
+      for (const v of link.visuals) {
+        const color = new THREE.Color().setRGB(v.rgba[0], v.rgba[1], v.rgba[2], THREE.SRGBColorSpace);
+        const opacity = ghost ? 0.28 : v.rgba[3];
+        const mat = new THREE.MeshLambertMaterial({ color, transparent: opacity < 1, opacity, depthWrite: !ghost });
+        const mesh = new THREE.InstancedMesh(v.geom, mat, n);
+        mesh.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
+        mesh.frustumCulled = false;
+        this.group.add(mesh);
+        this.visualMeshes.push(mesh);
+      }
+    }
+    // identity marker: an unlit disc in the robot's colour on top, centred over the base origin
+    const mat = new THREE.MeshBasicMaterial({ transparent: ghost, opacity: ghost ? 0.45 : 1, depthWrite: !ghost });
+    this.markers = new THREE.InstancedMesh(unitCylinder, mat, n);
+    this.markers.frustumCulled = false;
+    for (let i = 0; i < n; ++i) this.markers.setColorAt(i, robotColor(i));
+    this.group.add(this.markers);
+    this.X_WB = Array.from({ length: n }, () => new THREE.Matrix4());
+    this.tmp = new THREE.Matrix4();
+  }
+
+  // robot i at base pose X_WB with wheel angles (right, left)
+  setRobot(i, X_WB, right, left) {
+    this.X_WB[i].copy(X_WB);
+    const X_BL = this.model.linkPoses(right, left);
+    let m = 0;
+    for (let l = 0; l < this.model.links.length; ++l) {
+      for (const v of this.model.links[l].visuals) {
+        this.tmp.multiplyMatrices(X_WB, X_BL[l]).multiply(v.X_LGs);
+        this.visualMeshes[m++].setMatrixAt(i, this.tmp);
+      }
+    }
+    const e = this.model.extent;
+    const r = 0.3 * e.radius;
+    this.tmp.makeScale(r, r, 0.004).setPosition(X_WB.elements[12], X_WB.elements[13], e.top + 0.002);
+    this.markers.setMatrixAt(i, this.tmp);
+  }
+
+  commit() {
+    for (const mesh of this.visualMeshes) mesh.instanceMatrix.needsUpdate = true;
+    this.markers.instanceMatrix.needsUpdate = true;
+  }
+
+  pickables() {
+    return [...this.visualMeshes, this.markers];
+  }
+}

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The run folders the browser tests open, and their pages:
+#   make_runs.sh TOCSIM RUNS_DIR
+# bullet/ (six burgers on Bullet, 1 s: slip and pitch columns), formation/ (the wedge, 4 s),
+# compare/ (tocsim compare, 0.4 s), sweep/ (tiny.sweep.yaml, two runs, every page with --all).
+set -euo pipefail
+tocsim=$1
+runs=$2
+here=$(cd "$(dirname "$0")" && pwd)
+worlds=$here/../../worlds
+rm -rf "$runs"
+mkdir -p "$runs"
+"$tocsim" run "$worlds/six_robots.yaml" --engine bullet --duration 1 --out "$runs/bullet" -q --view
+"$tocsim" run "$worlds/formation/wedge_figure8.yaml" --duration 4 --out "$runs/formation" -q
+"$tocsim" view "$runs/formation"
+"$tocsim" compare "$worlds/six_robots.yaml" --duration 0.4 --out "$runs/compare" >/dev/null
+"$tocsim" view "$runs/compare"
+"$tocsim" sweep "$here/tiny.sweep.yaml" --out "$runs/sweep" -q >/dev/null
+"$tocsim" view "$runs/sweep" --all
