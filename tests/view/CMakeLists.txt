@@ -5,7 +5,7 @@
 find_program(TOCSIM_CHROMIUM NAMES chromium chromium-browser)
 set(runs ${CMAKE_CURRENT_BINARY_DIR}/runs)
 set(here ${CMAKE_CURRENT_SOURCE_DIR})
-set(cases run formation compare sweep)
+set(cases run formation anomaly compare sweep)
 if(NOT TOCSIM_VIEW_MODULES)
   set(skip "node and npm were not found when tocsim was configured (scripts/install-deps.sh)")
 elseif(NOT TOCSIM_CHROMIUM)

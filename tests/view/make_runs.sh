@@ -2,7 +2,8 @@
 # The run folders the browser tests open, and their pages:
 #   make_runs.sh TOCSIM RUNS_DIR
 # bullet/ (six burgers on Bullet, 1 s: slip and pitch columns), formation/ (the wedge, 4 s),
-# compare/ (tocsim compare, 0.4 s), sweep/ (tiny.sweep.yaml, two runs, every page with --all).
+# compare/ (tocsim compare, 0.4 s), sweep/ (tiny.sweep.yaml, two runs, every page with --all),
+# wheelie/ (a pioneer at 7 N m towards 400 m/s: stopped by a wheelie, exit 1, its folder written).
 set -euo pipefail
 tocsim=$1
 runs=$2
@@ -17,3 +18,9 @@ mkdir -p "$runs"
 "$tocsim" view "$runs/compare"
 "$tocsim" sweep "$here/tiny.sweep.yaml" --out "$runs/sweep" -q >/dev/null
 "$tocsim" view "$runs/sweep" --all
+if "$tocsim" run "$worlds/pioneer_slip.yaml" --set tau_max=7 --set 'reference={v: 400, omega: 0}' \
+    --set controller.law=timeopt --duration 1.5 --out "$runs/wheelie" -q >/dev/null 2>&1; then
+  echo "make_runs: the wheelie run did not stop" >&2
+  exit 1
+fi
+"$tocsim" view "$runs/wheelie"

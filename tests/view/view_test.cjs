@@ -1,7 +1,7 @@
 // Browser tests of `tocsim view`: the pages it writes, opened from file:// in Debian's chromium
 // (headless, software GL), driven through the DevTools protocol with puppeteer-core.
 //   node view_test.cjs CASE --modules DIR --chromium BIN --runs DIR
-// CASE: run | formation | compare | sweep | measure. Oracles are the run folders' own files
+// CASE: run | formation | anomaly | compare | sweep | measure. Oracles are the run folders' own files
 // (trace.csv read here, independently of the page), the camera's projection computed here, and
 // the pixels of a real screenshot. Prints "N passed, N failed" and exits non-zero on a failure.
 'use strict';
@@ -227,6 +227,25 @@ async function formationCase(browser) {
   await p.page.close();
 }
 
+// a run stopped by an anomaly: the page names it, and its jump button goes to that moment
+async function anomalyCase(browser) {
+  const dir = path.join(runs, 'wheelie');
+  const a = JSON.parse(fs.readFileSync(path.join(dir, 'summary.json'), 'utf8')).anomaly;
+  const p = await openPage(browser, path.join(dir, 'view.html'));
+  const { page } = p;
+  await checkPoses(page, readTrace(dir), 'anomaly page');
+  const text = await page.evaluate(() => document.querySelector('.anomaly').textContent);
+  check(text.includes('wheelie') && text.includes(`robot ${a.robot}`) && text.includes(a.detail), `anomaly page: the anomaly's kind, robot and detail are shown (${text})`);
+  await page.evaluate(() => window.tocsimView.seek(0));
+  await page.click('.anomaly button');
+  const t = await page.evaluate(() => window.tocsimView.time());
+  const times = await page.evaluate(() => window.tocsimView.sampleTimes());
+  check(Math.abs(t - a.t) < 1e-12 || (t === times[times.length - 1] && a.t >= t), `anomaly page: jump goes to t = ${a.t} (at ${t})`);
+  check(await page.evaluate(() => window.tocsimView.selected()) === a.robot, 'anomaly page: jump selects the robot');
+  checkClean(p, 'anomaly page');
+  await page.close();
+}
+
 async function compareCase(browser) {
   const dir = path.join(runs, 'compare');
   const p = await openPage(browser, path.join(dir, 'view.html'));
@@ -272,8 +291,11 @@ async function sweepCase(browser) {
 
 // frame times while playing at 1x (for the README): not asserted
 async function measureCase(browser) {
+  const t0 = Date.now();
   const p = await openPage(browser, opt('--page'));
   const { page } = p;
+  console.log(`page ready in ${Date.now() - t0} ms`);
+  if (opt('--camera')) await page.evaluate((m) => window.tocsimView.setCamera(m), opt('--camera'));
   const seconds = Number(opt('--seconds', '10'));
   await page.evaluate(() => { window.tocsimView.seek(0); window.tocsimView.resetFrameStats(); window.tocsimView.play(); });
   await new Promise((r) => setTimeout(r, seconds * 1000));
@@ -284,7 +306,7 @@ async function measureCase(browser) {
 }
 
 async function main() {
-  const cases = { run: runCase, formation: formationCase, compare: compareCase, sweep: sweepCase, measure: measureCase };
+  const cases = { run: runCase, formation: formationCase, anomaly: anomalyCase, compare: compareCase, sweep: sweepCase, measure: measureCase };
   if (!cases[testCase]) throw new Error(`unknown case ${testCase}`);
   const browser = await puppeteer.launch({
     executablePath: chromium,

@@ -94,7 +94,7 @@ export function robotPlots(parent, run, i, opts) {
       ],
     }));
   }
-  if (run.has('pitch')) {
+  if (run.has('pitch') && run.summary.engine === 'bullet') {
     const deg = (name) => run.series(name, i).map((v) => (v * 180) / Math.PI);
     plots.push(new TimePlot(parent, {
       ...opts, title: `robot ${i}: pitch and roll`, unit: 'deg', t,

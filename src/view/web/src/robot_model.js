@@ -26,6 +26,7 @@ function matrixOf(a) {
 const unitBox = new THREE.BoxGeometry(1, 1, 1);
 const unitCylinder = new THREE.CylinderGeometry(1, 1, 1, 32).rotateX(Math.PI / 2);
 const unitSphere = new THREE.SphereGeometry(1, 24, 16);
+const ghostRing = new THREE.RingGeometry(1.15, 1.7, 32);
 
 function shapeOf(v) {
   if (v.type === 'box') return { geom: unitBox, scale: new THREE.Vector3(...v.size) };
@@ -125,9 +126,10 @@ export class TeamMeshes {
         this.visualMeshes.push(mesh);
       }
     }
-    // identity marker: an unlit disc in the robot's colour on top, centred over the base origin
-    const mat = new THREE.MeshBasicMaterial({ transparent: ghost, opacity: ghost ? 0.45 : 1, depthWrite: !ghost });
-    this.markers = new THREE.InstancedMesh(unitCylinder, mat, n);
+    // identity marker: an unlit disc in the robot's colour on top, centred over the base origin;
+    // a ghost's is a ring a little higher, so it haloes the solid robot's disc where they coincide
+    this.ghost = ghost;
+    this.markers = new THREE.InstancedMesh(ghost ? ghostRing : unitCylinder, new THREE.MeshBasicMaterial(), n);
     this.markers.frustumCulled = false;
     for (let i = 0; i < n; ++i) this.markers.setColorAt(i, robotColor(i));
     this.group.add(this.markers);
@@ -148,7 +150,8 @@ export class TeamMeshes {
     }
     const e = this.model.extent;
     const r = 0.3 * e.radius;
-    this.tmp.makeScale(r, r, 0.004).setPosition(X_WB.elements[12], X_WB.elements[13], e.top + 0.002);
+    const z = this.ghost ? e.top + 0.008 : e.top + 0.002;
+    this.tmp.makeScale(r, r, 0.004).setPosition(X_WB.elements[12], X_WB.elements[13], z);
     this.markers.setMatrixAt(i, this.tmp);
   }
 

@@ -6,6 +6,7 @@ import { robotPlots, teamPlots } from './plots.js';
 import { robotColorBytes } from './robot_model.js';
 
 const kSpeeds = [0.1, 0.25, 0.5, 1, 2, 5, 10];
+const kMaxEdgesShown = 600;  // more edges start hidden (the graph toggle shows them)
 
 function el(tag, attrs = {}, ...children) {
   const e = document.createElement(tag);
@@ -55,6 +56,17 @@ export class RunPage {
     this.build(root);
     this.scene = new SceneView(this.view, this.runs, this.primaryIndex);
     this.scene.onModeChange = (m) => { this.cameraSelect.value = m; };
+    // what the ground shows; a large graph's edges start hidden (a complete graph of 100 robots
+    // has 4950, which cost more to draw than the robots in a software-rendered browser)
+    const toggle = (label, on, set) => {
+      const cb = el('input', { type: 'checkbox' });
+      cb.checked = on;
+      set(on);
+      cb.addEventListener('change', () => { set(cb.checked); this.redraw(); });
+      this.toggles.append(el('label', { title: `show ${label}` }, cb, label));
+    };
+    toggle('graph', this.run.edges.length <= kMaxEdgesShown, (v) => { this.scene.marks.edgeLines.visible = v; });
+    toggle('trails', true, (v) => { this.scene.marks.trails.visible = v; });
     this.teamPlots = teamPlots(this.teamBox, this.runs, this.plotOptions());
     this.bindInput();
     this.seek(this.time);
@@ -63,7 +75,7 @@ export class RunPage {
   }
 
   plotOptions() {
-    return { width: Math.max(280, this.panel.clientWidth - 24), height: 140, onSeek: (t) => this.seek(t) };
+    return { width: Math.max(280, this.panel.clientWidth - 24), height: 180, onSeek: (t) => this.seek(t) };
   }
 
   build(root) {
@@ -85,7 +97,8 @@ export class RunPage {
       el('option', { value: 'chase' }, 'chase'), el('option', { value: 'free' }, 'orbit'));
     this.cameraSelect.addEventListener('change', () => { this.scene.setMode(this.cameraSelect.value); this.redraw(); });
     const step = (d) => el('button', { title: d < 0 ? 'back one sample (left arrow)' : 'forward one sample (right arrow)', onclick: () => this.step(d) }, d < 0 ? '<' : '>');
-    this.timeline = el('div', { class: 'timeline' }, this.playButton, step(-1), step(1), this.slider, this.timeLabel, this.speedSelect, this.cameraSelect);
+    this.toggles = el('span', { class: 'toggles' });
+    this.timeline = el('div', { class: 'timeline' }, this.playButton, step(-1), step(1), this.slider, this.timeLabel, this.speedSelect, this.cameraSelect, this.toggles);
     const main = el('div', { class: 'main' }, this.view, this.timeline);
     this.panel = el('div', { class: 'panel' });
     const title = el('h1', {}, `${s.world}`);
@@ -120,7 +133,7 @@ export class RunPage {
       if (!a) continue;
       const jump = el('button', { onclick: () => { this.pause(); this.seek(a.t); if (a.robot !== null && a.robot !== undefined) this.select(a.robot); } }, 'jump');
       box.append(el('div', { class: 'anomaly' },
-        el('b', {}, `${r.label}: ${a.kind}`), ` robot ${a.robot ?? '-'} at t = ${fmt(a.t)} s `, jump,
+        el('b', {}, `${this.runs.length > 1 ? r.label + ': ' : 'stopped: '}${a.kind}`), ` robot ${a.robot ?? '-'} at t = ${fmt(a.t)} s `, jump,
         el('div', { class: 'detail' }, a.detail || '')));
     }
     const warnings = this.run.summary.warnings;

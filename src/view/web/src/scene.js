@@ -267,7 +267,7 @@ export class SceneView {
     this.container = container;
     this.runs = runs;
     this.primary = runs[primary];
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.renderer = new THREE.WebGLRenderer({ antialias: !location.hash.includes('noaa'), preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(window.devicePixelRatio || 1);
     this.renderer.outputColorSpace = THREE.SRGBColorSpace;
     container.appendChild(this.renderer.domElement);
@@ -280,7 +280,7 @@ export class SceneView {
     // the ground: a patch under the camera, moved with it (the grid is drawn in world
     // coordinates); far larger triangles lose the depth precision the marks on it need, and the
     // polygon offset keeps the marks a few millimetres above it in front of it
-    this.ground = new THREE.Mesh(new THREE.PlaneGeometry(1, 1, 16, 16),
+    this.ground = new THREE.Mesh(new THREE.PlaneGeometry(1, 1, 4, 4),
       new THREE.ShaderMaterial({
         vertexShader: groundVs, fragmentShader: groundFs,
         polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 4,
