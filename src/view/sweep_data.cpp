@@ -190,7 +190,9 @@ core::Result<json> Plots(const fs::path& dir) {
 core::Result<json> SweepJson(const fs::path& dir, const fs::path& out) {
   json sweep;
   sweep["dir"] = dir.generic_string();
-  sweep["name"] = dir.filename().string();
+  fs::path name = fs::absolute(dir).lexically_normal();
+  if (name.filename().empty()) name = name.parent_path();
+  sweep["name"] = name.filename().string();
   std::error_code ec;
   if (fs::exists(dir / "sweep.md", ec)) {
     if (auto s = ReadSweepMd(dir / "sweep.md", &sweep); !s) return s.error();

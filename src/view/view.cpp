@@ -145,10 +145,17 @@ core::Result<Built> RunsPage(const fs::path& dir, const std::vector<fs::path>& r
   return b;
 }
 
+// the folder's own name, also when given with a trailing slash
+std::string FolderName(const fs::path& dir) {
+  fs::path p = fs::absolute(dir).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return p.filename().string();
+}
+
 core::Result<Built> Build(const fs::path& dir, const fs::path& out, const PageOptions& options) {
   auto kind = DetectFolder(dir);
   if (!kind) return kind.error();
-  if (*kind == FolderKind::kRun) return RunsPage(dir, {dir}, {dir.filename().string()}, options);
+  if (*kind == FolderKind::kRun) return RunsPage(dir, {dir}, {FolderName(dir)}, options);
   if (*kind == FolderKind::kCompare) {
     std::vector<fs::path> dirs;
     std::vector<std::string> labels;

@@ -2,6 +2,13 @@
 # pages are opened from file:// in Debian's chromium (headless, SwiftShader GL) through
 # puppeteer-core from the viewer's npm packages; without node, npm or chromium they are reported
 # skipped, with what to install.
+# the page's data in C++: base64, sampling, the size estimate behind the budget
+add_executable(view_test page_data_test.cpp)
+target_link_libraries(view_test PRIVATE tocsim_view tocsim_io nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(view_test PRIVATE TOCSIM_BINARY="$<TARGET_FILE:tocsim>")
+add_dependencies(view_test tocsim)
+gtest_discover_tests(view_test PROPERTIES LABELS view)
+
 find_program(TOCSIM_CHROMIUM NAMES chromium chromium-browser)
 set(runs ${CMAKE_CURRENT_BINARY_DIR}/runs)
 set(here ${CMAKE_CURRENT_SOURCE_DIR})

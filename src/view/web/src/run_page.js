@@ -56,6 +56,7 @@ export class RunPage {
     this.build(root);
     this.scene = new SceneView(this.view, this.runs, this.primaryIndex);
     this.scene.onModeChange = (m) => { this.cameraSelect.value = m; };
+    this.scene.onResize = () => this.redraw();
     // what the ground shows; a large graph's edges start hidden (a complete graph of 100 robots
     // has 4950, which cost more to draw than the robots in a software-rendered browser)
     const toggle = (label, on, set) => {

@@ -315,6 +315,7 @@ export class SceneView {
     this.camera.updateProjectionMatrix();
     this.width = w;
     this.height = h;
+    if (this.onResize) this.onResize();  // a resized canvas is blank until drawn again
   }
 
   setMode(mode) {
