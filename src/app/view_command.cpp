@@ -8,12 +8,15 @@
 
 #include "app/commands.h"
 #include "app/run_pipeline.h"
+#include "io/run_folder.h"
 #include "view/view.h"
 
 namespace tocsim::app {
 namespace {
 
 namespace fs = std::filesystem;
+
+constexpr const char* kViewFile = "view.html";  // the page beside the data
 
 struct ViewArgs {
   std::string dir, out;
@@ -37,12 +40,13 @@ void Say(const view::PageReport& r, bool quiet) {
 int WriteRunPages(const fs::path& dir, const view::PageOptions& options, bool quiet) {
   std::error_code ec;
   std::vector<fs::path> runs;
-  for (const auto& e : fs::directory_iterator(dir / "runs", ec)) {
-    if (e.is_directory(ec) && fs::exists(e.path() / "summary.json", ec)) runs.push_back(e.path());
+  for (const auto& e : fs::directory_iterator(io::In(dir, io::kSweepRunsDir), ec)) {
+    if (e.is_directory(ec) && fs::exists(io::In(e.path(), io::kSummaryFile), ec))
+      runs.push_back(e.path());
   }
   std::sort(runs.begin(), runs.end());
   for (const fs::path& run : runs) {
-    auto r = view::WritePage(run, run / "view.html", options);
+    auto r = view::WritePage(run, run / kViewFile, options);
     if (!r) return Report(r.error());
     Say(*r, quiet);
   }
@@ -62,7 +66,7 @@ int ViewFolder(const ViewArgs& a) {
   if (a.all) {
     if (int code = WriteRunPages(dir, options, a.quiet); code != 0) return code;
   }
-  const fs::path out = a.out.empty() ? dir / "view.html" : fs::path(a.out);
+  const fs::path out = a.out.empty() ? dir / kViewFile : fs::path(a.out);
   auto r = view::WritePage(dir, out, options);
   if (!r) return Report(r.error());
   Say(*r, a.quiet);
@@ -72,7 +76,7 @@ int ViewFolder(const ViewArgs& a) {
 }  // namespace
 
 int WriteViewPage(const fs::path& run_dir, bool quiet) {
-  auto r = view::WritePage(run_dir, run_dir / "view.html", view::PageOptions{});
+  auto r = view::WritePage(run_dir, run_dir / kViewFile, view::PageOptions{});
   if (!r) return Report(r.error());
   Say(*r, quiet);
   return 0;

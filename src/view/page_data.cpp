@@ -221,7 +221,9 @@ std::size_t EstimateRunBytes(const RunFolderData& run, const Sampling& sampling)
   const std::size_t per_robot = 8 * cs.f64.size() + 4 * (cs.f32.size() + 2);  // + wheel angles
   const std::size_t per_tick = 8 * (run.formation ? 3 : 2) + 4 * (run.formation ? 4 : 2);
   const std::size_t n = static_cast<std::size_t>(run.n_robots);
-  return Base64Size(sampling.samples * (n * per_robot + per_tick)) + 4096 * (1 + cs.f32.size());
+  // the columns as base64, and around them the summary embedded whole and the robot's tree
+  return Base64Size(sampling.samples * (n * per_robot + per_tick)) + run.summary.dump().size() +
+         8192;
 }
 
 json RunJson(const RunFolderData& run, const Sampling& sampling, const std::string& label) {

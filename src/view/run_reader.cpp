@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "io/run_folder.h"
 #include "io/urdf_reader.h"
 
 namespace tocsim::view {
@@ -20,158 +21,123 @@ int LineOf(const std::string& text, std::size_t pos) {
   return 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
 }
 
-core::Result<json> ReadJsonObject(const fs::path& path, const std::string& what) {
+// summary.json's text, checked to be a JSON object; a parse error names its line
+core::Result<std::string> ReadSummaryText(const fs::path& path) {
   const std::string file = path.string();
   std::ifstream in(path, std::ios::binary);
-  if (!in) return core::BadInput(file, 0, "", "cannot open " + what + " for reading");
+  if (!in) return core::BadInput(file, 0, "", "cannot open the run summary for reading");
   std::ostringstream buf;
   buf << in.rdbuf();
-  const std::string text = buf.str();
+  std::string text = buf.str();
   try {
-    json j = json::parse(text);
-    if (!j.is_object()) return core::BadInput(file, 1, "", what + " is not a JSON object");
-    return j;
+    if (!json::parse(text).is_object()) {
+      return core::BadInput(file, 1, "", "the run summary is not a JSON object");
+    }
   } catch (const json::parse_error& e) {
     return core::BadInput(file, LineOf(text, e.byte == 0 ? 0 : e.byte - 1), "",
                           "not valid JSON (truncated or corrupt?): " + std::string(e.what()));
   }
+  return text;
 }
 
-// typed fields of summary.json, each failure naming the key
-struct Fields {
-  const json& j;
-  std::string file;
+core::Diagnostic Bad(const io::Summary& s, const std::string& key, const std::string& what) {
+  return core::BadInput(s.file(), 0, key, what);
+}
 
-  core::Result<double> Number(const std::string& key) const {
-    if (!j.contains(key)) return core::BadInput(file, 0, key, "missing from the summary");
-    if (!j.at(key).is_number()) return core::BadInput(file, 0, key, "must be a number");
-    return j.at(key).get<double>();
-  }
-  core::Result<std::string> Text(const std::string& key) const {
-    if (!j.contains(key) || !j.at(key).is_string()) {
-      return core::BadInput(file, 0, key, "missing from the summary or not a string");
+// a list of robot indices, each a whole number in 0..n-1
+core::Result<std::vector<int>> Robots(const io::Summary& s, const std::vector<double>& v,
+                                      const std::string& key, int n) {
+  std::vector<int> out;
+  for (const double x : v) {
+    if (!(x >= 0 && x < n && x == std::floor(x))) {
+      return Bad(
+          s, key,
+          "names robot " + std::to_string(x) + ", the run has " + std::to_string(n) + " robots");
     }
-    return j.at(key).get<std::string>();
+    out.push_back(static_cast<int>(x));
   }
-  core::Diagnostic Bad(const std::string& key, const std::string& what) const {
-    return core::BadInput(file, 0, key, what);
-  }
-};
-
-bool IsIndex(const json& v, int n) {
-  return v.is_number_integer() && v.get<long long>() >= 0 && v.get<long long>() < n;
+  return out;
 }
 
-// graph.pinned and graph.edges, every robot in 0..n-1; an edge linked both ways is kept once
-core::Status ReadGraph(const Fields& f, RunFolderData* run) {
-  const json& j = f.j;
-  if (!j.contains("graph") || !j.at("graph").is_object()) {
-    return f.Bad("graph", "missing from the summary");
-  }
-  const json& g = j.at("graph");
-  if (!g.contains("pinned") || !g.at("pinned").is_array()) {
-    return f.Bad("graph.pinned", "must be a list of robots");
-  }
-  for (const json& p : g.at("pinned")) {
-    if (!IsIndex(p, run->n_robots)) return f.Bad("graph.pinned", "names a robot the run lacks");
-    run->pinned.push_back(p.get<int>());
-  }
+// graph.pinned and graph.edges; an edge linked both ways is kept once
+core::Status ReadGraph(const io::Summary& s, RunFolderData* run) {
+  auto pinned = s.Numbers("graph.pinned");
+  if (!pinned) return pinned.error();
+  auto p = Robots(s, *pinned, "graph.pinned", run->n_robots);
+  if (!p) return p.error();
+  run->pinned = std::move(*p);
+  auto edges = s.Pairs("graph.edges");
+  if (!edges) return edges.error();
   std::set<std::array<int, 2>> seen;
-  if (g.contains("edges")) {
-    if (!g.at("edges").is_array()) return f.Bad("graph.edges", "must be a list of [i, j]");
-    for (const json& e : g.at("edges")) {
-      if (!e.is_array() || e.size() != 2 || !IsIndex(e[0], run->n_robots) ||
-          !IsIndex(e[1], run->n_robots)) {
-        return f.Bad("graph.edges",
-                     "each edge must be [i, j] with robots of the run, got " + e.dump());
-      }
-      const int a = e[0].get<int>(), b = e[1].get<int>();
-      if (seen.insert({std::min(a, b), std::max(a, b)}).second) run->edges.push_back({a, b});
-    }
+  for (const auto& e : *edges) {
+    auto ab = Robots(s, {e[0], e[1]}, "graph.edges", run->n_robots);
+    if (!ab) return ab.error();
+    const int a = (*ab)[0], b = (*ab)[1];
+    if (seen.insert({std::min(a, b), std::max(a, b)}).second) run->edges.push_back({a, b});
   }
   return core::Ok{};
 }
 
 // the reference: its schedule when the summary has one, else the constant wheel speeds
-core::Status ReadReference(const Fields& f, RunFolderData* run) {
-  const json& j = f.j;
-  const json* q = j.contains("reference_wheel_speeds") ? &j.at("reference_wheel_speeds") : nullptr;
-  if (!q || !q->is_array() || q->size() != 2 || !(*q)[0].is_number() || !(*q)[1].is_number()) {
-    return f.Bad("reference_wheel_speeds", "must be a list of two numbers (right, left, rad/s)");
+core::Status ReadReference(const io::Summary& s, RunFolderData* run) {
+  auto q = s.Numbers("reference_wheel_speeds");
+  if (!q) return q.error();
+  if (q->size() != 2) {
+    return Bad(s, "reference_wheel_speeds", "must be two numbers (right, left, rad/s)");
   }
-  run->schedule.push_back({0.0, (*q)[0].get<double>(), (*q)[1].get<double>()});
-  if (j.contains("reference_schedule") && j.at("reference_schedule").is_array() &&
-      !j.at("reference_schedule").empty()) {
-    run->schedule.clear();
-    for (const json& seg : j.at("reference_schedule")) {
-      if (!seg.is_object() || !seg.contains("t") || !seg.contains("wR") || !seg.contains("wL") ||
-          !seg.at("t").is_number() || !seg.at("wR").is_number() || !seg.at("wL").is_number()) {
-        return f.Bad("reference_schedule", "each entry needs numbers t, wR, wL");
-      }
-      run->schedule.push_back(
-          {seg.at("t").get<double>(), seg.at("wR").get<double>(), seg.at("wL").get<double>()});
-    }
-  }
+  auto rows = s.Rows("reference_schedule", {"t", "wR", "wL"});
+  if (!rows) return rows.error();
+  for (const auto& r : *rows) run->schedule.push_back({r[0], r[1], r[2]});
+  if (run->schedule.empty()) run->schedule.push_back({0.0, (*q)[0], (*q)[1]});
   return core::Ok{};
 }
 
 // the formation block: the settle band and one slot offset per robot
-core::Status ReadFormation(const Fields& f, RunFolderData* run) {
-  if (!f.j.contains("formation") || f.j.at("formation").is_null()) return core::Ok{};
-  const json& fj = f.j.at("formation");
-  if (!fj.is_object()) return f.Bad("formation", "must be an object or null");
-  if (!fj.contains("tol") || !fj.at("tol").is_number()) {
-    return f.Bad("formation.tol", "must be a number");
+core::Status ReadFormation(const io::Summary& s, RunFolderData* run) {
+  if (!s.Has("formation.tol")) return core::Ok{};
+  auto offsets = s.Pairs("formation.offsets");
+  if (!offsets) return offsets.error();
+  if (offsets->size() != static_cast<std::size_t>(run->n_robots)) {
+    return Bad(s, "formation.offsets", "must list one [forward, left] per robot");
   }
-  if (!fj.contains("offsets") || !fj.at("offsets").is_array() ||
-      fj.at("offsets").size() != static_cast<std::size_t>(run->n_robots)) {
-    return f.Bad("formation.offsets", "must list one [forward, left] per robot");
-  }
-  for (const json& d : fj.at("offsets")) {
-    if (!d.is_array() || d.size() != 2 || !d[0].is_number() || !d[1].is_number()) {
-      return f.Bad("formation.offsets", "each offset must be [forward, left] in metres");
-    }
-    run->offsets.push_back({d[0].get<double>(), d[1].get<double>()});
-  }
+  run->offsets = std::move(*offsets);
   run->formation = true;
-  run->formation_tol_m = fj.at("tol").get<double>();
+  run->formation_tol_m = *s.Number("formation.tol");
   return core::Ok{};
 }
 
-core::Status ReadSummaryFields(const fs::path& path, RunFolderData* run) {
-  const Fields f{run->summary, path.string()};
+core::Status ReadSummaryFields(const io::Summary& s, RunFolderData* run) {
   for (const char* key : {"world", "engine", "law"}) {
-    if (auto s = f.Text(key); !s) return s.error();
+    if (auto t = s.RequireText(key); !t) return t.error();
   }
-  auto n = f.Number("n_robots");
+  auto n = s.RequireNumber("n_robots");
   if (!n) return n.error();
   if (*n < 1 || *n != std::floor(*n) || *n > 1e7) {
-    return f.Bad("n_robots", "must be a positive whole number");
+    return Bad(s, "n_robots", "must be a positive whole number");
   }
   run->n_robots = static_cast<int>(*n);
-  auto tau_max = f.Number("tau_max");
+  auto tau_max = s.RequireNumber("tau_max");
   if (!tau_max) return tau_max.error();
-  if (!(*tau_max > 0)) return f.Bad("tau_max", "must be positive");
+  if (!(*tau_max > 0)) return Bad(s, "tau_max", "must be positive");
   run->tau_max_Nm = *tau_max;
   for (const char* key : {"dt", "E0", "tol"}) {
-    if (auto s = f.Number(key); !s) return s.error();
+    if (auto x = s.RequireNumber(key); !x) return x.error();
   }
-  if (auto s = ReadGraph(f, run); !s) return s;
-  if (auto s = ReadReference(f, run); !s) return s;
-  return ReadFormation(f, run);
+  if (auto st = ReadGraph(s, run); !st) return st;
+  if (auto st = ReadReference(s, run); !st) return st;
+  return ReadFormation(s, run);
 }
 
-core::Status ReadRobot(const fs::path& summary_path, RunFolderData* run) {
-  const Fields f{run->summary, summary_path.string()};
-  auto robot_file = f.Text("robot_file");
+core::Status ReadRobot(const io::Summary& s, RunFolderData* run) {
+  auto robot_file = s.RequireText("robot_file");
   if (!robot_file) return robot_file.error();
-  const json& wj = run->summary.contains("wheel_joints") ? run->summary.at("wheel_joints") : json();
-  if (!wj.is_array() || wj.size() != 2 || !wj[0].is_string() || !wj[1].is_string()) {
-    return f.Bad("wheel_joints", "must be the two wheel joints' names [left, right]");
+  auto wheels = s.Texts("wheel_joints");
+  if (!wheels) return wheels.error();
+  if (wheels->size() != 2) {
+    return Bad(s, "wheel_joints", "must be the two wheel joints' names [left, right]");
   }
   const fs::path urdf = run->dir / *robot_file;
-  auto robot = io::ReadUrdfFile(urdf.string(), urdf.string(), wj[0].get<std::string>(),
-                                wj[1].get<std::string>());
+  auto robot = io::ReadUrdfFile(urdf.string(), urdf.string(), (*wheels)[0], (*wheels)[1]);
   if (!robot) return robot.error();
   run->robot = std::move(*robot);
   return core::Ok{};
@@ -209,16 +175,16 @@ core::Status CheckTicks(RunFolderData* run) {
 }
 
 // a finished run's trace ends at its last tick: one that ends early was cut short
-core::Status CheckLength(const fs::path& summary_path, const RunFolderData& run) {
-  const json& s = run.summary;
-  const bool stopped = s.contains("anomaly") && s.at("anomaly").is_object();
-  if (stopped || !s.contains("ticks") || !s.at("ticks").is_number()) return core::Ok{};
-  const double t_end = s.at("ticks").get<double>() * s.at("dt").get<double>();
+core::Status CheckLength(const io::Summary& s, const RunFolderData& run) {
+  const auto ticks = s.Number("ticks");
+  const auto dt = s.Number("dt");
+  if (s.Has("anomaly") || !ticks || !dt) return core::Ok{};
+  const double t_end = *ticks * *dt;
   const double t_last = run.t(run.ticks - 1);
   if (std::abs(t_last - t_end) <= 1e-9 * std::max(1.0, t_end)) return core::Ok{};
   return core::BadInput(run.trace.file(), run.trace.line_of_row(run.trace.rows() - 1), "",
                         "the trace ends at t = " + std::to_string(t_last) + " s but " +
-                            summary_path.filename().string() + " says the run lasted " +
+                            fs::path(s.file()).filename().string() + " says the run lasted " +
                             std::to_string(t_end) + " s (truncated?)");
 }
 
@@ -235,17 +201,19 @@ std::array<double, 2> RunFolderData::ReferenceAt(double t_s) const {
 core::Result<RunFolderData> ReadRunFolder(const fs::path& dir) {
   RunFolderData run;
   run.dir = dir;
-  const fs::path summary_path = dir / "summary.json";
-  auto summary = ReadJsonObject(summary_path, "the run summary");
+  const fs::path summary_path = io::In(dir, io::kSummaryFile);
+  auto text = ReadSummaryText(summary_path);
+  if (!text) return text.error();
+  auto summary = io::Summary::Parse(*text, summary_path.string());
   if (!summary) return summary.error();
-  run.summary = std::move(*summary);
-  if (auto s = ReadSummaryFields(summary_path, &run); !s) return s.error();
-  if (auto s = ReadRobot(summary_path, &run); !s) return s.error();
-  auto trace = io::ReadTrace(dir / "trace.csv");
+  run.summary = json::parse(*text);
+  if (auto s = ReadSummaryFields(*summary, &run); !s) return s.error();
+  if (auto s = ReadRobot(*summary, &run); !s) return s.error();
+  auto trace = io::ReadTrace(io::In(dir, io::kTraceFile));
   if (!trace) return trace.error();
   run.trace = std::move(*trace);
   if (auto s = CheckTicks(&run); !s) return s.error();
-  if (auto s = CheckLength(summary_path, run); !s) return s.error();
+  if (auto s = CheckLength(*summary, run); !s) return s.error();
   if (run.formation) {
     for (const char* c : {"sx", "sy", "syaw", "wR_ref", "wL_ref"}) {
       if (!run.trace.has(c)) {

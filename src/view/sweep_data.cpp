@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 
+#include "io/run_folder.h"
 #include "view/page_data.h"
 
 namespace tocsim::view {
@@ -109,7 +110,7 @@ core::Status ReadSweepMd(const fs::path& path, json* sweep) {
 std::map<long long, fs::path> RunFolders(const fs::path& dir) {
   std::map<long long, fs::path> folders;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir / "runs", ec)) {
+  for (const auto& e : fs::directory_iterator(io::In(dir, io::kSweepRunsDir), ec)) {
     const std::string name = e.path().filename().string();
     if (!e.is_directory(ec) || name.empty() ||
         name.find_first_not_of("0123456789") != std::string::npos || name.size() > 18) {
@@ -122,7 +123,7 @@ std::map<long long, fs::path> RunFolders(const fs::path& dir) {
 
 // sweep.csv: its rows, and for each run the link to its page beside the run
 core::Status ReadSweepCsv(const fs::path& dir, const fs::path& out, json* sweep) {
-  const fs::path path = dir / "sweep.csv";
+  const fs::path path = io::In(dir, io::kSweepCsvFile);
   auto text = ReadText(path);
   if (!text) return text.error();
   const std::vector<std::string> lines = Lines(*text);
@@ -194,9 +195,10 @@ core::Result<json> SweepJson(const fs::path& dir, const fs::path& out) {
   if (name.filename().empty()) name = name.parent_path();
   sweep["name"] = name.filename().string();
   std::error_code ec;
-  if (fs::exists(dir / "sweep.md", ec)) {
-    if (auto s = ReadSweepMd(dir / "sweep.md", &sweep); !s) return s.error();
-    if (auto text = ReadText(dir / "sweep.md"); text && text->rfind("# Sweep ", 0) == 0) {
+  if (fs::exists(io::In(dir, io::kSweepReportFile), ec)) {
+    if (auto s = ReadSweepMd(io::In(dir, io::kSweepReportFile), &sweep); !s) return s.error();
+    if (auto text = ReadText(io::In(dir, io::kSweepReportFile));
+        text && text->rfind("# Sweep ", 0) == 0) {
       sweep["name"] = Trim(Lines(*text)[0].substr(8));
     }
   }

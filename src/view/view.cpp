@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "io/run_folder.h"
 #include "model/engine_kind.h"
 #include "view/bundle.h"
 #include "view/page_data.h"
@@ -179,13 +180,13 @@ bool HasBundle() { return !Bundle().empty(); }
 core::Result<FolderKind> DetectFolder(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return core::BadInput(dir.string(), 0, "", "no such folder");
-  if (fs::exists(dir / "compare.json", ec)) return FolderKind::kCompare;
-  if (fs::exists(dir / "sweep.csv", ec)) return FolderKind::kSweep;
-  const bool summary = fs::exists(dir / "summary.json", ec);
-  const bool trace = fs::exists(dir / "trace.csv", ec);
+  if (fs::exists(io::In(dir, io::kCompareJsonFile), ec)) return FolderKind::kCompare;
+  if (fs::exists(io::In(dir, io::kSweepCsvFile), ec)) return FolderKind::kSweep;
+  const bool summary = fs::exists(io::In(dir, io::kSummaryFile), ec);
+  const bool trace = fs::exists(io::In(dir, io::kTraceFile), ec);
   if (summary && trace) return FolderKind::kRun;
   if (summary || trace) {
-    return core::BadInput((dir / (summary ? "trace.csv" : "summary.json")).string(), 0, "",
+    return core::BadInput(io::In(dir, summary ? io::kTraceFile : io::kSummaryFile).string(), 0, "",
                           "missing: a run folder has both summary.json and trace.csv");
   }
   return core::BadInput(dir.string(), 0, "",

@@ -139,7 +139,7 @@ export class RunPage {
     }
     const warnings = this.run.summary.warnings;
     if (Array.isArray(warnings)) {
-      for (const w of warnings) box.append(el('div', { class: 'warning' }, typeof w === 'string' ? w : JSON.stringify(w)));
+      for (const w of warnings) box.append(el('div', { class: 'warning' }, typeof w === 'string' ? w : w.message || JSON.stringify(w)));
     }
     return box;
   }
