@@ -13,6 +13,7 @@
 #include "app/commands.h"
 #include "app/run_pipeline.h"
 #include "core/atomic_file.h"
+#include "core/staged_folder.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
 #include "model/engine_kind.h"
@@ -139,17 +140,24 @@ std::string CompareCsv(const Recorder& ideal, const Recorder& ideal_iw, const Re
   return out;
 }
 
-int RunCompare(const CompareArgs& args, const RunOverrides& o) {
-  auto base = LoadWorldWithOverrides(args.world, o);
-  if (!base) return Report(base.error());
-  const std::filesystem::path out =
-      args.out.empty() ? std::filesystem::path("runs") / (base->spec.name + "-compare")
-                       : std::filesystem::path(args.out);
+// a variant stopped by an anomaly keeps its folder (and those before it) and the message names
+// where it will be; a signal keeps nothing
+core::Diagnostic VariantFailed(core::Diagnostic d, const std::filesystem::path& variant_dir,
+                               core::StagedFolder* folder, const std::filesystem::path& out) {
+  if (g_interrupted.load() || !std::filesystem::exists(variant_dir / "summary.json")) return d;
+  if (auto s = folder->Commit(); !s) return s.error();
+  const std::string staged = folder->path().string(), final = out.string();
+  for (std::size_t at = d.message.find(staged); at != std::string::npos;
+       at = d.message.find(staged))
+    d.message.replace(at, staged.size(), final);
+  return d;
+}
 
-  // one run of the world and law per variant: ideal, ideal with wheel inertia, Bullet
-  const bool world_iw = base->spec.wheel_inertia;
-  Recorder recorders[kVariants];
-  model::RunSummary summaries[kVariants];
+// one run of the world and law per variant into the staging folder: ideal, ideal with wheel
+// inertia, Bullet
+core::Status RunVariants(const CompareArgs& args, const RunOverrides& o, bool world_iw,
+                         core::StagedFolder* folder, const std::filesystem::path& out,
+                         Recorder* recorders, model::RunSummary* summaries) {
   for (std::size_t v = 0; v < kVariants; ++v) {
     const model::EngineVariant& variant = model::kCompareVariants[v];
     const bool iw = variant.wheel_inertia == model::WheelInertia::kAsTheWorld
@@ -157,19 +165,39 @@ int RunCompare(const CompareArgs& args, const RunOverrides& o) {
                         : variant.wheel_inertia == model::WheelInertia::kOn;
     // each variant is read with its engine as an override, so its world.yaml is the world that ran
     auto patches = ToWorldOverrides(o);
-    if (!patches) return Report(patches.error());
+    if (!patches) return patches.error();
     patches->emplace_back("engine", std::string(model::EngineName(variant.engine)));
     patches->emplace_back("model.wheel_inertia", iw ? "true" : "false");
     auto world = io::LoadWorld(args.world, *patches);
-    if (!world) return Report(world.error());
+    if (!world) return world.error();
     RunRequest req;
-    req.out_dir = out / variant.name;
+    req.out_dir = folder->path() / variant.name;
     req.quiet = args.quiet;
     req.extra_observers.push_back(&recorders[v]);
     auto summary = RunWorld(*world, req);
-    if (!summary) return Report(summary.error());
+    if (!summary) return VariantFailed(summary.error(), req.out_dir, folder, out);
     summaries[v] = *summary;
   }
+  return core::Ok{};
+}
+
+int RunCompare(const CompareArgs& args, const RunOverrides& o) {
+  auto base = LoadWorldWithOverrides(args.world, o);
+  if (!base) return Report(base.error());
+  const std::filesystem::path out =
+      args.out.empty() ? std::filesystem::path("runs") / (base->spec.name + "-compare")
+                       : std::filesystem::path(args.out);
+
+  // the whole comparison appears at once or not at all, like a run folder (core/staged_folder.h)
+  auto folder = core::StagedFolder::Open(out);
+  if (!folder) return Report(folder.error());
+  const std::filesystem::path staging = (*folder)->path();
+  Recorder recorders[kVariants];
+  model::RunSummary summaries[kVariants];
+  if (auto s =
+          RunVariants(args, o, base->spec.wheel_inertia, folder->get(), out, recorders, summaries);
+      !s)
+    return Report(s.error());
   const model::RunSummary& si = summaries[0];
   const model::RunSummary& siw = summaries[1];
   const model::RunSummary& sb = summaries[2];
@@ -196,15 +224,17 @@ int RunCompare(const CompareArgs& args, const RunOverrides& o) {
   j["bullet_vs_ideal_iw"] = DiffJson(vs_ideal_iw);
   j["slip_max"] = sb.slip_max_mps;
   j["slip_rms"] = sb.slip_rms_mps;
-  j["bullet_controller_knows_Iw"] = world_iw;
-  if (auto s = core::WriteFileAtomically(out / "compare.json", j.dump(2) + "\n"); !s) {
+  j["bullet_controller_knows_Iw"] = base->spec.wheel_inertia;
+  if (auto s = core::WriteFileAtomically(staging / "compare.json", j.dump(2) + "\n"); !s) {
     return Report(s.error());
   }
-  if (auto s = core::WriteFileAtomically(out / "compare.csv",
+  if (auto s = core::WriteFileAtomically(staging / "compare.csv",
                                          CompareCsv(recorders[0], recorders[1], recorders[2]));
       !s) {
     return Report(s.error());
   }
+  if (g_interrupted.load()) return Report(core::Internal("interrupted; no output was written"));
+  if (auto s = (*folder)->Commit(); !s) return Report(s.error());
 
   const auto opt = [](const std::optional<double>& v) {
     char buf[32];

@@ -59,6 +59,9 @@ int main(int argc, char** argv) {
       "Exit codes: 0 success, 2 bad input (world, URDF, flags), 1 internal failure.");
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
+  // past `ulimit -f` a write fails with EFBIG, which every output reports and cleans up after,
+  // instead of the default SIGXFSZ death that leaves staging files behind
+  std::signal(SIGXFSZ, SIG_IGN);
   tocsim::app::Action action;
   tocsim::app::RegisterRun(app, &action);
   tocsim::app::RegisterCompare(app, &action);

@@ -331,6 +331,8 @@ core::Status PlayTrace(const io::CsvTable& T, const RunFolder& folder, bool quie
     // the summary's convergence time: the team stays in the band from then on
     sample.converged = folder.convergence_time_s && sample.t_s >= *folder.convergence_time_s;
     if (auto s = player->Push(sample); !s) return s.error();
+    // Ctrl-C and kill stop the render; the sink then removes what it wrote
+    if (g_interrupted.load()) return core::Internal("interrupted; no output was written");
     progress.Update(t_end > 0 ? sample.t_s / t_end : 1.0);
   }
   progress.Done();
@@ -354,12 +356,14 @@ int RenderRun(const RenderArgs& a) {
   }
   if (auto s = CheckFormationColumns(*trace, *folder, trace_path); !s) return Report(s.error());
   if (folder->setup.formation) folder->setup.leader_path = LeaderPathOfTrace(*trace, *folder);
+  if (g_interrupted.load()) return Report(core::Internal("interrupted; no output was written"));
   auto out = OpenOutput(a, dir, *p);
   if (!out) return Report(out.error());
   auto renderer = render::Renderer::Create(folder->setup, p->rs);
   if (!renderer) return Report(renderer.error());
   render::FramePlayer player(folder->setup, p->playback, renderer->get(), out->sink.get());
   if (auto s = PlayTrace(*trace, *folder, a.quiet, &player); !s) return Report(s.error());
+  if (g_interrupted.load()) return Report(core::Internal("interrupted; no output was written"));
   if (auto s = out->sink->Finish(); !s) return Report(s.error());
   std::printf("wrote %s (%lld frames, %dx%d, %g fps, speed %g)\n", out->path.string().c_str(),
               static_cast<long long>(player.frames_written()), p->rs.width, p->rs.height, a.fps,

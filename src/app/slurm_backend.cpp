@@ -181,17 +181,49 @@ std::string TaskMap(const std::vector<std::size_t>& runs) {
   return text;
 }
 
+std::string JobName(const std::string& name) {
+  std::string out;
+  for (const char c : name) {
+    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                       c == '-' || c == '_' || c == '.';
+    out += plain ? c : '_';
+  }
+  return out.substr(0, 128);
+}
+
+std::string OutputPattern(const std::filesystem::path& sweep_dir) {
+  // '%' in the folder would be one of sbatch's filename patterns: "%%" is a literal one
+  std::string dir;
+  for (const char c : (SlurmDir(sweep_dir) / "logs").string())
+    dir += c == '%' ? "%%" : std::string(1, c);
+  return dir + "/%A_%a.out";
+}
+
+std::string CheckSlurmPath(const std::filesystem::path& sweep_dir) {
+  const std::string text = sweep_dir.string();
+  if (text.find('\\') != std::string::npos) {
+    return "the sweep folder " + text +
+           " holds a backslash, which turns off sbatch's %A_%a log names; choose another --out";
+  }
+  if (text.find_first_of("\n\r") != std::string::npos) {
+    return "the sweep folder's path holds a line break; choose another --out";
+  }
+  return "";
+}
+
 std::string ArrayScript(const ArrayJob& job, const SlurmOptions& options, std::size_t array_size) {
   const std::filesystem::path dir = SlurmDir(job.sweep_dir);
   std::string array = "0-" + std::to_string(array_size - 1);
   if (options.max_parallel > 0) array += "%" + std::to_string(options.max_parallel);
+  // the job name and the log path are given on sbatch's command line (SbatchCommand), where a
+  // space or a quote in them needs no #SBATCH-line quoting
   std::string s = "#!/bin/bash\n";
   s += "# Written by `tocsim sweep --backend slurm`: one array task per run not yet done.\n";
-  s += "# Resubmit by hand with: sbatch " + ShellQuote((dir / "array.sbatch").string()) + "\n";
-  s += "#SBATCH --job-name=" + job.name + "\n";
+  s += "# Resubmit by hand with: sbatch " + ShellQuote("--job-name=" + JobName(job.name)) + " " +
+       ShellQuote("--output=" + OutputPattern(job.sweep_dir)) + " " +
+       ShellQuote((dir / "array.sbatch").string()) + "\n";
   s += "#SBATCH --array=" + array + "\n";
   s += "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n";
-  s += "#SBATCH --output=" + (dir / "logs" / "%A_%a.out").string() + "\n";
   if (!options.partition.empty()) s += "#SBATCH --partition=" + options.partition + "\n";
   if (!options.time_limit.empty()) s += "#SBATCH --time=" + options.time_limit + "\n";
   for (const std::string& arg : options.sbatch_args) s += "#SBATCH " + arg + "\n";
@@ -215,11 +247,13 @@ std::vector<ArrayChunk> SplitIntoArrays(std::size_t task_count, std::size_t max_
   return chunks;
 }
 
-std::vector<std::string> SbatchCommand(const std::filesystem::path& script, const ArrayChunk& chunk,
-                                       const SlurmOptions& options, const std::string& after_job) {
+std::vector<std::string> SbatchCommand(const ArrayJob& job, const std::filesystem::path& script,
+                                       const ArrayChunk& chunk, const SlurmOptions& options,
+                                       const std::string& after_job) {
   std::string array = "--array=0-" + std::to_string(chunk.count - 1);
   if (options.max_parallel > 0) array += "%" + std::to_string(options.max_parallel);
-  std::vector<std::string> argv = {"sbatch", "--parsable", array};
+  std::vector<std::string> argv = {"sbatch", "--parsable", array, "--job-name=" + JobName(job.name),
+                                   "--output=" + OutputPattern(job.sweep_dir)};
   if (!after_job.empty()) argv.push_back("--dependency=afterany:" + after_job);
   argv.push_back(script.string());
   argv.push_back(std::to_string(chunk.offset));
@@ -363,6 +397,8 @@ core::Result<std::vector<std::string>> SubmitArray(const ArrayJob& job,
                                                    const std::vector<std::size_t>& runs,
                                                    const SlurmOptions& options) {
   const std::filesystem::path dir = SlurmDir(job.sweep_dir);
+  if (const std::string why = CheckSlurmPath(job.sweep_dir); !why.empty())
+    return core::BadInput("", 0, "--out", why);
   std::error_code ec;
   std::filesystem::create_directories(dir / "logs", ec);
   if (ec) return core::Internal("cannot create " + (dir / "logs").string() + ": " + ec.message());
@@ -376,7 +412,7 @@ core::Result<std::vector<std::string>> SubmitArray(const ArrayJob& job,
   for (const ArrayChunk& chunk : chunks) {
     const std::string after = job_ids.empty() ? std::string() : job_ids.back();
     const ProgramOutput out =
-        RunProgramCaptured(SbatchCommand(dir / "array.sbatch", chunk, options, after));
+        RunProgramCaptured(SbatchCommand(job, dir / "array.sbatch", chunk, options, after));
     if (out.exit_code != 0) {
       core::Diagnostic d =
           core::BadInput("", 0, "--backend slurm",

@@ -58,6 +58,16 @@ std::string TaskMap(const std::vector<std::size_t>& runs);
 /// line offset + i, through `tocsim sweep DIR --task RUN`.
 std::string ArrayScript(const ArrayJob& job, const SlurmOptions& options, std::size_t array_size);
 
+/// `name` as a Slurm job name: characters other than letters, digits, '-', '_' and '.' become '_'.
+std::string JobName(const std::string& name);
+
+/// sbatch's --output for the tasks' logs, DIR/slurm/logs/%A_%a.out, with a '%' in DIR escaped.
+std::string OutputPattern(const std::filesystem::path& sweep_dir);
+
+/// Empty when sbatch can be given `sweep_dir` (no backslash, which turns its log patterns off, and
+/// no line break), else why not.
+std::string CheckSlurmPath(const std::filesystem::path& sweep_dir);
+
 /// One sbatch submission: an array over task-map lines [offset, offset + count).
 struct ArrayChunk {
   std::size_t offset = 0;
@@ -67,10 +77,12 @@ struct ArrayChunk {
 /// Splits `task_count` tasks into arrays that each stay within `max_array_size` indices.
 std::vector<ArrayChunk> SplitIntoArrays(std::size_t task_count, std::size_t max_array_size);
 
-/// The sbatch command line for one chunk; chunks after the first start after the previous one ended
-/// (afterany: a failed task must not leave the next array pending forever).
-std::vector<std::string> SbatchCommand(const std::filesystem::path& script, const ArrayChunk& chunk,
-                                       const SlurmOptions& options, const std::string& after_job);
+/// The sbatch command line for one chunk, with the job's name and log pattern as arguments (no
+/// #SBATCH-line quoting); chunks after the first start after the previous one ended (afterany: a
+/// failed task must not leave the next array pending forever).
+std::vector<std::string> SbatchCommand(const ArrayJob& job, const std::filesystem::path& script,
+                                       const ArrayChunk& chunk, const SlurmOptions& options,
+                                       const std::string& after_job);
 
 /// The job id in `sbatch --parsable`'s output (`123` or `123;cluster`), or why there is none.
 core::Result<std::string> ParseJobId(std::string_view sbatch_output);

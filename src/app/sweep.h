@@ -20,6 +20,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -34,12 +36,56 @@ std::filesystem::path RunFolder(const std::filesystem::path& dir, const io::Swee
                                 std::uint64_t run);
 
 /// Loads and checks every point of the sweep (each axis combination, and each seed) as a world,
-/// law included; the first bad one is a diagnostic naming the sweep file's line and axis.
-core::Status ValidateSweep(const io::SweepSpec& spec);
+/// law included, and every duration `extend` may run it for; the first bad one is a diagnostic
+/// naming the sweep file's line and axis. Prints a progress line when it takes more than a second,
+/// unless `quiet`.
+core::Status ValidateSweep(const io::SweepSpec& spec, bool quiet = true);
 
-/// The runs not done yet (all of them with `force`), in run order.
+/// The world.yaml of each point of a sweep (each duration of its extension chain), read once per
+/// base world: a run folder belongs to its run only if its world.yaml is one of them.
+class PointWorlds {
+ public:
+  explicit PointWorlds(const io::SweepSpec& spec);
+  /// True when folder/world.yaml is the world of run `run` at one of its durations.
+  bool Matches(const std::filesystem::path& folder, std::uint64_t run);
+
+ private:
+  const io::SweepSpec& spec_;
+  std::map<std::string, std::string> texts_;  ///< base world file -> its text
+};
+
+/// The runs not done yet (all of them with `force`), in run order: a run is done when its folder
+/// holds a complete summary, no error.txt, and the world of its point.
 std::vector<std::uint64_t> PendingRuns(const std::filesystem::path& dir, const io::SweepSpec& spec,
-                                       bool force);
+                                       bool force, bool quiet = true);
+
+/// Identifies the folder at `folder` (device and inode), 0 when there is none: a task that ends
+/// with its run folder's id unchanged did not write it.
+std::uint64_t FolderId(const std::filesystem::path& folder);
+
+/// Replaces `folder` by a failed run folder holding only error.txt with `message` (whole or not
+/// at all).
+core::Status WriteFailedRunFolder(const std::filesystem::path& folder, const std::string& message);
+
+/// Removes DIR/runs/.NNNN.{tmp,old,log}.PID temporaries whose process is gone (all of them with
+/// `all`, once no task of the sweep can still be running).
+void RemoveStaleTemporaries(const std::filesystem::path& dir, bool all);
+
+/// The lock on a sweep folder (DIR/.sweep.lock, flock): one `tocsim sweep` at a time writes it.
+class SweepLock {
+ public:
+  /// Bad input naming --out when another live process holds it (with its pid) or when the
+  /// folder's filesystem cannot lock files.
+  static core::Result<std::shared_ptr<SweepLock>> Acquire(const std::filesystem::path& dir);
+  ~SweepLock();
+  SweepLock(const SweepLock&) = delete;
+  SweepLock& operator=(const SweepLock&) = delete;
+
+ private:
+  SweepLock(int fd, std::filesystem::path path) : fd_(fd), path_(std::move(path)) {}
+  int fd_;
+  std::filesystem::path path_;
+};
 
 /// `tocsim sweep DIR --task I`: runs run I of DIR/sweep.json; returns the exit code.
 int RunSweepTask(const std::filesystem::path& dir, std::uint64_t run);
@@ -52,24 +98,29 @@ struct SweepLaunch {
   int jobs = 1;                     ///< local: processes at once
   SlurmOptions slurm;               ///< slurm: the --partition, --time, ... flags
   bool quiet = false;
+  std::shared_ptr<SweepLock> lock;  ///< held while the sweep runs
 };
 
 /// Creates DIR/runs, writes DIR/sweep.json and lists the runs not done yet (all of them with
 /// `force`): where every backend starts (`tocsim sweep`, `tocsim paper`). Precondition: the spec
 /// passed ValidateSweep.
+/// Locks DIR first (SweepLock) and removes the temporaries of dead tasks.
 core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const std::filesystem::path& dir,
-                                       bool force);
+                                       bool force, bool quiet = true);
 
 /// The local backend: runs the tasks as child processes of this binary, `jobs` at a time, with a
 /// progress line and ETA. Returns an internal diagnostic only when children cannot be started or
-/// the sweep was interrupted; failed runs are left to the gather.
+/// the sweep was interrupted. A task that ends without writing its run folder (a plugin calling
+/// exit(), out of memory, a full disk, a signal) gets a failed run folder saying how it ended.
 core::Status RunLocal(const SweepLaunch& launch);
 
 /// The Slurm backend (sweep_slurm.cpp): submits the runs as job arrays of `tocsim sweep DIR --task
 /// I` and, unless --no-wait, waits for them. A task that Slurm ended before it wrote its run folder
 /// (time limit, cancel) becomes a failed run folder naming the task and its log. Bad input (no
 /// sbatch, a job sbatch refuses) is a kBadInput diagnostic; a wait that timed out or a task that
-/// can never start is internal (the jobs stay queued).
+/// can never start is internal (the jobs stay queued). Once the arrays have ended, every submitted
+/// run without a new run folder (a task cancelled while pending vanishes from squeue) is a failed
+/// run folder naming its task.
 core::Status RunSlurm(const SweepLaunch& launch);
 
 /// Counts from a gather.
@@ -78,7 +129,9 @@ struct GatherResult {
 };
 
 /// `tocsim sweep --gather DIR`: writes sweep.csv, timing.csv, sweep.md and plots/ from the run
-/// folders there are. Plot failures (no gnuplot) are warnings.
+/// folders there are. A run folder whose world.yaml is not its point's (DIR/sweep.json edited, a
+/// folder copied in from another sweep) is a failed row saying so. Plot failures (no gnuplot) are
+/// warnings.
 core::Result<GatherResult> GatherSweep(const std::filesystem::path& dir, bool plots, bool quiet);
 
 }  // namespace tocsim::app

@@ -36,14 +36,19 @@ int ReportGather(const fs::path& dir, const GatherResult& g, bool quiet) {
     if (g.missing) std::printf(", %llu not finished", static_cast<unsigned long long>(g.missing));
     std::printf("\n");
   }
+  const auto total = static_cast<unsigned long long>(g.ok + g.failed + g.missing);
   if (g.failed) {
     std::fprintf(stderr, "error: %llu of %llu runs failed; their messages are in %s/sweep.csv\n",
-                 static_cast<unsigned long long>(g.failed),
-                 static_cast<unsigned long long>(g.ok + g.failed + g.missing),
-                 dir.string().c_str());
-    return 1;
+                 static_cast<unsigned long long>(g.failed), total, dir.string().c_str());
   }
-  return 0;
+  if (g.missing) {
+    // a study with runs missing is not a result: its means are over fewer seeds than asked
+    std::fprintf(stderr,
+                 "error: %llu of %llu runs have no run folder (not run yet, still running, or "
+                 "lost); run the same sweep again to do them\n",
+                 static_cast<unsigned long long>(g.missing), total);
+  }
+  return g.failed || g.missing ? 1 : 0;
 }
 
 int RunSweep(const SweepArgs& args) {
@@ -56,11 +61,11 @@ int RunSweep(const SweepArgs& args) {
   // read and check everything before anything is written
   auto spec = io::ReadSweepFile(args.target);
   if (!spec) return Report(spec.error());
-  if (auto s = ValidateSweep(*spec); !s) return Report(s.error());
+  if (auto s = ValidateSweep(*spec, args.quiet); !s) return Report(s.error());
   const fs::path dir = args.out.empty() ? fs::path("sweeps") / spec->name : fs::path(args.out);
   std::error_code ec;  // a path the OS refuses counts as absent; PrepareSweep then names why
   const bool dir_existed = fs::exists(dir, ec), slurm_dir_existed = fs::exists(SlurmDir(dir), ec);
-  auto prepared = PrepareSweep(*spec, dir, args.force);
+  auto prepared = PrepareSweep(*spec, dir, args.force, args.quiet);
   if (!prepared) return Report(prepared.error());
   SweepLaunch& launch = *prepared;
   launch.jobs = args.jobs > 0 ? args.jobs : DefaultJobs();

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/progress.h"
 #include "app/student_t.h"
 #include "app/sweep.h"
 #include "core/atomic_file.h"
@@ -306,8 +307,22 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
   if (!spec) return spec.error();
   std::vector<RunRow> rows;
   GatherResult g;
+  PointWorlds worlds(*spec);
+  Progress progress("[" + spec->name + "] gathering " + std::to_string(spec->run_count()) + " runs",
+                    quiet);
   for (std::uint64_t run = 0; run < spec->run_count(); ++run) {
-    rows.push_back(ReadRun(RunFolder(dir, *spec, run)));
+    const fs::path folder = RunFolder(dir, *spec, run);
+    rows.push_back(ReadRun(folder));
+    if (rows.back().status == RunRow::Status::kOk && !worlds.Matches(folder, run)) {
+      // the row would carry this run's axis values and seed for a world that had others
+      rows.back() = RunRow{};
+      rows.back().status = RunRow::Status::kFailed;
+      rows.back().message =
+          "error: " + (folder / "world.yaml").string() +
+          " is not the world of this run's point (was sweep.json edited, or the folder copied "
+          "from another sweep?); run the sweep again to redo it";
+    }
+    progress.Update(static_cast<double>(run + 1) / static_cast<double>(spec->run_count()));
     switch (rows.back().status) {
       case RunRow::Status::kOk:
         ++g.ok;
@@ -320,6 +335,7 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
         break;
     }
   }
+  progress.Done();
   if (auto s = core::WriteFileAtomically(dir / "sweep.csv", SweepCsv(*spec, dir, rows)); !s)
     return s.error();
   if (auto s = core::WriteFileAtomically(dir / "timing.csv", TimingCsv(rows)); !s) return s.error();

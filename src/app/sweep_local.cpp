@@ -5,6 +5,8 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <map>
 #include <string>
 
@@ -25,9 +27,10 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-// `tocsim sweep DIR --task I` as a child with stdout and stderr on /dev/null (the run folder keeps
-// the message of a failure); -1 when it cannot be started
-pid_t SpawnTask(const fs::path& exe, const fs::path& dir, std::uint64_t run) {
+// `tocsim sweep DIR --task I` as a child with stdout on /dev/null and stderr into `log` (the run
+// folder keeps the message of a failure; the log tells how a task that wrote nothing ended); -1
+// when it cannot be started
+pid_t SpawnTask(const fs::path& exe, const fs::path& dir, std::uint64_t run, const fs::path& log) {
   const std::string e = exe.string(), d = dir.string(), r = std::to_string(run);
   std::vector<char*> argv = {const_cast<char*>(e.c_str()), const_cast<char*>("sweep"),
                              const_cast<char*>(d.c_str()), const_cast<char*>("--task"),
@@ -35,7 +38,7 @@ pid_t SpawnTask(const fs::path& exe, const fs::path& dir, std::uint64_t run) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = -1;
   const int rc = posix_spawn(&pid, e.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
@@ -88,17 +91,55 @@ class SweepProgress {
   Clock::time_point start_, last_{};
 };
 
-// a child that died without writing its folder (a crash) becomes a failed run
-void RecordCrash(const fs::path& folder, int status) {
-  std::error_code ec;
-  if (fs::exists(folder / "error.txt") || fs::exists(folder / "summary.json")) return;
-  fs::create_directories(folder, ec);
-  const std::string what =
-      WIFSIGNALED(status)
-          ? "the run crashed (signal " + std::to_string(WTERMSIG(status)) + ")"
-          : "the run exited with code " + std::to_string(WEXITSTATUS(status)) + " without a result";
-  (void)core::WriteFileAtomically(folder / "error.txt", "error: " + what + "\n");
+// the last line the task printed, for a failure message
+std::string LastLine(const fs::path& log) {
+  std::ifstream in(log, std::ios::binary);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  }
+  if (last.size() > 300) last = last.substr(0, 300) + "...";
+  return last;
 }
+
+// a task that ended without writing its run folder (a plugin calling exit(), out of memory, a
+// full disk, a crash) becomes a failed run that says how it ended
+void RecordLostRun(const fs::path& folder, int status, const fs::path& log) {
+  std::string what;
+  if (WIFSIGNALED(status)) {
+    what = "the run was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
+           strsignal(WTERMSIG(status)) + ")";
+  } else {
+    what = "the run exited with code " + std::to_string(WEXITSTATUS(status)) +
+           " without writing its run folder";
+  }
+  const std::string said = LastLine(log);
+  what += said.empty() ? " and printed nothing" : "; its last message: " + said;
+  if (auto s = WriteFailedRunFolder(folder, "error: " + what); !s) {
+    std::fprintf(stderr, "warning: %s\n", s.error().ToString().c_str());
+  }
+}
+
+// what a task that died mid-run left in runs/: its .NNNN.tmp.PID folder, and the lock and staging
+// folder of the run it was writing in there (..NNNN.tmp.PID.lock, ..NNNN.tmp.PID.staging.PID)
+void RemoveTaskTemporaries(const fs::path& runs, pid_t pid) {
+  const std::string tag = ".tmp." + std::to_string(pid);
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(runs, ec)) {
+    const std::string n = e.path().filename().string();
+    const std::size_t at = n.find(tag);
+    if (n.empty() || n[0] != '.' || at == std::string::npos) continue;
+    const std::size_t end = at + tag.size();
+    if (end == n.size() || n[end] == '.') fs::remove_all(e.path(), ec);
+  }
+}
+
+// one task being run: its run, its run folder's id when it started, its stderr
+struct Task {
+  std::uint64_t run = 0;
+  std::uint64_t folder_id = 0;
+  fs::path log;
+};
 
 }  // namespace
 
@@ -107,19 +148,26 @@ core::Status RunLocal(const SweepLaunch& launch) {
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (ec) return core::Internal("cannot find this program's path: " + ec.message());
   SweepProgress progress(launch.spec.name, launch.runs.size(), launch.quiet);
-  std::map<pid_t, std::uint64_t> running;
+  std::map<pid_t, Task> running;
   std::size_t next = 0, done = 0, failed = 0;
   bool stop = false;
   while ((next < launch.runs.size() && !stop) || !running.empty()) {
     // keep `jobs` children busy
     while (!stop && !g_interrupted.load() && next < launch.runs.size() &&
            static_cast<int>(running.size()) < launch.jobs) {
-      const pid_t pid = SpawnTask(exe, launch.dir, launch.runs[next]);
+      Task task;
+      task.run = launch.runs[next];
+      const fs::path folder = RunFolder(launch.dir, launch.spec, task.run);
+      task.folder_id = FolderId(folder);
+      task.log = folder.parent_path() /
+                 ("." + folder.filename().string() + ".log." + std::to_string(::getpid()));
+      const pid_t pid = SpawnTask(exe, launch.dir, task.run, task.log);
       if (pid < 0) {
         stop = true;
         break;
       }
-      running[pid] = launch.runs[next++];
+      running[pid] = std::move(task);
+      ++next;
     }
     if (g_interrupted.load()) {
       // SIGTERM to this process alone: pass it on; the terminal's Ctrl-C reached them already
@@ -140,16 +188,20 @@ core::Status RunLocal(const SweepLaunch& launch) {
     if (pid < 0) return core::Internal("waiting for the runs failed");
     auto it = running.find(pid);
     if (it == running.end()) continue;
-    const std::uint64_t run = it->second;
+    const Task task = std::move(it->second);
     running.erase(it);
     const bool interrupted = WIFEXITED(status) && WEXITSTATUS(status) == 130;
-    if (interrupted || (g_interrupted.load() && WIFSIGNALED(status))) continue;
-    ++done;
-    if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
-      ++failed;
-      if (!(WIFEXITED(status) && WEXITSTATUS(status) == 1))
-        RecordCrash(RunFolder(launch.dir, launch.spec, run), status);
+    if (!interrupted && !(g_interrupted.load() && WIFSIGNALED(status))) {
+      ++done;
+      const fs::path folder = RunFolder(launch.dir, launch.spec, task.run);
+      // whatever the exit code: a run folder not replaced by the task is a lost run
+      const bool wrote = FolderId(folder) != task.folder_id && FolderId(folder) != 0;
+      if (!wrote) RecordLostRun(folder, status, task.log);
+      if (!wrote || !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) ++failed;
     }
+    std::error_code ec;
+    fs::remove(task.log, ec);
+    RemoveTaskTemporaries(launch.dir / "runs", pid);
     progress.Update(done, failed);
   }
   progress.Update(done, failed, true);

@@ -3,6 +3,8 @@
 // ended before they wrote their run folder (time limit, cancel, node failure) into failed runs.
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
+#include <map>
 
 #include "app/slurm_backend.h"
 #include "app/sweep.h"
@@ -18,31 +20,45 @@ std::size_t ClusterMaxArraySize() {
   return ParseMaxArraySize(out.exit_code == 0 ? out.output : "", 1001);
 }
 
-// a failed run folder holding only error.txt, written whole (temporary folder, then rename)
-void WriteFailedRun(const fs::path& folder, const std::string& message) {
-  const fs::path tmp = folder.parent_path() / ("." + folder.filename().string() + ".tmp.slurm");
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
-  fs::create_directories(tmp, ec);
-  if (ec || !core::WriteFileAtomically(tmp / "error.txt", message + "\n")) return;
-  fs::rename(tmp, folder, ec);
-  if (ec) fs::remove_all(tmp, ec);
+// the last non-empty line of a task's log, or ""
+std::string LastLogLine(const fs::path& log) {
+  std::ifstream in(log, std::ios::binary);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  }
+  return last.size() > 300 ? last.substr(0, 300) + "..." : last;
 }
 
-// tasks that Slurm ended without a run folder (the task's own failures write error.txt themselves)
+// every submitted run whose folder the arrays did not replace becomes a failed run naming its task:
+// a task Slurm ended (time limit, cancel, node failure) and, once all arrays ended (`all`), one
+// cancelled while still pending, which vanishes from squeue without a trace
 void RecordSlurmFailures(const SweepLaunch& launch, const ArrayJob& job,
-                         const std::vector<std::string>& job_ids, const ArrayProgress& progress) {
-  for (const FailedTask& task : progress.failed_tasks) {
-    const auto k = std::find(job_ids.begin(), job_ids.end(), task.job_id) - job_ids.begin();
-    const std::size_t line = static_cast<std::size_t>(k) * job.max_array_size + task.index;
-    if (k >= static_cast<long>(job_ids.size()) || line >= launch.runs.size()) continue;
+                         const std::vector<std::string>& job_ids, const ArrayProgress& progress,
+                         const std::vector<std::uint64_t>& folder_ids, bool all) {
+  std::map<std::pair<std::string, std::size_t>, const FailedTask*> ended;
+  for (const FailedTask& task : progress.failed_tasks) ended[{task.job_id, task.index}] = &task;
+  for (std::size_t line = 0; line < launch.runs.size(); ++line) {
     const fs::path folder = RunFolder(launch.dir, launch.spec, launch.runs[line]);
-    if (fs::exists(folder)) continue;
-    const std::string log = (SlurmDir(job.sweep_dir) / "logs" /
-                             (task.job_id + "_" + std::to_string(task.index) + ".out"))
-                                .string();
-    WriteFailedRun(folder, "slurm task " + task.job_id + "_" + std::to_string(task.index) +
-                               " ended " + task.state + " (" + task.reason + "); its log: " + log);
+    const std::uint64_t id = FolderId(folder);
+    if (id != 0 && id != folder_ids[line]) continue;  // the task wrote it
+    const std::size_t k =
+        std::min(line / std::max<std::size_t>(job.max_array_size, 1), job_ids.size() - 1);
+    const std::size_t index = line - k * job.max_array_size;
+    const std::string task = job_ids[k] + "_" + std::to_string(index);
+    const fs::path log = SlurmDir(job.sweep_dir) / "logs" / (task + ".out");
+    const auto it = ended.find({job_ids[k], index});
+    if (it == ended.end() && !all) continue;  // may still run
+    std::string message = "error: slurm task " + task;
+    if (it != ended.end()) {
+      message += " ended " + it->second->state + " (" + it->second->reason + ")";
+    } else {
+      message += " ended without writing its run folder (cancelled before it started, or killed)";
+    }
+    const std::string said = LastLogLine(log);
+    message += "; its log: " + log.string() + (said.empty() ? "" : " (last line: " + said + ")");
+    if (auto s = WriteFailedRunFolder(folder, message); !s)
+      std::fprintf(stderr, "warning: %s\n", s.error().ToString().c_str());
   }
 }
 
@@ -56,6 +72,9 @@ core::Status RunSlurm(const SweepLaunch& launch) {
   const ArrayJob job{"tocsim-" + launch.spec.name, binary, fs::absolute(launch.dir),
                      ClusterMaxArraySize()};
   const std::vector<std::size_t> runs(launch.runs.begin(), launch.runs.end());
+  std::vector<std::uint64_t> folder_ids;
+  for (const std::uint64_t run : launch.runs)
+    folder_ids.push_back(FolderId(RunFolder(launch.dir, launch.spec, run)));
   auto ids = SubmitArray(job, runs, options);
   if (!ids) return ids.error();
   const std::vector<std::string>& job_ids = ids.value();
@@ -72,11 +91,13 @@ core::Status RunSlurm(const SweepLaunch& launch) {
   }
   auto progress = WaitForArrays(job_ids, runs.size(), options, launch.quiet);
   if (!progress) return progress.error();
-  RecordSlurmFailures(launch, job, job_ids, *progress);
   if (!progress->stuck.empty()) {
+    RecordSlurmFailures(launch, job, job_ids, *progress, folder_ids, false);
     return core::Internal("slurm task " + progress->stuck.front() + " will never start; scancel " +
                           job_ids.front() + ", fix the cause and run the sweep again");
   }
+  RecordSlurmFailures(launch, job, job_ids, *progress, folder_ids, true);
+  RemoveStaleTemporaries(launch.dir, true);  // no task of these arrays runs any more
   return core::Ok{};
 }
 

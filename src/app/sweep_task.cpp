@@ -1,16 +1,25 @@
 // One run of a resolved sweep (`tocsim sweep DIR --task I`), the checks before a sweep starts, and
 // which runs are already done. See sweep.h for the contract.
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 #include <system_error>
 
+#include <fcntl.h>
 #include <nlohmann/json.hpp>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include "app/progress.h"
 #include "app/run_pipeline.h"
 #include "app/sweep.h"
 #include "core/atomic_file.h"
@@ -33,17 +42,16 @@ std::string ReadText(const fs::path& p) {
 
 // the run folder holds a complete summary and the world of this point, and the run did not fail
 // (a run that stopped at run time has a summary up to the stop and error.txt: it runs again)
-bool RunIsDone(const fs::path& folder, const std::string& expected_world) {
+bool RunIsDone(const fs::path& folder) {
   if (fs::exists(folder / "error.txt")) return false;
   std::ifstream in(folder / "summary.json", std::ios::binary);
   if (!in) return false;
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
-    if (!j.is_object() || !j.contains("convergence_time")) return false;
+    return j.is_object() && j.contains("convergence_time");
   } catch (const std::exception&) {
     return false;
   }
-  return ReadText(folder / "world.yaml") == expected_world;
 }
 
 // replaces `final` by `fresh` so that a reader sees the old folder or the new one, never a mix
@@ -109,6 +117,61 @@ core::Result<model::RunSummary> RunAttempts(const io::SweepSpec& spec, std::uint
 
 }  // namespace
 
+PointWorlds::PointWorlds(const io::SweepSpec& spec) : spec_(spec) {}
+
+bool PointWorlds::Matches(const fs::path& folder, std::uint64_t run) {
+  const std::string path = io::WorldOf(spec_, run);
+  if (!texts_.count(path)) texts_[path] = ReadText(path);
+  const std::string found = ReadText(folder / "world.yaml");
+  if (found.empty()) return false;
+  // any duration of its chain: an extended run keeps the duration it converged at
+  const std::vector<double> chain = ChainOf(spec_, run, texts_[path]);
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    auto world = io::LoadWorldFromText(texts_[path], path, AttemptOverrides(spec_, run, chain, k));
+    if (!world) continue;
+    auto expected = io::RunFolderWorldYaml(*world);
+    if (expected && *expected == found) return true;
+  }
+  return false;
+}
+
+std::uint64_t FolderId(const fs::path& folder) {
+  struct stat st {};
+  if (::stat(folder.c_str(), &st) != 0) return 0;
+  return (static_cast<std::uint64_t>(st.st_dev) << 40) ^ static_cast<std::uint64_t>(st.st_ino);
+}
+
+core::Status WriteFailedRunFolder(const fs::path& folder, const std::string& message) {
+  const fs::path tmp = folder.parent_path() /
+                       ("." + folder.filename().string() + ".tmp." + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp, ec);
+  if (ec) return core::Internal("cannot create " + tmp.string() + ": " + ec.message());
+  if (auto s = core::WriteFileAtomically(tmp / "error.txt", message + "\n"); !s) {
+    fs::remove_all(tmp, ec);
+    return s;
+  }
+  auto s = ReplaceFolder(tmp, folder);
+  if (!s) fs::remove_all(tmp, ec);
+  return s;
+}
+
+void RemoveStaleTemporaries(const fs::path& dir, bool all) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir / "runs", ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.empty() || n[0] != '.') continue;
+    // .NNNN.tmp.PID, .NNNN.old.PID, .NNNN.log.PID: a task's, removed when its process is gone
+    const std::size_t dot = n.rfind('.');
+    const std::string pid = n.substr(dot + 1);
+    const bool numeric = !pid.empty() && pid.find_first_not_of("0123456789") == std::string::npos;
+    const bool dead =
+        numeric && ::kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH;
+    if (all || dead || pid == "slurm") fs::remove_all(e.path(), ec);
+  }
+}
+
 fs::path RunFolder(const fs::path& dir, const io::SweepSpec& spec, std::uint64_t run) {
   const std::size_t width = std::max<std::size_t>(4, std::to_string(spec.run_count() - 1).size());
   std::string n = std::to_string(run);
@@ -116,8 +179,50 @@ fs::path RunFolder(const fs::path& dir, const io::SweepSpec& spec, std::uint64_t
   return dir / "runs" / n;
 }
 
-core::Status ValidateSweep(const io::SweepSpec& spec) {
+// every attempt `extend` may make of `run` is a world the reader accepts (whole ticks, under the
+// tick cap), checked before anything runs rather than after the first attempt
+core::Status ValidateAttempts(const io::SweepSpec& spec, std::uint64_t run, const std::string& text,
+                              const model::World& world, std::set<std::string>* checked) {
+  if (!spec.extend.enabled()) return core::Ok{};
+  const double d = world.spec.duration_s;
+  const std::uint64_t attempts = io::AttemptCount(d, spec.extend);
+  if (attempts > io::kMaxExtendAttempts) {
+    char msg[300];
+    std::snprintf(
+        msg, sizeof(msg),
+        "factor %.17g takes %s attempts to grow a %g s run to max_duration %g s, more "
+        "than the %llu allowed; use a larger factor",
+        spec.extend.factor,
+        attempts == std::numeric_limits<std::uint64_t>::max() ? "billions of"
+                                                              : std::to_string(attempts).c_str(),
+        d, spec.extend.max_duration_s, static_cast<unsigned long long>(io::kMaxExtendAttempts));
+    return core::BadInput(spec.file, spec.extend.line, "extend", msg);
+  }
+  // the attempts depend on the base world, its duration and its tick only
+  char key[80];
+  std::snprintf(key, sizeof(key), "|%.17g|%.17g", d, world.spec.dt_s);
+  if (!checked->insert(io::WorldOf(spec, run) + key).second) return core::Ok{};
+  const std::vector<double> chain = io::DurationChain(d, spec.extend);
+  for (std::size_t k = 1; k < chain.size(); ++k) {
+    auto w =
+        io::LoadWorldFromText(text, io::WorldOf(spec, run), AttemptOverrides(spec, run, chain, k));
+    if (w) continue;
+    if (w.error().file == spec.file) return w.error();
+    // about another key than duration (the robots' start, a plugin): still this attempt's doing
+    char msg[96];
+    std::snprintf(msg, sizeof(msg),
+                  "the attempt of %.17g s is not a world the reader accepts: ", chain[k]);
+    return core::BadInput(spec.file, spec.extend.line, "extend", msg + w.error().ToString());
+  }
+  return core::Ok{};
+}
+
+core::Status ValidateSweep(const io::SweepSpec& spec, bool quiet) {
   std::map<std::string, std::string> texts;
+  std::set<std::string> attempts_checked;
+  // a sweep of a million runs takes minutes to check: say so
+  Progress progress(
+      "[" + spec.name + "] checking " + std::to_string(spec.point_count()) + " points", quiet);
   // every axis combination once (with the first seed); a seed is valid in any point
   for (std::uint64_t point = 0; point < spec.point_count(); ++point) {
     const std::uint64_t run = point * spec.seeds_per_point();
@@ -127,44 +232,123 @@ core::Status ValidateSweep(const io::SweepSpec& spec) {
     if (!world) return world.error();
     auto controller = sim::MakeController(*world);
     if (!controller) return controller.error();
+    if (auto s = ValidateAttempts(spec, run, texts[path], *world, &attempts_checked); !s) return s;
+    if (g_interrupted.load()) return core::Internal("interrupted while checking the sweep");
+    progress.Update(static_cast<double>(point + 1) / static_cast<double>(spec.point_count()));
   }
+  progress.Done();
   return core::Ok{};
 }
 
-std::vector<std::uint64_t> PendingRuns(const fs::path& dir, const io::SweepSpec& spec, bool force) {
+std::vector<std::uint64_t> PendingRuns(const fs::path& dir, const io::SweepSpec& spec, bool force,
+                                       bool quiet) {
   std::vector<std::uint64_t> pending;
-  std::map<std::string, std::string> texts;
+  PointWorlds worlds(spec);
+  Progress progress("[" + spec.name + "] looking for runs done already", quiet || force);
   for (std::uint64_t run = 0; run < spec.run_count(); ++run) {
     const fs::path folder = RunFolder(dir, spec, run);
-    const std::string path = io::WorldOf(spec, run);
-    bool done = false;
-    if (!force && fs::exists(folder / "summary.json")) {
-      if (!texts.count(path)) texts[path] = ReadText(path);
-      // done at any duration of its chain: an extended run keeps the duration it converged at
-      const std::vector<double> chain = ChainOf(spec, run, texts[path]);
-      for (std::size_t k = 0; k < chain.size() && !done; ++k) {
-        auto world =
-            io::LoadWorldFromText(texts[path], path, AttemptOverrides(spec, run, chain, k));
-        if (!world) continue;
-        auto expected = io::RunFolderWorldYaml(*world);
-        done = expected && RunIsDone(folder, *expected);
-      }
-    }
+    const bool done = !force && RunIsDone(folder) && worlds.Matches(folder, run);
     if (!done) pending.push_back(run);
+    progress.Update(static_cast<double>(run + 1) / static_cast<double>(spec.run_count()));
   }
+  progress.Done();
   return pending;
 }
 
-core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const fs::path& dir, bool force) {
+SweepLock::~SweepLock() {
+  // unlinked while still held: a waiter that opened the old file sees it replaced
+  ::unlink(path_.c_str());
+  ::close(fd_);
+}
+
+core::Result<std::shared_ptr<SweepLock>> SweepLock::Acquire(const fs::path& dir) {
+  const fs::path path = dir / ".sweep.lock";
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) {
+      return core::BadInput("", 0, "--out",
+                            "cannot write into " + dir.string() + ": " + std::strerror(errno));
+    }
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      char buf[32] = {};
+      const ssize_t n = ::pread(fd, buf, sizeof(buf) - 1, 0);
+      ::close(fd);
+      if (err != EWOULDBLOCK) {
+        // NFS without lockd, some FUSE mounts: two sweeps could not be kept apart there
+        ::unlink(path.c_str());
+        return core::BadInput("", 0, "--out",
+                              "cannot lock " + path.string() + " (" + std::strerror(err) +
+                                  "): its filesystem does not support file locks, so a second "
+                                  "sweep into it could not be refused; choose a folder on a "
+                                  "local or lock-capable filesystem");
+      }
+      const std::string pid = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "unknown";
+      return core::BadInput("", 0, "--out",
+                            "another tocsim sweep (pid " + pid + ") is running into " +
+                                dir.string() + "; wait for it to finish, or choose another --out");
+    }
+    // the previous holder may have removed the file between our open and our lock: retry then
+    struct stat by_fd {
+    }, by_path{};
+    if (::fstat(fd, &by_fd) == 0 && ::stat(path.c_str(), &by_path) == 0 &&
+        by_fd.st_ino == by_path.st_ino && by_fd.st_dev == by_path.st_dev) {
+      const std::string pid = std::to_string(::getpid());
+      if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
+        ::close(fd);
+        return core::BadInput("", 0, "--out",
+                              "cannot write into " + dir.string() + ": " + std::strerror(errno));
+      }
+      return std::shared_ptr<SweepLock>(new SweepLock(fd, path));
+    }
+    ::close(fd);
+  }
+  return core::Internal("cannot lock " + path.string() + ": it keeps being replaced");
+}
+
+namespace {
+
+// creates `dir` and its missing parents; on failure removes the parents it made (a name the OS
+// refuses must not leave an empty sweeps/ behind)
+core::Status CreateFolder(const fs::path& dir) {
+  std::vector<fs::path> made;
+  std::error_code ec;
+  for (fs::path p = dir; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    made.push_back(p);
+    if (p == p.parent_path()) break;
+  }
+  fs::create_directories(dir, ec);
+  if (!ec) return core::Ok{};
+  for (const fs::path& p : made) fs::remove(p, ec);  // innermost first; only empty ones go
+  std::error_code why;
+  fs::create_directories(dir, why);
+  return core::BadInput("", 0, "--out",
+                        "cannot create " + dir.string() + ": " +
+                            (why ? why.message() : std::string("it cannot be made")));
+}
+
+}  // namespace
+
+core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const fs::path& dir, bool force,
+                                       bool quiet) {
   SweepLaunch launch;
   launch.dir = dir;
   launch.spec = spec;
   std::error_code ec;
-  fs::create_directories(dir / "runs", ec);
-  if (ec) return core::Internal("cannot create " + dir.string() + ": " + ec.message());
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    return core::BadInput("", 0, "--out", dir.string() + " exists and is not a folder");
+  }
+  if (auto s = CreateFolder(dir); !s) return s.error();
+  // the lock before anything of an earlier sweep is touched
+  auto lock = SweepLock::Acquire(dir);
+  if (!lock) return lock.error();
+  launch.lock = *lock;
+  if (auto s = CreateFolder(dir / "runs"); !s) return s.error();
   if (auto s = core::WriteFileAtomically(dir / "sweep.json", io::SweepJson(spec)); !s)
     return s.error();
-  launch.runs = PendingRuns(dir, spec, force);
+  // a Slurm task's pid is another machine's: its temporaries go once its arrays have ended
+  if (!fs::exists(SlurmDir(dir) / "job_ids.txt", ec)) RemoveStaleTemporaries(dir, false);
+  launch.runs = PendingRuns(dir, spec, force, quiet);
   return launch;
 }
 

@@ -36,14 +36,17 @@ constexpr std::size_t kTextBytes = 4096;
 
 /// The shared page(s): a header, then q, tau (2n doubles each), alpha (n doubles), the poses (3n
 /// doubles: x, y, yaw) and, with a formation, q_ref and qdot_ref (2n doubles each).
-struct Header {
+// 16-byte aligned, and so is what follows it: the torques are read as Eigen::Vector2d, whose
+// stores are aligned
+struct alignas(16) Header {
   double t = 0.0;
   double q_r[2] = {0, 0}, qdot_r[2] = {0, 0};
   double leader[5] = {0, 0, 0, 0, 0};  ///< x, y, yaw, v, omega of the virtual leader
   int poses = 0;                       ///< 1: the poses are this tick's
   int formation = 0;                   ///< 1: q_ref, qdot_ref and leader are this tick's
   int kind = 0;                        ///< ErrorKind of a load failure
-  int robot = -1;  ///< the robot a failed tick is about (Controller::failure_robot)
+  int robot = -1;        ///< the robot a failed tick is about (Controller::failure_robot)
+  int message_size = 0;  ///< m of the loaded plugin; > 0: the message pages hold inbox, outbox
   char key[128] = {};
   char text[kTextBytes] = {};  ///< the plugin's name, or what went wrong
 };
@@ -76,6 +79,7 @@ class IsolatedPlugin final : public Controller {
                      const ControlSetup& setup);
 
   std::string name() const override { return name_; }
+  int message_size() const override { return message_size_; }
   void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override;
   std::optional<std::string> failure() const override { return failure_; }
@@ -92,6 +96,15 @@ class IsolatedPlugin final : public Controller {
   double* pose() { return alpha() + n_; }
   double* q_ref() { return pose() + 3 * n_; }
   double* qdot_ref() { return q_ref() + 2 * n_; }
+  // the message pages (a memfd both processes map once the child knows m): the inbox (one
+  // message per edge), then the outbox (one per robot)
+  std::size_t InboxDoubles() const { return edges_ * static_cast<std::size_t>(message_size_); }
+  std::size_t MessageBytes() const {
+    return (InboxDoubles() + static_cast<std::size_t>(n_ * message_size_)) * sizeof(double);
+  }
+  double* inbox() { return static_cast<double*>(messages_); }
+  double* outbox() { return inbox() + InboxDoubles(); }
+  bool MapMessages();
   [[noreturn]] void ChildMain(const std::string& path_or_name, const std::string& world_dir,
                               const ControlSetup& setup);
   /// The child's answer within `seconds`, or 0 with failure_ set (crash, hang, interrupt).
@@ -99,8 +112,12 @@ class IsolatedPlugin final : public Controller {
   void Stop();
 
   int n_;
+  std::size_t edges_ = 0;
   double dt_s_, deadline_s_;
   void* shm_ = MAP_FAILED;
+  int messages_fd_ = -1;
+  int message_size_ = 0;
+  void* messages_ = MAP_FAILED;
   pid_t child_ = -1;
   int to_child_ = -1, from_child_ = -1;
   std::string name_;
@@ -110,7 +127,7 @@ class IsolatedPlugin final : public Controller {
 
 core::Status IsolatedPlugin::Start(const std::string& path_or_name, const std::string& world_dir,
                                    const ControlSetup& setup) {
-  static_assert(sizeof(Header) % alignof(double) == 0);
+  static_assert(sizeof(Header) % 16 == 0);
   shm_ = ::mmap(nullptr, Bytes(), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
   int down[2], up[2];
   if (shm_ == MAP_FAILED || ::pipe2(down, O_CLOEXEC) != 0) {
@@ -122,6 +139,11 @@ core::Status IsolatedPlugin::Start(const std::string& path_or_name, const std::s
     return core::Internal(std::string("cannot set up the plugin process: ") + std::strerror(errno));
   }
   new (shm_) Header();
+  edges_ = static_cast<std::size_t>(setup.graph->edge_count());
+  messages_fd_ = ::memfd_create("tocsim-plugin-messages", MFD_CLOEXEC);
+  if (messages_fd_ < 0) {
+    return core::Internal(std::string("cannot set up the plugin process: ") + std::strerror(errno));
+  }
   const pid_t parent = ::getpid();
   child_ = ::fork();
   if (child_ < 0)
@@ -133,7 +155,7 @@ core::Status IsolatedPlugin::Start(const std::string& path_or_name, const std::s
     from_child_ = up[1];
     // everything else the parent had open (its output files, its lock) is not the child's
     for (int fd = 3; fd < 4096; ++fd) {
-      if (fd != to_child_ && fd != from_child_) ::close(fd);
+      if (fd != to_child_ && fd != from_child_ && fd != messages_fd_) ::close(fd);
     }
     ChildMain(path_or_name, world_dir, setup);
   }
@@ -144,6 +166,11 @@ core::Status IsolatedPlugin::Start(const std::string& path_or_name, const std::s
   const char answer = Await(std::max(kMinLoadDeadline_s, deadline_s_), "while loading");
   if (answer == kLoaded) {
     name_ = header()->text;
+    message_size_ = header()->message_size;
+    if (message_size_ > 0 && !MapMessages()) {
+      return core::Internal(std::string("cannot map the plugin's messages: ") +
+                            std::strerror(errno));
+    }
     return core::Ok{};
   }
   if (answer == kLoadFailed) {
@@ -160,6 +187,7 @@ void IsolatedPlugin::ChildMain(const std::string& path_or_name, const std::strin
   // tocsim decides what a Ctrl-C means; the child goes when tocsim goes
   ::signal(SIGINT, SIG_IGN);
   ::signal(SIGTERM, SIG_IGN);
+  KeepDefaultFaultSignals();  // a crash here is the parent's to report, as a signal
   const auto send = [&](char c) {
     if (::write(from_child_, &c, 1) != 1) ::_exit(1);
   };
@@ -171,17 +199,18 @@ void IsolatedPlugin::ChildMain(const std::string& path_or_name, const std::strin
     send(kLoadFailed);
     ::_exit(0);
   }
-  if ((*controller)->message_size() > 0) {
-    // the shared page carries torques, not the messages between robots (ALGORITHM.md section 8)
-    header()->kind = static_cast<int>(core::ErrorKind::kBadInput);
+  // messages between robots (ALGORITHM.md section 8) go through pages sized now that m is known
+  message_size_ = (*controller)->message_size();
+  if (message_size_ > 0 &&
+      (::ftruncate(messages_fd_, static_cast<off_t>(MessageBytes())) != 0 || !MapMessages())) {
+    header()->kind = static_cast<int>(core::ErrorKind::kInternal);
     CopyText(header()->key, sizeof(header()->key), "controller.isolate");
     CopyText(header()->text, kTextBytes,
-             "the plugin '" + (*controller)->name() +
-                 "' sends messages between robots, which an isolated plugin cannot yet do; "
-                 "run it with isolate: false");
+             std::string("cannot share the plugin's messages: ") + std::strerror(errno));
     send(kLoadFailed);
     ::_exit(0);
   }
+  header()->message_size = message_size_;
   CopyText(header()->text, kTextBytes, (*controller)->name());
   send(kLoaded);
   static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double));
@@ -202,6 +231,10 @@ void IsolatedPlugin::ChildMain(const std::string& path_or_name, const std::strin
                  {},
                  {}};
     if (h.poses) in.pose = std::span<const model::Pose2>(pose, n_);
+    if (message_size_ > 0) {
+      in.inbox = std::span<const double>(inbox(), InboxDoubles());
+      in.outbox = std::span<double>(outbox(), static_cast<std::size_t>(n_ * message_size_));
+    }
     if (h.formation) {
       in.q_ref = std::span<const Eigen::Vector2d>(q_ref, n_);
       in.qdot_ref = std::span<const Eigen::Vector2d>(qdot_ref, n_);
@@ -272,6 +305,12 @@ void IsolatedPlugin::Compute(const TickInput& in, std::span<Eigen::Vector2d> tau
     const double leader[5] = {l.pose.x_m, l.pose.y_m, l.pose.yaw_rad, l.v_mps, l.omega_radps};
     std::copy(std::begin(leader), std::end(leader), std::begin(h.leader));
   }
+  if (message_size_ > 0) {
+    TOCSIM_DCHECK(in.inbox.size() == InboxDoubles() &&
+                  in.outbox.size() == static_cast<std::size_t>(n_ * message_size_));
+    std::copy(in.inbox.begin(), in.inbox.end(), inbox());
+    std::copy(in.outbox.begin(), in.outbox.end(), outbox());
+  }
   const std::string when = "at " + TickText(in.t_s, dt_s_);
   const char go = kTick;
   if (::write(to_child_, &go, 1) != 1) {
@@ -292,6 +331,12 @@ void IsolatedPlugin::Compute(const TickInput& in, std::span<Eigen::Vector2d> tau
   const auto* shared_tau = reinterpret_cast<const Eigen::Vector2d*>(this->tau());
   std::copy(shared_tau, shared_tau + n_, tau.begin());
   std::memcpy(alpha.data(), this->alpha(), n_ * sizeof(double));
+  if (message_size_ > 0) std::copy(outbox(), outbox() + in.outbox.size(), in.outbox.begin());
+}
+
+bool IsolatedPlugin::MapMessages() {
+  messages_ = ::mmap(nullptr, MessageBytes(), PROT_READ | PROT_WRITE, MAP_SHARED, messages_fd_, 0);
+  return messages_ != MAP_FAILED;
 }
 
 void IsolatedPlugin::Stop() {
@@ -304,6 +349,8 @@ void IsolatedPlugin::Stop() {
   }
   if (from_child_ >= 0) ::close(from_child_);
   if (shm_ != MAP_FAILED) ::munmap(shm_, Bytes());
+  if (messages_ != MAP_FAILED) ::munmap(messages_, MessageBytes());
+  if (messages_fd_ >= 0) ::close(messages_fd_);
 }
 
 }  // namespace

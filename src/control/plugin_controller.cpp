@@ -3,14 +3,21 @@
 #include "control/plugin_controller.h"
 
 #include <algorithm>
+#include <atomic>
+#include <csetjmp>
+#include <csignal>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <type_traits>
 #include <utility>
 
 #include <dlfcn.h>
+#include <signal.h>
+#include <unistd.h>
 
 #include "control/plugin_checks.h"
 #include "control/tocsim_plugin.h"
@@ -35,6 +42,112 @@ static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double));
 static_assert(sizeof(model::Pose2) == 3 * sizeof(double) &&
               std::is_standard_layout_v<model::Pose2>);
 
+// --- a fault inside an in-process plugin's code ---------------------------------------------
+// A crash in a plugin would kill tocsim with no word about it. While tocsim is inside a plugin's
+// compute, SIGSEGV, SIGBUS, SIGFPE, SIGILL and SIGABRT jump back out of it: the tick fails naming
+// the plugin, the tick and the signal, and the run stops as for any plugin failure (its folder
+// written up to the tick before). Inside the plugin's other functions (name, create), they print
+// the same and exit 1: nothing has been written yet. The isolated child keeps the default, so
+// that its parent sees the signal; outside a plugin they keep their default action.
+constexpr int kFaultSignals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT};
+std::atomic<bool> g_in_plugin{false};
+std::atomic<bool> g_can_jump{false};
+std::atomic<bool> g_fault_messages{true};
+char g_fault_text[1024] = {};  // written before each call, read only by the handler
+sigjmp_buf g_fault_jump;
+
+extern "C" void OnPluginFault(int sig) {
+  if (!g_in_plugin.load()) {
+    ::signal(sig, SIG_DFL);
+    ::raise(sig);
+    return;
+  }
+  if (g_can_jump.load()) {
+    g_in_plugin.store(false);
+    g_can_jump.store(false);
+    siglongjmp(g_fault_jump, sig);
+  }
+  // async-signal-safe: write(2) of prepared text and the signal's number
+  char number[16];
+  int len = 0;
+  for (int v = sig; v > 0 && len < 15; v /= 10) number[len++] = static_cast<char>('0' + v % 10);
+  const char* head = "tocsim: error: ";
+  (void)!::write(2, head, std::strlen(head));
+  (void)!::write(2, g_fault_text, std::strlen(g_fault_text));
+  const char* mid = " (signal ";
+  (void)!::write(2, mid, std::strlen(mid));
+  while (len > 0) (void)!::write(2, &number[--len], 1);
+  const char* tail =
+      "); run it with `isolate: true` to stop cleanly with the run folder written up to that "
+      "tick\n";
+  (void)!::write(2, tail, std::strlen(tail));
+  ::_exit(1);
+}
+
+void InstallFaultHandlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    // an alternate stack, so that a plugin's stack overflow still gets its message
+    static std::vector<char> alt(std::max<std::size_t>(SIGSTKSZ, 64 * 1024));
+    stack_t ss{};
+    ss.ss_sp = alt.data();
+    ss.ss_size = alt.size();
+    ::sigaltstack(&ss, nullptr);
+    struct sigaction sa {};
+    sa.sa_handler = OnPluginFault;
+    sa.sa_flags = SA_ONSTACK | SA_NODEFER;
+    sigemptyset(&sa.sa_mask);
+    for (const int sig : kFaultSignals) ::sigaction(sig, &sa, nullptr);
+  });
+}
+
+// marks the calls into a plugin: a fault inside says `what` (plugin, function, tick)
+class InPlugin {
+ public:
+  explicit InPlugin(const std::string& what) {
+    if (!g_fault_messages.load()) return;
+    const std::size_t n = std::min(what.size(), sizeof(g_fault_text) - 1);
+    std::memcpy(g_fault_text, what.data(), n);
+    g_fault_text[n] = '\0';
+    g_in_plugin.store(true);
+  }
+  ~InPlugin() { g_in_plugin.store(false); }
+  InPlugin(const InPlugin&) = delete;
+  InPlugin& operator=(const InPlugin&) = delete;
+};
+
+// true when `text` is valid UTF-8 (RFC 3629: no overlong forms, no surrogates) without control
+// characters: a name that goes into JSON and messages
+bool IsPrintableUtf8(const std::string& text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    std::size_t extra = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // the second byte's range
+    if (c < 0x80) {
+      if (c < 0x20 || c == 0x7F) return false;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      extra = 1;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      extra = 2;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      extra = 3;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return false;
+    }
+    if (i + extra >= text.size()) return false;
+    for (std::size_t k = 1; k <= extra; ++k) {
+      const auto b = static_cast<unsigned char>(text[i + k]);
+      if (k == 1 ? (b < lo || b > hi) : (b < 0x80 || b > 0xBF)) return false;
+    }
+    i += 1 + extra;
+  }
+  return true;
+}
+
 core::Diagnostic PluginError(const std::string& path, const std::string& what) {
   return core::BadInput("", 0, "controller.plugin", "'" + path + "': " + what);
 }
@@ -54,6 +167,32 @@ struct PluginApi {
   tocsim_plugin_destroy_fn destroy = nullptr;
   tocsim_plugin_message_size_fn message_size = nullptr;  ///< optional (revision 1)
 };
+
+// the plugin's own name (its file's stem when it gives none)
+core::Result<std::string> PluginName(const PluginApi& api, const std::string& path) {
+  const char* raw_name = nullptr;
+  {
+    const InPlugin inside("the plugin '" + path + "' crashed in tocsim_plugin_name");
+    raw_name = api.name();
+  }
+  const std::string name = raw_name && *raw_name ? raw_name : fs::path(path).stem().string();
+  if (name.size() > 200 || !IsPrintableUtf8(name)) {
+    // the name goes into summary.json and every message: refused before the run, not after it
+    return PluginError(path,
+                       "tocsim_plugin_name returned a name that is not printable UTF-8 "
+                       "text of at most 200 bytes");
+  }
+  return name;
+}
+
+// m of revision 1 (0 without tocsim_plugin_message_size)
+int MessageSize(const PluginApi& api, void* handle, const std::string& name,
+                const std::string& path) {
+  if (!api.message_size) return 0;
+  const InPlugin inside("the plugin '" + name + "' (" + path +
+                        ") crashed in tocsim_plugin_message_size");
+  return api.message_size(handle);
+}
 
 template <typename Fn>
 bool Resolve(void* lib, const char* symbol, Fn* fn) {
@@ -75,7 +214,10 @@ class PluginController final : public Controller {
         message_size_(message_size),
         dt_s_(dt_s),
         formation_offsets_(std::move(formation_offsets)) {}
-  ~PluginController() override { api_.destroy(handle_); }  // before lib_ closes the library
+  // before lib_ closes the library; a plugin that crashed is not called again
+  ~PluginController() override {
+    if (!faulted_) api_.destroy(handle_);
+  }
   PluginController(const PluginController&) = delete;
   PluginController& operator=(const PluginController&) = delete;
 
@@ -114,7 +256,27 @@ class PluginController final : public Controller {
     }
     // the plugin writes into a flat buffer; NaN marks anything it leaves unwritten
     std::fill(tau_flat_.begin(), tau_flat_.end(), std::numeric_limits<double>::quiet_NaN());
-    const int status = api_.compute(handle_, &tick, tau_flat_.data(), alpha.data());
+    int status = 0;
+    if (faulted_) return;  // its state is gone; the tick loop has stopped the run already
+    if (g_fault_messages.load()) {
+      // the mask is not saved (a syscall per tick); SA_NODEFER leaves the signal unblocked
+      const int sig = sigsetjmp(g_fault_jump, 0);
+      if (sig != 0) {
+        faulted_ = true;
+        failure_ = "the plugin '" + name_ + "' (" + path_ +
+                   ") crashed in tocsim_plugin_compute at " + TickText(in.t_s, dt_s_) +
+                   " (signal " + std::to_string(sig) + ", " + strsignal(sig) +
+                   "); run it with isolate: true to keep tocsim out of its reach";
+        return;
+      }
+      g_can_jump.store(true);
+      g_in_plugin.store(true);
+      status = api_.compute(handle_, &tick, tau_flat_.data(), alpha.data());
+      g_in_plugin.store(false);
+      g_can_jump.store(false);
+    } else {
+      status = api_.compute(handle_, &tick, tau_flat_.data(), alpha.data());
+    }
     if (status != 0 && !failure_) {
       failure_ = "the plugin '" + path_ + "' returned status " + std::to_string(status) +
                  " from tocsim_plugin_compute at t = " + std::to_string(in.t_s) + " s";
@@ -146,6 +308,7 @@ class PluginController final : public Controller {
   std::vector<double> formation_offsets_;  ///< what the setup's `offsets` points to, until destroy
   std::optional<std::string> failure_;
   int failure_robot_ = -1;
+  bool faulted_ = false;  ///< a signal jumped out of its compute
 };
 
 // the setup's revision-2 fields: the resolved formation, or 0 / NULL / NaN without one;
@@ -246,8 +409,10 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
   }
   // optional entry points of later revisions
   Resolve(lib.get(), "tocsim_plugin_message_size", &api.message_size);
-  const char* raw_name = api.name();
-  const std::string name = raw_name && *raw_name ? raw_name : fs::path(path).stem().string();
+  InstallFaultHandlers();
+  auto name_or = PluginName(api, path);
+  if (!name_or) return name_or.error();
+  const std::string& name = *name_or;
 
   // the setup in the ABI's layout; the graph's arrays outlive the controller
   const model::Graph& g = *setup.graph;
@@ -266,13 +431,18 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
   s.alpha_max = setup.alpha_max;
   std::vector<double> offsets;
   FillFormation(setup, &s, &offsets);
-  void* handle = api.create(&s);
+  void* handle = nullptr;
+  {
+    const InPlugin inside("the plugin '" + name + "' (" + path +
+                          ") crashed in tocsim_plugin_create");
+    handle = api.create(&s);
+  }
   if (handle == nullptr) {
     return PluginError(path, "tocsim_plugin_create returned NULL: the plugin '" + name +
                                  "' refused this world (" + std::to_string(s.n) + " robots)");
   }
   // messages (revision 1): a size out of range rejects the library
-  const int message_size = api.message_size ? api.message_size(handle) : 0;
+  const int message_size = MessageSize(api, handle, name, path);
   if (message_size < 0 || message_size > TOCSIM_PLUGIN_MAX_MESSAGE) {
     api.destroy(handle);
     return PluginError(path, "tocsim_plugin_message_size returned " + std::to_string(message_size) +
@@ -282,5 +452,7 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
   return std::unique_ptr<Controller>(std::make_unique<PluginController>(
       std::move(lib), api, handle, name, path, s.n, message_size, s.dt, std::move(offsets)));
 }
+
+void KeepDefaultFaultSignals() { g_fault_messages.store(false); }
 
 }  // namespace tocsim::control

@@ -28,6 +28,14 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
                                                                const std::string& world_dir,
                                                                const ControlSetup& setup);
 
+/// In-process plugins: a fault (SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT) inside the plugin's
+/// compute jumps back out of it and fails the tick through Controller::failure(): `the plugin
+/// 'NAME' (PATH) crashed in tocsim_plugin_compute at tick K (t = ... s) (signal 11, Segmentation
+/// fault)`; the plugin is not called again. A fault in its name or create prints the same and
+/// exits 1. The isolated plugin's child calls this first, so that its parent sees the signal
+/// itself.
+void KeepDefaultFaultSignals();
+
 /// The folder where the build puts example plugins (a compile-time path into the build tree).
 std::string BuiltPluginDir();
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -49,6 +50,13 @@ core::Result<std::vector<std::uint64_t>> ReadSeeds(const YAML::Node& n, const st
     for (std::size_t k = 0; k < n.size(); ++k) {
       auto s = integer(n[k], "seeds[" + std::to_string(k) + "]", 0);
       if (!s) return s.error();
+      if (std::find(seeds.begin(), seeds.end(), static_cast<std::uint64_t>(*s)) != seeds.end()) {
+        // the same seed twice is the same run twice, counted as two independent samples
+        return BadInput(file, Line(n[k]), "seeds[" + std::to_string(k) + "]",
+                        "seed " + n[k].Scalar() +
+                            " is listed twice (a repeated seed repeats the same run, which the "
+                            "confidence interval would count as an independent sample)");
+      }
       seeds.push_back(static_cast<std::uint64_t>(*s));
     }
     return seeds;
@@ -125,6 +133,11 @@ core::Result<std::vector<SweepAxis>> ReadAxes(const YAML::Node& n, const std::st
     }
     if (values.size() == 0) return BadInput(file, Line(values), key, "an empty axis gives no runs");
     for (std::size_t k = 0; k < values.size(); ++k) {
+      if (std::find(axis.values.begin(), axis.values.end(), ValueText(values[k])) !=
+          axis.values.end()) {
+        return BadInput(file, Line(values[k]), key + "[" + std::to_string(k) + "]",
+                        "the value " + ValueText(values[k]) + " is listed twice");
+      }
       axis.values.push_back(ValueText(values[k]));
       axis.lines.push_back(Line(values[k]));
     }
@@ -197,6 +210,99 @@ core::Result<SweepExtend> ReadExtend(const YAML::Node& n, const std::string& fil
     (key == "factor" ? e.factor : e.max_duration_s) = x;
   }
   return e;
+}
+
+// true when setting `a` and setting `b` touch the same world value: the same key, or one inside
+// the other (`graph` holds `graph.topology`, `robots` holds `robots[2].x`)
+bool KeysOverlap(const std::string& a, const std::string& b) {
+  const auto inside = [](const std::string& outer, const std::string& inner) {
+    return inner.size() > outer.size() && inner.compare(0, outer.size(), outer) == 0 &&
+           (inner[outer.size()] == '.' || inner[outer.size()] == '[');
+  };
+  return a == b || inside(a, b) || inside(b, a);
+}
+
+// one world key an axis (or the seeds) sets, where it is written
+struct KeyUse {
+  std::string key, where;  ///< the world key; the sweep key that sets it (axes.tau_max, seeds)
+  std::size_t axis;        ///< index into spec.axes; axes.size() for the seeds
+  std::size_t variant;     ///< kVariants: which variant; else 0
+  int line;
+};
+
+std::vector<KeyUse> KeyUses(const SweepSpec& spec) {
+  std::vector<KeyUse> uses;
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    const SweepAxis& axis = spec.axes[a];
+    if (axis.kind == SweepAxis::Kind::kKey) {
+      uses.push_back({axis.key, "axes." + axis.key, a, 0, axis.lines.front()});
+    } else if (axis.kind == SweepAxis::Kind::kVariants) {
+      for (std::size_t v = 0; v < axis.settings.size(); ++v) {
+        for (const SweepSetting& s : axis.settings[v]) {
+          uses.push_back({s.key, "axes." + axis.key + "." + axis.values[v], a, v, s.line});
+        }
+      }
+    }
+  }
+  if (!spec.seeds.empty())
+    uses.push_back({"noise.seed", "seeds", spec.axes.size(), 0, spec.seeds_line});
+  return uses;
+}
+
+}  // namespace
+
+core::Status CheckSweepKeys(const SweepSpec& spec) {
+  const std::vector<KeyUse> uses = KeyUses(spec);
+  for (std::size_t j = 0; j < uses.size(); ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      const KeyUse &a = uses[i], &b = uses[j];
+      // two variants of one axis never run together; two keys of one variant, or of two axes, do
+      const bool together = a.axis != b.axis || a.variant == b.variant;
+      if (!together || !KeysOverlap(a.key, b.key)) continue;
+      return BadInput(spec.file, b.line, b.where,
+                      "sets '" + b.key + "', which " + a.where +
+                          (a.line > 0 ? " (line " + std::to_string(a.line) + ")" : "") +
+                          " sets too ('" + a.key +
+                          "'): a run would use one of the two values and be labelled with "
+                          "both; keep one");
+    }
+  }
+  return core::Ok{};
+}
+
+namespace {
+
+// what a sweep file could never have resolved to, or "": a resolved sweep is checked as hard as
+// the sweep file it came from
+std::string ResolvedSweepProblem(const SweepSpec& spec) {
+  if (spec.name.empty() || spec.name.find_first_of("/\\") != std::string::npos ||
+      spec.name == "." || spec.name == "..")
+    return "name '" + spec.name + "'";
+  if (spec.axes.empty() || spec.run_count() > kMaxSweepRuns) return "run count";
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    for (std::size_t b = 0; b < a; ++b) {
+      if (spec.axes[a].key == spec.axes[b].key) return "axis " + spec.axes[a].key + " twice";
+    }
+    if ((spec.axes[a].kind == SweepAxis::Kind::kWorld) != (a == 0 && spec.axes[a].key == "world"))
+      return "axis " + spec.axes[a].key;
+    const std::vector<std::string>& v = spec.axes[a].values;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      if (std::find(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v[k]) !=
+          v.begin() + static_cast<std::ptrdiff_t>(k))
+        return "axis " + spec.axes[a].key + " lists " + v[k] + " twice";
+    }
+  }
+  for (std::size_t k = 0; k < spec.seeds.size(); ++k) {
+    if (std::find(spec.seeds.begin(), spec.seeds.begin() + static_cast<std::ptrdiff_t>(k),
+                  spec.seeds[k]) != spec.seeds.begin() + static_cast<std::ptrdiff_t>(k))
+      return "seed " + std::to_string(spec.seeds[k]) + " twice";
+  }
+  const SweepExtend& e = spec.extend;
+  if (e.factor != 0.0 && !(std::isfinite(e.factor) && e.factor > 1.0 &&
+                           std::isfinite(e.max_duration_s) && e.max_duration_s > 0.0))
+    return "extend";
+  if (auto s = CheckSweepKeys(spec); !s) return s.error().message;
+  return "";
 }
 
 // one axis of DIR/sweep.json; throws on a malformed one (caught by ReadSweepJson)
@@ -272,6 +378,13 @@ core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::stri
   spec.name = fs::path(file).stem().string();
   if (const YAML::Node name = root["name"]) {
     const std::string n = name.IsScalar() ? name.Scalar() : "";
+    if (n.size() > kMaxSweepNameBytes) {
+      return BadInput(file, Line(name), "name",
+                      "is " + std::to_string(n.size()) +
+                          " bytes long; a sweep name names its "
+                          "folder and its Slurm job, at most " +
+                          std::to_string(kMaxSweepNameBytes) + " bytes");
+    }
     if (n.empty() || n.find_first_of("/\\") != std::string::npos || n == "." || n == ".." ||
         std::any_of(n.begin(), n.end(), [](unsigned char c) { return c < 0x20; })) {
       return BadInput(
@@ -302,13 +415,8 @@ core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::stri
     if (!s) return s.error();
     spec.seeds = std::move(*s);
     spec.seeds_line = Line(seeds);
-    for (const SweepAxis& a : spec.axes) {
-      if (a.key == "noise.seed") {
-        return BadInput(file, spec.seeds_line, "seeds",
-                        "axes.noise.seed and seeds both set the seed; keep one");
-      }
-    }
   }
+  if (auto s = CheckSweepKeys(spec); !s) return s.error();
   // the product, without overflowing on the way
   double runs = static_cast<double>(spec.seeds_per_point());
   std::string product = spec.seeds.empty() ? "" : std::to_string(spec.seeds.size()) + " seeds";
@@ -350,10 +458,23 @@ std::string WorldOf(const SweepSpec& spec, std::uint64_t run) {
   return spec.axes.front().paths[DecomposeRun(spec, run).value_index.front()];
 }
 
+std::uint64_t AttemptCount(double duration_s, const SweepExtend& extend) {
+  if (!extend.enabled() || !(duration_s > 0.0) || duration_s >= extend.max_duration_s) return 1;
+  // d f^(k-1) < cap for the attempts before the last: 1 + ceil(log(cap / d) / log f), counted
+  // without building the chain (a factor of 1 + 1e-16 would need ~1e16 of them)
+  const double steps =
+      std::ceil(std::log(extend.max_duration_s / duration_s) / std::log(extend.factor) - 1e-9);
+  if (!(steps < 1e9)) return std::numeric_limits<std::uint64_t>::max();
+  return 1 + static_cast<std::uint64_t>(std::max(1.0, steps));
+}
+
 std::vector<double> DurationChain(double duration_s, const SweepExtend& extend) {
   std::vector<double> chain = {duration_s};
-  while (extend.enabled() && chain.back() < extend.max_duration_s) {
-    chain.push_back(std::min(extend.max_duration_s, chain.back() * extend.factor));
+  while (extend.enabled() && chain.back() < extend.max_duration_s &&
+         chain.size() < kMaxExtendAttempts) {
+    const double next = std::min(extend.max_duration_s, chain.back() * extend.factor);
+    if (!(next > chain.back())) break;  // a factor lost in rounding
+    chain.push_back(next);
   }
   return chain;
 }
@@ -451,13 +572,21 @@ core::Result<SweepSpec> ReadSweepJson(const fs::path& path) {
       spec.extend = {e.at("factor").get<double>(), e.at("max_duration").get<double>(),
                      e.at("line").get<int>()};
     }
-    spec.seeds = j.at("seeds").get<std::vector<std::uint64_t>>();
+    for (const auto& seed : j.at("seeds")) {
+      // a JSON -1 would read back as 2^64 - 1
+      if (!seed.is_number_unsigned()) throw std::runtime_error("seed " + seed.dump());
+      spec.seeds.push_back(seed.get<std::uint64_t>());
+    }
     spec.seeds_line = j.at("seeds_line").get<int>();
-    if (j.at("runs").get<std::uint64_t>() != spec.run_count())
+    if (!j.at("runs").is_number_unsigned() || j.at("runs").get<std::uint64_t>() != spec.run_count())
       throw std::runtime_error("run count");
+    if (auto why = ResolvedSweepProblem(spec); !why.empty()) throw std::runtime_error(why);
     return spec;
   } catch (const std::exception& e) {
-    return BadInput(path.string(), 0, "", std::string("malformed resolved sweep: ") + e.what());
+    return BadInput(path.string(), 0, "",
+                    std::string("malformed resolved sweep (was it edited by hand? run `tocsim "
+                                "sweep` again from the sweep file): ") +
+                        e.what());
   }
 }
 

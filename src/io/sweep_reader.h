@@ -15,6 +15,8 @@ namespace tocsim::io {
 
 /// The largest sweep accepted (runs, seeds included).
 constexpr std::uint64_t kMaxSweepRuns = 1000000;
+/// The longest sweep name (bytes): it is a folder name, and most filesystems stop at 255.
+constexpr std::size_t kMaxSweepNameBytes = 200;
 
 /// One world key that a named variant sets.
 struct SweepSetting {
@@ -49,8 +51,17 @@ struct SweepExtend {
   bool enabled() const { return factor > 0.0; }
 };
 
+/// The most attempts `extend` may give one run; a sweep whose chain is longer is refused up front
+/// (a factor of 1.0000000000000002 would otherwise grow a chain of ~1e16 durations).
+constexpr std::uint64_t kMaxExtendAttempts = 64;
+
+/// How many durations DurationChain(duration_s, extend) would hold without the kMaxExtendAttempts
+/// cap, computed without building it (saturates at UINT64_MAX).
+std::uint64_t AttemptCount(double duration_s, const SweepExtend& extend);
+
 /// The durations a run of base duration `duration_s` may be run for under `extend`, shortest
-/// first: d, min(cap, f d), ... up to the cap; just {d} without extension or when d >= cap.
+/// first: d, min(cap, f d), ... up to the cap; just {d} without extension or when d >= cap. Never
+/// longer than kMaxExtendAttempts.
 std::vector<double> DurationChain(double duration_s, const SweepExtend& extend);
 
 /// A checked sweep file.
@@ -83,6 +94,11 @@ struct SweepRun {
 /// Does not read the world.
 core::Result<SweepSpec> ReadSweepFile(const std::string& path);
 core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::string& file);
+
+/// Bad input when two axes (or an axis and `seeds`, or two keys of one variant) set the same world
+/// value: the same key, or one key inside the other (`graph` and `graph.topology`). Such a sweep
+/// would label a run with a value it did not use.
+core::Status CheckSweepKeys(const SweepSpec& spec);
 
 /// Run `run` (< run_count()) decomposed: axes in file order, the last axis fastest, seed fastest.
 SweepRun DecomposeRun(const SweepSpec& spec, std::uint64_t run);

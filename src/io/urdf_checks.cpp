@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <mutex>
@@ -12,6 +13,8 @@
 #include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
 #include <tinyxml.h>
+
+#include "model/robot_description.h"
 
 namespace tocsim::io {
 namespace {
@@ -227,6 +230,57 @@ core::Status CheckUrdfValues(const TiXmlElement& robot, const std::string& file)
     if (tag == "joint") check.Joint(*e, name ? name : "(unnamed)");
   }
   if (check.failed()) return check.error();
+  return core::Ok{};
+}
+
+core::Status CheckDiffDriveGeometry(const model::RobotDescription& robot, const std::string& file) {
+  const model::Joint& jl = robot.joints[robot.left_wheel_joint];
+  const model::Joint& jr = robot.joints[robot.right_wheel_joint];
+  const auto centre = [&](const model::Joint& j) {
+    return Eigen::Vector3d((robot.X_BL_zero[j.parent_link] * j.X_PJ).translation());
+  };
+  const auto axis = [&](const model::Joint& j) {
+    return Eigen::Vector3d((robot.X_BL_zero[j.parent_link] * j.X_PJ).linear() * j.axis_J);
+  };
+  const auto num = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.4g", v);
+    return std::string(buf);
+  };
+  const Eigen::Vector3d p_L = centre(jl), p_R = centre(jr);
+  if (!(p_L.y() > p_R.y())) {
+    return core::BadInput(file, jl.line, "joint " + jl.name,
+                          "the left wheel joint is not on the left: at y = " + num(p_L.y()) +
+                              " m against " + num(p_R.y()) + " m for the right one, " + jr.name +
+                              " (the base link's y axis points left; swap wheels.left_joint and "
+                              "wheels.right_joint)");
+  }
+  for (const model::Joint* j : {&jl, &jr}) {
+    const Eigen::Vector3d a = axis(*j).normalized();
+    const double tilt_deg = std::acos(std::min(1.0, std::abs(a.y()))) * 180.0 / M_PI;
+    if (tilt_deg > kMaxWheelAxisTilt_deg) {
+      return core::BadInput(
+          file, j->line, "joint " + j->name,
+          "the wheel axis is " + num(tilt_deg) +
+              " degrees off the base link's y axis (toe-in or camber); the two wheels of a "
+              "differential drive turn about one sideways axle (at most " +
+              num(kMaxWheelAxisTilt_deg) + " degrees off)");
+    }
+  }
+  const Eigen::Vector3d d = p_L - p_R;
+  const double limit = kMaxAxleOffset * d.norm();
+  for (const auto& [offset, what] : {std::pair{d.x(), "ahead of"}, std::pair{d.z(), "above"}}) {
+    if (std::abs(offset) > limit) {
+      const model::Joint& first = offset > 0 ? jl : jr;
+      const model::Joint& second = offset > 0 ? jr : jl;
+      return core::BadInput(
+          file, first.line, "joint " + first.name,
+          "the wheels are not on one axle: " + first.name + " is " + num(std::abs(offset)) + " m " +
+              what + " " + second.name + " (at most " + num(limit) +
+              " m, 1 % of their separation, for the paper's differential drive); the half track "
+              "b would be half the diagonal between them");
+    }
+  }
   return core::Ok{};
 }
 

@@ -387,6 +387,7 @@ core::Result<model::RobotDescription> ParseUrdf(const std::string& xml,
   if (auto s = ReadJoints(order, *facts, file, &robot); !s) return s.error();
   if (auto s = ResolveWheels(left_joint, right_joint, file, &robot); !s) return s.error();
   if (auto s = WheelSigns(file, &robot); !s) return s.error();
+  if (auto s = CheckDiffDriveGeometry(robot, file); !s) return s.error();
   return robot;
 }
 

@@ -485,26 +485,41 @@ void ReadGraph(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
     return;
   }
   std::vector<model::Edge> edges = TopologyEdges(topology, n, g.center);
+  // undirected: each edge both ways (the complete graph has them already: not twice its n^2)
+  const std::size_t own = topology == model::Topology::kComplete ? 0 : edges.size();
   edges.insert(edges.end(), g.extra.begin(), g.extra.end());
   if (!spec->directed) {
     const std::size_t m = edges.size();
-    for (std::size_t k = 0; k < m; ++k) edges.emplace_back(edges[k].second, edges[k].first);
+    for (std::size_t k = 0; k < m; ++k) {
+      if (k >= own && k < m - g.extra.size()) continue;
+      edges.emplace_back(edges[k].second, edges[k].first);
+    }
   }
-  const std::set<model::Edge> present(edges.begin(), edges.end());
+  if (g.remove.empty()) {
+    // nothing to remove: no edge set (13-31 s and 0.8 GB for a complete graph of 3,500 robots)
+    spec->edges = std::move(edges);
+    spec->pinned = std::move(g.pinned);
+    return;
+  }
+  std::vector<model::Edge> present = edges;
+  std::sort(present.begin(), present.end());
   for (std::size_t k = 0; k < g.remove.size(); ++k) {
     const auto [i, j] = g.remove[k];
-    if (present.count(g.remove[k]) > 0) continue;
+    if (std::binary_search(present.begin(), present.end(), g.remove[k])) continue;
     rd.Fail(node["remove"][k], "graph.remove[" + std::to_string(k) + "]",
             "[" + std::to_string(i) + ", " + std::to_string(j) + "] is not an edge of the " +
                 spec->topology + " graph of " + std::to_string(n) +
                 " robots (with graph.edges), so there is nothing to remove");
     return;
   }
-  std::set<model::Edge> removed(g.remove.begin(), g.remove.end());
+  std::vector<model::Edge> removed(g.remove.begin(), g.remove.end());
   if (!spec->directed) {
-    for (const auto& [i, j] : g.remove) removed.emplace(j, i);
+    for (const auto& [i, j] : g.remove) removed.emplace_back(j, i);
   }
-  std::erase_if(edges, [&](const model::Edge& e) { return removed.count(e) > 0; });
+  std::sort(removed.begin(), removed.end());
+  std::erase_if(edges, [&](const model::Edge& e) {
+    return std::binary_search(removed.begin(), removed.end(), e);
+  });
   spec->edges = std::move(edges);
   spec->pinned = std::move(g.pinned);
 }

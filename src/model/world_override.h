@@ -37,7 +37,9 @@ using WorldOverrides = std::vector<WorldOverride>;
 bool KeyIsUnder(const std::string& key, const std::string& prefix);
 
 /// Re-locates a diagnostic about an overridden key (the last override that covers it) at the
-/// override's origin; other diagnostics come back unchanged.
+/// override's origin; other diagnostics come back unchanged. `duration` and `dt` are checked
+/// together (whole ticks, the tick cap): a diagnostic about one goes to an override of the other
+/// when nothing overrides its own key.
 core::Diagnostic Relocate(core::Diagnostic d, const WorldOverrides& overrides);
 
 }  // namespace tocsim::model

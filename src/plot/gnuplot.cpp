@@ -138,8 +138,11 @@ core::Result<std::filesystem::path> Render(const Figure& figure,
   std::error_code ec;
   std::filesystem::create_directories(script_dir, ec);
   if (ec) {
-    return core::Internal("cannot create the plot folder " + script_dir.string() + ": " +
-                          ec.message());
+    // an --out that cannot be a folder (under a file, a read-only place): the user's to change,
+    // as for `tocsim run --out`
+    return core::BadInput(
+        "", 0, "--out",
+        "cannot create the plot folder " + script_dir.string() + ": " + ec.message());
   }
   for (const auto& [name, contents] : figure.data_files) {
     if (auto s = core::WriteFileAtomically(script_dir / name, contents); !s) return s.error();

@@ -98,10 +98,49 @@ class PngFrames final : public FrameSink {
   bool finished_ = false;
 };
 
+// the frames ffprobe decodes from `file`'s video stream, or why it could not: ffmpeg exits 0
+// after "Error writing trailer" on a full disk, so its exit status alone does not say the file is
+// whole
+core::Result<long long> DecodedFrames(const std::filesystem::path& file,
+                                      const std::filesystem::path& shown) {
+  const auto ffprobe = FindOnPath("ffprobe");
+  if (!ffprobe) {
+    return core::Internal("cannot check " + shown.string() +
+                          ": ffprobe is not on PATH; install the Debian package ffmpeg");
+  }
+  const std::string cmd = Quote(ffprobe->string()) +
+                          " -v error -count_frames -select_streams v:0 -show_entries "
+                          "stream=nb_read_frames -of default=noprint_wrappers=1:nokey=1 " +
+                          Quote(file.string()) + " 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return core::Internal("cannot start ffprobe: " + cmd);
+  std::string out;
+  char buf[512];
+  while (std::fgets(buf, sizeof(buf), p) != nullptr) out += buf;
+  const int status = pclose(p);
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r' || out.back() == ' '))
+    out.pop_back();
+  char* end = nullptr;
+  const long long frames = std::strtoll(out.c_str(), &end, 10);
+  if (status != 0 || out.empty() || *end != '\0') {
+    if (out.size() > 300) out = out.substr(0, 300) + "...";
+    return core::Internal("ffmpeg wrote an unreadable " + shown.string() +
+                          " (ffprobe: " + (out.empty() ? std::string("no video stream") : out) +
+                          "); is the disk full? Nothing was written");
+  }
+  return frames;
+}
+
 class FfmpegPipe final : public FrameSink {
  public:
-  FfmpegPipe(std::FILE* pipe, std::filesystem::path path, std::filesystem::path tmp, int w, int h)
-      : pipe_(pipe), path_(std::move(path)), tmp_(std::move(tmp)), width_(w), height_(h) {
+  FfmpegPipe(std::FILE* pipe, std::filesystem::path path, std::filesystem::path tmp, int w, int h,
+             VideoFormat format)
+      : pipe_(pipe),
+        path_(std::move(path)),
+        tmp_(std::move(tmp)),
+        width_(w),
+        height_(h),
+        format_(format) {
     // a dying ffmpeg must give us a write error, not kill the process
     old_sigpipe_ = std::signal(SIGPIPE, SIG_IGN);
   }
@@ -120,6 +159,7 @@ class FfmpegPipe final : public FrameSink {
       return core::Internal("ffmpeg stopped reading frames for " + path_.string() +
                             " (see its message above)");
     }
+    ++frames_;
     return core::Ok{};
   }
 
@@ -129,6 +169,16 @@ class FfmpegPipe final : public FrameSink {
     if (status != 0) {
       return core::Internal("ffmpeg failed to encode " + path_.string() + " (exit status " +
                             std::to_string(WEXITSTATUS(status)) + ", see its message above)");
+    }
+    // what ffmpeg wrote decodes, to every frame it was given (a GIF merges repeated frames)
+    auto decoded = DecodedFrames(tmp_, path_);
+    if (!decoded) return decoded.error();
+    const bool whole =
+        format_ == VideoFormat::kGif ? (*decoded >= 1 || frames_ == 0) : *decoded == frames_;
+    if (!whole) {
+      return core::Internal("ffmpeg wrote " + std::to_string(*decoded) + " of the " +
+                            std::to_string(frames_) + " frames of " + path_.string() +
+                            " (is the disk full?); nothing was written");
     }
     std::error_code ec;
     std::filesystem::rename(tmp_, path_, ec);
@@ -141,6 +191,8 @@ class FfmpegPipe final : public FrameSink {
   std::FILE* pipe_;
   std::filesystem::path path_, tmp_;
   int width_, height_;
+  VideoFormat format_;
+  long long frames_ = 0;
   void (*old_sigpipe_)(int) = SIG_DFL;
 };
 
@@ -303,7 +355,7 @@ core::Result<std::unique_ptr<FrameSink>> OpenVideo(const std::filesystem::path& 
   cmd += Quote(tmp.string());
   std::FILE* pipe = popen(cmd.c_str(), "w");
   if (pipe == nullptr) return core::Internal("cannot start ffmpeg: " + cmd);
-  return MakeAsync(std::make_unique<FfmpegPipe>(pipe, path, tmp, width, height));
+  return MakeAsync(std::make_unique<FfmpegPipe>(pipe, path, tmp, width, height, format));
 }
 
 }  // namespace tocsim::render

@@ -7,8 +7,9 @@ gtest_discover_tests(app_test)
 add_executable(sweep_test sweep_test.cpp)
 target_link_libraries(sweep_test PRIVATE tocsim_app_lib GTest::gtest_main)
 target_compile_definitions(sweep_test PRIVATE TOCSIM_BINARY="$<TARGET_FILE:tocsim>"
-  COMPUTE_FAILS_PLUGIN="$<TARGET_FILE:broken_plugin_compute_fails>")
-add_dependencies(sweep_test tocsim broken_plugin_compute_fails)
+  COMPUTE_FAILS_PLUGIN="$<TARGET_FILE:broken_plugin_compute_fails>"
+  EXITS_PLUGIN="$<TARGET_FILE:broken_plugin_exits>")
+add_dependencies(sweep_test tocsim broken_plugin_compute_fails broken_plugin_exits)
 gtest_discover_tests(sweep_test)
 
 add_executable(slurm_backend_test slurm_backend_test.cpp)

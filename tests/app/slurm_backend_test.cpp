@@ -35,9 +35,8 @@ TEST(SlurmScript, FlagsBecomeDirectivesBeforeTheFirstCommand) {
   options.sbatch_args = {"--mem=2G", "--account=proj"};
   const std::string s = ArrayScript(Job("/shared/sw"), options, 2);
   const std::size_t first_command = s.find("set -euo pipefail");
-  for (const char* line :
-       {"#SBATCH --partition=short\n", "#SBATCH --time=00:10:00\n", "#SBATCH --mem=2G\n",
-        "#SBATCH --account=proj\n", "#SBATCH --output=/shared/sw/slurm/logs/%A_%a.out\n"}) {
+  for (const char* line : {"#SBATCH --partition=short\n", "#SBATCH --time=00:10:00\n",
+                           "#SBATCH --mem=2G\n", "#SBATCH --account=proj\n"}) {
     const std::size_t at = s.find(line);
     ASSERT_NE(at, std::string::npos) << line << s;
     EXPECT_LT(at, first_command) << "sbatch stops reading #SBATCH at the first command: " << line;
@@ -81,11 +80,32 @@ TEST(SlurmSubmit, BigSweepsAreChainedArraysWithinMaxArraySize) {
 TEST(SlurmSubmit, LaterArraysWaitForAnyEndNotForSuccess) {
   SlurmOptions options;
   options.max_parallel = 4;
-  const auto argv = SbatchCommand("/s/array.sbatch", {1000, 20}, options, "77");
-  const std::vector<std::string> expected = {"sbatch",          "--parsable",
-                                             "--array=0-19%4",  "--dependency=afterany:77",
-                                             "/s/array.sbatch", "1000"};
+  const auto argv = SbatchCommand(Job("/shared/sw"), "/s/array.sbatch", {1000, 20}, options, "77");
+  const std::vector<std::string> expected = {"sbatch",
+                                             "--parsable",
+                                             "--array=0-19%4",
+                                             "--job-name=tocsim-study",
+                                             "--output=/shared/sw/slurm/logs/%A_%a.out",
+                                             "--dependency=afterany:77",
+                                             "/s/array.sbatch",
+                                             "1000"};
   EXPECT_EQ(argv, expected);
+}
+
+// a sweep named "my study" in a folder with a space and a '%': each is one argv element, the '%'
+// doubled so that sbatch does not read "%d" in the folder as a pattern
+TEST(SlurmSubmit, NamesAndFoldersWithSpacesAndPercentSignsAreArgumentsNotDirectives) {
+  ArrayJob job{"tocsim-my study's 100%", "/opt/tocsim", "/shared/my sweeps/50%done", 1001};
+  const auto argv = SbatchCommand(job, "/s/array.sbatch", {0, 3}, {}, "");
+  EXPECT_EQ(argv[3], "--job-name=tocsim-my_study_s_100_");
+  EXPECT_EQ(argv[4], "--output=/shared/my sweeps/50%%done/slurm/logs/%A_%a.out");
+  const std::string script = ArrayScript(job, {}, 3);
+  EXPECT_EQ(script.find("#SBATCH --job-name"), std::string::npos) << script;
+  EXPECT_EQ(script.find("#SBATCH --output"), std::string::npos) << script;
+  EXPECT_NE(script.find("'/shared/my sweeps/50%done'"), std::string::npos) << script;
+  EXPECT_EQ(CheckSlurmPath("/shared/my sweeps/50%done"), "");
+  EXPECT_NE(CheckSlurmPath("/shared/back\\slash"), "");
+  EXPECT_NE(CheckSlurmPath("/shared/line\nbreak"), "");
 }
 
 TEST(SlurmSubmit, JobIdFromParsableOutput) {

@@ -7,8 +7,11 @@
 #include <fstream>
 #include <string>
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "app/student_t.h"
 #include "test_util.h"
@@ -249,8 +252,10 @@ TEST(Sweep, TaskAndGatherOnAResolvedFolder) {
   ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots --out " + a.string(), &out), 0) << out;
   const std::string reference = testing::ReadFile(a / "sweep.csv");
   fs::remove_all(a / "runs/0002");
-  ASSERT_EQ(RunTocsim("sweep --gather " + a.string() + " --no-plots", &out), 0) << out;
+  // a gather with a run missing is no result: exit 1, saying so
+  ASSERT_EQ(RunTocsim("sweep --gather " + a.string() + " --no-plots", &out), 1) << out;
   EXPECT_NE(out.find("7 ok, 0 failed, 1 not finished"), std::string::npos) << out;
+  EXPECT_NE(out.find("1 of 8 runs have no run folder"), std::string::npos) << out;
   ASSERT_EQ(RunTocsim("sweep " + a.string() + " --task 2", &out), 0) << out;
   ASSERT_EQ(RunTocsim("sweep --gather " + a.string() + " --no-plots -q", &out), 0) << out;
   EXPECT_EQ(testing::ReadFile(a / "sweep.csv"), reference);
@@ -258,6 +263,89 @@ TEST(Sweep, TaskAndGatherOnAResolvedFolder) {
   EXPECT_NE(out.find("--task: run 8 does not exist (the sweep has 8 runs, 0 to 7)"),
             std::string::npos)
       << out;
+}
+
+// a task that ends without writing its run folder (a plugin calling exit(1)) is a failed row that
+// says how it ended, and the sweep exits 1; an older folder of the run is not taken for its result
+TEST(Sweep, ATaskThatWritesNoFolderIsAFailedRow) {
+  testing::TempDir dir;
+  const std::string sweep =
+      dir.Write("s.yaml", "world: " + World() +
+                              "\naxes:\n  duration: [0.05]\n"
+                              "  controller: [{law: timeopt}, {plugin: " EXITS_PLUGIN "}]\n");
+  const fs::path a = dir.path() / "a";
+  std::string out;
+  EXPECT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots -j 2 --out " + a.string(), &out), 1);
+  EXPECT_NE(out.find("1 of 2 runs failed"), std::string::npos) << out;
+  const std::string csv = testing::ReadFile(a / "sweep.csv");
+  EXPECT_NE(csv.find(",failed,,,,,,,,error: the run exited with code 1 without writing its run "
+                     "folder and printed nothing"),
+            std::string::npos)
+      << csv;
+  EXPECT_FALSE(AnyHidden(a / "runs"));
+  // --force runs it again: the failed folder of the last time does not count as this time's
+  fs::remove(a / "runs/0001/error.txt");
+  fs::copy(a / "runs/0000", a / "runs/0001", fs::copy_options::overwrite_existing);
+  EXPECT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots --force --out " + a.string(), &out), 1);
+  EXPECT_NE(testing::ReadFile(a / "sweep.csv").find("\n1,0.05,{plugin: "), std::string::npos);
+  EXPECT_TRUE(fs::exists(a / "runs/0001/error.txt"));
+}
+
+// a second sweep into a folder another one is writing is refused, naming the other's pid
+TEST(Sweep, ASecondSweepIntoALockedFolderIsRefused) {
+  testing::TempDir dir;
+  const std::string sweep = dir.Write("s.yaml", SweepText());
+  const fs::path a = dir.path() / "a";
+  fs::create_directories(a);
+  const int fd = ::open((a / ".sweep.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  ASSERT_EQ(::write(fd, "4242", 4), 4);
+  std::string out;
+  EXPECT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots --out " + a.string(), &out), 2);
+  EXPECT_NE(out.find("error: --out: another tocsim sweep (pid 4242) is running into"),
+            std::string::npos)
+      << out;
+  EXPECT_FALSE(fs::exists(a / "sweep.json")) << "nothing of the first sweep is touched";
+  ::close(fd);
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots --out " + a.string(), &out), 0) << out;
+  EXPECT_FALSE(fs::exists(a / ".sweep.lock")) << "the lock goes with the sweep";
+}
+
+// a run folder that is not its point's (a hand-edited sweep.json) is a failed row, not a relabel
+TEST(Sweep, GatherChecksEachRunFolderAgainstItsPoint) {
+  testing::TempDir dir;
+  const std::string sweep = dir.Write(
+      "s.yaml", "world: " + World() + "\naxes:\n  duration: [0.05]\n  tau_max: [0.02, 0.05]\n");
+  const fs::path a = dir.path() / "a";
+  std::string out;
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots --out " + a.string(), &out), 0) << out;
+  std::string json = testing::ReadFile(a / "sweep.json");
+  json.replace(json.rfind("\"0.05\""), 6, "\"0.07\"");  // the tau_max value, not the duration
+  std::ofstream(a / "sweep.json") << json;
+  EXPECT_EQ(RunTocsim("sweep --gather " + a.string() + " --no-plots -q", &out), 1) << out;
+  const std::string csv = testing::ReadFile(a / "sweep.csv");
+  EXPECT_NE(csv.find("\n0,0.05,0.02,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n1,0.05,0.07,1,failed,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("is not the world of this run's point"), std::string::npos) << csv;
+}
+
+// every attempt of `extend` is a world the reader accepts, checked before anything runs
+TEST(Sweep, ExtendIsCheckedBeforeAnythingRuns) {
+  testing::TempDir dir;
+  const fs::path a = dir.path() / "a";
+  std::string out;
+  for (const auto& [extend, says] :
+       {std::pair{"{factor: 1.0000000000000002, max_duration: 1}", "billions of attempts"},
+        std::pair{"{factor: 2, max_duration: 0.2005}", "0.2005"},
+        std::pair{"{factor: 10, max_duration: 1e7}", "extend"}}) {
+    const std::string sweep = dir.Write(
+        "s.yaml", "world: " + World() + "\naxes:\n  duration: [0.05]\nextend: " + extend + "\n");
+    EXPECT_EQ(RunTocsim("sweep " + sweep + " -q --out " + a.string(), &out), 2) << extend;
+    EXPECT_NE(out.find("s.yaml:4: error: extend"), std::string::npos) << out;
+    EXPECT_NE(out.find(says), std::string::npos) << out;
+    EXPECT_FALSE(fs::exists(a));
+  }
 }
 
 TEST(StudentT, QuantilesMatchTheTable) {

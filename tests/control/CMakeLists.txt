@@ -5,7 +5,7 @@ gtest_discover_tests(control_test)
 # plugins: loaded by the real `tocsim run`; a plain-C law from examples/ and a broken plugin built
 # once per failure mode
 foreach(mode WRONG_ABI MISSING_SYMBOL CREATE_FAILS COMPUTE_FAILS HUGE_MESSAGE INF_TORQUE NAN_ALPHA
-             CRASHES ABORTS HANGS)
+             CRASHES ABORTS HANGS EXITS BAD_NAME)
   string(TOLOWER ${mode} lower)
   add_library(broken_plugin_${lower} MODULE ${PROJECT_SOURCE_DIR}/tests/data/control/broken_plugin.c)
   target_include_directories(broken_plugin_${lower} PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -288,9 +288,10 @@ TEST(PluginController, NonZeroComputeStatusStopsTheRunAsInternalError) {
   ExpectStoppedFolder(dir, "returned status 7", -1);
 }
 
-TEST(PluginController, MessagesTravelOneHopPerTickAlongADirectedPath) {
-  // five robots on the directed path 0 -> 1 -> 2 -> 3 -> 4; the plugin relays the tick number
-  const fs::path dir = TempDir("messages");
+// five robots on the directed path 0 -> 1 -> 2 -> 3 -> 4; the plugin relays the tick number;
+// `isolated`: the same plugin in its child process, its messages forwarded through it
+void ExpectMessagesTravelOneHopPerTick(bool isolated) {
+  const fs::path dir = TempDir(isolated ? "messages_isolated" : "messages");
   const fs::path world = dir / "world.yaml";
   std::ofstream(world) << "name: relay-plugin\n"
                        << "robot: " << TOCSIM_SOURCE_DIR << "/models/burger/burger.urdf\n"
@@ -298,7 +299,10 @@ TEST(PluginController, MessagesTravelOneHopPerTickAlongADirectedPath) {
                        << "reference: {v: 0.2, omega: 0.5}\n"
                        << "graph: {topology: custom, directed: true, pinned: [0], "
                        << "edges: [[0, 1], [1, 2], [2, 3], [3, 4]]}\n"
-                       << Plugin(RELAY_PLUGIN) << "\nrobots:\n";
+                       << (isolated ? std::string("controller: {plugin: ") + RELAY_PLUGIN +
+                                          ", isolate: true}"
+                                    : Plugin(RELAY_PLUGIN))
+                       << "\nrobots:\n";
   for (int i = 0; i < 5; ++i)
     std::ofstream(world, std::ios::app) << "  - {x: " << -i << ", y: 0, v: 0, omega: 0}\n";
   const RunResult r = TocsimRun(world, dir);
@@ -315,6 +319,14 @@ TEST(PluginController, MessagesTravelOneHopPerTickAlongADirectedPath) {
     ++checked;
   }
   EXPECT_EQ(checked, 5 * 21);
+}
+
+TEST(PluginController, MessagesTravelOneHopPerTickAlongADirectedPath) {
+  ExpectMessagesTravelOneHopPerTick(false);
+}
+
+TEST(PluginController, AnIsolatedPluginSendsMessagesThroughItsChildProcess) {
+  ExpectMessagesTravelOneHopPerTick(true);
 }
 
 TEST(PluginController, MessageSizeOutOfRangeIsRejected) {
@@ -362,6 +374,31 @@ TEST(IsolatedPlugin, ACrashIsACleanStopNamingThePluginAndTheTick) {
 TEST(IsolatedPlugin, AnAbortIsACleanStop) {
   ExpectCleanStop("isolated_abort", Isolated(ABORTS_PLUGIN),
                   "crashed: killed by signal 6 (Aborted)");
+}
+
+// in the process: the fault jumps out of the plugin's compute and stops the run like any other
+// plugin failure, naming the plugin, the tick and the signal
+void ExpectInProcessFault(const std::string& name, const char* plugin, const std::string& part) {
+  const fs::path dir = TempDir(name);
+  const RunResult r = TocsimRun(WriteWorld(dir, Plugin(plugin)), dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("crashed in tocsim_plugin_compute at tick 10 (t = 0.01 s) (" + part),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("the plugin 'broken'"), std::string::npos) << r.err;
+  ExpectStoppedFolder(dir, part, -1);
+}
+
+TEST(PluginController, ACrashInTheProcessIsACleanStopNamingThePluginAndTheTick) {
+  ExpectInProcessFault("inprocess_crash", CRASHES_PLUGIN, "signal 11, Segmentation fault");
+}
+
+TEST(PluginController, AnAbortInTheProcessIsACleanStop) {
+  ExpectInProcessFault("inprocess_abort", ABORTS_PLUGIN, "signal 6, Aborted");
+}
+
+TEST(PluginController, ANameThatIsNotUtf8IsRefusedBeforeTheRun) {
+  ExpectRejected("bad_name", Plugin(BAD_NAME_PLUGIN), "tocsim_plugin_name returned a name");
 }
 
 TEST(IsolatedPlugin, AHangMeetsTheDeadline) {

@@ -12,10 +12,14 @@ rule for what a run leaves behind:
   campaign.py TOCSIM SOURCE_DIR PLUGIN_DIR   (PLUGIN_DIR holds libbroken_plugin_*.so)
 
 Prints one line per case and the counts (cases, crashes, hangs, partial outputs, wrong exit
-codes, unhelpful messages); exits 1 if any count but the first is not 0.
+codes, unhelpful messages, wrong results: a case's own check of what it wrote); exits 1 if any
+count but the first is not 0.
 """
+import csv
+import fcntl
 import json
 import os
+import resource
 import signal
 import stat
 import subprocess
@@ -51,11 +55,15 @@ CASES = []
 
 
 def case(name, expect, files, args=None, says=None, setup=None, signal_after=None,
-         unchanged=False, cleanup=None):
+         unchanged=False, cleanup=None, check=None, env=None, file_limit=None, signal_when=None):
     """files: {name: text or bytes}; args: the command line after `tocsim` (default: run w.yaml);
-    says: a substring the error output must hold (the file, key or flag it is about)."""
+    says: a substring the error output must hold (the file, key or flag it is about);
+    check(d, output): '' when the result is right, else what is wrong with it; env: variables
+    added to the environment; file_limit: `ulimit -f` in bytes; signal_when(d): when to send
+    signal_after (default: once a staging folder appears in d)."""
     CASES.append(dict(name=name, expect=expect, files=files, args=args, says=says, setup=setup,
-                      signal_after=signal_after, unchanged=unchanged, cleanup=cleanup))
+                      signal_after=signal_after, unchanged=unchanged, cleanup=cleanup,
+                      check=check, env=env, file_limit=file_limit, signal_when=signal_when))
 
 
 def bad_world(name, text, says, robot_text=URDF):
@@ -281,6 +289,245 @@ if os.geteuid() == 0 and can_mount():
          args=["run", "w.yaml", "--out", "full/run"], says="full/run", setup=small_disk,
          unchanged=True, cleanup=lambda d: subprocess.run(["umount", os.path.join(d, "full")]))
 
+# --- studies, videos, plugins and URDF geometry (hardening, round three) ----------------------
+def sweep_file(axes, extra="", name="s"):
+    return f"name: {name}\nworld: w.yaml\naxes:\n{axes}{extra}"
+
+
+def sweep_case(name, expect, sweep_text, world_text=W, says=None, out="sw", **kw):
+    case(name, expect, {"w.yaml": world_text, "robot.urdf": URDF, "s.yaml": sweep_text},
+         args=["sweep", "s.yaml", "-q", "--no-plots"] + (["--out", out] if out else []),
+         says=says, **kw)
+
+
+def sweep_rows(d, out="sw"):
+    with open(os.path.join(d, out, "sweep.csv"), encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+def rows_are(*statuses, says=()):
+    """the sweep's rows have these statuses in run order; each failed one's message holds one of
+    `says`"""
+    def check(d, text):
+        try:
+            rows = sweep_rows(d)
+        except OSError as e:
+            return f"no sweep.csv: {e}"
+        if [r["status"] for r in rows] != list(statuses):
+            return f"sweep.csv rows {[(r['run'], r['status']) for r in rows]}, expected {statuses}"
+        for r in rows:
+            if r["status"] == "failed" and says and not any(x in r["message"] for x in says):
+                return f"run {r['run']}'s message '{r['message'][:120]}' says none of {says}"
+        return ""
+    return check
+
+
+def run_sweep_first(sweep_text, edit=None):
+    """setup: the sweep run once into sw/, then `edit(d)`"""
+    def setup(d):
+        with open(os.path.join(d, "s.yaml"), "w", encoding="utf-8") as f:
+            f.write(sweep_text)
+        subprocess.run([TOCSIM, "sweep", "s.yaml", "--out", "sw", "-q", "--no-plots"], cwd=d,
+                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        if edit:
+            edit(d)
+    return setup
+
+
+TWO = sweep_file("  tau_max: [0.02, 0.05]\n")
+
+# a sweep that lost runs is never a success: each run without a folder is a failed row saying why
+sweep_case("sweep: every run's plugin calls exit(1)", 1, TWO,
+           world(controller="{plugin: " + plugin("exits") + "}"), says="2 of 2 runs failed",
+           check=rows_are("failed", "failed", says=("exited with code 1",)))
+sweep_case("sweep: every run's in-process plugin crashes", 1, TWO,
+           world(controller="{plugin: " + plugin("crashes") + "}"), says="2 of 2 runs failed",
+           check=rows_are("failed", "failed", says=("crashed in tocsim_plugin_compute",)))
+sweep_case("sweep: runs past ulimit -f", 1, TWO, world(duration="1.0"), says="runs failed",
+           file_limit=40000, check=rows_are("failed", "failed", says=("File too large", "EFBIG",
+                                                                         "cannot write")))
+
+# axes that set one world value twice would label rows with values the runs did not use
+for what, axes, says in [
+        ("a variant and a key both set tau_max",
+         "  tau_max: [0.02, 0.05]\n  v:\n    a: {tau_max: 0.1}\n", "tau_max"),
+        ("graph.topology beside graph",
+         "  graph: [{topology: ring, pinned: [0]}, {topology: path, pinned: [0]}]\n"
+         "  graph.topology: [ring, star]\n", "graph.topology"),
+        ("robots[0].x beside robots",
+         "  robots: [{count: 3}, {count: 4}]\n  robots[0].x: [0, 1]\n", "robots"),
+        ("one variant sets graph and graph.pinned",
+         "  v:\n    a: {graph: {topology: ring, pinned: [0]}, graph.pinned: [1]}\n", "graph.pinned"),
+        ("a variant sets noise.seed beside seeds", "  v:\n    a: {noise.seed: 3}\nseeds: 2\n",
+         "seeds")]:
+    sweep_case(f"sweep: {what}", 2, sweep_file(axes), says=says)
+sweep_case("sweep: a seed listed twice", 2, sweep_file("  tau_max: [0.02]\n", "seeds: [1, 1]\n"),
+           says="seeds[1]")
+sweep_case("sweep: an axis value listed twice", 2, sweep_file("  tau_max: [0.02, 0.02]\n"),
+           says="tau_max[1]")
+
+# every attempt of `extend` is checked before anything runs
+sweep_case("sweep: extend factor 1 + 2^-52", 2,
+           sweep_file("  tau_max: [0.02]\n", "extend: {factor: 1.0000000000000002, max_duration: 1}\n"),
+           says="extend")
+sweep_case("sweep: extend to a duration that is not whole ticks", 2,
+           sweep_file("  tau_max: [0.02]\n", "extend: {factor: 2, max_duration: 0.0505}\n"),
+           says="extend")
+sweep_case("sweep: extend past the tick cap", 2,
+           sweep_file("  tau_max: [0.02]\n", "extend: {factor: 10, max_duration: 1e7}\n"),
+           says="extend")
+
+# one sweep at a time into a folder: the lock's holder (this campaign) is named
+HELD = {}
+
+
+def hold_lock(d):
+    os.mkdir(os.path.join(d, "sw"))
+    f = open(os.path.join(d, "sw", ".sweep.lock"), "w")
+    fcntl.flock(f, fcntl.LOCK_EX)
+    f.write(str(os.getpid()))
+    f.flush()
+    HELD[d] = f
+
+
+sweep_case("sweep: into a folder another sweep holds", 2, TWO, says=f"pid {os.getpid()}",
+           setup=hold_lock, cleanup=lambda d: HELD.pop(d).close())
+
+
+# --gather checks each run folder against its point, and sweep.json against what a sweep file
+# could give
+def edit_json(change):
+    def edit(d):
+        path = os.path.join(d, "sw", "sweep.json")
+        with open(path, encoding="utf-8") as f:
+            j = json.load(f)
+        change(j)
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(j, f)
+    return edit
+
+
+def copy_run(d):
+    import shutil
+    shutil.rmtree(os.path.join(d, "sw", "runs", "0001"))
+    shutil.copytree(os.path.join(d, "sw", "runs", "0000"), os.path.join(d, "sw", "runs", "0001"))
+
+
+GATHER = ["sweep", "--gather", "sw", "-q", "--no-plots"]
+case("gather: a value edited in sweep.json", 1, {"w.yaml": W, "robot.urdf": URDF}, args=GATHER,
+     says="1 of 2 runs failed", setup=run_sweep_first(TWO, edit_json(
+         lambda j: j["axes"][0].update(values=["0.02", "0.07"]))),
+     check=rows_are("ok", "failed", says=("not the world of this run's point",)))
+case("gather: seed -1 in sweep.json", 2, {"w.yaml": W, "robot.urdf": URDF}, args=GATHER,
+     says="sweep.json", setup=run_sweep_first(sweep_file("  tau_max: [0.02]\n", "seeds: [1, 2]\n"),
+                                              edit_json(lambda j: j.update(seeds=[-1, 2]))))
+case("gather: a run folder copied over another point's", 1, {"w.yaml": W, "robot.urdf": URDF},
+     args=GATHER, says="1 of 2 runs failed", setup=run_sweep_first(TWO, copy_run),
+     check=rows_are("ok", "failed", says=("not the world of this run's point",)))
+case("sweep: a run folder copied over another point's is run again", 0,
+     {"w.yaml": W, "robot.urdf": URDF}, args=["sweep", "s.yaml", "--out", "sw", "-q", "--no-plots"],
+     setup=run_sweep_first(TWO, copy_run), check=rows_are("ok", "ok"))
+
+
+# exit codes and clean-up
+def stale_temporaries(d):
+    run_sweep_first(TWO)(d)
+    for n in [".0001.tmp.999999999", ".0000.old.999999998", ".0000.log.999999997"]:
+        os.mkdir(os.path.join(d, "sw", "runs", n))
+
+
+def no_temporaries(d, text):
+    left = [n for n in os.listdir(os.path.join(d, "sw", "runs")) if n.startswith(".")]
+    return f"left {left}" if left else ""
+
+
+case("sweep: temporaries of killed tasks are removed", 0, {"w.yaml": W, "robot.urdf": URDF},
+     args=["sweep", "s.yaml", "--out", "sw", "-q", "--no-plots"], setup=stale_temporaries,
+     check=no_temporaries)
+case("sweep: --out under a file", 2, {"w.yaml": W, "robot.urdf": URDF, "s.yaml": TWO, "afile": "x"},
+     args=["sweep", "s.yaml", "--out", "afile/sw", "-q"], says="--out")
+sweep_case("sweep: a 300-character name", 2, sweep_file("  tau_max: [0.02]\n", name="n" * 300),
+           out=None, says="name")
+bad_world("plugin: a name that is not UTF-8", world(controller="{plugin: " + plugin("bad_name") + "}"),
+          "tocsim_plugin_name")
+
+# a video is verified, never renamed into place unplayable: ffmpeg exits 0 on a full disk
+FAKE_FFMPEG = ("#!/bin/sh\n# a full disk as ffmpeg reports it: a message, a broken file, exit 0\n"
+               "cat > /dev/null\nfor last; do :; done\nprintf 'not a video' > \"$last\"\n"
+               "echo 'Error writing trailer: No space left on device' >&2\nexit 0\n")
+FAKE_PATH = {"PATH": "@DIR@/bin:" + os.environ.get("PATH", "/usr/bin:/bin")}
+
+
+def good_run(duration="0.02"):
+    """setup: a good run into run/"""
+    def setup(d):
+        if duration != "0.02":
+            with open(os.path.join(d, "w.yaml"), "w", encoding="utf-8") as f:
+                f.write(world(duration=duration))
+        subprocess.run([TOCSIM, "run", "w.yaml", "--out", "run", "-q"], cwd=d, check=True,
+                       stdout=subprocess.DEVNULL)
+    return setup
+
+
+def fake_ffmpeg_after(setup):
+    def both(d):
+        setup(d)
+        os.chmod(os.path.join(d, "bin", "ffmpeg"), 0o755)
+    return both
+
+
+case("plot: --out under a file", 2, {"w.yaml": W, "robot.urdf": URDF, "afile": "x"},
+     args=["plot", "run", "--out", "afile/p"], says="--out", setup=good_run())
+VIDEO_FILES = {"w.yaml": W, "robot.urdf": URDF, "bin/ffmpeg": FAKE_FFMPEG}
+case("video: render to an ffmpeg that fails silently", 1, VIDEO_FILES, args=["render", "run", "-q"],
+     says="video.mp4", setup=fake_ffmpeg_after(good_run()), env=FAKE_PATH, unchanged=True)
+case("video: render --gif to an ffmpeg that fails silently", 1, VIDEO_FILES,
+     args=["render", "run", "-q", "--gif", "run/a.gif"], says="a.gif",
+     setup=fake_ffmpeg_after(good_run()), env=FAKE_PATH, unchanged=True)
+case("video: run --video to an ffmpeg that fails silently", 1, VIDEO_FILES,
+     args=["run", "w.yaml", "--out", "out", "--video", "v.mp4"], says="v.mp4",
+     setup=lambda d: os.chmod(os.path.join(d, "bin", "ffmpeg"), 0o755), env=FAKE_PATH,
+     check=lambda d, text: "v.mp4 exists" if os.path.exists(os.path.join(d, "v.mp4")) else "")
+case("video: render past ulimit -f (real ffmpeg)", 1, {"w.yaml": W, "robot.urdf": URDF},
+     args=["render", "run", "-q"], says="video.mp4", setup=good_run("2.0"), file_limit=20000,
+     unchanged=True)
+
+# signals: every command keeps the run-folder rule, and so does `ulimit -f` (SIGXFSZ)
+def tmp_under(sub):
+    return lambda d: any(".tmp." in n for n in os.listdir(os.path.join(d, sub)))
+
+
+case("signal: SIGTERM to render", 1, {"w.yaml": W, "robot.urdf": URDF},
+     args=["render", "run", "-q"], setup=good_run("20.0"), signal_after=signal.SIGTERM,
+     signal_when=tmp_under("run"))
+case("signal: SIGTERM to compare", 1, {"w.yaml": world(duration="60.0"), "robot.urdf": URDF},
+     args=["compare", "w.yaml", "--out", "cmp", "-q"], signal_after=signal.SIGTERM)
+case("signal: run past ulimit -f (SIGXFSZ)", 1, {"w.yaml": world(duration="1.0"), "robot.urdf": URDF},
+     says="out", file_limit=20000, unchanged=True)
+
+# a URDF that is not a differential drive is refused, naming the joints
+LEFT_AT, RIGHT_AT = '<origin xyz="0 0.08 0"', '<origin xyz="0 -0.08 0"'
+for what, text, says in [
+        ("wheels not on one axle", urdf(RIGHT_AT, '<origin xyz="0.05 -0.08 0"'), "wheel_left_joint"),
+        ("wheels at different heights", urdf(RIGHT_AT, '<origin xyz="0 -0.08 0.01"'),
+         "wheel_right_joint"),
+        ("left wheel toed in by 20 degrees",
+         urdf(LEFT_AT + ' rpy="-1.5707963267948966 0 0"/>',
+              LEFT_AT + ' rpy="-1.5707963267948966 0 0.349"/>'), "wheel_left_joint"),
+        ("left joint on the right side",
+         URDF.replace(LEFT_AT, "@L@").replace(RIGHT_AT, LEFT_AT).replace("@L@", RIGHT_AT),
+         "wheel_left_joint")]:
+    bad_urdf(f"urdf: {what}", text, says)
+
+# plugins: faults in the process are caught naming plugin and tick; messages can be isolated
+for mode, says in [("crashes", "signal 11"), ("aborts", "signal 6")]:
+    case(f"plugin: {mode} in the process", 1,
+         {"w.yaml": world(controller="{plugin: " + plugin(mode) + "}"), "robot.urdf": URDF},
+         says="crashed in tocsim_plugin_compute at tick 10")
+case("good: a plugin that sends messages, isolated", 0,
+     {"w.yaml": world(controller="{plugin: " + os.path.join(PLUGINS, "librelay_plugin.so") +
+                      ", isolate: true}"), "robot.urdf": URDF})
+
 # --- and the good ones, so the checks themselves are seen to pass ------------------------------
 case("good: ideal run", 0, {"w.yaml": W, "robot.urdf": URDF})
 case("good: bullet run", 0, {"w.yaml": world(engine="bullet"), "robot.urdf": URDF})
@@ -331,11 +578,18 @@ def run_case(c):
     if c["args"] is None or ("run" == args[0] and "--out" not in args):
         args = args + (["--out", "out"] if "--out" not in args else [])
     start = time.monotonic()
+    env = dict(os.environ, **(c["env"] or {}))
+    env["PATH"] = env["PATH"].replace("@DIR@", d)
+    limit = c["file_limit"]
+    preexec = (lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))) if limit else None
     p = subprocess.Popen([TOCSIM, *args, "-q"] if args[0] == "run" else [TOCSIM, *args], cwd=d,
-                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env,
+                         preexec_fn=preexec)
     hang = False
     if c["signal_after"]:
-        while not os.path.exists(d) or not any(".staging." in n for n in os.listdir(d)):
+        ready = c["signal_when"] or (
+            lambda d: os.path.exists(d) and any(".staging." in n for n in os.listdir(d)))
+        while not ready(d):
             if p.poll() is not None or time.monotonic() - start > TIMEOUT_S:
                 break
             time.sleep(0.01)
@@ -357,7 +611,8 @@ def run_case(c):
         problems["exit"] = f"exit {p.returncode}, expected {c['expect']}"
     if c["says"] and p.returncode == c["expect"] and c["expect"] != 0 and c["says"] not in text:
         problems["message"] = f"the message does not mention '{c['says']}'"
-    stray = [n for n in after if ".tmp." in n or ".staging." in n or n.endswith(".lock")]
+    stray = [n for n in after if (".tmp." in n or ".staging." in n or n.endswith(".lock"))
+             and n not in before]
     if stray:
         problems["partial"] = f"left {stray}"
     elif p.returncode == 2 or c["signal_after"] or c["unchanged"]:
@@ -367,6 +622,10 @@ def run_case(c):
         why = complete_folder(os.path.join(d, "out"), p.returncode)
         if why:
             problems["partial"] = why
+    if c["check"] and not hang and p.returncode == c["expect"]:
+        why = c["check"](d, text)
+        if why:
+            problems["result"] = why
     if c["cleanup"]:
         c["cleanup"](d)
     subprocess.run(["chmod", "-R", "u+w", d])
@@ -376,7 +635,7 @@ def run_case(c):
 
 
 def main():
-    counts = dict(crash=0, hang=0, partial=0, exit=0, message=0)
+    counts = dict(crash=0, hang=0, partial=0, exit=0, message=0, result=0)
     for c in CASES:
         problems, first = run_case(c)
         for k in problems:
@@ -387,7 +646,8 @@ def main():
             print(f"       {k}: {v}")
     print(f"\n{len(CASES)} cases: {counts['crash']} crashes, {counts['hang']} hangs, "
           f"{counts['partial']} partial outputs, {counts['exit']} wrong exit codes, "
-          f"{counts['message']} messages that do not name what is wrong")
+          f"{counts['message']} messages that do not name what is wrong, "
+          f"{counts['result']} wrong results")
     return 1 if any(counts.values()) else 0
 
 

@@ -84,7 +84,7 @@ TEST_F(SweepFile, BadSeeds) {
   ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\nseeds: [1, -2]\n", 3,
               "seeds[1]: must be at least 0");
   ExpectError("world: w.yaml\naxes: {noise.seed: [1]}\nseeds: 2\n", 3,
-              "seeds: axes.noise.seed and seeds both");
+              "seeds: sets 'noise.seed', which axes.noise.seed (line 2) sets too");
 }
 
 TEST_F(SweepFile, MissingWorldAndKeys) {
@@ -206,4 +206,72 @@ TEST_F(SweepFile, AFifoIsRefusedWithoutBlocking) {
       << s.error().ToString();
 }
 
+}  // namespace tocsim::io
+
+// hardening, round three: two axes that set one world value would label a run with a value it did
+// not use; a repeated seed would count one run as two samples
+namespace tocsim::io {
+namespace {
+
+TEST_F(SweepFile, AxesThatSetTheSameValueAreRefusedNamingBoth) {
+  ExpectError("world: w.yaml\naxes:\n  tau_max: [0.02, 0.05]\n  v:\n    a: {tau_max: 0.1}\n", 5,
+              "axes.v.a: sets 'tau_max', which axes.tau_max (line 3) sets too");
+  // one key inside another, in either order and through an index
+  ExpectError("world: w.yaml\naxes:\n  graph: ['{topology: ring}']\n  graph.topology: [path]\n", 4,
+              "axes.graph.topology: sets 'graph.topology', which axes.graph");
+  ExpectError("world: w.yaml\naxes:\n  robots[0].x: [0, 1]\n  robots: ['{count: 3}']\n", 4,
+              "axes.robots: sets 'robots'");
+  // the seeds set noise.seed, whichever axis also does
+  ExpectError("world: w.yaml\naxes:\n  v:\n    a: {noise.seed: 3}\nseeds: 2\n", 5,
+              "seeds: sets 'noise.seed', which axes.v.a (line 4) sets too");
+  // two keys of one variant run together; two variants of one axis never do
+  ExpectError(
+      "world: w.yaml\naxes:\n  v:\n    a: {graph: {topology: ring}, graph.topology: path}\n", 4,
+      "axes.v.a: sets 'graph.topology'");
+  EXPECT_TRUE(Parse("world: w.yaml\naxes:\n  v:\n    a: {tau_max: 0.1}\n    b: {tau_max: 0.2}\n"
+                    "  graph.topology: [ring]\n  graph.pinned: ['[0]']\n")
+                  .ok());
+  // a prefix that is not a key boundary is another key
+  EXPECT_TRUE(Parse("world: w.yaml\naxes:\n  tau_max: [0.1]\n  tau_max_extra: [1]\n").ok());
+}
+
+TEST_F(SweepFile, RepeatedSeedsAndValuesAreRefused) {
+  ExpectError("world: w.yaml\naxes: {tau_max: [0.1]}\nseeds: [1, 2, 1]\n", 3,
+              "seeds[2]: seed 1 is listed twice");
+  ExpectError("world: w.yaml\naxes:\n  tau_max: [0.1, 0.2, 0.1]\n", 3,
+              "axes.tau_max[2]: the value 0.1 is listed twice");
+}
+
+TEST_F(SweepFile, AttemptsAreCountedWithoutBuildingTheChain) {
+  const SweepExtend e{4.0, 120.0, 1};
+  EXPECT_EQ(AttemptCount(3.0, e), DurationChain(3.0, e).size());  // 3, 12, 48, 120
+  EXPECT_EQ(AttemptCount(120.0, e), 1u);
+  EXPECT_EQ(AttemptCount(30.0, e), 2u);  // 30, 120
+  const SweepExtend tiny{1.0000000000000002, 1.0, 1};
+  EXPECT_GT(AttemptCount(0.02, tiny), kMaxExtendAttempts);  // ~1.8e16 attempts
+  EXPECT_LE(DurationChain(0.02, tiny).size(), kMaxExtendAttempts);
+}
+
+TEST_F(SweepFile, AHandEditedResolvedSweepIsRefused) {
+  auto s = Parse("world: w.yaml\naxes: {tau_max: [0.1, 0.2]}\nseeds: [1, 2]\n");
+  ASSERT_TRUE(s.ok()) << s.error().ToString();
+  const std::string json = SweepJson(*s);
+  const auto refused = [&](const std::string& from, const std::string& to, const std::string& why) {
+    std::string text = json;
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    dir.Write("sweep.json", text);
+    auto back = ReadSweepJson(dir.path() / "sweep.json");
+    ASSERT_FALSE(back.ok()) << to;
+    EXPECT_EQ(back.error().exit_code(), 2);
+    EXPECT_NE(back.error().ToString().find(why), std::string::npos) << back.error().ToString();
+  };
+  refused("\"seeds\": [\n    1,", "\"seeds\": [\n    -1,", "seed -1");  // would wrap to 2^64 - 1
+  refused("\"seeds\": [\n    1,\n    2", "\"seeds\": [\n    2,\n    2", "seed 2 twice");
+  refused("\"0.1\",", "\"0.2\",", "lists 0.2 twice");
+  refused("\"name\": \"s\"", "\"name\": \"../x\"", "name");
+}
+
+}  // namespace
 }  // namespace tocsim::io

@@ -4,12 +4,14 @@
  *   BROKEN_CREATE_FAILS    tocsim_plugin_create returns NULL
  *   BROKEN_COMPUTE_FAILS   zero torques, then status 7 from t = 0.01 s on
  *   BROKEN_HUGE_MESSAGE    asks for messages of TOCSIM_PLUGIN_MAX_MESSAGE + 1 doubles
+ *   BROKEN_BAD_NAME        names itself with bytes that are not UTF-8
  * and, from t = 0.01 s on (tick 10 at dt 1 ms):
  *   BROKEN_INF_TORQUE      robot 1's right torque is +inf
  *   BROKEN_NAN_ALPHA       robot 1's alpha is NaN
  *   BROKEN_CRASHES         dereferences NULL (SIGSEGV)
  *   BROKEN_ABORTS          calls abort() (SIGABRT)
- *   BROKEN_HANGS           never returns */
+ *   BROKEN_HANGS           never returns
+ *   BROKEN_EXITS           calls exit(1), taking the whole process with it */
 #include <math.h>
 #include <stdlib.h>
 
@@ -27,7 +29,13 @@ TOCSIM_PLUGIN_EXPORT int tocsim_plugin_abi_version(void) {
 #endif
 }
 
-TOCSIM_PLUGIN_EXPORT const char* tocsim_plugin_name(void) { return "broken"; }
+TOCSIM_PLUGIN_EXPORT const char* tocsim_plugin_name(void) {
+#ifdef BROKEN_BAD_NAME
+  return "broken\xff\xfe"; /* not UTF-8: it would end up in summary.json */
+#else
+  return "broken";
+#endif
+}
 
 TOCSIM_PLUGIN_EXPORT void* tocsim_plugin_create(const tocsim_plugin_setup* setup) {
   State* s;
@@ -63,6 +71,8 @@ TOCSIM_PLUGIN_EXPORT int tocsim_plugin_compute(void* handle, const tocsim_plugin
   }
 #elif defined(BROKEN_COMPUTE_FAILS)
   return 7;
+#elif defined(BROKEN_EXITS)
+  exit(1); /* the whole process, without a word: a sweep task that leaves no run folder */
 #endif
   return 0;
 }
