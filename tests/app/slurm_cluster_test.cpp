@@ -98,7 +98,8 @@ TEST_F(SlurmCluster, ARefusedSubmissionIsBadInputNamingSbatch) {
 }
 
 // a tocsim stand-in for RunSlurm's tasks: run 1 dies without a run folder, as a task that Slurm
-// kills at its time limit does; run 0 ends well without one (the gather calls it not finished)
+// kills at its time limit does; run 0 ends well without one, as a task scancelled while pending
+// does not even start: both are failed runs once the arrays have ended
 constexpr const char* kDyingTocsim = R"(#!/bin/sh
 [ "$4" != 1 ] || kill -KILL $$
 )";
@@ -119,7 +120,8 @@ TEST_F(SlurmCluster, ATaskSlurmEndedWithoutARunFolderBecomesAFailedRun) {
   std::filesystem::permissions(launch.slurm.task_binary, std::filesystem::perms::owner_all);
   const core::Status s = RunSlurm(launch);
   ASSERT_TRUE(s.ok()) << s.error().ToString();
-  EXPECT_FALSE(std::filesystem::exists(RunFolder(launch.dir, launch.spec, 0)));
+  const std::string lost = testing::ReadFile(RunFolder(launch.dir, launch.spec, 0) / "error.txt");
+  EXPECT_NE(lost.find("ended without writing its run folder"), std::string::npos) << lost;
   const std::string error = testing::ReadFile(RunFolder(launch.dir, launch.spec, 1) / "error.txt");
   EXPECT_NE(error.find("slurm task "), std::string::npos) << error;
   EXPECT_NE(error.find(" ended FAILED"), std::string::npos) << error;
@@ -171,6 +173,28 @@ TEST_F(SlurmSweep, SweepCsvEqualsTheLocalBackendsByteForByte) {
       std::string::npos);
   std::printf("4 runs: local -j 2 %.2f s, slurm --max-parallel 2 %.2f s: %.2f s more per run\n",
               local_s, slurm_s, (slurm_s - local_s) / 4.0);
+}
+
+// a sweep named with a space and a quote, into a folder with a space and a '%' (one of sbatch's
+// filename patterns): every task runs and writes its log where the script says
+TEST_F(SlurmSweep, NamesAndFoldersWithSpacesAndPercentSignsSubmit) {
+  const std::string world = (testing::SourceDir() / "worlds/six_robots.yaml").string();
+  const std::string file = dir_.Write(
+      "odd.yaml", "name: my study's 100%\nworld: " + world + "\naxes:\n  tau_max: [0.02, 0.05]\n");
+  const std::string out = Out("my 50%d sweep");
+  ASSERT_EQ(Tocsim("sweep " + file + " --out '" + out +
+                   "' --backend slurm --wait-timeout 120 -q --no-plots")
+                .first,
+            0)
+      << Log();
+  const std::string csv = testing::ReadFile(std::filesystem::path(out) / "sweep.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;
+  EXPECT_EQ(csv.find("failed"), std::string::npos) << csv;
+  std::size_t logs = 0;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::filesystem::path(out) / "slurm" / "logs"))
+    logs += e.path().extension() == ".out";
+  EXPECT_EQ(logs, 2u) << "one log per task, %A_%a expanded";
 }
 
 TEST_F(SlurmSweep, NoWaitSubmitsThenGatherAggregates) {

@@ -55,15 +55,18 @@ CASES = []
 
 
 def case(name, expect, files, args=None, says=None, setup=None, signal_after=None,
-         unchanged=False, cleanup=None, check=None, env=None, file_limit=None, signal_when=None):
+         unchanged=False, cleanup=None, check=None, env=None, file_limit=None, signal_when=None,
+         stopped_run=True):
     """files: {name: text or bytes}; args: the command line after `tocsim` (default: run w.yaml);
     says: a substring the error output must hold (the file, key or flag it is about);
     check(d, output): '' when the result is right, else what is wrong with it; env: variables
     added to the environment; file_limit: `ulimit -f` in bytes; signal_when(d): when to send
-    signal_after (default: once a staging folder appears in d)."""
+    signal_after (default: once a staging folder appears in d); stopped_run=False: an exit 1 of
+    `run` that is not the run's own stop (its video failed), so its folder is a whole good run."""
     CASES.append(dict(name=name, expect=expect, files=files, args=args, says=says, setup=setup,
                       signal_after=signal_after, unchanged=unchanged, cleanup=cleanup,
-                      check=check, env=env, file_limit=file_limit, signal_when=signal_when))
+                      check=check, env=env, file_limit=file_limit, signal_when=signal_when,
+                      stopped_run=stopped_run))
 
 
 def bad_world(name, text, says, robot_text=URDF):
@@ -487,6 +490,7 @@ case("video: render --gif to an ffmpeg that fails silently", 1, VIDEO_FILES,
 case("video: run --video to an ffmpeg that fails silently", 1, VIDEO_FILES,
      args=["run", "w.yaml", "--out", "out", "--video", "v.mp4"], says="v.mp4",
      setup=lambda d: os.chmod(os.path.join(d, "bin", "ffmpeg"), 0o755), env=FAKE_PATH,
+     stopped_run=False,
      check=lambda d, text: "v.mp4 exists" if os.path.exists(os.path.join(d, "v.mp4")) else "")
 case("video: render past ulimit -f (real ffmpeg)", 1, {"w.yaml": W, "robot.urdf": URDF},
      args=["render", "run", "-q"], says="video.mp4", setup=good_run("2.0"), file_limit=20000,
@@ -619,7 +623,7 @@ def run_case(c):
         if after != before:
             problems["partial"] = f"wrote {sorted(set(after) - set(before))}"
     elif p.returncode in (0, 1) and args[0] == "run":
-        why = complete_folder(os.path.join(d, "out"), p.returncode)
+        why = complete_folder(os.path.join(d, "out"), p.returncode if c["stopped_run"] else 0)
         if why:
             problems["partial"] = why
     if c["check"] and not hang and p.returncode == c["expect"]:
