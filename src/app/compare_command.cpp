@@ -1,5 +1,5 @@
 // `tocsim compare WORLD.yaml`: the same world and law on the ideal model, the ideal model with
-// wheel spin inertia, and Bullet; how far apart they end up (issue 3, part 5).
+// wheel spin inertia, and Bullet; how far apart they end up.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,9 +11,11 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "app/progress.h"
 #include "app/run_pipeline.h"
 #include "core/atomic_file.h"
 #include "core/staged_folder.h"
+#include "io/run_folder.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
 #include "model/engine_kind.h"
@@ -176,6 +178,7 @@ core::Status RunVariants(const CompareArgs& args, const RunOverrides& o, bool wo
     req.extra_observers.push_back(&recorders[v]);
     auto summary = RunWorld(*world, req);
     if (!summary) return VariantFailed(summary.error(), req.out_dir, folder, out);
+    PrintWarnings(summary->warnings, std::string(variant.name));
     summaries[v] = *summary;
   }
   return core::Ok{};
@@ -189,7 +192,11 @@ int RunCompare(const CompareArgs& args, const RunOverrides& o) {
                        : std::filesystem::path(args.out);
 
   // the whole comparison appears at once or not at all, like a run folder (core/staged_folder.h)
-  auto folder = core::StagedFolder::Open(out);
+  // it owns compare.json, compare.csv and each variant's folder: an older comparison's go
+  std::vector<std::string> owned = {std::string(io::kCompareJsonFile),
+                                    std::string(io::kCompareCsvFile)};
+  for (const model::EngineVariant& v : model::kCompareVariants) owned.emplace_back(v.name);
+  auto folder = core::StagedFolder::Open(out, std::move(owned));
   if (!folder) return Report(folder.error());
   const std::filesystem::path staging = (*folder)->path();
   Recorder recorders[kVariants];
@@ -225,10 +232,11 @@ int RunCompare(const CompareArgs& args, const RunOverrides& o) {
   j["slip_max"] = sb.slip_max_mps;
   j["slip_rms"] = sb.slip_rms_mps;
   j["bullet_controller_knows_Iw"] = base->spec.wheel_inertia;
-  if (auto s = core::WriteFileAtomically(staging / "compare.json", j.dump(2) + "\n"); !s) {
+  if (auto s = core::WriteFileAtomically(io::In(staging, io::kCompareJsonFile), j.dump(2) + "\n");
+      !s) {
     return Report(s.error());
   }
-  if (auto s = core::WriteFileAtomically(staging / "compare.csv",
+  if (auto s = core::WriteFileAtomically(io::In(staging, io::kCompareCsvFile),
                                          CompareCsv(recorders[0], recorders[1], recorders[2]));
       !s) {
     return Report(s.error());

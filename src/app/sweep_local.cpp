@@ -18,6 +18,7 @@
 #include "app/run_pipeline.h"
 #include "app/sweep.h"
 #include "core/atomic_file.h"
+#include "io/run_folder.h"
 
 extern char** environ;
 

@@ -1,4 +1,4 @@
-// The Slurm backend of `tocsim sweep` (issue 7 section 4): submits the pending runs as job arrays
+// The Slurm backend of `tocsim sweep` : submits the pending runs as job arrays
 // of `tocsim sweep DIR --task I` (slurm_backend.h), waits for them, and turns tasks that Slurm
 // ended before they wrote their run folder (time limit, cancel, node failure) into failed runs.
 #include <algorithm>
@@ -9,6 +9,7 @@
 #include "app/slurm_backend.h"
 #include "app/sweep.h"
 #include "core/atomic_file.h"
+#include "io/run_folder.h"
 
 namespace tocsim::app {
 namespace {

@@ -24,7 +24,7 @@
 #include "app/sweep.h"
 #include "core/atomic_file.h"
 #include "factory/factory.h"
-#include "io/trace_writer.h"
+#include "io/run_folder.h"
 #include "io/world_reader.h"
 #include "sim/simulation.h"
 
@@ -43,15 +43,9 @@ std::string ReadText(const fs::path& p) {
 // the run folder holds a complete summary and the world of this point, and the run did not fail
 // (a run that stopped at run time has a summary up to the stop and error.txt: it runs again)
 bool RunIsDone(const fs::path& folder) {
-  if (fs::exists(folder / "error.txt")) return false;
-  std::ifstream in(folder / "summary.json", std::ios::binary);
-  if (!in) return false;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    return j.is_object() && j.contains("convergence_time");
-  } catch (const std::exception&) {
-    return false;
-  }
+  if (fs::exists(io::In(folder, io::kErrorFile))) return false;
+  auto summary = io::Summary::Read(folder);
+  return summary && summary->Present("convergence_time");
 }
 
 // replaces `final` by `fresh` so that a reader sees the old folder or the new one, never a mix
@@ -122,7 +116,7 @@ PointWorlds::PointWorlds(const io::SweepSpec& spec) : spec_(spec) {}
 bool PointWorlds::Matches(const fs::path& folder, std::uint64_t run) {
   const std::string path = io::WorldOf(spec_, run);
   if (!texts_.count(path)) texts_[path] = ReadText(path);
-  const std::string found = ReadText(folder / "world.yaml");
+  const std::string found = ReadText(io::In(folder, io::kWorldFile));
   if (found.empty()) return false;
   // any duration of its chain: an extended run keeps the duration it converged at
   const std::vector<double> chain = ChainOf(spec_, run, texts_[path]);
@@ -148,7 +142,7 @@ core::Status WriteFailedRunFolder(const fs::path& folder, const std::string& mes
   fs::remove_all(tmp, ec);
   fs::create_directories(tmp, ec);
   if (ec) return core::Internal("cannot create " + tmp.string() + ": " + ec.message());
-  if (auto s = core::WriteFileAtomically(tmp / "error.txt", message + "\n"); !s) {
+  if (auto s = core::WriteFileAtomically(io::In(tmp, io::kErrorFile), message + "\n"); !s) {
     fs::remove_all(tmp, ec);
     return s;
   }
@@ -176,7 +170,7 @@ fs::path RunFolder(const fs::path& dir, const io::SweepSpec& spec, std::uint64_t
   const std::size_t width = std::max<std::size_t>(4, std::to_string(spec.run_count() - 1).size());
   std::string n = std::to_string(run);
   if (n.size() < width) n.insert(0, width - n.size(), '0');
-  return dir / "runs" / n;
+  return io::In(dir, io::kSweepRunsDir) / n;
 }
 
 // every attempt `extend` may make of `run` is a world the reader accepts (whole ticks, under the
@@ -343,8 +337,8 @@ core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const fs::path
   auto lock = SweepLock::Acquire(dir);
   if (!lock) return lock.error();
   launch.lock = *lock;
-  if (auto s = CreateFolder(dir / "runs"); !s) return s.error();
-  if (auto s = core::WriteFileAtomically(dir / "sweep.json", io::SweepJson(spec)); !s)
+  if (auto s = CreateFolder(io::In(dir, io::kSweepRunsDir)); !s) return s.error();
+  if (auto s = core::WriteFileAtomically(io::In(dir, io::kSweepSpecFile), io::SweepJson(spec)); !s)
     return s.error();
   // a Slurm task's pid is another machine's: its temporaries go once its arrays have ended
   if (!fs::exists(SlurmDir(dir) / "job_ids.txt", ec)) RemoveStaleTemporaries(dir, false);
@@ -353,7 +347,7 @@ core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const fs::path
 }
 
 int RunSweepTask(const fs::path& dir, std::uint64_t run) {
-  auto spec = io::ReadSweepJson(dir / "sweep.json");
+  auto spec = io::ReadSweepJson(io::In(dir, io::kSweepSpecFile));
   if (!spec) return Report(spec.error());
   if (run >= spec->run_count()) {
     return Report(core::BadInput("", 0, "--task",
@@ -379,12 +373,15 @@ int RunSweepTask(const fs::path& dir, std::uint64_t run) {
     return 130;
   }
   if (failure) {
-    if (auto s = core::WriteFileAtomically(tmp / "error.txt", failure->ToString() + "\n"); !s)
+    if (auto s = core::WriteFileAtomically(io::In(tmp, io::kErrorFile), failure->ToString() + "\n");
+        !s)
       return Report(s.error());
   }
   nlohmann::ordered_json timing;
   timing["wall_s"] = wall_s;
-  if (auto s = core::WriteFileAtomically(tmp / "timing.json", timing.dump() + "\n"); !s)
+  if (auto s =
+          core::WriteFileAtomically(io::In(tmp, io::kSweepRunTimingFile), timing.dump() + "\n");
+      !s)
     return Report(s.error());
   if (auto s = ReplaceFolder(tmp, final); !s) return Report(s.error());
   if (failure) {
