@@ -9,7 +9,8 @@ foreach(lib BulletDynamics BulletCollision LinearMath)
   list(APPEND TOCSIM_BULLET_LIBRARIES ${TOCSIM_BULLET_${lib}})
 endforeach()
 add_library(tocsim_engine_bullet bullet/bullet_engine.cpp bullet/island.cpp bullet/reach_groups.cpp
-                                 bullet/round_plane_collision.cpp bullet/tip_torques.cpp)
+                                 bullet/round_plane_collision.cpp bullet/tip_torques.cpp
+                                 bullet/traction_bound.cpp)
 target_include_directories(tocsim_engine_bullet SYSTEM PRIVATE ${TOCSIM_BULLET_INCLUDE_DIR})
 target_compile_definitions(tocsim_engine_bullet PRIVATE BT_USE_DOUBLE_PRECISION)
 target_link_libraries(tocsim_engine_bullet PUBLIC tocsim_model PRIVATE ${TOCSIM_BULLET_LIBRARIES})

@@ -119,26 +119,30 @@ nlohmann::ordered_json AnomalyJson(const std::optional<model::Anomaly>& stop) {
 void AddRigidReport(const model::RigidReport& r, const std::optional<model::Anomaly>& stop,
                     nlohmann::ordered_json* j) {
   const model::EnergyAudit& e = r.energy;
-  (*j)["energy"] = {{"motor_work_J", e.motor_work_J},
-                    {"kinetic_change_J", e.kinetic_change_J},
-                    {"potential_change_J", e.potential_change_J},
-                    {"dissipated_J", e.dissipated_J},
-                    {"created_max_J", e.created_max_J},
-                    {"created_max_t", e.created_max_t_s},
-                    {"refined_ticks", e.refined_ticks}};
+  (*j)["energy"] = {
+      {"motor_work_J", e.motor_work_J},         {"integrator_J", e.integrator_J},
+      {"kinetic_change_J", e.kinetic_change_J}, {"potential_change_J", e.potential_change_J},
+      {"dissipated_J", e.dissipated_J},         {"created_max_J", e.created_max_J},
+      {"created_max_t", e.created_max_t_s},     {"created_ticks", e.created_ticks},
+      {"refined_ticks", e.refined_ticks}};
   (*j)["anomaly"] = AnomalyJson(stop);
   nlohmann::json fraction = nlohmann::json::array(), slip_torque = nlohmann::json::array();
+  nlohmann::json traction = nlohmann::json::array();
   for (const model::Support& s : r.support) {
     fraction.push_back(s.wheel_load_fraction);
     slip_torque.push_back(s.slip_torque_Nm);
+    traction.push_back(Number(s.traction_time_s));
   }
   (*j)["support"] = {{"wheel_load_fraction", std::move(fraction)},
-                     {"slip_torque_Nm", std::move(slip_torque)}};
+                     {"slip_torque_Nm", std::move(slip_torque)},
+                     {"traction_time", std::move(traction)},
+                     {"traction_bound", Number(r.traction_bound_s)}};
   const model::RobotContacts& c = r.contacts;
   nlohmann::json pairs = nlohmann::json::array();
   for (const auto& [a, b] : c.pairs) pairs.push_back({a, b});
   (*j)["robot_contacts"] = {{"count", c.count},
                             {"first_t", OptionalNumber(c.first_t_s)},
+                            {"max_impulse_Ns", c.max_impulse_Ns},
                             {"max_force_N", c.max_force_N},
                             {"pairs", std::move(pairs)}};
   (*j)["warnings"] = r.warnings;

@@ -57,15 +57,21 @@ struct Anomaly {
   std::string detail;  ///< what happened and what to change, in one sentence or two
 };
 
-/// Energy bookkeeping over the run (J): motor work sum(tau * joint rate * dt) against the change
-/// of kinetic and potential energy; what is left was dissipated (friction, contact damping).
+/// Energy bookkeeping over the run (J). Motor work is counted at the mid-step joint speed,
+/// tau h (w_old + w_new) / 2 per step of h: the work the torque does on the discrete system.
+/// The semi-implicit integrator turns the joint by h w_new, so tau times the turn is larger by
+/// integrator_J = sum tau h (w_new - w_old) / 2 (1/2 dv M dv under the motor torque): an artefact
+/// of the step, not energy lost, reported apart. What is left of the motor work after the change
+/// of kinetic and potential energy was dissipated (friction, rolling resistance, impacts).
 struct EnergyAudit {
   double motor_work_J = 0.0;
+  double integrator_J = 0.0;  ///< the semi-implicit step's term, beside the motor work
   double kinetic_change_J = 0.0;
   double potential_change_J = 0.0;
   double dissipated_J = 0.0;     ///< motor_work - kinetic_change - potential_change
   double created_max_J = 0.0;    ///< largest energy gained beyond the motor work in one tick (>= 0)
   double created_max_t_s = 0.0;  ///< start of that tick
+  std::int64_t created_ticks = 0;   ///< ticks that gained more than 1e-5 J beyond the motor work
   std::int64_t refined_ticks = 0;   ///< ticks re-run with substeps (slip reversed in them)
   double refine_wall_time_s = 0.0;  ///< wall time spent re-running them
 };
@@ -74,13 +80,18 @@ struct EnergyAudit {
 struct Support {
   double wheel_load_fraction = 0.0;  ///< share of the robot's weight on its two driven wheels
   double slip_torque_Nm = 0.0;       ///< mu N r of the less loaded wheel: it slips above this
+  /// The least time to the reference's forward speed with each wheel's ground force at most mu
+  /// times its load, load transfer onto the casters included (s); T*_i (C + Iw) if longer.
+  /// Exact for a straight line on one caster, a guide with a turn or two casters (README).
+  double traction_time_s = 0.0;
 };
 
 /// Contacts between robots over the run.
 struct RobotContacts {
   std::int64_t count = 0;           ///< contact events: a pair starting to touch
   std::optional<double> first_t_s;  ///< first touch (s)
-  double max_force_N = 0.0;         ///< largest normal force between two robots
+  double max_impulse_Ns = 0.0;      ///< largest normal impulse between two robots in one tick
+  double max_force_N = 0.0;         ///< that, over the tick: the largest tick-averaged force
   std::vector<std::pair<int, int>>
       pairs;  ///< the pairs that touched, {i < j}, in first-touch order
 };
@@ -90,6 +101,8 @@ struct RigidReport {
   std::optional<Anomaly> anomaly;
   EnergyAudit energy;
   std::vector<Support> support;  ///< one per robot
+  /// max_i (d_i dt + traction_time_i): T_d with each robot's traction-limited time (s)
+  double traction_bound_s = 0.0;
   RobotContacts contacts;
   std::vector<std::string> warnings;  ///< each once, in the order they arose
 };

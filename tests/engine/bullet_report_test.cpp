@@ -23,6 +23,9 @@ constexpr double kG = 9.81;
 constexpr double kDeg = 180.0 / std::numbers::pi;
 /// The issue's bound on energy gained beyond the motor work in one tick (J).
 constexpr double kCreatedMax_J = 1.0e-5;
+/// Rolling: what the audit calls dissipated is physical (the contact holds the wheel still to
+/// 1e-8 m/s), under the issue's 1e-4 of the motor work either way.
+constexpr double kRollingDissipationRel = 1.0e-4;
 /// The audit's balance: motor work = kinetic + potential change + dissipation, to this fraction
 /// of the motor work (the issue's 1e-6).
 constexpr double kBalanceRel = 1.0e-6;
@@ -141,6 +144,67 @@ TEST(RigidBound, BulletsLowerBoundUsesTheWheelsSpinInertia) {
   ASSERT_TRUE(ideal.ok());
   EXPECT_NEAR(ideal->lower_bound_s, c * 0.5 / kPioneerR, 1e-9);
   EXPECT_GT(o.summary.lower_bound_s / ideal->lower_bound_s, 1.0 + kPioneerIw / c - 1e-9);
+}
+
+/// The traction model's numbers against the hand closed form: its bisection's 1e-9.
+constexpr double kTractionRelTol = 1.0e-9;
+
+/// The pioneer's rolling traction limit, wheels' load transfer onto the rear caster included:
+/// M a = mu N_w, N_w = M g (1 - x_c / x_k) - a (M z_c + 2 Iw / R) / |x_k|.
+double PioneerTractionAccel(double mu) {
+  const Whole p = PioneerWhole();
+  const double k = p.M * p.z + 2.0 * kPioneerIw / kPioneerR;
+  return mu * p.M * kG * (1.0 - p.x / kPioneerCasterX) / (p.M + mu * k / -kPioneerCasterX);
+}
+
+// the traction-aware bound (issue "Honest yardsticks", item 3): from rest at 9 N m the wheels
+// would slip at once, so the least time to 0.5 m/s is the traction limit's; at 1 N m it is T*;
+// braking from 0.5 m/s the rear caster unloads (nose-dive) before the wheels slip: a = M g x_c /
+// (M z_c + 2 Iw / R)
+TEST(RigidBound, TractionBoundIsTheClosedFormOfTheLoadedWheels) {
+  const Whole p = PioneerWhole();
+  const double a_fwd = PioneerTractionAccel(1.0);
+  RecordProperty("traction_accel_mps2", std::to_string(a_fwd));
+  const Outcome fast = RunBullet(Load(World(Urdf("pioneer"), 9.0, 0.5, 0.0, 0.002)));
+  ASSERT_TRUE(fast.ok) << fast.message;
+  const model::RigidReport& r = *fast.summary.rigid;
+  EXPECT_NEAR(r.support[0].traction_time_s / (0.5 / a_fwd), 1.0, kTractionRelTol);
+  EXPECT_NEAR(r.traction_bound_s, r.support[0].traction_time_s, 1e-15);       // pinned: d = 0
+  EXPECT_GT(r.support[0].traction_time_s, 4.0 * fast.summary.lower_bound_s);  // 4.5 T*
+  const Outcome slow = RunBullet(Load(World(Urdf("pioneer"), 1.0, 0.5, 0.0, 0.002)));
+  ASSERT_TRUE(slow.ok) << slow.message;
+  EXPECT_NEAR(slow.summary.rigid->support[0].traction_time_s, slow.summary.lower_bound_s, 1e-12);
+  const Outcome brake = RunBullet(Load(World(Urdf("pioneer"), 9.0, 0.0, 0.5, 0.002)));
+  ASSERT_TRUE(brake.ok) << brake.message;
+  const double a_dive = p.M * kG * -p.x / (p.M * p.z + 2.0 * kPioneerIw / kPioneerR);
+  EXPECT_NEAR(brake.summary.rigid->support[0].traction_time_s / (0.5 / a_dive), 1.0,
+              kTractionRelTol);
+}
+
+/// Relay against the traction bound: Bullet's contacts are stiff, not rigid, so it may reach
+/// the speed a little before the rigid model says (the issue's audit: 1.02 to 1.07 after it).
+constexpr double kTractionBoundSlack = 0.98;
+
+// the bound holds on the engine: relay learns the traction limit and reaches 0.49 m/s (the 2 %
+// band) no sooner than the traction-limited time to that speed, and not much later
+TEST(RigidBound, RelayReachesTheSpeedNoSoonerThanTheTractionBound) {
+  for (const double tau : {2.0, 9.0, 20.0}) {
+    SCOPED_TRACE(tau);
+    std::string text = World(Urdf("pioneer"), tau, 0.5, 0.0, 0.4);
+    text.replace(text.find("law: timeopt"), 12, "law: relay");
+    const Outcome o = RunBullet(Load(text));
+    ASSERT_TRUE(o.ok) << o.message;
+    double reached = -1.0;
+    for (std::size_t k = 0; k < o.rec.t.size() && reached < 0.0; ++k) {
+      if (o.rec.robots[k][0].v_mps >= 0.49) reached = o.rec.t[k];
+    }
+    ASSERT_GT(reached, 0.0);
+    const double bound = 0.49 / PioneerTractionAccel(1.0);
+    RecordProperty("reach_over_traction_bound_" + std::to_string(static_cast<int>(tau)),
+                   std::to_string(reached / bound));
+    EXPECT_GT(reached, kTractionBoundSlack * bound);
+    EXPECT_LT(reached, 1.5 * bound);
+  }
 }
 
 // --- pose and stop reasons ---
@@ -305,11 +369,11 @@ TEST(RigidEnergy, AuditBalancesTheMotorWorkAndNeverCreatesEnergy) {
     ASSERT_TRUE(o.ok) << o.message;
     ASSERT_TRUE(o.summary.rigid);
     const model::EnergyAudit& e = o.summary.rigid->energy;
-    // the motor work from what the loop saw: the torque held over tick k turns the joint by
-    // dt q_{k+1} (semi-implicit Euler)
+    // the motor work from what the loop saw: the torque held over tick k at the mid-tick speed
+    // (q_k + q_{k+1}) / 2, one step per tick
     double work = 0.0;
     for (std::size_t k = 0; k + 1 < o.rec.robots.size(); ++k) {
-      work += 0.001 * o.rec.tau[k][0].dot(o.rec.robots[k + 1][0].q);
+      work += 0.001 * o.rec.tau[k][0].dot(0.5 * (o.rec.robots[k][0].q + o.rec.robots[k + 1][0].q));
     }
     RecordProperty(std::string("created_max_J_") + c.what, std::to_string(e.created_max_J));
     RecordProperty(std::string("dissipated_J_") + c.what, std::to_string(e.dissipated_J));
@@ -320,13 +384,67 @@ TEST(RigidEnergy, AuditBalancesTheMotorWorkAndNeverCreatesEnergy) {
     }
     EXPECT_NEAR(e.motor_work_J - e.kinetic_change_J - e.potential_change_J - e.dissipated_J, 0.0,
                 kBalanceRel * std::abs(work));
-    EXPECT_GE(e.dissipated_J, 0.0);
+    // friction only dissipates: rolling, where it is ~0, to the audit's rounding
+    EXPECT_GE(e.dissipated_J, -kRollingDissipationRel * std::abs(work));
     EXPECT_LT(e.created_max_J, kCreatedMax_J);
   }
 }
 
-/// Rolling from rest, no slip: kinetic energy 1/2 (M + 2 Iw / R^2) v^2 (wheels spin at v / R).
+/// Rolling energy against its closed forms: 0.1 % (the chassis's small pitch and the contact's
+/// compliance are outside them).
 constexpr double kRollingKineticRelTol = 1.0e-3;
+
+/// The 9 N m world of the audit (the slip_reversing case): the paper's law chatters between
+/// +-9 N m on wheels that slip and grip.
+std::string ChatterWorld(const std::string& extra = "") {
+  return World(Urdf("pioneer"), 9.0, 0.5, 0.0, 0.3, extra);
+}
+
+// the audit can fail: without the re-run in finer steps the stepped contacts create energy
+// (an energy from the full 3-D state shows 3.28 mJ in one tick), and the audit must see it
+TEST(RigidEnergy, AuditSeesTheEnergyCreatedWithoutRefinement) {
+  const Outcome off = RunBullet(Load(ChatterWorld("bullet: {refine_substeps: 0}\n")));
+  ASSERT_TRUE(off.ok) << off.message;
+  const model::EnergyAudit& e = off.summary.rigid->energy;
+  RecordProperty("created_max_J_refine_off", std::to_string(e.created_max_J));
+  RecordProperty("created_ticks_refine_off", std::to_string(e.created_ticks));
+  EXPECT_EQ(e.refined_ticks, 0);
+  EXPECT_GT(e.created_max_J, 1.0e-3);
+  EXPECT_GT(e.created_ticks, 10);
+  const Outcome on = RunBullet(Load(ChatterWorld()));
+  ASSERT_TRUE(on.ok) << on.message;
+  const model::EnergyAudit& r = on.summary.rigid->energy;
+  RecordProperty("created_max_J_refine_on", std::to_string(r.created_max_J));
+  RecordProperty("refined_ticks_refine_on", std::to_string(r.refined_ticks));
+  RecordProperty("dissipated_J_chatter", std::to_string(r.dissipated_J));
+  RecordProperty("integrator_J_chatter", std::to_string(r.integrator_J));
+  EXPECT_GT(r.refined_ticks, 0);
+  EXPECT_LT(r.created_max_J, kCreatedMax_J);
+  EXPECT_EQ(r.created_ticks, 0);
+}
+
+// rolling from rest at 1 N m: the semi-implicit step's term is 1/2 M_eff dv^2 per tick, with
+// M_eff = M + 2 Iw / R^2 (wheels at v / R), computed from the trace's speeds; it is reported
+// beside the motor work, not as dissipation
+TEST(RigidEnergy, RollingDissipatesNothingAndTheIntegratorTermIsHalfDvMDv) {
+  const Outcome o = RunBullet(Load(World(Urdf("pioneer"), 1.0, 400.0, 0.0, 0.5)));
+  ASSERT_TRUE(o.ok) << o.message;
+  const model::EnergyAudit& e = o.summary.rigid->energy;
+  const Whole p = PioneerWhole();
+  const double m_eff = p.M + 2.0 * kPioneerIw / (kPioneerR * kPioneerR);
+  double half_dv_m_dv = 0.0;
+  for (std::size_t k = 0; k + 1 < o.rec.robots.size(); ++k) {
+    const double dv = o.rec.robots[k + 1][0].v_mps - o.rec.robots[k][0].v_mps;
+    half_dv_m_dv += 0.5 * m_eff * dv * dv;
+  }
+  RecordProperty("rolling_dissipated_over_work", std::to_string(e.dissipated_J / e.motor_work_J));
+  RecordProperty("rolling_integrator_over_work", std::to_string(e.integrator_J / e.motor_work_J));
+  EXPECT_LT(std::abs(e.dissipated_J), kRollingDissipationRel * e.motor_work_J);
+  EXPECT_NEAR(e.integrator_J / half_dv_m_dv, 1.0, kRollingKineticRelTol);
+  EXPECT_EQ(e.refined_ticks, 0);
+}
+
+/// Rolling from rest, no slip: kinetic energy 1/2 (M + 2 Iw / R^2) v^2 (wheels spin at v / R).
 
 TEST(RigidEnergy, RollingKineticChangeIsTheClosedForm) {
   const Outcome o = RunBullet(Load(World(Urdf("pioneer"), 1.0, 400.0, 0.0, 0.5)));
@@ -479,6 +597,26 @@ TEST(RigidContacts, HeadOnPushesAreReportedAndStallWhereSymmetrySays) {
     EXPECT_LT(std::abs(o.rec.robots.back()[0].pitch_rad) * kDeg, 1.0);
     EXPECT_LT(std::abs(o.rec.robots.back()[1].pitch_rad) * kDeg, 1.0);
   }
+}
+
+/// The head-on impact's impulse against the perfectly inelastic closed form: the wheels' ground
+/// friction over the impact tick (mu N dt, 0.07 N s per robot) and the motors' 1 N m add to it.
+constexpr double kImpactImpulseRelTol = 0.03;
+
+// two 9 kg pioneers closing at 1 m/s (bumpers frictionless, restitution 0): the bumpers stop
+// them with the impulse m1 m2 / (m1 + m2) * 1 m/s = 4.5 N s, delivered within the impact tick;
+// summary.json reports it and the force averaged over that tick, 4.5 N s / dt
+TEST(RigidContacts, HeadOnImpactReportsTheInelasticImpulseAndTheTickAveragedForce) {
+  const Outcome o = RunBullet(Load(HeadOn(Urdf("pioneer"), 1.0)));
+  ASSERT_TRUE(o.ok) << o.message;
+  const model::RobotContacts& rc = o.summary.rigid->contacts;
+  const Whole p = PioneerWhole();
+  const double impulse = p.M * p.M / (2.0 * p.M) * 1.0;
+  EXPECT_NEAR(impulse, 4.5, 1e-12);
+  RecordProperty("max_impulse_Ns", std::to_string(rc.max_impulse_Ns));
+  RecordProperty("max_force_N", std::to_string(rc.max_force_N));
+  EXPECT_NEAR(rc.max_impulse_Ns / impulse, 1.0, kImpactImpulseRelTol);
+  EXPECT_NEAR(rc.max_force_N, rc.max_impulse_Ns / 0.001, 1e-9 * rc.max_force_N);
 }
 
 }  // namespace

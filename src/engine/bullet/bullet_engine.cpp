@@ -27,6 +27,7 @@
 #include "engine/bullet/reach_groups.h"
 #include "engine/bullet/round_plane_collision.h"
 #include "engine/bullet/tip_torques.h"
+#include "engine/bullet/traction_bound.h"
 
 #ifndef BT_USE_DOUBLE_PRECISION
 #error "the Bullet engine must be built with BT_USE_DOUBLE_PRECISION and the -float64 libraries"
@@ -52,6 +53,9 @@ constexpr double kTiltWarning_deg = 5.0;
 /// A tick gaining more than this beyond the motor work (J) is re-run with refine_substeps: the
 /// issue's bound on created energy is 1e-5 J per tick; rolling ticks gain ~1e-9 J.
 constexpr double kRefineCreated_J = 1.0e-6;
+/// A tick gaining more than this beyond the motor work (J) is counted in the audit's
+/// created_ticks: the issue's bound on created energy per tick.
+constexpr double kCreatedReport_J = 1.0e-5;
 /// Slip that changes sign within a tick and exceeds this at either end (m/s) re-runs the tick:
 /// friction then acts one way over a tick whose contact moved the other way part of the time.
 constexpr double kSlipReversal_mps = 1.0e-3;
@@ -162,12 +166,20 @@ struct TickStart {
   std::vector<Eigen::Vector2d> wheel_angle, slip;
 };
 
+/// One tick's energy balance over all robots (J).
+struct TickEnergy {
+  double work_J = 0.0;           ///< motor work at the mid-step joint speed
+  double integrator_J = 0.0;     ///< tau h (w_end - w_start) / 2: the semi-implicit step's term
+  double energy_change_J = 0.0;  ///< kinetic + potential
+  double potential_change_J = 0.0;
+};
+
 /// What touched what in the last step, per robot.
 struct ContactState {
   std::vector<unsigned char> touches;            ///< any contact at all
   std::vector<std::vector<double>> ground_N;     ///< ground normal force per URDF link
   std::vector<std::pair<int, int>> pairs;        ///< robot pairs touching, {i < j}
-  std::vector<double> pair_force_N;              ///< their normal force
+  std::vector<double> pair_impulse_Ns;           ///< their normal impulse over the tick
   std::vector<std::vector<double>> support_x_B;  ///< ground contact x in B, non-wheel links
 };
 
@@ -234,18 +246,23 @@ class BulletEngine final : public Engine {
   // the energy audit and its re-run of ticks that create energy (issue 10)
   void SaveTick(TickStart* out) const;
   void RestoreTick(const TickStart& start);
-  double TickCreated(std::span<const Eigen::Vector2d> tau, const TickStart& start, double* work_J,
-                     double* energy_change_J, double* potential_change_J) const;
+  // the energy gained beyond the motor work over the tick just stepped in steps of h
+  double TickCreated(std::span<const Eigen::Vector2d> tau, const TickStart& start, double h,
+                     TickEnergy* out) const;
   bool SlipReversed(const TickStart& start) const;
-  // contacts of the last step with impulses over h, merged into *out: robots touching and robot
-  // pairs over all steps since `out` was cleared, ground loads of the last step
+  // contacts of the last step (of h), merged into *out: robots touching and robot pairs with
+  // their impulses summed over all steps since `out` was cleared, ground loads (impulse over h)
+  // of the last step
   void ScanContacts(double h, ContactState* out, int only_island = -1) const;
   void ScanIslandContacts(btDispatcher& d, double h, ContactState* out) const;
   void ClearContacts(ContactState* out) const;
-  void RecordContacts(const ContactState& c);
+  // the tick's robot pairs into the report: impulse over the tick and the force averaged over it
+  void RecordContacts(const ContactState& c, double dt_s);
   void RecordTilt(int i);
   // settles a copy of the start at rest and measures the support; restores the start
   void MeasureSupport(const model::World& world);
+  // each robot's least time with its wheel force capped at mu times its load, and the team's
+  void ReportTractionBound(const model::World& world, const TractionModel& traction);
 
   model::RobotDescription robot_;
   model::DiffDriveParams params_;
@@ -635,23 +652,30 @@ void BulletEngine::RestoreTick(const TickStart& start) {
 }
 
 double BulletEngine::TickCreated(std::span<const Eigen::Vector2d> tau, const TickStart& start,
-                                 double* work_J, double* energy_change_J,
-                                 double* potential_change_J) const {
-  // motor work: the torque held over the tick times the joint's turn (semi-implicit Euler moves
-  // the joint by h times its new rate, so this is the work Bullet's integrator put in)
-  *work_J = 0.0;
-  *energy_change_J = 0.0;
-  *potential_change_J = 0.0;
+                                 double h, TickEnergy* out) const {
+  // motor work at the mid-step speed: over a step of h semi-implicit Euler turns the joint by
+  // h w_new, while the torque's work on the discrete system (its share of 1/2 v'M v' - 1/2 v M v)
+  // is tau h (w_old + w_new) / 2. Summed over a tick's steps: tau (turn - h (w_end - w_start) / 2).
+  // The rest of tau times the turn, tau h (w_end - w_start) / 2, is the integrator's own term
+  // (1/2 dv M dv under the motor torque): neither work done nor energy lost
+  *out = TickEnergy{};
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     const btMultiBody& mb = *robots_[i].body;
-    const double dR = mb.getJointPos(robots_[i].right_link) - start.wheel_angle[i][0];
-    const double dL = mb.getJointPos(robots_[i].left_link) - start.wheel_angle[i][1];
-    *work_J += robot_.right_sign * tau[i][0] * dR + robot_.left_sign * tau[i][1] * dL;
+    const RobotHandles& r = robots_[i];
+    const BodyState& b = start.bodies[i];
+    const double turn_R = mb.getJointPos(r.right_link) - start.wheel_angle[i][0];
+    const double turn_L = mb.getJointPos(r.left_link) - start.wheel_angle[i][1];
+    const double dw_R = mb.getJointVel(r.right_link) - b.qd[r.right_link];
+    const double dw_L = mb.getJointVel(r.left_link) - b.qd[r.left_link];
+    const double tau_R = robot_.right_sign * tau[i][0], tau_L = robot_.left_sign * tau[i][1];
+    const double integrator = 0.5 * h * (tau_R * dw_R + tau_L * dw_L);
+    out->integrator_J += integrator;
+    out->work_J += tau_R * turn_R + tau_L * turn_L - integrator;
     double potential = 0.0;
-    *energy_change_J += Energy(mb, &potential) - start.energy_J[i];
-    *potential_change_J += potential - start.potential_J[i];
+    out->energy_change_J += Energy(mb, &potential) - start.energy_J[i];
+    out->potential_change_J += potential - start.potential_J[i];
   }
-  return *energy_change_J - *work_J;
+  return out->energy_change_J - out->work_J;
 }
 
 bool BulletEngine::SlipReversed(const TickStart& start) const {
@@ -703,8 +727,8 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
   SaveTick(&tick_start_);
   ClearContacts(&contacts_);
   StepPhysics(tau, dt_s / substeps, substeps);
-  double work = 0.0, change = 0.0, potential = 0.0;
-  double created = TickCreated(tau, tick_start_, &work, &change, &potential);
+  TickEnergy tick;
+  double created = TickCreated(tau, tick_start_, dt_s / substeps, &tick);
   // the audit: a tick where slip reversed, or that gained energy, is re-run in finer steps
   const int refine = bullet_.refine_substeps;
   model::EnergyAudit& audit = report_.energy;
@@ -716,23 +740,26 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
     // the contacts' position correction erp * depth / h must not grow as h shrinks: that would
     // push penetrating bodies apart `refine` times faster and create the energy we re-run for
     ScaleErp(refine);
-    StepPhysics(tau, dt_s / (substeps * refine), substeps * refine);
+    const int steps = substeps * refine;
+    StepPhysics(tau, dt_s / steps, steps);
     ScaleErp(1.0);
-    created = TickCreated(tau, tick_start_, &work, &change, &potential);
+    created = TickCreated(tau, tick_start_, dt_s / steps, &tick);
     ++audit.refined_ticks;
     audit.refine_wall_time_s +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
-  audit.motor_work_J += work;
-  audit.kinetic_change_J += change - potential;
-  audit.potential_change_J += potential;
+  audit.motor_work_J += tick.work_J;
+  audit.integrator_J += tick.integrator_J;
+  audit.kinetic_change_J += tick.energy_change_J - tick.potential_change_J;
+  audit.potential_change_J += tick.potential_change_J;
   audit.dissipated_J = audit.motor_work_J - audit.kinetic_change_J - audit.potential_change_J;
   if (created > audit.created_max_J) {
     audit.created_max_J = created;
     audit.created_max_t_s = t_s_;
   }
+  if (created > kCreatedReport_J) ++audit.created_ticks;
   t_s_ += dt_s;
-  RecordContacts(contacts_);
+  RecordContacts(contacts_, dt_s);
   for (int i = 0; i < size(); ++i) {
     if (auto s = CheckRobot(i, tau[i]); !s) return s;
     RecordTilt(i);
@@ -760,7 +787,7 @@ void BulletEngine::ScaleErp(double divisor) {
 void BulletEngine::ClearContacts(ContactState* out) const {
   out->touches.assign(size(), 0);
   out->pairs.clear();
-  out->pair_force_N.clear();
+  out->pair_impulse_Ns.clear();
 }
 
 void BulletEngine::ScanContacts(double h, ContactState* out, int only_island) const {
@@ -781,12 +808,12 @@ void BulletEngine::ScanIslandContacts(btDispatcher& d, double h, ContactState* o
   for (int m = 0; m < d.getNumManifolds(); ++m) {
     const btPersistentManifold* pm = d.getManifoldByIndexInternal(m);
     const int a = pm->getBody0()->getUserIndex(), b = pm->getBody1()->getUserIndex();
-    double force = 0.0;
+    double impulse = 0.0;  // over this step
     for (int c = 0; c < pm->getNumContacts(); ++c) {
-      const double impulse = pm->getContactPoint(c).getAppliedImpulse();
-      if (impulse > kContactImpulse_Ns) force += impulse / h;
+      const double p = pm->getContactPoint(c).getAppliedImpulse();
+      if (p > kContactImpulse_Ns) impulse += p;
     }
-    if (force <= 0.0) continue;
+    if (impulse <= 0.0) continue;
     if (a >= 0) out->touches[a] = 1;
     if (b >= 0) out->touches[b] = 1;
     if (a >= 0 && b >= 0 && a != b) {
@@ -794,10 +821,9 @@ void BulletEngine::ScanIslandContacts(btDispatcher& d, double h, ContactState* o
       const auto it = std::find(out->pairs.begin(), out->pairs.end(), pair);
       if (it == out->pairs.end()) {
         out->pairs.push_back(pair);
-        out->pair_force_N.push_back(force);
+        out->pair_impulse_Ns.push_back(impulse);
       } else {
-        double& f = out->pair_force_N[it - out->pairs.begin()];
-        f = std::max(f, force);
+        out->pair_impulse_Ns[it - out->pairs.begin()] += impulse;
       }
       continue;
     }
@@ -807,7 +833,7 @@ void BulletEngine::ScanIslandContacts(btDispatcher& d, double h, ContactState* o
     const int robot = robot_is_0 ? a : b;
     if (robot < 0) continue;
     const int link = body->getUserIndex2();
-    out->ground_N[robot][link] += force;
+    out->ground_N[robot][link] += impulse / h;
     if (link == right || link == left) continue;
     const Eigen::Isometry3d X_BW = BasePose(*robots_[robot].body).inverse();
     for (int c = 0; c < pm->getNumContacts(); ++c) {
@@ -819,12 +845,13 @@ void BulletEngine::ScanIslandContacts(btDispatcher& d, double h, ContactState* o
   }
 }
 
-void BulletEngine::RecordContacts(const ContactState& c) {
+void BulletEngine::RecordContacts(const ContactState& c, double dt_s) {
   model::RobotContacts& rc = report_.contacts;
   std::vector<std::pair<int, int>> now;
   for (std::size_t k = 0; k < c.pairs.size(); ++k) {
     const auto& pair = c.pairs[k];
-    rc.max_force_N = std::max(rc.max_force_N, c.pair_force_N[k]);
+    rc.max_impulse_Ns = std::max(rc.max_impulse_Ns, c.pair_impulse_Ns[k]);
+    rc.max_force_N = std::max(rc.max_force_N, c.pair_impulse_Ns[k] / dt_s);
     if (std::find(now.begin(), now.end(), pair) != now.end()) continue;
     now.push_back(pair);
     // a new touch: a pair that was apart after the last tick
@@ -908,6 +935,18 @@ void BulletEngine::MeasureSupport(const model::World& world) {
     }
   }
   tips_ = ComputeTipTorques(mass, params_, rear, front);
+  TractionModel traction;
+  traction.mass = mass;
+  traction.r_m = params_.r_m;
+  traction.Iw_kgm2 = params_.Iw_kgm2;
+  traction.mu = std::min(mu_r, mu_l);
+  traction.rest_wheel_N = robots_.empty() ? 0.0
+                                          : c.ground_N[0][robots_[0].right_link + 1] +
+                                                c.ground_N[0][robots_[0].left_link + 1];
+  traction.rear_x_m = rear;
+  traction.front_x_m = front;
+  traction.tau_max_Nm = world.spec.tau_max_Nm;
+  ReportTractionBound(world, traction);
   // a torque the wheels cannot hold at rest: they slip from the first tick
   const double tau_max = world.spec.tau_max_Nm;
   for (std::size_t i = 0; i < report_.support.size(); ++i) {
@@ -920,6 +959,25 @@ void BulletEngine::MeasureSupport(const model::World& world) {
         " % of its weight on the driven wheels): expect slip");
     break;  // once: the robots are identical
   }
+}
+
+void BulletEngine::ReportTractionBound(const model::World& world, const TractionModel& traction) {
+  // each robot's least time: the forward speed change at the traction limit, or T*_i (C + Iw, the
+  // torque limit, which also holds the turn) if longer; the team's as T_d is: d_i dt + that
+  const Eigen::Vector2d q_r = world.ReferenceWheelSpeeds(0.0);
+  const double v_ref = 0.5 * params_.r_m * (q_r[0] + q_r[1]);
+  const Eigen::Matrix2d C = params_.C(true);
+  const std::vector<int> hops = world.graph.HopsFromPinned();
+  double bound = 0.0;
+  for (std::size_t i = 0; i < report_.support.size(); ++i) {
+    const model::InitialState& s = world.spec.robots[i];
+    const Eigen::Vector2d q0 = params_.WheelSpeeds(s.v_mps, s.omega_radps);
+    const double t_star = (C * (q_r - q0)).cwiseAbs().maxCoeff() / world.spec.tau_max_Nm;
+    const double t = std::max(t_star, TractionTime(traction, v_ref - s.v_mps));
+    report_.support[i].traction_time_s = t;
+    bound = std::max(bound, hops[i] * world.spec.dt_s + t);
+  }
+  report_.traction_bound_s = bound;
 }
 
 std::vector<ReachSphere> BulletEngine::ReachSpheres(double dt_s, double gap_m) const {
