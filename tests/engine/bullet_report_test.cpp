@@ -516,9 +516,12 @@ TEST(RigidSupport, ShippedRobotsReportTheirWheelShareAndSlipTorque) {
   }
 }
 
-TEST(RigidSupport, RobotWithTwoCastersReportsItsLowerShareAndWarns) {
-  // the pioneer with a second caster in front: statically indeterminate, the wheels carry less
+/// The pioneer with a second, frictionless caster 0.12 m ahead of the axle: statically
+/// indeterminate. `base_kg` replaces the base link's 7.6 kg (7.2: a 9 kg robot).
+std::string TwoCasterPioneer(double base_kg = 7.6) {
   std::string urdf = testing::ReadFile(Urdf("pioneer"));
+  const std::string base = "<mass value=\"7.6\"/>";
+  urdf.replace(urdf.find(base), base.size(), "<mass value=\"" + std::to_string(base_kg) + "\"/>");
   const std::string front = R"(  <joint name="front_caster_joint" type="fixed">
     <parent link="base_link"/><child link="front_caster"/>
     <origin xyz="0.120 0 -0.0575" rpy="0 0 0"/>
@@ -530,8 +533,13 @@ TEST(RigidSupport, RobotWithTwoCastersReportsItsLowerShareAndWarns) {
   </link>
 </robot>)";
   urdf.replace(urdf.rfind("</robot>"), 8, front);
+  return urdf;
+}
+
+TEST(RigidSupport, RobotWithTwoCastersReportsItsLowerShareAndWarns) {
+  // statically indeterminate: the wheels carry less
   testing::TempDir dir;
-  const std::string path = dir.Write("two_casters.urdf", urdf);
+  const std::string path = dir.Write("two_casters.urdf", TwoCasterPioneer());
   const model::World one = Load(World(Urdf("pioneer"), 3.0, 0.0, 0.0, 0.01));
   const model::World two = Load(World(path, 3.0, 0.0, 0.0, 0.01));
   const Outcome a = RunBullet(one), b = RunBullet(two);
@@ -596,6 +604,41 @@ TEST(RigidContacts, HeadOnPushesAreReportedAndStallWhereSymmetrySays) {
     // both robots still stand on their wheels: no lift at the bumpers
     EXPECT_LT(std::abs(o.rec.robots.back()[0].pitch_rad) * kDeg, 1.0);
     EXPECT_LT(std::abs(o.rec.robots.back()[1].pitch_rad) * kDeg, 1.0);
+  }
+}
+
+/// The midpoint of the two-caster push after contact: 1 mm (the issue's).
+constexpr double kTwoCasterDrift_m = 1.0e-3;
+
+// two mirror-image 9 kg robots on two casters each push head-on: the solver's pick among the
+// equally valid splits of their weight must not decide who wins (without the touching islands'
+// compliance robot 0 routed robot 1 at 0.49 m/s, whichever side it started on)
+TEST(RigidContacts, TwoCasterHeadOnPushStaysMirrorSymmetric) {
+  testing::TempDir dir;
+  const std::string urdf = dir.Write("two_casters.urdf", TwoCasterPioneer(7.2));
+  for (const bool swapped : {false, true}) {
+    SCOPED_TRACE(swapped ? "robot 0 on the right" : "robot 0 on the left");
+    std::string text = HeadOn(urdf, 1.0);
+    if (swapped) {
+      const std::string a = "  - {x: 0, y: 0, yaw: 0, v: 0.5}\n";
+      const std::size_t at = text.find(a);
+      text.erase(at, a.size());
+      text += a;
+    }
+    const Outcome o = RunBullet(Load(text));
+    ASSERT_TRUE(o.ok) << o.message;
+    const model::RobotContacts& rc = o.summary.rigid->contacts;
+    ASSERT_TRUE(rc.first_t_s);
+    double drift = 0.0;
+    for (std::size_t k = 0; k < o.rec.t.size(); ++k) {
+      if (o.rec.t[k] < *rc.first_t_s || o.rec.t[k] > *rc.first_t_s + 1.0) continue;
+      const double mid = 0.5 * (o.rec.robots[k][0].x_m + o.rec.robots[k][1].x_m);
+      drift = std::max(drift, std::abs(mid - 0.5));
+    }
+    RecordProperty(std::string("two_caster_midpoint_drift_m") + (swapped ? "_swapped" : ""),
+                   std::to_string(drift));
+    EXPECT_LT(drift, kTwoCasterDrift_m);
+    EXPECT_EQ(rc.count, 1);
   }
 }
 

@@ -65,6 +65,14 @@ constexpr double kSettleStep_s = 0.001;
 /// A manifold point counts as a contact when it pushes with more than this impulse (N s).
 constexpr double kContactImpulse_Ns = 1.0e-12;
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+/// Constraint-force mixing (1/kg: m/s per N s) on every contact of an island whose robots touch
+/// each other. A robot on more than three supports is statically indeterminate, and Gauss-Seidel
+/// in a fixed order then picks the split of its weight by the order of the robots' rows: robot 0
+/// of two mirror-image two-caster robots pushing head-on kept more weight on its wheels and routed
+/// the other at 0.49 m/s. A small compliance makes the contact problem strictly convex, so its
+/// solution is unique and the order cannot pick it; under a pioneer's weight it adds ~1e-8 m of
+/// penetration per contact. Islands of robots that do not touch keep rigid contacts (0).
+constexpr double kTouchingCfm = 1.0e-4;
 /// Two robots share an island once their bounding spheres, grown by how far they can move in a
 /// tick, come closer than this (m): well beyond Bullet's contact breaking distance (a few mm for
 /// these shapes), so no contact between robots in different islands can be missed.
@@ -230,6 +238,8 @@ class BulletEngine final : public Engine {
   void Regroup(double dt_s);
   // the solver's error reduction of every island divided by `divisor` (refined re-runs)
   void ScaleErp(double divisor);
+  // kTouchingCfm on the islands whose robots touched in the last tick, 0 on the others
+  void SetContactCompliance();
   // the solver's early exit on every island (0: run every sweep)
   void SetSolverTolerance(double tolerance_mps);
 
@@ -726,6 +736,7 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
   const int substeps = bullet_.substeps;
   SaveTick(&tick_start_);
   ClearContacts(&contacts_);
+  SetContactCompliance();
   StepPhysics(tau, dt_s / substeps, substeps);
   TickEnergy tick;
   double created = TickCreated(tau, tick_start_, dt_s / substeps, &tick);
@@ -772,6 +783,14 @@ void BulletEngine::SetSolverTolerance(double tolerance_mps) {
   // Bullet's residual is the largest squared velocity change of a row in the last sweep
   for (auto& island : islands_) {
     island->world().getSolverInfo().m_leastSquaresResidualThreshold = tolerance_mps * tolerance_mps;
+  }
+}
+
+void BulletEngine::SetContactCompliance() {
+  std::vector<unsigned char> touching(islands_.size(), 0);
+  for (const auto& [a, b] : touching_) touching[robots_[a].island] = 1;
+  for (std::size_t k = 0; k < islands_.size(); ++k) {
+    islands_[k]->world().getSolverInfo().m_globalCfm = touching[k] ? kTouchingCfm : 0.0;
   }
 }
 

@@ -28,10 +28,10 @@ namespace tocsim::engine {
 struct TractionModel {
   MassInBase mass;
   double r_m = 0.0, Iw_kgm2 = 0.0;
-  double mu = 1.0;              ///< the driven wheels' friction (the smaller of the two)
-  double rest_wheel_N = 0.0;    ///< both driven wheels' load at rest (measured)
+  double mu = 1.0;            ///< the driven wheels' friction (the smaller of the two)
+  double rest_wheel_N = 0.0;  ///< both driven wheels' load at rest (measured)
   std::optional<double> rear_x_m, front_x_m;  ///< the casters' ground contacts in B
-  double tau_max_Nm = 0.0;      ///< per wheel
+  double tau_max_Nm = 0.0;                    ///< per wheel
 };
 
 /// The largest forward (direction > 0) or backward (< 0) chassis acceleration magnitude (m/s^2)
