@@ -24,11 +24,13 @@ struct ControlSetup {
   bool wheel_inertia = false;     ///< its C includes Iw (the world's model.wheel_inertia)
   double tau_max_Nm = 1.0;
   double dt_s = 0.001;
-  double gain = 1.0;             ///< k of eq. 20, resolved (never "auto" here)
-  double alpha_max = 1.0;        ///< resolved cap on alpha; +inf for the raw law
-  double speed_std_radps = 0.0;  ///< the world's measurement noise on wheel speeds (1 sigma)
-  double torque_std_Nm = 0.0;    ///< the world's torque disturbance (1 sigma)
-  bool slip_backoff = true;      ///< relay: learn a traction limit (ALGORITHM.md 8, step 4)
+  double gain = 1.0;       ///< k of eq. 20, resolved (never "auto" here)
+  double alpha_max = 1.0;  ///< resolved cap on alpha; +inf for the raw law
+  /// The measurement noise on wheel speeds (1 sigma) and the torque disturbance the law is told
+  /// of: controller.assumed_speed_std / assumed_torque_std, by default the world's noise.
+  double speed_std_radps = 0.0;
+  double torque_std_Nm = 0.0;
+  bool slip_backoff = true;  ///< relay: learn a traction limit (ALGORITHM.md 8, step 4)
   /// The run's formation, resolved (ALGORITHM.md section 9); empty without a `formation` block.
   /// With one, every law runs as the inner loop on the per-robot references TickInput::q_ref.
   std::shared_ptr<const Formation> formation;

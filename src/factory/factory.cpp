@@ -20,8 +20,11 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
   setup.dt_s = world.spec.dt_s;
   setup.gain = g.gain;
   setup.alpha_max = g.alpha_max;
-  setup.speed_std_radps = world.spec.noise.speed_std_radps;
-  setup.torque_std_Nm = world.spec.noise.torque_std_Nm;
+  // the noise the law is told of: its own assumption, or the world's
+  setup.speed_std_radps =
+      world.spec.controller.assumed_speed_std_radps.value_or(world.spec.noise.speed_std_radps);
+  setup.torque_std_Nm =
+      world.spec.controller.assumed_torque_std_Nm.value_or(world.spec.noise.torque_std_Nm);
   setup.formation = ResolveRunFormation(world);
   const bool plugin = !world.spec.controller.plugin_path.empty();
   const std::string world_dir = std::filesystem::path(world.spec.file).parent_path().string();

@@ -579,6 +579,14 @@ void ReadController(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) 
   if (node["plugin"] && !rd.failed()) ReadPlugin(rd, node, spec);
   if (!rd.failed()) ReadGain(rd, node, &c);
   if (!rd.failed()) ReadAlphaMax(rd, node, &c);
+  // the noise the law assumes: absent, the world's (factory)
+  double v = 0.0;
+  if (node["assumed_speed_std"] && rd.Key(node, "controller", "assumed_speed_std", &v)) {
+    c.assumed_speed_std_radps = v;
+  }
+  if (node["assumed_torque_std"] && rd.Key(node, "controller", "assumed_torque_std", &v)) {
+    c.assumed_torque_std_Nm = v;
+  }
 }
 
 core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::string& source,

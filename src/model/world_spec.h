@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,8 @@ struct ControllerSpec {
   double gain = 1.0;  ///< k of eq. 20 when not auto
   enum class AlphaMax { kAuto, kValue, kInf } alpha_max_mode = AlphaMax::kAuto;
   double alpha_max_value = 0.0;
+  /// The noise the law assumes (its filter and slip margins); unset: the world's `noise` block.
+  std::optional<double> assumed_speed_std_radps, assumed_torque_std_Nm;
 };
 
 struct NoiseSpec {

@@ -255,6 +255,52 @@ TEST(RelayWorld, TheKalmanFilterIsWhatKeepsItFromChattering) {
   EXPECT_GT(unfiltered.reversals, 1000);
 }
 
+// the law's own assumed noise (controller.assumed_speed_std, assumed_torque_std): unset it is the
+// world's, bit for bit; told of none on the noisy world its filter is off and its slip margin
+// shrinks to the noiseless one, so the noise reads as slip, the learned limits collapse and it
+// ends far from the reference; told of three times the noise it still converges without chatter
+TEST(RelayWorld, ItsAssumedNoiseDefaultsToTheWorldsAndIsWhatItsFilterUses) {
+  model::World w = PaperWorld("fig9_noise.yaml");
+  w.spec.duration_s = 1.0;
+  const model::RunSummary by_default = RunRelay(w, nullptr);
+  model::World told = w;
+  told.spec.controller.assumed_speed_std_radps = w.spec.noise.speed_std_radps;
+  told.spec.controller.assumed_torque_std_Nm = w.spec.noise.torque_std_Nm;
+  const model::RunSummary same = RunRelay(told, nullptr);
+  EXPECT_EQ(same.convergence_time_s, by_default.convergence_time_s);
+  EXPECT_EQ(same.final_error, by_default.final_error);
+  EXPECT_EQ(same.reversals, by_default.reversals);
+  told.spec.controller.assumed_speed_std_radps = 0.0;
+  told.spec.controller.assumed_torque_std_Nm = 0.0;
+  const model::RunSummary none = RunRelay(told, nullptr);
+  told.spec.controller.assumed_speed_std_radps = 3.0 * w.spec.noise.speed_std_radps;
+  told.spec.controller.assumed_torque_std_Nm = 3.0 * w.spec.noise.torque_std_Nm;
+  const model::RunSummary more = RunRelay(told, nullptr);
+  std::printf(
+      "assumed noise: world's %lld reversals, final E %.3g; none %lld, %.3g; 3x %lld, %.3g\n",
+      static_cast<long long>(by_default.reversals), by_default.final_error,
+      static_cast<long long>(none.reversals), none.final_error,
+      static_cast<long long>(more.reversals), more.final_error);
+  EXPECT_EQ(by_default.reversals, 0);
+  EXPECT_GT(none.final_error, 100.0 * by_default.final_error);  // 5.78 against 0.0083
+  EXPECT_EQ(more.reversals, 0);
+  ASSERT_TRUE(more.convergence_time_s.has_value());
+  // the keys as a world file gives them, and a negative one refused by name
+  const std::string base =
+      "name: t\nrobot: " + (testing::SourceDir() / "models/burger/burger.urdf").string() +
+      "\ntau_max: 0.02\nduration: 0.01\ndt: 0.001\nreference: {v: 0.1, omega: 0}\n"
+      "graph: {topology: complete, pinned: [0]}\nrobots:\n  - {x: 0, y: 0}\n"
+      "noise: {speed_std: 0.01}\ncontroller: {law: relay, ";
+  auto read = io::LoadWorldFromText(base + "assumed_speed_std: 0.05}\n", "t.yaml");
+  ASSERT_TRUE(read.ok()) << read.error().ToString();
+  EXPECT_EQ(read->spec.controller.assumed_speed_std_radps, 0.05);
+  EXPECT_FALSE(read->spec.controller.assumed_torque_std_Nm.has_value());
+  auto bad = io::LoadWorldFromText(base + "assumed_torque_std: -1}\n", "t.yaml");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().ToString().find("controller.assumed_torque_std"), std::string::npos)
+      << bad.error().ToString();
+}
+
 TEST(RelayWorld, AfterAReferenceStepItReconvergesWithin102PercentOfTheNewBound) {
   model::World w = PaperWorld("fig6_8_six_robots.yaml");
   w.spec.noise.speed_std_radps = w.spec.noise.torque_std_Nm = 0.0;
