@@ -70,7 +70,7 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 /// in a fixed order then picks the split of its weight by the order of the robots' rows: robot 0
 /// of two mirror-image two-caster robots pushing head-on kept more weight on its wheels and routed
 /// the other at 0.49 m/s. A small compliance makes the contact problem strictly convex, so its
-/// solution is unique and the order cannot pick it; under a pioneer's weight it adds ~1e-8 m of
+/// solution is unique and the order cannot pick it; under a pioneer's weight it adds ~15 um of
 /// penetration per contact. Islands of robots that do not touch keep rigid contacts (0).
 constexpr double kTouchingCfm = 1.0e-4;
 /// Two robots share an island once their bounding spheres, grown by how far they can move in a
@@ -881,10 +881,11 @@ void BulletEngine::RecordContacts(const ContactState& c, double dt_s) {
     if (!rc.first_t_s) {
       rc.first_t_s = t_s_;
       report_.warnings.push_back(
-          "robots " + std::to_string(pair.first) + " and " + std::to_string(pair.second) +
-          " touched at t = " + std::to_string(t_s_) +
-          " s: contact forces between robots are outside the paper's model (summary.json "
-          "robot_contacts counts them)");
+          {"robot_contact",
+           "robots " + std::to_string(pair.first) + " and " + std::to_string(pair.second) +
+               " touched at t = " + std::to_string(t_s_) +
+               " s: contact forces between robots are outside the paper's model (summary.json "
+               "robot_contacts counts them)"});
     }
   }
   touching_ = std::move(now);
@@ -897,7 +898,7 @@ void BulletEngine::RecordTilt(int i) {
   const double roll = std::atan2(R(2, 1), R(2, 2));
   if (std::max(std::abs(pitch), std::abs(roll)) * kRadToDeg <= kTiltWarning_deg) return;
   tilt_warned_[i] = 1;
-  report_.warnings.push_back(TiltWarning(i, t_s_, roll, pitch, tips_));
+  report_.warnings.push_back({"tilt", TiltWarning(i, t_s_, roll, pitch, tips_)});
 }
 
 void BulletEngine::MeasureSupport(const model::World& world) {
@@ -971,11 +972,12 @@ void BulletEngine::MeasureSupport(const model::World& world) {
   for (std::size_t i = 0; i < report_.support.size(); ++i) {
     if (tau_max <= report_.support[i].slip_torque_Nm) continue;
     report_.warnings.push_back(
-        "tau_max " + std::to_string(tau_max) + " N m is above the torque at which robot " +
-        std::to_string(i) + "'s wheels slip at rest (" +
-        std::to_string(report_.support[i].slip_torque_Nm) + " N m = mu N r, with " +
-        std::to_string(100.0 * report_.support[i].wheel_load_fraction) +
-        " % of its weight on the driven wheels): expect slip");
+        {"slip_at_rest",
+         "tau_max " + std::to_string(tau_max) + " N m is above the torque at which robot " +
+             std::to_string(i) + "'s wheels slip at rest (" +
+             std::to_string(report_.support[i].slip_torque_Nm) + " N m = mu N r, with " +
+             std::to_string(100.0 * report_.support[i].wheel_load_fraction) +
+             " % of its weight on the driven wheels): expect slip"});
     break;  // once: the robots are identical
   }
 }
