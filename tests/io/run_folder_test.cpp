@@ -56,7 +56,13 @@ model::RunSummary FullSummary(const model::World& w) {
   s.has_slip = true;
   s.slip_max_mps = 0.031, s.slip_rms_mps = 0.011;
   model::RigidReport r;
-  r.energy = {1.0, 0.5, 0.25, 0.25, 1e-7, 0.3, 4, 0.0};
+  r.energy.motor_work_J = 1.0;
+  r.energy.kinetic_change_J = 0.5;
+  r.energy.potential_change_J = 0.25;
+  r.energy.dissipated_J = 0.25;
+  r.energy.created_max_J = 1e-7;
+  r.energy.created_max_t_s = 0.3;
+  r.energy.refined_ticks = 4;
   r.support.resize(static_cast<std::size_t>(s.n_robots), model::Support{0.8, 0.4});
   r.contacts.count = 2;
   r.contacts.first_t_s = 0.4;
