@@ -89,11 +89,9 @@ const model::RigidReport* RigidOf(const Source& c) { return c.s.rigid ? &*c.s.ri
     return r ? std::optional<Json>(Json(expr)) : std::nullopt;  \
   }
 
-Json SupportList(const model::RigidReport& r, bool fraction) {
+Json SupportList(const model::RigidReport& r, double model::Support::*field) {
   Json list = Json::array();
-  for (const model::Support& s : r.support) {
-    list.push_back(fraction ? s.wheel_load_fraction : s.slip_torque_Nm);
-  }
+  for (const model::Support& s : r.support) list.push_back(Number(s.*field));
   return list;
 }
 
@@ -209,12 +207,14 @@ const std::vector<Row>& Table() {
     {{"formation.origin", "[x, y, yaw]", "m, m, rad", "formation", "the virtual leader's initial pose"}, TOCSIM_FORMATION(Json::array({c.world.spec.formation.origin.x_m, c.world.spec.formation.origin.y_m, c.world.spec.formation.origin.yaw_rad}))},
     {{"slip.max", "number", "m/s", "bullet", "largest wheel slip speed"}, TOCSIM_IF(c.s.has_slip, c.s.slip_max_mps)},
     {{"slip.rms", "number", "m/s", "bullet", "RMS wheel slip speed"}, TOCSIM_IF(c.s.has_slip, c.s.slip_rms_mps)},
-    {{"energy.motor_work_J", "number", "J", "bullet", "work the motors did"}, TOCSIM_RIGID(r->energy.motor_work_J)},
+    {{"energy.motor_work_J", "number", "J", "bullet", "work the motors did, at the mid-step joint speed: sum tau h (w_old + w_new) / 2"}, TOCSIM_RIGID(r->energy.motor_work_J)},
+    {{"energy.integrator_J", "number", "J", "bullet", "the semi-implicit step's own term sum tau h (w_new - w_old) / 2: neither work nor loss"}, TOCSIM_RIGID(r->energy.integrator_J)},
     {{"energy.kinetic_change_J", "number", "J", "bullet", "change of kinetic energy"}, TOCSIM_RIGID(r->energy.kinetic_change_J)},
     {{"energy.potential_change_J", "number", "J", "bullet", "change of potential energy"}, TOCSIM_RIGID(r->energy.potential_change_J)},
-    {{"energy.dissipated_J", "number", "J", "bullet", "motor work less the energy change"}, TOCSIM_RIGID(r->energy.dissipated_J)},
+    {{"energy.dissipated_J", "number", "J", "bullet", "motor work less the energy change: friction, rolling resistance, impacts"}, TOCSIM_RIGID(r->energy.dissipated_J)},
     {{"energy.created_max_J", "number", "J", "bullet", "largest energy gained beyond the motor work in one tick"}, TOCSIM_RIGID(r->energy.created_max_J)},
     {{"energy.created_max_t", "number", "s", "bullet", "start of that tick"}, TOCSIM_RIGID(r->energy.created_max_t_s)},
+    {{"energy.created_ticks", "integer", "", "bullet", "ticks that gained more than 1e-5 J beyond the motor work"}, TOCSIM_RIGID(r->energy.created_ticks)},
     {{"energy.refined_ticks", "integer", "", "bullet", "ticks re-run with substeps"}, TOCSIM_RIGID(r->energy.refined_ticks)},
     {{"anomaly", "object or null", "", "all", "why the run stopped early; null when it ran its duration"}, TOCSIM_ALL(AnomalyJson(c.s.stop))},
     {{"anomaly.kind", "string", "", "all", "wheelie, nose_dive, tipped, airborne, unstable, nan or controller"}, nullptr},
@@ -225,11 +225,14 @@ const std::vector<Row>& Table() {
     {{"anomaly.roll_deg", "number or null", "deg", "all", "base roll, > 0 left side up"}, nullptr},
     {{"anomaly.z_m", "number or null", "m", "all", "base height"}, nullptr},
     {{"anomaly.detail", "string", "", "all", "what happened and what to change"}, nullptr},
-    {{"support.wheel_load_fraction", "list of numbers", "", "bullet", "per robot: share of its weight on the driven wheels"}, TOCSIM_RIGID(SupportList(*r, true))},
-    {{"support.slip_torque_Nm", "list of numbers", "N m", "bullet", "per robot: mu N r of the less loaded wheel"}, TOCSIM_RIGID(SupportList(*r, false))},
+    {{"support.wheel_load_fraction", "list of numbers", "", "bullet", "per robot: share of its weight on the driven wheels"}, TOCSIM_RIGID(SupportList(*r, &model::Support::wheel_load_fraction))},
+    {{"support.slip_torque_Nm", "list of numbers", "N m", "bullet", "per robot: mu N r of the less loaded wheel"}, TOCSIM_RIGID(SupportList(*r, &model::Support::slip_torque_Nm))},
+    {{"support.traction_time", "list of numbers", "s", "bullet", "per robot: least time to the reference's forward speed with each wheel's force at most mu times its load (load transfer included), or T*_i if longer"}, TOCSIM_RIGID(SupportList(*r, &model::Support::traction_time_s))},
+    {{"support.traction_bound", "number", "s", "bullet", "max_i (d_i dt + traction_time_i): exact on a straight line with one caster, a guide otherwise"}, TOCSIM_RIGID(Number(r->traction_bound_s))},
     {{"robot_contacts.count", "integer", "", "bullet", "contact events between robots"}, TOCSIM_RIGID(r->contacts.count)},
     {{"robot_contacts.first_t", "number or null", "s", "bullet", "first touch"}, TOCSIM_RIGID(OptionalNumber(r->contacts.first_t_s))},
-    {{"robot_contacts.max_force_N", "number", "N", "bullet", "largest normal force between two robots"}, TOCSIM_RIGID(r->contacts.max_force_N)},
+    {{"robot_contacts.max_impulse_Ns", "number", "N s", "bullet", "largest normal impulse between two robots in one tick"}, TOCSIM_RIGID(r->contacts.max_impulse_Ns)},
+    {{"robot_contacts.max_force_N", "number", "N", "bullet", "that impulse over dt: the largest force averaged over a tick"}, TOCSIM_RIGID(r->contacts.max_force_N)},
     {{"robot_contacts.pairs", "list of [i, j]", "", "bullet", "the pairs that touched, in first-touch order"}, TOCSIM_RIGID(ContactPairs(r->contacts))},
     {{"warnings", "list of {kind, message}", "", "all", "each warning once: slip, slip_at_rest, tilt or robot_contact, and what to change (every front end prints them)"}, TOCSIM_ALL(WarningList(c.s.warnings))},
     {{"reference_wheel_speeds", "[number, number]", "rad/s", "all", "the leader's wheel speeds at t = 0 (right, left)"}, TOCSIM_ALL(ReferenceWheelSpeeds(c.world))},
