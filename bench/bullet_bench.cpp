@@ -88,9 +88,9 @@ void BM_Bullet(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     const auto t0 = std::chrono::steady_clock::now();
-    auto made = sim::MakeEngine(world, "bullet", {.threads = threads});
+    auto made = factory::MakeEngine(world, "bullet", {.threads = threads});
     build_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    auto controller = sim::MakeController(world);
+    auto controller = factory::MakeController(world);
     if (!made || !controller) {
       state.SkipWithError("cannot build the world");
       return;
@@ -159,7 +159,7 @@ void BM_Accuracy(benchmark::State& state) {
   const model::DiffDriveParams& p = w->params;
   double rel = 0.0, heading = 0.0;
   for (auto _ : state) {
-    auto e = sim::MakeEngine(*w, "bullet", {.threads = 1});
+    auto e = factory::MakeEngine(*w, "bullet", {.threads = 1});
     const std::vector<Eigen::Vector2d> tau(1, Eigen::Vector2d(0.01, 0.01));
     for (int k = 0; k < 200; ++k) {
       if (!(*e)->Step(tau, 0.001)) std::abort();
@@ -210,8 +210,8 @@ const std::vector<TickRecorder::Tick>& RecordedTicks(int n) {
   TickRecorder& rec = runs[n];
   if (!rec.ticks.empty()) return rec.ticks;
   const model::World world = GridWorld(n, 200, 1e-6);
-  auto made = sim::MakeEngine(world, "bullet", {.threads = 1});
-  auto controller = sim::MakeController(world);
+  auto made = factory::MakeEngine(world, "bullet", {.threads = 1});
+  auto controller = factory::MakeController(world);
   if (!made || !controller) std::abort();
   sim::SimOptions options;
   options.observers.push_back(&rec);

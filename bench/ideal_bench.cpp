@@ -116,7 +116,7 @@ void BM_EngineSoa(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   const model::World w = RingWorld(n, kTicks);
-  auto e = sim::MakeEngine(w, "ideal", {.threads = threads});
+  auto e = factory::MakeEngine(w, "ideal", {.threads = threads});
   const auto tau = Torques(n);
   std::vector<model::RobotSample> out(n);
   for (auto _ : state) {
@@ -138,8 +138,8 @@ void BM_TickLoop(benchmark::State& state) {
   const model::World w = RingWorld(n, kTicks);
   double total_s = 0.0;
   for (auto _ : state) {
-    auto e = sim::MakeEngine(w, "ideal", {.threads = threads});
-    auto c = sim::MakeController(w);
+    auto e = factory::MakeEngine(w, "ideal", {.threads = threads});
+    auto c = factory::MakeController(w);
     auto summary = sim::Simulate(w, **e, **c, {});
     if (!summary) std::abort();
     total_s += summary->wall_time_s;
@@ -167,8 +167,8 @@ void BM_FormationTickLoop(benchmark::State& state) {
   if (!w) std::abort();
   double total_s = 0.0;
   for (auto _ : state) {
-    auto e = sim::MakeEngine(*w, "ideal", {.threads = 1});
-    auto c = sim::MakeController(*w);
+    auto e = factory::MakeEngine(*w, "ideal", {.threads = 1});
+    auto c = factory::MakeController(*w);
     auto summary = sim::Simulate(*w, **e, **c, {});
     if (!summary) std::abort();
     total_s += summary->wall_time_s;

@@ -55,8 +55,8 @@ void BM_PluginTick(benchmark::State& state) {
   const model::World w = PluginWorld(n, mode);
   double loop_s = 0.0;
   for (auto _ : state) {
-    auto e = sim::MakeEngine(w, "ideal", {.threads = 1});
-    auto c = sim::MakeController(w);
+    auto e = factory::MakeEngine(w, "ideal", {.threads = 1});
+    auto c = factory::MakeController(w);
     if (!e || !c) std::abort();
     auto summary = sim::Simulate(w, **e, **c, {});
     if (!summary || summary->stop) std::abort();

@@ -93,7 +93,7 @@ namespace {
 // the run's controller: the caller's function, or the world's law
 core::Result<std::unique_ptr<control::Controller>> MakeRunController(const model::World& world,
                                                                      const RunOptions& o) {
-  if (!o.controller) return sim::MakeController(world);
+  if (!o.controller) return factory::MakeController(world);
   return std::unique_ptr<control::Controller>(std::make_unique<api::FunctionController>(
       o.controller, o.controller_name, world.n_robots(), world.spec.dt_s));
 }
@@ -113,7 +113,7 @@ core::Result<std::unique_ptr<control::Controller>> MakeRunController(const model
 RunResult RunOn(const World& w, const RunOptions& options,
                 const engine::EngineOptions& engine_options) {
   const model::World world = api::WithLawAndEngine(w.impl().world, options.law, options.engine);
-  auto engine = sim::MakeEngine(world, world.spec.engine, engine_options);
+  auto engine = factory::MakeEngine(world, world.spec.engine, engine_options);
   if (!engine) throw api::ToError(engine.error());
   auto controller = MakeRunController(world, options);
   if (!controller) throw api::ToError(controller.error());

@@ -38,7 +38,7 @@ struct Simulation::Impl {
 
   Impl(const World& w, const Options& o) : world(w) {
     model_world = api::WithLawAndEngine(world.impl().world, "", o.engine);
-    auto made = sim::MakeEngine(model_world, model_world.spec.engine);
+    auto made = factory::MakeEngine(model_world, model_world.spec.engine);
     if (!made) throw api::ToError(made.error());
     engine = std::move(*made);
     const int n = model_world.n_robots();

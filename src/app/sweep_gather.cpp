@@ -100,7 +100,8 @@ std::string SeedOf(const io::SweepSpec& spec, const io::SweepRun& r, const fs::p
     return std::to_string(*j->Unsigned("noise.seed"));
   }
   // a failed run: the seed its world says
-  auto spec_of_run = io::ReadWorldSpecFile(io::WorldOf(spec, r.run), io::RunOverrides(spec, r.run));
+  auto spec_of_run =
+      io::ReadWorldSpecFile(io::WorldOf(spec, r.run), io::PointOverrides(spec, r.run));
   return spec_of_run ? std::to_string(spec_of_run->noise.seed) : "";
 }
 

@@ -69,7 +69,7 @@ core::Status ReplaceFolder(const fs::path& fresh, const fs::path& final) {
 // the overrides of `run` with the k-th duration of its extension chain (none for k = 0)
 model::WorldOverrides AttemptOverrides(const io::SweepSpec& spec, std::uint64_t run,
                                        const std::vector<double>& chain, std::size_t k) {
-  model::WorldOverrides o = io::RunOverrides(spec, run);
+  model::WorldOverrides o = io::PointOverrides(spec, run);
   if (k > 0) {
     char buf[64];
     const auto r = std::to_chars(buf, buf + sizeof(buf), chain[k]);
@@ -85,7 +85,7 @@ model::WorldOverrides AttemptOverrides(const io::SweepSpec& spec, std::uint64_t 
 
 // the durations run `run` may have been run for: its world's, then the extension's (sweep.h)
 std::vector<double> ChainOf(const io::SweepSpec& spec, std::uint64_t run, const std::string& text) {
-  auto world = io::LoadWorldFromText(text, io::WorldOf(spec, run), io::RunOverrides(spec, run));
+  auto world = io::LoadWorldFromText(text, io::WorldOf(spec, run), io::PointOverrides(spec, run));
   return world ? io::DurationChain(world->spec.duration_s, spec.extend) : std::vector<double>{};
 }
 
@@ -222,9 +222,9 @@ core::Status ValidateSweep(const io::SweepSpec& spec, bool quiet) {
     const std::uint64_t run = point * spec.seeds_per_point();
     const std::string path = io::WorldOf(spec, run);
     if (!texts.count(path)) texts[path] = ReadText(path);
-    auto world = io::LoadWorldFromText(texts[path], path, io::RunOverrides(spec, run));
+    auto world = io::LoadWorldFromText(texts[path], path, io::PointOverrides(spec, run));
     if (!world) return world.error();
-    auto controller = sim::MakeController(*world);
+    auto controller = factory::MakeController(*world);
     if (!controller) return controller.error();
     if (auto s = ValidateAttempts(spec, run, texts[path], *world, &attempts_checked); !s) return s;
     if (g_interrupted.load()) return core::Internal("interrupted while checking the sweep");

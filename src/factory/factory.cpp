@@ -8,10 +8,10 @@
 #include "model/engine_kind.h"
 #include "sim/simulation.h"
 
-namespace tocsim::sim {
+namespace tocsim::factory {
 
 core::Result<std::unique_ptr<control::Controller>> MakeController(const model::World& world) {
-  const ResolvedGains g = ResolveGains(world);
+  const sim::ResolvedGains g = sim::ResolveGains(world);
   control::ControlSetup setup;
   setup.graph = &world.graph;
   setup.params = world.params;
@@ -25,7 +25,7 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
       world.spec.controller.assumed_speed_std_radps.value_or(world.spec.noise.speed_std_radps);
   setup.torque_std_Nm =
       world.spec.controller.assumed_torque_std_Nm.value_or(world.spec.noise.torque_std_Nm);
-  setup.formation = ResolveRunFormation(world);
+  setup.formation = sim::ResolveRunFormation(world);
   const bool plugin = !world.spec.controller.plugin_path.empty();
   const std::string world_dir = std::filesystem::path(world.spec.file).parent_path().string();
   const model::ControllerSpec& cs = world.spec.controller;
@@ -60,4 +60,4 @@ core::Result<std::unique_ptr<engine::Engine>> MakeEngine(const model::World& wor
   return core::Internal("engine kind without a factory: " + name);
 }
 
-}  // namespace tocsim::sim
+}  // namespace tocsim::factory

@@ -1,8 +1,7 @@
 #pragma once
 /// \file The factories: the controller and the engine a world asks for. Built apart from the tick
 /// loop (tocsim_sim), which sees only the Controller and Engine interfaces, so the loop links
-/// neither Bullet nor the plugin loader; this target links both. The functions keep the sim
-/// namespace, where their callers know them.
+/// neither Bullet nor the plugin loader; this target links both.
 
 #include <memory>
 #include <string>
@@ -12,7 +11,7 @@
 #include "engine/engine.h"
 #include "model/world_spec.h"
 
-namespace tocsim::sim {
+namespace tocsim::factory {
 
 /// The controller the world asks for (built-in law, or a plugin when controller.plugin is set),
 /// with gains resolved. A diagnostic naming controller.law for an unknown law.
@@ -24,4 +23,4 @@ core::Result<std::unique_ptr<engine::Engine>> MakeEngine(const model::World& wor
                                                          const std::string& name,
                                                          const engine::EngineOptions& options = {});
 
-}  // namespace tocsim::sim
+}  // namespace tocsim::factory

@@ -479,7 +479,7 @@ std::vector<double> DurationChain(double duration_s, const SweepExtend& extend) 
   return chain;
 }
 
-model::WorldOverrides RunOverrides(const SweepSpec& spec, std::uint64_t run) {
+model::WorldOverrides PointOverrides(const SweepSpec& spec, std::uint64_t run) {
   const SweepRun r = DecomposeRun(spec, run);
   model::WorldOverrides out;
   const auto add = [&](const std::string& key, const std::string& value, int line,

@@ -109,7 +109,7 @@ std::string WorldOf(const SweepSpec& spec, std::uint64_t run);
 /// The world overrides of a run: each axis's value (a variant's keys in file order), then
 /// noise.seed. A diagnostic about one of them
 /// reads `sweep.yaml:7: error: axes.tau_max[2]: tau_max: must be positive, got -1`.
-model::WorldOverrides RunOverrides(const SweepSpec& spec, std::uint64_t run);
+model::WorldOverrides PointOverrides(const SweepSpec& spec, std::uint64_t run);
 
 /// The resolved sweep as JSON (paths absolute), for DIR/sweep.json.
 std::string SweepJson(const SweepSpec& spec);

@@ -1,6 +1,6 @@
 #pragma once
 /// \file The engines, and the engine variants that `tocsim compare` runs and `tocsim plot`
-/// overlays: one table each. The factory (sim::MakeEngine) switches over the enum.
+/// overlays: one table each. The factory (factory::MakeEngine) switches over the enum.
 
 #include <array>
 #include <optional>

@@ -19,7 +19,7 @@ core::Result<engine::Engine*> EngineFor(const model::World& world, engine::Engin
                                         const engine::EngineOptions& options,
                                         std::unique_ptr<engine::Engine>* own) {
   if (given != nullptr) return given;
-  auto made = sim::MakeEngine(world, world.spec.engine, options);
+  auto made = factory::MakeEngine(world, world.spec.engine, options);
   if (!made) return made.error();
   *own = std::move(*made);
   return own->get();
@@ -30,7 +30,7 @@ core::Result<control::Controller*> ControllerFor(const model::World& world,
                                                  control::Controller* given,
                                                  std::unique_ptr<control::Controller>* own) {
   if (given != nullptr) return given;
-  auto made = sim::MakeController(world);
+  auto made = factory::MakeController(world);
   if (!made) return made.error();
   *own = std::move(*made);
   return own->get();

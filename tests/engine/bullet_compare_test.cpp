@@ -23,8 +23,8 @@ constexpr double kBelowTraction_Nm = 0.02;
 constexpr double kAboveTraction_Nm = 0.5;
 
 model::RunSummary RunOn(model::World w, const std::string& engine) {
-  auto e = sim::MakeEngine(w, engine);
-  auto c = sim::MakeController(w);
+  auto e = factory::MakeEngine(w, engine);
+  auto c = factory::MakeController(w);
   EXPECT_TRUE(e && c);
   auto s = sim::Simulate(w, **e, **c, {});
   if (!s) ADD_FAILURE() << s.error().ToString();

@@ -99,8 +99,8 @@ struct Outcome {
 
 Outcome RunBullet(const model::World& w) {
   Outcome o;
-  auto e = sim::MakeEngine(w, "bullet");
-  auto c = sim::MakeController(w);
+  auto e = factory::MakeEngine(w, "bullet");
+  auto c = factory::MakeController(w);
   if (!e || !c) {
     ADD_FAILURE() << "cannot build the engine or the controller";
     return o;
@@ -137,8 +137,8 @@ TEST(RigidBound, BulletsLowerBoundUsesTheWheelsSpinInertia) {
   const double expected = (c + kPioneerIw) * 0.5 / kPioneerR / 1.0;
   EXPECT_NEAR(o.summary.lower_bound_s, expected, 1e-9);
   // the ideal engine on the paper's model keeps C without Iw
-  auto e = sim::MakeEngine(w, "ideal");
-  auto law = sim::MakeController(w);
+  auto e = factory::MakeEngine(w, "ideal");
+  auto law = factory::MakeController(w);
   ASSERT_TRUE(e.ok() && law.ok());
   auto ideal = sim::Simulate(w, **e, **law, {});
   ASSERT_TRUE(ideal.ok());
@@ -211,7 +211,7 @@ TEST(RigidBound, RelayReachesTheSpeedNoSoonerThanTheTractionBound) {
 
 TEST(RigidPose, IdealEngineWritesItsRestHeightAndNoTilt) {
   model::World w = Load(World(Urdf("pioneer"), 0.3, 0.5, 0.0, 0.05));
-  auto e = sim::MakeEngine(w, "ideal");
+  auto e = factory::MakeEngine(w, "ideal");
   ASSERT_TRUE(e);
   std::vector<model::RobotSample> s(1);
   (*e)->Sample(s);

@@ -22,8 +22,8 @@ namespace tocsim::engine {
 inline std::string BulletTrace(const model::World& w, const testing::TempDir& dir,
                                const std::string& name, int threads = 0,
                                BulletStats* stats = nullptr) {
-  auto e = sim::MakeEngine(w, "bullet", EngineOptions{.threads = threads});
-  auto c = sim::MakeController(w);
+  auto e = factory::MakeEngine(w, "bullet", EngineOptions{.threads = threads});
+  auto c = factory::MakeController(w);
   if (!e || !c) return "";
   io::TraceWriter trace(dir.path() / name, 1, w.spec.tick_count(), true, false);
   sim::SimOptions options;

@@ -29,12 +29,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   world << in.rdbuf();
   const std::uint64_t runs = std::min(spec->run_count(), kRunsTried);
   for (std::uint64_t run = 0; run < runs; ++run) {
-    auto spec_of_run =
-        tocsim::io::ParseWorldSpec(world.str(), spec->world, tocsim::io::RunOverrides(*spec, run));
+    auto spec_of_run = tocsim::io::ParseWorldSpec(world.str(), spec->world,
+                                                  tocsim::io::PointOverrides(*spec, run));
     // large teams are valid but slow to build; the reader's limits are what the fuzzer tests
     if (spec_of_run && spec_of_run->robots.size() <= 10000 && spec_of_run->edges.size() <= 100000) {
       (void)tocsim::io::LoadWorldFromText(world.str(), spec->world,
-                                          tocsim::io::RunOverrides(*spec, run));
+                                          tocsim::io::PointOverrides(*spec, run));
     }
   }
   return 0;

@@ -35,7 +35,7 @@ TEST_F(SweepFile, RunsAreTheProductLastAxisFastestSeedFastestOfAll) {
   const SweepRun r = DecomposeRun(*s, 7);  // point 3 = (0.2, ring), second seed
   EXPECT_EQ(r.value_index, (std::vector<std::size_t>{1, 0}));
   EXPECT_EQ(r.seed_index, 1u);
-  const model::WorldOverrides o = RunOverrides(*s, 7);
+  const model::WorldOverrides o = PointOverrides(*s, 7);
   ASSERT_EQ(o.size(), 3u);
   EXPECT_EQ(o[0].key + "=" + o[0].value, "tau_max=0.2");
   EXPECT_EQ(o[1].key + "=" + o[1].value, "graph.topology=ring");
@@ -115,13 +115,13 @@ TEST_F(SweepFile, NamedVariantsSetSeveralKeysTogether) {
   EXPECT_EQ(s->axes[0].kind, SweepAxis::Kind::kVariants);
   EXPECT_EQ(s->axes[0].values, (std::vector<std::string>{"raw", "linear"}));
   EXPECT_EQ(s->run_count(), 2u);
-  const model::WorldOverrides o = RunOverrides(*s, 0);
+  const model::WorldOverrides o = PointOverrides(*s, 0);
   ASSERT_EQ(o.size(), 3u);
   EXPECT_EQ(o[0].key + "=" + o[0].value, "controller.law=timeopt");
   EXPECT_EQ(o[1].key + "=" + o[1].value, "controller.alpha_max=inf");
   EXPECT_EQ(o[1].origin_line, 4);
   EXPECT_EQ(o[1].origin_key, "axes.law.raw");
-  EXPECT_EQ(RunOverrides(*s, 1)[0].value, "consensus");
+  EXPECT_EQ(PointOverrides(*s, 1)[0].value, "consensus");
 }
 
 TEST_F(SweepFile, VariantErrors) {
@@ -140,7 +140,7 @@ TEST_F(SweepFile, AWorldListIsTheFirstAxis) {
   EXPECT_EQ(s->run_count(), 4u);
   EXPECT_EQ(std::filesystem::path(WorldOf(*s, 1)).filename(), "w.yaml");
   EXPECT_EQ(std::filesystem::path(WorldOf(*s, 2)).filename(), "v.yaml");
-  EXPECT_EQ(RunOverrides(*s, 2).size(), 1u);  // the world is no override
+  EXPECT_EQ(PointOverrides(*s, 2).size(), 1u);  // the world is no override
   ExpectError("world: [w.yaml, nowhere.yaml]\naxes: {tau_max: [0.1]}\n", 1,
               "world[1]: the world 'nowhere.yaml' does not exist");
   ExpectError("world: [w.yaml]\naxes: {world: [0.1]}\n", 2,

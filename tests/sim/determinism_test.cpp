@@ -99,8 +99,8 @@ StateHash HashRun(const std::string& world, const model::WorldOverrides& overrid
     ADD_FAILURE() << w.error().ToString();
     return hash;
   }
-  auto engine = MakeEngine(*w, w->spec.engine, engine::EngineOptions{.threads = threads});
-  auto controller = MakeController(*w);
+  auto engine = factory::MakeEngine(*w, w->spec.engine, engine::EngineOptions{.threads = threads});
+  auto controller = factory::MakeController(*w);
   if (!engine || !controller) {
     ADD_FAILURE() << "cannot build the engine or the controller of " << world;
     return hash;

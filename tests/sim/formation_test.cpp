@@ -57,8 +57,8 @@ model::RunSummary RunFormation(const std::string& text, const std::string& engin
   auto world = io::LoadWorldFromText(text, (testing::SourceDir() / "worlds/f.yaml").string());
   EXPECT_TRUE(world.ok()) << (world.ok() ? "" : world.error().ToString());
   if (!world) return {};
-  auto e = MakeEngine(*world, engine);
-  auto c = MakeController(*world);
+  auto e = factory::MakeEngine(*world, engine);
+  auto c = factory::MakeController(*world);
   EXPECT_TRUE(e.ok() && c.ok());
   if (!e || !c) return {};
   SimOptions opt;
@@ -196,7 +196,7 @@ TEST(Formation, RelayLearnsTheLeaderExactlyAfterItsHopDelay) {
                      "[{t: 0.0, v: 0.2, omega: 0.3}, {t: 0.05, v: 0.1, omega: -0.4}]", "0.1");
   auto world = io::LoadWorldFromText(text, (testing::SourceDir() / "worlds/f.yaml").string());
   ASSERT_TRUE(world.ok()) << world.error().ToString();
-  auto c = MakeController(*world);
+  auto c = factory::MakeController(*world);
   ASSERT_TRUE(c.ok());
   control::Controller& relay = **c;
   const int n = world->n_robots(), m = relay.message_size();

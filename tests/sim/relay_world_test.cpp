@@ -47,9 +47,9 @@ struct TorqueRecorder : model::TickObserver {
 
 model::RunSummary RunRelay(const model::World& w, model::TickObserver* obs,
                            std::unique_ptr<control::Controller> law = nullptr) {
-  auto engine = MakeEngine(w, "ideal");
+  auto engine = factory::MakeEngine(w, "ideal");
   if (!law) {
-    auto made = MakeController(w);
+    auto made = factory::MakeController(w);
     EXPECT_TRUE(made.ok());
     if (!made) return {};
     law = std::move(*made);
@@ -337,8 +337,8 @@ TEST(RelayWorld, SlippingPioneerOnBulletConvergesWithoutChatterWhereThePaperLawC
   w->spec.duration_s = 0.6;
   auto run = [&](const std::string& law) {
     w->spec.controller.law = law;
-    auto engine = MakeEngine(*w, "bullet");
-    auto controller = MakeController(*w);
+    auto engine = factory::MakeEngine(*w, "bullet");
+    auto controller = factory::MakeController(*w);
     EXPECT_TRUE(engine.ok() && controller.ok());
     auto s = Simulate(*w, **engine, **controller, SimOptions{});
     EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().ToString());

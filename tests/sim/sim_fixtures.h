@@ -70,8 +70,8 @@ struct Recorder : model::TickObserver {
 
 /// Runs the world on the ideal engine with a recorder attached.
 inline model::RunSummary RunIdeal(const model::World& w, Recorder* rec) {
-  auto engine = MakeEngine(w, "ideal");
-  auto controller = MakeController(w);
+  auto engine = factory::MakeEngine(w, "ideal");
+  auto controller = factory::MakeController(w);
   EXPECT_TRUE(engine.ok() && controller.ok());
   if (!engine || !controller) return {};
   SimOptions opt;

@@ -233,7 +233,7 @@ class InfiniteTorqueAt final : public control::Controller {
 TEST(SimulateStops, AnEngineNanKeepsTheTicksBeforeAndNamesTheRobotAndTheTick) {
   const model::World w = MakeWorld(Complete(3), {0}, {{0, 0}, {0.1, 0}, {0.2, 0}}, "timeopt");
   FailingEngine engine(3, 5, 2);
-  auto controller = MakeController(w);
+  auto controller = factory::MakeController(w);
   ASSERT_TRUE(controller.ok());
   Recorder rec;
   model::RunSummary stopped;
@@ -255,7 +255,7 @@ TEST(SimulateStops, AnEngineNanKeepsTheTicksBeforeAndNamesTheRobotAndTheTick) {
 
 TEST(SimulateStops, ANonFiniteTorqueStopsBeforeItsTickIsLoggedOrClamped) {
   const model::World w = MakeWorld(Complete(3), {0}, {{0, 0}, {0.1, 0}, {0.2, 0}}, "timeopt");
-  auto engine = MakeEngine(w, "ideal");
+  auto engine = factory::MakeEngine(w, "ideal");
   ASSERT_TRUE(engine.ok());
   InfiniteTorqueAt controller(3, 1, w.spec.dt_s);
   Recorder rec;
@@ -276,7 +276,7 @@ TEST(SimulateStops, ANonFiniteTorqueStopsBeforeItsTickIsLoggedOrClamped) {
 TEST(SimulateStops, WithoutAStoppedSummaryTheStopIsJustTheDiagnostic) {
   const model::World w = MakeWorld(Complete(2), {0}, {{0, 0}, {0.1, 0}}, "timeopt");
   FailingEngine engine(2, 2, 1);
-  auto controller = MakeController(w);
+  auto controller = factory::MakeController(w);
   ASSERT_TRUE(controller.ok());
   auto s = Simulate(w, engine, **controller, SimOptions{});
   ASSERT_FALSE(s.ok());

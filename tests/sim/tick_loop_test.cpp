@@ -27,8 +27,8 @@ TEST(TickLoop, BeginAndFinishByHandAreSimulateBitForBit) {
   whole.keep_q = stepped.keep_q = true;
   const model::RunSummary s = RunIdeal(w, &whole);
 
-  auto engine = MakeEngine(w, "ideal");
-  auto controller = MakeController(w);
+  auto engine = factory::MakeEngine(w, "ideal");
+  auto controller = factory::MakeController(w);
   ASSERT_TRUE(engine.ok() && controller.ok());
   SimOptions opt;
   opt.observers.push_back(&stepped);
@@ -60,8 +60,8 @@ TEST(TickLoop, BeginAndFinishByHandAreSimulateBitForBit) {
 
 TEST(TickLoop, BeginExposesTheStateTheTickLogs) {
   const model::World w = MakeWorld({{0, 1}}, {0}, {{0.1, 0.5}, {-0.2, 1.0}}, "consensus");
-  auto engine = MakeEngine(w, "ideal");
-  auto controller = MakeController(w);
+  auto engine = factory::MakeEngine(w, "ideal");
+  auto controller = factory::MakeController(w);
   ASSERT_TRUE(engine.ok() && controller.ok());
   Recorder rec;
   rec.keep_q = true;
@@ -88,8 +88,8 @@ TEST(TickLoop, BeginExposesTheStateTheTickLogs) {
 
 TEST(TickLoop, APolledStopEndsTheRunAtTheTickItIsSeen) {
   const model::World w = MakeWorld({{0, 1}}, {0}, {{0.1, 0.5}, {-0.2, 1.0}}, "timeopt");
-  auto engine = MakeEngine(w, "ideal");
-  auto controller = MakeController(w);
+  auto engine = factory::MakeEngine(w, "ideal");
+  auto controller = factory::MakeController(w);
   ASSERT_TRUE(engine.ok() && controller.ok());
   int polls = 0;
   SimOptions opt;
