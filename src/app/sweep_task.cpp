@@ -23,6 +23,7 @@
 #include "app/run_pipeline.h"
 #include "app/sweep.h"
 #include "core/atomic_file.h"
+#include "core/pid_lock.h"
 #include "factory/factory.h"
 #include "io/run_folder.h"
 #include "io/world_reader.h"
@@ -257,47 +258,12 @@ SweepLock::~SweepLock() {
 
 core::Result<std::shared_ptr<SweepLock>> SweepLock::Acquire(const fs::path& dir) {
   const fs::path path = dir / ".sweep.lock";
-  for (int attempt = 0; attempt < 100; ++attempt) {
-    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0) {
-      return core::BadInput("", 0, "--out",
-                            "cannot write into " + dir.string() + ": " + std::strerror(errno));
-    }
-    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-      const int err = errno;
-      char buf[32] = {};
-      const ssize_t n = ::pread(fd, buf, sizeof(buf) - 1, 0);
-      ::close(fd);
-      if (err != EWOULDBLOCK) {
-        // NFS without lockd, some FUSE mounts: two sweeps could not be kept apart there
-        ::unlink(path.c_str());
-        return core::BadInput("", 0, "--out",
-                              "cannot lock " + path.string() + " (" + std::strerror(err) +
-                                  "): its filesystem does not support file locks, so a second "
-                                  "sweep into it could not be refused; choose a folder on a "
-                                  "local or lock-capable filesystem");
-      }
-      const std::string pid = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "unknown";
-      return core::BadInput("", 0, "--out",
-                            "another tocsim sweep (pid " + pid + ") is running into " +
-                                dir.string() + "; wait for it to finish, or choose another --out");
-    }
-    // the previous holder may have removed the file between our open and our lock: retry then
-    struct stat by_fd {
-    }, by_path{};
-    if (::fstat(fd, &by_fd) == 0 && ::stat(path.c_str(), &by_path) == 0 &&
-        by_fd.st_ino == by_path.st_ino && by_fd.st_dev == by_path.st_dev) {
-      const std::string pid = std::to_string(::getpid());
-      if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
-        ::close(fd);
-        return core::BadInput("", 0, "--out",
-                              "cannot write into " + dir.string() + ": " + std::strerror(errno));
-      }
-      return std::shared_ptr<SweepLock>(new SweepLock(fd, path));
-    }
-    ::close(fd);
-  }
-  return core::Internal("cannot lock " + path.string() + ": it keeps being replaced");
+  auto fd = core::AcquirePidLock(path, "--out", [&](const std::string& pid) {
+    return "another tocsim sweep (pid " + pid + ") is running into " + dir.string() +
+           "; wait for it to finish, or choose another --out";
+  });
+  if (!fd) return fd.error();
+  return std::shared_ptr<SweepLock>(new SweepLock(*fd, path));
 }
 
 namespace {

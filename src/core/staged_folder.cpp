@@ -14,6 +14,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "core/pid_lock.h"
+
 namespace tocsim::core {
 namespace {
 
@@ -90,41 +92,12 @@ void RemoveStale(const fs::path& parent, const std::string& name, const fs::path
   }
 }
 
-// locks `path` (created if missing) and writes our pid into it; -1 and a diagnostic on failure
+// locks `path` and writes our pid into it (core/pid_lock.h), with the run folder's message
 Result<int> Lock(const fs::path& path, const fs::path& folder, const std::string& flag) {
-  for (int attempt = 0; attempt < 100; ++attempt) {
-    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0) {
-      // the file named too: "cannot write into /proc: No such file or directory" alone puzzles
-      return BadInput("", 0, flag,
-                      "cannot write into " + path.parent_path().string() + " (creating " +
-                          path.filename().string() + "): " + Errno());
-    }
-    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-      char buf[32] = {};
-      const ssize_t n = ::pread(fd, buf, sizeof(buf) - 1, 0);
-      ::close(fd);
-      const std::string pid = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "unknown";
-      return BadInput("", 0, flag,
-                      "another tocsim (pid " + pid + ") is writing into " + folder.string() +
-                          "; wait for it to finish or choose another folder");
-    }
-    // the previous holder may have removed the file between our open and our lock: retry then
-    struct stat by_fd {
-    }, by_path{};
-    if (::fstat(fd, &by_fd) == 0 && ::stat(path.c_str(), &by_path) == 0 &&
-        by_fd.st_ino == by_path.st_ino && by_fd.st_dev == by_path.st_dev) {
-      const std::string pid = std::to_string(::getpid());
-      if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
-        ::close(fd);
-        return BadInput("", 0, flag,
-                        "cannot write into " + path.parent_path().string() + ": " + Errno());
-      }
-      return fd;
-    }
-    ::close(fd);
-  }
-  return Internal("cannot lock " + path.string() + ": it keeps being replaced");
+  return AcquirePidLock(path, flag, [&](const std::string& pid) {
+    return "another tocsim (pid " + pid + ") is writing into " + folder.string() +
+           "; wait for it to finish or choose another folder";
+  });
 }
 
 }  // namespace
