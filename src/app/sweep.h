@@ -127,6 +127,8 @@ core::Status RunSlurm(const SweepLaunch& launch);
 struct GatherResult {
   std::uint64_t ok = 0, failed = 0, missing = 0;
   std::map<std::string, std::uint64_t> warnings;  ///< warning kind -> runs that had it
+  /// more than one seed per point, and no run had noise: the seeds repeated the same runs
+  bool seeds_change_nothing = false;
 };
 
 /// `tocsim sweep --gather DIR`: writes sweep.csv, timing.csv, sweep.md and plots/ from the run

@@ -41,6 +41,7 @@ struct RunRow {
   std::string message;
   std::optional<double> wall_s;
   std::vector<std::string> warning_kinds;  ///< each kind of warning the run had, once
+  bool noisy = false;                      ///< its world had noise: its seed made a difference
 };
 
 RunRow ReadRun(const fs::path& folder) {
@@ -64,6 +65,8 @@ RunRow ReadRun(const fs::path& folder) {
       row.formation_settle = j->Number("formation.settle_time");
       row.formation_final = j->Number("formation.final_error_m");
     }
+    row.noisy = j->Number("noise.speed_std").value_or(0.0) > 0.0 ||
+                j->Number("noise.torque_std").value_or(0.0) > 0.0 || j->Has("noise.pose_std");
     for (const model::Warning& w : j->Warnings()) {
       if (std::find(row.warning_kinds.begin(), row.warning_kinds.end(), w.kind) ==
           row.warning_kinds.end()) {
@@ -205,6 +208,14 @@ std::string WarningCounts(const GatherResult& g) {
   return out + " (each run's summary.json says more)";
 }
 
+// seeds drive only the noise: without any, every seed of a point repeats the same run
+std::string SeedsWarning(const io::SweepSpec& spec) {
+  return "the " + std::to_string(spec.seeds_per_point()) +
+         " seeds of each point cannot change anything: no run has noise (noise.speed_std, "
+         "noise.torque_std and noise.pose_std are 0), so each seed repeats the same run and the "
+         "intervals are not over independent samples";
+}
+
 std::string SweepMd(const io::SweepSpec& spec, const std::vector<PointStats>& points,
                     const GatherResult& g) {
   std::string md = "# Sweep " + spec.name + "\n\n";
@@ -216,6 +227,7 @@ std::string SweepMd(const io::SweepSpec& spec, const std::vector<PointStats>& po
       std::to_string(g.failed) + " failed" +
       (g.missing ? ", " + std::to_string(g.missing) + " not finished" : std::string()) + ".\n\n";
   if (!g.warnings.empty()) md += "Warnings: " + WarningCounts(g) + ".\n\n";
+  if (g.seeds_change_nothing) md += "Warning: " + SeedsWarning(spec) + ".\n\n";
   md +=
       "Mean over the converged runs of each point; the interval is the 95 % Student-t confidence\n"
       "interval of the mean (none for a single run).\n\n|";
@@ -341,6 +353,9 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
     }
   }
   progress.Done();
+  g.seeds_change_nothing =
+      spec->seeds_per_point() > 1 && g.ok > 0 &&
+      std::none_of(rows.begin(), rows.end(), [](const RunRow& r) { return r.noisy; });
   if (auto s =
           core::WriteFileAtomically(io::In(dir, io::kSweepCsvFile), SweepCsv(*spec, dir, rows));
       !s)
@@ -355,6 +370,8 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
   if (plots) Plots(*spec, points, dir, quiet);
   if (!quiet && !g.warnings.empty())
     std::fprintf(stderr, "warning: %s\n", WarningCounts(g).c_str());
+  if (!quiet && g.seeds_change_nothing)
+    std::fprintf(stderr, "warning: %s\n", SeedsWarning(*spec).c_str());
   return g;
 }
 

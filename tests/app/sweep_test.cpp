@@ -348,6 +348,32 @@ TEST(Sweep, ExtendIsCheckedBeforeAnythingRuns) {
   }
 }
 
+// seeds drive the noise only: with none, two seeds are one run twice, and the sweep says so
+TEST(Sweep, SeedsThatCannotChangeAnythingAreAWarning) {
+  testing::TempDir dir;
+  const std::string quiet =
+      dir.Write("q.yaml", "name: q\nworld: " + World() + "\naxes:\n  duration: [0.05]\nseeds: 2\n");
+  std::string out;
+  ASSERT_EQ(
+      RunTocsim("sweep " + quiet + " --no-plots -j 1 --out " + (dir.path() / "q").string(), &out),
+      0)
+      << out;
+  EXPECT_NE(out.find("warning: the 2 seeds of each point cannot change anything"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(testing::ReadFile(dir.path() / "q/sweep.md").find("cannot change anything"),
+            std::string::npos);
+  // the same with speed noise: the seeds differ, no warning
+  const std::string noisy = dir.Write("n.yaml", SweepText());
+  ASSERT_EQ(
+      RunTocsim("sweep " + noisy + " --no-plots -j 2 --out " + (dir.path() / "n").string(), &out),
+      0)
+      << out;
+  EXPECT_EQ(out.find("cannot change anything"), std::string::npos) << out;
+  EXPECT_EQ(testing::ReadFile(dir.path() / "n/sweep.md").find("cannot change anything"),
+            std::string::npos);
+}
+
 TEST(StudentT, QuantilesMatchTheTable) {
   // two-sided 95 % values from any t table
   EXPECT_NEAR(StudentTQuantile(0.95, 1), 12.7062, 1e-4);
