@@ -311,7 +311,11 @@ async function main() {
   const browser = await puppeteer.launch({
     executablePath: chromium,
     headless: true,
-    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--allow-file-access-from-files', '--disable-gpu-sandbox'],
+    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--allow-file-access-from-files', '--disable-gpu-sandbox',
+      // frames as fast as the page draws them: headless chromium otherwise paces rAF to its own
+      // timer (a frame every 83-400 ms here whatever the page's work)
+      '--disable-frame-rate-limit', '--disable-gpu-vsync', '--disable-background-timer-throttling',
+      '--disable-renderer-backgrounding', '--disable-backgrounding-occluded-windows'],
   });
   try {
     await cases[testCase](browser);
