@@ -1,5 +1,6 @@
 #include "io/run_folder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -409,9 +410,17 @@ core::Result<Summary> Summary::Read(const std::filesystem::path& dir) {
 
 core::Result<Summary> Summary::Parse(const std::string& text, const std::string& file) {
   auto doc = std::make_shared<Document>();
-  doc->json = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (doc->json.is_discarded() || !doc->json.is_object()) {
-    return core::BadInput(file, 0, "", "not a JSON object (a summary.json from `tocsim run`)");
+  try {
+    doc->json = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // the line of the byte the parser stopped at (a truncated file: its last line)
+    const std::size_t at = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+    return core::BadInput(file, line, "",
+                          "not valid JSON (truncated or corrupt?): " + std::string(e.what()));
+  }
+  if (!doc->json.is_object()) {
+    return core::BadInput(file, 1, "", "not a JSON object (a summary.json from `tocsim run`)");
   }
   doc->text = text;
   return Summary(std::move(doc), file);

@@ -15,31 +15,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// the 1-based line of byte `pos` of `text`, for a JSON parse error
-int LineOf(const std::string& text, std::size_t pos) {
-  pos = std::min(pos, text.size());
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
-}
-
-// summary.json's text, checked to be a JSON object; a parse error names its line
-core::Result<std::string> ReadSummaryText(const fs::path& path) {
-  const std::string file = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return core::BadInput(file, 0, "", "cannot open the run summary for reading");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  std::string text = buf.str();
-  try {
-    if (!json::parse(text).is_object()) {
-      return core::BadInput(file, 1, "", "the run summary is not a JSON object");
-    }
-  } catch (const json::parse_error& e) {
-    return core::BadInput(file, LineOf(text, e.byte == 0 ? 0 : e.byte - 1), "",
-                          "not valid JSON (truncated or corrupt?): " + std::string(e.what()));
-  }
-  return text;
-}
-
 core::Diagnostic Bad(const io::Summary& s, const std::string& key, const std::string& what) {
   return core::BadInput(s.file(), 0, key, what);
 }
@@ -201,12 +176,9 @@ std::array<double, 2> RunFolderData::ReferenceAt(double t_s) const {
 core::Result<RunFolderData> ReadRunFolder(const fs::path& dir) {
   RunFolderData run;
   run.dir = dir;
-  const fs::path summary_path = io::In(dir, io::kSummaryFile);
-  auto text = ReadSummaryText(summary_path);
-  if (!text) return text.error();
-  auto summary = io::Summary::Parse(*text, summary_path.string());
+  auto summary = io::Summary::Read(dir);
   if (!summary) return summary.error();
-  run.summary = json::parse(*text);
+  run.summary = json::parse(summary->text());
   if (auto s = ReadSummaryFields(*summary, &run); !s) return s.error();
   if (auto s = ReadRobot(*summary, &run); !s) return s.error();
   auto trace = io::ReadTrace(io::In(dir, io::kTraceFile));
