@@ -10,10 +10,10 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libbullet-dev libbullet-extras-dev liburdfdom-dev libtinyxml-dev libyaml-cpp-dev
-  libcli11-dev nlohmann-json3-dev libstb-dev libosmesa6-dev
+  libcli11-dev nlohmann-json3-dev libstb-dev libosmesa6-dev libhdf5-dev libassimp-dev
   googletest libgtest-dev libbenchmark-dev
   ffmpeg gnuplot-nox
-  python3-dev python3-numpy python3-pytest pybind11-dev dpkg-dev
+  python3-dev python3-numpy python3-pytest python3-h5py pybind11-dev dpkg-dev
 )
 for option in "$@"; do
   case "$option" in
