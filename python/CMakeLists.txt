@@ -19,7 +19,7 @@ pybind11_add_module(_tocsim NO_EXTRAS tocsim_module.cpp)
 target_link_libraries(_tocsim PRIVATE tocsim_api)
 set_target_properties(_tocsim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${TOCSIM_PYTHON_DIR})
 
-set(TOCSIM_PYTHON_SOURCES tocsim/__init__.py tocsim/env.py)
+set(TOCSIM_PYTHON_SOURCES tocsim/__init__.py tocsim/env.py tocsim/parallel_env.py)
 foreach(file IN LISTS TOCSIM_PYTHON_SOURCES)
   configure_file(${file} ${PROJECT_BINARY_DIR}/python/${file} COPYONLY)
 endforeach()

@@ -19,8 +19,10 @@ from ._tocsim import World, SimulationError, WorldError, __version__
 from . import _tocsim
 from ._paths import data_dir, find_world
 from .env import ConsensusEnv, register_with_gymnasium
+from .parallel_env import ConsensusParallelEnv
 
 __all__ = ["World", "Simulation", "Run", "WorldError", "SimulationError", "ConsensusEnv",
+           "ConsensusParallelEnv",
            "load_world", "parse_world", "run", "rollout", "read_run", "data_dir", "find_world",
            "__version__"]
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -16,7 +18,7 @@ namespace tocsim::io {
 const std::vector<std::string>& RunOwnedFiles() {
   static const std::vector<std::string> kOwned = {
       std::string(kTraceFile), std::string(kSummaryFile), std::string(kRobotFile),
-      std::string(kWorldFile), std::string(kProfileFile)};
+      std::string(kWorldFile), std::string(kProfileFile), std::string(kMeshDir)};
   return kOwned;
 }
 
@@ -369,16 +371,59 @@ core::Result<std::string> RunFolderWorldYaml(const model::World& world) {
   return text;
 }
 
+namespace {
+
+core::Result<std::string> ReadWhole(const std::string& from) {
+  std::ifstream in(from, std::ios::binary);
+  if (!in) return core::Internal("cannot read " + from + " to copy it into the run folder");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// robot.urdf, and the robot's mesh files into kMeshDir with the URDF's filenames pointing there
+core::Status CopyRobot(const std::filesystem::path& dir, const model::World& world) {
+  auto urdf = ReadWhole(world.robot_urdf_path());
+  if (!urdf) return urdf.error();
+  std::map<std::string, std::string> copied;  // mesh file -> its name in kMeshDir
+  std::set<std::string> names;
+  for (const model::Link& link : world.robot.links) {
+    for (const model::Visual& v : link.visuals) {
+      const model::Geometry& g = v.geometry;
+      if (g.type != model::GeometryType::kMesh || copied.count(g.mesh_path) > 0) continue;
+      std::string name = std::filesystem::path(g.mesh_path).filename().string();
+      if (names.count(name) > 0) name = std::to_string(copied.size()) + "_" + name;
+      names.insert(name);
+      copied[g.mesh_path] = name;
+      auto bytes = ReadWhole(g.mesh_path);
+      if (!bytes) return bytes.error();
+      std::filesystem::create_directories(In(dir, kMeshDir));
+      if (auto s = core::WriteFileAtomically(In(dir, kMeshDir) / name, *bytes); !s) return s;
+      // every quoted occurrence of the URI as a filename attribute
+      const std::string to = std::string(kMeshDir) + "/" + name;
+      bool found = false;
+      for (const char q : {'"', '\''}) {
+        const std::string from = std::string("filename=") + q + g.mesh_uri + q;
+        for (std::size_t at = urdf->find(from); at != std::string::npos;
+             at = urdf->find(from, at + 1)) {
+          urdf->replace(at, from.size(), std::string("filename=") + q + to + q);
+          found = true;
+        }
+      }
+      if (!found) {
+        return core::Internal("cannot point the copied robot.urdf at its mesh '" + g.mesh_uri +
+                              "' (the URDF writes the filename in a form tocsim does not rewrite)");
+      }
+    }
+  }
+  return core::WriteFileAtomically(In(dir, kRobotFile), *urdf);
+}
+
+}  // namespace
+
 core::Status WriteRunFolder(const std::filesystem::path& dir, const model::RunSummary& summary,
                             const model::World& world) {
-  const auto copy = [](const std::string& from, const std::filesystem::path& to) -> core::Status {
-    std::ifstream in(from, std::ios::binary);
-    if (!in) return core::Internal("cannot read " + from + " to copy it into the run folder");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return core::WriteFileAtomically(to, text.str());
-  };
-  if (auto s = copy(world.robot_urdf_path(), In(dir, kRobotFile)); !s) return s;
+  if (auto s = CopyRobot(dir, world); !s) return s;
   // the world, pointing at the copied robot, so `tocsim run DIR/world.yaml` reproduces the run
   {
     auto text = RunFolderWorldYaml(world);

@@ -26,6 +26,9 @@ inline constexpr std::string_view kSummaryFile = "summary.json";
 inline constexpr std::string_view kWorldFile = "world.yaml";
 inline constexpr std::string_view kRobotFile = "robot.urdf";
 inline constexpr std::string_view kProfileFile = "profile.json";
+/// The robot's visual mesh files, copied beside robot.urdf (which names them there), so the folder
+/// renders and views wherever it is moved. Only for a robot with meshes.
+inline constexpr std::string_view kMeshDir = "meshes";
 /// A sweep's run that failed: the message, one line (the folder then has no complete summary).
 inline constexpr std::string_view kErrorFile = "error.txt";
 

@@ -10,6 +10,7 @@
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include "io/mesh_reader.h"
 #include "io/text_file.h"
 #include "io/urdf_checks.h"
 
@@ -75,8 +76,41 @@ core::Result<XmlFacts> ScanXml(const std::string& xml, const std::string& file) 
   return facts;
 }
 
+// where a URDF's mesh files are and the ones already read (a mesh used twice is read once)
+struct MeshContext {
+  std::string urdf_path;  ///< the URDF's own path: mesh paths are relative to its folder
+  std::map<std::string, std::shared_ptr<const model::TriangleMesh>> read;
+};
+
+// a visual `<mesh>`: the file resolved and read, with its scale
+core::Result<Geometry> ToMeshGeometry(const urdf::Mesh& m, const std::string& file, int line,
+                                      const std::string& link, MeshContext* meshes) {
+  Geometry out;
+  out.type = GeometryType::kMesh;
+  out.mesh_uri = m.filename;
+  out.mesh_scale = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z);
+  if (!(out.mesh_scale.array() > 0.0).all() || !out.mesh_scale.allFinite()) {
+    return BadInput(
+        file, line, "link " + link,
+        "<visual> mesh '" + m.filename + "' has scale with a part that is not positive");
+  }
+  auto path = ResolveMeshUri(m.filename, meshes->urdf_path, file, line, link);
+  if (!path) return path.error();
+  out.mesh_path = *path;
+  auto& cached = meshes->read[*path];
+  if (!cached) {
+    auto mesh = ReadMeshFile(*path, file, line, link);
+    if (!mesh) return mesh.error();
+    cached = *mesh;
+  }
+  out.mesh = cached;
+  return out;
+}
+
+// `meshes` null: a collision shape, where a mesh is refused
 core::Result<Geometry> ToGeometry(const urdf::GeometrySharedPtr& g, const std::string& file,
-                                  int line, const std::string& link, const char* what) {
+                                  int line, const std::string& link, const char* what,
+                                  MeshContext* meshes) {
   Geometry out;
   if (!g) return BadInput(file, line, "link " + link, std::string(what) + " has no geometry");
   switch (g->type) {
@@ -98,11 +132,18 @@ core::Result<Geometry> ToGeometry(const urdf::GeometrySharedPtr& g, const std::s
       out.radius_m = static_cast<const urdf::Sphere&>(*g).radius;
       break;
     }
-    default:
+    case urdf::Geometry::MESH:
+      if (meshes != nullptr) {
+        return ToMeshGeometry(static_cast<const urdf::Mesh&>(*g), file, line, link, meshes);
+      }
       return BadInput(file, line, "link " + link,
                       std::string(what) +
-                          " uses a mesh; tocsim supports box, cylinder and sphere geometry "
-                          "(replace the mesh with primitives)");
+                          " uses a mesh; collision shapes must be boxes, cylinders or spheres "
+                          "(a <visual> may be a mesh: keep the mesh there and give the "
+                          "<collision> primitives)");
+    default:
+      return BadInput(file, line, "link " + link,
+                      std::string(what) + " has a geometry type tocsim does not know");
   }
   return out;
 }
@@ -174,11 +215,11 @@ core::Status ReadInertial(const urdf::Link& ul, const std::string& file, model::
 
 // the link's <collision> and <visual> shapes, the visuals with their material's colour
 core::Status ReadShapes(const urdf::Link& ul, const urdf::ModelInterface& urdf,
-                        const std::string& file, model::Link* link) {
+                        const std::string& file, MeshContext* meshes, model::Link* link) {
   for (const auto& uc : ul.collision_array) {
     model::Collision c;
     c.X_LG = ToIsometry(uc->origin);
-    auto g = ToGeometry(uc->geometry, file, link->line, link->name, "<collision>");
+    auto g = ToGeometry(uc->geometry, file, link->line, link->name, "<collision>", nullptr);
     if (!g) return g.error();
     c.geometry = *g;
     link->collisions.push_back(c);
@@ -186,7 +227,7 @@ core::Status ReadShapes(const urdf::Link& ul, const urdf::ModelInterface& urdf,
   for (const auto& uv : ul.visual_array) {
     model::Visual v;
     v.X_LG = ToIsometry(uv->origin);
-    auto g = ToGeometry(uv->geometry, file, link->line, link->name, "<visual>");
+    auto g = ToGeometry(uv->geometry, file, link->line, link->name, "<visual>", meshes);
     if (!g) return g.error();
     v.geometry = *g;
     urdf::MaterialSharedPtr mat = uv->material;
@@ -199,13 +240,15 @@ core::Status ReadShapes(const urdf::Link& ul, const urdf::ModelInterface& urdf,
 
 core::Status ReadLinks(const std::vector<urdf::LinkConstSharedPtr>& order,
                        const urdf::ModelInterface& urdf, const XmlFacts& facts,
-                       const std::string& file, model::RobotDescription* robot) {
+                       const std::string& file, const std::string& urdf_path,
+                       model::RobotDescription* robot) {
+  MeshContext meshes{urdf_path, {}};
   for (const auto& ul : order) {
     model::Link link;
     link.name = ul->name;
     link.line = LineOf(facts.link_line, ul->name);
     if (auto s = ReadInertial(*ul, file, &link); !s) return s;
-    if (auto s = ReadShapes(*ul, urdf, file, &link); !s) return s;
+    if (auto s = ReadShapes(*ul, urdf, file, &meshes, &link); !s) return s;
     if (auto it = facts.contact.find(link.name); it != facts.contact.end())
       link.contact = it->second;
     robot->links.push_back(std::move(link));
@@ -364,12 +407,11 @@ core::Status WheelSigns(const std::string& file, model::RobotDescription* robot)
   return core::Ok{};
 }
 
-}  // namespace
-
-core::Result<model::RobotDescription> ParseUrdf(const std::string& xml,
-                                                const std::string& display_path,
-                                                const std::string& left_joint,
-                                                const std::string& right_joint) {
+// the robot in `xml`, whose meshes are found relative to `path`
+core::Result<model::RobotDescription> ParseUrdfAt(const std::string& xml, const std::string& path,
+                                                  const std::string& display_path,
+                                                  const std::string& left_joint,
+                                                  const std::string& right_joint) {
   const std::string& file = display_path;
   // the text itself: UTF-8, no DTD, bounded nesting (io/text_file.h)
   if (auto s = CheckUtf8(xml, file); !s) return s.error();
@@ -383,12 +425,21 @@ core::Result<model::RobotDescription> ParseUrdf(const std::string& xml,
   robot.name = (*urdf)->getName();
   robot.file = file;
   const std::vector<urdf::LinkConstSharedPtr> order = TreeOrder((*urdf)->getRoot());
-  if (auto s = ReadLinks(order, **urdf, *facts, file, &robot); !s) return s.error();
+  if (auto s = ReadLinks(order, **urdf, *facts, file, path, &robot); !s) return s.error();
   if (auto s = ReadJoints(order, *facts, file, &robot); !s) return s.error();
   if (auto s = ResolveWheels(left_joint, right_joint, file, &robot); !s) return s.error();
   if (auto s = WheelSigns(file, &robot); !s) return s.error();
   if (auto s = CheckDiffDriveGeometry(robot, file); !s) return s.error();
   return robot;
+}
+
+}  // namespace
+
+core::Result<model::RobotDescription> ParseUrdf(const std::string& xml,
+                                                const std::string& display_path,
+                                                const std::string& left_joint,
+                                                const std::string& right_joint) {
+  return ParseUrdfAt(xml, display_path, display_path, left_joint, right_joint);
 }
 
 core::Result<model::RobotDescription> ReadUrdfFile(const std::string& path,
@@ -397,7 +448,7 @@ core::Result<model::RobotDescription> ReadUrdfFile(const std::string& path,
                                                    const std::string& right_joint) {
   auto text = ReadInputFile(path, display_path, "URDF");
   if (!text) return text.error();
-  return ParseUrdf(*text, display_path, left_joint, right_joint);
+  return ParseUrdfAt(*text, path, display_path, left_joint, right_joint);
 }
 
 }  // namespace tocsim::io

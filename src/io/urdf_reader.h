@@ -12,7 +12,8 @@ namespace tocsim::io {
 /// Reads the URDF at `path`. `display_path` names the file in diagnostics. `left_joint` and
 /// `right_joint` name the wheel joints; when empty, the continuous joints whose names contain
 /// "left" and "right" are used. Fails with file:line diagnostics on XML errors, meshes, missing or
-/// non-positive masses, unsupported joints and unresolvable wheels.
+/// non-positive masses, unsupported joints, collision meshes, visual meshes that cannot be found or
+/// read (io/mesh_reader.h), and unresolvable wheels.
 core::Result<model::RobotDescription> ReadUrdfFile(const std::string& path,
                                                    const std::string& display_path,
                                                    const std::string& left_joint = "",

@@ -3,6 +3,8 @@
 /// Frames follow URDF: each joint's origin places the joint frame J in the parent link frame P,
 /// and the child link frame C coincides with J at zero joint angle.
 
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,9 +13,17 @@
 
 namespace tocsim::model {
 
-/// The shapes a robot may have: the URDF reader rejects meshes (io/urdf_reader.h), so no engine or
-/// renderer meets one.
-enum class GeometryType { kBox, kCylinder, kSphere };
+/// The shapes a robot may have. A mesh is a visual only: the URDF reader refuses collision meshes
+/// (io/urdf_reader.h), so no engine meets one; the renderer and the viewer draw it.
+enum class GeometryType { kBox, kCylinder, kSphere, kMesh };
+
+/// A visual mesh's triangles as its file gives them (its own units, before the URDF's scale).
+struct TriangleMesh {
+  std::vector<float> positions;        ///< x, y, z per vertex
+  std::vector<std::uint32_t> indices;  ///< three vertex indices per triangle
+  int vertex_count() const { return static_cast<int>(positions.size() / 3); }
+  int triangle_count() const { return static_cast<int>(indices.size() / 3); }
+};
 
 /// A collision or visual shape. URDF's cylinder axis is the shape frame's z axis.
 struct Geometry {
@@ -21,6 +31,11 @@ struct Geometry {
   Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();  ///< full extents along x, y, z
   double radius_m = 0.0;                                 ///< cylinder or sphere
   double length_m = 0.0;                                 ///< cylinder, along z
+  // mesh only
+  std::string mesh_uri;   ///< the `filename` as the URDF writes it (package://, file:// or a path)
+  std::string mesh_path;  ///< the file it was read from
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  ///< URDF `scale`: file units to metres
+  std::shared_ptr<const TriangleMesh> mesh;              ///< shared by every copy of the robot
 };
 
 struct Visual {

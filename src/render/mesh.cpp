@@ -69,4 +69,20 @@ MeshData UnitSphere(int slices, int stacks) {
   return m;
 }
 
+MeshData FromTriangles(const model::TriangleMesh& mesh) {
+  MeshData m;
+  const auto vertex = [&](std::uint32_t k) {
+    return Eigen::Vector3f(mesh.positions[3 * k], mesh.positions[3 * k + 1],
+                           mesh.positions[3 * k + 2]);
+  };
+  for (int t = 0; t < mesh.triangle_count(); ++t) {
+    const Eigen::Vector3f a = vertex(mesh.indices[3 * t]), b = vertex(mesh.indices[3 * t + 1]),
+                          c = vertex(mesh.indices[3 * t + 2]);
+    const Eigen::Vector3f n = (b - a).cross(c - a);
+    if (!(n.norm() > 0.0f)) continue;
+    for (const Eigen::Vector3f& p : {a, b, c}) Push(&m, p, n.normalized());
+  }
+  return m;
+}
+
 }  // namespace tocsim::render

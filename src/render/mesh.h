@@ -3,6 +3,8 @@
 
 #include <vector>
 
+#include "model/robot_description.h"
+
 namespace tocsim::render {
 
 /// Interleaved x, y, z, nx, ny, nz per vertex; three vertices per triangle, outward normals.
@@ -17,5 +19,8 @@ MeshData UnitBox();
 MeshData UnitCylinder(int segments);
 /// Radius 1.
 MeshData UnitSphere(int slices, int stacks);
+/// A visual mesh's triangles, flat-shaded: each triangle's normal from its winding (counter-
+/// clockwise seen from outside, as STL, OBJ and Collada wind them). Degenerate triangles dropped.
+MeshData FromTriangles(const model::TriangleMesh& mesh);
 
 }  // namespace tocsim::render

@@ -200,6 +200,8 @@ struct Renderer::Impl {
   std::vector<std::pair<int, int>> drawn_edges;  // unordered pairs, i < j
   GLuint mesh_prog = 0, ground_prog = 0, color_prog = 0;
   GpuMesh box, cylinder, sphere;
+  std::vector<GpuMesh> file_meshes;  // the robot's visual meshes, one per file
+  std::map<const model::TriangleMesh*, std::size_t> file_mesh_of;
   GLuint dyn_vao = 0, dyn_vbo = 0;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0, resolve_fbo = 0, resolve_color = 0;
   std::vector<float> scratch;
@@ -318,7 +320,9 @@ struct Renderer::Impl {
 
   // one instanced draw call per mesh for every queued instance
   void DrawInstances() {
-    for (GpuMesh* mesh : {&box, &cylinder, &sphere}) {
+    std::vector<GpuMesh*> all{&box, &cylinder, &sphere};
+    for (GpuMesh& m : file_meshes) all.push_back(&m);
+    for (GpuMesh* mesh : all) {
       const auto n = static_cast<GLsizei>(mesh->instances.size() / kInstanceFloats);
       if (n == 0) continue;
       gl().BindVertexArray(mesh->vao);
@@ -534,6 +538,10 @@ struct Renderer::Impl {
             mesh = &sphere;
             M.scale(v.geometry.radius_m);
             break;
+          case model::GeometryType::kMesh:
+            mesh = &file_meshes[file_mesh_of.at(v.geometry.mesh.get())];
+            M.scale(v.geometry.mesh_scale);
+            break;
         }
         AddInstance(mesh, M.matrix(), v.rgba.cast<float>(), false);
       }
@@ -653,6 +661,14 @@ core::Result<std::unique_ptr<Renderer>> Renderer::Create(const SceneSetup& setup
   d.box = d.Upload(UnitBox());
   d.cylinder = d.Upload(UnitCylinder(40));
   d.sphere = d.Upload(UnitSphere(32, 16));
+  for (const model::Link& link : setup.robot.links) {
+    for (const model::Visual& v : link.visuals) {
+      const model::TriangleMesh* m = v.geometry.mesh.get();
+      if (v.geometry.type != model::GeometryType::kMesh || d.file_mesh_of.count(m) > 0) continue;
+      d.file_mesh_of[m] = d.file_meshes.size();
+      d.file_meshes.push_back(d.Upload(FromTriangles(*m)));
+    }
+  }
   gl.GenVertexArrays(1, &d.dyn_vao);
   gl.GenBuffers(1, &d.dyn_vbo);
   gl.BindVertexArray(d.dyn_vao);

@@ -38,8 +38,24 @@ Eigen::Vector3d HalfExtents(const model::Geometry& g, const Eigen::Isometry3d& X
     }
     case model::GeometryType::kSphere:
       return Eigen::Vector3d::Constant(g.radius_m);
+    case model::GeometryType::kMesh:
+      break;  // MeshBounds: a mesh need not be centred on its frame
   }
   return Eigen::Vector3d::Zero();
+}
+
+// the box, along the base frame's axes, that holds a mesh placed by X_BG
+void MeshBounds(const model::Geometry& g, const Eigen::Isometry3d& X_BG, Eigen::Vector3d* lo,
+                Eigen::Vector3d* hi) {
+  *lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  *hi = -*lo;
+  const std::vector<float>& p = g.mesh->positions;
+  for (std::size_t k = 0; k + 2 < p.size(); k += 3) {
+    const Eigen::Vector3d v =
+        X_BG * Eigen::Vector3d(p[k], p[k + 1], p[k + 2]).cwiseProduct(g.mesh_scale);
+    *lo = lo->cwiseMin(v);
+    *hi = hi->cwiseMax(v);
+  }
 }
 
 }  // namespace
@@ -51,6 +67,15 @@ RobotExtent ComputeExtent(const model::RobotDescription& robot) {
   for (std::size_t l = 0; l < robot.links.size(); ++l) {
     for (const model::Visual& v : robot.links[l].visuals) {
       const Eigen::Isometry3d X_BG = robot.X_BL_zero[l] * v.X_LG;
+      if (v.geometry.type == model::GeometryType::kMesh) {
+        Eigen::Vector3d lo, hi;
+        MeshBounds(v.geometry, X_BG, &lo, &hi);
+        z_min = std::min(z_min, lo.z());
+        z_max = std::max(z_max, hi.z());
+        radius = std::max(radius, std::hypot(std::max(std::abs(lo.x()), std::abs(hi.x())),
+                                             std::max(std::abs(lo.y()), std::abs(hi.y()))));
+        continue;
+      }
       const Eigen::Vector3d c = X_BG.translation();
       const Eigen::Vector3d h = HalfExtents(v.geometry, X_BG);
       z_min = std::min(z_min, c.z() - h.z());

@@ -153,7 +153,7 @@ json RobotJson(const model::RobotDescription& robot) {
     const Eigen::Matrix4d m = X.matrix();
     return std::vector<double>(m.data(), m.data() + 16);
   };
-  static const char* kType[] = {"box", "cylinder", "sphere"};
+  static const char* kType[] = {"box", "cylinder", "sphere", "mesh"};
   json links = json::array();
   for (std::size_t l = 0; l < robot.links.size(); ++l) {
     const model::Link& link = robot.links[l];

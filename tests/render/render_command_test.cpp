@@ -314,5 +314,31 @@ TEST_F(RenderCommand, MissingFfmpegNamesThePackage) {
   EXPECT_NE(o.output.find("install the Debian package ffmpeg"), std::string::npos) << o.output;
 }
 
+// a robot with visual meshes: its run folder holds the meshes beside robot.urdf, which names
+// them there, so the folder still renders once moved away from the model it was run from
+TEST_F(RenderCommand, AMeshRobotsRunFolderRendersWhereverItIsMoved) {
+  const fs::path run = *dir_ / "mesh_run", moved = *dir_ / "moved" / "mesh_run";
+  const Outcome o =
+      Shell(kExe + " run " + kSource + "/worlds/six_robots_meshes.yaml --duration 0.2 -q --out " +
+                run.string(),
+            *dir_ / "mesh_run.log");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_TRUE(fs::is_regular_file(run / "meshes" / "burger_base.stl"));
+  EXPECT_TRUE(fs::is_regular_file(run / "meshes" / "tire.obj"));
+  std::ifstream urdf(run / "robot.urdf");
+  std::stringstream text;
+  text << urdf.rdbuf();
+  EXPECT_NE(text.str().find("filename=\"meshes/burger_base.stl\""), std::string::npos);
+  EXPECT_EQ(text.str().find("filename=\"package://"), std::string::npos);
+  fs::create_directories(moved.parent_path());
+  fs::rename(run, moved);
+  const fs::path frames = *dir_ / "mesh_frames";
+  const Outcome r = Shell(kExe + " render " + moved.string() + " --frames " + frames.string() +
+                              " --width 160 --height 90 --fps 10 -q",
+                          *dir_ / "mesh_render.log");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(std::distance(fs::directory_iterator(frames), fs::directory_iterator{}), 3);
+}
+
 }  // namespace
 }  // namespace tocsim::render

@@ -341,6 +341,86 @@ TEST(Renderer, TheFormationLayerChangesTheFrame) {
   EXPECT_NE(plain->Render(f, cam).rgb, formation->Render(f, cam).rgb);
 }
 
+// the burger with its body box replaced by a mesh of the same box: the unit cube's 12 triangles,
+// scaled by the box size
+SceneSetup MeshBodyTeam(int n) {
+  SceneSetup s = Team(n);
+  model::Geometry& g = s.robot.links[0].visuals.at(0).geometry;
+  EXPECT_EQ(g.type, model::GeometryType::kBox);
+  auto cube = std::make_shared<model::TriangleMesh>();
+  for (int k = 0; k < 8; ++k) {
+    cube->positions.insert(cube->positions.end(), {(k & 1) ? 0.5f : -0.5f, (k & 2) ? 0.5f : -0.5f,
+                                                   (k & 4) ? 0.5f : -0.5f});
+  }
+  // each face as two counter-clockwise triangles seen from outside (bit 0 x, bit 1 y, bit 2 z)
+  cube->indices = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
+                   2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
+  g.type = model::GeometryType::kMesh;
+  g.mesh_scale = g.box_size_m;
+  g.mesh = cube;
+  return s;
+}
+
+TEST(Renderer, AMeshOfTheBoxDrawsAsTheBox) {
+  const SceneSetup boxes = Team(4), meshes = MeshBodyTeam(4);
+  const RobotExtent a = ComputeExtent(boxes.robot), b = ComputeExtent(meshes.robot);
+  EXPECT_NEAR(a.radius_m, b.radius_m, 1e-7);
+  EXPECT_NEAR(a.base_height_m, b.base_height_m, 1e-7);
+  EXPECT_NEAR(a.top_m, b.top_m, 1e-7);
+  const FrameState f = Frame(kPoses);
+  const Camera cam = FrameCamera(CameraMode::kFollow, boxes, f, 320, 180);
+  auto box_renderer = MakeRenderer(boxes, 320, 180);
+  auto mesh_renderer = MakeRenderer(meshes, 320, 180);
+  ASSERT_TRUE(box_renderer && mesh_renderer);
+  const Image with_box = box_renderer->Render(f, cam);
+  const Image& with_mesh = mesh_renderer->Render(f, cam);
+  // the same triangles up to each face's diagonal: only pixels on a diagonal may round apart
+  std::size_t outliers = 0;
+  for (std::size_t k = 0; k < with_box.rgb.size(); k += 3) {
+    int d = 0;
+    for (int c = 0; c < 3; ++c) {
+      d = std::max(d, std::abs(int(with_box.rgb[k + c]) - int(with_mesh.rgb[k + c])));
+    }
+    if (d > 2) ++outliers;
+  }
+  EXPECT_LE(outliers, 4u) << outliers << " pixels differ by more than 2 levels";
+  // control: a mesh twice the box's height is a different picture
+  SceneSetup tall = meshes;
+  tall.robot.links[0].visuals[0].geometry.mesh_scale.z() *= 2;
+  auto tall_renderer = MakeRenderer(tall, 320, 180);
+  ASSERT_TRUE(tall_renderer);
+  EXPECT_NE(tall_renderer->Render(f, cam).rgb, with_box.rgb);
+}
+
+// the extent of the committed mesh robot from its meshes' closed-form shapes
+// (scripts/make-burger-meshes.py): body x in [-69, 69] mm about x = -32 mm, z up to 120 mm above
+// its origin at 62 mm; tyres of 33 mm radius, 18 mm wide, at y = +-80 mm
+TEST(Renderer, AMeshRobotsExtentIsItsMeshesBounds) {
+  auto robot = io::ReadUrdfFile(kSource + "/models/burger_description/urdf/burger.urdf", "b.urdf");
+  ASSERT_TRUE(robot.ok()) << robot.error().ToString();
+  const RobotExtent e = ComputeExtent(*robot);
+  EXPECT_NEAR(e.base_height_m, 0.033, 1e-6);
+  EXPECT_NEAR(e.top_m, 0.062 + 0.120 + 0.033, 1e-6);
+  // the farthest corner of the body's box (the tyres' boxes reach less far)
+  EXPECT_NEAR(e.radius_m, std::hypot(0.032 + 0.069, 0.070), 1e-6);
+  SceneSetup s = Team(4);
+  s.robot = *robot;
+  auto renderer = MakeRenderer(s, 640, 360, /*hud=*/false);
+  ASSERT_TRUE(renderer);
+  const FrameState f = Frame(kPoses);
+  const Camera cam = FrameCamera(CameraMode::kTop, s, f, 640, 360);
+  const Image& img = renderer->Render(f, cam);
+  // the marker on top of each robot, where the camera projects it above the mesh's top
+  for (int i = 0; i < 4; ++i) {
+    const auto p = cam.Project({f.robots[i].x_m, f.robots[i].y_m, e.top_m + 0.004});
+    ASSERT_TRUE(p);
+    EXPECT_LE(
+        ChannelDiff(img.at(static_cast<int>(p->x()), static_cast<int>(p->y())), RobotColor(i)),
+        kMarkerColorTol)
+        << "robot " << i;
+  }
+}
+
 TEST(LeaderPath, LeaderFromSlotsInvertsSlotOf) {
   const std::vector<Eigen::Vector2d> wedge = model::ShapeOffsets("wedge", 6, 0.35, 0);
   for (const model::LeaderState& leader : {model::LeaderState{{0.3, -1.2, 0.7}, 0.2, 0.5},

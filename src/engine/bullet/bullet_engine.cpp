@@ -341,6 +341,9 @@ void BulletEngine::BuildShapes() {
         case model::GeometryType::kSphere:
           shape = std::make_unique<btSphereShape>(g.radius_m);  // margin = radius, exact
           break;
+        case model::GeometryType::kMesh:
+          TOCSIM_CHECK(false && "the URDF reader refuses collision meshes");
+          break;
       }
       compound->addChildShape(ToBt(X_PL * c.X_LG), shape.get());
       shapes_.push_back(std::move(shape));
