@@ -22,8 +22,9 @@ core::Result<std::string> ResolveMeshUri(const std::string& uri, const std::stri
                                          const std::string& link);
 
 /// The triangles of the mesh file at `path` (every mesh in the file, with its node transforms
-/// applied; a Collada file's up axis is kept as written, as ROS does). Fails (bad input at
-/// `urdf_file:line`, naming `link` and the file) when assimp cannot read it or it has no triangles.
+/// applied; a Collada file's up axis is kept as written and its unit applied, as ROS does). Fails
+/// (bad input at `urdf_file:line`, naming `link` and the file) when assimp cannot read it or it has
+/// no triangles.
 core::Result<std::shared_ptr<const model::TriangleMesh>> ReadMeshFile(const std::string& path,
                                                                       const std::string& urdf_file,
                                                                       int line,

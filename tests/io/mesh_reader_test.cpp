@@ -96,6 +96,46 @@ TEST(MeshReader, ObjQuadsAreTriangulatedKeepingTheWinding) {
   EXPECT_NEAR(SignedVolume(m), 8.0, 1e-6);
 }
 
+// a Collada triangle in millimetres with Z up: read in metres, z kept as z (as ROS reads it)
+constexpr const char* kZUpMillimetreDae = R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="meter" meter="0.001"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries>
+    <geometry id="tri" name="tri">
+      <mesh>
+        <source id="tri-pos">
+          <float_array id="tri-pos-array" count="9">0 0 0 1 0 0 0 0 2</float_array>
+          <technique_common><accessor source="#tri-pos-array" count="3" stride="3">
+            <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+          </accessor></technique_common>
+        </source>
+        <vertices id="tri-vtx"><input semantic="POSITION" source="#tri-pos"/></vertices>
+        <triangles count="1"><input semantic="VERTEX" source="#tri-vtx" offset="0"/><p>0 1 2</p></triangles>
+      </mesh>
+    </geometry>
+  </library_geometries>
+  <library_visual_scenes>
+    <visual_scene id="Scene" name="Scene">
+      <node id="n" name="n"><instance_geometry url="#tri"/></node>
+    </visual_scene>
+  </library_visual_scenes>
+  <scene><instance_visual_scene url="#Scene"/></scene>
+</COLLADA>)";
+
+TEST(MeshReader, ColladaKeepsItsUpAxisAndAppliesItsUnit) {
+  testing::TempDir dir;
+  std::ofstream(dir.path() / "tri.dae") << kZUpMillimetreDae;
+  auto r = ReadIn(dir.path(), "<mesh filename=\"tri.dae\"/>");
+  ASSERT_TRUE(r.ok()) << r.error().ToString();
+  const model::TriangleMesh& m = *r->links[0].visuals.at(0).geometry.mesh;
+  ASSERT_EQ(m.triangle_count(), 1);
+  const std::vector<float> expected = {0, 0, 0, 0.001f, 0, 0, 0, 0, 0.002f};
+  ASSERT_EQ(m.positions.size(), expected.size());
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    EXPECT_NEAR(m.positions[k], expected[k], 1e-9) << k;
+  }
+}
+
 TEST(MeshReader, PackageUriIsFoundBesideTheUrdfAndOnRosPackagePath) {
   testing::TempDir dir;
   // the description-package layout: PKG/urdf/r.urdf names package://PKG/meshes/m.stl
