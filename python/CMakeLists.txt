@@ -19,7 +19,14 @@ pybind11_add_module(_tocsim NO_EXTRAS tocsim_module.cpp)
 target_link_libraries(_tocsim PRIVATE tocsim_api)
 set_target_properties(_tocsim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${TOCSIM_PYTHON_DIR})
 
-set(TOCSIM_PYTHON_SOURCES tocsim/__init__.py tocsim/env.py tocsim/parallel_env.py)
+# tocsim._render: the renderer's frames as numpy arrays, a module of its own so that the OSMesa
+# stack stays out of libtocsim and of `import tocsim`
+pybind11_add_module(_render NO_EXTRAS render_module.cpp)
+target_link_libraries(_render PRIVATE tocsim_render tocsim_io)
+set_target_properties(_render PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${TOCSIM_PYTHON_DIR})
+
+set(TOCSIM_PYTHON_SOURCES tocsim/__init__.py tocsim/env.py tocsim/parallel_env.py
+                          tocsim/render.py)
 foreach(file IN LISTS TOCSIM_PYTHON_SOURCES)
   configure_file(${file} ${PROJECT_BINARY_DIR}/python/${file} COPYONLY)
 endforeach()
@@ -33,7 +40,7 @@ file(RELATIVE_PATH TOCSIM_PYTHON_TO_SHARE /${TOCSIM_PYTHON_INSTALL_DIR}/tocsim
      /${CMAKE_INSTALL_DATADIR}/tocsim)
 configure_file(tocsim/_paths.py.in ${PROJECT_BINARY_DIR}/python/tocsim/_paths.py @ONLY)
 set_target_properties(_tocsim PROPERTIES INSTALL_RPATH "$ORIGIN/${TOCSIM_PYTHON_TO_LIB}")
-install(TARGETS _tocsim LIBRARY DESTINATION ${TOCSIM_PYTHON_INSTALL_DIR}/tocsim)
+install(TARGETS _tocsim _render LIBRARY DESTINATION ${TOCSIM_PYTHON_INSTALL_DIR}/tocsim)
 install(FILES ${TOCSIM_PYTHON_SOURCES} ${PROJECT_BINARY_DIR}/python/tocsim/_paths.py
         DESTINATION ${TOCSIM_PYTHON_INSTALL_DIR}/tocsim)
 

@@ -20,9 +20,10 @@ from . import _tocsim
 from ._paths import data_dir, find_world
 from .env import ConsensusEnv, register_with_gymnasium
 from .parallel_env import ConsensusParallelEnv
+from .render import Renderer, render, render_run
 
 __all__ = ["World", "Simulation", "Run", "WorldError", "SimulationError", "ConsensusEnv",
-           "ConsensusParallelEnv",
+           "ConsensusParallelEnv", "Renderer", "render", "render_run",
            "load_world", "parse_world", "run", "rollout", "read_run", "data_dir", "find_world",
            "__version__"]
 

@@ -108,12 +108,14 @@ class ConsensusEnv(_gym.Env if _gym is not None else _Env):
     is then the same.
     """
 
-    metadata = {"render_modes": [], "render_fps": 30}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
-    def __init__(self, world=None, engine=None, set=None, render_mode=None):
+    def __init__(self, world=None, engine=None, set=None, render_mode=None, width=640, height=360,
+                 camera="follow"):
         """world: a world file (str or pathlib.Path) or a loaded World; default the package's
         six_robots.yaml (tocsim.find_world). set: overrides, as for load_world. engine: as for
-        run. render_mode: None (the only one offered)."""
+        run. render_mode: None, or "rgb_array": render() returns the team now as a (height,
+        width, 3) uint8 frame drawn by tocsim's renderer (camera "follow", "top" or "chase")."""
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode {render_mode!r} is not one of "
                              f"{self.metadata['render_modes']}")
@@ -133,6 +135,10 @@ class ConsensusEnv(_gym.Env if _gym is not None else _Env):
         self.action_space = _box(-tau_max, tau_max, (n, 2))
         self._sim = None
         self._e0 = None
+        self._frame_args = (width, height, camera)
+        self._renderer = None
+        self._last_tau = 0.0
+        self._terminated = False
 
     def _observation(self):
         return np.array(self._sim.wheel_speeds, dtype=np.float64) - self._sim.reference
@@ -147,6 +153,9 @@ class ConsensusEnv(_gym.Env if _gym is not None else _Env):
         world = _tocsim.load_world(self._path, set={**self._set, "noise.seed": noise_seed})
         self._sim = _tocsim.Simulation(world, engine=self.engine)
         self._e0 = self._sim.error
+        self._last_tau, self._terminated = 0.0, False
+        if self._renderer is not None:
+            self._renderer.restart()
         return self._observation(), {"t": self._sim.t, "error": self._e0}
 
     def step(self, action):
@@ -154,7 +163,9 @@ class ConsensusEnv(_gym.Env if _gym is not None else _Env):
             raise RuntimeError("call reset() before step()")
         if self._sim.done:
             raise RuntimeError("the episode is over (truncated): call reset()")
-        clamped = self._sim.step(np.asarray(action, dtype=np.float64))
+        action = np.asarray(action, dtype=np.float64)
+        clamped = self._sim.step(action)
+        self._last_tau = float(np.minimum(np.abs(action), self.world.tau_max).max(initial=0.0))
         info = {"t": self._sim.t, "clamped": clamped}
         truncated = self._sim.tick == self.world.ticks
         error = self._sim.error
@@ -165,15 +176,26 @@ class ConsensusEnv(_gym.Env if _gym is not None else _Env):
         info["error"] = error
         reward = -error / self._e0 if self._e0 > 0 else 0.0
         terminated = bool(error <= self.world.tol * self._e0)
+        self._terminated = terminated
         obs = self._observation()
         return obs, float(reward), terminated, bool(truncated), info
 
     def render(self):
-        """No render mode is offered yet (metadata["render_modes"] is empty): None."""
-        return None
+        """render_mode "rgb_array": the team now, (height, width, 3) uint8 RGB (HUD with t,
+        max |tau| and the band); None without a render mode, as Gymnasium specifies."""
+        if self.render_mode is None:
+            return None
+        if self._sim is None:
+            raise RuntimeError("call reset() before render()")
+        if self._renderer is None:
+            from .render import Renderer
+            width, height, camera = self._frame_args
+            self._renderer = Renderer(self.world, width, height, camera)
+        return self._renderer.simulation_frame(self._sim, self._last_tau, self._terminated)
 
     def close(self):
         self._sim = None
+        self._renderer = None
 
 
 def register_with_gymnasium():

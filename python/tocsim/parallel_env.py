@@ -33,11 +33,12 @@ class ConsensusParallelEnv(_ParallelEnv):
     Seeding, engines, overrides and the default world are those of ConsensusEnv (it runs one).
     """
 
-    metadata = {"name": "tocsim_consensus_v0", "render_modes": [], "is_parallelizable": True,
-                "render_fps": 30}
+    metadata = {"name": "tocsim_consensus_v0", "render_modes": ["rgb_array"],
+                "is_parallelizable": True, "render_fps": 30}
 
-    def __init__(self, world=None, engine=None, set=None, render_mode=None):
-        self._env = ConsensusEnv(world, engine=engine, set=set, render_mode=render_mode)
+    def __init__(self, world=None, engine=None, set=None, render_mode=None, **frame):
+        """As ConsensusEnv's (render_mode "rgb_array", width, height, camera)."""
+        self._env = ConsensusEnv(world, engine=engine, set=set, render_mode=render_mode, **frame)
         self.render_mode = self._env.render_mode
         self.world = self._env.world
         n = self.world.n_robots
@@ -114,8 +115,8 @@ class ConsensusParallelEnv(_ParallelEnv):
         return np.array(sim.wheel_speeds, dtype=np.float64) - sim.reference
 
     def render(self):
-        """No render mode is offered yet (metadata["render_modes"] is empty): None."""
-        return None
+        """As ConsensusEnv.render: a (height, width, 3) uint8 frame with "rgb_array", else None."""
+        return self._env.render()
 
     def close(self):
         self._env.close()
