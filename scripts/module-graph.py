@@ -2,7 +2,8 @@
 """Checks that dependencies between the modules of src/ run one way, and exits 1 on any that
 climbs: an `#include "X/..."` in src/M, or a `target_link_libraries` of a tocsim_X target in
 src/M/CMakeLists.txt, where X is not M and not below M in the graph declared here. The Python
-module (python/*.cpp) may include only the public headers (include/tocsim/).
+module (python/tocsim_module.cpp) may include only the public headers (include/tocsim/); its
+render module (python/render_module.cpp, tocsim._render) the renderer and the readers below it.
 
 The graph, each module with the modules it may use directly (and, through them, everything
 below them):
@@ -93,6 +94,10 @@ def check_links(root, module, allowed, problems):
                                 f"links tocsim_{dep}, which is not below it")
 
 
+# what each Python extension module may include; any other .cpp there sees only the public API
+PYTHON_MODULES = {"render_module.cpp": {"render", "io", "model", "core"}}
+
+
 def check_python(root, problems):
     folder = os.path.join(root, "python")
     for name in sorted(os.listdir(folder)) if os.path.isdir(folder) else []:
@@ -100,11 +105,13 @@ def check_python(root, problems):
             continue
         path = os.path.join(folder, name)
         text = open(path, encoding="utf-8").read()
+        allowed = PYTHON_MODULES.get(name, set()) | {PUBLIC}
         for match in INCLUDE.finditer(text):
-            if match.group(1) != PUBLIC:
+            if match.group(1) not in allowed:
                 line = text.count("\n", 0, match.start()) + 1
-                problems.append(f"{os.path.relpath(path, root)}:{line}: error: the Python module "
-                                f"includes {match.group(1)}/; it sees only include/tocsim/")
+                problems.append(f"{os.path.relpath(path, root)}:{line}: error: python/{name} "
+                                f"includes {match.group(1)}/; it sees only "
+                                f"{', '.join(sorted(d + '/' for d in allowed))}")
 
 
 def main():
