@@ -62,8 +62,9 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
 # added to what dpkg-shlibdeps finds: the programs tocsim runs (ffmpeg for --video and render,
 # gnuplot for plot and every sweep's figures) and, with the module, its interpreter and numpy
-# (python/CMakeLists.txt)
-set(TOCSIM_DEB_DEPENDS "ffmpeg, gnuplot-nox | gnuplot")
+# (python/CMakeLists.txt), and libOSMesa, which the renderer opens with dlopen at its first frame
+# (so dpkg-shlibdeps does not see it)
+set(TOCSIM_DEB_DEPENDS "ffmpeg, gnuplot-nox | gnuplot, libosmesa6 (>= 20.0)")
 if(TOCSIM_PYTHON_DEB_DEPENDS)
   string(APPEND TOCSIM_DEB_DEPENDS ", ${TOCSIM_PYTHON_DEB_DEPENDS}")
 endif()

@@ -163,6 +163,12 @@ def main():
         us = [get(plugin, f"BM_PluginTick/{n}/{m}", "us_per_tick") for m in (0, 1, 2)]
         extra = None if None in (us[1], us[2]) else us[2] - us[1]
         out.append(f"| {n} | {fmt(us[0])} | {fmt(us[1])} | {fmt(us[2])} | {fmt(extra)} |")
+    start = os.path.join(folder, "start.md")
+    if os.path.exists(start):
+        out.append("\nProcess start and sweep throughput (bench/sweep_start.sh: the first binary is "
+                   "the build before the change, alternated round by round with this build):\n")
+        with open(start) as f:
+            out.append(f.read().rstrip("\n"))
     print("\n".join(out))
 
 

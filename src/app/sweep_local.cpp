@@ -11,7 +11,9 @@
 #include <string>
 
 #include <fcntl.h>
+#include <poll.h>
 #include <spawn.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -135,12 +137,28 @@ void RemoveTaskTemporaries(const fs::path& runs, pid_t pid) {
   }
 }
 
-// one task being run: its run, its run folder's id when it started, its stderr
+// one task being run: its run, its run folder's id when it started, its stderr, a descriptor
+// that becomes readable when it ends (-1 where the kernel has no pidfd_open)
 struct Task {
   std::uint64_t run = 0;
   std::uint64_t folder_id = 0;
   fs::path log;
+  int pidfd = -1;
 };
+
+// sleeps until a child ends, a signal arrives (poll is never restarted after a handler) or the
+// progress line is due; without pidfds, a short sleep between polls
+void WaitForChildren(const std::map<pid_t, Task>& running) {
+  std::vector<pollfd> fds;
+  for (const auto& [pid, task] : running) {
+    if (task.pidfd < 0) {
+      usleep(20000);
+      return;
+    }
+    fds.push_back({task.pidfd, POLLIN, 0});
+  }
+  poll(fds.data(), fds.size(), 200);
+}
 
 }  // namespace
 
@@ -167,6 +185,7 @@ core::Status RunLocal(const SweepLaunch& launch) {
         stop = true;
         break;
       }
+      task.pidfd = static_cast<int>(syscall(SYS_pidfd_open, pid, 0));
       running[pid] = std::move(task);
       ++next;
     }
@@ -178,11 +197,11 @@ core::Status RunLocal(const SweepLaunch& launch) {
       stop = true;
     }
     if (running.empty()) break;
-    // poll, so that a signal to this process is seen while the children run
+    // not blocking in waitpid, so that a signal to this process is seen while the children run
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
     if (pid == 0 || (pid < 0 && errno == EINTR)) {
-      usleep(20000);
+      WaitForChildren(running);
       progress.Update(done, failed);
       continue;
     }
@@ -191,6 +210,7 @@ core::Status RunLocal(const SweepLaunch& launch) {
     if (it == running.end()) continue;
     const Task task = std::move(it->second);
     running.erase(it);
+    if (task.pidfd >= 0) close(task.pidfd);
     const bool interrupted = WIFEXITED(status) && WEXITSTATUS(status) == 130;
     if (!interrupted && !(g_interrupted.load() && WIFSIGNALED(status))) {
       ++done;

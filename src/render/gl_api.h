@@ -1,6 +1,7 @@
 #pragma once
 /// \file PRIVATE to src/render: the OpenGL 3.3 core entry points the renderer uses, loaded at run
-/// time through OSMesaGetProcAddress so that no GL symbol is linked by name.
+/// time through OSMesaGetProcAddress (itself found in the libOSMesa loaded at the first context) so
+/// that no GL symbol is linked by name.
 
 #include <GL/glcorearb.h>
 

@@ -136,6 +136,40 @@ TEST_F(RenderCommand, VideoWhileSimulatingHasTheExpectedFrames) {
   EXPECT_EQ(Probe(video, *dir_ / "probe_live.log"), "h264,160,90,yuv420p,4");
 }
 
+// every library the dynamic loader opened for `cmd` (LD_DEBUG=files), one file per process
+std::string LoadedLibraries(const std::string& cmd, const fs::path& dir) {
+  fs::create_directories(dir);
+  const Outcome o =
+      Shell("LD_DEBUG=files LD_DEBUG_OUTPUT=" + (dir / "ld").string() + " " + cmd, dir / "cmd.log");
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  std::string all;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename().string().rfind("ld.", 0) != 0) continue;
+    std::ifstream in(e.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    all += text.str();
+  }
+  return all;
+}
+
+TEST_F(RenderCommand, OnlyARunThatRendersLoadsOsMesaAndLlvm) {
+  // a run without video: the render stack is never mapped (it is most of a small run's start)
+  const std::string plain = LoadedLibraries(
+      kExe + " run " + kSource + "/worlds/six_robots.yaml --duration 0.05 -q --out " +
+          (*dir_ / "plain").string(),
+      *dir_ / "ld_plain");
+  EXPECT_NE(plain.find("libstdc++"), std::string::npos) << "LD_DEBUG wrote nothing";
+  EXPECT_EQ(plain.find("libOSMesa"), std::string::npos);
+  EXPECT_EQ(plain.find("libLLVM"), std::string::npos);
+  // a render: loaded at its first frame
+  const std::string render =
+      LoadedLibraries(kExe + " render " + (*dir_ / "run").string() + " --frames " +
+                          (*dir_ / "ld_frames").string() + " --width 64 --height 36 --fps 2 -q",
+                      *dir_ / "ld_render");
+  EXPECT_NE(render.find("libOSMesa"), std::string::npos);
+}
+
 // the rows of trace.csv at its first logged time, as name -> value per robot
 std::vector<std::map<std::string, double>> FirstTick(const fs::path& trace) {
   std::ifstream in(trace);
