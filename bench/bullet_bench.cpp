@@ -39,15 +39,19 @@ using namespace tocsim;
 
 constexpr double kSpacing_m = 0.6;
 
-// n burgers on a grid, a ring graph, `ticks` ticks of 1 ms, the given solver tolerance
-model::World GridWorld(int n, int ticks, double tol_mps) {
+// n burgers (or pioneers: tau_max 1 N m, 1.2 m apart) on a grid, a ring graph, `ticks` ticks of
+// 1 ms, the given solver tolerance
+model::World GridWorld(int n, int ticks, double tol_mps, bool pioneer = false) {
+  const std::string robot =
+      pioneer ? "pioneer/pioneer.urdf\ntau_max: 1.0" : "burger/burger.urdf\ntau_max: 0.02";
+  const double spacing = pioneer ? 2.0 * kSpacing_m : kSpacing_m;
   const std::string yaml =
-      "name: bench\nrobot: models/burger/burger.urdf\ntau_max: 0.02\ndt: 0.001\nduration: " +
-      std::to_string(ticks * 0.001) +
+      "name: bench\nrobot: models/" + robot +
+      "\ndt: 0.001\nduration: " + std::to_string(ticks * 0.001) +
       "\nreference: {v: 0.2, omega: 0.3}\ncontroller: {law: timeopt}\n"
       "graph: {topology: ring, pinned: [0]}\nengine: bullet\nbullet: {solver_tolerance: " +
       std::to_string(tol_mps) + "}\nrobots: {count: " + std::to_string(n) +
-      ", spacing: " + std::to_string(kSpacing_m) + ", v: [0.0, 0.2], omega: [-0.5, 0.5]}\n";
+      ", spacing: " + std::to_string(spacing) + ", v: [0.0, 0.2], omega: [-0.5, 0.5]}\n";
   auto w = io::LoadWorldFromText(yaml, std::string(TOCSIM_SOURCE_DIR) + "/bench.yaml");
   if (!w) {
     std::fprintf(stderr, "%s\n", w.error().ToString().c_str());
@@ -75,16 +79,17 @@ void BM_RawBullet(benchmark::State& state) {
   state.counters["build_s"] = build_s / it;
 }
 
-void BM_Bullet(benchmark::State& state) {
+void RunBullet(benchmark::State& state, bool pioneer) {
   const int n = static_cast<int>(state.range(0));
   const int ticks = static_cast<int>(state.range(1));
   const int threads = static_cast<int>(state.range(2));
   const int log_every = static_cast<int>(state.range(4));
-  const model::World world = GridWorld(n, ticks, TolFromArg(state.range(3)));
+  const model::World world = GridWorld(n, ticks, TolFromArg(state.range(3)), pioneer);
   const std::filesystem::path trace_path = std::filesystem::temp_directory_path() /
                                            ("tocsim_bullet_bench_" + std::to_string(n) + ".csv");
   double total_s = 0.0, bullet_s = 0.0, build_s = 0.0;
   engine::BulletStats stats;
+  std::int64_t refined_ticks = 0;
   for (auto _ : state) {
     state.PauseTiming();
     const auto t0 = std::chrono::steady_clock::now();
@@ -112,6 +117,7 @@ void BM_Bullet(benchmark::State& state) {
     total_s += summary->wall_time_s;
     bullet_s += summary->profile.engine_s;  // the loop's actuate/step phase
     stats = *engine::GetBulletStats(**made);
+    refined_ticks = (*made)->rigid_report()->energy.refined_ticks;
   }
   std::filesystem::remove(trace_path);
   const double it = static_cast<double>(state.iterations());
@@ -122,7 +128,12 @@ void BM_Bullet(benchmark::State& state) {
   state.counters["sweeps_per_step"] =
       static_cast<double>(stats.solver_iterations) / static_cast<double>(stats.island_steps);
   state.counters["islands"] = stats.islands;
+  state.counters["us_per_robot_tick"] = 1e6 * total_s / (n * ticks * it);
+  state.counters["refined_share"] = static_cast<double>(refined_ticks) / ticks;
 }
+
+void BM_Bullet(benchmark::State& state) { RunBullet(state, false); }
+void BM_BulletPioneer(benchmark::State& state) { RunBullet(state, true); }
 
 // (robots, ticks, tol nm/s): Bullet's defaults (no early exit) and tocsim's 1e-6 m/s
 // Raw Bullet puts every robot in one world, where building costs the team squared (its pair
@@ -146,6 +157,27 @@ BENCHMARK(BM_Bullet)
     ->Args({1000, 20, 2, 1000, 0})  // figure 2
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+
+// (robots, ticks, threads, tol nm/s, log_every): large teams of pioneers, where the energy audit
+// decides per island whether a tick is re-run (refined_share: the share of ticks with any island
+// re-run; the whole-world audit before re-ran every tick from about 2,500 pioneers on)
+BENCHMARK(BM_BulletPioneer)
+    ->Args({1000, 5, 2, 1000, 0})
+    ->Args({3000, 5, 2, 1000, 0})
+    ->Args({5000, 5, 2, 1000, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// pioneers, 1 thread against 2, repeated (best of the repetitions: a shared machine makes any one
+// run noisy)
+BENCHMARK(BM_BulletPioneer)
+    ->Args({100, 200, 1, 1000, 0})
+    ->Args({100, 200, 2, 1000, 0})
+    ->Args({1000, 20, 1, 1000, 0})
+    ->Args({1000, 20, 2, 1000, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(5);
 
 // the straight-line closed form at several tolerances: v' = 2 tau / (m r + 2 Iw / r)
 void BM_Accuracy(benchmark::State& state) {

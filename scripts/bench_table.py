@@ -13,9 +13,14 @@ def load(folder, name):
         data = json.load(f)
     rows = {}
     for b in data.get("benchmarks", []):
+        if b.get("run_type") == "aggregate":
+            continue
         key = b["name"].split("/iterations:")[0].split("/min_time:")[0]
         key = key.replace("/real_time", "")
-        rows[key] = b
+        # repetitions of one benchmark: the best of them (the least disturbed by other work)
+        old = rows.get(key)
+        if old is None or b.get("robot_ticks_per_s", 0) > old.get("robot_ticks_per_s", 0):
+            rows[key] = b
     return rows, data.get("context", {})
 
 
@@ -93,6 +98,16 @@ def main():
         fmt(rt(raw1k)), ratio(rt(b1k_2), rt(raw1k)))
     row(3, "threads: 100 robots on 2 threads", fmt(rtps(b100_2)), "1 thread", fmt(rtps(b100_1)), ratio(rtps(b100_2), rtps(b100_1)))
     row("3b", "threads: 1000 robots on 2 threads", fmt(rtps(b1k_2)), "1 thread", fmt(rtps(b1k_1)), ratio(rtps(b1k_2), rtps(b1k_1)))
+    for n_robots, ticks, num in ((100, 200, "3c"), (1000, 20, "3d")):
+        p1 = rtps(f"BM_BulletPioneer/{n_robots}/{ticks}/1/1000/0")
+        p2 = rtps(f"BM_BulletPioneer/{n_robots}/{ticks}/2/1000/0")
+        row(num, f"threads: {n_robots} pioneers on 2 threads, best of 5 (x real time {fmt(rt(f'BM_BulletPioneer/{n_robots}/{ticks}/2/1000/0'))})",
+            fmt(p2), "1 thread, best of 5", fmt(p1), ratio(p2, p1))
+    us = lambda n_robots: get(bullet, f"BM_BulletPioneer/{n_robots}/5/2/1000/0", "us_per_robot_tick")
+    share = lambda n_robots: get(bullet, f"BM_BulletPioneer/{n_robots}/5/2/1000/0", "refined_share")
+    for n_robots, num in ((3000, "7"), (5000, "7b")):
+        row(num, f"Bullet, {n_robots} pioneers, 2 threads: us per robot-tick (share of ticks re-run {fmt(share(n_robots))})",
+            fmt(us(n_robots)), f"1000 pioneers (share re-run {fmt(share(1000))})", fmt(us(1000)), ratio(us(n_robots), us(1000)))
 
     soa2 = get(ideal, "BM_EngineSoa/1000000/2", "robot_ticks_per_s")
     soa1 = get(ideal, "BM_EngineSoa/1000000/1", "robot_ticks_per_s")

@@ -115,5 +115,60 @@ TEST(BulletIslands, TraceBytesDoNotDependOnTheThreadCount) {
   EXPECT_GE(s2.largest_island, 2);
 }
 
+// pioneers at 9 N m per wheel, `robots` (YAML list items) on Bullet
+model::World LoadPioneers(const std::string& robots) {
+  const std::string text =
+      "name: refine\nrobot: ../models/pioneer/pioneer.urdf\ntau_max: 9.0\ndt: 0.001\n"
+      "duration: 0.2\nreference: {v: 0.5, omega: 0.0}\ncontroller: {law: timeopt}\n"
+      "graph: {topology: complete, pinned: [0]}\nengine: bullet\nrobots:\n" +
+      robots;
+  auto w = io::LoadWorldFromText(text, (testing::SourceDir() / "worlds" / "refine.yaml").string());
+  if (!w) ADD_FAILURE() << w.error().ToString();
+  return *w;
+}
+
+// `ticks` ticks: robot 0 rolls on a steady 1 N m; a robot 1, when there is one, has its 9 N m
+// reversed every tick, so its wheels slip one way and the other and the audit re-runs its ticks
+std::vector<model::RobotSample> DriveCalmAndChattering(const model::World& w, int ticks,
+                                                       std::int64_t* refined) {
+  auto e = Make(w, 2);
+  std::vector<Eigen::Vector2d> tau(w.spec.robots.size(), Eigen::Vector2d(1.0, 1.0));
+  for (int k = 0; k < ticks; ++k) {
+    if (tau.size() > 1) tau[1] = Eigen::Vector2d::Constant(k % 2 == 0 ? 9.0 : -9.0);
+    const core::Status s = e->Step(tau, 0.001);
+    if (!s) {
+      ADD_FAILURE() << s.error().ToString();
+      break;
+    }
+  }
+  std::vector<model::RobotSample> out(w.spec.robots.size());
+  e->Sample(out);
+  *refined = e->rigid_report()->energy.refined_ticks;
+  return out;
+}
+
+TEST(BulletIslands, AnIslandReRunsItsTickAloneAndTheOthersKeepTheirs) {
+  // the calm robot alone, and beside a chattering one 10 m away (an island of its own)
+  const char kCalm[] = "  - {x: 0.0, y: 0.0, yaw: 0.0, v: 0.0}\n";
+  std::int64_t refined_alone = -1, refined_pair = -1;
+  const auto alone = DriveCalmAndChattering(LoadPioneers(kCalm), 100, &refined_alone);
+  const auto pair = DriveCalmAndChattering(
+      LoadPioneers(std::string(kCalm) + "  - {x: 10.0, y: 0.0, yaw: 0.0, v: 0.0}\n"), 100,
+      &refined_pair);
+  // rolling never needs the re-run; the chattering robot's ticks do
+  EXPECT_EQ(refined_alone, 0);
+  EXPECT_GT(refined_pair, 0);
+  // the calm robot's island kept its single-step ticks: the same bits as alone (a re-run of its
+  // ticks in finer steps would move it by rounding at least)
+  ASSERT_EQ(pair.size(), 2u);
+  EXPECT_EQ(pair[0].x_m, alone[0].x_m);
+  EXPECT_EQ(pair[0].y_m, alone[0].y_m);
+  EXPECT_EQ(pair[0].yaw_rad, alone[0].yaw_rad);
+  EXPECT_EQ(pair[0].v_mps, alone[0].v_mps);
+  EXPECT_EQ(pair[0].q[0], alone[0].q[0]);
+  EXPECT_EQ(pair[0].q[1], alone[0].q[1]);
+  EXPECT_GT(alone[0].v_mps, 0.01);
+}
+
 }  // namespace
 }  // namespace tocsim::engine

@@ -50,9 +50,19 @@ constexpr double kMaxHeightError_r = 0.5;
 constexpr double kMaxAppliedImpulse_Ns = 1.0e9;
 /// Pitch or roll past this earns a warning (not a stop): the paper's flat model no longer holds.
 constexpr double kTiltWarning_deg = 5.0;
-/// A tick gaining more than this beyond the motor work (J) is re-run with refine_substeps: the
-/// issue's bound on created energy is 1e-5 J per tick; rolling ticks gain ~1e-9 J.
+/// An island whose tick gains more than this beyond the motor work (J) is re-run with
+/// refine_substeps: the issue's bound on created energy is 1e-5 J per tick; rolling ticks gain
+/// ~1e-9 J per robot.
 constexpr double kRefineCreated_J = 1.0e-6;
+/// ... or more than this fraction of the energy its robots hold (kinetic plus potential above the
+/// ground), when that is larger: the audit's own noise (solver residual, rounding of each robot's
+/// energy) grows with the number of bodies and their energy, so an island of thousands of robots
+/// would cross a fixed 1e-6 J on every tick without any robot gaining energy. Measured on the
+/// first tick, where it is largest, with no robot gaining energy: 6e-10 of the energy held for
+/// 5,000 pioneers (4.1e-5 J over 68 kJ), about 3e-10 for 400 or 5,000 burgers; this is 3 to 7
+/// times that. Below 500 J held (about 37 pioneers in one island) the fixed 1e-6 J decides, as
+/// it did for the whole world before.
+constexpr double kRefineCreatedFraction = 2.0e-9;
 /// A tick gaining more than this beyond the motor work (J) is counted in the audit's
 /// created_ticks: the issue's bound on created energy per tick.
 constexpr double kCreatedReport_J = 1.0e-5;
@@ -182,13 +192,21 @@ struct TickEnergy {
   double potential_change_J = 0.0;
 };
 
-/// What touched what in the last step, per robot.
+/// What touched what in the last step, per robot (each island writes its own robots' entries).
 struct ContactState {
   std::vector<unsigned char> touches;            ///< any contact at all
   std::vector<std::vector<double>> ground_N;     ///< ground normal force per URDF link
-  std::vector<std::pair<int, int>> pairs;        ///< robot pairs touching, {i < j}
-  std::vector<double> pair_impulse_Ns;           ///< their normal impulse over the tick
   std::vector<std::vector<double>> support_x_B;  ///< ground contact x in B, non-wheel links
+};
+
+/// One island's tick: its robot pairs in contact and the audit's decision. Written only by the
+/// thread running the island, read once all islands are done.
+struct IslandTick {
+  std::vector<std::pair<int, int>> pairs;  ///< robot pairs touching, {i < j}
+  std::vector<double> pair_impulse_Ns;     ///< their normal impulse over the tick
+  std::vector<double> pair_first;          ///< the fraction of the tick when each first touched
+  bool refined = false;                    ///< re-run with refine_substeps
+  double refine_s = 0.0;                   ///< time the re-run took
 };
 
 class BulletEngine final : public Engine {
@@ -229,15 +247,21 @@ class BulletEngine final : public Engine {
   void AddColliders(RobotHandles* h);
   void AddJointLimits(RobotHandles* h);
   core::Status CheckRobot(int i, const Eigen::Vector2d& tau);
-  // `steps` steps of h on every island (in parallel), the contacts scanned after each
-  // (only_island >= 0: that island alone)
-  void StepPhysics(std::span<const Eigen::Vector2d> tau, double h, int steps, int only_island = -1);
+  // one tick of island k: its steps, contact scans, energy audit and, when the audit asks, its
+  // re-run in finer steps; touches only island k's robots and island_ticks_[k]
+  void TickIsland(int k, std::span<const Eigen::Vector2d> tau, double dt_s);
+  // `steps` steps of h on island k, its contacts scanned after each
+  void StepIsland(int k, std::span<const Eigen::Vector2d> tau, double h, int steps);
+  // sizes the per-robot and per-island state of a tick
+  void PrepareTick();
+  // the islands' audits summed in robot order into report_.energy
+  void FinishAudit();
   // the islands, from robots that may touch within the next tick of dt (issue 8)
   std::vector<ReachSphere> ReachSpheres(double dt_s, double gap_m) const;
   std::vector<int> TouchGroups(double dt_s) const;
   void Regroup(double dt_s);
-  // the solver's error reduction of every island divided by `divisor` (refined re-runs)
-  void ScaleErp(double divisor);
+  // the solver's error reduction of island k divided by `divisor` (refined re-runs)
+  void ScaleErp(int k, double divisor);
   // kTouchingCfm on the islands whose robots touched in the last tick, 0 on the others
   void SetContactCompliance();
   // the solver's early exit on every island (0: run every sweep)
@@ -253,21 +277,26 @@ class BulletEngine final : public Engine {
   // kinetic plus potential energy of one robot (J); its potential part in *potential_J
   double Energy(const btMultiBody& mb, double* potential_J = nullptr) const;
 
-  // the energy audit and its re-run of ticks that create energy (issue 10)
-  void SaveTick(TickStart* out) const;
-  void RestoreTick(const TickStart& start);
-  // the energy gained beyond the motor work over the tick just stepped in steps of h
-  double TickCreated(std::span<const Eigen::Vector2d> tau, const TickStart& start, double h,
-                     TickEnergy* out) const;
-  bool SlipReversed(const TickStart& start) const;
-  // contacts of the last step (of h), merged into *out: robots touching and robot pairs with
-  // their impulses summed over all steps since `out` was cleared, ground loads (impulse over h)
-  // of the last step
-  void ScanContacts(double h, ContactState* out, int only_island = -1) const;
-  void ScanIslandContacts(btDispatcher& d, double h, ContactState* out) const;
+  // the energy audit and its re-run of ticks that create energy (issue 10), per robot of an
+  // island (`robots`); *out is sized for every robot
+  void SaveTick(std::span<const int> robots, TickStart* out) const;
+  void RestoreTick(std::span<const int> robots, const TickStart& start);
+  // each robot's energy balance over the tick just stepped in steps of h into robot_energy_, and
+  // the energy the island gained beyond the motor work
+  double TickCreated(std::span<const int> robots, std::span<const Eigen::Vector2d> tau,
+                     const TickStart& start, double h);
+  // the created energy above which island k's tick is re-run
+  double RefineThreshold(std::span<const int> robots, const TickStart& start) const;
+  bool SlipReversed(std::span<const int> robots, const TickStart& start) const;
+  // contacts of island k's last step (of h, ending at fraction `at` of the tick): its robots
+  // touching and robot pairs with their impulses summed over the steps since the island's were
+  // cleared, into island_ticks_[k]; ground loads (impulse over h) of the last step
+  void ScanIslandContacts(int k, double h, double at);
+  void ClearIslandContacts(int k);
   void ClearContacts(ContactState* out) const;
-  // the tick's robot pairs into the report: impulse over the tick and the force averaged over it
-  void RecordContacts(const ContactState& c, double dt_s);
+  // the tick's robot pairs into the report, in the order they first touched: impulse over the tick
+  // and the force averaged over it
+  void RecordContacts(double dt_s);
   void RecordTilt(int i);
   // settles a copy of the start at rest and measures the support; restores the start
   void MeasureSupport(const model::World& world);
@@ -307,7 +336,9 @@ class BulletEngine final : public Engine {
   std::vector<unsigned char> tilt_warned_;
   std::vector<std::pair<int, int>> touching_;  // pairs touching after the last tick
   ContactState contacts_;
+  std::vector<IslandTick> island_ticks_;  // per island, this tick
   TickStart tick_start_;
+  std::vector<TickEnergy> robot_energy_;     // per robot, this tick
   std::vector<btTransform> last_step_pose_;  // base COM poses before the last step, for slip
 };
 
@@ -615,14 +646,8 @@ double BulletEngine::Energy(const btMultiBody& mb, double* potential_J) const {
   return kinetic + potential;
 }
 
-void BulletEngine::SaveTick(TickStart* out) const {
-  const std::size_t n = robots_.size();
-  out->bodies.resize(n);
-  out->energy_J.resize(n);
-  out->potential_J.resize(n);
-  out->wheel_angle.resize(n);
-  out->slip.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
+void BulletEngine::SaveTick(std::span<const int> robots, TickStart* out) const {
+  for (const int i : robots) {
     const btMultiBody& mb = *robots_[i].body;
     BodyState& b = out->bodies[i];
     b.X_WP = mb.getBaseWorldTransform();
@@ -638,14 +663,14 @@ void BulletEngine::SaveTick(TickStart* out) const {
     out->energy_J[i] = Energy(mb, &out->potential_J[i]);
     out->wheel_angle[i] = {mb.getJointPos(robots_[i].right_link),
                            mb.getJointPos(robots_[i].left_link)};
-    out->slip[i] = WheelSlip(static_cast<int>(i));
+    out->slip[i] = WheelSlip(i);
   }
 }
 
-void BulletEngine::RestoreTick(const TickStart& start) {
+void BulletEngine::RestoreTick(std::span<const int> robots, const TickStart& start) {
   btAlignedObjectArray<btQuaternion> world_to_local;
   btAlignedObjectArray<btVector3> local_origin;
-  for (std::size_t i = 0; i < robots_.size(); ++i) {
+  for (const int i : robots) {
     btMultiBody& mb = *robots_[i].body;
     const BodyState& b = start.bodies[i];
     mb.setBaseWorldTransform(b.X_WP);
@@ -661,15 +686,15 @@ void BulletEngine::RestoreTick(const TickStart& start) {
   }
 }
 
-double BulletEngine::TickCreated(std::span<const Eigen::Vector2d> tau, const TickStart& start,
-                                 double h, TickEnergy* out) const {
+double BulletEngine::TickCreated(std::span<const int> robots, std::span<const Eigen::Vector2d> tau,
+                                 const TickStart& start, double h) {
   // motor work at the mid-step speed: over a step of h semi-implicit Euler turns the joint by
   // h w_new, while the torque's work on the discrete system (its share of 1/2 v'M v' - 1/2 v M v)
   // is tau h (w_old + w_new) / 2. Summed over a tick's steps: tau (turn - h (w_end - w_start) / 2).
   // The rest of tau times the turn, tau h (w_end - w_start) / 2, is the integrator's own term
   // (1/2 dv M dv under the motor torque): neither work done nor energy lost
-  *out = TickEnergy{};
-  for (std::size_t i = 0; i < robots_.size(); ++i) {
+  double work = 0.0, change = 0.0;  // over the island, in robot order
+  for (const int i : robots) {
     const btMultiBody& mb = *robots_[i].body;
     const RobotHandles& r = robots_[i];
     const BodyState& b = start.bodies[i];
@@ -678,18 +703,26 @@ double BulletEngine::TickCreated(std::span<const Eigen::Vector2d> tau, const Tic
     const double dw_R = mb.getJointVel(r.right_link) - b.qd[r.right_link];
     const double dw_L = mb.getJointVel(r.left_link) - b.qd[r.left_link];
     const double tau_R = robot_.right_sign * tau[i][0], tau_L = robot_.left_sign * tau[i][1];
-    const double integrator = 0.5 * h * (tau_R * dw_R + tau_L * dw_L);
-    out->integrator_J += integrator;
-    out->work_J += tau_R * turn_R + tau_L * turn_L - integrator;
+    TickEnergy& e = robot_energy_[i];
+    e.integrator_J = 0.5 * h * (tau_R * dw_R + tau_L * dw_L);
+    e.work_J = tau_R * turn_R + tau_L * turn_L - e.integrator_J;
     double potential = 0.0;
-    out->energy_change_J += Energy(mb, &potential) - start.energy_J[i];
-    out->potential_change_J += potential - start.potential_J[i];
+    e.energy_change_J = Energy(mb, &potential) - start.energy_J[i];
+    e.potential_change_J = potential - start.potential_J[i];
+    work += e.work_J;
+    change += e.energy_change_J;
   }
-  return out->energy_change_J - out->work_J;
+  return change - work;
 }
 
-bool BulletEngine::SlipReversed(const TickStart& start) const {
-  for (int i = 0; i < size(); ++i) {
+double BulletEngine::RefineThreshold(std::span<const int> robots, const TickStart& start) const {
+  double held = 0.0;
+  for (const int i : robots) held += std::abs(start.energy_J[i]);
+  return std::max(kRefineCreated_J, kRefineCreatedFraction * held);
+}
+
+bool BulletEngine::SlipReversed(std::span<const int> robots, const TickStart& start) const {
+  for (const int i : robots) {
     const Eigen::Vector2d now = WheelSlip(i);
     for (int w = 0; w < 2; ++w) {
       const double a = start.slip[i][w], b = now[w];
@@ -699,66 +732,87 @@ bool BulletEngine::SlipReversed(const TickStart& start) const {
   return false;
 }
 
-void BulletEngine::StepPhysics(std::span<const Eigen::Vector2d> tau, double h, int steps,
-                               int only_island) {
+void BulletEngine::StepIsland(int k, std::span<const Eigen::Vector2d> tau, double h, int steps) {
+  Island& island = *islands_[k];
   for (int sub = 0; sub < steps; ++sub) {
     if (sub == steps - 1) {
-      last_step_pose_.resize(robots_.size());
-      for (std::size_t i = 0; i < robots_.size(); ++i) {
+      for (const int i : island.robots()) {
         last_step_pose_[i] = robots_[i].body->getBaseWorldTransform();
       }
     }
-    // islands share no mutable state: any thread may step any island
-    const auto step_island = [&](int k) {
-      Island& island = *islands_[k];
-      // Bullet clears applied forces after every step: apply the held torques each substep
-      for (const int i : island.robots()) {
-        btMultiBody& mb = *robots_[i].body;
-        mb.addJointTorque(robots_[i].right_link, robot_.right_sign * tau[i][0]);
-        mb.addJointTorque(robots_[i].left_link, robot_.left_sign * tau[i][1]);
-      }
-      island.Step(h);
-    };
-    const int n_islands = static_cast<int>(islands_.size());
-    if (only_island >= 0) {
-      step_island(only_island);
-    } else if (pool_ && n_islands > 1) {
-      pool_->ParallelFor(n_islands, step_island);
-    } else {
-      for (int k = 0; k < n_islands; ++k) step_island(k);
+    // Bullet clears applied forces after every step: apply the held torques each substep
+    for (const int i : island.robots()) {
+      btMultiBody& mb = *robots_[i].body;
+      mb.addJointTorque(robots_[i].right_link, robot_.right_sign * tau[i][0]);
+      mb.addJointTorque(robots_[i].left_link, robot_.left_sign * tau[i][1]);
     }
-    ScanContacts(h, &contacts_, only_island);
+    island.Step(h);
+    ScanIslandContacts(k, h, static_cast<double>(sub + 1) / steps);
   }
 }
 
-core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_s) {
-  TOCSIM_CHECK(tau.size() == robots_.size());
+void BulletEngine::TickIsland(int k, std::span<const Eigen::Vector2d> tau, double dt_s) {
+  const std::vector<int>& robots = islands_[k]->robots();
   const int substeps = bullet_.substeps;
-  SaveTick(&tick_start_);
-  ClearContacts(&contacts_);
-  SetContactCompliance();
-  StepPhysics(tau, dt_s / substeps, substeps);
-  TickEnergy tick;
-  double created = TickCreated(tau, tick_start_, dt_s / substeps, &tick);
-  // the audit: a tick where slip reversed, or that gained energy, is re-run in finer steps
+  SaveTick(robots, &tick_start_);
+  ClearIslandContacts(k);
+  StepIsland(k, tau, dt_s / substeps, substeps);
+  const double created = TickCreated(robots, tau, tick_start_, dt_s / substeps);
+  // the audit: an island where slip reversed, or that gained energy, is re-run in finer steps;
+  // the other islands keep their tick
   const int refine = bullet_.refine_substeps;
-  model::EnergyAudit& audit = report_.energy;
-  if (refine > 1 && std::isfinite(created) &&
-      (created > kRefineCreated_J || SlipReversed(tick_start_))) {
-    const auto start = std::chrono::steady_clock::now();
-    RestoreTick(tick_start_);
-    ClearContacts(&contacts_);
-    // the contacts' position correction erp * depth / h must not grow as h shrinks: that would
-    // push penetrating bodies apart `refine` times faster and create the energy we re-run for
-    ScaleErp(refine);
-    const int steps = substeps * refine;
-    StepPhysics(tau, dt_s / steps, steps);
-    ScaleErp(1.0);
-    created = TickCreated(tau, tick_start_, dt_s / steps, &tick);
-    ++audit.refined_ticks;
-    audit.refine_wall_time_s +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (refine <= 1 || !std::isfinite(created)) return;
+  if (created <= RefineThreshold(robots, tick_start_) && !SlipReversed(robots, tick_start_)) return;
+  const auto start = std::chrono::steady_clock::now();
+  RestoreTick(robots, tick_start_);
+  ClearIslandContacts(k);
+  // the contacts' position correction erp * depth / h must not grow as h shrinks: that would
+  // push penetrating bodies apart `refine` times faster and create the energy we re-run for
+  ScaleErp(k, refine);
+  const int steps = substeps * refine;
+  StepIsland(k, tau, dt_s / steps, steps);
+  ScaleErp(k, 1.0);
+  TickCreated(robots, tau, tick_start_, dt_s / steps);
+  island_ticks_[k].refined = true;
+  island_ticks_[k].refine_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void BulletEngine::PrepareTick() {
+  const std::size_t n = robots_.size();
+  tick_start_.bodies.resize(n);
+  tick_start_.energy_J.resize(n);
+  tick_start_.potential_J.resize(n);
+  tick_start_.wheel_angle.resize(n);
+  tick_start_.slip.resize(n);
+  robot_energy_.resize(n);
+  // before any step (a new run, the support settled): slip is measured in the current pose
+  if (last_step_pose_.size() != n) {
+    last_step_pose_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      last_step_pose_[i] = robots_[i].body->getBaseWorldTransform();
   }
+  ClearContacts(&contacts_);
+  island_ticks_.assign(islands_.size(), IslandTick{});
+}
+
+void BulletEngine::FinishAudit() {
+  // summed over all robots in their order, whichever island and thread computed each
+  TickEnergy tick;
+  for (const TickEnergy& e : robot_energy_) {
+    tick.integrator_J += e.integrator_J;
+    tick.work_J += e.work_J;
+    tick.energy_change_J += e.energy_change_J;
+    tick.potential_change_J += e.potential_change_J;
+  }
+  const double created = tick.energy_change_J - tick.work_J;
+  model::EnergyAudit& audit = report_.energy;
+  bool refined = false;
+  for (const IslandTick& it : island_ticks_) {
+    refined = refined || it.refined;
+    audit.refine_wall_time_s += it.refine_s;
+  }
+  if (refined) ++audit.refined_ticks;
   audit.motor_work_J += tick.work_J;
   audit.integrator_J += tick.integrator_J;
   audit.kinetic_change_J += tick.energy_change_J - tick.potential_change_J;
@@ -769,8 +823,23 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
     audit.created_max_t_s = t_s_;
   }
   if (created > kCreatedReport_J) ++audit.created_ticks;
+}
+
+core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_s) {
+  TOCSIM_CHECK(tau.size() == robots_.size());
+  PrepareTick();
+  SetContactCompliance();
+  // islands share no mutable state: any thread may run any island's whole tick
+  const auto tick_island = [&](int k) { TickIsland(k, tau, dt_s); };
+  const int n_islands = static_cast<int>(islands_.size());
+  if (pool_ && n_islands > 1) {
+    pool_->ParallelFor(n_islands, tick_island);
+  } else {
+    for (int k = 0; k < n_islands; ++k) tick_island(k);
+  }
+  FinishAudit();
   t_s_ += dt_s;
-  RecordContacts(contacts_, dt_s);
+  RecordContacts(dt_s);
   for (int i = 0; i < size(); ++i) {
     if (auto s = CheckRobot(i, tau[i]); !s) return s;
     RecordTilt(i);
@@ -794,38 +863,41 @@ void BulletEngine::SetContactCompliance() {
   }
 }
 
-void BulletEngine::ScaleErp(double divisor) {
-  for (auto& island : islands_) {
-    btContactSolverInfo& info = island->world().getSolverInfo();
-    info.m_erp = bullet_.contact_erp / divisor;
-    info.m_erp2 = bullet_.contact_erp / divisor;
-    info.m_frictionERP = bullet_.contact_erp / divisor;
-  }
+void BulletEngine::ScaleErp(int k, double divisor) {
+  btContactSolverInfo& info = islands_[k]->world().getSolverInfo();
+  info.m_erp = bullet_.contact_erp / divisor;
+  info.m_erp2 = bullet_.contact_erp / divisor;
+  info.m_frictionERP = bullet_.contact_erp / divisor;
 }
 
 void BulletEngine::ClearContacts(ContactState* out) const {
-  out->touches.assign(size(), 0);
-  out->pairs.clear();
-  out->pair_impulse_Ns.clear();
-}
-
-void BulletEngine::ScanContacts(double h, ContactState* out, int only_island) const {
-  const int n = size();
+  const std::size_t n = robots_.size();
+  out->touches.assign(n, 0);
   out->ground_N.resize(n);
   for (std::vector<double>& g : out->ground_N) g.assign(robot_.links.size(), 0.0);
   out->support_x_B.resize(n);
   for (std::vector<double>& x : out->support_x_B) x.clear();
-  for (int k = 0; k < static_cast<int>(islands_.size()); ++k) {
-    if (only_island >= 0 && k != only_island) continue;
-    ScanIslandContacts(*islands_[k]->world().getDispatcher(), h, out);
-  }
 }
 
-void BulletEngine::ScanIslandContacts(btDispatcher& d, double h, ContactState* out) const {
+void BulletEngine::ClearIslandContacts(int k) {
+  for (const int i : islands_[k]->robots()) contacts_.touches[i] = 0;
+  IslandTick& t = island_ticks_[k];
+  t.pairs.clear();
+  t.pair_impulse_Ns.clear();
+  t.pair_first.clear();
+}
+
+void BulletEngine::ScanIslandContacts(int k, double h, double at) {
+  for (const int i : islands_[k]->robots()) {
+    contacts_.ground_N[i].assign(robot_.links.size(), 0.0);
+    contacts_.support_x_B[i].clear();
+  }
+  const btDispatcher& d = *islands_[k]->world().getDispatcher();
+  IslandTick& tick = island_ticks_[k];
   const int right = robots_.empty() ? -1 : robots_[0].right_link + 1;
   const int left = robots_.empty() ? -1 : robots_[0].left_link + 1;
   for (int m = 0; m < d.getNumManifolds(); ++m) {
-    const btPersistentManifold* pm = d.getManifoldByIndexInternal(m);
+    const btPersistentManifold* pm = const_cast<btDispatcher&>(d).getManifoldByIndexInternal(m);
     const int a = pm->getBody0()->getUserIndex(), b = pm->getBody1()->getUserIndex();
     double impulse = 0.0;  // over this step
     for (int c = 0; c < pm->getNumContacts(); ++c) {
@@ -833,16 +905,17 @@ void BulletEngine::ScanIslandContacts(btDispatcher& d, double h, ContactState* o
       if (p > kContactImpulse_Ns) impulse += p;
     }
     if (impulse <= 0.0) continue;
-    if (a >= 0) out->touches[a] = 1;
-    if (b >= 0) out->touches[b] = 1;
+    if (a >= 0) contacts_.touches[a] = 1;
+    if (b >= 0) contacts_.touches[b] = 1;
     if (a >= 0 && b >= 0 && a != b) {
       const std::pair<int, int> pair(std::min(a, b), std::max(a, b));
-      const auto it = std::find(out->pairs.begin(), out->pairs.end(), pair);
-      if (it == out->pairs.end()) {
-        out->pairs.push_back(pair);
-        out->pair_impulse_Ns.push_back(impulse);
+      const auto it = std::find(tick.pairs.begin(), tick.pairs.end(), pair);
+      if (it == tick.pairs.end()) {
+        tick.pairs.push_back(pair);
+        tick.pair_impulse_Ns.push_back(impulse);
+        tick.pair_first.push_back(at);
       } else {
-        out->pair_impulse_Ns[it - out->pairs.begin()] += impulse;
+        tick.pair_impulse_Ns[it - tick.pairs.begin()] += impulse;
       }
       continue;
     }
@@ -852,25 +925,40 @@ void BulletEngine::ScanIslandContacts(btDispatcher& d, double h, ContactState* o
     const int robot = robot_is_0 ? a : b;
     if (robot < 0) continue;
     const int link = body->getUserIndex2();
-    out->ground_N[robot][link] += impulse / h;
+    contacts_.ground_N[robot][link] += impulse / h;
     if (link == right || link == left) continue;
     const Eigen::Isometry3d X_BW = BasePose(*robots_[robot].body).inverse();
     for (int c = 0; c < pm->getNumContacts(); ++c) {
       const btManifoldPoint& p = pm->getContactPoint(c);
       if (p.getAppliedImpulse() <= kContactImpulse_Ns) continue;
       const btVector3 p_W = robot_is_0 ? p.getPositionWorldOnA() : p.getPositionWorldOnB();
-      out->support_x_B[robot].push_back((X_BW * ToEigen(p_W)).x());
+      contacts_.support_x_B[robot].push_back((X_BW * ToEigen(p_W)).x());
     }
   }
 }
 
-void BulletEngine::RecordContacts(const ContactState& c, double dt_s) {
+void BulletEngine::RecordContacts(double dt_s) {
+  // every island's pairs, in the order they first touched within the tick, then by island: the
+  // order one scan over all islands after each step would find them in
+  struct Touch {
+    double first;
+    std::size_t island, index;
+  };
+  std::vector<Touch> order;
+  for (std::size_t k = 0; k < island_ticks_.size(); ++k) {
+    for (std::size_t j = 0; j < island_ticks_[k].pairs.size(); ++j) {
+      order.push_back({island_ticks_[k].pair_first[j], k, j});
+    }
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [](const Touch& a, const Touch& b) { return a.first < b.first; });
   model::RobotContacts& rc = report_.contacts;
   std::vector<std::pair<int, int>> now;
-  for (std::size_t k = 0; k < c.pairs.size(); ++k) {
-    const auto& pair = c.pairs[k];
-    rc.max_impulse_Ns = std::max(rc.max_impulse_Ns, c.pair_impulse_Ns[k]);
-    rc.max_force_N = std::max(rc.max_force_N, c.pair_impulse_Ns[k] / dt_s);
+  for (const Touch& t : order) {
+    const auto& pair = island_ticks_[t.island].pairs[t.index];
+    const double impulse = island_ticks_[t.island].pair_impulse_Ns[t.index];
+    rc.max_impulse_Ns = std::max(rc.max_impulse_Ns, impulse);
+    rc.max_force_N = std::max(rc.max_force_N, impulse / dt_s);
     if (std::find(now.begin(), now.end(), pair) != now.end()) continue;
     now.push_back(pair);
     // a new touch: a pair that was apart after the last tick
@@ -903,8 +991,11 @@ void BulletEngine::RecordTilt(int i) {
 
 void BulletEngine::MeasureSupport(const model::World& world) {
   // settle from the start pose at rest, zero torque; then put the start back exactly
-  TickStart start;
-  SaveTick(&start);
+  PrepareTick();
+  std::vector<int> all(robots_.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  TickStart start = tick_start_;
+  SaveTick(all, &start);
   for (const RobotHandles& r : robots_) {
     btMultiBody& mb = *r.body;
     mb.setBaseVel(btVector3(0, 0, 0));
@@ -914,17 +1005,17 @@ void BulletEngine::MeasureSupport(const model::World& world) {
     }
   }
   const std::vector<Eigen::Vector2d> zero(robots_.size(), Eigen::Vector2d::Zero());
-  ClearContacts(&contacts_);
   // the support is a measurement: the solver runs its full count of sweeps (a robot on more than
   // three contacts is statically indeterminate, and an early exit leaves its loads unconverged)
   // The robots are identical: robot 0's island alone is settled (a cost that does not grow with
   // the team), and its support is every robot's.
   SetSolverTolerance(0.0);
-  if (!robots_.empty()) StepPhysics(zero, kSettleStep_s, kSettleSteps, robots_[0].island);
+  if (!robots_.empty()) StepIsland(robots_[0].island, zero, kSettleStep_s, kSettleSteps);
   SetSolverTolerance(bullet_.solver_tolerance_mps);
   const ContactState c = contacts_;
   ClearContacts(&contacts_);
-  RestoreTick(start);
+  island_ticks_.clear();
+  RestoreTick(all, start);
   last_step_pose_.clear();
   // no contact remembers the settle: every robot starts its first tick alike
   if (!robots_.empty()) {
