@@ -23,6 +23,7 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include "core/atomic_file.h"
 #include "engine/bullet/bullet_engine.h"
@@ -60,6 +61,13 @@ model::World GridWorld(int n, int ticks, double tol_mps, bool pioneer = false) {
   return *w;
 }
 
+// CPU seconds this process has used, all threads together
+double ProcessCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // range(2) is the tolerance in nm/s (integers only in benchmark arguments)
 double TolFromArg(std::int64_t nm_per_s) { return static_cast<double>(nm_per_s) * 1e-9; }
 
@@ -90,6 +98,7 @@ void RunBullet(benchmark::State& state, bool pioneer) {
   double total_s = 0.0, bullet_s = 0.0, build_s = 0.0;
   engine::BulletStats stats;
   std::int64_t refined_ticks = 0;
+  double cpu_s = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
     const auto t0 = std::chrono::steady_clock::now();
@@ -108,7 +117,9 @@ void RunBullet(benchmark::State& state, bool pioneer) {
       options.observers.push_back(trace.get());
     }
     state.ResumeTiming();
+    const double cpu0 = ProcessCpuSeconds();
     auto summary = sim::Simulate(world, **made, **controller, options);
+    cpu_s += ProcessCpuSeconds() - cpu0;
     if (!summary) {
       state.SkipWithError(summary.error().ToString().c_str());
       return;
@@ -130,6 +141,9 @@ void RunBullet(benchmark::State& state, bool pioneer) {
   state.counters["islands"] = stats.islands;
   state.counters["us_per_robot_tick"] = 1e6 * total_s / (n * ticks * it);
   state.counters["refined_share"] = static_cast<double>(refined_ticks) / ticks;
+  // how many cores the run got: near the thread count on idle cores, lower on a loaded machine
+  state.counters["cpu_per_wall"] = cpu_s / total_s;
+  state.counters["cpu_us_per_robot_tick"] = 1e6 * cpu_s / (n * ticks * it);
 }
 
 void BM_Bullet(benchmark::State& state) { RunBullet(state, false); }

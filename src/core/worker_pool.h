@@ -2,7 +2,8 @@
 /// \file A fixed set of worker threads that share the iterations of a loop with the calling thread.
 /// Used by the engines to step independent work (Bullet islands, blocks of ideal-model robots) on
 /// all cores. Which thread runs which iteration is not fixed, so an iteration must touch only its
-/// own data: results then do not depend on the thread count.
+/// own data: results then do not depend on the thread count. RunOnEachThread instead gives each
+/// thread one call, for work the caller keeps on the same thread from one loop to the next.
 
 #include <atomic>
 #include <condition_variable>
@@ -33,10 +34,17 @@ class WorkerPool {
   /// Runs fn(i) for every i in [0, n) on the pool's threads and returns when all are done.
   /// Iterations are handed out one at a time in index order. fn must not throw. Not reentrant.
   void ParallelFor(int n, const std::function<void(int)>& fn);
+  /// Runs fn(t) once on each thread t in [0, threads()) (t = 0 is the caller) and returns when all
+  /// are done: one hand-off and one wait, for work the caller has already split by thread (such
+  /// as islands assigned to threads for as long as they last). fn must not throw. Not reentrant.
+  void RunOnEachThread(const std::function<void(int)>& fn);
 
  private:
-  void WorkerLoop();
+  void WorkerLoop(int thread);
   void RunIterations();
+  // starts the workers on the current loop (fn_, n_ or per_thread_ set) under the mutex
+  void Start();
+  void WaitForWorkers();
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
@@ -45,6 +53,7 @@ class WorkerPool {
   int busy_workers_ = 0;          ///< workers still inside the current loop; guarded by mutex_
   bool stopping_ = false;
   const std::function<void(int)>* fn_ = nullptr;
+  bool per_thread_ = false;  ///< the current loop is RunOnEachThread's: fn_(thread), not iterations
   int n_ = 0;
   std::atomic<int> next_{0};
 };

@@ -254,6 +254,10 @@ class BulletEngine final : public Engine {
   void StepIsland(int k, std::span<const Eigen::Vector2d> tau, double h, int steps);
   // sizes the per-robot and per-island state of a tick
   void PrepareTick();
+  // every island's tick, each on the thread it is assigned to
+  void TickIslands(std::span<const Eigen::Vector2d> tau, double dt_s);
+  // islands to threads, largest first onto the least loaded (by robots): thread_islands_
+  void AssignIslands();
   // the islands' audits summed in robot order into report_.energy
   void FinishAudit();
   // the islands, from robots that may touch within the next tick of dt (issue 8)
@@ -327,6 +331,9 @@ class BulletEngine final : public Engine {
   std::int64_t retired_steps_ = 0, retired_sweeps_ = 0;  // of islands merged away
   int threads_ = 1;
   std::unique_ptr<core::WorkerPool> pool_;
+  // per thread, the islands it runs; kept for as long as the grouping holds (Regroup empties it
+  // when the islands change), so each thread keeps stepping the same Bullet worlds
+  std::vector<std::vector<int>> thread_islands_;
 
   // reporting (issue 10)
   Eigen::Vector3d a_BR_ = Eigen::Vector3d::UnitY(), a_BL_ = Eigen::Vector3d::UnitY();  // axes
@@ -753,6 +760,8 @@ void BulletEngine::StepIsland(int k, std::span<const Eigen::Vector2d> tau, doubl
 
 void BulletEngine::TickIsland(int k, std::span<const Eigen::Vector2d> tau, double dt_s) {
   const std::vector<int>& robots = islands_[k]->robots();
+  island_ticks_[k].refined = false;
+  island_ticks_[k].refine_s = 0.0;
   const int substeps = bullet_.substeps;
   SaveTick(robots, &tick_start_);
   ClearIslandContacts(k);
@@ -778,6 +787,37 @@ void BulletEngine::TickIsland(int k, std::span<const Eigen::Vector2d> tau, doubl
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+void BulletEngine::AssignIslands() {
+  const int n_islands = static_cast<int>(islands_.size());
+  std::vector<int> order(n_islands);
+  for (int k = 0; k < n_islands; ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return islands_[a]->robots().size() > islands_[b]->robots().size();
+  });
+  thread_islands_.assign(pool_->threads(), {});
+  std::vector<std::size_t> load(pool_->threads(), 0);
+  for (const int k : order) {
+    const auto least = std::min_element(load.begin(), load.end()) - load.begin();
+    thread_islands_[least].push_back(k);
+    load[least] += islands_[k]->robots().size();
+  }
+}
+
+void BulletEngine::TickIslands(std::span<const Eigen::Vector2d> tau, double dt_s) {
+  // islands share no mutable state, so which thread runs an island cannot change the result;
+  // keeping the assignment keeps each island's Bullet world in one core's cache, and the tick
+  // needs one hand-off and one wait
+  const int n_islands = static_cast<int>(islands_.size());
+  if (!pool_ || n_islands <= 1) {
+    for (int k = 0; k < n_islands; ++k) TickIsland(k, tau, dt_s);
+    return;
+  }
+  if (thread_islands_.empty()) AssignIslands();
+  pool_->RunOnEachThread([&](int t) {
+    for (const int k : thread_islands_[t]) TickIsland(k, tau, dt_s);
+  });
+}
+
 void BulletEngine::PrepareTick() {
   const std::size_t n = robots_.size();
   tick_start_.bodies.resize(n);
@@ -792,8 +832,9 @@ void BulletEngine::PrepareTick() {
     for (std::size_t i = 0; i < n; ++i)
       last_step_pose_[i] = robots_[i].body->getBaseWorldTransform();
   }
-  ClearContacts(&contacts_);
-  island_ticks_.assign(islands_.size(), IslandTick{});
+  // each island clears its own robots' contacts and its IslandTick when its tick starts
+  if (contacts_.touches.size() != n) ClearContacts(&contacts_);
+  island_ticks_.resize(islands_.size());
 }
 
 void BulletEngine::FinishAudit() {
@@ -829,14 +870,7 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
   TOCSIM_CHECK(tau.size() == robots_.size());
   PrepareTick();
   SetContactCompliance();
-  // islands share no mutable state: any thread may run any island's whole tick
-  const auto tick_island = [&](int k) { TickIsland(k, tau, dt_s); };
-  const int n_islands = static_cast<int>(islands_.size());
-  if (pool_ && n_islands > 1) {
-    pool_->ParallelFor(n_islands, tick_island);
-  } else {
-    for (int k = 0; k < n_islands; ++k) tick_island(k);
-  }
+  TickIslands(tau, dt_s);
   FinishAudit();
   t_s_ += dt_s;
   RecordContacts(dt_s);
@@ -1159,6 +1193,7 @@ void BulletEngine::Regroup(double dt_s) {
     changed = true;
   }
   if (!changed) return;
+  thread_islands_.clear();
   // drop emptied islands, keeping the order of the others
   std::vector<int> renumber(islands_.size(), -1);
   std::size_t kept = 0;
