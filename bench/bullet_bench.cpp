@@ -174,13 +174,14 @@ BENCHMARK(BM_Bullet)
 
 // (robots, ticks, threads, tol nm/s, log_every): large teams of pioneers, where the energy audit
 // decides per island whether a tick is re-run (refined_share: the share of ticks with any island
-// re-run; the whole-world audit before re-ran every tick from about 2,500 pioneers on)
+// re-run; the whole-world audit before re-ran every tick of these runs), best of 3
 BENCHMARK(BM_BulletPioneer)
     ->Args({1000, 5, 2, 1000, 0})
     ->Args({3000, 5, 2, 1000, 0})
     ->Args({5000, 5, 2, 1000, 0})
     ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
+    ->Iterations(1)
+    ->Repetitions(3);
 
 // pioneers, 1 thread against 2, repeated (best of the repetitions: a shared machine makes any one
 // run noisy)

@@ -851,7 +851,7 @@ void BulletEngine::FinishAudit() {
   bool refined = false;
   for (const IslandTick& it : island_ticks_) {
     refined = refined || it.refined;
-    audit.refine_wall_time_s += it.refine_s;
+    audit.refine_wall_time_s += it.refine_s;  // summed over islands: thread time, not wall
   }
   if (refined) ++audit.refined_ticks;
   audit.motor_work_J += tick.work_J;
