@@ -6,7 +6,6 @@
 namespace tocsim::engine {
 namespace {
 
-constexpr double kG_mps2 = 9.81;
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 std::string Fixed(double v, int digits) {
@@ -21,42 +20,6 @@ std::string Onset(const std::optional<double>& tau, const char* what) {
 }
 
 }  // namespace
-
-MassInBase WholeRobotMass(const model::RobotDescription& robot, double rest_height_m) {
-  MassInBase out;
-  double mx = 0.0, mz = 0.0;
-  for (std::size_t l = 0; l < robot.links.size(); ++l) {
-    const model::Link& link = robot.links[l];
-    const Eigen::Vector3d p_BC = robot.X_BL_zero[l] * link.X_LI.translation();
-    out.mass_kg += link.mass_kg;
-    mx += link.mass_kg * p_BC.x();
-    mz += link.mass_kg * p_BC.z();
-  }
-  out.x_m = mx / out.mass_kg;
-  out.z_ground_m = mz / out.mass_kg + rest_height_m;
-  return out;
-}
-
-TipTorques ComputeTipTorques(const MassInBase& m, const model::DiffDriveParams& p,
-                             std::optional<double> rear_x, std::optional<double> front_x) {
-  const double M = m.mass_kg, R = p.r_m, spin = 2.0 * p.Iw_kgm2 / R;
-  const double weight = M * kG_mps2;
-  // a support on the centre of mass's side unloads under rolling acceleration (header)
-  const double unload =
-      std::abs(weight * m.x_m * (M * R + spin) / (2.0 * (M * m.z_ground_m + spin)));
-  TipTorques t;
-  if (front_x && m.x_m > 0.0) {
-    t.wheelie_Nm = unload;
-  } else if (rear_x) {
-    t.wheelie_Nm = 0.5 * weight * (m.x_m - *rear_x);
-  }
-  if (rear_x && m.x_m < 0.0) {
-    t.nose_dive_Nm = unload;
-  } else if (front_x) {
-    t.nose_dive_Nm = 0.5 * weight * (*front_x - m.x_m);
-  }
-  return t;
-}
 
 model::Anomaly ClassifyStop(const StopState& s, const TipTorques& tips, const std::string& what) {
   model::Anomaly a;
