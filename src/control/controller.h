@@ -14,6 +14,7 @@
 #include "core/diagnostic.h"
 #include "model/diff_drive_params.h"
 #include "model/graph.h"
+#include "model/tip_onsets.h"
 
 namespace tocsim::control {
 
@@ -31,6 +32,14 @@ struct ControlSetup {
   double speed_std_radps = 0.0;
   double torque_std_Nm = 0.0;
   bool slip_backoff = true;  ///< relay: learn a traction limit (ALGORITHM.md 8, step 4)
+  /// relay: the torques per wheel (N m) at which the robot starts to pitch, from its support
+  /// statics (model/tip_onsets.h); its mean wheel torque stays under them (ALGORITHM.md 8, step 5).
+  /// Unset (no bound) where the plant cannot pitch: the factory sets them on a rigid-body engine.
+  model::TipTorques tip_onsets;
+  /// relay: the whole robot's mass and centre of mass in its base frame (model/tip_onsets.h), so
+  /// that its slip test can take out what a pitching chassis costs the wheels (ALGORITHM.md 8,
+  /// step 4). Unset (mass 0) where the plant cannot pitch; set with tip_onsets.
+  model::MassInBase body;
   /// The run's formation, resolved (ALGORITHM.md section 9); empty without a `formation` block.
   /// With one, every law runs as the inner loop on the per-robot references TickInput::q_ref.
   std::shared_ptr<const Formation> formation;
@@ -56,6 +65,10 @@ struct TickInput {
   std::span<double> outbox;
   /// The measured pose of every robot (the true pose plus noise.pose_std), world frame.
   std::span<const model::Pose2> pose{};
+  /// Each robot's chassis pitch rate as its gyro reads it (rad/s, > 0 nose going down;
+  /// model::RobotSample::pitch_rate_radps), without noise: the world's noise model has no gyro
+  /// term. 0 on the ideal model; empty when the caller has no gyro (a law then reads 0).
+  std::span<const double> pitch_rate{};
   /// With a formation: robot i's own wheel-speed reference q_i* (rad/s) and its rate qdot_i*
   /// ((q_i*(k) - q_i*(k-1)) / dt, 0 at tick 0), from the shared plan (every robot knows the
   /// schedule and the origin). Empty without a formation: then q_r is every robot's reference.

@@ -21,6 +21,9 @@ struct RobotSample {
   double v_mps = 0.0, omega_radps = 0.0;               ///< body velocities
   Eigen::Vector2d q = Eigen::Vector2d::Zero();         ///< true wheel speeds [wR, wL] (rad/s)
   Eigen::Vector2d slip_mps = Eigen::Vector2d::Zero();  ///< rim speed minus contact ground speed
+  /// The base's angular velocity about its own lateral (y) axis (rad/s), > 0 as the nose goes
+  /// down: what a gyro on the chassis reads. 0 on the ideal model.
+  double pitch_rate_radps = 0.0;
 };
 
 /// Everything the loop knows at tick k (t = k dt). Torques are those held over [t, t + dt).

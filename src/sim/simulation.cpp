@@ -156,6 +156,7 @@ class TickLoop::Impl {
         tau_applied_(n_),
         accel_(n_),
         tau_prev_(n_, Eigen::Vector2d::Zero()),
+        pitch_rate_meas_(n_, 0.0),
         alpha_(n_),
         // messages: what robots broadcast at tick k is heard at tick k + 1 (ALGORITHM.md 8)
         inbox_(static_cast<std::size_t>(world.graph.edge_count() * msg_), kNothing),
@@ -212,6 +213,7 @@ class TickLoop::Impl {
   std::normal_distribution<double> gauss_{0.0, 1.0};
   std::vector<model::RobotSample> state_;
   std::vector<Eigen::Vector2d> q_meas_, q_prev_, tau_, tau_applied_, accel_, tau_prev_;
+  std::vector<double> pitch_rate_meas_;  // the chassis gyros (rad/s), noiseless
   std::vector<double> alpha_;
   std::vector<double> inbox_, outbox_;
   Metrics metrics_;
@@ -241,6 +243,7 @@ void TickLoop::Impl::Sense() {
   const double speed_std = spec_.noise.speed_std_radps;
   for (int i = 0; i < n_; ++i) {
     q_meas_[i] = state_[i].q;
+    pitch_rate_meas_[i] = state_[i].pitch_rate_radps;
     if (speed_std > 0.0) {
       q_meas_[i][0] += speed_std * gauss_(rng_);
       q_meas_[i][1] += speed_std * gauss_(rng_);
@@ -293,6 +296,7 @@ core::Status TickLoop::Impl::Control(std::int64_t k, double t) {
   std::fill(outbox_.begin(), outbox_.end(), kNothing);
   control::TickInput in{t, q_meas_, q_r, qdot_r, inbox_, outbox_};
   in.pose = pose_meas_;
+  in.pitch_rate = pitch_rate_meas_;
   if (formation_) {
     in.q_ref = q_ref_;
     in.qdot_ref = qdot_ref_;

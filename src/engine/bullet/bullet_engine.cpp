@@ -591,6 +591,7 @@ void BulletEngine::Sample(std::span<model::RobotSample> out) const {
     s.roll_rad = std::atan2(R(2, 1), R(2, 2));
     s.v_mps = v_WBo.dot(fwd);
     s.omega_radps = w_W.z();
+    s.pitch_rate_radps = w_W.dot(R.col(1));  // about the chassis's own lateral axis
     s.q[0] = robot_.right_sign * mb.getJointVel(robots_[i].right_link);
     s.q[1] = robot_.left_sign * mb.getJointVel(robots_[i].left_link);
     s.slip_mps = WheelSlip(static_cast<int>(i));
