@@ -2,9 +2,12 @@
 // one hop per tick through messages, estimates its own wheel speeds (a Kalman predictor driven by
 // the commanded torque when there is measurement noise) and drives them to the relayed reference
 // in minimum time: the busiest wheel at tau_max on a straight line in q, then one deadbeat tick
-// that lands exactly at a tick boundary.
+// that lands exactly at a tick boundary. On rigid bodies it learns each wheel's traction limit
+// (encoders and a chassis gyro tell slip from pitch) and keeps its torque under the support
+// statics' tip onsets.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "control/laws.h"
@@ -29,14 +32,22 @@ constexpr double kBackOff = 0.8;
 constexpr double kFloor = 0.02;
 constexpr double kRise = 0.005;
 
+// tip bound (step 5): the mean wheel torque stays within kTipMargin of the support statics' onsets
+// (model/tip_onsets.h). The closed form is exact for rigid contacts on a straight line and leaves
+// the caster unloaded at the onset itself; the margin keeps it loaded through what the closed form
+// leaves out (the turn's yaw coupling, the chassis's pitch as the load moves).
+constexpr double kTipMargin = 0.9;
+
 /// One robot's memory.
 struct RelayRobot {
-  Eigen::Vector2d r = Eigen::Vector2d::Zero();       ///< relayed reference wheel speeds (rad/s)
-  int h = 0;                                         ///< hops from a pinned robot; H_CAP = invalid
-  Eigen::Vector2d q_hat = Eigen::Vector2d::Zero();   ///< own wheel-speed estimate (rad/s)
-  Eigen::Vector2d P = Eigen::Vector2d::Zero();       ///< its variance per wheel ((rad/s)^2)
-  bool sensed = false;                               ///< false until the first measurement
-  Eigen::Vector2d y_prev = Eigen::Vector2d::Zero();  ///< last tick's measured speeds (rad/s)
+  Eigen::Vector2d r = Eigen::Vector2d::Zero();      ///< relayed reference wheel speeds (rad/s)
+  int h = 0;                                        ///< hops from a pinned robot; H_CAP = invalid
+  Eigen::Vector2d q_hat = Eigen::Vector2d::Zero();  ///< own wheel-speed estimate (rad/s)
+  Eigen::Vector2d P = Eigen::Vector2d::Zero();      ///< its variance per wheel ((rad/s)^2)
+  bool sensed = false;                              ///< false until the first measurement
+  /// last tick's wheel spin about the axles (rad/s): measured joint speeds plus the pitch rate
+  Eigen::Vector2d spin_prev = Eigen::Vector2d::Zero();
+  double pitch_rate_prev = 0.0;                        ///< last tick's gyro (rad/s)
   Eigen::Vector2d tau_prev = Eigen::Vector2d::Zero();  ///< last tick's torque (N m)
   Eigen::Vector2d limit = Eigen::Vector2d::Zero();     ///< learned traction limit (N m)
   // formation only: the leader as this robot knows it, and its last wheel-speed reference q_i*
@@ -89,7 +100,11 @@ class Relay final : public Controller {
         in.outbox[3 * i + 2] = rb.h;
       }
       const Eigen::Vector2d& y = in.q[static_cast<std::size_t>(i)];
-      LearnTraction(y, &rb);
+      // the wheels' spin about their axles: the encoders read it relative to the chassis, so a
+      // chassis pitching at p turns them by -p with no wheel slipping; the gyro adds p back
+      const double p = in.pitch_rate.empty() ? 0.0 : in.pitch_rate[static_cast<std::size_t>(i)];
+      const Eigen::Vector2d spin = y + Eigen::Vector2d::Constant(p);
+      LearnTraction(spin, SwingTorque(p, rb.pitch_rate_prev), &rb);
       Estimate(y, &rb);
       // drive: nothing before the reference has arrived
       double a = 1.0;
@@ -98,7 +113,8 @@ class Relay final : public Controller {
       alpha[i] = a;
       // predict the next tick's speed from the torque just chosen (ZOH, ALGORITHM.md section 3)
       rb.q_hat += setup_.dt_s * Cinv_ * tau[i];
-      rb.y_prev = y;
+      rb.spin_prev = spin;
+      rb.pitch_rate_prev = p;
       rb.tau_prev = tau[i];
     }
   }
@@ -198,13 +214,15 @@ class Relay final : public Controller {
     }
   }
 
-  // step 4: compare the last tick's measured speed change with what C predicts for the torque
-  // applied; a wheel that missed it slips (its effective inertia is not C's): back its limit off
-  // below the torque that slipped, so it grips again; while it responds, let the limit rise
-  void LearnTraction(const Eigen::Vector2d& y, RelayRobot* rb) const {
+  // step 4: compare the last tick's change of wheel spin (encoders plus gyro) with what C
+  // predicts for the torque applied; a wheel that missed it slips (its effective inertia is not
+  // C's): back its limit off below the torque that slipped, so it grips again; while it responds,
+  // let the limit rise
+  void LearnTraction(const Eigen::Vector2d& spin, double swing_Nm, RelayRobot* rb) const {
     if (!rb->sensed || !setup_.slip_backoff) return;
-    const Eigen::Vector2d predicted = setup_.dt_s * Cinv_ * rb->tau_prev;
-    const Eigen::Vector2d measured = y - rb->y_prev;
+    const Eigen::Vector2d predicted =
+        setup_.dt_s * Cinv_ * (rb->tau_prev + Eigen::Vector2d::Constant(swing_Nm));
+    const Eigen::Vector2d measured = spin - rb->spin_prev;
     for (int c = 0; c < 2; ++c) {
       // slip makes a wheel answer more than C predicts, in the direction of its torque; less
       // (load, the rigid body's own coupling) is not slip
@@ -218,12 +236,29 @@ class Relay final : public Controller {
     }
   }
 
+  // step 4, the chassis's share: a chassis that pitches swings the centre of mass about the axle,
+  // and the ground force that takes, M a_rel with a_rel = rho_z pdot - rho_x p^2 (rho: the centre
+  // of mass from the axle, forward and up; p the gyro's pitch rate), comes from both wheels alike:
+  // -M R a_rel / 2 of torque each that C's flat model does not see. 0 with no gyro or no body
+  double SwingTorque(double p, double p_prev) const {
+    const model::MassInBase& body = setup_.body;
+    if (body.mass_kg == 0.0) return 0.0;
+    const double rho_x = body.x_m, rho_z = body.z_ground_m - setup_.params.r_m;
+    const double p_mid = 0.5 * (p + p_prev);
+    const double a_rel = rho_z * (p - p_prev) / setup_.dt_s - rho_x * p_mid * p_mid;
+    return -0.5 * body.mass_kg * setup_.params.r_m * a_rel;
+  }
+
   // step 3: the busiest wheel (against its limit) at the limit on a straight line toward r; the
-  // last tick deadbeat
+  // last tick deadbeat. Step 5: slower still if the mean torque would pass a tip onset
   Eigen::Vector2d Drive(const RelayRobot& rb, double* share) const {
     const Eigen::Vector2d e = C_ * (rb.r - rb.q_hat);
-    const double x = e.cwiseAbs().cwiseQuotient(rb.limit).maxCoeff() / setup_.dt_s;
+    double x = e.cwiseAbs().cwiseQuotient(rb.limit).maxCoeff() / setup_.dt_s;
     if (x == 0.0) return Eigen::Vector2d::Zero();
+    const double mean = 0.5 * (e[0] + e[1]);
+    const std::optional<double>& onset =
+        mean > 0.0 ? setup_.tip_onsets.wheelie_Nm : setup_.tip_onsets.nose_dive_Nm;
+    if (onset) x = std::max(x, std::abs(mean) / (kTipMargin * *onset * setup_.dt_s));
     *share = 1.0 / std::max(x, 1.0);
     return e / (std::max(x, 1.0) * setup_.dt_s);
   }

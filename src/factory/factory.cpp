@@ -6,6 +6,7 @@
 #include "control/plugin_controller.h"
 #include "engine/bullet/bullet_engine.h"
 #include "model/engine_kind.h"
+#include "model/tip_onsets.h"
 #include "sim/simulation.h"
 
 namespace tocsim::factory {
@@ -26,6 +27,11 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
   setup.torque_std_Nm =
       world.spec.controller.assumed_torque_std_Nm.value_or(world.spec.noise.torque_std_Nm);
   setup.formation = sim::ResolveRunFormation(world);
+  // the robot can pitch only where the engine simulates its support (rigid bodies)
+  if (model::FindEngine(world.spec.engine) == model::EngineKind::kBullet) {
+    setup.tip_onsets = model::TipOnsets(world.robot, world.params);
+    setup.body = model::WholeRobotMass(world.robot, world.robot.BaseRestHeight(world.params.r_m));
+  }
   const bool plugin = !world.spec.controller.plugin_path.empty();
   const std::string world_dir = std::filesystem::path(world.spec.file).parent_path().string();
   const model::ControllerSpec& cs = world.spec.controller;

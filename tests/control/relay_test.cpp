@@ -142,6 +142,116 @@ TEST(Relay, UnpinnedRobotNeverHearingTheReferenceStaysStill) {
   }
 }
 
+// One robot far from its reference, fed by hand: tick 0 at rest, then tick 1 with the encoders
+// and the gyro as given; returns the torque of tick 1. The busiest wheel sits at its learned limit
+// on both ticks (the target is far), so the torque shows whether tick 1 read a slip.
+Eigen::Vector2d SecondTickTorque(const Eigen::Vector2d& encoder_change, const double* gyro,
+                                 const model::MassInBase& body = {}) {
+  const model::Graph g = model::Graph::FromEdges(1, {}, {0});
+  ControlSetup setup = IssueSetup();
+  setup.graph = &g;
+  setup.body = body;
+  auto law = std::move(*MakeBuiltinController("relay", setup));
+  std::vector<Eigen::Vector2d> q = {Eigen::Vector2d::Zero()}, tau(1);
+  std::vector<double> alpha(1), inbox, outbox(3, std::nan(""));
+  const Eigen::Vector2d q_r(60.0, 60.0);  // straight: both wheels at the limit
+  std::vector<double> pitch_rate = {0.0};
+  const auto tick = [&] {
+    TickInput in{0.0, q, q_r, Eigen::Vector2d::Zero(), inbox, outbox};
+    if (gyro != nullptr) in.pitch_rate = pitch_rate;
+    law->Compute(in, tau, alpha);
+    return tau[0];
+  };
+  tick();
+  q[0] += encoder_change;
+  if (gyro != nullptr) pitch_rate[0] = *gyro;
+  return tick();
+}
+
+TEST(Relay, TheGyroTellsAPitchingChassisFromASlippingWheel) {
+  const ControlSetup s = IssueSetup();
+  const Eigen::Matrix2d Cinv = s.params.C().inverse();
+  // the first tick, straight and far from the target: both wheels at tau_max; what it does to a
+  // gripping wheel's spin (rad/s) is the ZOH step
+  const Eigen::Vector2d tau0 = Eigen::Vector2d::Constant(s.tau_max_Nm);
+  const Eigen::Vector2d spin = s.dt_s * Cinv * tau0;
+  constexpr double kRound = 1e-12;  // the torque is e / (x dt) with x from the same e
+  // forward drive torque pitches the chassis nose up (p < 0); an encoder reads the wheel's spin
+  // relative to the chassis, spin - p: twice what C predicts, far past the slip margin
+  const double p = -spin.maxCoeff();
+  const Eigen::Vector2d pitching = spin - Eigen::Vector2d::Constant(p);
+  const double zero = 0.0;
+  // wheels gripping, chassis pitching, gyro read: no slip, the limit stays at tau_max
+  EXPECT_NEAR(SecondTickTorque(pitching, &p).maxCoeff(), s.tau_max_Nm, kRound);
+  // the same encoders without a gyro read the chassis's rotation as slip: 0.8 of the torque
+  EXPECT_NEAR(SecondTickTorque(pitching, nullptr).maxCoeff(), 0.8 * s.tau_max_Nm, kRound);
+  // the same encoders with a level chassis: the wheels did spin up that much, a real slip
+  EXPECT_NEAR(SecondTickTorque(pitching, &zero).maxCoeff(), 0.8 * s.tau_max_Nm, kRound);
+  // slipping while the chassis pitches: the gyro takes the pitch out and leaves the slip
+  const Eigen::Vector2d both = pitching - Eigen::Vector2d::Constant(p);
+  EXPECT_NEAR(SecondTickTorque(both, &p).maxCoeff(), 0.8 * s.tau_max_Nm, kRound);
+  // gripping with a level chassis, gyro or not: no slip
+  EXPECT_NEAR(SecondTickTorque(spin, &zero).maxCoeff(), s.tau_max_Nm, kRound);
+  EXPECT_NEAR(SecondTickTorque(spin, nullptr).maxCoeff(), s.tau_max_Nm, kRound);
+}
+
+TEST(Relay, TheSwingTermTakesOutWhatAPitchingChassisCostsTheWheels) {
+  const ControlSetup s = IssueSetup();
+  const Eigen::Matrix2d Cinv = s.params.C().inverse();
+  constexpr double kRound = 1e-12;
+  // a body whose centre of mass sits 0.2 m above the axle (r = 1 m) and 0.04 m behind it; its
+  // chassis pitches nose up from rest to p = -0.1 rad/s in one tick
+  const model::MassInBase body{s.params.m_kg, -0.04, 1.2};
+  const double p = -0.1, p_mid = 0.5 * p;
+  // the centre of mass swings back relative to the axle, a_rel = 0.2 pdot - (-0.04) p_mid^2, and
+  // the ground force M a_rel that takes shows at the wheels as -M r a_rel / 2 of torque each:
+  // here +0.875 N m, pushing the wheels forward on top of the motors' 1 N m
+  const double a_rel = 0.2 * p / s.dt_s + 0.04 * p_mid * p_mid;
+  const double swing = -0.5 * s.params.m_kg * s.params.r_m * a_rel;
+  const Eigen::Vector2d spin = s.dt_s * Cinv * Eigen::Vector2d::Constant(s.tau_max_Nm + swing);
+  const Eigen::Vector2d encoders = spin - Eigen::Vector2d::Constant(p);
+  // the law that knows the body expects exactly that: no slip
+  EXPECT_NEAR(SecondTickTorque(encoders, &p, body).maxCoeff(), s.tau_max_Nm, kRound);
+  // without the body it reads the swing as slip
+  EXPECT_NEAR(SecondTickTorque(encoders, &p).maxCoeff(), 0.8 * s.tau_max_Nm, kRound);
+  // and a level chassis with the same spin-up is a real slip, body or not
+  const double zero = 0.0;
+  EXPECT_NEAR(SecondTickTorque(spin, &zero, body).maxCoeff(), 0.8 * s.tau_max_Nm, kRound);
+}
+
+TEST(Relay, MeanWheelTorqueStaysUnderTheTipOnsetsOnAStraightLineInQ) {
+  const model::Graph g = model::Graph::FromEdges(1, {}, {0});
+  ControlSetup setup = IssueSetup();
+  setup.tip_onsets.wheelie_Nm = 0.5;
+  setup.tip_onsets.nose_dive_Nm = 0.3;
+  const Eigen::Matrix2d C = setup.params.C();
+  constexpr double kMargin = 0.9;  // relay.cpp's kTipMargin
+  struct Case {
+    Eigen::Vector2d q_r;
+    double onset;  // the onset the mean torque meets: wheelie forward, nose-dive backward
+  };
+  for (const Case& c : {Case{{0.06, 0.06}, 0.5}, Case{{0.06, 0.0}, 0.5}, Case{{-0.06, -0.02}, 0.3},
+                        Case{{-0.01, -0.07}, 0.3}}) {
+    Bench b(g, setup);
+    b.q_r = c.q_r;
+    const Eigen::Vector2d e = C * c.q_r;
+    // the unbounded law puts the busiest wheel at tau_max; the bound scales the whole torque so
+    // that the mean sits at kMargin of the onset, on the same line in q
+    const double mean_free = 0.5 * (e[0] + e[1]) / e.cwiseAbs().maxCoeff() * setup.tau_max_Nm;
+    ASSERT_GT(std::abs(mean_free), kMargin * c.onset);  // the bound acts
+    const Eigen::Vector2d tau = b.Tick()[0];
+    EXPECT_NEAR(std::abs(0.5 * (tau[0] + tau[1])), kMargin * c.onset, 1e-15);
+    EXPECT_NEAR(tau[0] * e[1] - tau[1] * e[0], 0.0, 1e-15);  // parallel to e
+    // and it still lands exactly, then holds still
+    for (int k = 0; k < 20; ++k) {
+      const Eigen::Vector2d t = b.Tick()[0];
+      EXPECT_LE(std::abs(0.5 * (t[0] + t[1])), kMargin * c.onset + 1e-15);
+    }
+    EXPECT_NEAR((b.q[0] - c.q_r).cwiseAbs().maxCoeff(), 0.0, 1e-15);
+    EXPECT_LE(b.Tick()[0].cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
 TEST(DeliverMessages, EachSlotHoldsWhatItsInNeighbourSent) {
   const model::Graph g = model::Graph::FromEdges(3, {{0, 1}, {2, 1}, {1, 2}}, {0});
   const std::vector<double> outbox = {10, 11, 20, 21, 30, 31};
