@@ -35,7 +35,8 @@ constexpr double kMinLoadDeadline_s = 10.0;
 constexpr std::size_t kTextBytes = 4096;
 
 /// The shared page(s): a header, then q, tau (2n doubles each), alpha (n doubles), the poses (3n
-/// doubles: x, y, yaw) and, with a formation, q_ref and qdot_ref (2n doubles each).
+/// doubles: x, y, yaw), with a formation q_ref and qdot_ref (2n doubles each), and the gyros' pitch
+/// rates (n doubles).
 // 16-byte aligned, and so is what follows it: the torques are read as Eigen::Vector2d, whose
 // stores are aligned
 struct alignas(16) Header {
@@ -44,6 +45,7 @@ struct alignas(16) Header {
   double leader[5] = {0, 0, 0, 0, 0};  ///< x, y, yaw, v, omega of the virtual leader
   int poses = 0;                       ///< 1: the poses are this tick's
   int formation = 0;                   ///< 1: q_ref, qdot_ref and leader are this tick's
+  int gyros = 0;                       ///< 1: the pitch rates are this tick's
   int kind = 0;                        ///< ErrorKind of a load failure
   int robot = -1;        ///< the robot a failed tick is about (Controller::failure_robot)
   int message_size = 0;  ///< m of the loaded plugin; > 0: the message pages hold inbox, outbox
@@ -87,7 +89,7 @@ class IsolatedPlugin final : public Controller {
 
  private:
   std::size_t Bytes() const {
-    return sizeof(Header) + 12 * static_cast<std::size_t>(n_) * sizeof(double);
+    return sizeof(Header) + 13 * static_cast<std::size_t>(n_) * sizeof(double);
   }
   Header* header() { return static_cast<Header*>(shm_); }
   double* q() { return reinterpret_cast<double*>(static_cast<char*>(shm_) + sizeof(Header)); }
@@ -96,6 +98,7 @@ class IsolatedPlugin final : public Controller {
   double* pose() { return alpha() + n_; }
   double* q_ref() { return pose() + 3 * n_; }
   double* qdot_ref() { return q_ref() + 2 * n_; }
+  double* pitch_rate() { return qdot_ref() + 2 * n_; }
   // the message pages (a memfd both processes map once the child knows m): the inbox (one
   // message per edge), then the outbox (one per robot)
   std::size_t InboxDoubles() const { return edges_ * static_cast<std::size_t>(message_size_); }
@@ -231,6 +234,7 @@ void IsolatedPlugin::ChildMain(const std::string& path_or_name, const std::strin
                  {},
                  {}};
     if (h.poses) in.pose = std::span<const model::Pose2>(pose, n_);
+    if (h.gyros) in.pitch_rate = std::span<const double>(pitch_rate(), n_);
     if (message_size_ > 0) {
       in.inbox = std::span<const double>(inbox(), InboxDoubles());
       in.outbox = std::span<double>(outbox(), static_cast<std::size_t>(n_ * message_size_));
@@ -297,6 +301,10 @@ void IsolatedPlugin::Compute(const TickInput& in, std::span<Eigen::Vector2d> tau
   TOCSIM_DCHECK(in.pose.empty() || in.pose.size() == in.q.size());
   h.poses = in.pose.empty() ? 0 : 1;
   if (h.poses) std::memcpy(pose(), in.pose.data(), 3 * n_ * sizeof(double));
+  // revision 3: the gyros
+  TOCSIM_DCHECK(in.pitch_rate.empty() || in.pitch_rate.size() == in.q.size());
+  h.gyros = in.pitch_rate.empty() ? 0 : 1;
+  if (h.gyros) std::memcpy(pitch_rate(), in.pitch_rate.data(), n_ * sizeof(double));
   h.formation = in.leader != nullptr && !in.q_ref.empty() ? 1 : 0;
   if (h.formation) {
     std::memcpy(q_ref(), in.q_ref.data(), 2 * n_ * sizeof(double));

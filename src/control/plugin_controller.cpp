@@ -262,6 +262,8 @@ class PluginController final : public Controller {
       tick.leader[3] = l.v_mps;
       tick.leader[4] = l.omega_radps;
     }
+    // revision 3: the gyros (NULL when the caller has none)
+    tick.pitch_rate = in.pitch_rate.empty() ? nullptr : in.pitch_rate.data();
     // the plugin writes into a flat buffer; NaN marks anything it leaves unwritten
     std::fill(tau_flat_.begin(), tau_flat_.end(), std::numeric_limits<double>::quiet_NaN());
     int status = 0;

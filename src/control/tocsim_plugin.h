@@ -33,6 +33,12 @@
  * Kanayama tracker itself (the fields after alpha_max in tocsim_plugin_setup). A plugin built
  * before revision 2 never reads them and runs exactly as before.
  *
+ * The gyro (revision 3). Every tick also carries each robot's chassis pitch rate (the field after
+ * leader in tocsim_plugin_tick), what a gyro on the chassis reads: on a rigid-body engine a robot
+ * whose caster lifts pitches, and its wheel encoders, which turn with the chassis, then read the
+ * chassis's rotation as well as the wheels' (ALGORITHM.md section 8, step 4). A plugin built
+ * before revision 3 never reads it and runs exactly as before.
+ *
  * The setup struct itself is valid only during create (copy what you need); the arrays it points
  * to stay valid until destroy returns. A tick and its arrays are valid only during that compute
  * call. The plugin owns nothing the host passes in. The torques the plugin returns are
@@ -45,8 +51,9 @@
 /* The ABI this header describes. */
 #define TOCSIM_PLUGIN_ABI_VERSION 1
 /* Append-only additions within version 1: 1 = messages between robots, 2 = poses and the
- * formation (the plan's per-robot references, the virtual leader and the tracker's parameters). */
-#define TOCSIM_PLUGIN_ABI_REVISION 2
+ * formation (the plan's per-robot references, the virtual leader and the tracker's parameters),
+ * 3 = the chassis gyros' pitch rates. */
+#define TOCSIM_PLUGIN_ABI_REVISION 3
 /* The most doubles in one robot's message. */
 #define TOCSIM_PLUGIN_MAX_MESSAGE 64
 
@@ -125,6 +132,10 @@ typedef struct tocsim_plugin_tick {
   /* The virtual leader at this tick: x (m), y (m), yaw (rad) in the world frame, then the
    * reference twist in force v (m/s) and omega (rad/s); all NaN without a formation. */
   double leader[5];
+  /* revision 3: the gyros (read only when struct_size covers it). n doubles: robot i's chassis
+   * pitch rate (rad/s, > 0 as the nose goes down: the base's angular velocity about its own
+   * lateral axis) at i, without noise; 0 on the ideal model, whose robots cannot pitch. */
+  const double* pitch_rate;
 } tocsim_plugin_tick;
 
 /* Returns TOCSIM_PLUGIN_ABI_VERSION as the plugin was compiled against. */

@@ -24,6 +24,10 @@ if(MATH_LIBRARY)
 endif()
 list(APPEND plugin_defs RELAY_PLUGIN="$<TARGET_FILE:relay_plugin>")
 list(APPEND plugin_targets relay_plugin)
+add_library(gyro_plugin MODULE ${PROJECT_SOURCE_DIR}/tests/data/control/gyro_plugin.c)
+target_include_directories(gyro_plugin PRIVATE ${PROJECT_SOURCE_DIR}/src)
+list(APPEND plugin_defs GYRO_PLUGIN="$<TARGET_FILE:gyro_plugin>")
+list(APPEND plugin_targets gyro_plugin)
 # the example law built against the frozen revision-1 header (tests/data/control/rev1): a plugin
 # from before revision 2, whose smaller structs this host must still serve unchanged
 add_library(timeopt_local_c_rev1 MODULE ${PROJECT_SOURCE_DIR}/examples/plugins/timeopt_local_c/timeopt_local_c.c)

@@ -355,6 +355,72 @@ TEST(IsolatedPlugin, GivesTheSameTraceAsInProcess) {
   EXPECT_EQ(ReadSummary(b.out)["law"], "timeopt-local-c");
 }
 
+// revision 3 of the ABI: the gyros. One pioneer reversing at 2 N m on Bullet lifts its caster and
+// pitches; the plugin logs the pitch rate it is given as alpha, which must be the time derivative
+// of the trace's pitch (a central difference: the robot drives straight, so yaw and roll stay 0 and
+// the rate about the chassis's lateral axis is d pitch / dt), in process and isolated alike
+fs::path WriteGyroWorld(const fs::path& dir, const std::string& controller,
+                        const std::string& engine) {
+  const fs::path p = dir / "world.yaml";
+  std::ofstream(p) << "name: gyro-plugin-test\n"
+                   << "robot: " << TOCSIM_SOURCE_DIR << "/models/pioneer/pioneer.urdf\n"
+                   << "engine: " << engine << "\n"
+                   << "tau_max: 2.0\nduration: 0.3\ndt: 0.001\n"
+                   << "reference: {v: -0.5, omega: 0.0}\n"
+                   << "graph: {topology: complete, pinned: [0]}\n"
+                   << controller << "\n"
+                   << "robots:\n  - {x: 0.0, y: 0.0, yaw: 0.0}\n";
+  return p;
+}
+
+TEST(PluginController, ThePitchRateIsTheDerivativeOfThePitchInTheTrace) {
+  const fs::path dir = TempDir("gyro");
+  fs::create_directories(dir / "a");
+  fs::create_directories(dir / "b");
+  fs::create_directories(dir / "ideal");
+  const RunResult a =
+      TocsimRun(WriteGyroWorld(dir / "a", Plugin(GYRO_PLUGIN), "bullet"), dir / "a");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const Trace t = ReadTrace(a.out / "trace.csv");
+  const int c_alpha = t.col("alpha"), c_pitch = t.col("pitch");
+  const double dt = 0.001;
+  // up to the caster's landing (the first tick after the top below 0.005 rad): the impact kinks
+  // the pitch, which a difference does not follow
+  std::size_t top = 0, end = t.rows.size() - 1;
+  for (std::size_t k = 0; k < t.rows.size(); ++k) {
+    if (t.rows[k][c_pitch] > t.rows[top][c_pitch]) top = k;
+  }
+  for (std::size_t k = top; k < t.rows.size(); ++k) {
+    if (t.rows[k][c_pitch] < 0.005) {
+      end = k;
+      break;
+    }
+  }
+  double peak = 0.0, worst = 0.0;
+  for (std::size_t k = 1; k < end; ++k) {
+    const double rate = (t.rows[k + 1][c_pitch] - t.rows[k - 1][c_pitch]) / (2.0 * dt);
+    peak = std::max(peak, std::abs(rate));
+    worst = std::max(worst, std::abs(t.rows[k][c_alpha] - rate));
+  }
+  // the chassis really pitches (the caster lifts); the difference of positions the integrator
+  // advanced with end-of-step rates lags the rate by dt pddot / 2 (0.01 rad/s here): 2 % of the
+  // peak
+  EXPECT_GT(t.rows[top][c_pitch], 0.1);
+  EXPECT_GT(peak, 1.0);
+  EXPECT_LT(worst, 0.02 * peak) << "peak " << peak;
+  // isolated: the same bytes
+  const RunResult b =
+      TocsimRun(WriteGyroWorld(dir / "b", Isolated(GYRO_PLUGIN), "bullet"), dir / "b");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_TRUE(ReadText(a.out / "trace.csv") == ReadText(b.out / "trace.csv"));
+  // the ideal model cannot pitch: the gyro reads 0
+  const RunResult flat =
+      TocsimRun(WriteGyroWorld(dir / "ideal", Plugin(GYRO_PLUGIN), "ideal"), dir / "ideal");
+  ASSERT_EQ(flat.exit_code, 0) << flat.err;
+  const Trace f = ReadTrace(flat.out / "trace.csv");
+  for (const auto& row : f.rows) EXPECT_EQ(row[f.col("alpha")], 0.0);
+}
+
 void ExpectCleanStop(const std::string& name, const std::string& controller,
                      const std::string& part) {
   const fs::path dir = TempDir(name);
