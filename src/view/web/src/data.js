@@ -2,21 +2,48 @@
 // columns decoded from base64 into typed arrays (little-endian Float64 or Float32, as written by
 // src/view/page_data.cpp).
 
-function decodeColumn(col) {
-  const bin = atob(col.b64);
+// base64 to bytes: the browser's own decoder where it has one (Uint8Array.fromBase64: Chrome
+// 140, Firefox 133, Safari 18.2), else atob and a copy loop (several times slower on a 50 MB page)
+function bytesOf(b64) {
+  if (typeof Uint8Array.fromBase64 === 'function') return Uint8Array.fromBase64(b64);
+  const bin = atob(b64);
   const bytes = new Uint8Array(bin.length);
   for (let i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
-  if (col.dtype === 'f64') return new Float64Array(bytes.buffer);
-  if (col.dtype === 'f32') return new Float32Array(bytes.buffer);
-  throw new Error(`unknown column type ${col.dtype}`);
+  return bytes;
 }
 
-// one run folder: its columns decoded, plus the lookups every view needs
+function decodeColumn(col) {
+  const bytes = bytesOf(col.b64);
+  const size = col.dtype === 'f64' ? 8 : col.dtype === 'f32' ? 4 : 0;
+  if (!size) throw new Error(`unknown column type ${col.dtype}`);
+  if (bytes.length % size !== 0) throw new Error(`a ${col.dtype} column of ${bytes.length} bytes`);
+  // fromBase64's buffer is the array's own, from offset 0
+  return size === 8 ? new Float64Array(bytes.buffer, 0, bytes.length / 8) : new Float32Array(bytes.buffer, 0, bytes.length / 4);
+}
+
+// the columns, each decoded the first time it is read (a plot's columns only when a robot is
+// selected), then kept; `name in cols` tells which the run has without decoding anything
+function lazyColumns(columns) {
+  const cols = {};
+  for (const [name, col] of Object.entries(columns)) {
+    Object.defineProperty(cols, name, {
+      enumerable: true,
+      configurable: true,
+      get() {
+        const values = decodeColumn(col);
+        Object.defineProperty(cols, name, { value: values, enumerable: true });
+        return values;
+      },
+    });
+  }
+  return cols;
+}
+
+// one run folder: its columns (decoded on first use), plus the lookups every view needs
 export class Run {
   constructor(raw) {
     Object.assign(this, raw);
-    this.cols = {};
-    for (const [name, col] of Object.entries(raw.columns)) this.cols[name] = decodeColumn(col);
+    this.cols = lazyColumns(raw.columns);
     delete this.columns;
     this.t = this.cols.t;
     this.K = this.t.length;

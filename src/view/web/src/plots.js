@@ -31,6 +31,7 @@ export class TimePlot {
     this.line = document.createElement('div');
     this.line.className = 'plot-now';
     this.plot.over.appendChild(this.line);
+    this.lineX = null;
     this.plot.over.addEventListener('click', () => {
       const left = this.plot.cursor.left;
       if (left >= 0 && onSeek) onSeek(this.plot.posToVal(left, 'x'));
@@ -38,11 +39,14 @@ export class TimePlot {
     this.series = series;
   }
 
-  // the current-time line, at time t (s)
+  // the current-time line, at time t (s): a transform only, no redraw of the plot and no read of
+  // the layout (a read after the page's writes would force a layout every frame); the line is
+  // the plot area's height by its style
   setTime(t) {
-    const x = this.plot.valToPos(t, 'x');
+    const x = Math.round(this.plot.valToPos(t, 'x') * 4) / 4;
+    if (x === this.lineX) return;
+    this.lineX = x;
     this.line.style.transform = `translateX(${x}px)`;
-    this.line.style.height = this.plot.over.clientHeight + 'px';
   }
 
   setSize(width) {

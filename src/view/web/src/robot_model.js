@@ -1,7 +1,8 @@
-// A robot drawn from its URDF visuals, one InstancedMesh per visual for the whole team (instance i
-// is robot i), with the wheels turned by their joint angles: the same tree walk as the renderer's
+// A robot drawn from its URDF visuals, one CopiedMesh per visual for the whole team (copy i is
+// robot i), with the wheels turned by their joint angles: the same tree walk as the renderer's
 // LinkPoses (src/render/renderer.cpp). World frame: x, y on the ground, z up, metres.
 import * as THREE from 'three';
+import { CopiedMesh } from './copied_mesh.js';
 
 // the identity colours of the renderer (src/render/scene.cpp, RobotColor: "tab10", cycled)
 const kPalette = [
@@ -22,32 +23,39 @@ function matrixOf(a) {
   return new THREE.Matrix4().fromArray(a);  // column-major, as the page data stores it
 }
 
-// unit shapes, scaled per visual: a cube, a cylinder along z (URDF's axis), a sphere
+// unit shapes, scaled per visual: a cube, a cylinder along z (URDF's axis), a sphere; `fine` with
+// the renderer's tessellation, `coarse` for a large team, whose robots are small on screen (a
+// software GL's frame time grows with the vertices: 100 fine burgers are 120 000 of them)
+const kShapes = {
+  fine: { cylinder: new THREE.CylinderGeometry(1, 1, 1, 32).rotateX(Math.PI / 2), sphere: new THREE.SphereGeometry(1, 24, 16) },
+  coarse: { cylinder: new THREE.CylinderGeometry(1, 1, 1, 12).rotateX(Math.PI / 2), sphere: new THREE.SphereGeometry(1, 8, 6) },
+};
 const unitBox = new THREE.BoxGeometry(1, 1, 1);
-const unitCylinder = new THREE.CylinderGeometry(1, 1, 1, 32).rotateX(Math.PI / 2);
-const unitSphere = new THREE.SphereGeometry(1, 24, 16);
+const markerDisc = new THREE.CircleGeometry(1, 24);
 const ghostRing = new THREE.RingGeometry(1.15, 1.7, 32);
+export const kCoarseTeam = 16;  // more robots than this are drawn coarse
 
-function shapeOf(v) {
+function shapeOf(v, detail) {
   if (v.type === 'box') return { geom: unitBox, scale: new THREE.Vector3(...v.size) };
   if (v.type === 'cylinder') {
-    return { geom: unitCylinder, scale: new THREE.Vector3(v.radius, v.radius, v.length) };
+    return { geom: kShapes[detail].cylinder, scale: new THREE.Vector3(v.radius, v.radius, v.length) };
   }
-  return { geom: unitSphere, scale: new THREE.Vector3(v.radius, v.radius, v.radius) };
+  return { geom: kShapes[detail].sphere, scale: new THREE.Vector3(v.radius, v.radius, v.radius) };
 }
 
 // the robot's description, with each link's and visual's fixed transforms as matrices
 export class RobotModel {
-  constructor(desc) {
+  constructor(desc, { detail = 'fine' } = {}) {
     this.links = desc.links.map((l) => ({
       parent: l.parent,
       X_PJ: matrixOf(l.X_PJ),
       axis: new THREE.Vector3(...l.axis),
       wheel: l.wheel,
       visuals: l.visuals.map((v) => {
-        const s = shapeOf(v);
-        const X_LG = matrixOf(v.X_LG).multiply(new THREE.Matrix4().makeScale(s.scale.x, s.scale.y, s.scale.z));
-        return { geom: s.geom, X_LGs: X_LG, rgba: v.rgba };
+        const s = shapeOf(v, detail);
+        const S = new THREE.Matrix4().makeScale(s.scale.x, s.scale.y, s.scale.z);
+        // X_LGs: the unit shape's pose with its scale; X_LG, rigid, places `shape`, scaled
+        return { geom: s.geom, X_LGs: matrixOf(v.X_LG).multiply(S), X_LG: matrixOf(v.X_LG), shape: s.geom.clone().applyMatrix4(S), rgba: v.rgba };
       }),
     }));
     this.X_BL = this.links.map(() => new THREE.Matrix4());
@@ -107,7 +115,8 @@ export function basePose(out, x, y, z, yaw, pitch, roll) {
   return out;
 }
 
-// the team's meshes: one InstancedMesh per visual and one for the colour markers on top
+// the team's meshes: one CopiedMesh per visual (copy i is robot i) and one for the colour markers
+// on top, each drawn in one call
 export class TeamMeshes {
   constructor(model, n, { ghost = false } = {}) {
     this.model = model;
@@ -119,18 +128,20 @@ export class TeamMeshes {
         const color = new THREE.Color().setRGB(v.rgba[0], v.rgba[1], v.rgba[2], THREE.SRGBColorSpace);
         const opacity = ghost ? 0.28 : v.rgba[3];
         const mat = new THREE.MeshLambertMaterial({ color, transparent: opacity < 1, opacity, depthWrite: !ghost });
-        const mesh = new THREE.InstancedMesh(v.geom, mat, n);
-        mesh.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
-        mesh.frustumCulled = false;
+        const mesh = new CopiedMesh(v.shape, n, mat);
         this.group.add(mesh);
         this.visualMeshes.push(mesh);
       }
     }
-    // identity marker: an unlit disc in the robot's colour on top, centred over the base origin;
-    // a ghost's is a ring a little higher, so it haloes the solid robot's disc where they coincide
+    // identity marker: an unlit disc in the robot's colour 4 mm over its top, centred over the
+    // base origin; a ghost's is a ring a little higher, so it haloes the solid robot's disc where
+    // they coincide
     this.ghost = ghost;
-    this.markers = new THREE.InstancedMesh(ghost ? ghostRing : unitCylinder, new THREE.MeshBasicMaterial(), n);
-    this.markers.frustumCulled = false;
+    const e = model.extent;
+    const r = 0.3 * e.radius;
+    const marker = (ghost ? ghostRing : markerDisc).clone().applyMatrix4(new THREE.Matrix4().makeScale(r, r, 1));
+    this.markerZ = ghost ? e.top + 0.008 : e.top + 0.004;
+    this.markers = new CopiedMesh(marker, n, new THREE.MeshBasicMaterial({ vertexColors: true }));
     for (let i = 0; i < n; ++i) this.markers.setColorAt(i, robotColor(i));
     this.group.add(this.markers);
     this.X_WB = Array.from({ length: n }, () => new THREE.Matrix4());
@@ -144,20 +155,16 @@ export class TeamMeshes {
     let m = 0;
     for (let l = 0; l < this.model.links.length; ++l) {
       for (const v of this.model.links[l].visuals) {
-        this.tmp.multiplyMatrices(X_WB, X_BL[l]).multiply(v.X_LGs);
+        this.tmp.multiplyMatrices(X_WB, X_BL[l]).multiply(v.X_LG);
         this.visualMeshes[m++].setMatrixAt(i, this.tmp);
       }
     }
-    const e = this.model.extent;
-    const r = 0.3 * e.radius;
-    const z = this.ghost ? e.top + 0.008 : e.top + 0.002;
-    this.tmp.makeScale(r, r, 0.004).setPosition(X_WB.elements[12], X_WB.elements[13], z);
-    this.markers.setMatrixAt(i, this.tmp);
+    this.markers.setPositionAt(i, X_WB.elements[12], X_WB.elements[13], this.markerZ);
   }
 
   commit() {
-    for (const mesh of this.visualMeshes) mesh.instanceMatrix.needsUpdate = true;
-    this.markers.instanceMatrix.needsUpdate = true;
+    for (const mesh of this.visualMeshes) mesh.commit();
+    this.markers.commit();
   }
 
   pickables() {

@@ -282,19 +282,24 @@ export class RunPage {
     this.hud.textContent = lines.join('\n');
   }
 
+  // one animation frame: while playing, time moves on by the wall time since the last frame
   frame(ts) {
+    requestAnimationFrame((t) => this.frame(t));
+    if (!this.playing) {
+      this.lastFrame = null;
+      return;
+    }
     const t0 = performance.now();
-    if (this.playing && this.lastFrame !== null) {
+    if (this.lastFrame !== null) {
       this.frameGaps.push(ts - this.lastFrame);
       this.time += ((ts - this.lastFrame) / 1000) * this.speed;
       if (this.time >= this.tEnd) { this.time = this.tEnd; this.pause(); }
-      this.redraw();
-      this.frameWork.push(performance.now() - t0);
     }
     this.lastFrame = ts;
+    this.redraw();
+    this.frameWork.push(performance.now() - t0);
     if (this.frameGaps.length > 4000) this.frameGaps.splice(0, 2000);
     if (this.frameWork.length > 4000) this.frameWork.splice(0, 2000);
-    requestAnimationFrame((t) => this.frame(t));
   }
 
   // the test hook: seek, poses as drawn, the camera, selection, frame times
@@ -302,7 +307,10 @@ export class RunPage {
     const stats = (a) => {
       const s = [...a].sort((x, y) => x - y);
       const q = (f) => (s.length ? s[Math.min(s.length - 1, Math.floor(f * s.length))] : null);
-      return { count: s.length, mean: s.length ? s.reduce((x, y) => x + y, 0) / s.length : null, p50: q(0.5), p95: q(0.95), max: s.length ? s[s.length - 1] : null };
+      return {
+        count: s.length, mean: s.length ? s.reduce((x, y) => x + y, 0) / s.length : null, p50: q(0.5), p95: q(0.95),
+        max: s.length ? s[s.length - 1] : null, over_16_7: s.filter((x) => x > 1000 / 60).length,
+      };
     };
     return {
       kind: this.data.kind,
@@ -328,7 +336,10 @@ export class RunPage {
       playing: () => this.playing,
       setSpeed: (s) => { this.speed = s; this.speedSelect.value = String(s); },
       resetFrameStats: () => { this.frameWork = []; this.frameGaps = []; },
+      // work_ms: the page's own work per frame (a GL call that waits for the GPU included);
+      // interval_ms: from one animation frame to the next while playing
       frameStats: () => ({ work_ms: stats(this.frameWork), interval_ms: stats(this.frameGaps) }),
+      trailPoints: (i) => this.scene.marks.trailLines.points(i),
     };
   }
 }

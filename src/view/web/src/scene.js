@@ -5,13 +5,14 @@
 // are drawn translucent over the primary run.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { RobotModel, TeamMeshes, basePose, robotColor } from './robot_model.js';
+import { RobotModel, TeamMeshes, basePose, robotColor, kCoarseTeam } from './robot_model.js';
+import { Trails } from './trails.js';
+import { CopiedMesh } from './copied_mesh.js';
 
 THREE.Object3D.DEFAULT_UP.set(0, 0, 1);
 
 const kSky = new THREE.Color().setRGB(0.8, 0.85, 0.9, THREE.SRGBColorSpace);
 const kFovDeg = 40;
-const kTrailS = 2.0;  // trail length in simulated seconds, as the renderer's
 
 // the renderer's ground shader: grid lines every metre, darker axes, fog towards the sky
 const groundVs = `
@@ -57,6 +58,17 @@ function shadowTexture() {
   g.fillStyle = grad;
   g.fillRect(0, 0, 64, 64);
   return new THREE.CanvasTexture(c);
+}
+
+// true when the browser's WebGL is drawn by the CPU (SwiftShader, llvmpipe: a machine with no GPU,
+// or headless Chromium), asked of a throwaway context before the real one is made
+function softwareGL() {
+  const gl = document.createElement('canvas').getContext('webgl2');
+  if (!gl) return false;
+  const info = gl.getExtension('WEBGL_debug_renderer_info');
+  const name = String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
+  gl.getExtension('WEBGL_lose_context')?.loseContext();
+  return /swiftshader|llvmpipe|softpipe|software/i.test(name);
 }
 
 // wrapped yaw interpolation: Bullet's yaw is wrapped to (-pi, pi]
@@ -122,9 +134,8 @@ class Marks {
     this.n = n;
     // shadows
     const shadowMat = new THREE.MeshBasicMaterial({ map: shadowTexture(), transparent: true, depthWrite: false });
-    this.shadows = new THREE.InstancedMesh(new THREE.CircleGeometry(1.25 * R, 32), shadowMat, n);
+    this.shadows = new CopiedMesh(new THREE.CircleGeometry(1.25 * R, 32), n, shadowMat);
     this.shadows.position.z = 0.001;
-    this.shadows.frustumCulled = false;
     scene.add(this.shadows);
     // graph edges, drawn once per linked pair
     this.edges = run.edges;
@@ -134,25 +145,19 @@ class Marks {
       eg, new THREE.LineBasicMaterial({ color: srgb(0.22, 0.27, 0.38), transparent: true, opacity: 0.6, depthWrite: false }));
     this.edgeLines.frustumCulled = false;
     scene.add(this.edgeLines);
-    // trails: the samples of the last kTrailS seconds, fading with age
-    const dt = run.K > 1 ? (run.tEnd - run.t[0]) / (run.K - 1) : 1;
-    this.trailMax = Math.min(run.K, Math.ceil(kTrailS / dt) + 2);
-    const tg = new THREE.BufferGeometry();
-    tg.setAttribute('position', new THREE.BufferAttribute(new Float32Array(n * this.trailMax * 6), 3));
-    tg.setAttribute('color', new THREE.BufferAttribute(new Float32Array(n * this.trailMax * 8), 4));
-    this.trails = new THREE.LineSegments(tg, new THREE.LineBasicMaterial({ vertexColors: true, transparent: true, depthWrite: false }));
-    this.trails.frustumCulled = false;
-    scene.add(this.trails);
+    // trails: the last kTrailS seconds of each robot's path, fading with age
     this.colors = Array.from({ length: n }, (_, i) => robotColor(i));
+    this.trailLines = new Trails(run, this.colors);
+    this.trails = this.trailLines.group;
+    scene.add(this.trails);
     // pinned robots: gold rings
     const gold = srgb(1.0, 0.75, 0.05);
     this.pinned = run.pinned.filter((p) => p >= 0 && p < n);
-    this.pinRings = new THREE.InstancedMesh(
-      new THREE.RingGeometry(1.35 * R, 1.6 * R, 48), new THREE.MeshBasicMaterial({ color: gold, transparent: true, opacity: 0.95, depthWrite: false }),
-      Math.max(1, this.pinned.length));
-    this.pinRings.count = this.pinned.length;
+    this.pinRings = new CopiedMesh(
+      new THREE.RingGeometry(1.35 * R, 1.6 * R, 48), this.pinned.length,
+      new THREE.MeshBasicMaterial({ color: gold, transparent: true, opacity: 0.95, depthWrite: false }));
     this.pinRings.position.z = 0.004;
-    this.pinRings.frustumCulled = false;
+    this.pinRings.visible = this.pinned.length > 0;
     scene.add(this.pinRings);
     // the selected robot: a dark ring outside the pinned one
     this.selRing = new THREE.Mesh(new THREE.RingGeometry(1.7 * R, 1.9 * R, 48),
@@ -162,16 +167,15 @@ class Marks {
     scene.add(this.selRing);
     this.formation = run.formation && run.has('sx');
     if (this.formation) this.buildFormation(R, scene);
-    this.tmp = new THREE.Matrix4();
   }
 
   buildFormation(R, scene) {
     const run = this.run;
     const n = this.n;
-    this.slots = new THREE.InstancedMesh(new THREE.RingGeometry(1.08 * R, 1.3 * R, 48), new THREE.MeshBasicMaterial(), n);
+    this.slots = new CopiedMesh(new THREE.RingGeometry(1.08 * R, 1.3 * R, 48), n, new THREE.MeshBasicMaterial({ vertexColors: true }));
     for (let i = 0; i < n; ++i) this.slots.setColorAt(i, robotColor(i));
     this.slots.position.z = 0.0035;
-    this.slots.frustumCulled = false;
+    this.slotXY = new Float64Array(2 * n);
     scene.add(this.slots);
     // the leader's path: solid up to now, faint ahead (one geometry, two draw ranges)
     const pts = new Float32Array(run.K * 3);
@@ -198,23 +202,12 @@ class Marks {
     const run = this.run;
     const n = this.n;
     const poses = layer.poses;
-    for (let i = 0; i < n; ++i) {
-      this.tmp.makeTranslation(poses[i].x, poses[i].y, 0);
-      this.shadows.setMatrixAt(i, this.tmp);
-    }
-    this.shadows.instanceMatrix.needsUpdate = true;
-    const ep = this.edgeLines.geometry.attributes.position;
-    this.edges.forEach(([a, b], e) => {
-      ep.setXYZ(2 * e, poses[a].x, poses[a].y, 0.003);
-      ep.setXYZ(2 * e + 1, poses[b].x, poses[b].y, 0.003);
-    });
-    ep.needsUpdate = true;
-    this.updateTrails(time, k, poses);
-    this.pinned.forEach((p, j) => {
-      this.tmp.makeTranslation(poses[p].x, poses[p].y, 0);
-      this.pinRings.setMatrixAt(j, this.tmp);
-    });
-    this.pinRings.instanceMatrix.needsUpdate = true;
+    for (let i = 0; i < n; ++i) this.shadows.setPositionAt(i, poses[i].x, poses[i].y, 0);
+    this.shadows.commit();
+    if (this.edgeLines.visible) this.updateEdges(poses);
+    if (this.trails.visible) this.trailLines.update(time, k, poses);
+    this.pinned.forEach((p, j) => this.pinRings.setPositionAt(j, poses[p].x, poses[p].y, 0));
+    this.pinRings.commit();
     this.selRing.visible = selected >= 0;
     if (selected >= 0) this.selRing.position.set(poses[selected].x, poses[selected].y, 0.005);
     if (this.formation) {
@@ -223,41 +216,31 @@ class Marks {
       for (let i = 0; i < n; ++i) {
         const sx = c.sx[k * n + i] + u * (c.sx[k1 * n + i] - c.sx[k * n + i]);
         const sy = c.sy[k * n + i] + u * (c.sy[k1 * n + i] - c.sy[k * n + i]);
-        this.tmp.makeTranslation(sx, sy, 0);
-        this.slots.setMatrixAt(i, this.tmp);
+        this.slots.setPositionAt(i, sx, sy, 0);
+        this.slotXY[2 * i] = sx;
+        this.slotXY[2 * i + 1] = sy;
       }
-      this.slots.instanceMatrix.needsUpdate = true;
+      this.slots.commit();
       this.pathDone.geometry.setDrawRange(0, k + 1);
       this.pathAhead.geometry.setDrawRange(k, run.K - k);
       this.leaderDot.position.set(c.Lx[k] + u * (c.Lx[k1] - c.Lx[k]), c.Ly[k] + u * (c.Ly[k1] - c.Ly[k]), 0.0016);
     }
   }
 
-  updateTrails(time, k, poses) {
-    const run = this.run;
-    const n = this.n;
-    const pos = this.trails.geometry.attributes.position;
-    const col = this.trails.geometry.attributes.color;
-    let v = 0;
-    const first = Math.max(0, k - this.trailMax + 2);
-    for (let i = 0; i < n; ++i) {
-      const c = this.colors[i];
-      let px = poses[i].x, py = poses[i].y, pt = time;
-      for (let j = k; j >= first; --j) {
-        const age = time - run.t[j];
-        if (age > kTrailS) break;
-        const x = run.cols.x[j * n + i], y = run.cols.y[j * n + i];
-        const a0 = 0.8 * (1 - (time - pt) / kTrailS), a1 = 0.8 * (1 - age / kTrailS);
-        pos.setXYZ(v, px, py, 0.002);
-        col.setXYZW(v++, c.r, c.g, c.b, a0);
-        pos.setXYZ(v, x, y, 0.002);
-        col.setXYZW(v++, c.r, c.g, c.b, a1);
-        px = x; py = y; pt = run.t[j];
-      }
+  // the graph's edges, only while shown (the toggle redraws when it shows them)
+  updateEdges(poses) {
+    const p = this.edgeLines.geometry.attributes.position;
+    const a = p.array;
+    for (let e = 0; e < this.edges.length; ++e) {
+      const pa = poses[this.edges[e][0]], pb = poses[this.edges[e][1]];
+      a[6 * e] = pa.x;
+      a[6 * e + 1] = pa.y;
+      a[6 * e + 2] = 0.003;
+      a[6 * e + 3] = pb.x;
+      a[6 * e + 4] = pb.y;
+      a[6 * e + 5] = 0.003;
     }
-    this.trails.geometry.setDrawRange(0, v);
-    pos.needsUpdate = true;
-    col.needsUpdate = true;
+    p.needsUpdate = true;
   }
 }
 
@@ -267,7 +250,10 @@ export class SceneView {
     this.container = container;
     this.runs = runs;
     this.primary = runs[primary];
-    this.renderer = new THREE.WebGLRenderer({ antialias: !location.hash.includes('noaa'), preserveDrawingBuffer: true });
+    // multisampling (MSAA) costs a software GL about half its frame time, so a software GL draws
+    // without it (and #noaa in the address turns it off anywhere)
+    this.software = softwareGL();
+    this.renderer = new THREE.WebGLRenderer({ antialias: !this.software && !location.hash.includes('noaa') });
     this.renderer.setPixelRatio(window.devicePixelRatio || 1);
     this.renderer.outputColorSpace = THREE.SRGBColorSpace;
     container.appendChild(this.renderer.domElement);
@@ -287,8 +273,9 @@ export class SceneView {
         uniforms: { u_sky: { value: new THREE.Vector3(0.8, 0.85, 0.9) }, u_fog: { value: new THREE.Vector2(40, 80) } },
       }));
     this.scene.add(this.ground);
-    this.model = new RobotModel(this.primary.robot);
-    this.layers = runs.map((r) => new RunLayer(r, r === this.primary ? this.model : new RobotModel(r.robot), this.scene, { ghost: r !== this.primary }));
+    const detail = this.primary.n > kCoarseTeam ? 'coarse' : 'fine';
+    this.model = new RobotModel(this.primary.robot, { detail });
+    this.layers = runs.map((r) => new RunLayer(r, r === this.primary ? this.model : new RobotModel(r.robot, { detail }), this.scene, { ghost: r !== this.primary }));
     this.primaryLayer = this.layers[primary];
     this.marks = new Marks(this.primary, this.model, this.scene);
     this.camera = new THREE.PerspectiveCamera(kFovDeg, 1, 0.01, 1000);
@@ -358,11 +345,8 @@ export class SceneView {
     const grow = (x, y) => { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); };
     for (const p of poses) grow(p.x, p.y);
     if (this.marks.formation) {
-      for (let i = 0; i < this.primary.n; ++i) {
-        const m = new THREE.Matrix4();
-        this.marks.slots.getMatrixAt(i, m);
-        grow(m.elements[12], m.elements[13]);
-      }
+      const s = this.marks.slotXY;
+      for (let i = 0; i < this.primary.n; ++i) grow(s[2 * i], s[2 * i + 1]);
     }
     const pad = 1.5 * this.model.extent.radius;
     return {
@@ -413,7 +397,12 @@ export class SceneView {
   followDistance(b, top, target) {
     const az = (30 * Math.PI) / 180, el = (38 * Math.PI) / 180;
     const dir = new THREE.Vector3(Math.cos(el) * Math.cos(az), Math.cos(el) * Math.sin(az), -Math.sin(el));
-    const cam = new THREE.PerspectiveCamera(kFovDeg, this.camera.aspect, 0.01, 1e4);
+    if (!this.fitCamera) this.fitCamera = new THREE.PerspectiveCamera(kFovDeg, 1, 0.01, 1e4);
+    const cam = this.fitCamera;
+    if (cam.aspect !== this.camera.aspect) {
+      cam.aspect = this.camera.aspect;
+      cam.updateProjectionMatrix();
+    }
     const p = new THREE.Vector3();
     const fits = (d) => {
       cam.position.copy(target).addScaledVector(dir, -d);
@@ -439,8 +428,7 @@ export class SceneView {
     const ndc = new THREE.Vector2((px / this.width) * 2 - 1, 1 - (py / this.height) * 2);
     this.raycaster.setFromCamera(ndc, this.camera);
     const hits = this.raycaster.intersectObjects(this.primaryLayer.team.pickables(), false);
-    for (const h of hits) if (h.instanceId !== undefined) return h.instanceId;
-    return -1;
+    return hits.length ? hits[0].object.copyOf(hits[0]) : -1;
   }
 
   cameraState() {
