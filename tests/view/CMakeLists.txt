@@ -1,4 +1,4 @@
-# `tocsim view` tests (ctest label view, in the default suite: about a minute on 2 cores). The
+# `tocsim view` tests (ctest label view, in the default suite: about two minutes on 2 cores). The
 # pages are opened from file:// in Debian's chromium (headless, SwiftShader GL) through
 # puppeteer-core from the viewer's npm packages; without node, npm or chromium they are reported
 # skipped, with what to install.
@@ -12,7 +12,7 @@ gtest_discover_tests(view_test PROPERTIES LABELS view)
 find_program(TOCSIM_CHROMIUM NAMES chromium chromium-browser)
 set(runs ${CMAKE_CURRENT_BINARY_DIR}/runs)
 set(here ${CMAKE_CURRENT_SOURCE_DIR})
-set(cases run formation anomaly compare sweep)
+set(cases run formation anomaly compare sweep team)
 if(NOT TOCSIM_VIEW_MODULES)
   set(skip "node and npm were not found when tocsim was configured (scripts/install-deps.sh)")
 elseif(NOT TOCSIM_CHROMIUM)

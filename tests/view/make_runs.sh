@@ -3,7 +3,9 @@
 #   make_runs.sh TOCSIM RUNS_DIR
 # bullet/ (six burgers on Bullet, 1 s: slip and pitch columns), formation/ (the wedge, 4 s),
 # compare/ (tocsim compare, 0.4 s), sweep/ (tiny.sweep.yaml, two runs, every page with --all),
-# wheelie/ (a pioneer at 7 N m towards 400 m/s: stopped by a wheelie, exit 1, its folder written).
+# wheelie/ (a pioneer at 7 N m towards 400 m/s: stopped by a wheelie, exit 1, its folder written),
+# team/ (100 burgers on the ideal engine, 20 s, every 20th tick: the page the frame times are
+# measured on in the suite; scripts/bench-view.sh measures a 60 s Bullet run's).
 set -euo pipefail
 tocsim=$1
 runs=$2
@@ -24,3 +26,6 @@ if "$tocsim" run "$worlds/pioneer_slip.yaml" --set tau_max=7 --set 'reference={v
   exit 1
 fi
 "$tocsim" view "$runs/wheelie"
+"$tocsim" run "$worlds/six_robots.yaml" --engine ideal --duration 20 --log-every 20 \
+    --set 'robots={count: 100, columns: 10, spacing: 0.6, v: [0, 0.2], omega: [-1, 1]}' \
+    --out "$runs/team" -q --view >/dev/null

@@ -1,7 +1,7 @@
 // Browser tests of `tocsim view`: the pages it writes, opened from file:// in Debian's chromium
 // (headless, software GL), driven through the DevTools protocol with puppeteer-core.
 //   node view_test.cjs CASE --modules DIR --chromium BIN --runs DIR
-// CASE: run | formation | anomaly | compare | sweep | measure. Oracles are the run folders' own files
+// CASE: run | formation | anomaly | compare | sweep | team | measure. Oracles are the run folders' own files
 // (trace.csv read here, independently of the page), the camera's projection computed here, and
 // the pixels of a real screenshot. Prints "N passed, N failed" and exits non-zero on a failure.
 'use strict';
@@ -27,6 +27,10 @@ const kPoseTol = 1e-6;        // m and rad: the issue's bound; poses are Float64
 const kFloat32Rel = 1e-6;     // plots carry Float32: 2^-24 relative rounding, with margin
 const kColorTol = 14;         // of 255 per channel: MSAA edge blending and sRGB round trips
 const kViewport = { width: 1280, height: 720, deviceScaleFactor: 1 };
+const kTrailS = 2.0;          // s: the page's trail length, as the renderer's
+const kTrailEdge = 1e-4;      // s: the trail's end, drawn from Float32 times (2^-24 of 20 s, with margin)
+const kTeamFrames = 300;      // animation frames the 100-robot page is played for
+const kTeamPlayMs = 40000;    // or at most this long, on a loaded machine (then fewer frames)
 
 let passed = 0;
 let failed = 0;
@@ -289,6 +293,73 @@ async function sweepCase(browser) {
   await page.close();
 }
 
+// the frame-time numbers of a played page, printed (never asserted: the machine may be loaded)
+function printFrameStats(what, stats) {
+  const f = (o) => `median ${o.p50?.toFixed(1)} ms, p95 ${o.p95?.toFixed(1)} ms, max ${o.max?.toFixed(1)} ms, ${o.over_16_7} of ${o.count} over 16.7 ms`;
+  console.log(`${what}: frame interval ${f(stats.interval_ms)}; page work per frame ${f(stats.work_ms)}`);
+}
+
+// robot i's trail as drawn: each drawn point (alpha > 0) is a sample's position (Float32) at or
+// before sample k, and every sample of the last kTrailS seconds is drawn (the ends within a
+// Float32 rounding of the times: kTrailEdge)
+function checkTrail(points, trace, times, k, now, i, what) {
+  const sampleOf = new Map(times.map((t, j) => [Math.fround(t), j]));
+  const drawn = points.filter((p) => p.alpha > 0);
+  let worst = 0;
+  let strays = 0;
+  const seen = new Set();
+  for (const p of drawn) {
+    const j = sampleOf.get(p.t);
+    if (j === undefined || j > k || now - times[j] > kTrailS + kTrailEdge) { strays += 1; continue; }
+    seen.add(j);
+    const r = trace.get(times[j])[i];
+    worst = Math.max(worst, Math.abs(p.x - r.x) / Math.max(1, Math.abs(r.x)), Math.abs(p.y - r.y) / Math.max(1, Math.abs(r.y)));
+  }
+  let missing = 0;
+  for (let j = k; j >= 1 && now - times[j] <= kTrailS - kTrailEdge; --j) if (!seen.has(j)) missing += 1;
+  check(strays === 0 && missing === 0 && drawn.length > 0, `${what}: robot ${i}'s trail is its last ${kTrailS} s of samples (${drawn.length} drawn, ${missing} missing, ${strays} not)`);
+  check(worst <= kFloat32Rel, `${what}: robot ${i}'s trail points are its trace's positions (worst relative ${worst})`);
+}
+
+// a 100-robot page played for kTeamFrames animation frames: its frame times printed, then the
+// trails, poses, a selected robot's plots and the console checked
+async function teamCase(browser) {
+  const dir = path.join(runs, 'team');
+  const trace = readTrace(dir);
+  const t0 = Date.now();
+  const p = await openPage(browser, path.join(dir, 'view.html'));
+  const { page } = p;
+  console.log(`team page: ready ${Date.now() - t0} ms after it started loading`);
+  const n = await page.evaluate(() => window.tocsimView.robotCount());
+  check(n === 100, `team page: 100 robots (${n})`);
+  const times = await page.evaluate(() => window.tocsimView.sampleTimes());
+  await page.evaluate(() => { window.tocsimView.setCamera('follow'); window.tocsimView.seek(0); window.tocsimView.setSpeed(0.25); window.tocsimView.resetFrameStats(); window.tocsimView.play(); });
+  const frames = await page.waitForFunction((m) => window.tocsimView.frameStats().interval_ms.count >= m, { timeout: kTeamPlayMs }, kTeamFrames).then(() => true, () => false);
+  await page.evaluate(() => window.tocsimView.pause());
+  const stats = await page.evaluate(() => window.tocsimView.frameStats());
+  printFrameStats(`team page, ${frames ? kTeamFrames + ' frames' : 'the frames of ' + kTeamPlayMs / 1000 + ' s'} at 0.25x`, stats);
+  check(stats.interval_ms.count >= 3, `team page: playing draws frames (${stats.interval_ms.count})`);
+  // the trails after playing (written slot by slot) and after a seek back (written whole)
+  for (const back of [false, true]) {
+    const now = back ? times[Math.floor(times.length / 3)] + 0.3 * (times[1] - times[0]) : await page.evaluate(() => window.tocsimView.time());
+    if (back) await page.evaluate((tt) => window.tocsimView.seek(tt), now);
+    let k = 0;
+    while (k + 1 < times.length && times[k + 1] <= now) ++k;
+    for (const i of [0, 37, 99]) {
+      checkTrail(await page.evaluate((r) => window.tocsimView.trailPoints(r), i), trace, times, k, now, i, `team page ${back ? 'after a seek back' : 'after playing'}`);
+    }
+  }
+  await checkPoses(page, trace, 'team page');
+  // a robot's plots: its columns are decoded when it is selected
+  await page.evaluate(() => window.tocsimView.select(42));
+  const data = await page.evaluate(() => window.tocsimView.plotData(0));
+  let worst = 0;
+  data[0].forEach((tt, j) => { const r = trace.get(tt)[42]; worst = Math.max(worst, Math.abs(data[1][j] - r.wR) / Math.max(1e-3, Math.abs(r.wR))); });
+  check(data[0].length === times.length && worst <= kFloat32Rel, `team page: robot 42's wheel-speed plot is its trace (worst relative ${worst})`);
+  checkClean(p, 'team page');
+  await page.close();
+}
+
 // frame times while playing at 1x (for the README): not asserted
 async function measureCase(browser) {
   const t0 = Date.now();
@@ -300,22 +371,24 @@ async function measureCase(browser) {
   await page.evaluate(() => { window.tocsimView.seek(0); window.tocsimView.resetFrameStats(); window.tocsimView.play(); });
   await new Promise((r) => setTimeout(r, seconds * 1000));
   const stats = await page.evaluate(() => window.tocsimView.frameStats());
-  console.log(JSON.stringify(stats, null, 1));
+  printFrameStats(`${opt('--page')}, ${seconds} s at 1x`, stats);
+  console.log(JSON.stringify(stats));
   checkClean(p, 'measured page');
   await page.close();
 }
 
 async function main() {
-  const cases = { run: runCase, formation: formationCase, anomaly: anomalyCase, compare: compareCase, sweep: sweepCase, measure: measureCase };
+  const cases = { run: runCase, formation: formationCase, anomaly: anomalyCase, compare: compareCase, sweep: sweepCase, team: teamCase, measure: measureCase };
   if (!cases[testCase]) throw new Error(`unknown case ${testCase}`);
   const browser = await puppeteer.launch({
     executablePath: chromium,
     headless: true,
     args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--allow-file-access-from-files', '--disable-gpu-sandbox',
-      // frames as fast as the page draws them: headless chromium otherwise paces rAF to its own
-      // timer (a frame every 83-400 ms here whatever the page's work)
-      '--disable-frame-rate-limit', '--disable-gpu-vsync', '--disable-background-timer-throttling',
-      '--disable-renderer-backgrounding', '--disable-backgrounding-occluded-windows'],
+      // chromium's own frame pacing (a 60 Hz grid: an animation frame once the last one was
+      // drawn), so a frame interval is a frame shown; --disable-frame-rate-limit would fire
+      // animation frames faster than a software GL draws them and queue the GPU work until one
+      // buffer upload blocks for seconds (17 s measured on a 100-robot page)
+      '--disable-background-timer-throttling', '--disable-renderer-backgrounding', '--disable-backgrounding-occluded-windows'],
   });
   try {
     await cases[testCase](browser);
