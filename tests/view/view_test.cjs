@@ -293,10 +293,37 @@ async function sweepCase(browser) {
   await page.close();
 }
 
+// the CPU time (ms) the browser's processes have used so far: chromium and its children, from
+// Linux's /proc (software GL draws on the CPU, so this is a frame's whole cost, and unlike the
+// frame interval it does not grow with the time other work takes the cores)
+function browserCpuMs(browser) {
+  const tick = 1000 / Number(require('node:child_process').execSync('getconf CLK_TCK').toString());
+  const stats = new Map();
+  for (const d of fs.readdirSync('/proc')) {
+    if (!/^\d+$/.test(d)) continue;
+    try {
+      const text = fs.readFileSync(`/proc/${d}/stat`, 'utf8');
+      const f = text.slice(text.lastIndexOf(')') + 2).split(' ');  // from field 3, the state
+      stats.set(Number(d), { ppid: Number(f[1]), cpu: Number(f[11]) + Number(f[12]) });
+    } catch {
+      // a process that ended while the list was read
+    }
+  }
+  let total = 0;
+  const todo = [browser.process().pid];
+  while (todo.length) {
+    const pid = todo.pop();
+    total += stats.get(pid)?.cpu || 0;
+    for (const [c, st] of stats) if (st.ppid === pid) todo.push(c);
+  }
+  return total * tick;
+}
+
 // the frame-time numbers of a played page, printed (never asserted: the machine may be loaded)
-function printFrameStats(what, stats) {
+function printFrameStats(what, stats, cpuMs) {
   const f = (o) => `median ${o.p50?.toFixed(1)} ms, p95 ${o.p95?.toFixed(1)} ms, max ${o.max?.toFixed(1)} ms, ${o.over_16_7} of ${o.count} over 16.7 ms`;
-  console.log(`${what}: frame interval ${f(stats.interval_ms)}; page work per frame ${f(stats.work_ms)}`);
+  console.log(`${what}: frame interval ${f(stats.interval_ms)}; page work per frame ${f(stats.work_ms)}; ` +
+    `chromium's CPU time ${(cpuMs / Math.max(1, stats.interval_ms.count)).toFixed(1)} ms per frame (all its processes)`);
 }
 
 // robot i's trail as drawn: each drawn point (alpha > 0) is a sample's position (Float32) at or
@@ -333,11 +360,12 @@ async function teamCase(browser) {
   const n = await page.evaluate(() => window.tocsimView.robotCount());
   check(n === 100, `team page: 100 robots (${n})`);
   const times = await page.evaluate(() => window.tocsimView.sampleTimes());
+  const cpu0 = browserCpuMs(browser);
   await page.evaluate(() => { window.tocsimView.setCamera('follow'); window.tocsimView.seek(0); window.tocsimView.setSpeed(0.25); window.tocsimView.resetFrameStats(); window.tocsimView.play(); });
   const frames = await page.waitForFunction((m) => window.tocsimView.frameStats().interval_ms.count >= m, { timeout: kTeamPlayMs }, kTeamFrames).then(() => true, () => false);
   await page.evaluate(() => window.tocsimView.pause());
   const stats = await page.evaluate(() => window.tocsimView.frameStats());
-  printFrameStats(`team page, ${frames ? kTeamFrames + ' frames' : 'the frames of ' + kTeamPlayMs / 1000 + ' s'} at 0.25x`, stats);
+  printFrameStats(`team page, ${frames ? kTeamFrames + ' frames' : 'the frames of ' + kTeamPlayMs / 1000 + ' s'} at 0.25x`, stats, browserCpuMs(browser) - cpu0);
   check(stats.interval_ms.count >= 3, `team page: playing draws frames (${stats.interval_ms.count})`);
   // the trails after playing (written slot by slot) and after a seek back (written whole)
   for (const back of [false, true]) {
@@ -368,10 +396,11 @@ async function measureCase(browser) {
   console.log(`page ready in ${Date.now() - t0} ms`);
   if (opt('--camera')) await page.evaluate((m) => window.tocsimView.setCamera(m), opt('--camera'));
   const seconds = Number(opt('--seconds', '10'));
+  const cpu0 = browserCpuMs(browser);
   await page.evaluate(() => { window.tocsimView.seek(0); window.tocsimView.resetFrameStats(); window.tocsimView.play(); });
   await new Promise((r) => setTimeout(r, seconds * 1000));
   const stats = await page.evaluate(() => window.tocsimView.frameStats());
-  printFrameStats(`${opt('--page')}, ${seconds} s at 1x`, stats);
+  printFrameStats(`${opt('--page')}, ${seconds} s at 1x`, stats, browserCpuMs(browser) - cpu0);
   console.log(JSON.stringify(stats));
   checkClean(p, 'measured page');
   await page.close();

@@ -1,8 +1,8 @@
-// n copies of one shape drawn in ONE draw call, each copy's vertices placed on the CPU. An
-// InstancedMesh is one call too, but a software GL (SwiftShader, what headless Chromium has on a
-// machine with no GPU) runs an instanced call once per instance, with its setup and thread
-// hand-off each time: a 100-robot team cost about 0.1 ms per instance and mesh, most of a frame.
-// Placing ~500 vertices per robot on the CPU costs less than that, and one buffer upload.
+// n copies of one shape drawn in ONE draw call, each copy's vertices placed on the CPU, instead of
+// an InstancedMesh. On the software GL headless Chromium has on a machine with no GPU
+// (SwiftShader), the frame time of a 100-robot team was measured lower this way (by 10 to 20 %,
+// in noisy measurements on a loaded machine), for ~300 vertices per robot placed in JavaScript
+// and one buffer upload per mesh; picking is a plain raycast on the copies' triangles.
 import * as THREE from 'three';
 
 export class CopiedMesh extends THREE.Mesh {
