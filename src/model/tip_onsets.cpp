@@ -51,6 +51,8 @@ std::vector<Eigen::Vector3d> LowCandidates(const Geometry& g, const Eigen::Isome
       }
       break;
     }
+    case GeometryType::kMesh:
+      break;  // collision shapes are never meshes (the URDF reader refuses them)
   }
   return out;
 }

@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdint>
+#include <map>
 #include <numbers>
+#include <set>
+#include <type_traits>
 
 namespace tocsim::view {
 namespace {
@@ -25,9 +29,12 @@ std::vector<std::size_t> KeptTicks(const RunFolderData& run, const Sampling& s) 
 template <typename T>
 json Column(const std::vector<T>& values) {
   static_assert(std::endian::native == std::endian::little, "the page reads little-endian arrays");
+  static_assert(std::is_same_v<T, double> || std::is_same_v<T, float> ||
+                std::is_same_v<T, std::uint32_t>);
   const std::string_view bytes(reinterpret_cast<const char*>(values.data()),
                                values.size() * sizeof(T));
-  return {{"dtype", sizeof(T) == 8 ? "f64" : "f32"}, {"b64", Base64(bytes)}};
+  const char* dtype = std::is_same_v<T, double> ? "f64" : std::is_same_v<T, float> ? "f32" : "u32";
+  return {{"dtype", dtype}, {"b64", Base64(bytes)}};
 }
 
 // robot-major trace column `name` at the kept ticks, sample-major (k * n + i), as T
@@ -155,6 +162,16 @@ json RobotJson(const model::RobotDescription& robot) {
   };
   static const char* kType[] = {"box", "cylinder", "sphere", "mesh"};
   json links = json::array();
+  // each visual mesh once: positions (f32, file units) and triangle indices (u32)
+  json meshes = json::array();
+  std::map<const model::TriangleMesh*, std::size_t> mesh_index;
+  const auto mesh_of = [&](const model::TriangleMesh& m) {
+    auto [it, added] = mesh_index.try_emplace(&m, meshes.size());
+    if (added) {
+      meshes.push_back({{"positions", Column(m.positions)}, {"indices", Column(m.indices)}});
+    }
+    return it->second;
+  };
   for (std::size_t l = 0; l < robot.links.size(); ++l) {
     const model::Link& link = robot.links[l];
     json j;
@@ -176,11 +193,15 @@ json RobotJson(const model::RobotDescription& robot) {
                          {"radius", g.radius_m},
                          {"length", g.length_m},
                          {"rgba", {v.rgba[0], v.rgba[1], v.rgba[2], v.rgba[3]}}});
+      if (g.type == model::GeometryType::kMesh) {
+        visuals.back()["mesh"] = mesh_of(*g.mesh);
+        visuals.back()["scale"] = {g.mesh_scale.x(), g.mesh_scale.y(), g.mesh_scale.z()};
+      }
     }
     j["visuals"] = std::move(visuals);
     links.push_back(std::move(j));
   }
-  return {{"name", robot.name}, {"links", std::move(links)}};
+  return {{"name", robot.name}, {"links", std::move(links)}, {"meshes", std::move(meshes)}};
 }
 
 // the per-robot columns the page has, with their element sizes
@@ -221,9 +242,20 @@ std::size_t EstimateRunBytes(const RunFolderData& run, const Sampling& sampling)
   const std::size_t per_robot = 8 * cs.f64.size() + 4 * (cs.f32.size() + 2);  // + wheel angles
   const std::size_t per_tick = 8 * (run.formation ? 3 : 2) + 4 * (run.formation ? 4 : 2);
   const std::size_t n = static_cast<std::size_t>(run.n_robots);
+  // the robot's meshes, each once
+  std::size_t mesh_bytes = 0;
+  std::set<const model::TriangleMesh*> meshes;
+  for (const model::Link& link : run.robot.links) {
+    for (const model::Visual& v : link.visuals) {
+      const model::TriangleMesh* m = v.geometry.mesh.get();
+      if (m != nullptr && meshes.insert(m).second) {
+        mesh_bytes += Base64Size(4 * m->positions.size()) + Base64Size(4 * m->indices.size());
+      }
+    }
+  }
   // the columns as base64, and around them the summary embedded whole and the robot's tree
   return Base64Size(sampling.samples * (n * per_robot + per_tick)) + run.summary.dump().size() +
-         8192;
+         mesh_bytes + 8192;
 }
 
 json RunJson(const RunFolderData& run, const Sampling& sampling, const std::string& label) {

@@ -29,3 +29,4 @@ fi
 "$tocsim" run "$worlds/six_robots.yaml" --engine ideal --duration 20 --log-every 20 \
     --set 'robots={count: 100, columns: 10, spacing: 0.6, v: [0, 0.2], omega: [-1, 1]}' \
     --out "$runs/team" -q --view >/dev/null
+"$tocsim" run "$worlds/six_robots_meshes.yaml" --duration 0.5 --out "$runs/mesh" -q --view

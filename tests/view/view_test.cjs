@@ -220,6 +220,24 @@ async function runCase(browser) {
   await page.close();
 }
 
+// a robot drawn from visual meshes: the page holds the body's triangles as the STL file has them,
+// draws each robot where the trace puts it, and in its colour where the camera projects it
+async function meshCase(browser) {
+  const dir = path.join(runs, 'mesh');
+  const trace = readTrace(dir);
+  const p = await openPage(browser, path.join(dir, 'view.html'));
+  const { page } = p;
+  await checkPoses(page, trace, 'mesh page');
+  const stl = fs.readFileSync(path.join(dir, 'meshes', 'burger_base.stl'));
+  const triangles = stl.readUInt32LE(80);
+  const drawn = await page.evaluate(() => window.tocsimView.three().model.links[0].visuals[0].geom.attributes.position.count);
+  check(drawn === 3 * triangles, `mesh page: the body is the STL's ${triangles} triangles (${drawn} vertices drawn)`);
+  const times = await page.evaluate(() => window.tocsimView.sampleTimes());
+  await checkScreenshot(page, trace, times[Math.floor(times.length / 2)], 'mesh page');
+  checkClean(p, 'mesh page');
+  await page.close();
+}
+
 async function formationCase(browser) {
   const dir = path.join(runs, 'formation');
   const p = await openPage(browser, path.join(dir, 'view.html'));
@@ -407,7 +425,7 @@ async function measureCase(browser) {
 }
 
 async function main() {
-  const cases = { run: runCase, formation: formationCase, anomaly: anomalyCase, compare: compareCase, sweep: sweepCase, team: teamCase, measure: measureCase };
+  const cases = { run: runCase, mesh: meshCase, formation: formationCase, anomaly: anomalyCase, compare: compareCase, sweep: sweepCase, team: teamCase, measure: measureCase };
   if (!cases[testCase]) throw new Error(`unknown case ${testCase}`);
   const browser = await puppeteer.launch({
     executablePath: chromium,

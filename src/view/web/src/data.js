@@ -12,13 +12,16 @@ function bytesOf(b64) {
   return bytes;
 }
 
-function decodeColumn(col) {
+// a typed array from its base64: f64, f32, or u32 (a mesh's triangle indices)
+export function decodeColumn(col) {
   const bytes = bytesOf(col.b64);
-  const size = col.dtype === 'f64' ? 8 : col.dtype === 'f32' ? 4 : 0;
+  const size = col.dtype === 'f64' ? 8 : col.dtype === 'f32' || col.dtype === 'u32' ? 4 : 0;
   if (!size) throw new Error(`unknown column type ${col.dtype}`);
   if (bytes.length % size !== 0) throw new Error(`a ${col.dtype} column of ${bytes.length} bytes`);
   // fromBase64's buffer is the array's own, from offset 0
-  return size === 8 ? new Float64Array(bytes.buffer, 0, bytes.length / 8) : new Float32Array(bytes.buffer, 0, bytes.length / 4);
+  if (size === 8) return new Float64Array(bytes.buffer, 0, bytes.length / 8);
+  if (col.dtype === 'u32') return new Uint32Array(bytes.buffer, 0, bytes.length / 4);
+  return new Float32Array(bytes.buffer, 0, bytes.length / 4);
 }
 
 // the columns, each decoded the first time it is read (a plot's columns only when a robot is

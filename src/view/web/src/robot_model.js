@@ -3,6 +3,7 @@
 // LinkPoses (src/render/renderer.cpp). World frame: x, y on the ground, z up, metres.
 import * as THREE from 'three';
 import { CopiedMesh } from './copied_mesh.js';
+import { decodeColumn } from './data.js';
 
 // the identity colours of the renderer (src/render/scene.cpp, RobotColor: "tab10", cycled)
 const kPalette = [
@@ -35,7 +36,19 @@ const markerDisc = new THREE.CircleGeometry(1, 24);
 const ghostRing = new THREE.RingGeometry(1.15, 1.7, 32);
 export const kCoarseTeam = 16;  // more robots than this are drawn coarse
 
-function shapeOf(v, detail) {
+// a visual mesh of the page data (file units, flat-shaded like the renderer's: each triangle's
+// normal from its winding)
+function meshGeometry(m) {
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(decodeColumn(m.positions), 3));
+  g.setIndex(new THREE.BufferAttribute(decodeColumn(m.indices), 1));
+  const flat = g.toNonIndexed();
+  flat.computeVertexNormals();
+  return flat;
+}
+
+function shapeOf(v, detail, meshes) {
+  if (v.type === 'mesh') return { geom: meshes[v.mesh], scale: new THREE.Vector3(...v.scale) };
   if (v.type === 'box') return { geom: unitBox, scale: new THREE.Vector3(...v.size) };
   if (v.type === 'cylinder') {
     return { geom: kShapes[detail].cylinder, scale: new THREE.Vector3(v.radius, v.radius, v.length) };
@@ -46,13 +59,14 @@ function shapeOf(v, detail) {
 // the robot's description, with each link's and visual's fixed transforms as matrices
 export class RobotModel {
   constructor(desc, { detail = 'fine' } = {}) {
+    const meshes = (desc.meshes || []).map(meshGeometry);
     this.links = desc.links.map((l) => ({
       parent: l.parent,
       X_PJ: matrixOf(l.X_PJ),
       axis: new THREE.Vector3(...l.axis),
       wheel: l.wheel,
       visuals: l.visuals.map((v) => {
-        const s = shapeOf(v, detail);
+        const s = shapeOf(v, detail, meshes);
         const S = new THREE.Matrix4().makeScale(s.scale.x, s.scale.y, s.scale.z);
         // X_LGs: the unit shape's pose with its scale; X_LG, rigid, places `shape`, scaled
         return { geom: s.geom, X_LGs: matrixOf(v.X_LG).multiply(S), X_LG: matrixOf(v.X_LG), shape: s.geom.clone().applyMatrix4(S), rgba: v.rgba };
