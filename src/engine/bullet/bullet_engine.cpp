@@ -1,5 +1,5 @@
 // The rigid-body engine: URDF robots as Bullet btMultiBody trees on a static plane, driven by the
-// loop's wheel torques held over each tick (ALGORITHM.md section 3; issue 3).
+// loop's wheel torques held over each tick (ALGORITHM.md section 3).
 //
 // Frames, Drake's way: W world (z up, ground at z = 0), B a robot's base link frame (URDF: origin
 // at the axle midpoint, x forward), L any link frame, I a link's URDF inertial frame, P the
@@ -260,7 +260,7 @@ class BulletEngine final : public Engine {
   void AssignIslands();
   // the islands' audits summed in robot order into report_.energy
   void FinishAudit();
-  // the islands, from robots that may touch within the next tick of dt (issue 8)
+  // the islands, from robots that may touch within the next tick of dt
   std::vector<ReachSphere> ReachSpheres(double dt_s, double gap_m) const;
   std::vector<int> TouchGroups(double dt_s) const;
   void Regroup(double dt_s);
@@ -281,7 +281,7 @@ class BulletEngine final : public Engine {
   // kinetic plus potential energy of one robot (J); its potential part in *potential_J
   double Energy(const btMultiBody& mb, double* potential_J = nullptr) const;
 
-  // the energy audit and its re-run of ticks that create energy (issue 10), per robot of an
+  // the energy audit and its re-run of ticks that create energy, per robot of an
   // island (`robots`); *out is sized for every robot
   void SaveTick(std::span<const int> robots, TickStart* out) const;
   void RestoreTick(std::span<const int> robots, const TickStart& start);
@@ -335,7 +335,7 @@ class BulletEngine final : public Engine {
   // when the islands change), so each thread keeps stepping the same Bullet worlds
   std::vector<std::vector<int>> thread_islands_;
 
-  // reporting (issue 10)
+  // reporting
   Eigen::Vector3d a_BR_ = Eigen::Vector3d::UnitY(), a_BL_ = Eigen::Vector3d::UnitY();  // axes
   TipTorques tips_;
   model::RigidReport report_;
@@ -595,7 +595,7 @@ Eigen::Vector2d BulletEngine::WheelSlip(int i) const {
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   const auto slip = [&](const Eigen::Vector3d& p_BW, const Eigen::Vector3d& a_B, int link) {
     // the wheel's own angular velocity: the chassis's plus the joint rate about the axle, so a
-    // pitching chassis does not show as slip (issue 10)
+    // pitching chassis does not show as slip
     const Eigen::Vector3d a_W = X_WB.linear() * a_B;
     const Eigen::Vector3d w_wheel = w_W + mb.getJointVel(link) * a_W;
     const Eigen::Vector3d p_W = X_WB.linear() * p_BW;
