@@ -2,8 +2,8 @@
 // the fair saturated-linear baseline of ALGORITHM.md section 7 (the loop's clamp saturates it).
 #include <algorithm>
 
-#include "control/consensus_law.h"
 #include "control/laws.h"
+#include "control/nominal_torques.h"
 #include "model/law.h"
 
 namespace tocsim::control {

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <vector>
 
-#include "control/consensus_law.h"
 #include "control/laws.h"
+#include "control/nominal_torques.h"
 #include "model/law.h"
 
 namespace tocsim::control {

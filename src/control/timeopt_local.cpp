@@ -4,8 +4,8 @@
 // positive diagonal scaling of a nonsingular M-matrix.
 #include <vector>
 
-#include "control/consensus_law.h"
 #include "control/laws.h"
+#include "control/nominal_torques.h"
 #include "model/law.h"
 
 namespace tocsim::control {

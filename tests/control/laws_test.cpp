@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "control/consensus_law.h"
 #include "control/controller.h"
+#include "control/nominal_torques.h"
 
 namespace tocsim::control {
 namespace {

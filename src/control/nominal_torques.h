@@ -1,5 +1,6 @@
 #pragma once
-/// \file The consensus law of the paper, eq. 20, shared by every built-in controller.
+/// \file The consensus law of the paper, eq. 20: the nominal torques the paper's laws scale
+/// (consensus.cpp, timeopt.cpp and timeopt_local.cpp each add their alpha; relay has its own).
 
 #include <span>
 

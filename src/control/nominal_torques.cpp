@@ -1,4 +1,4 @@
-#include "control/consensus_law.h"
+#include "control/nominal_torques.h"
 
 #include <algorithm>
 #include <cmath>
