@@ -56,6 +56,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
+# trace.h5 (io/trace_h5.h): Debian's serial libhdf5, C API
+find_package(HDF5 REQUIRED COMPONENTS C)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 include(GNUInstallDirs)

@@ -29,3 +29,8 @@ target_link_libraries(tocsim_plugin_bench PRIVATE tocsim_factory tocsim_io bench
 target_compile_definitions(tocsim_plugin_bench PRIVATE TOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            TIMEOPT_LOCAL_C_PLUGIN="$<TARGET_FILE:timeopt_local_c>")
 add_dependencies(tocsim_plugin_bench timeopt_local_c)
+
+# trace.h5 against trace.csv: write (a 100-robot run with each writer, and with none) and read
+add_executable(tocsim_trace_bench trace_bench.cpp)
+target_link_libraries(tocsim_trace_bench PRIVATE tocsim_factory tocsim_io benchmark::benchmark)
+target_compile_definitions(tocsim_trace_bench PRIVATE TOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

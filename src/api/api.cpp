@@ -177,7 +177,7 @@ std::vector<RunResult> RunMany(const std::vector<World>& worlds, const RunOption
 RunResult ReadRun(const std::filesystem::path& dir) {
   auto summary = io::Summary::Read(dir);
   if (!summary) throw api::ToError(summary.error());
-  auto table = io::ReadTrace(io::In(dir, io::kTraceFile));
+  auto table = io::ReadTrace(io::TraceIn(dir));
   if (!table) throw api::ToError(table.error());
 
   // rows are (tick, robot) in robot order; the robot column says how many robots there are

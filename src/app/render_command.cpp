@@ -338,7 +338,7 @@ core::Status PlayTrace(const io::CsvTable& T, const RunFolder& folder, bool quie
 
 int RenderRun(const RenderArgs& a) {
   const std::filesystem::path dir = a.run_dir;
-  const std::filesystem::path trace_path = io::In(dir, io::kTraceFile);
+  const std::filesystem::path trace_path = io::TraceIn(dir);
   auto p = PlaybackFor(a);
   if (!p) return Report(p.error());
   if (auto s = CheckHasTrace(dir, trace_path); !s) return Report(s.error());

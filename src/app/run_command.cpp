@@ -5,6 +5,7 @@
 #include "app/commands.h"
 #include "app/progress.h"
 #include "app/run_pipeline.h"
+#include "io/run_folder.h"
 #include "io/trace_writer.h"
 #include "io/world_schema.h"
 #include "model/engine_kind.h"
@@ -82,7 +83,9 @@ void PrintSummary(const model::RunSummary& s, const std::filesystem::path& dir) 
                   static_cast<long long>(s.rigid->contacts.count), s.rigid->contacts.max_force_N);
     }
   }
-  std::printf("  outputs               %s/{trace.csv,summary.json}\n", dir.string().c_str());
+  const std::string trace =
+      io::HasTrace(dir) ? io::TraceIn(dir).filename().string() + "," : std::string();
+  std::printf("  outputs               %s/{%ssummary.json}\n", dir.string().c_str(), trace.c_str());
   PrintWarnings(s.warnings);
 }
 

@@ -7,10 +7,11 @@
 ///   the resolved sweep (absolute world path, axes, seeds). Nothing else is needed to run a point.
 /// - `tocsim sweep DIR --task I` runs exactly run I (0 <= I < runs) of DIR/sweep.json. It works
 ///   in DIR/runs/.NNNN.tmp.PID and renames the result to DIR/runs/NNNN: an ordinary run folder
-///   (trace.csv, summary.json, world.yaml, robot.urdf) plus timing.json, or, when the run failed,
-///   error.txt with the message. A run folder is therefore whole or absent. Exit 0 when the run
-///   succeeded, 1 when it failed, 2 when I or DIR is wrong, 130 when interrupted (nothing kept).
-///   Tasks of one sweep may run concurrently on any machine that sees DIR.
+///   (its trace unless `keep: summary`, summary.json, world.yaml, robot.urdf) plus timing.json,
+///   or, when the run failed, error.txt with the message. A run folder is therefore whole or
+///   absent. Exit 0 when the run succeeded, 1 when it failed, 2 when I or DIR is wrong, 130 when
+///   interrupted (nothing kept). Tasks of one sweep may run concurrently on any machine that sees
+///   DIR.
 /// - A run is done when DIR/runs/NNNN/summary.json is complete and its world.yaml is the
 ///   resolved point; done runs are skipped unless --force.
 /// - `tocsim sweep --gather DIR` aggregates the run folders that exist into sweep.csv, timing.csv,

@@ -101,6 +101,7 @@ core::Result<model::RunSummary> RunAttempts(const io::SweepSpec& spec, std::uint
     RunRequest request;
     request.out_dir = out;
     request.quiet = true;
+    request.write_trace = spec.keep_traces;
     // the runs are the sweep's parallelism (-j N local processes, one CPU per Slurm task): each
     // run steps on one thread, which never changes its result
     request.engine_options.threads = 1;

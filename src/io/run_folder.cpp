@@ -15,9 +15,21 @@ namespace tocsim::io {
 
 const std::vector<std::string>& RunOwnedFiles() {
   static const std::vector<std::string> kOwned = {
-      std::string(kTraceFile), std::string(kSummaryFile), std::string(kRobotFile),
-      std::string(kWorldFile), std::string(kProfileFile)};
+      std::string(kTraceFile), std::string(kTraceH5File), std::string(kSummaryFile),
+      std::string(kRobotFile), std::string(kWorldFile),   std::string(kProfileFile)};
   return kOwned;
+}
+
+std::filesystem::path TraceIn(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(In(dir, kTraceFile), ec)) return In(dir, kTraceFile);
+  if (std::filesystem::is_regular_file(In(dir, kTraceH5File), ec)) return In(dir, kTraceH5File);
+  return In(dir, kTraceFile);
+}
+
+bool HasTrace(const std::filesystem::path& dir) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(TraceIn(dir), ec);
 }
 
 namespace {

@@ -22,6 +22,8 @@ namespace tocsim::io {
 
 /// The files of a run folder.
 inline constexpr std::string_view kTraceFile = "trace.csv";
+/// The trace as HDF5 (`output.trace: hdf5`; io/trace_h5.h), instead of trace.csv.
+inline constexpr std::string_view kTraceH5File = "trace.h5";
 inline constexpr std::string_view kSummaryFile = "summary.json";
 inline constexpr std::string_view kWorldFile = "world.yaml";
 inline constexpr std::string_view kRobotFile = "robot.urdf";
@@ -51,6 +53,13 @@ const std::vector<std::string>& RunOwnedFiles();
 inline std::filesystem::path In(const std::filesystem::path& dir, std::string_view name) {
   return dir / std::filesystem::path(name);
 }
+
+/// The trace of run folder `dir`: trace.csv when it is there, else trace.h5 when that is there,
+/// else (no trace) the trace.csv path, which a reader then names in its error.
+std::filesystem::path TraceIn(const std::filesystem::path& dir);
+
+/// Whether run folder `dir` holds a trace (trace.csv or trace.h5).
+bool HasTrace(const std::filesystem::path& dir);
 
 /// One field of summary.json, as `tocsim schema --summary` prints it.
 struct SummaryField {

@@ -353,14 +353,14 @@ core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::stri
   const YAML::Node root = *root_or;
   if (!root.IsMap())
     return BadInput(file, 1, "", "a sweep file must be a YAML map with world: and axes:");
-  const std::vector<std::string> allowed = {"name", "world", "axes", "seeds", "extend"};
+  const std::vector<std::string> allowed = {"name", "world", "axes", "seeds", "extend", "keep"};
   std::vector<std::string> seen;
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string key = it->first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       return BadInput(file, Line(it->first), key,
                       "unknown key" + core::DidYouMean(key, allowed) +
-                          "; a sweep file has name, world, axes, seeds, extend");
+                          "; a sweep file has name, world, axes, seeds, extend, keep");
     }
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
       return BadInput(file, Line(it->first), key, "duplicate key (YAML keeps only one of them)");
@@ -415,6 +415,16 @@ core::Result<SweepSpec> ParseSweep(const std::string& yaml_text, const std::stri
     if (!s) return s.error();
     spec.seeds = std::move(*s);
     spec.seeds_line = Line(seeds);
+  }
+  if (const YAML::Node keep = root["keep"]) {
+    if (!keep.IsScalar() || (keep.Scalar() != "all" && keep.Scalar() != "summary")) {
+      return BadInput(file, Line(keep), "keep",
+                      "expected all (every run's trace) or summary (no traces), got '" +
+                          (keep.IsScalar() ? keep.Scalar()
+                                           : std::string("a ") + (keep.IsMap() ? "map" : "list")) +
+                          "'");
+    }
+    spec.keep_traces = keep.Scalar() == "all";
   }
   if (auto s = CheckSweepKeys(spec); !s) return s.error();
   // the product, without overflowing on the way
@@ -550,6 +560,8 @@ std::string SweepJson(const SweepSpec& spec) {
   }
   j["seeds"] = spec.seeds;
   j["seeds_line"] = spec.seeds_line;
+  // written only when not the default, so the sweep.json of a sweep without `keep` is as before
+  if (!spec.keep_traces) j["keep"] = "summary";
   return j.dump(2) + "\n";
 }
 
@@ -578,6 +590,10 @@ core::Result<SweepSpec> ReadSweepJson(const fs::path& path) {
       spec.seeds.push_back(seed.get<std::uint64_t>());
     }
     spec.seeds_line = j.at("seeds_line").get<int>();
+    if (j.contains("keep")) {
+      if (j.at("keep") != "summary") throw std::runtime_error("keep " + j.at("keep").dump());
+      spec.keep_traces = false;
+    }
     if (!j.at("runs").is_number_unsigned() || j.at("runs").get<std::uint64_t>() != spec.run_count())
       throw std::runtime_error("run count");
     if (auto why = ResolvedSweepProblem(spec); !why.empty()) throw std::runtime_error(why);

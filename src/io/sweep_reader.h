@@ -74,6 +74,9 @@ struct SweepSpec {
   SweepExtend extend;
   std::vector<std::uint64_t> seeds;  ///< noise.seed values, fastest of all; empty: the world's own
   int seeds_line = 0;
+  /// `keep: summary`: the runs write no trace (whatever their world's output.trace), so a large
+  /// study's run folders hold summaries only; `keep: all` (the default) keeps every trace.
+  bool keep_traces = true;
 
   /// Points (axis combinations) times max(1, seeds).
   std::uint64_t run_count() const;

@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "core/check.h"
+#include "io/trace_h5.h"
 #include "model/trace_column.h"
 
 namespace tocsim::io {
@@ -49,6 +50,7 @@ const std::vector<double>& CsvTable::column(const std::string& name) const {
 }
 
 int CsvTable::line_of_row(std::size_t row) const {
+  if (from_hdf5_) return 0;
   TOCSIM_CHECK(row < lines_.size());
   return lines_[row];
 }
@@ -138,6 +140,7 @@ const std::vector<std::string>& TraceRequiredColumns() {
 }
 
 core::Result<CsvTable> ReadTrace(const std::filesystem::path& path) {
+  if (path.extension() == ".h5") return ReadTraceH5(path);
   return ReadNumericCsv(path, TraceRequiredColumns());
 }
 

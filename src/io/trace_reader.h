@@ -24,12 +24,14 @@ class CsvTable {
   const std::vector<double>& column(const std::string& name) const;
   /// The file the table was read from, as the caller gave it (for diagnostics).
   const std::string& file() const { return file_; }
-  /// The 1-based file line of data row `row` (blank lines skipped), for diagnostics.
+  /// The 1-based file line of data row `row` (blank lines skipped), for diagnostics; 0 for a
+  /// table read from trace.h5.
   int line_of_row(std::size_t row) const;
 
  private:
   friend core::Result<CsvTable> ReadNumericCsv(const std::filesystem::path&,
                                                const std::vector<std::string>&);
+  friend core::Result<CsvTable> ReadTraceH5(const std::filesystem::path&);
   int Find(const std::string& name) const;
 
   std::string file_;
@@ -37,6 +39,7 @@ class CsvTable {
   std::vector<std::vector<double>> columns_;
   std::vector<int> lines_;
   std::size_t rows_ = 0;
+  bool from_hdf5_ = false;  // read from trace.h5: rows have no lines
 };
 
 /// Reads `path`: a header row of unique, non-empty names, then rows of exactly as many numeric
@@ -49,7 +52,8 @@ core::Result<CsvTable> ReadNumericCsv(const std::filesystem::path& path,
 /// The trace.csv columns every trace has (see TraceHeader in trace_writer.h).
 const std::vector<std::string>& TraceRequiredColumns();
 
-/// Reads a trace.csv written by `tocsim run`; checks the required trace columns.
+/// Reads a trace written by `tocsim run`, trace.csv or (a path ending in .h5) trace.h5
+/// (io/trace_h5.h); checks the required trace columns. io::TraceIn(dir) names a run folder's.
 core::Result<CsvTable> ReadTrace(const std::filesystem::path& path);
 
 }  // namespace tocsim::io

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string_view>
 
+#include "io/run_folder.h"
+#include "io/trace_h5.h"
 #include "model/trace_column.h"
 
 namespace tocsim::io {
@@ -81,6 +83,21 @@ void TraceWriter::OnTick(const model::TickView& view) {
     used_ = static_cast<std::size_t>(p - buffer_.data());
   }
   if (view.k == last_tick_) Flush();
+}
+
+std::unique_ptr<TraceOutput> MakeTraceOutput(const std::filesystem::path& dir,
+                                             const model::World& world, bool with_slip) {
+  const model::WorldSpec& s = world.spec;
+  switch (s.trace_format) {
+    case model::TraceFormat::kCsv:
+      return std::make_unique<TraceWriter>(In(dir, kTraceFile), s.log_every, s.tick_count(),
+                                           with_slip, s.formation.enabled);
+    case model::TraceFormat::kHdf5:
+      return std::make_unique<Hdf5TraceWriter>(In(dir, kTraceH5File), world, with_slip);
+    case model::TraceFormat::kNone:
+      break;
+  }
+  return nullptr;
 }
 
 }  // namespace tocsim::io

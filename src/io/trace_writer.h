@@ -1,6 +1,7 @@
 #pragma once
-/// \file trace.csv: one row per robot per logged tick, written atomically (the rest of the run
-/// folder: io/run_folder.h).
+/// \file trace.csv: one row per robot per logged tick, written atomically, and the choice of
+/// trace writer by `output.trace` (trace.h5: io/trace_h5.h; the rest of the run folder:
+/// io/run_folder.h).
 
 #include <filesystem>
 #include <memory>
@@ -20,16 +21,25 @@ namespace tocsim::io {
 /// (sx, sy, syaw, wR_ref, wL_ref) only with a formation.
 std::string TraceHeader(bool with_slip, bool with_formation = false);
 
+/// A trace being written, in one of the formats of `output.trace`: an observer of the tick loop
+/// that keeps every `log_every`-th tick (and always the last). Nothing appears at its path until
+/// Commit() succeeds.
+class TraceOutput : public model::TickObserver {
+ public:
+  virtual bool ok() const = 0;
+  /// Writes what is buffered (a run stopped early ends before its last tick) and publishes.
+  virtual core::Status Commit() = 0;
+};
+
 /// Writes every `log_every`-th tick (and always the last) as CSV rows, shortest round-trip decimal
-/// numbers, SI units. Nothing appears at `path` until Commit() succeeds.
-class TraceWriter final : public model::TickObserver {
+/// numbers, SI units.
+class TraceWriter final : public TraceOutput {
  public:
   TraceWriter(const std::filesystem::path& path, int log_every, std::int64_t last_tick,
               bool with_slip, bool with_formation);
-  bool ok() const { return file_.ok(); }
+  bool ok() const override { return file_.ok(); }
   void OnTick(const model::TickView& view) override;
-  /// Writes what is buffered (a run stopped early ends before its last tick) and publishes.
-  core::Status Commit() {
+  core::Status Commit() override {
     Flush();
     return file_.Commit();
   }
@@ -44,6 +54,11 @@ class TraceWriter final : public model::TickObserver {
   std::string buffer_;
   std::size_t used_ = 0;
 };
+
+/// The trace writer of the world's `output.trace` (csv or hdf5; null for none) into folder `dir`,
+/// under the run folder's name for that format (io/run_folder.h).
+std::unique_ptr<TraceOutput> MakeTraceOutput(const std::filesystem::path& dir,
+                                             const model::World& world, bool with_slip);
 
 /// Appends the shortest decimal that reads back as exactly `value` ("inf", "-inf", "nan" too).
 void AppendNumber(std::string* out, double value);

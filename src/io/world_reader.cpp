@@ -693,6 +693,25 @@ core::Status ReadTiming(Reader& rd, const YAML::Node& root, model::WorldSpec* sp
   return core::Ok{};
 }
 
+// output.trace: one of the table's choices
+void ReadOutput(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
+  const YAML::Node out = rd.Block(root, "output");
+  const std::vector<std::string> formats = ChoicesOf(Row("output.trace"));
+  std::string format;
+  if (!rd.Key(out, "output", "trace", &format)) return;
+  if (format == "csv")
+    spec->trace_format = model::TraceFormat::kCsv;
+  else if (format == "hdf5")
+    spec->trace_format = model::TraceFormat::kHdf5;
+  else if (format == "none")
+    spec->trace_format = model::TraceFormat::kNone;
+  else {
+    rd.Fail(out["trace"], "output.trace",
+            "unknown trace format '" + format + "'; formats: " + Join(formats) +
+                DidYouMean(format, formats));
+  }
+}
+
 // engine: one of the table's choices
 void ReadEngine(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
   const std::vector<std::string> engines = ChoicesOf(Row("engine"));
@@ -847,6 +866,7 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
   if (!rd.failed()) ReadController(rd, root, &spec);
   if (!rd.failed()) ReadGraph(rd, root["graph"], &spec);
   if (!rd.failed()) ReadOptionBlocks(rd, root, &spec);
+  if (!rd.failed()) ReadOutput(rd, root, &spec);
   if (!rd.failed()) ReadPoseStd(rd, root["noise"], &spec.noise);
   if (!rd.failed()) ReadFormation(rd, root, &spec);
   if (rd.failed()) return rd.error();

@@ -81,6 +81,9 @@ struct BulletSpec {
   int refine_substeps = 20;
 };
 
+/// `output.trace`: the trace's file format, or no trace.
+enum class TraceFormat { kCsv, kHdf5, kNone };
+
 struct WorldSpec {
   std::string file;  ///< the world file as given (for diagnostics)
   std::string name;
@@ -91,6 +94,7 @@ struct WorldSpec {
   double duration_s = 1.0;
   double dt_s = 0.001;
   int log_every = 1;
+  TraceFormat trace_format = TraceFormat::kCsv;
   std::vector<ReferenceSegment> reference;  ///< sorted by t_s, first at t = 0
   ControllerSpec controller;
   std::vector<InitialState> robots;

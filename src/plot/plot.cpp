@@ -463,8 +463,7 @@ int LawOrder(const std::string& law) {
 
 bool IsRunDir(const std::filesystem::path& dir) {
   std::error_code ec;
-  return std::filesystem::is_regular_file(io::In(dir, io::kTraceFile), ec) &&
-         std::filesystem::is_regular_file(io::In(dir, io::kSummaryFile), ec);
+  return io::HasTrace(dir) && std::filesystem::is_regular_file(io::In(dir, io::kSummaryFile), ec);
 }
 
 // the subfolders of `dir` that are run folders, sorted by name
@@ -515,7 +514,7 @@ core::Result<FolderKind> ClassifyFolder(const std::filesystem::path& dir) {
                           "no such folder (expected a run folder or a "
                           "folder of runs)");
   }
-  if (std::filesystem::is_regular_file(io::In(dir, io::kTraceFile), ec)) return FolderKind::kRun;
+  if (io::HasTrace(dir)) return FolderKind::kRun;
   if (IsRunDir(dir / model::kCompareVariants.front().name) &&
       IsRunDir(dir / model::kCompareVariants.back().name)) {
     return FolderKind::kCompare;

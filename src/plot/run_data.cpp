@@ -71,7 +71,7 @@ core::Result<RunData> LoadRun(const std::filesystem::path& dir) {
   auto summary = io::Summary::Read(dir);
   if (!summary) return summary.error();
   if (auto s = ReadSummary(*summary, &run); !s) return s.error();
-  auto table = io::ReadTrace(io::In(dir, io::kTraceFile));
+  auto table = io::ReadTrace(io::TraceIn(dir));
   if (!table) return table.error();
   const io::CsvTable& tr = *table;
   run.has_slip = tr.has("slipR") && tr.has("slipL");

@@ -54,10 +54,8 @@ core::Result<std::unique_ptr<RunFolder>> RunFolder::Open(const model::World& wor
   out->folder_ = std::move(*folder);
   const std::filesystem::path& staging = out->folder_->path();
   if (request.write_trace) {
-    out->trace_ = std::make_unique<io::TraceWriter>(io::In(staging, io::kTraceFile),
-                                                    world.spec.log_every, world.spec.tick_count(),
-                                                    reports_slip, world.spec.formation.enabled);
-    if (!out->trace_->ok()) {
+    out->trace_ = io::MakeTraceOutput(staging, world, reports_slip);
+    if (out->trace_ && !out->trace_->ok()) {
       return core::Internal("cannot write into " + staging.string() + ": " + std::strerror(errno));
     }
   }

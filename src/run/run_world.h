@@ -1,7 +1,7 @@
 #pragma once
-/// \file One run from a loaded world into its run folder (trace.csv, summary.json, robot.urdf,
-/// world.yaml), whole or not at all: what `tocsim run`, compare, sweeps and the C++ and Python
-/// APIs share. No command line here (the CLI's flags and signal handler stay in src/app).
+/// \file One run from a loaded world into its run folder (trace.csv or trace.h5, summary.json,
+/// robot.urdf, world.yaml), whole or not at all: what `tocsim run`, compare, sweeps and the C++ and
+/// Python APIs share. No command line here (the CLI's flags and signal handler stay in src/app).
 
 #include <atomic>
 #include <filesystem>
@@ -18,13 +18,14 @@
 #include "model/world_spec.h"
 
 namespace tocsim::io {
-class TraceWriter;
+class TraceOutput;
 }
 
 namespace tocsim::run {
 
 struct RunRequest {
   std::filesystem::path out_dir;  ///< created if missing
+  /// False: no trace whatever the world's `output.trace` says (a sweep's `keep: summary`).
   bool write_trace = true;
   /// No progress lines on stderr.
   bool quiet = false;
@@ -48,8 +49,8 @@ struct RunRequest {
 /// without Close(), it leaves out_dir as it was. For callers that step the loop themselves.
 class RunFolder {
  public:
-  /// Opens the staging folder and its trace.csv for a run of `world` (which must outlive the
-  /// folder) on an engine that reports slip or not.
+  /// Opens the staging folder and its trace (the world's `output.trace`) for a run of `world`
+  /// (which must outlive the folder) on an engine that reports slip or not.
   static core::Result<std::unique_ptr<RunFolder>> Open(const model::World& world,
                                                        const RunRequest& request,
                                                        bool reports_slip);
@@ -71,10 +72,10 @@ class RunFolder {
   const model::World& world_;
   RunRequest request_;
   std::unique_ptr<core::StagedFolder> folder_;
-  std::unique_ptr<io::TraceWriter> trace_;
+  std::unique_ptr<io::TraceOutput> trace_;  // null: no trace (`output.trace: none`)
 };
 
-/// Runs the world and writes trace.csv, summary.json, robot.urdf and world.yaml into out_dir.
+/// Runs the world and writes its trace, summary.json, robot.urdf and world.yaml into out_dir.
 core::Result<model::RunSummary> RunWorld(const model::World& world, const RunRequest& request);
 
 }  // namespace tocsim::run

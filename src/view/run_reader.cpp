@@ -181,7 +181,7 @@ core::Result<RunFolderData> ReadRunFolder(const fs::path& dir) {
   run.summary = json::parse(summary->text());
   if (auto s = ReadSummaryFields(*summary, &run); !s) return s.error();
   if (auto s = ReadRobot(*summary, &run); !s) return s.error();
-  auto trace = io::ReadTrace(io::In(dir, io::kTraceFile));
+  auto trace = io::ReadTrace(io::TraceIn(dir));
   if (!trace) return trace.error();
   run.trace = std::move(*trace);
   if (auto s = CheckTicks(&run); !s) return s.error();

@@ -183,7 +183,7 @@ core::Result<FolderKind> DetectFolder(const fs::path& dir) {
   if (fs::exists(io::In(dir, io::kCompareJsonFile), ec)) return FolderKind::kCompare;
   if (fs::exists(io::In(dir, io::kSweepCsvFile), ec)) return FolderKind::kSweep;
   const bool summary = fs::exists(io::In(dir, io::kSummaryFile), ec);
-  const bool trace = fs::exists(io::In(dir, io::kTraceFile), ec);
+  const bool trace = io::HasTrace(dir);
   if (summary && trace) return FolderKind::kRun;
   if (summary || trace) {
     return core::BadInput(io::In(dir, summary ? io::kTraceFile : io::kSummaryFile).string(), 0, "",

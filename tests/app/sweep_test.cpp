@@ -374,6 +374,39 @@ TEST(Sweep, SeedsThatCannotChangeAnythingAreAWarning) {
             std::string::npos);
 }
 
+// keep: summary: the run folders have no trace, and the gathered study is the one with traces
+TEST(Sweep, KeepSummaryWritesNoTracesAndGathersTheSameStudy) {
+  testing::TempDir dir;
+  const std::string all = dir.Write("k.yaml", SweepText());
+  const std::string summary = dir.Write("k2/k.yaml", SweepText() + "keep: summary\n");
+  std::string out;
+  ASSERT_EQ(
+      RunTocsim("sweep " + all + " --no-plots -j 2 --out " + (dir.path() / "all").string(), &out),
+      0)
+      << out;
+  ASSERT_EQ(
+      RunTocsim("sweep " + summary + " --no-plots -j 2 --out " + (dir.path() / "sum").string(),
+                &out),
+      0)
+      << out;
+  for (const auto& e : fs::directory_iterator(dir.path() / "sum/runs")) {
+    EXPECT_TRUE(fs::exists(e.path() / "summary.json")) << e.path();
+    EXPECT_FALSE(fs::exists(e.path() / "trace.csv")) << e.path();
+    EXPECT_FALSE(fs::exists(e.path() / "trace.h5")) << e.path();
+  }
+  EXPECT_TRUE(fs::exists(dir.path() / "all/runs/0000/trace.csv"));
+  EXPECT_EQ(testing::ReadFile(dir.path() / "sum/sweep.csv"),
+            testing::ReadFile(dir.path() / "all/sweep.csv"));
+  // a gather again from the folder alone agrees
+  ASSERT_EQ(RunTocsim("sweep --gather " + (dir.path() / "sum").string() + " --no-plots", &out), 0)
+      << out;
+  EXPECT_EQ(testing::ReadFile(dir.path() / "sum/sweep.csv"),
+            testing::ReadFile(dir.path() / "all/sweep.csv"));
+  const std::string bad = dir.Write("b.yaml", SweepText() + "keep: traces\n");
+  EXPECT_EQ(RunTocsim("sweep " + bad + " -q --out " + (dir.path() / "b").string(), &out), 2);
+  EXPECT_NE(out.find("b.yaml:9: error: keep: expected all"), std::string::npos) << out;
+}
+
 TEST(StudentT, QuantilesMatchTheTable) {
   // two-sided 95 % values from any t table
   EXPECT_NEAR(StudentTQuantile(0.95, 1), 12.7062, 1e-4);
