@@ -166,9 +166,10 @@ TEST(Summary, ReadsBackEveryNumberWritten) {
   ASSERT_TRUE(schedule.ok());
   EXPECT_EQ(schedule->size(), w.spec.reference.size());
   EXPECT_EQ(j->Number("convergence_time"), s.convergence_time_s);
-  // the folder holds what a run owns, each named once
+  // the folder holds what a run owns, each named once (the trace is the trace writer's: either
+  // format)
   for (const std::string& name : RunOwnedFiles()) {
-    if (name != kTraceFile && name != kProfileFile) {
+    if (name != kTraceFile && name != kTraceH5File && name != kProfileFile) {
       EXPECT_TRUE(std::filesystem::exists(dir.path() / name)) << name;
     }
   }
