@@ -208,11 +208,13 @@ std::string WarningCounts(const GatherResult& g) {
   return out + " (each run's summary.json says more)";
 }
 
-// seeds drive only the noise: without any, every seed of a point repeats the same run
+// seeds drive the noise and the values drawn at random: without either, every seed of a point
+// repeats the same run
 std::string SeedsWarning(const io::SweepSpec& spec) {
   return "the " + std::to_string(spec.seeds_per_point()) +
          " seeds of each point cannot change anything: no run has noise (noise.speed_std, "
-         "noise.torque_std and noise.pose_std are 0), so each seed repeats the same run and the "
+         "noise.torque_std and noise.pose_std are 0) or values drawn at random, so each seed "
+         "repeats the same run and the "
          "intervals are not over independent samples";
 }
 
@@ -318,6 +320,17 @@ std::vector<fs::path> Plots(const io::SweepSpec& spec, const std::vector<PointSt
 
 }  // namespace
 
+// whether some point's world has a value drawn at random (io/world_random.h): then its seeds
+// draw different values even without noise
+bool DrawsAtRandom(const io::SweepSpec& spec) {
+  for (std::uint64_t point = 0; point < spec.point_count(); ++point) {
+    const std::uint64_t run = point * spec.seeds_per_point();
+    auto world = io::ReadWorldSpecFile(io::WorldOf(spec, run), io::PointOverrides(spec, run));
+    if (world && !world->drawn.empty()) return true;
+  }
+  return false;
+}
+
 core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool quiet) {
   auto spec = io::ReadSweepJson(io::In(dir, io::kSweepSpecFile));
   if (!spec) return spec.error();
@@ -355,7 +368,8 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
   progress.Done();
   g.seeds_change_nothing =
       spec->seeds_per_point() > 1 && g.ok > 0 &&
-      std::none_of(rows.begin(), rows.end(), [](const RunRow& r) { return r.noisy; });
+      std::none_of(rows.begin(), rows.end(), [](const RunRow& r) { return r.noisy; }) &&
+      !DrawsAtRandom(*spec);
   if (auto s =
           core::WriteFileAtomically(io::In(dir, io::kSweepCsvFile), SweepCsv(*spec, dir, rows));
       !s)

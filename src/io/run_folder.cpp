@@ -1,6 +1,7 @@
 #include "io/run_folder.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -356,6 +357,47 @@ std::string ProfileJson(const model::RunSummary& s) {
   return j.dump(2) + "\n";
 }
 
+namespace {
+
+// the shortest decimal that reads back as exactly `v`, as a YAML scalar
+YAML::Node Plain(double v) {
+  char buf[32];
+  return YAML::Node(std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr));
+}
+
+// the values drawn at random written in place of their distributions, so the copy repeats the
+// run: a drawn robot key turns `robots` into the list of every robot's initial state
+void ResolveDraws(const model::WorldSpec& spec, YAML::Node* root) {
+  bool robots = false;
+  for (const model::DrawnValue& d : spec.drawn) {
+    if (d.key.starts_with("robots")) {
+      robots = true;
+      continue;
+    }
+    const std::size_t dot = d.key.find('.');
+    if (dot == std::string::npos) {
+      (*root)[d.key] = Plain(d.value);
+    } else {
+      (*root)[d.key.substr(0, dot)][d.key.substr(dot + 1)] = Plain(d.value);
+    }
+  }
+  if (!robots) return;
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (const model::InitialState& r : spec.robots) {
+    YAML::Node item;
+    item.SetStyle(YAML::EmitterStyle::Flow);
+    item["x"] = Plain(r.x_m);
+    item["y"] = Plain(r.y_m);
+    item["yaw"] = Plain(r.yaw_rad);
+    item["v"] = Plain(r.v_mps);
+    item["omega"] = Plain(r.omega_radps);
+    list.push_back(item);
+  }
+  (*root)["robots"] = list;
+}
+
+}  // namespace
+
 core::Result<std::string> RunFolderWorldYaml(const model::World& world) {
   std::string text;
   try {
@@ -363,6 +405,7 @@ core::Result<std::string> RunFolderWorldYaml(const model::World& world) {
     root["robot"] = std::string(kRobotFile);
     // the run's name, which would otherwise become the stem of the copy ("world")
     if (!root["name"]) root["name"] = world.spec.name;
+    ResolveDraws(world.spec, &root);
     // a plugin named by a relative path is kept by the path it was found at
     if (!world.spec.controller.plugin_path.empty() && root["controller"] &&
         root["controller"]["plugin"]) {

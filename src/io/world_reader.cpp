@@ -1,10 +1,12 @@
 #include "io/world_reader.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <set>
 #include <type_traits>
 #include <utility>
@@ -17,6 +19,7 @@
 #include "io/urdf_reader.h"
 #include "io/world_checks.h"
 #include "io/world_patch.h"
+#include "io/world_random.h"
 #include "io/world_schema.h"
 #include "io/yaml_document.h"
 #include "model/topology.h"
@@ -69,6 +72,12 @@ std::string OutOfRange(const WorldKey& k, double v) {
            (note.empty() ? "" : " (" + std::string(note) + ")");
   }
   return "";
+}
+
+// the shortest decimal that reads back as exactly `v`
+std::string Shortest(double v) {
+  char buf[32];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
 }
 
 // Walks the YAML tree and keeps the first error; every accessor is a no-op after it. Plain keys
@@ -152,8 +161,50 @@ class Reader {
     return Read(n, Dotted(path, name), out);
   }
 
+  // the stream values written as distributions are drawn from (io/world_random.h), and where the
+  // drawn values are kept
+  void SetDraws(std::uint64_t seed, std::vector<model::DrawnValue>* drawn) {
+    draws_.emplace(seed);
+    drawn_ = drawn;
+  }
+
+  // a value of `d` for `key`, kept in the spec's drawn values
+  bool Draw(const YAML::Node& n, const std::string& key, const Distribution& d, double* out) {
+    bool too_narrow = false;
+    const double v = draws_->Draw(d, &too_narrow);
+    if (too_narrow) {
+      Fail(n, key, d.Text() + " has no value in its bounds in a million tries; widen them");
+      return false;
+    }
+    drawn_->push_back({key, v, d.Text()});
+    *out = v;
+    return true;
+  }
+
+  // a randomisable key written as a distribution: the distribution, or nullopt after an error
+  std::optional<Distribution> DistributionAt(const YAML::Node& n, const std::string& key) {
+    if (failed()) return std::nullopt;
+    const WorldKey* row = FindWorldKey(key);
+    if (row == nullptr || !IsRandomisable(*row)) {
+      Fail(n, key,
+           "expected a finite number, got a map (only these keys may be drawn at random: " +
+               RandomisableKeys() + ")");
+      return std::nullopt;
+    }
+    auto d = ReadDistribution(n, key, file_);
+    if (!d) {
+      if (!error_) error_ = d.error();
+      return std::nullopt;
+    }
+    return *d;
+  }
+
   bool Number(const YAML::Node& n, const std::string& key, double* out) {
     if (failed()) return false;
+    if (n.IsMap() && draws_) {
+      const std::optional<Distribution> d = DistributionAt(n, key);
+      return d && Draw(n, key, *d, out);
+    }
     double v = 0.0;
     if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
       Fail(n, key, "expected a finite number, got '" + Text(n) + "'");
@@ -185,7 +236,11 @@ class Reader {
 
   bool Read(const YAML::Node& n, const std::string& key, double* out) {
     double v = 0.0;
-    if (!Number(n, key, &v) || !InRange(n, key, v, Text(n))) return false;
+    if (!Number(n, key, &v)) return false;
+    // a drawn value is checked as a written one would be, and the message says it was drawn
+    const std::string written =
+        n.IsMap() ? Shortest(v) + " (drawn from " + drawn_->back().distribution + ")" : Text(n);
+    if (!InRange(n, key, v, written)) return false;
     *out = v;
     return true;
   }
@@ -266,6 +321,8 @@ class Reader {
 
  private:
   std::string file_;
+  std::optional<Draws> draws_;
+  std::vector<model::DrawnValue>* drawn_ = nullptr;
   std::optional<Diagnostic> error_;
 };
 
@@ -348,9 +405,18 @@ void ReadRobotGrid(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   long long columns = static_cast<long long>(std::ceil(std::sqrt(static_cast<double>(count))));
   rd.Key(node, "robots", "columns", &columns);
   rd.Key(node, "robots", "spacing", &spacing);
-  rd.Key(node, "robots", "yaw", &yaw);
-  if (!rd.failed()) ReadSpread(rd, Reader::Value(node, "robots", "v"), "robots.v", &v_lo, &v_hi);
-  if (!rd.failed()) {
+  // yaw, v and omega written as distributions are drawn per robot, below
+  const auto drawn = [&](const char* name) -> std::optional<Distribution> {
+    const YAML::Node n = node[name];
+    if (!n || !n.IsMap()) return std::nullopt;
+    return rd.DistributionAt(n, std::string("robots.") + name);
+  };
+  const std::optional<Distribution> yaw_d = drawn("yaw"), v_d = drawn("v"), w_d = drawn("omega");
+  if (!yaw_d) rd.Key(node, "robots", "yaw", &yaw);
+  if (!rd.failed() && !v_d) {
+    ReadSpread(rd, Reader::Value(node, "robots", "v"), "robots.v", &v_lo, &v_hi);
+  }
+  if (!rd.failed() && !w_d) {
     ReadSpread(rd, Reader::Value(node, "robots", "omega"), "robots.omega", &w_lo, &w_hi);
   }
   if (rd.failed()) return;
@@ -362,6 +428,11 @@ void ReadRobotGrid(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
     s.yaw_rad = yaw;
     s.v_mps = v_lo + f * (v_hi - v_lo);
     s.omega_radps = w_lo + f * (w_hi - w_lo);
+    // robot by robot, yaw, v, omega: the order of the draws
+    const std::string key = "robots[" + std::to_string(k) + "].";
+    if (yaw_d) rd.Draw(node["yaw"], key + "yaw", *yaw_d, &s.yaw_rad);
+    if (v_d) rd.Draw(node["v"], key + "v", *v_d, &s.v_mps);
+    if (w_d) rd.Draw(node["omega"], key + "omega", *w_d, &s.omega_radps);
     spec->robots.push_back(s);
   }
 }
@@ -857,6 +928,16 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
   spec.source_text = source;
   if (!root.IsMap()) return BadInput(file, 1, "", "a world file must be a YAML map of keys");
   if (!rd.Keys(root, "", Allowed(""), Required(""))) return rd.error();
+  // values written as distributions are drawn from the run's seed, read here ahead of the noise
+  // block (a bad seed is reported there)
+  std::uint64_t seed = spec.noise.seed;
+  if (const YAML::Node nz = root["noise"]; nz && nz.IsMap() && nz["seed"]) {
+    long long v = 0;
+    if (nz["seed"].IsScalar() && YAML::convert<long long>::decode(nz["seed"], v) && v >= 0) {
+      seed = static_cast<std::uint64_t>(v);
+    }
+  }
+  rd.SetDraws(seed, &spec.drawn);
   ReadName(rd, root, &spec);
   ReadRobotFile(rd, root, &spec);
   if (auto st = ReadTiming(rd, root, &spec); !st) return st.error();

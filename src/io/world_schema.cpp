@@ -34,7 +34,7 @@ const std::vector<WorldKey> kKeys = {
      "left wheel joint (default: the continuous joint named *left*)"},
     {"wheels.right_joint", "string", "", false, "(by name)",
      "right wheel joint (default: the continuous joint named *right*)"},
-    {"tau_max", "number", "> 0", true, "", "torque limit per wheel (N m)"},
+    {"tau_max", "number or distribution", "> 0", true, "", "torque limit per wheel (N m)"},
     {"duration", "number", "> 0", true, "", "simulated time (s), a whole number of ticks"},
     {"dt", "number", "> 0, <= duration", true, "",
      "control tick (s), torque held over it; at most 1e8 ticks"},
@@ -102,18 +102,19 @@ const std::vector<WorldKey> kKeys = {
      "slots: every robot starts at its slot with its slot's heading and speed"},
     {"robots", "list or map", "", true, "",
      "initial states, one per robot, or a grid {count, ...}"},
-    {"robots[].x", "number", "", true, "", "initial position (m)"},
-    {"robots[].y", "number", "", true, "", "initial position (m)"},
-    {"robots[].yaw", "number", "", false, "0.0", "initial heading (rad)"},
-    {"robots[].v", "number", "", false, "0.0", "initial forward speed (m/s)"},
-    {"robots[].omega", "number", "", false, "0.0", "initial turn rate (rad/s)"},
+    {"robots[].x", "number or distribution", "", true, "", "initial position (m)"},
+    {"robots[].y", "number or distribution", "", true, "", "initial position (m)"},
+    {"robots[].yaw", "number or distribution", "", false, "0.0", "initial heading (rad)"},
+    {"robots[].v", "number or distribution", "", false, "0.0", "initial forward speed (m/s)"},
+    {"robots[].omega", "number or distribution", "", false, "0.0", "initial turn rate (rad/s)"},
     {"robots.count", "integer", "1..1000000", true, "", "grid: number of robots"},
     {"robots.columns", "integer", ">= 1", false, "(ceil(sqrt(count)))", "grid: robots per row"},
     {"robots.spacing", "number", "> 0", false, "1.0", "grid: distance between neighbours (m)"},
-    {"robots.yaw", "number", "", false, "0.0", "grid: heading of every robot (rad)"},
-    {"robots.v", "number or [first, last]", "", false, "0.0",
+    {"robots.yaw", "number or distribution", "", false, "0.0",
+     "grid: heading of every robot (rad)"},
+    {"robots.v", "number, [first, last] or distribution", "", false, "0.0",
      "grid: forward speed, spread linearly over the robots (m/s)"},
-    {"robots.omega", "number or [first, last]", "", false, "0.0",
+    {"robots.omega", "number, [first, last] or distribution", "", false, "0.0",
      "grid: turn rate, spread linearly over the robots (rad/s)"},
     {"noise", "map", "", false, "", "sensor and actuator noise"},
     {"noise.seed", "integer", ">= 0", false, "1", "random seed"},
@@ -131,7 +132,8 @@ const std::vector<WorldKey> kKeys = {
     {"engine", "string", kEngineRange, false, "ideal",
      "the paper's equations or Bullet rigid bodies"},
     {"ground", "map", "", false, "", "Bullet: ground contact for links whose URDF gives none"},
-    {"ground.friction", "number", ">= 0", false, "1.0", "Coulomb mu: tangential force <= mu N"},
+    {"ground.friction", "number or distribution", ">= 0", false, "1.0",
+     "Coulomb mu: tangential force <= mu N"},
     {"ground.rolling_friction", "number", ">= 0", false, "0.0",
      "a length c (m): rolling resisted by a torque c N"},
     {"ground.spinning_friction", "number", ">= 0", false, "0.0",
@@ -217,6 +219,24 @@ std::string DefaultText(const WorldKey& k, bool markdown) {
 }  // namespace
 
 const std::vector<WorldKey>& WorldKeys() { return kKeys; }
+
+namespace {
+// drawn per robot (initial states) or once per run (tau_max, ground.friction)
+constexpr std::string_view kRandomisable[] = {
+    "tau_max",        "robots[].x", "robots[].y", "robots[].yaw", "robots[].v",
+    "robots[].omega", "robots.yaw", "robots.v",   "robots.omega", "ground.friction"};
+}  // namespace
+
+bool IsRandomisable(const WorldKey& k) {
+  return std::find(std::begin(kRandomisable), std::end(kRandomisable), k.path) !=
+         std::end(kRandomisable);
+}
+
+std::string RandomisableKeys() {
+  std::string out;
+  for (std::string_view k : kRandomisable) out += (out.empty() ? "" : ", ") + std::string(k);
+  return out;
+}
 
 std::vector<std::string> WorldChildKeys(std::string_view parent, bool required_only) {
   std::vector<std::string> out;

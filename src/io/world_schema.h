@@ -53,6 +53,11 @@ const WorldKey* FindWorldKey(std::string_view path);
 /// for an absent key); false for a required key, a computed default "(...)" or none.
 bool HasValueDefault(const WorldKey& k);
 
+/// Whether the key may be written as a distribution (io/world_random.h) instead of a number.
+bool IsRandomisable(const WorldKey& k);
+/// The randomisable keys, comma-separated (for messages).
+std::string RandomisableKeys();
+
 /// Every key of the world file, in the order of the README (parents before children).
 const std::vector<WorldKey>& WorldKeys();
 

@@ -81,6 +81,13 @@ struct BulletSpec {
   int refine_substeps = 20;
 };
 
+/// A value the world file gave as a distribution, drawn for this run (io/world_random.h).
+struct DrawnValue {
+  std::string key;  ///< the concrete key: "tau_max", "robots[3].v"
+  double value = 0.0;
+  std::string distribution;  ///< as written out: "uniform [0, 0.2]"
+};
+
 /// `output.trace`: the trace's file format, or no trace.
 enum class TraceFormat { kCsv, kHdf5, kNone };
 
@@ -112,6 +119,9 @@ struct WorldSpec {
   std::vector<Edge> edges;  ///< expanded directed edges {i, j}: j receives i
   std::vector<int> pinned{0};
   FormationSpec formation;  ///< the `formation` block (ALGORITHM.md section 9); off when absent
+  /// The values drawn at random, in the order drawn (empty: the world has no distribution);
+  /// the run folder's world.yaml holds them as plain values.
+  std::vector<DrawnValue> drawn;
   std::string source_text;  ///< the YAML that ran (overrides applied), kept in the run folder
   /// The line of each key that errors found after reading point at (`robot`, `robots`, `graph`,
   /// `controller.law`, `controller.plugin`: a missing URDF, a far start, an unreachable robot, an

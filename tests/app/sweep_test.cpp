@@ -374,6 +374,25 @@ TEST(Sweep, SeedsThatCannotChangeAnythingAreAWarning) {
             std::string::npos);
 }
 
+// values drawn at random are something seeds change: no warning, and each seed draws its own
+TEST(Sweep, SeedsThatDrawValuesAtRandomAreNotAWarning) {
+  testing::TempDir dir;
+  const std::string world = dir.Write(
+      "w.yaml", "name: w\nrobot: " + (testing::SourceDir() / "models/burger/burger.urdf").string() +
+                    "\ntau_max: 0.02\nduration: 0.05\ndt: 0.001\nreference: {v: 0.2, omega: 0.5}\n"
+                    "robots: {count: 4, v: {uniform: [0, 0.2]}}\n");
+  const std::string sweep =
+      dir.Write("r.yaml", "name: r\nworld: " + world + "\naxes:\n  tau_max: [0.02]\nseeds: 2\n");
+  std::string out;
+  ASSERT_EQ(
+      RunTocsim("sweep " + sweep + " --no-plots -j 1 --out " + (dir.path() / "r").string(), &out),
+      0)
+      << out;
+  EXPECT_EQ(out.find("cannot change anything"), std::string::npos) << out;
+  EXPECT_NE(testing::ReadFile(dir.path() / "r/runs/0000/world.yaml"),
+            testing::ReadFile(dir.path() / "r/runs/0001/world.yaml"));
+}
+
 // keep: summary: the run folders have no trace, and the gathered study is the one with traces
 TEST(Sweep, KeepSummaryWritesNoTracesAndGathersTheSameStudy) {
   testing::TempDir dir;
