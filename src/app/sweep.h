@@ -24,6 +24,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/slurm_backend.h"
@@ -130,6 +131,11 @@ struct GatherResult {
   std::map<std::string, std::uint64_t> warnings;  ///< warning kind -> runs that had it
   /// more than one seed per point, and no run had noise: the seeds repeated the same runs
   bool seeds_change_nothing = false;
+  /// the keys the points' worlds draw at random (robots[] for each robot's) and each distribution,
+  /// once each, in the order first met
+  std::vector<std::pair<std::string, std::string>> drawn;
+  /// each failed run's message -> the runs that failed with it
+  std::map<std::string, std::vector<std::uint64_t>> failures;
 };
 
 /// `tocsim sweep --gather DIR`: writes sweep.csv, timing.csv, sweep.md and plots/ from the run

@@ -218,6 +218,75 @@ std::string SeedsWarning(const io::SweepSpec& spec) {
          "intervals are not over independent samples";
 }
 
+// the keys the points' worlds draw at random, robots[3].v as robots[].v, with each distribution,
+// once each (io/world_random.h): then a point's seeds draw different values even without noise
+std::vector<std::pair<std::string, std::string>> DrawnKeys(const io::SweepSpec& spec) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (std::uint64_t point = 0; point < spec.point_count(); ++point) {
+    const std::uint64_t run = point * spec.seeds_per_point();
+    auto world = io::ReadWorldSpecFile(io::WorldOf(spec, run), io::PointOverrides(spec, run));
+    if (!world) continue;
+    for (const model::DrawnValue& d : world->drawn) {
+      std::string key = d.key;
+      if (const std::size_t open = key.find('['), close = key.find(']');
+          open != std::string::npos && close != std::string::npos && open < close) {
+        key.erase(open + 1, close - open - 1);
+      }
+      const std::pair<std::string, std::string> entry{key, d.distribution};
+      if (std::find(out.begin(), out.end(), entry) == out.end()) out.push_back(entry);
+    }
+  }
+  return out;
+}
+
+// what the axes and seeds vary, and what the worlds draw at random
+std::string StudyLines(const io::SweepSpec& spec, const GatherResult& g) {
+  std::string md = "Varied:";
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    md += std::string(a > 0 ? ";" : "") + " `" + spec.axes[a].key + "` (";
+    for (std::size_t k = 0; k < spec.axes[a].values.size(); ++k) {
+      md += (k > 0 ? ", " : "") + spec.axes[a].values[k];
+    }
+    md += ")";
+  }
+  if (!spec.seeds.empty()) {
+    md += "; seeds (`noise.seed`) ";
+    for (std::size_t k = 0; k < spec.seeds.size(); ++k) {
+      md += (k > 0 ? ", " : "") + std::to_string(spec.seeds[k]);
+    }
+  }
+  md += ".\n\n";
+  if (!g.drawn.empty()) {
+    md += "Drawn at random from each run's seed:";
+    for (std::size_t k = 0; k < g.drawn.size(); ++k) {
+      md += std::string(k > 0 ? ";" : "") + " `" + g.drawn[k].first + "` " + g.drawn[k].second;
+    }
+    md += ".\n\n";
+  }
+  return md;
+}
+
+// the failed runs grouped by their message, the commonest first
+std::string FailureLines(const GatherResult& g) {
+  if (g.failures.empty()) return "";
+  std::vector<std::pair<std::string, std::vector<std::uint64_t>>> groups(g.failures.begin(),
+                                                                         g.failures.end());
+  std::stable_sort(groups.begin(), groups.end(),
+                   [](const auto& a, const auto& b) { return a.second.size() > b.second.size(); });
+  constexpr std::size_t kListed = 10;
+  std::string md = "Failed runs by message:\n\n";
+  for (const auto& [message, runs] : groups) {
+    md += "- " + Count(runs.size(), "run") + " (";
+    for (std::size_t k = 0; k < std::min(runs.size(), kListed); ++k) {
+      char id[24];
+      std::snprintf(id, sizeof id, "%04llu", static_cast<unsigned long long>(runs[k]));
+      md += (k > 0 ? ", " : "") + std::string(id);
+    }
+    md += (runs.size() > kListed ? ", ...): " : "): ") + message + "\n";
+  }
+  return md + "\n";
+}
+
 std::string SweepMd(const io::SweepSpec& spec, const std::vector<PointStats>& points,
                     const GatherResult& g) {
   std::string md = "# Sweep " + spec.name + "\n\n";
@@ -228,6 +297,7 @@ std::string SweepMd(const io::SweepSpec& spec, const std::vector<PointStats>& po
       Count(spec.seeds_per_point(), "seed") + "): " + std::to_string(g.ok) + " ok, " +
       std::to_string(g.failed) + " failed" +
       (g.missing ? ", " + std::to_string(g.missing) + " not finished" : std::string()) + ".\n\n";
+  md += StudyLines(spec, g) + FailureLines(g);
   if (!g.warnings.empty()) md += "Warnings: " + WarningCounts(g) + ".\n\n";
   if (g.seeds_change_nothing) md += "Warning: " + SeedsWarning(spec) + ".\n\n";
   md +=
@@ -320,17 +390,6 @@ std::vector<fs::path> Plots(const io::SweepSpec& spec, const std::vector<PointSt
 
 }  // namespace
 
-// whether some point's world has a value drawn at random (io/world_random.h): then its seeds
-// draw different values even without noise
-bool DrawsAtRandom(const io::SweepSpec& spec) {
-  for (std::uint64_t point = 0; point < spec.point_count(); ++point) {
-    const std::uint64_t run = point * spec.seeds_per_point();
-    auto world = io::ReadWorldSpecFile(io::WorldOf(spec, run), io::PointOverrides(spec, run));
-    if (world && !world->drawn.empty()) return true;
-  }
-  return false;
-}
-
 core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool quiet) {
   auto spec = io::ReadSweepJson(io::In(dir, io::kSweepSpecFile));
   if (!spec) return spec.error();
@@ -359,6 +418,7 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
         break;
       case RunRow::Status::kFailed:
         ++g.failed;
+        g.failures[rows.back().message].push_back(run);
         break;
       case RunRow::Status::kMissing:
         ++g.missing;
@@ -366,10 +426,11 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
     }
   }
   progress.Done();
+  g.drawn = DrawnKeys(*spec);
   g.seeds_change_nothing =
       spec->seeds_per_point() > 1 && g.ok > 0 &&
       std::none_of(rows.begin(), rows.end(), [](const RunRow& r) { return r.noisy; }) &&
-      !DrawsAtRandom(*spec);
+      g.drawn.empty();
   if (auto s =
           core::WriteFileAtomically(io::In(dir, io::kSweepCsvFile), SweepCsv(*spec, dir, rows));
       !s)

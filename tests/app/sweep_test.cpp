@@ -210,6 +210,16 @@ TEST(Sweep, AFailingRunIsARowNotACrash) {
       << csv;
   EXPECT_NE(csv.find("\n2,0.05,{law: consensus},1,ok,"), std::string::npos) << csv;
   EXPECT_TRUE(fs::exists(dir.path() / "a/runs/0001/error.txt"));
+  // sweep.md says what varied and groups the failures by message
+  const std::string md = testing::ReadFile(dir.path() / "a/sweep.md");
+  EXPECT_NE(md.find("Varied: `duration` (0.05); `controller` ({law: timeopt}, {plugin: "),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("Failed runs by message:\n\n- 1 run (0001): error: the controller 'broken' "
+                    "failed"),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("Drawn at random"), std::string::npos) << md;
 }
 
 // T* of six_robots.yaml is 0.167 s: a 0.1 s run cannot converge, a 0.4 s one does
@@ -391,6 +401,14 @@ TEST(Sweep, SeedsThatDrawValuesAtRandomAreNotAWarning) {
   EXPECT_EQ(out.find("cannot change anything"), std::string::npos) << out;
   EXPECT_NE(testing::ReadFile(dir.path() / "r/runs/0000/world.yaml"),
             testing::ReadFile(dir.path() / "r/runs/0001/world.yaml"));
+  // sweep.md names what was drawn and from which distribution
+  const std::string md = testing::ReadFile(dir.path() / "r/sweep.md");
+  EXPECT_NE(md.find("Varied: `tau_max` (0.02); seeds (`noise.seed`) 1, 2.\n"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("Drawn at random from each run's seed: `robots[].v` uniform [0, 0.2].\n"),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("Failed runs"), std::string::npos) << md;
 }
 
 // keep: summary: the run folders have no trace, and the gathered study is the one with traces
