@@ -47,14 +47,22 @@ core::Status ValidateSweep(const io::SweepSpec& spec, bool quiet = true);
 /// base world: a run folder belongs to its run only if its world.yaml is one of them.
 class PointWorlds {
  public:
-  explicit PointWorlds(const io::SweepSpec& spec);
+  /// `dir`: the sweep folder (its copies of the base worlds, BaseWorldText).
+  PointWorlds(const io::SweepSpec& spec, std::filesystem::path dir);
   /// True when folder/world.yaml is the world of run `run` at one of its durations.
   bool Matches(const std::filesystem::path& folder, std::uint64_t run);
 
  private:
   const io::SweepSpec& spec_;
-  std::map<std::string, std::string> texts_;  ///< base world file -> its text
+  std::filesystem::path dir_;
+  /// base world file -> its text, and whether it is the sweep folder's copy
+  std::map<std::string, std::pair<std::string, bool>> texts_;
 };
+
+/// The text of run `run`'s base world: its file, or, when that cannot be read (a sweep folder
+/// copied off the machine that ran it), the copy in DIR/worlds/ (*copied then says so).
+std::string BaseWorldText(const std::filesystem::path& dir, const io::SweepSpec& spec,
+                          std::uint64_t run, bool* copied = nullptr);
 
 /// The runs not done yet (all of them with `force`), in run order: a run is done when its folder
 /// holds a complete summary, no error.txt, and the world of its point.

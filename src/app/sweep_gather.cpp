@@ -220,11 +220,15 @@ std::string SeedsWarning(const io::SweepSpec& spec) {
 
 // the keys the points' worlds draw at random, robots[3].v as robots[].v, with each distribution,
 // once each (io/world_random.h): then a point's seeds draw different values even without noise
-std::vector<std::pair<std::string, std::string>> DrawnKeys(const io::SweepSpec& spec) {
+std::vector<std::pair<std::string, std::string>> DrawnKeys(const fs::path& dir,
+                                                           const io::SweepSpec& spec) {
   std::vector<std::pair<std::string, std::string>> out;
+  std::map<std::string, std::string> texts;  // base world file -> its text
   for (std::uint64_t point = 0; point < spec.point_count(); ++point) {
     const std::uint64_t run = point * spec.seeds_per_point();
-    auto world = io::ReadWorldSpecFile(io::WorldOf(spec, run), io::PointOverrides(spec, run));
+    const std::string path = io::WorldOf(spec, run);
+    if (!texts.count(path)) texts[path] = BaseWorldText(dir, spec, run);
+    auto world = io::ParseWorldSpec(texts[path], path, io::PointOverrides(spec, run));
     if (!world) continue;
     for (const model::DrawnValue& d : world->drawn) {
       std::string key = d.key;
@@ -395,7 +399,7 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
   if (!spec) return spec.error();
   std::vector<RunRow> rows;
   GatherResult g;
-  PointWorlds worlds(*spec);
+  PointWorlds worlds(*spec, dir);
   Progress progress("[" + spec->name + "] gathering " + std::to_string(spec->run_count()) + " runs",
                     quiet);
   for (std::uint64_t run = 0; run < spec->run_count(); ++run) {
@@ -426,7 +430,7 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
     }
   }
   progress.Done();
-  g.drawn = DrawnKeys(*spec);
+  g.drawn = DrawnKeys(dir, *spec);
   g.seeds_change_nothing =
       spec->seeds_per_point() > 1 && g.ok > 0 &&
       std::none_of(rows.begin(), rows.end(), [](const RunRow& r) { return r.noisy; }) &&

@@ -86,8 +86,34 @@ model::WorldOverrides AttemptOverrides(const io::SweepSpec& spec, std::uint64_t 
 
 // the durations run `run` may have been run for: its world's, then the extension's (sweep.h)
 std::vector<double> ChainOf(const io::SweepSpec& spec, std::uint64_t run, const std::string& text) {
-  auto world = io::LoadWorldFromText(text, io::WorldOf(spec, run), io::PointOverrides(spec, run));
-  return world ? io::DurationChain(world->spec.duration_s, spec.extend) : std::vector<double>{};
+  auto world = io::ParseWorldSpec(text, io::WorldOf(spec, run), io::PointOverrides(spec, run));
+  return world ? io::DurationChain(world->duration_s, spec.extend) : std::vector<double>{};
+}
+
+// the sweep folder's copy of base world `index` (0, or the index of a world axis's value)
+fs::path WorldCopy(const fs::path& dir, std::size_t index) {
+  return io::In(dir, io::kSweepWorldsDir) / (std::to_string(index) + ".yaml");
+}
+
+std::size_t WorldIndex(const io::SweepSpec& spec, std::uint64_t run) {
+  if (spec.axes.empty() || spec.axes.front().kind != io::SweepAxis::Kind::kWorld) return 0;
+  return io::DecomposeRun(spec, run).value_index.front();
+}
+
+// the world.yaml run `run` at attempt `overrides` writes; from the spec alone (no URDF, which a
+// copied sweep folder's base world may no longer find) when `copied`
+core::Result<std::string> ExpectedWorldYaml(const std::string& text, const std::string& path,
+                                            const model::WorldOverrides& overrides, bool copied) {
+  if (!copied) {
+    auto world = io::LoadWorldFromText(text, path, overrides);
+    if (!world) return world.error();
+    return io::RunFolderWorldYaml(*world);
+  }
+  auto spec = io::ParseWorldSpec(text, path, overrides);
+  if (!spec) return spec.error();
+  model::World world;
+  world.spec = std::move(*spec);
+  return io::RunFolderWorldYaml(world);
 }
 
 // runs `run` into `out`; while it has not converged, again with the next duration of its chain
@@ -113,19 +139,32 @@ core::Result<model::RunSummary> RunAttempts(const io::SweepSpec& spec, std::uint
 
 }  // namespace
 
-PointWorlds::PointWorlds(const io::SweepSpec& spec) : spec_(spec) {}
+std::string BaseWorldText(const fs::path& dir, const io::SweepSpec& spec, std::uint64_t run,
+                          bool* copied) {
+  std::string text = ReadText(io::WorldOf(spec, run));
+  const bool use_copy = text.empty();
+  if (use_copy) text = ReadText(WorldCopy(dir, WorldIndex(spec, run)));
+  if (copied != nullptr) *copied = use_copy;
+  return text;
+}
+
+PointWorlds::PointWorlds(const io::SweepSpec& spec, fs::path dir)
+    : spec_(spec), dir_(std::move(dir)) {}
 
 bool PointWorlds::Matches(const fs::path& folder, std::uint64_t run) {
   const std::string path = io::WorldOf(spec_, run);
-  if (!texts_.count(path)) texts_[path] = ReadText(path);
+  if (!texts_.count(path)) {
+    bool copied = false;
+    std::string text = BaseWorldText(dir_, spec_, run, &copied);
+    texts_[path] = {std::move(text), copied};
+  }
+  const auto& [text, copied] = texts_[path];
   const std::string found = ReadText(io::In(folder, io::kWorldFile));
   if (found.empty()) return false;
   // any duration of its chain: an extended run keeps the duration it converged at
-  const std::vector<double> chain = ChainOf(spec_, run, texts_[path]);
+  const std::vector<double> chain = ChainOf(spec_, run, text);
   for (std::size_t k = 0; k < chain.size(); ++k) {
-    auto world = io::LoadWorldFromText(texts_[path], path, AttemptOverrides(spec_, run, chain, k));
-    if (!world) continue;
-    auto expected = io::RunFolderWorldYaml(*world);
+    auto expected = ExpectedWorldYaml(text, path, AttemptOverrides(spec_, run, chain, k), copied);
     if (expected && *expected == found) return true;
   }
   return false;
@@ -239,7 +278,7 @@ core::Status ValidateSweep(const io::SweepSpec& spec, bool quiet) {
 std::vector<std::uint64_t> PendingRuns(const fs::path& dir, const io::SweepSpec& spec, bool force,
                                        bool quiet) {
   std::vector<std::uint64_t> pending;
-  PointWorlds worlds(spec);
+  PointWorlds worlds(spec, dir);
   Progress progress("[" + spec.name + "] looking for runs done already", quiet || force);
   for (std::uint64_t run = 0; run < spec.run_count(); ++run) {
     const fs::path folder = RunFolder(dir, spec, run);
@@ -288,6 +327,17 @@ core::Status CreateFolder(const fs::path& dir) {
                             (why ? why.message() : std::string("it cannot be made")));
 }
 
+// DIR/worlds/K.yaml: each base world's text, for a gather of the folder copied elsewhere
+core::Status WriteWorldCopies(const fs::path& dir, const io::SweepSpec& spec) {
+  if (auto s = CreateFolder(io::In(dir, io::kSweepWorldsDir)); !s) return s.error();
+  const bool axis = !spec.axes.empty() && spec.axes.front().kind == io::SweepAxis::Kind::kWorld;
+  const std::vector<std::string> paths = axis ? spec.axes.front().paths : std::vector{spec.world};
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    if (auto s = core::WriteFileAtomically(WorldCopy(dir, k), ReadText(paths[k])); !s) return s;
+  }
+  return core::Ok{};
+}
+
 }  // namespace
 
 core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const fs::path& dir, bool force,
@@ -307,6 +357,7 @@ core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const fs::path
   if (auto s = CreateFolder(io::In(dir, io::kSweepRunsDir)); !s) return s.error();
   if (auto s = core::WriteFileAtomically(io::In(dir, io::kSweepSpecFile), io::SweepJson(spec)); !s)
     return s.error();
+  if (auto s = WriteWorldCopies(dir, spec); !s) return s.error();
   // a Slurm task's pid is another machine's: its temporaries go once its arrays have ended
   if (!fs::exists(SlurmDir(dir) / "job_ids.txt", ec)) RemoveStaleTemporaries(dir, false);
   launch.runs = PendingRuns(dir, spec, force, quiet);

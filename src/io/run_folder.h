@@ -41,6 +41,9 @@ inline constexpr std::string_view kSweepCsvFile = "sweep.csv";
 inline constexpr std::string_view kSweepTimingFile = "timing.csv";
 inline constexpr std::string_view kSweepReportFile = "sweep.md";
 inline constexpr std::string_view kSweepRunsDir = "runs";
+/// A copy of each base world (`0.yaml`, one per value of a world axis), so a gather of a sweep
+/// folder copied off the machine that ran it can check its runs without the world files.
+inline constexpr std::string_view kSweepWorldsDir = "worlds";
 /// A sweep run's wall time (timing, so kept out of summary.json), beside its run folder's files.
 inline constexpr std::string_view kSweepRunTimingFile = "timing.json";
 

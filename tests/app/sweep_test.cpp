@@ -444,6 +444,42 @@ TEST(Sweep, KeepSummaryWritesNoTracesAndGathersTheSameStudy) {
   EXPECT_NE(out.find("b.yaml:9: error: keep: expected all"), std::string::npos) << out;
 }
 
+// a sweep folder copied off the machine that ran it, its base world gone: the gather checks the
+// runs against the folder's copy of the world and writes the same study
+TEST(Sweep, GatherWorksOnAFolderCopiedElsewhere) {
+  testing::TempDir dir;
+  const std::string world =
+      dir.Write("src/w.yaml",
+                "name: w\nrobot: " + (testing::SourceDir() / "models/burger/burger.urdf").string() +
+                    "\ntau_max: 0.02\nduration: 0.05\ndt: 0.001\nreference: {v: 0.2, omega: 0.5}\n"
+                    "robots: {count: 3, v: {uniform: [0, 0.2]}}\n");
+  const std::string sweep =
+      dir.Write("src/s.yaml", "name: s\nworld: w.yaml\naxes:\n  tau_max: [0.02, 0.05]\nseeds: 2\n");
+  std::string out;
+  ASSERT_EQ(
+      RunTocsim("sweep " + sweep + " --no-plots -j 2 --out " + (dir.path() / "s").string(), &out),
+      0)
+      << out;
+  EXPECT_TRUE(fs::exists(dir.path() / "s/worlds/0.yaml"));
+  fs::copy(dir.path() / "s", dir.path() / "moved", fs::copy_options::recursive);
+  fs::rename(dir.path() / "src", dir.path() / "gone");
+  ASSERT_EQ(RunTocsim("sweep --gather " + (dir.path() / "moved").string() + " --no-plots", &out), 0)
+      << out;
+  for (const char* file : {"sweep.csv", "sweep.md"}) {
+    EXPECT_EQ(testing::ReadFile(dir.path() / "moved" / file),
+              testing::ReadFile(dir.path() / "s" / file))
+        << file;
+  }
+  // a run folder from another point is still caught
+  fs::remove_all(dir.path() / "moved/runs/0000");
+  fs::copy(dir.path() / "moved/runs/0003", dir.path() / "moved/runs/0000",
+           fs::copy_options::recursive);
+  EXPECT_EQ(RunTocsim("sweep --gather " + (dir.path() / "moved").string() + " --no-plots", &out), 1)
+      << out;
+  EXPECT_NE(testing::ReadFile(dir.path() / "moved/sweep.csv").find("is not the world of this run"),
+            std::string::npos);
+}
+
 TEST(StudentT, QuantilesMatchTheTable) {
   // two-sided 95 % values from any t table
   EXPECT_NEAR(StudentTQuantile(0.95, 1), 12.7062, 1e-4);
