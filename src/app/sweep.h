@@ -142,6 +142,9 @@ struct GatherResult {
   /// the keys the points' worlds draw at random (robots[] for each robot's) and each distribution,
   /// once each, in the order first met
   std::vector<std::pair<std::string, std::string>> drawn;
+  /// the runs' CPU time, user and system, summed from their timing.json (s; timing, so it is
+  /// not in sweep.csv or sweep.md, which stay the same bytes for any -j and backend)
+  double cpu_s = 0.0;
   /// each failed run's message -> the runs that failed with it
   std::map<std::string, std::vector<std::uint64_t>> failures;
 };

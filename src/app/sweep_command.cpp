@@ -34,7 +34,7 @@ int ReportGather(const fs::path& dir, const GatherResult& g, bool quiet) {
                 dir.string().c_str(), static_cast<unsigned long long>(g.ok),
                 static_cast<unsigned long long>(g.failed));
     if (g.missing) std::printf(", %llu not finished", static_cast<unsigned long long>(g.missing));
-    std::printf("\n");
+    std::printf("; %.3g s of CPU time in the runs (timing.csv)\n", g.cpu_s);
   }
   const auto total = static_cast<unsigned long long>(g.ok + g.failed + g.missing);
   if (g.failed) {

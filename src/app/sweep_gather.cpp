@@ -39,7 +39,7 @@ struct RunRow {
   bool formation = false;                     ///< the summary has a formation block
   std::optional<double> formation_settle, formation_final;
   std::string message;
-  std::optional<double> wall_s;
+  std::optional<double> wall_s, cpu_s;
   std::vector<std::string> warning_kinds;  ///< each kind of warning the run had, once
   bool noisy = false;                      ///< its world had noise: its seed made a difference
 };
@@ -48,7 +48,10 @@ RunRow ReadRun(const fs::path& folder) {
   RunRow row;
   if (std::ifstream t(io::In(folder, io::kSweepRunTimingFile)); t) {
     try {
-      row.wall_s = nlohmann::json::parse(t).at("wall_s").get<double>();
+      const nlohmann::json timing = nlohmann::json::parse(t);
+      row.wall_s = timing.at("wall_s").get<double>();
+      // a run folder of an older sweep has no cpu_s
+      if (timing.contains("cpu_s")) row.cpu_s = timing.at("cpu_s").get<double>();
     } catch (const std::exception&) {
     }
   }
@@ -145,11 +148,11 @@ std::string SweepCsv(const io::SweepSpec& spec, const fs::path& dir,
 }
 
 std::string TimingCsv(const std::vector<RunRow>& rows) {
-  std::string out = "run,status,wall_s\n";
+  std::string out = "run,status,wall_s,cpu_s\n";
   for (std::size_t run = 0; run < rows.size(); ++run) {
     if (rows[run].status == RunRow::Status::kMissing) continue;
     out += std::to_string(run) + (rows[run].status == RunRow::Status::kOk ? ",ok," : ",failed,") +
-           Number(rows[run].wall_s) + "\n";
+           Number(rows[run].wall_s) + "," + Number(rows[run].cpu_s) + "\n";
   }
   return out;
 }
@@ -415,6 +418,7 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
           "from another sweep?); run the sweep again to redo it";
     }
     for (const std::string& kind : rows.back().warning_kinds) ++g.warnings[kind];
+    g.cpu_s += rows.back().cpu_s.value_or(0.0);
     progress.Update(static_cast<double>(run + 1) / static_cast<double>(spec->run_count()));
     switch (rows.back().status) {
       case RunRow::Status::kOk:

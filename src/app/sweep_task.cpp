@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <signal.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -33,6 +34,16 @@ namespace tocsim::app {
 namespace {
 
 namespace fs = std::filesystem;
+
+// this process's CPU time so far, user and system (s)
+double CpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
+  return seconds(u.ru_utime) + seconds(u.ru_stime);
+}
 
 std::string ReadText(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -382,10 +393,12 @@ int RunSweepTask(const fs::path& dir, std::uint64_t run) {
   if (ec) return Report(core::Internal("cannot create " + tmp.string() + ": " + ec.message()));
 
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start_s = CpuSeconds();
   std::optional<core::Diagnostic> failure;
   if (auto summary = RunAttempts(*spec, run, tmp); !summary) failure = summary.error();
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double cpu_s = CpuSeconds() - cpu_start_s;
   if (g_interrupted.load()) {
     fs::remove_all(tmp, ec);
     return 130;
@@ -397,6 +410,7 @@ int RunSweepTask(const fs::path& dir, std::uint64_t run) {
   }
   nlohmann::ordered_json timing;
   timing["wall_s"] = wall_s;
+  timing["cpu_s"] = cpu_s;  // the run's, user and system: what a cluster account is charged
   if (auto s =
           core::WriteFileAtomically(io::In(tmp, io::kSweepRunTimingFile), timing.dump() + "\n");
       !s)

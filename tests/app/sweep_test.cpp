@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <fcntl.h>
@@ -432,11 +433,27 @@ TEST(Sweep, KeepSummaryWritesNoTracesAndGathersTheSameStudy) {
     EXPECT_FALSE(fs::exists(e.path() / "trace.h5")) << e.path();
   }
   EXPECT_TRUE(fs::exists(dir.path() / "all/runs/0000/trace.csv"));
+  // timing.csv has each run's CPU time beside its wall time: on one thread, no more than it
+  std::istringstream timing(testing::ReadFile(dir.path() / "all/timing.csv"));
+  std::string line;
+  std::getline(timing, line);
+  EXPECT_EQ(line, "run,status,wall_s,cpu_s");
+  int rows = 0;
+  while (std::getline(timing, line)) {
+    const std::size_t wall = line.find(",ok,") + 4, cpu = line.rfind(',') + 1;
+    const double wall_s = std::stod(line.substr(wall)), cpu_s = std::stod(line.substr(cpu));
+    EXPECT_GT(cpu_s, 0.0) << line;
+    EXPECT_LE(cpu_s, wall_s + 0.01) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 8);
   EXPECT_EQ(testing::ReadFile(dir.path() / "sum/sweep.csv"),
             testing::ReadFile(dir.path() / "all/sweep.csv"));
   // a gather again from the folder alone agrees
   ASSERT_EQ(RunTocsim("sweep --gather " + (dir.path() / "sum").string() + " --no-plots", &out), 0)
       << out;
+  EXPECT_NE(out.find("8 ok, 0 failed; "), std::string::npos) << out;
+  EXPECT_NE(out.find(" s of CPU time in the runs (timing.csv)"), std::string::npos) << out;
   EXPECT_EQ(testing::ReadFile(dir.path() / "sum/sweep.csv"),
             testing::ReadFile(dir.path() / "all/sweep.csv"));
   const std::string bad = dir.Write("b.yaml", SweepText() + "keep: traces\n");
