@@ -155,5 +155,28 @@ TEST(TraceH5, RenderDrawsTheSameFramesFromEitherFormat) {
   EXPECT_GE(frames, 4u);
 }
 
+TEST(TraceH5, ViewWritesTheSamePageFromEitherFormat) {
+  TempDir dir;
+  std::string out;
+  std::string pages[2];
+  int k = 0;
+  // the same folder name in two places (the page shows it)
+  for (const auto& [name, output] :
+       {std::pair<std::string, std::string>{"a", ""}, {"b", "output: {trace: hdf5}\n"}}) {
+    const std::string run = (dir.path() / name / "r").string();
+    ASSERT_EQ(RunTocsim("run -q " + World(dir, "w", output) + " --out " + run, &out), 0) << out;
+    ASSERT_EQ(RunTocsim("view -q " + run + " --out " + run + ".html", &out), 0) << out;
+    pages[k] = ReadFile(run + ".html");
+    // the page names its folder; everything else comes from the trace and the summary
+    const std::string named = "\"dir\":\"" + run + "\"";
+    const std::size_t at = pages[k].find(named);
+    ASSERT_NE(at, std::string::npos) << name;
+    pages[k].replace(at, named.size(), "\"dir\":\"\"");
+    ++k;
+  }
+  EXPECT_GT(pages[0].size(), 10000u);
+  EXPECT_TRUE(pages[0] == pages[1]);
+}
+
 }  // namespace
 }  // namespace tocsim::app
