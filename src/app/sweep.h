@@ -7,10 +7,11 @@
 ///   the resolved sweep (absolute world path, axes, seeds). Nothing else is needed to run a point.
 /// - `tocsim sweep DIR --task I` runs exactly run I (0 <= I < runs) of DIR/sweep.json. It works
 ///   in DIR/runs/.NNNN.tmp.PID and renames the result to DIR/runs/NNNN: an ordinary run folder
-///   (trace.csv, summary.json, world.yaml, robot.urdf) plus timing.json, or, when the run failed,
-///   error.txt with the message. A run folder is therefore whole or absent. Exit 0 when the run
-///   succeeded, 1 when it failed, 2 when I or DIR is wrong, 130 when interrupted (nothing kept).
-///   Tasks of one sweep may run concurrently on any machine that sees DIR.
+///   (its trace unless `keep: summary`, summary.json, world.yaml, robot.urdf) plus timing.json,
+///   or, when the run failed, error.txt with the message. A run folder is therefore whole or
+///   absent. Exit 0 when the run succeeded, 1 when it failed, 2 when I or DIR is wrong, 130 when
+///   interrupted (nothing kept). Tasks of one sweep may run concurrently on any machine that sees
+///   DIR.
 /// - A run is done when DIR/runs/NNNN/summary.json is complete and its world.yaml is the
 ///   resolved point; done runs are skipped unless --force.
 /// - `tocsim sweep --gather DIR` aggregates the run folders that exist into sweep.csv, timing.csv,
@@ -23,6 +24,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/slurm_backend.h"
@@ -45,14 +47,22 @@ core::Status ValidateSweep(const io::SweepSpec& spec, bool quiet = true);
 /// base world: a run folder belongs to its run only if its world.yaml is one of them.
 class PointWorlds {
  public:
-  explicit PointWorlds(const io::SweepSpec& spec);
+  /// `dir`: the sweep folder (its copies of the base worlds, BaseWorldText).
+  PointWorlds(const io::SweepSpec& spec, std::filesystem::path dir);
   /// True when folder/world.yaml is the world of run `run` at one of its durations.
   bool Matches(const std::filesystem::path& folder, std::uint64_t run);
 
  private:
   const io::SweepSpec& spec_;
-  std::map<std::string, std::string> texts_;  ///< base world file -> its text
+  std::filesystem::path dir_;
+  /// base world file -> its text, and whether it is the sweep folder's copy
+  std::map<std::string, std::pair<std::string, bool>> texts_;
 };
+
+/// The text of run `run`'s base world: its file, or, when that cannot be read (a sweep folder
+/// copied off the machine that ran it), the copy in DIR/worlds/ (*copied then says so).
+std::string BaseWorldText(const std::filesystem::path& dir, const io::SweepSpec& spec,
+                          std::uint64_t run, bool* copied = nullptr);
 
 /// The runs not done yet (all of them with `force`), in run order: a run is done when its folder
 /// holds a complete summary, no error.txt, and the world of its point.
@@ -129,6 +139,14 @@ struct GatherResult {
   std::map<std::string, std::uint64_t> warnings;  ///< warning kind -> runs that had it
   /// more than one seed per point, and no run had noise: the seeds repeated the same runs
   bool seeds_change_nothing = false;
+  /// the keys the points' worlds draw at random (robots[] for each robot's) and each distribution,
+  /// once each, in the order first met
+  std::vector<std::pair<std::string, std::string>> drawn;
+  /// the runs' CPU time, user and system, summed from their timing.json (s; timing, so it is
+  /// not in sweep.csv or sweep.md, which stay the same bytes for any -j and backend)
+  double cpu_s = 0.0;
+  /// each failed run's message -> the runs that failed with it
+  std::map<std::string, std::vector<std::uint64_t>> failures;
 };
 
 /// `tocsim sweep --gather DIR`: writes sweep.csv, timing.csv, sweep.md and plots/ from the run

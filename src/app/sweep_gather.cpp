@@ -39,7 +39,7 @@ struct RunRow {
   bool formation = false;                     ///< the summary has a formation block
   std::optional<double> formation_settle, formation_final;
   std::string message;
-  std::optional<double> wall_s;
+  std::optional<double> wall_s, cpu_s;
   std::vector<std::string> warning_kinds;  ///< each kind of warning the run had, once
   bool noisy = false;                      ///< its world had noise: its seed made a difference
 };
@@ -48,7 +48,10 @@ RunRow ReadRun(const fs::path& folder) {
   RunRow row;
   if (std::ifstream t(io::In(folder, io::kSweepRunTimingFile)); t) {
     try {
-      row.wall_s = nlohmann::json::parse(t).at("wall_s").get<double>();
+      const nlohmann::json timing = nlohmann::json::parse(t);
+      row.wall_s = timing.at("wall_s").get<double>();
+      // a run folder of an older sweep has no cpu_s
+      if (timing.contains("cpu_s")) row.cpu_s = timing.at("cpu_s").get<double>();
     } catch (const std::exception&) {
     }
   }
@@ -145,11 +148,11 @@ std::string SweepCsv(const io::SweepSpec& spec, const fs::path& dir,
 }
 
 std::string TimingCsv(const std::vector<RunRow>& rows) {
-  std::string out = "run,status,wall_s\n";
+  std::string out = "run,status,wall_s,cpu_s\n";
   for (std::size_t run = 0; run < rows.size(); ++run) {
     if (rows[run].status == RunRow::Status::kMissing) continue;
     out += std::to_string(run) + (rows[run].status == RunRow::Status::kOk ? ",ok," : ",failed,") +
-           Number(rows[run].wall_s) + "\n";
+           Number(rows[run].wall_s) + "," + Number(rows[run].cpu_s) + "\n";
   }
   return out;
 }
@@ -208,12 +211,87 @@ std::string WarningCounts(const GatherResult& g) {
   return out + " (each run's summary.json says more)";
 }
 
-// seeds drive only the noise: without any, every seed of a point repeats the same run
+// seeds drive the noise and the values drawn at random: without either, every seed of a point
+// repeats the same run
 std::string SeedsWarning(const io::SweepSpec& spec) {
   return "the " + std::to_string(spec.seeds_per_point()) +
          " seeds of each point cannot change anything: no run has noise (noise.speed_std, "
-         "noise.torque_std and noise.pose_std are 0), so each seed repeats the same run and the "
+         "noise.torque_std and noise.pose_std are 0) or values drawn at random, so each seed "
+         "repeats the same run and the "
          "intervals are not over independent samples";
+}
+
+// the keys the points' worlds draw at random, robots[3].v as robots[].v, with each distribution,
+// once each (io/world_random.h): then a point's seeds draw different values even without noise
+std::vector<std::pair<std::string, std::string>> DrawnKeys(const fs::path& dir,
+                                                           const io::SweepSpec& spec) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::map<std::string, std::string> texts;  // base world file -> its text
+  for (std::uint64_t point = 0; point < spec.point_count(); ++point) {
+    const std::uint64_t run = point * spec.seeds_per_point();
+    const std::string path = io::WorldOf(spec, run);
+    if (!texts.count(path)) texts[path] = BaseWorldText(dir, spec, run);
+    auto world = io::ParseWorldSpec(texts[path], path, io::PointOverrides(spec, run));
+    if (!world) continue;
+    for (const model::DrawnValue& d : world->drawn) {
+      std::string key = d.key;
+      if (const std::size_t open = key.find('['), close = key.find(']');
+          open != std::string::npos && close != std::string::npos && open < close) {
+        key.erase(open + 1, close - open - 1);
+      }
+      const std::pair<std::string, std::string> entry{key, d.distribution};
+      if (std::find(out.begin(), out.end(), entry) == out.end()) out.push_back(entry);
+    }
+  }
+  return out;
+}
+
+// what the axes and seeds vary, and what the worlds draw at random
+std::string StudyLines(const io::SweepSpec& spec, const GatherResult& g) {
+  std::string md = "Varied:";
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    md += std::string(a > 0 ? ";" : "") + " `" + spec.axes[a].key + "` (";
+    for (std::size_t k = 0; k < spec.axes[a].values.size(); ++k) {
+      md += (k > 0 ? ", " : "") + spec.axes[a].values[k];
+    }
+    md += ")";
+  }
+  if (!spec.seeds.empty()) {
+    md += "; seeds (`noise.seed`) ";
+    for (std::size_t k = 0; k < spec.seeds.size(); ++k) {
+      md += (k > 0 ? ", " : "") + std::to_string(spec.seeds[k]);
+    }
+  }
+  md += ".\n\n";
+  if (!g.drawn.empty()) {
+    md += "Drawn at random from each run's seed:";
+    for (std::size_t k = 0; k < g.drawn.size(); ++k) {
+      md += std::string(k > 0 ? ";" : "") + " `" + g.drawn[k].first + "` " + g.drawn[k].second;
+    }
+    md += ".\n\n";
+  }
+  return md;
+}
+
+// the failed runs grouped by their message, the commonest first
+std::string FailureLines(const GatherResult& g) {
+  if (g.failures.empty()) return "";
+  std::vector<std::pair<std::string, std::vector<std::uint64_t>>> groups(g.failures.begin(),
+                                                                         g.failures.end());
+  std::stable_sort(groups.begin(), groups.end(),
+                   [](const auto& a, const auto& b) { return a.second.size() > b.second.size(); });
+  constexpr std::size_t kListed = 10;
+  std::string md = "Failed runs by message:\n\n";
+  for (const auto& [message, runs] : groups) {
+    md += "- " + Count(runs.size(), "run") + " (";
+    for (std::size_t k = 0; k < std::min(runs.size(), kListed); ++k) {
+      char id[24];
+      std::snprintf(id, sizeof id, "%04llu", static_cast<unsigned long long>(runs[k]));
+      md += (k > 0 ? ", " : "") + std::string(id);
+    }
+    md += (runs.size() > kListed ? ", ...): " : "): ") + message + "\n";
+  }
+  return md + "\n";
 }
 
 std::string SweepMd(const io::SweepSpec& spec, const std::vector<PointStats>& points,
@@ -226,6 +304,7 @@ std::string SweepMd(const io::SweepSpec& spec, const std::vector<PointStats>& po
       Count(spec.seeds_per_point(), "seed") + "): " + std::to_string(g.ok) + " ok, " +
       std::to_string(g.failed) + " failed" +
       (g.missing ? ", " + std::to_string(g.missing) + " not finished" : std::string()) + ".\n\n";
+  md += StudyLines(spec, g) + FailureLines(g);
   if (!g.warnings.empty()) md += "Warnings: " + WarningCounts(g) + ".\n\n";
   if (g.seeds_change_nothing) md += "Warning: " + SeedsWarning(spec) + ".\n\n";
   md +=
@@ -323,7 +402,7 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
   if (!spec) return spec.error();
   std::vector<RunRow> rows;
   GatherResult g;
-  PointWorlds worlds(*spec);
+  PointWorlds worlds(*spec, dir);
   Progress progress("[" + spec->name + "] gathering " + std::to_string(spec->run_count()) + " runs",
                     quiet);
   for (std::uint64_t run = 0; run < spec->run_count(); ++run) {
@@ -339,6 +418,7 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
           "from another sweep?); run the sweep again to redo it";
     }
     for (const std::string& kind : rows.back().warning_kinds) ++g.warnings[kind];
+    g.cpu_s += rows.back().cpu_s.value_or(0.0);
     progress.Update(static_cast<double>(run + 1) / static_cast<double>(spec->run_count()));
     switch (rows.back().status) {
       case RunRow::Status::kOk:
@@ -346,6 +426,7 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
         break;
       case RunRow::Status::kFailed:
         ++g.failed;
+        g.failures[rows.back().message].push_back(run);
         break;
       case RunRow::Status::kMissing:
         ++g.missing;
@@ -353,9 +434,11 @@ core::Result<GatherResult> GatherSweep(const fs::path& dir, bool plots, bool qui
     }
   }
   progress.Done();
+  g.drawn = DrawnKeys(dir, *spec);
   g.seeds_change_nothing =
       spec->seeds_per_point() > 1 && g.ok > 0 &&
-      std::none_of(rows.begin(), rows.end(), [](const RunRow& r) { return r.noisy; });
+      std::none_of(rows.begin(), rows.end(), [](const RunRow& r) { return r.noisy; }) &&
+      g.drawn.empty();
   if (auto s =
           core::WriteFileAtomically(io::In(dir, io::kSweepCsvFile), SweepCsv(*spec, dir, rows));
       !s)

@@ -22,6 +22,8 @@ namespace tocsim::io {
 
 /// The files of a run folder.
 inline constexpr std::string_view kTraceFile = "trace.csv";
+/// The trace as HDF5 (`output.trace: hdf5`; io/trace_h5.h), instead of trace.csv.
+inline constexpr std::string_view kTraceH5File = "trace.h5";
 inline constexpr std::string_view kSummaryFile = "summary.json";
 inline constexpr std::string_view kWorldFile = "world.yaml";
 inline constexpr std::string_view kRobotFile = "robot.urdf";
@@ -42,6 +44,9 @@ inline constexpr std::string_view kSweepCsvFile = "sweep.csv";
 inline constexpr std::string_view kSweepTimingFile = "timing.csv";
 inline constexpr std::string_view kSweepReportFile = "sweep.md";
 inline constexpr std::string_view kSweepRunsDir = "runs";
+/// A copy of each base world (`0.yaml`, one per value of a world axis), so a gather of a sweep
+/// folder copied off the machine that ran it can check its runs without the world files.
+inline constexpr std::string_view kSweepWorldsDir = "worlds";
 /// A sweep run's wall time (timing, so kept out of summary.json), beside its run folder's files.
 inline constexpr std::string_view kSweepRunTimingFile = "timing.json";
 
@@ -54,6 +59,13 @@ const std::vector<std::string>& RunOwnedFiles();
 inline std::filesystem::path In(const std::filesystem::path& dir, std::string_view name) {
   return dir / std::filesystem::path(name);
 }
+
+/// The trace of run folder `dir`: trace.csv when it is there, else trace.h5 when that is there,
+/// else (no trace) the trace.csv path, which a reader then names in its error.
+std::filesystem::path TraceIn(const std::filesystem::path& dir);
+
+/// Whether run folder `dir` holds a trace (trace.csv or trace.h5).
+bool HasTrace(const std::filesystem::path& dir);
 
 /// One field of summary.json, as `tocsim schema --summary` prints it.
 struct SummaryField {

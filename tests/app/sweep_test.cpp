@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <fcntl.h>
@@ -210,6 +211,16 @@ TEST(Sweep, AFailingRunIsARowNotACrash) {
       << csv;
   EXPECT_NE(csv.find("\n2,0.05,{law: consensus},1,ok,"), std::string::npos) << csv;
   EXPECT_TRUE(fs::exists(dir.path() / "a/runs/0001/error.txt"));
+  // sweep.md says what varied and groups the failures by message
+  const std::string md = testing::ReadFile(dir.path() / "a/sweep.md");
+  EXPECT_NE(md.find("Varied: `duration` (0.05); `controller` ({law: timeopt}, {plugin: "),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("Failed runs by message:\n\n- 1 run (0001): error: the controller 'broken' "
+                    "failed"),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("Drawn at random"), std::string::npos) << md;
 }
 
 // T* of six_robots.yaml is 0.167 s: a 0.1 s run cannot converge, a 0.4 s one does
@@ -371,6 +382,118 @@ TEST(Sweep, SeedsThatCannotChangeAnythingAreAWarning) {
       << out;
   EXPECT_EQ(out.find("cannot change anything"), std::string::npos) << out;
   EXPECT_EQ(testing::ReadFile(dir.path() / "n/sweep.md").find("cannot change anything"),
+            std::string::npos);
+}
+
+// values drawn at random are something seeds change: no warning, and each seed draws its own
+TEST(Sweep, SeedsThatDrawValuesAtRandomAreNotAWarning) {
+  testing::TempDir dir;
+  const std::string world = dir.Write(
+      "w.yaml", "name: w\nrobot: " + (testing::SourceDir() / "models/burger/burger.urdf").string() +
+                    "\ntau_max: 0.02\nduration: 0.05\ndt: 0.001\nreference: {v: 0.2, omega: 0.5}\n"
+                    "robots: {count: 4, v: {uniform: [0, 0.2]}}\n");
+  const std::string sweep =
+      dir.Write("r.yaml", "name: r\nworld: " + world + "\naxes:\n  tau_max: [0.02]\nseeds: 2\n");
+  std::string out;
+  ASSERT_EQ(
+      RunTocsim("sweep " + sweep + " --no-plots -j 1 --out " + (dir.path() / "r").string(), &out),
+      0)
+      << out;
+  EXPECT_EQ(out.find("cannot change anything"), std::string::npos) << out;
+  EXPECT_NE(testing::ReadFile(dir.path() / "r/runs/0000/world.yaml"),
+            testing::ReadFile(dir.path() / "r/runs/0001/world.yaml"));
+  // sweep.md names what was drawn and from which distribution
+  const std::string md = testing::ReadFile(dir.path() / "r/sweep.md");
+  EXPECT_NE(md.find("Varied: `tau_max` (0.02); seeds (`noise.seed`) 1, 2.\n"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("Drawn at random from each run's seed: `robots[].v` uniform [0, 0.2].\n"),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("Failed runs"), std::string::npos) << md;
+}
+
+// keep: summary: the run folders have no trace, and the gathered study is the one with traces
+TEST(Sweep, KeepSummaryWritesNoTracesAndGathersTheSameStudy) {
+  testing::TempDir dir;
+  const std::string all = dir.Write("k.yaml", SweepText());
+  const std::string summary = dir.Write("k2/k.yaml", SweepText() + "keep: summary\n");
+  std::string out;
+  ASSERT_EQ(
+      RunTocsim("sweep " + all + " --no-plots -j 2 --out " + (dir.path() / "all").string(), &out),
+      0)
+      << out;
+  ASSERT_EQ(
+      RunTocsim("sweep " + summary + " --no-plots -j 2 --out " + (dir.path() / "sum").string(),
+                &out),
+      0)
+      << out;
+  for (const auto& e : fs::directory_iterator(dir.path() / "sum/runs")) {
+    EXPECT_TRUE(fs::exists(e.path() / "summary.json")) << e.path();
+    EXPECT_FALSE(fs::exists(e.path() / "trace.csv")) << e.path();
+    EXPECT_FALSE(fs::exists(e.path() / "trace.h5")) << e.path();
+  }
+  EXPECT_TRUE(fs::exists(dir.path() / "all/runs/0000/trace.csv"));
+  // timing.csv has each run's CPU time beside its wall time: on one thread, no more than it
+  std::istringstream timing(testing::ReadFile(dir.path() / "all/timing.csv"));
+  std::string line;
+  std::getline(timing, line);
+  EXPECT_EQ(line, "run,status,wall_s,cpu_s");
+  int rows = 0;
+  while (std::getline(timing, line)) {
+    const std::size_t wall = line.find(",ok,") + 4, cpu = line.rfind(',') + 1;
+    const double wall_s = std::stod(line.substr(wall)), cpu_s = std::stod(line.substr(cpu));
+    EXPECT_GT(cpu_s, 0.0) << line;
+    EXPECT_LE(cpu_s, wall_s + 0.01) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 8);
+  EXPECT_EQ(testing::ReadFile(dir.path() / "sum/sweep.csv"),
+            testing::ReadFile(dir.path() / "all/sweep.csv"));
+  // a gather again from the folder alone agrees
+  ASSERT_EQ(RunTocsim("sweep --gather " + (dir.path() / "sum").string() + " --no-plots", &out), 0)
+      << out;
+  EXPECT_NE(out.find("8 ok, 0 failed; "), std::string::npos) << out;
+  EXPECT_NE(out.find(" s of CPU time in the runs (timing.csv)"), std::string::npos) << out;
+  EXPECT_EQ(testing::ReadFile(dir.path() / "sum/sweep.csv"),
+            testing::ReadFile(dir.path() / "all/sweep.csv"));
+  const std::string bad = dir.Write("b.yaml", SweepText() + "keep: traces\n");
+  EXPECT_EQ(RunTocsim("sweep " + bad + " -q --out " + (dir.path() / "b").string(), &out), 2);
+  EXPECT_NE(out.find("b.yaml:9: error: keep: expected all"), std::string::npos) << out;
+}
+
+// a sweep folder copied off the machine that ran it, its base world gone: the gather checks the
+// runs against the folder's copy of the world and writes the same study
+TEST(Sweep, GatherWorksOnAFolderCopiedElsewhere) {
+  testing::TempDir dir;
+  const std::string world =
+      dir.Write("src/w.yaml",
+                "name: w\nrobot: " + (testing::SourceDir() / "models/burger/burger.urdf").string() +
+                    "\ntau_max: 0.02\nduration: 0.05\ndt: 0.001\nreference: {v: 0.2, omega: 0.5}\n"
+                    "robots: {count: 3, v: {uniform: [0, 0.2]}}\n");
+  const std::string sweep =
+      dir.Write("src/s.yaml", "name: s\nworld: w.yaml\naxes:\n  tau_max: [0.02, 0.05]\nseeds: 2\n");
+  std::string out;
+  ASSERT_EQ(
+      RunTocsim("sweep " + sweep + " --no-plots -j 2 --out " + (dir.path() / "s").string(), &out),
+      0)
+      << out;
+  EXPECT_TRUE(fs::exists(dir.path() / "s/worlds/0.yaml"));
+  fs::copy(dir.path() / "s", dir.path() / "moved", fs::copy_options::recursive);
+  fs::rename(dir.path() / "src", dir.path() / "gone");
+  ASSERT_EQ(RunTocsim("sweep --gather " + (dir.path() / "moved").string() + " --no-plots", &out), 0)
+      << out;
+  for (const char* file : {"sweep.csv", "sweep.md"}) {
+    EXPECT_EQ(testing::ReadFile(dir.path() / "moved" / file),
+              testing::ReadFile(dir.path() / "s" / file))
+        << file;
+  }
+  // a run folder from another point is still caught
+  fs::remove_all(dir.path() / "moved/runs/0000");
+  fs::copy(dir.path() / "moved/runs/0003", dir.path() / "moved/runs/0000",
+           fs::copy_options::recursive);
+  EXPECT_EQ(RunTocsim("sweep --gather " + (dir.path() / "moved").string() + " --no-plots", &out), 1)
+      << out;
+  EXPECT_NE(testing::ReadFile(dir.path() / "moved/sweep.csv").find("is not the world of this run"),
             std::string::npos);
 }
 
