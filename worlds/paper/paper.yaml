@@ -307,9 +307,10 @@ sections:
       relay holds the slipping pioneers, where timeopt-local, whose gain is near 1/dt on C,
       chatters on wheels that slip. relay does not hold the burger formations on Bullet: its slip
       detector still reads part of the chassis' own motion in a turn as slip and backs the torque
-      limit off (the gyro's pitch term, which takes a pitching chassis out of the test, brought the
-      wedge's final F from 1.4 m to 0.93 m and the grid's from 2.85 m to 2.47 m, not to the
-      model's); the robots then fall behind, meet, and push each other. With the back-off switched
+      limit off (the gyro's pitch term, which takes a pitching chassis out of the test, and the
+      engine's per-island energy re-runs brought the wedge's final F from 1.4 m to 0.82 m and the
+      grid's from 2.85 m to 2.26 m, not to the model's); the robots then fall behind, meet, and
+      push each other. With the back-off switched
       off in a test build, relay on Bullet settled an earlier, 55 s version of the wedge world like
       timeopt-local (final F 3.2 mm, no contact).
 
