@@ -64,6 +64,10 @@ class PointWorlds {
 std::string BaseWorldText(const std::filesystem::path& dir, const io::SweepSpec& spec,
                           std::uint64_t run, bool* copied = nullptr);
 
+/// DIR/.tocsim-build: the build of tocsim (a hash of its executable) that made the runs in a sweep
+/// folder; a sweep run by another build runs them all again instead of reusing them.
+inline constexpr const char* kBuildFile = ".tocsim-build";
+
 /// The runs not done yet (all of them with `force`), in run order: a run is done when its folder
 /// holds a complete summary, no error.txt, and the world of its point.
 std::vector<std::uint64_t> PendingRuns(const std::filesystem::path& dir, const io::SweepSpec& spec,

@@ -349,6 +349,45 @@ core::Status WriteWorldCopies(const fs::path& dir, const io::SweepSpec& spec) {
   return core::Ok{};
 }
 
+// this build of tocsim: a 64-bit FNV-1a hash of the running executable's bytes (a few ms), so a
+// rebuilt or upgraded tocsim is told from the one that made a folder's runs
+std::string BuildId() {
+  std::ifstream in("/proc/self/exe", std::ios::binary);
+  std::uint64_t h = 1469598103934665603ull;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
+    for (std::streamsize k = 0; k < in.gcount(); ++k) {
+      h = (h ^ static_cast<unsigned char>(buf[k])) * 1099511628211ull;
+    }
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+// true when the runs already in `dir` were made by another build of tocsim (or one that did not
+// say which it was): their numbers need not be this build's, so none of them is reused; the
+// folder then names this build
+core::Result<bool> RunsOfAnotherBuild(const fs::path& dir, bool quiet) {
+  const fs::path file = dir / kBuildFile;
+  const std::string build = BuildId() + "\n";
+  std::error_code ec;
+  const std::string before = fs::exists(file, ec) ? ReadText(file) : std::string();
+  if (before == build) return false;
+  bool any = false;
+  for (const auto& e : fs::directory_iterator(io::In(dir, io::kSweepRunsDir), ec)) {
+    any = any || e.is_directory(ec);
+  }
+  if (auto s = core::WriteFileAtomically(file, build); !s) return s.error();
+  if (any && !quiet) {
+    std::fprintf(stderr,
+                 "tocsim sweep: the runs already in %s were not made by this build of tocsim: "
+                 "running them all again\n",
+                 dir.string().c_str());
+  }
+  return any;
+}
+
 }  // namespace
 
 core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const fs::path& dir, bool force,
@@ -371,7 +410,9 @@ core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const fs::path
   if (auto s = WriteWorldCopies(dir, spec); !s) return s.error();
   // a Slurm task's pid is another machine's: its temporaries go once its arrays have ended
   if (!fs::exists(SlurmDir(dir) / "job_ids.txt", ec)) RemoveStaleTemporaries(dir, false);
-  launch.runs = PendingRuns(dir, spec, force, quiet);
+  auto other_build = RunsOfAnotherBuild(dir, quiet);
+  if (!other_build) return other_build.error();
+  launch.runs = PendingRuns(dir, spec, force || *other_build, quiet);
   return launch;
 }
 

@@ -171,6 +171,31 @@ TEST(Sweep, ResumeRunsOnlyWhatIsMissing) {
   EXPECT_NE(out.find("0 done already, 8 to run"), std::string::npos) << out;
 }
 
+// runs made by another build of tocsim (a rebuilt or upgraded one) are not reused: their numbers
+// need not be this build's; the same build reuses them
+TEST(Sweep, RunsOfAnotherBuildAreRunAgain) {
+  testing::TempDir dir;
+  const std::string sweep = dir.Write("s.yaml", SweepText());
+  const fs::path a = dir.path() / "a";
+  std::string out;
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q --no-plots -j 2 --out " + a.string(), &out), 0)
+      << out;
+  const std::string build = testing::ReadFile(a / ".tocsim-build");
+  ASSERT_EQ(build.size(), 17u) << build;  // 16 hex digits and a newline
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " --no-plots -j 2 --out " + a.string(), &out), 0) << out;
+  EXPECT_NE(out.find("8 runs, 8 done already, 0 to run"), std::string::npos) << out;
+  // the folder says another build made its runs: every run again, and the folder names this one
+  std::ofstream(a / ".tocsim-build") << "0123456789abcdef\n";
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " --no-plots -j 2 --out " + a.string(), &out), 0) << out;
+  EXPECT_NE(out.find("were not made by this build of tocsim"), std::string::npos) << out;
+  EXPECT_NE(out.find("8 runs, 0 done already, 8 to run"), std::string::npos) << out;
+  EXPECT_EQ(testing::ReadFile(a / ".tocsim-build"), build);
+  // a folder from a tocsim that did not record its build is treated the same way
+  fs::remove(a / ".tocsim-build");
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " --no-plots -j 2 --out " + a.string(), &out), 0) << out;
+  EXPECT_NE(out.find("0 done already, 8 to run"), std::string::npos) << out;
+}
+
 TEST(Sweep, InterruptedSweepResumesWhereItStopped) {
   testing::TempDir dir;
   const std::string sweep = dir.Write("s.yaml", SweepText());
