@@ -39,6 +39,7 @@ class FrameRenderer {
     if (!mode) Throw(mode.error());
     mode_ = *mode;
     setup_ = render::SetupFromWorld(*world);
+    extent_ = render::ComputeExtent(setup_.robot);
     render::RenderSettings rs;
     rs.width = width;
     rs.height = height;
@@ -82,7 +83,7 @@ class FrameRenderer {
       f.robots[i].right_wheel_rad = w(i, 0);
       f.robots[i].left_wheel_rad = w(i, 1);
     }
-    const render::Camera cam = render::FrameCamera(mode_, setup_, f, width_, height_);
+    const render::Camera cam = render::FrameCamera(mode_, setup_, extent_, f, width_, height_);
     render::Image img;
     {
       py::gil_scoped_release release;
@@ -99,6 +100,7 @@ class FrameRenderer {
   int width_, height_;
   render::CameraMode mode_ = render::CameraMode::kFollow;
   render::SceneSetup setup_;
+  render::RobotExtent extent_;
   std::unique_ptr<render::Renderer> renderer_;
 };
 

@@ -71,8 +71,8 @@ class ConsensusParallelEnv(_ParallelEnv):
         sim = self._env._sim
         q = np.array(sim.wheel_speeds, dtype=np.float64)
         received = np.zeros_like(q)
-        for i, j in self._edges:  # j receives i
-            received[j] += q[i] - q[j]
+        # edge [i, j]: j receives i (summed in edge order, as a loop over the edges would)
+        np.add.at(received, self._edges[:, 1], q[self._edges[:, 0]] - q[self._edges[:, 1]])
         reference = np.where(self._pinned[:, None], sim.reference - q, 0.0)
         obs = np.stack([q, received, reference], axis=1)
         return {a: obs[self._index[a]] for a in self.agents}

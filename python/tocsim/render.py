@@ -56,10 +56,6 @@ class Renderer:
         self._last = None
 
 
-def _unwrap(yaw):
-    return np.unwrap(yaw, axis=0)
-
-
 def render(world, run, fps=30.0, width=640, height=360, camera="follow", msaa=4, speed=1.0):
     """The frames of a finished run (a Run from run() or read_run()) of `world`, one every
     speed / fps simulated seconds from t = 0 to the run's end, poses interpolated between logged
@@ -74,7 +70,7 @@ def render(world, run, fps=30.0, width=640, height=360, camera="follow", msaa=4,
     cols = ["x", "y", "yaw"] + (["z", "roll", "pitch"] if all(c in T for c in ("z", "roll", "pitch"))
                                 else [])
     data = {c: np.asarray(T[c], dtype=np.float64) for c in cols}
-    data["yaw"] = _unwrap(data["yaw"])
+    data["yaw"] = np.unwrap(data["yaw"], axis=0)
     # wheel joint angles: the wheel speeds integrated by the trapezoid rule over the samples
     wheels = []
     for c in ("wR", "wL"):

@@ -349,9 +349,10 @@ core::Status WriteWorldCopies(const fs::path& dir, const io::SweepSpec& spec) {
   return core::Ok{};
 }
 
-// this build of tocsim: a 64-bit FNV-1a hash of the running executable's bytes (a few ms), so a
-// rebuilt or upgraded tocsim is told from the one that made a folder's runs
-std::string BuildId() {
+// this build of tocsim: a 64-bit FNV-1a hash of the running executable's bytes (a few ms, once a
+// process: the paper job prepares several sweeps), so a rebuilt or upgraded tocsim is told from
+// the one that made a folder's runs
+std::string HashOfExecutable() {
   std::ifstream in("/proc/self/exe", std::ios::binary);
   std::uint64_t h = 1469598103934665603ull;
   char buf[1 << 16];
@@ -363,6 +364,11 @@ std::string BuildId() {
   char hex[17];
   std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
   return hex;
+}
+
+const std::string& BuildId() {
+  static const std::string id = HashOfExecutable();
+  return id;
 }
 
 // true when the runs already in `dir` were made by another build of tocsim (or one that did not

@@ -18,9 +18,8 @@ double Rad(double deg) { return deg * kPi / 180.0; }
 
 // centre and half extents (x, y) of the robots' ground positions (and their slots' in a formation
 // run), padded by the robot size
-void FormationBox(const SceneSetup& setup, const FrameState& frame, Eigen::Vector2d* centre,
-                  Eigen::Vector2d* half) {
-  const RobotExtent ext = ComputeExtent(setup.robot);
+void FormationBox(const SceneSetup& setup, const RobotExtent& ext, const FrameState& frame,
+                  Eigen::Vector2d* centre, Eigen::Vector2d* half) {
   if (frame.robots.empty()) {
     *centre = Eigen::Vector2d::Zero();
     *half = Eigen::Vector2d::Constant(kMinHalfSpan_m);
@@ -92,17 +91,21 @@ Camera LookAt(const Eigen::Vector3d& p_WE, const Eigen::Vector3d& p_WT, const Ei
 
 Camera FrameCamera(CameraMode mode, const SceneSetup& setup, const FrameState& frame, int width,
                    int height) {
+  return FrameCamera(mode, setup, ComputeExtent(setup.robot), frame, width, height);
+}
+
+Camera FrameCamera(CameraMode mode, const SceneSetup& setup, const RobotExtent& extent,
+                   const FrameState& frame, int width, int height) {
   const double aspect = static_cast<double>(width) / height;
   const double tan_v = std::tan(Rad(kFovDeg) / 2.0);
   const double tan_h = tan_v * aspect;
   Eigen::Vector2d centre, half;
-  FormationBox(setup, frame, &centre, &half);
+  FormationBox(setup, extent, frame, &centre, &half);
   const Eigen::Vector3d target(centre.x(), centre.y(), 0.0);
   switch (mode) {
     case CameraMode::kTop: {
       // high enough that both half spans fit 85% of their half field of view
-      const double h =
-          std::max(half.x() / tan_h, half.y() / tan_v) / 0.85 + ComputeExtent(setup.robot).top_m;
+      const double h = std::max(half.x() / tan_h, half.y() / tan_v) / 0.85 + extent.top_m;
       return LookAt(target + Eigen::Vector3d(0, 0, h), target, Eigen::Vector3d::UnitY(), kFovDeg,
                     width, height, std::max(0.02, 0.05 * h), 4.0 * h + 50.0);
     }
@@ -124,7 +127,7 @@ Camera FrameCamera(CameraMode mode, const SceneSetup& setup, const FrameState& f
   const double az = Rad(kFollowAzimuthDeg), el = Rad(kFollowElevationDeg);
   const Eigen::Vector3d dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
                             -std::sin(el));
-  const double top = ComputeExtent(setup.robot).top_m;
+  const double top = extent.top_m;
   const auto fits = [&](double dist) {
     const Camera c = LookAt(target - dist * dir, target, Eigen::Vector3d::UnitZ(), kFovDeg, width,
                             height, 0.01, 1e4);

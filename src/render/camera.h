@@ -37,5 +37,9 @@ Camera LookAt(const Eigen::Vector3d& p_WE, const Eigen::Vector3d& p_WT, const Ei
 /// looks straight down on it, chase rides behind the first pinned robot (robot 0 if none).
 Camera FrameCamera(CameraMode mode, const SceneSetup& setup, const FrameState& frame, int width,
                    int height);
+/// As above with the robot's extent given (ComputeExtent(setup.robot), which walks every visual
+/// mesh's vertices): what a caller drawing many frames of one setup computes once.
+Camera FrameCamera(CameraMode mode, const SceneSetup& setup, const RobotExtent& extent,
+                   const FrameState& frame, int width, int height);
 
 }  // namespace tocsim::render

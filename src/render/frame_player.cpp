@@ -47,7 +47,11 @@ std::int64_t FrameCount(double t_end_s, const PlaybackSettings& p) {
 
 FramePlayer::FramePlayer(const SceneSetup& setup, const PlaybackSettings& playback,
                          Renderer* renderer, FrameSink* sink)
-    : setup_(setup), playback_(playback), renderer_(renderer), sink_(sink) {
+    : setup_(setup),
+      extent_(ComputeExtent(setup.robot)),
+      playback_(playback),
+      renderer_(renderer),
+      sink_(sink) {
   frame_.robots.resize(setup_.n_robots);
   frame_.trails.resize(setup_.n_robots);
   frame_.trail_s = playback_.trail_s;
@@ -146,7 +150,7 @@ core::Status FramePlayer::Emit(double t_s, double u) {
     frame_.formation_error_m = held.formation_error_m;
   }
   const RenderSettings& rs = renderer_->settings();
-  const Camera cam = FrameCamera(playback_.camera, setup_, frame_, rs.width, rs.height);
+  const Camera cam = FrameCamera(playback_.camera, setup_, extent_, frame_, rs.width, rs.height);
   const Image& image = renderer_->Render(frame_, cam);
   for (auto& trail : frame_.trails) trail.pop_back();
   ++next_frame_;

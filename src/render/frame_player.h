@@ -64,6 +64,7 @@ class FramePlayer {
   void InterpolateFormation(double u);
 
   SceneSetup setup_;
+  RobotExtent extent_;  // the camera's, computed once
   PlaybackSettings playback_;
   Renderer* renderer_;
   FrameSink* sink_;
