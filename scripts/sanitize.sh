@@ -15,7 +15,14 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOCSIM_SANITIZE=ON \
 cmake --build "$build" -j2
 # handle_segv=0: a test's deliberately crashing plugin must die by SIGSEGV as in a plain build
 # (a real segfault in tocsim still fails its test)
-export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:handle_segv=0:strict_string_checks=1"
+# intercept_tls_get_addr=0: GCC 12's sanitizer runtime (and LLVM's before 17) takes a dynamic TLS
+# block whose address is 16 bytes past a page boundary for one with glibc < 2.25's header and reads
+# the two words before it as a block's bounds. Blocks of the libraries the renderer dlopens (libOSMesa,
+# libLLVM) land there when malloc happens to put them there, and LeakSanitizer's exit scan then
+# segfaults in its tracer ("Tracer caught signal 11", a failed test that passed; CI saw it once on
+# Renderer.AMeshOfTheBoxDrawsAsTheBox). Off, LSan does not treat dynamically loaded libraries' TLS as
+# roots: only Mesa's and LLVM's, whose leaks are suppressed anyway.
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:handle_segv=0:strict_string_checks=1:intercept_tls_get_addr=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitize/lsan.supp:print_suppressions=1"
 # sanitized code runs several times slower: a longer per-test timeout; Slurm tests have their own job
