@@ -169,15 +169,65 @@ void AddSlurmFlags(CLI::App& sweep, SlurmOptions* options) {
       .add_option("--wait-timeout", options->wait_timeout_s,
                   "slurm: stop waiting after this many seconds (the jobs go on); default 86400")
       ->check(Positive());
+  sweep
+      .add_option("--runs-per-task", options->runs_per_task,
+                  "slurm: runs each array task does (default 1); short runs batched pay the "
+                  "scheduler once per batch")
+      ->check(PositiveInteger());
+  sweep
+      .add_option("--cpus-per-task", options->cpus_per_task,
+                  "slurm: cores each task asks for; its batch runs that many runs at once "
+                  "(default 1)")
+      ->check(PositiveInteger());
+  sweep
+      .add_option("--setup", options->setup,
+                  "slurm: a shell line each task runs before tocsim, such as 'module load gcc' "
+                  "(repeatable)")
+      ->check(CLI::Validator(
+          [](std::string& line) {
+            return line.find_first_of("\n\r") != std::string::npos
+                       ? std::string("a --setup line cannot hold a line break")
+                       : std::string();
+          },
+          "SHELL-LINE"))
+      ->allow_extra_args(false);
+  sweep
+      .add_option("--container", options->container,
+                  "slurm: an Apptainer image (.sif) the tasks run `tocsim` in, with the sweep "
+                  "folder bound")
+      ->check(CLI::Validator(
+          [](std::string& image) {
+            return image.empty() || image.find_first_of("\n\r") != std::string::npos
+                       ? std::string("expected the path of an Apptainer image")
+                       : std::string();
+          },
+          "IMAGE"));
 }
 
 std::filesystem::path SlurmDir(const std::filesystem::path& sweep_dir) {
   return sweep_dir / "slurm";
 }
 
-std::string TaskMap(const std::vector<std::size_t>& runs) {
+std::vector<std::vector<std::size_t>> BatchRuns(const std::vector<std::size_t>& runs,
+                                                int runs_per_task) {
+  const std::size_t k = static_cast<std::size_t>(std::max(runs_per_task, 1));
+  std::vector<std::vector<std::size_t>> batches;
+  for (std::size_t i = 0; i < runs.size(); i += k) {
+    batches.emplace_back(runs.begin() + static_cast<std::ptrdiff_t>(i),
+                         runs.begin() + static_cast<std::ptrdiff_t>(std::min(i + k, runs.size())));
+  }
+  return batches;
+}
+
+std::string TaskMap(const std::vector<std::vector<std::size_t>>& batches) {
   std::string text;
-  for (const std::size_t run : runs) text += std::to_string(run) + "\n";
+  for (const std::vector<std::size_t>& batch : batches) {
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      if (i > 0) text += ' ';
+      text += std::to_string(batch[i]);
+    }
+    text += "\n";
+  }
   return text;
 }
 
@@ -223,18 +273,34 @@ std::string ArrayScript(const ArrayJob& job, const SlurmOptions& options, std::s
        ShellQuote("--output=" + OutputPattern(job.sweep_dir)) + " " +
        ShellQuote((dir / "array.sbatch").string()) + "\n";
   s += "#SBATCH --array=" + array + "\n";
-  s += "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n";
+  s +=
+      "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=" + std::to_string(options.cpus_per_task) + "\n";
   if (!options.partition.empty()) s += "#SBATCH --partition=" + options.partition + "\n";
   if (!options.time_limit.empty()) s += "#SBATCH --time=" + options.time_limit + "\n";
   for (const std::string& arg : options.sbatch_args) s += "#SBATCH " + arg + "\n";
   s += "set -euo pipefail\n";
-  s += "# line offset + SLURM_ARRAY_TASK_ID of the task map (0-based) is this task's run number\n";
+  s += "# line offset + SLURM_ARRAY_TASK_ID of the task map (0-based) holds this task's runs\n";
   s += "offset=${1:-0}\n";
-  s += "run=$(sed -n \"$((offset + SLURM_ARRAY_TASK_ID + 1))p\" " +
+  s += "runs=$(sed -n \"$((offset + SLURM_ARRAY_TASK_ID + 1))p\" " +
        ShellQuote((dir / "tasks.txt").string()) + ")\n";
-  s += "[ -n \"$run\" ] || { echo \"no run for task $SLURM_ARRAY_TASK_ID\" >&2; exit 2; }\n";
-  s += "exec " + ShellQuote(job.tocsim.string()) + " sweep " + ShellQuote(job.sweep_dir.string()) +
-       " --task \"$run\"\n";
+  s += "[ -n \"$runs\" ] || { echo \"no run for task $SLURM_ARRAY_TASK_ID\" >&2; exit 2; }\n";
+  if (!options.setup.empty()) {
+    // unset variables allowed while they run: environment-module scripts read some
+    s += "# --setup\nset +u\n";
+    for (const std::string& line : options.setup) s += line + "\n";
+    s += "set -u\n";
+  }
+  // the run numbers are split into words on purpose: one --task value each
+  std::string command = " sweep " + ShellQuote(job.sweep_dir.string()) + " --task $runs";
+  if (options.cpus_per_task > 1) command += " -j " + std::to_string(options.cpus_per_task);
+  if (options.container.empty()) {
+    s += "exec " + ShellQuote(job.tocsim.string()) + command + "\n";
+  } else {
+    // the image's own tocsim; the sweep folder is bound at the same path, so its run folders land
+    // where the gather reads them (a world outside it is read from the folder's copy in worlds/)
+    s += "exec apptainer exec --bind " + ShellQuote(job.sweep_dir.string()) + " " +
+         ShellQuote(options.container) + " tocsim" + command + "\n";
+  }
   return s;
 }
 
@@ -402,9 +468,10 @@ core::Result<std::vector<std::string>> SubmitArray(const ArrayJob& job,
   std::error_code ec;
   std::filesystem::create_directories(dir / "logs", ec);
   if (ec) return core::Internal("cannot create " + (dir / "logs").string() + ": " + ec.message());
-  const std::vector<ArrayChunk> chunks = SplitIntoArrays(runs.size(), job.max_array_size);
+  const std::vector<std::vector<std::size_t>> batches = BatchRuns(runs, options.runs_per_task);
+  const std::vector<ArrayChunk> chunks = SplitIntoArrays(batches.size(), job.max_array_size);
   const std::size_t largest = chunks.empty() ? 1 : chunks.front().count;
-  for (const auto& [name, text] : {std::pair{"tasks.txt", TaskMap(runs)},
+  for (const auto& [name, text] : {std::pair{"tasks.txt", TaskMap(batches)},
                                    std::pair{"array.sbatch", ArrayScript(job, options, largest)}}) {
     if (core::Status s = core::WriteFileAtomically(dir / name, text); !s) return s.error();
   }
@@ -462,6 +529,33 @@ ArrayProgress Sum(const std::vector<ArrayProgress>& parts) {
   return total;
 }
 
+// the wait's progress: rewritten in place on a terminal; into a file or a pipe, one line each time
+// the counts change (at most one a minute while they do not), never a line of carriage returns
+class ProgressLine {
+ public:
+  ProgressLine() : tty_(isatty(STDERR_FILENO) != 0) {}
+  void Show(const ArrayProgress& p, std::size_t total, double elapsed_s, bool last) {
+    const std::string counts = FormatProgress(p, total, 0.0);
+    if (!tty_ && !last && counts == counts_ && elapsed_s - printed_s_ < 60.0) return;
+    counts_ = counts;
+    printed_s_ = elapsed_s;
+    const std::string text = FormatProgress(p, total, elapsed_s);
+    std::fprintf(stderr, tty_ ? "\r%s   " : "%s\n", text.c_str());
+    shown_ = true;
+  }
+  // ends the line on a terminal
+  void End() {
+    if (tty_ && shown_) std::fprintf(stderr, "\n");
+    shown_ = false;
+  }
+
+ private:
+  bool tty_;
+  bool shown_ = false;
+  std::string counts_;
+  double printed_s_ = -1e9;
+};
+
 }  // namespace
 
 core::Result<ArrayProgress> WaitForArrays(const std::vector<std::string>& job_ids,
@@ -472,6 +566,7 @@ core::Result<ArrayProgress> WaitForArrays(const std::vector<std::string>& job_id
   std::vector<bool> ended(job_ids.size(), false);
   double interval_s = 0.5;  // grows to 10 s, so a long array costs the controller little
   int failures_in_a_row = 0;
+  ProgressLine line;
   while (true) {
     // poll each array still going; an ended (or purged) one keeps its last counts
     std::string error;
@@ -489,19 +584,18 @@ core::Result<ArrayProgress> WaitForArrays(const std::vector<std::string>& job_id
     const ArrayProgress progress = Sum(last);
     const double elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!quiet)
-      std::fprintf(stderr, "\r%s   ", FormatProgress(progress, task_count, elapsed_s).c_str());
     const bool all_ended = std::all_of(ended.begin(), ended.end(), [](bool e) { return e; });
+    if (!quiet) line.Show(progress, task_count, elapsed_s, all_ended || !progress.stuck.empty());
     if (all_ended || !progress.stuck.empty()) {
-      if (!quiet) std::fprintf(stderr, "\n");
+      line.End();
       return progress;
     }
     if (failures_in_a_row >= 10) {
-      if (!quiet) std::fprintf(stderr, "\n");
+      line.End();
       return core::Internal("squeue keeps failing: " + error);
     }
     if (elapsed_s > options.wait_timeout_s) {
-      if (!quiet) std::fprintf(stderr, "\n");
+      line.End();
       return core::Internal("gave up waiting after " +
                             std::to_string(static_cast<long>(elapsed_s)) +
                             " s (--wait-timeout); the jobs go on (" + job_ids.front() + "...)");

@@ -26,10 +26,15 @@ struct SlurmOptions {
   bool wait = true;                      ///< false with --no-wait: return once submitted
   double wait_timeout_s = 86400.0;    ///< --wait-timeout: give up waiting (not the jobs) after this
   std::filesystem::path task_binary;  ///< what the tasks run; empty: this binary (tests set it)
+  int runs_per_task = 1;  ///< --runs-per-task: runs one array task does, one after another or -j
+  int cpus_per_task = 1;  ///< --cpus-per-task: cores of each task; its batch runs that many at once
+  std::vector<std::string> setup;  ///< --setup: shell lines the task runs first (module load ...)
+  std::string container;           ///< --container: an Apptainer image the tasks run `tocsim` in
 };
 
-/// Adds --partition, --time, --max-parallel, --sbatch-arg, --no-wait and --wait-timeout to `sweep`;
-/// malformed values fail the parse (exit 2) with a message naming the flag.
+/// Adds --partition, --time, --max-parallel, --sbatch-arg, --no-wait, --wait-timeout,
+/// --runs-per-task, --cpus-per-task, --setup and --container to `sweep`; malformed values fail the
+/// parse (exit 2) with a message naming the flag.
 void AddSlurmFlags(CLI::App& sweep, SlurmOptions* options);
 
 /// Empty when `text` is a Slurm time limit of the form [D-]HH:MM:SS (minutes and seconds < 60),
@@ -50,12 +55,18 @@ struct ArrayJob {
 /// DIR/slurm/: the array script, the task map, the job ids and the tasks' logs.
 std::filesystem::path SlurmDir(const std::filesystem::path& sweep_dir);
 
-/// The task map: line i (0-based) holds the run number that array index i runs.
-std::string TaskMap(const std::vector<std::size_t>& runs);
+/// The runs in batches of `runs_per_task` (the last one may be shorter), in run order: batch i is
+/// what task i of the arrays runs.
+std::vector<std::vector<std::size_t>> BatchRuns(const std::vector<std::size_t>& runs,
+                                                int runs_per_task);
+
+/// The task map: line i (0-based) holds the run numbers that task i runs, separated by spaces.
+std::string TaskMap(const std::vector<std::vector<std::size_t>>& batches);
 
 /// The sbatch script for arrays of up to `array_size` tasks. Index i of the array whose first task
-/// is line `offset` of the task map (the script's first argument, 0 when absent) runs the run on
-/// line offset + i, through `tocsim sweep DIR --task RUN`.
+/// is line `offset` of the task map (the script's first argument, 0 when absent) runs the runs on
+/// line offset + i, through `tocsim sweep DIR --task RUN...` (with `-j C` on C cpus per task),
+/// after the --setup lines, inside `apptainer exec` with --container.
 std::string ArrayScript(const ArrayJob& job, const SlurmOptions& options, std::size_t array_size);
 
 /// `name` as a Slurm job name: characters other than letters, digits, '-', '_' and '.' become '_'.
@@ -133,8 +144,9 @@ bool OnPath(const std::string& program);
 /// cluster.
 core::Status CheckSbatch();
 
-/// Writes DIR/slurm/ (task map, array script) and submits the runs `runs` as job arrays; returns
-/// the job ids. Bad input (no sbatch, sbatch refuses the job) is a kBadInput diagnostic.
+/// Writes DIR/slurm/ (task map, array script) and submits the runs `runs`, in batches of
+/// options.runs_per_task, as job arrays; returns the job ids. Bad input (no sbatch, sbatch refuses
+/// the job) is a kBadInput diagnostic.
 core::Result<std::vector<std::string>> SubmitArray(const ArrayJob& job,
                                                    const std::vector<std::size_t>& runs,
                                                    const SlurmOptions& options);

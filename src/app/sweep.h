@@ -104,6 +104,14 @@ class SweepLock {
 /// `tocsim sweep DIR --task I`: runs run I of DIR/sweep.json; returns the exit code.
 int RunSweepTask(const std::filesystem::path& dir, std::uint64_t run);
 
+/// `tocsim sweep DIR --task I J K... [-j N]`: a batch (a Slurm task with --runs-per-task), each
+/// run a child `tocsim sweep DIR --task I` as on the local backend, N at a time, progress one line
+/// per update into the task's log. Exit 0 when every run succeeded, 1 when one failed (its run
+/// folder says why), 2 when a run number or DIR is wrong (nothing runs), 130 when interrupted
+/// (the runs finished so far are kept, whole).
+int RunSweepBatch(const std::filesystem::path& dir, const std::vector<std::uint64_t>& runs,
+                  int jobs, bool quiet);
+
 /// What a backend is asked to do.
 struct SweepLaunch {
   std::filesystem::path dir;  ///< the sweep folder, DIR/sweep.json written

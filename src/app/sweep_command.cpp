@@ -16,14 +16,15 @@ namespace fs = std::filesystem;
 struct SweepArgs {
   std::string target, out, backend = "local", gather;
   int jobs = 0;
-  std::uint64_t task = 0;
+  std::vector<std::uint64_t> tasks;
   bool force = false, quiet = false, no_plots = false;
   SlurmOptions slurm;
 };
 
 // the flags of AddSlurmFlags, which mean nothing to the local backend
-constexpr const char* kSlurmFlags[] = {"--partition",  "--time",    "--max-parallel",
-                                       "--sbatch-arg", "--no-wait", "--wait-timeout"};
+constexpr const char* kSlurmFlags[] = {
+    "--partition",    "--time",          "--max-parallel",  "--sbatch-arg", "--no-wait",
+    "--wait-timeout", "--runs-per-task", "--cpus-per-task", "--setup",      "--container"};
 
 int DefaultJobs() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
 
@@ -110,6 +111,7 @@ void RegisterSweep(CLI::App& app, Action* action) {
       "stopped.\n"
       "  tocsim sweep SWEEP.yaml [--out DIR] [-j N] [--backend local|slurm] [--force]\n"
       "  tocsim sweep DIR --task I     run exactly run I of a resolved sweep folder\n"
+      "  tocsim sweep DIR --task I J... [-j N]   a batch of them, N at a time (a Slurm task)\n"
       "  tocsim sweep --gather DIR     aggregate the runs that have finished");
   cmd->add_option("target", args->target, "The sweep file (YAML), or with --task the sweep folder");
   cmd->add_option("--out", args->out, "Output folder (default sweeps/<name>/)");
@@ -117,8 +119,10 @@ void RegisterSweep(CLI::App& app, Action* action) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--backend", args->backend, "local (default) or slurm");
   cmd->add_flag("--force", args->force, "Run every run again, done or not");
-  cmd->add_option("--task", args->task, "Run exactly run I of the sweep folder given as target")
-      ->check(NonNegativeInteger());
+  cmd->add_option("--task", args->tasks,
+                  "Run exactly run I of the sweep folder given as target (several: a batch)")
+      ->check(NonNegativeInteger())
+      ->delimiter(',');
   cmd->add_option("--gather", args->gather, "Aggregate the finished runs of this sweep folder");
   cmd->add_flag("--no-plots", args->no_plots, "Skip plots/");
   AddSlurmFlags(*cmd, &args->slurm);
@@ -143,7 +147,11 @@ void RegisterSweep(CLI::App& app, Action* action) {
           return Report(core::BadInput("", 0, flag, "applies to --backend slurm only"));
         }
       }
-      if (cmd->count("--task")) return RunSweepTask(args->target, args->task);
+      if (!args->tasks.empty()) {
+        if (args->tasks.size() == 1 && args->jobs == 0)
+          return RunSweepTask(args->target, args->tasks.front());
+        return RunSweepBatch(args->target, args->tasks, args->jobs, args->quiet);
+      }
       return RunSweep(*args);
     };
   });

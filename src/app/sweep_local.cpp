@@ -236,4 +236,31 @@ core::Status RunLocal(const SweepLaunch& launch) {
   return core::Ok{};
 }
 
+int RunSweepBatch(const fs::path& dir, const std::vector<std::uint64_t>& runs, int jobs,
+                  bool quiet) {
+  auto spec = io::ReadSweepJson(io::In(dir, io::kSweepSpecFile));
+  if (!spec) return Report(spec.error());
+  for (const std::uint64_t run : runs) {
+    if (run >= spec->run_count()) {
+      return Report(core::BadInput("", 0, "--task",
+                                   "run " + std::to_string(run) +
+                                       " does not exist (the sweep has " +
+                                       std::to_string(spec->run_count()) + " runs, 0 to " +
+                                       std::to_string(spec->run_count() - 1) + ")"));
+    }
+  }
+  SweepLaunch launch;
+  launch.dir = dir;
+  launch.spec = std::move(spec.value());
+  launch.runs = runs;
+  launch.jobs = std::max(jobs, 1);
+  launch.quiet = quiet;
+  // no SweepLock: the tasks of one sweep run side by side; the submitting sweep holds the lock
+  if (auto s = RunLocal(launch); !s) return Report(s.error());
+  for (const std::uint64_t run : runs) {
+    if (fs::exists(io::In(RunFolder(dir, launch.spec, run), io::kErrorFile))) return 1;
+  }
+  return 0;
+}
+
 }  // namespace tocsim::app

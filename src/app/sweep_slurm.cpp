@@ -39,10 +39,12 @@ void RecordSlurmFailures(const SweepLaunch& launch, const ArrayJob& job,
                          const std::vector<std::uint64_t>& folder_ids, bool all) {
   std::map<std::pair<std::string, std::size_t>, const FailedTask*> ended;
   for (const FailedTask& task : progress.failed_tasks) ended[{task.job_id, task.index}] = &task;
-  for (std::size_t line = 0; line < launch.runs.size(); ++line) {
-    const fs::path folder = RunFolder(launch.dir, launch.spec, launch.runs[line]);
+  const std::size_t per_task = static_cast<std::size_t>(std::max(launch.slurm.runs_per_task, 1));
+  for (std::size_t i = 0; i < launch.runs.size(); ++i) {
+    const fs::path folder = RunFolder(launch.dir, launch.spec, launch.runs[i]);
     const std::uint64_t id = FolderId(folder);
-    if (id != 0 && id != folder_ids[line]) continue;  // the task wrote it
+    if (id != 0 && id != folder_ids[i]) continue;  // the task wrote it
+    const std::size_t line = i / per_task;         // of the task map: the task that had run i
     const std::size_t k =
         std::min(line / std::max<std::size_t>(job.max_array_size, 1), job_ids.size() - 1);
     const std::size_t index = line - k * job.max_array_size;
@@ -79,9 +81,10 @@ core::Status RunSlurm(const SweepLaunch& launch) {
   auto ids = SubmitArray(job, runs, options);
   if (!ids) return ids.error();
   const std::vector<std::string>& job_ids = ids.value();
+  const std::size_t tasks = BatchRuns(runs, options.runs_per_task).size();
   if (!launch.quiet || !options.wait) {
-    std::fprintf(stderr, "slurm: submitted %zu runs as job %s%s (%s)\n", runs.size(),
-                 job_ids.front().c_str(),
+    std::fprintf(stderr, "slurm: submitted %zu runs in %zu tasks as job %s%s (%s)\n", runs.size(),
+                 tasks, job_ids.front().c_str(),
                  job_ids.size() > 1 ? " and the arrays chained after it" : "",
                  (SlurmDir(job.sweep_dir) / "array.sbatch").c_str());
   }
@@ -90,7 +93,7 @@ core::Status RunSlurm(const SweepLaunch& launch) {
                  job.sweep_dir.c_str());
     return core::Ok{};
   }
-  auto progress = WaitForArrays(job_ids, runs.size(), options, launch.quiet);
+  auto progress = WaitForArrays(job_ids, tasks, options, launch.quiet);
   if (!progress) return progress.error();
   if (!progress->stuck.empty()) {
     RecordSlurmFailures(launch, job, job_ids, *progress, folder_ids, false);

@@ -50,7 +50,7 @@ TEST(SlurmScript, EachIndexRunsItsRunFromTheTaskMap) {
   const std::string fake = dir.Write("bin/tocsim", "#!/bin/sh\necho \"$@\"\n");
   std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
   ArrayJob job{"tocsim-study", fake, dir.path() / "sweep dir", 1001};
-  dir.Write("sweep dir/slurm/tasks.txt", TaskMap({3, 5, 8, 13}));
+  dir.Write("sweep dir/slurm/tasks.txt", TaskMap(BatchRuns({3, 5, 8, 13}, 1)));
   const std::string script = dir.Write("sweep dir/slurm/array.sbatch", ArrayScript(job, {}, 2));
   auto run_index = [&](int index, int offset) {
     const std::string out = (dir.path() / "out.txt").string();
@@ -66,7 +66,54 @@ TEST(SlurmScript, EachIndexRunsItsRunFromTheTaskMap) {
   EXPECT_NE(run_index(2, 2).first, 0) << "an index past the map fails instead of running run 0";
 }
 
-TEST(SlurmScript, TaskMapHasOneRunPerLine) { EXPECT_EQ(TaskMap({0, 2, 10}), "0\n2\n10\n"); }
+TEST(SlurmScript, TaskMapHasOneBatchPerLine) {
+  EXPECT_EQ(TaskMap(BatchRuns({0, 2, 10}, 1)), "0\n2\n10\n");
+  EXPECT_EQ(TaskMap(BatchRuns({0, 2, 10, 11, 12}, 2)), "0 2\n10 11\n12\n");
+  EXPECT_EQ(TaskMap(BatchRuns({4, 5}, 10)), "4 5\n");
+  EXPECT_TRUE(BatchRuns({}, 3).empty());
+}
+
+// a batched task: every run of its line as one --task value each, -j its cores, the --setup lines
+// run first (with unset variables allowed, as module scripts need) and a setup that fails stops it
+TEST(SlurmScript, ABatchedTaskRunsItsLineOnItsCoresAfterTheSetup) {
+  testing::TempDir dir;
+  const std::string fake =
+      dir.Write("bin/tocsim", "#!/bin/sh\necho \"$FROM_SETUP\" \"$#\" \"$@\"\n");
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  ArrayJob job{"tocsim-study", fake, dir.path() / "sweep", 1001};
+  SlurmOptions options;
+  options.runs_per_task = 3;
+  options.cpus_per_task = 2;
+  options.setup = {"[ -z \"$UNSET_BY_ANYONE\" ]", "export FROM_SETUP=loaded"};
+  dir.Write("sweep/slurm/tasks.txt", TaskMap(BatchRuns({3, 5, 8, 13}, 3)));
+  const std::string text = ArrayScript(job, options, 2);
+  EXPECT_NE(text.find("#SBATCH --cpus-per-task=2\n"), std::string::npos) << text;
+  const std::string script = dir.Write("sweep/slurm/array.sbatch", text);
+  const std::string out = (dir.path() / "out.txt").string();
+  auto run_index = [&](int index) {
+    const std::string cmd = "SLURM_ARRAY_TASK_ID=" + std::to_string(index) + " bash '" + script +
+                            "' 0 > '" + out + "' 2>&1";
+    return std::pair{std::system(cmd.c_str()), testing::ReadFile(out)};
+  };
+  const std::string sweep = (dir.path() / "sweep").string();
+  EXPECT_EQ(run_index(0).second, "loaded 8 sweep " + sweep + " --task 3 5 8 -j 2\n");
+  EXPECT_EQ(run_index(1).second, "loaded 6 sweep " + sweep + " --task 13 -j 2\n");
+  options.setup = {"false"};
+  dir.Write("sweep/slurm/array.sbatch", ArrayScript(job, options, 2));
+  const auto [status, said] = run_index(0);
+  EXPECT_NE(status, 0);
+  EXPECT_EQ(said, "") << "a failed setup line must stop the task before tocsim runs";
+}
+
+TEST(SlurmScript, AContainerRunsTheImagesTocsimWithTheSweepFolderBound) {
+  SlurmOptions options;
+  options.container = "/images/tocsim 1.0.sif";
+  const std::string s = ArrayScript(Job("/shared/sw"), options, 2);
+  EXPECT_NE(s.find("exec apptainer exec --bind '/shared/sw' '/images/tocsim 1.0.sif' tocsim sweep "
+                   "'/shared/sw' --task $runs\n"),
+            std::string::npos)
+      << s;
+}
 
 TEST(SlurmSubmit, BigSweepsAreChainedArraysWithinMaxArraySize) {
   const std::vector<ArrayChunk> chunks = SplitIntoArrays(2500, 1000);

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <set>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -217,6 +218,71 @@ TEST_F(SlurmSweep, NoWaitSubmitsThenGatherAggregates) {
       0)
       << Log();
   EXPECT_EQ(testing::ReadFile(dir_.path() / "s" / "slurm" / "job_ids.txt"), ids[0] + "\n");
+}
+
+// batched: 4 runs in 2 tasks of 3 and 1 runs, each task on 2 cores, the same bytes as local
+TEST_F(SlurmSweep, BatchedTasksGiveTheLocalBackendsSweepCsv) {
+  ASSERT_EQ(Tocsim("sweep " + sweep_file_ + " --out " + Out("local") + " -q --no-plots").first, 0)
+      << Log();
+  const auto [code, wall_s] =
+      Tocsim("sweep " + sweep_file_ + " --out " + Out("batched") +
+             " --backend slurm --runs-per-task 3 --cpus-per-task 2 --wait-timeout 120 --no-plots");
+  ASSERT_EQ(code, 0) << Log();
+  EXPECT_NE(Log().find("submitted 4 runs in 2 tasks"), std::string::npos) << Log();
+  EXPECT_EQ(Log().find('\r'), std::string::npos) << "progress into a file is whole lines";
+  EXPECT_EQ(testing::ReadFile(dir_.path() / "batched" / "sweep.csv"),
+            testing::ReadFile(dir_.path() / "local" / "sweep.csv"));
+  EXPECT_EQ(testing::ReadFile(dir_.path() / "batched" / "slurm" / "tasks.txt"), "0 1 2\n3\n");
+  std::printf("4 runs in 2 batched tasks: %.2f s\n", wall_s);
+}
+
+// a task cancelled in the middle of its batch: the runs it finished are whole run folders, the
+// one it was running leaves none, and the same sweep run again does only that one
+TEST_F(SlurmSweep, ATaskCancelledMidBatchLeavesWholeRunFoldersAndARerunFinishesIt) {
+  const std::string world = (testing::SourceDir() / "worlds/six_robots.yaml").string();
+  // run 2, on Bullet for 60 s, takes seconds: long enough to be cancelled while it runs
+  const std::string file =
+      dir_.Write("slow.yaml", "name: slow\nworld: " + world +
+                                  "\nkeep: summary\naxes:\n  engine: [bullet]\n  duration: [0.1, "
+                                  "0.2, 60]\n");
+  const std::filesystem::path out = dir_.path() / "slow";
+  ASSERT_EQ(Tocsim("sweep " + file + " --out " + out.string() +
+                   " --backend slurm --runs-per-task 3 --no-wait -q")
+                .first,
+            0)
+      << Log();
+  std::string id = testing::ReadFile(out / "slurm" / "job_ids.txt");
+  id.pop_back();
+  const auto done = [&](const char* run) {
+    return std::filesystem::exists(out / "runs" / run / "summary.json");
+  };
+  const auto start = std::chrono::steady_clock::now();
+  while (!(done("0000") && done("0001")) &&
+         std::chrono::steady_clock::now() - start < std::chrono::seconds(60)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(done("0000") && done("0001")) << "the batch's first two runs did not finish";
+  RunProgramCaptured({"scancel", id});
+  ASSERT_TRUE(WaitForArrays({id}, 1, options_, true).ok());
+  EXPECT_FALSE(std::filesystem::exists(out / "runs" / "0002")) << "the cancelled run left a folder";
+  for (const auto& e : std::filesystem::directory_iterator(out / "runs")) {
+    const std::string name = e.path().filename().string();
+    if (name[0] == '.') continue;  // a dead task's temporaries, removed by the next sweep
+    EXPECT_TRUE(std::filesystem::exists(e.path() / "summary.json")) << name << " is not whole";
+  }
+  const std::uint64_t first = FolderId(out / "runs" / "0000");
+  ASSERT_EQ(Tocsim("sweep " + file + " --out " + out.string() +
+                   " --backend slurm --runs-per-task 3 --wait-timeout 120 -q --no-plots")
+                .first,
+            0)
+      << Log();
+  EXPECT_EQ(testing::ReadFile(out / "slurm" / "tasks.txt"), "2\n") << "only the cancelled run";
+  EXPECT_EQ(FolderId(out / "runs" / "0000"), first) << "a finished run was run again";
+  const std::string csv = testing::ReadFile(out / "sweep.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4) << csv;
+  EXPECT_EQ(csv.find("failed"), std::string::npos) << csv;
+  for (const auto& e : std::filesystem::directory_iterator(out / "runs"))
+    EXPECT_NE(e.path().filename().string()[0], '.') << "temporaries left: " << e.path();
 }
 
 }  // namespace
