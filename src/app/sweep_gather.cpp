@@ -16,6 +16,7 @@
 #include "io/run_folder.h"
 #include "io/trace_writer.h"
 #include "io/world_reader.h"
+#include "io/world_schema.h"
 #include "plot/plot.h"
 
 namespace tocsim::app {
@@ -38,6 +39,7 @@ struct RunRow {
   std::vector<std::optional<double>> values;  ///< per kColumns
   bool formation = false;                     ///< the summary has a formation block
   std::optional<double> formation_settle, formation_final;
+  std::optional<double> relay_bound;  ///< T_d (s), drawn beside t_c; not a sweep.csv column
   std::string message;
   std::optional<double> wall_s, cpu_s;
   std::vector<std::string> warning_kinds;  ///< each kind of warning the run had, once
@@ -63,6 +65,7 @@ RunRow ReadRun(const fs::path& folder) {
   }
   if (auto j = io::Summary::Read(folder)) {
     for (const auto& [column, field] : kColumns) row.values.push_back(j->Number(field));
+    row.relay_bound = j->Number("relay_bound");
     if (j->Has("formation.tol")) {
       row.formation = true;
       row.formation_settle = j->Number("formation.settle_time");
@@ -161,6 +164,8 @@ std::string TimingCsv(const std::vector<RunRow>& rows) {
 struct PointStats {
   int runs = 0, failed = 0, converged = 0;
   std::vector<double> t_c, ratio;
+  std::vector<double> lower_bound, relay_bound;  ///< T* and T_d of its converged runs (s)
+  std::vector<std::uint64_t> ok_runs;            ///< the runs that did not fail
 };
 
 std::vector<PointStats> Points(const io::SweepSpec& spec, const std::vector<RunRow>& rows) {
@@ -174,10 +179,13 @@ std::vector<PointStats> Points(const io::SweepSpec& spec, const std::vector<RunR
       ++p.failed;
       continue;
     }
+    p.ok_runs.push_back(run);
     if (row.values[0]) {
       ++p.converged;
       p.t_c.push_back(*row.values[0]);
       if (row.values[2]) p.ratio.push_back(*row.values[2]);
+      if (row.values[1]) p.lower_bound.push_back(*row.values[1]);
+      if (row.relay_bound) p.relay_bound.push_back(*row.relay_bound);
     }
   }
   return points;
@@ -335,17 +343,207 @@ std::optional<double> NumericValue(const std::string& text) {
   return v;
 }
 
-std::string FileStem(const std::string& key) {
-  std::string out = "convergence_time_vs_";
+std::string FileStem(const std::string& what, const std::string& key) {
+  std::string out = what + "_vs_";
   for (const char c : key)
     out += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
   return out;
 }
 
-// convergence time against each numeric axis, one line per combination of the other axes
+// an axis's title: its key and, from the world schema, its unit
+std::string AxisTitle(const std::string& key) {
+  const io::WorldKey* k = io::FindWorldKey(key);
+  const std::string unit = k != nullptr ? std::string(io::UnitOf(*k)) : std::string();
+  return unit.empty() ? key : key + " (" + unit + ")";
+}
+
+// positive values a decade or more apart: drawn on a log axis
+bool SpansDecades(const std::vector<double>& v) {
+  if (v.empty()) return false;
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  return *lo > 0.0 && *hi >= 10.0 * *lo;
+}
+
+// "tau_max = 0.02, engine = bullet": the point's values of the axes that vary, except `skip`
+std::string PointLabel(const io::SweepSpec& spec, const io::SweepRun& r, std::size_t skip) {
+  std::string label;
+  for (std::size_t b = 0; b < spec.axes.size(); ++b) {
+    if (b == skip || spec.axes[b].values.size() < 2) continue;
+    label += (label.empty() ? "" : ", ") + spec.axes[b].key + " = " +
+             spec.axes[b].values[r.value_index[b]];
+  }
+  return label;
+}
+
+double Mean(const std::vector<double>& v) { return MeanWithCi(v).mean; }
+
+// what one plot of a quantity against a numeric axis draws, per line of the other axes' values
+struct AxisPlot {
+  std::string stem, what, y_label;
+  const std::vector<double> PointStats::*values;
+  bool bounds;  ///< t_c: T* and the relay bound beside each line; t_c / T*: the line y = 1
+};
+
+void WritePlot(const std::vector<plot::ErrorBarSeries>& series, const plot::LinePlotLabels& labels,
+               const fs::path& png, bool quiet, std::vector<fs::path>* pngs) {
+  auto written = plot::WriteErrorBarPlot(series, labels, png, plot::PlotOptions{});
+  if (!written) {
+    if (!quiet)
+      std::fprintf(stderr, "warning: no plot %s: %s\n", png.filename().c_str(),
+                   written.error().ToString().c_str());
+    return;
+  }
+  pngs->push_back(*written);
+}
+
+// the plot of `what` against numeric axis `a`: one line per combination of the other axes
+void AxisFigure(const io::SweepSpec& spec, const std::vector<PointStats>& points, std::size_t a,
+                const std::vector<double>& xs, const AxisPlot& what, const fs::path& dir,
+                bool quiet, std::vector<fs::path>* pngs) {
+  struct Line {
+    plot::ErrorBarSeries mean, lower, relay;
+  };
+  std::map<std::vector<std::size_t>, Line> lines;
+  for (std::uint64_t point = 0; point < points.size(); ++point) {
+    const io::SweepRun r = io::DecomposeRun(spec, point * spec.seeds_per_point());
+    std::vector<std::size_t> others = r.value_index;
+    others.erase(others.begin() + static_cast<std::ptrdiff_t>(a));
+    Line& line = lines[others];
+    const PointStats& p = points[point];
+    if (line.mean.label.empty()) line.mean.label = PointLabel(spec, r, a);
+    const double x = xs[r.value_index[a]];
+    if ((p.*what.values).empty()) continue;
+    const MeanCi m = MeanWithCi(p.*what.values);
+    line.mean.points.push_back({x, m.mean, m.half_width});
+    if (what.bounds && !p.lower_bound.empty())
+      line.lower.points.push_back({x, Mean(p.lower_bound), std::nullopt});
+    if (what.bounds && !p.relay_bound.empty())
+      line.relay.points.push_back({x, Mean(p.relay_bound), std::nullopt});
+  }
+  std::vector<plot::ErrorBarSeries> means, bounds;
+  std::vector<double> ys, all_x;
+  for (auto& [key, line] : lines) {
+    if (line.mean.points.empty()) continue;
+    for (plot::ErrorBarSeries* s : {&line.mean, &line.lower, &line.relay}) {
+      std::sort(s->points.begin(), s->points.end(),
+                [](const auto& p, const auto& q) { return p.x < q.x; });
+      for (const plot::ErrorBarPoint& pt : s->points) ys.push_back(pt.y);
+    }
+    const std::string of = line.mean.label.empty() ? "" : " (" + line.mean.label + ")";
+    if (line.mean.label.empty()) line.mean.label = what.what;
+    const int colour = static_cast<int>(means.size());
+    if (!line.lower.points.empty()) {
+      line.lower.label = "T*" + of;
+      line.lower.bound = true;
+      line.lower.colour_of = colour;
+      bounds.push_back(line.lower);
+    }
+    // the relay bound only where it says more than T* (a relay law, a graph with delays)
+    bool relay_differs = false;
+    for (std::size_t k = 0; k < line.relay.points.size() && k < line.lower.points.size(); ++k)
+      relay_differs |= line.relay.points[k].y > line.lower.points[k].y * (1.0 + 1e-9);
+    if (relay_differs) {
+      line.relay.label = "relay bound T_d" + of;
+      line.relay.bound = true;
+      line.relay.colour_of = colour;
+      bounds.push_back(line.relay);
+    }
+    for (const plot::ErrorBarPoint& pt : line.mean.points) all_x.push_back(pt.x);
+    means.push_back(std::move(line.mean));
+  }
+  if (means.empty()) return;
+  if (what.values == &PointStats::ratio) {
+    // t_c / T* = 1: no law converges sooner
+    const auto [lo, hi] = std::minmax_element(all_x.begin(), all_x.end());
+    plot::ErrorBarSeries one{"t_c = T* (no law is faster)",
+                             {{*lo, 1.0, std::nullopt}, {*hi, 1.0, std::nullopt}},
+                             true,
+                             -1};
+    bounds.push_back(std::move(one));
+    ys.push_back(1.0);
+  }
+  means.insert(means.end(), bounds.begin(), bounds.end());
+  plot::LinePlotLabels labels{spec.name + ": " + what.what + " vs " + spec.axes[a].key +
+                                  (spec.seeds_per_point() > 1 ? " (mean, 95 % CI over seeds)" : ""),
+                              AxisTitle(spec.axes[a].key), what.y_label};
+  labels.log_x = SpansDecades(xs);
+  labels.log_y = SpansDecades(ys);
+  WritePlot(means, labels, dir / "plots" / (FileStem(what.stem, spec.axes[a].key) + ".png"), quiet,
+            pngs);
+}
+
+// runs of one point whose E(t)/E0 the band plot averages, at most this many
+constexpr std::size_t kMaxBandRuns = 30;
+// points the band plot draws, at most this many (more would be a blur)
+constexpr std::size_t kMaxBandPoints = 12;
+
+// E(t)/E0 of each point: the mean over its runs (seeds) with the 95 % interval at each sample
+void ErrorBandFigure(const io::SweepSpec& spec, const std::vector<PointStats>& points,
+                     const fs::path& dir, bool quiet, std::vector<fs::path>* pngs) {
+  if (points.size() > kMaxBandPoints) return;
+  std::vector<plot::BandSeries> series;
+  for (std::uint64_t point = 0; point < points.size(); ++point) {
+    const PointStats& p = points[point];
+    std::vector<std::vector<double>> curves;
+    std::vector<double> t;
+    for (std::size_t k = 0; k < p.ok_runs.size() && k < kMaxBandRuns; ++k) {
+      auto curve = plot::RelativeError(RunFolder(dir, spec, p.ok_runs[k]));
+      if (!curve) return;  // a sweep that keeps summaries only, or a trace that cannot be read
+      auto& [times, rel] = *curve;
+      if (times.empty()) continue;
+      if (t.empty()) {
+        t = times;
+      } else {
+        // runs of one point log the same times; one that an extension ran longer is cut to the
+        // others, one with other samples is left out
+        const std::size_t n = std::min(t.size(), times.size());
+        if (times[n - 1] != t[n - 1]) continue;
+        t.resize(n);
+      }
+      curves.push_back(std::move(rel));
+    }
+    if (curves.empty() || t.empty()) continue;
+    plot::BandSeries band;
+    band.label =
+        PointLabel(spec, io::DecomposeRun(spec, point * spec.seeds_per_point()), spec.axes.size());
+    if (band.label.empty()) band.label = "E(t) / E0";
+    band.label += " (" + std::to_string(curves.size()) + " runs)";
+    band.t = t;
+    std::vector<double> at(curves.size());
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      for (std::size_t c = 0; c < curves.size(); ++c) at[c] = curves[c][i];
+      const MeanCi m = MeanWithCi(at);
+      band.mean.push_back(m.mean);
+      band.lo.push_back(m.mean - m.half_width.value_or(0.0));
+      band.hi.push_back(m.mean + m.half_width.value_or(0.0));
+    }
+    series.push_back(std::move(band));
+  }
+  if (series.empty()) return;
+  plot::LinePlotLabels labels{spec.name + ": E(t) / E0, mean over seeds with its 95 % interval",
+                              "time t (s)",
+                              "relative error E(t) / E0 (E = max_i max(|wR - q_rR|, |wL - q_rL|))"};
+  labels.log_y = true;
+  auto written = plot::WriteBandPlot(series, labels, dir / "plots" / "relative_error.png",
+                                     plot::PlotOptions{});
+  if (!written) {
+    if (!quiet)
+      std::fprintf(stderr, "warning: no plot relative_error.png: %s\n",
+                   written.error().ToString().c_str());
+    return;
+  }
+  pngs->push_back(*written);
+}
+
+// against each numeric axis that varies: t_c with T* (and the relay bound) and t_c / T*, one line
+// per combination of the other axes; and E(t)/E0 of each point with its band over seeds
 std::vector<fs::path> Plots(const io::SweepSpec& spec, const std::vector<PointStats>& points,
                             const fs::path& dir, bool quiet) {
   std::vector<fs::path> pngs;
+  const AxisPlot kConvergence{"convergence_time", "convergence time t_c",
+                              "convergence time t_c (s)", &PointStats::t_c, true};
+  const AxisPlot kRatio{"optimality_ratio", "t_c / T*", "t_c / T* (1: time-optimal)",
+                        &PointStats::ratio, false};
   for (std::size_t a = 0; a < spec.axes.size(); ++a) {
     const io::SweepAxis& axis = spec.axes[a];
     std::vector<double> xs;
@@ -353,45 +551,10 @@ std::vector<fs::path> Plots(const io::SweepSpec& spec, const std::vector<PointSt
       if (auto x = NumericValue(v)) xs.push_back(*x);
     }
     if (xs.size() != axis.values.size() || xs.size() < 2) continue;
-    std::map<std::vector<std::size_t>, plot::ErrorBarSeries> lines;
-    for (std::uint64_t point = 0; point < points.size(); ++point) {
-      const io::SweepRun r = io::DecomposeRun(spec, point * spec.seeds_per_point());
-      std::vector<std::size_t> others = r.value_index;
-      others.erase(others.begin() + static_cast<std::ptrdiff_t>(a));
-      plot::ErrorBarSeries& s = lines[others];
-      if (s.label.empty()) {
-        for (std::size_t b = 0; b < spec.axes.size(); ++b) {
-          if (b == a) continue;
-          s.label += (s.label.empty() ? "" : ", ") + spec.axes[b].key + " = " +
-                     spec.axes[b].values[r.value_index[b]];
-        }
-        if (s.label.empty()) s.label = "convergence time";
-      }
-      if (points[point].t_c.empty()) continue;
-      const MeanCi m = MeanWithCi(points[point].t_c);
-      s.points.push_back({xs[r.value_index[a]], m.mean, m.half_width});
-    }
-    std::vector<plot::ErrorBarSeries> series;
-    for (auto& [key, s] : lines) {
-      std::sort(s.points.begin(), s.points.end(),
-                [](const auto& p, const auto& q) { return p.x < q.x; });
-      if (!s.points.empty()) series.push_back(std::move(s));
-    }
-    if (series.empty()) continue;
-    const plot::LinePlotLabels labels{
-        spec.name + ": convergence time vs " + axis.key +
-            (spec.seeds_per_point() > 1 ? " (mean, 95 % CI over seeds)" : ""),
-        axis.key, "convergence time t_c (s)"};
-    auto png = plot::WriteErrorBarPlot(
-        series, labels, dir / "plots" / (FileStem(axis.key) + ".png"), plot::PlotOptions{});
-    if (!png) {
-      if (!quiet)
-        std::fprintf(stderr, "warning: no plot of %s: %s\n", axis.key.c_str(),
-                     png.error().ToString().c_str());
-      continue;
-    }
-    pngs.push_back(*png);
+    AxisFigure(spec, points, a, xs, kConvergence, dir, quiet, &pngs);
+    AxisFigure(spec, points, a, xs, kRatio, dir, quiet, &pngs);
   }
+  ErrorBandFigure(spec, points, dir, quiet, &pngs);
   return pngs;
 }
 

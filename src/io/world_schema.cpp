@@ -277,6 +277,24 @@ std::string_view RangeNote(const WorldKey& k) {
   return "";
 }
 
+std::string_view UnitOf(const WorldKey& k) {
+  // the first parenthesis of the doc whose text up to a comma is a unit: "(1/s, eq. 20)" -> 1/s
+  static constexpr std::string_view kUnits[] = {"s",   "m",  "m/s", "m/s^2", "rad", "rad/s",
+                                                "1/s", "kg", "N m", "N",     "Hz",  "kg m^2"};
+  std::string_view doc = k.doc;
+  for (std::size_t open = doc.find('('); open != std::string_view::npos;
+       open = doc.find('(', open + 1)) {
+    const std::size_t close = doc.find(')', open);
+    if (close == std::string_view::npos) break;
+    std::string_view inside = doc.substr(open + 1, close - open - 1);
+    inside = inside.substr(0, inside.find(','));
+    for (const std::string_view unit : kUnits) {
+      if (inside == unit) return unit;
+    }
+  }
+  return "";
+}
+
 std::vector<std::string> ChoicesOf(const WorldKey& k) {
   const std::vector<std::string_view> parts = SplitOn(k.range, " | ");
   if (parts.size() < 2) return {};

@@ -43,6 +43,10 @@ NumericRange RangeOf(const WorldKey& k);
 /// error"); "" for none.
 std::string_view RangeNote(const WorldKey& k);
 
+/// The SI unit the key's doc names in parentheses ("N m" for tau_max, "1/s" for controller.gain,
+/// "m/s" for robots[].v); "" for a key without one (a count, a fraction, a name).
+std::string_view UnitOf(const WorldKey& k);
+
 /// The names a key's range lists as "a | b | c" (empty when the range is not such a list).
 std::vector<std::string> ChoicesOf(const WorldKey& k);
 

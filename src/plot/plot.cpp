@@ -697,6 +697,24 @@ core::Result<std::filesystem::path> WriteBarChart(const std::vector<BarRow>& row
   return Render(f, out_dir, options);
 }
 
+namespace {
+
+// a key that leaves the plot its width: inside the frame for a few lines, below it for more
+std::string KeyPlacement(std::size_t lines) {
+  return lines <= 4 ? "set key inside top left box opaque noenhanced\n"
+                    : "set key below maxrows 4 noenhanced\n";
+}
+
+std::string AxisScales(const LinePlotLabels& labels) {
+  std::string b;
+  // a log axis autoscaled to whole decades wastes most of the plot: fixed to the data instead
+  if (labels.log_x) b += "set logscale x\nset autoscale xfix\n";
+  if (labels.log_y) b += "set logscale y\nset autoscale yfix\n";
+  return b;
+}
+
+}  // namespace
+
 core::Result<std::filesystem::path> WriteErrorBarPlot(const std::vector<ErrorBarSeries>& series,
                                                       const LinePlotLabels& labels,
                                                       const std::filesystem::path& png_path,
@@ -720,18 +738,86 @@ core::Result<std::filesystem::path> WriteErrorBarPlot(const std::vector<ErrorBar
   b += "set title " + Quote(labels.title) + " noenhanced\n";
   b += "set xlabel " + Quote(labels.x_label) + " noenhanced\n";
   b += "set ylabel " + Quote(labels.y_label) + " noenhanced\n";
-  b += "set grid\nset key outside right top\nset offsets graph 0.05, graph 0.05, 0, 0\n";
+  b += "set grid\n" + KeyPlacement(series.size()) + AxisScales(labels);
+  b += "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n";
   b += "plot ";
   for (std::size_t k = 0; k < series.size(); ++k) {
-    const std::string lc = std::to_string(static_cast<int>(k) % 10 + 1);
-    b += std::string(k ? ", \\\n     " : "") + (k == 0 ? Quote(data_name) : std::string("''")) +
-         " index " + std::to_string(k) + " using 1:2:3 with yerrorlines lc " + lc + " pt 7 title " +
-         Quote(series[k].label) + " noenhanced";
+    const ErrorBarSeries& s = series[k];
+    const std::string source =
+        (k == 0 ? Quote(data_name) : std::string("''")) + " index " + std::to_string(k);
+    b += std::string(k ? ", \\\n     " : "") + source;
+    if (s.bound) {
+      const std::string lc =
+          s.colour_of < 0 ? std::string("\"black\"") : std::to_string(s.colour_of % 10 + 1);
+      b +=
+          " using 1:2 with lines lc " + lc + " dt 2 lw 1.5 title " + Quote(s.label) + " noenhanced";
+    } else {
+      b += " using 1:2:3 with yerrorlines lc " + std::to_string(static_cast<int>(k) % 10 + 1) +
+           " pt 7 title " + Quote(s.label) + " noenhanced";
+    }
   }
   b += "\n";
   const std::filesystem::path out_dir =
       png_path.parent_path().empty() ? std::filesystem::path(".") : png_path.parent_path();
   return Render(f, out_dir, options);
+}
+
+core::Result<std::filesystem::path> WriteBandPlot(const std::vector<BandSeries>& series,
+                                                  const LinePlotLabels& labels,
+                                                  const std::filesystem::path& png_path,
+                                                  const PlotOptions& options) {
+  TOCSIM_CHECK(png_path.extension() == ".png");
+  Figure f;
+  f.name = png_path.stem().string();
+  const std::string data_name = f.name + ".dat";
+  // one block per series: t, mean, lo, hi, thinned to kMaxPointsPerCurve rows (the last kept);
+  // a log axis cannot show zero: values are lifted to kLogFloor there
+  const auto y = [&](double v) { return labels.log_y ? std::max(v, kLogFloor) : v; };
+  std::string data = "# t mean lo hi (one block per series)\n";
+  for (const BandSeries& s : series) {
+    TOCSIM_CHECK(s.mean.size() == s.t.size() && s.lo.size() == s.t.size() &&
+                 s.hi.size() == s.t.size());
+    data += "# " + s.label + "\n";
+    const std::size_t n = s.t.size(), stride = Stride(n);
+    for (std::size_t k = 0; k < n; k += stride) {
+      const std::size_t row = (k + stride >= n) ? n - 1 : k;
+      data += Num(s.t[row]) + " " + Num(y(s.mean[row])) + " " + Num(y(s.lo[row])) + " " +
+              Num(y(s.hi[row])) + "\n";
+      if (row == n - 1) break;
+    }
+    data += "\n\n";
+  }
+  f.data_files.push_back({data_name, data});
+  std::string& b = f.body;
+  b += LineStyles();
+  b += "set title " + Quote(labels.title) + " noenhanced\n";
+  b += "set xlabel " + Quote(labels.x_label) + " noenhanced\n";
+  b += "set ylabel " + Quote(labels.y_label) + " noenhanced\n";
+  b += "set grid\n" + KeyPlacement(series.size()) + AxisScales(labels);
+  if (labels.log_y) b += "set format y \"10^{%L}\"\n";
+  b += "set style fill transparent solid 0.2 noborder\n";
+  b += "plot ";
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const std::string lc = std::to_string(static_cast<int>(k) % 10 + 1);
+    const std::string source =
+        (k == 0 ? Quote(data_name) : std::string("''")) + " index " + std::to_string(k);
+    b += std::string(k ? ", \\\n     " : "") + source + " using 1:3:4 with filledcurves lc " + lc +
+         " notitle, \\\n     '' index " + std::to_string(k) + " using 1:2 with lines lc " + lc +
+         " lw 1.5 title " + Quote(series[k].label) + " noenhanced";
+  }
+  b += "\n";
+  const std::filesystem::path out_dir =
+      png_path.parent_path().empty() ? std::filesystem::path(".") : png_path.parent_path();
+  return Render(f, out_dir, options);
+}
+
+core::Result<std::pair<std::vector<double>, std::vector<double>>> RelativeError(
+    const std::filesystem::path& dir) {
+  auto run = LoadRun(dir);
+  if (!run) return run.error();
+  std::vector<double> rel(run->error.size());
+  for (std::size_t k = 0; k < rel.size(); ++k) rel[k] = run->E0 > 0 ? run->error[k] / run->E0 : 0.0;
+  return std::pair{std::move(run->error_t_s), std::move(rel)};
 }
 
 }  // namespace tocsim::plot

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/diagnostic.h"
@@ -79,14 +80,39 @@ struct ErrorBarPoint {
 struct ErrorBarSeries {
   std::string label;
   std::vector<ErrorBarPoint> points;  ///< drawn in order
+  /// a bound (T*, the relay bound, t_c / T* = 1): a dashed line without points or bars, in the
+  /// colour of series `colour_of` (-1: black)
+  bool bound = false;
+  int colour_of = -1;
 };
 
-/// Titles of an error-bar plot.
+/// Titles and axes of an error-bar or band plot.
 struct LinePlotLabels {
   std::string title;
   std::string x_label;
   std::string y_label;
+  bool log_x = false;  ///< a quantity spanning decades
+  bool log_y = false;
 };
+
+/// One line of a band plot: a mean over seeds against time with its 95 % interval.
+struct BandSeries {
+  std::string label;
+  std::vector<double> t, mean, lo, hi;  ///< same length; lo <= mean <= hi
+};
+
+/// Draws each series as its mean line over a translucent band lo..hi, one colour per series (a
+/// sweep's E(t)/E0 across seeds, one per point). Writes `png_path` atomically, and the script and
+/// data to `png_path.parent_path()/gnuplot/`. Precondition: some series has samples.
+core::Result<std::filesystem::path> WriteBandPlot(const std::vector<BandSeries>& series,
+                                                  const LinePlotLabels& labels,
+                                                  const std::filesystem::path& png_path,
+                                                  const PlotOptions& options);
+
+/// E(t)/E0 of the run folder `dir` (its trace and summary.json; ALGORITHM.md section 5): the
+/// logged times and the relative error at each. Bad input when the folder has no trace.
+core::Result<std::pair<std::vector<double>, std::vector<double>>> RelativeError(
+    const std::filesystem::path& dir);
 
 /// Draws lines with points and error bars, one colour per series (a sweep's convergence time
 /// against one axis, one line per value of the other axes). Writes `png_path` atomically, and

@@ -534,5 +534,59 @@ TEST(StudentT, QuantilesMatchTheTable) {
   EXPECT_FALSE(MeanWithCi({5.0}).half_width.has_value());
 }
 
+// the plots a paper can use: units on the axes, a log axis for a quantity spanning a decade, only
+// the axes that vary in the key, T* beside t_c, t_c / T* against its bound 1, and E(t)/E0 as the
+// mean over seeds with its band, which at t = 0 is exactly 1 (every run starts at E = E0)
+TEST(SweepPlots, AxesHaveUnitsBoundsAndTheErrorBandOverSeeds) {
+  testing::TempDir dir;
+  const std::string sweep = dir.Write("s.yaml", "name: p\nworld: " + World() +
+                                                    "\naxes:\n  tau_max: [0.005, 0.05]\n"
+                                                    "  controller.law: [timeopt, timeopt-local]\n"
+                                                    "  duration: [0.3]\n  noise.speed_std: [0.02]\n"
+                                                    "seeds: 2\n");
+  const fs::path a = dir.path() / "a";
+  std::string out;
+  ASSERT_EQ(RunTocsim("sweep " + sweep + " -q -j 2 --out " + a.string(), &out), 0) << out;
+  const fs::path gp = a / "plots" / "gnuplot";
+  for (const char* png : {"convergence_time_vs_tau_max.png", "optimality_ratio_vs_tau_max.png",
+                          "relative_error.png"}) {
+    EXPECT_GT(fs::file_size(a / "plots" / png), 1000u) << png;
+  }
+  const std::string tc = testing::ReadFile(gp / "convergence_time_vs_tau_max.gp");
+  EXPECT_NE(tc.find("set xlabel \"tau_max (N m)\""), std::string::npos) << tc;
+  EXPECT_NE(tc.find("set logscale x\n"), std::string::npos) << "0.005 to 0.05 is a decade\n" << tc;
+  EXPECT_NE(tc.find("title \"T* (controller.law = timeopt)\""), std::string::npos) << tc;
+  EXPECT_EQ(tc.find("duration ="), std::string::npos) << "an axis of one value is not in the key";
+  const std::string ratio = testing::ReadFile(gp / "optimality_ratio_vs_tau_max.gp");
+  EXPECT_NE(ratio.find("no law is faster"), std::string::npos) << ratio;
+  // the band: one block per point (4), rows "t mean lo hi" with lo <= mean <= hi, 1 1 1 at t = 0
+  std::istringstream band(testing::ReadFile(gp / "relative_error.dat"));
+  std::string line;
+  int blocks = 0, rows = 0;
+  bool first_row = false;
+  while (std::getline(band, line)) {
+    if (line.rfind("# tau_max", 0) == 0) {
+      ++blocks;
+      first_row = true;
+      EXPECT_NE(line.find("(2 runs)"), std::string::npos) << line;
+      continue;
+    }
+    if (line.empty() || line[0] == '#') continue;
+    double t = 0, mean = 0, lo = 0, hi = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf %lf %lf %lf", &t, &mean, &lo, &hi), 4) << line;
+    EXPECT_LE(lo, mean) << line;
+    EXPECT_LE(mean, hi) << line;
+    if (first_row) {
+      EXPECT_EQ(t, 0.0) << line;
+      EXPECT_NEAR(mean, 1.0, 1e-12) << line;
+      EXPECT_NEAR(hi - lo, 0.0, 1e-12) << line;
+    }
+    first_row = false;
+    ++rows;
+  }
+  EXPECT_EQ(blocks, 4);
+  EXPECT_GT(rows, 4 * 10);
+}
+
 }  // namespace
 }  // namespace tocsim::app

@@ -264,5 +264,21 @@ TEST(WorldSchema, TextHasOneLinePerKey) {
   EXPECT_NE(text.find("bullet.refine_substeps"), std::string::npos);
 }
 
+// the units a sweep plot writes on its axes: from the doc's parenthesis, none where the doc names
+// none (a count, a name) or its parenthesis is not a unit
+TEST(WorldSchema, UnitsComeFromTheDocsParenthesis) {
+  const auto unit = [](const char* key) {
+    const WorldKey* k = FindWorldKey(key);
+    EXPECT_NE(k, nullptr) << key;
+    return k ? std::string(UnitOf(*k)) : std::string("?");
+  };
+  EXPECT_EQ(unit("tau_max"), "N m");
+  EXPECT_EQ(unit("duration"), "s");
+  EXPECT_EQ(unit("controller.gain"), "1/s") << "the unit before the comma of (1/s, eq. 20)";
+  EXPECT_EQ(unit("robots[3].v"), "m/s");
+  EXPECT_EQ(unit("name"), "") << "(the file name) is no unit";
+  EXPECT_EQ(unit("controller.law"), "");
+}
+
 }  // namespace
 }  // namespace tocsim::io
