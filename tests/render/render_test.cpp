@@ -3,10 +3,12 @@
 // reference image.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -419,6 +421,71 @@ TEST(Renderer, AMeshRobotsExtentIsItsMeshesBounds) {
         kMarkerColorTol)
         << "robot " << i;
   }
+}
+
+// the reference for anti-aliasing: kJitter x kJitter frames at 4x MSAA, each shifted by a
+// fraction of a pixel in clip space, averaged: 4 kJitter^2 samples per pixel with the same
+// pixel-sized grid lines as the frames it judges
+constexpr int kJitter = 4;
+
+std::vector<double> SupersampledFrame(const SceneSetup& setup, const FrameState& f,
+                                      const Camera& cam) {
+  RenderSettings rs;
+  rs.width = cam.width;
+  rs.height = cam.height;
+  rs.hud = false;
+  auto r = Renderer::Create(setup, rs);
+  EXPECT_TRUE(r.ok()) << r.error().ToString();
+  std::vector<double> sum(static_cast<std::size_t>(cam.width) * cam.height * 3, 0.0);
+  if (!r.ok()) return sum;
+  for (int jy = 0; jy < kJitter; ++jy) {
+    for (int jx = 0; jx < kJitter; ++jx) {
+      Camera shifted = cam;
+      Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();
+      shift(0, 3) = 2.0 * ((jx + 0.5) / kJitter - 0.5) / cam.width;
+      shift(1, 3) = 2.0 * ((jy + 0.5) / kJitter - 0.5) / cam.height;
+      shifted.proj = shift * cam.proj;
+      const Image& img = (*r)->Render(f, shifted);
+      for (std::size_t k = 0; k < sum.size(); ++k) sum[k] += img.rgb[k];
+    }
+  }
+  for (double& v : sum) v /= kJitter * kJitter;
+  return sum;
+}
+
+double Psnr(const Image& img, const std::vector<double>& reference) {
+  if (img.rgb.size() != reference.size()) return 0.0;  // no frame
+  double se = 0.0;
+  for (std::size_t k = 0; k < reference.size(); ++k) {
+    const double d = img.rgb[k] - reference[k];
+    se += d * d;
+  }
+  const double mse = se / static_cast<double>(reference.size());
+  return 10.0 * std::log10(255.0 * 255.0 / std::max(mse, 1e-12));
+}
+
+// multisampling is anti-aliasing: a 4x MSAA frame is closer to a supersampled frame of the same
+// scene than the frame without it (on llvmpipe any sample count above 0 is 4x: 2, 8 and 16 give
+// the 4x frame's bytes)
+TEST(Renderer, MsaaBringsTheFrameCloserToASupersampledOne) {
+  const SceneSetup setup = Team(4);
+  const FrameState f = Frame(kPoses);
+  const Camera cam = FrameCamera(CameraMode::kFollow, setup, f, 640, 360);
+  const std::vector<double> reference = SupersampledFrame(setup, f, cam);
+  const auto frame = [&](int msaa) {
+    RenderSettings rs;
+    rs.width = 640;
+    rs.height = 360;
+    rs.hud = false;
+    rs.msaa_samples = msaa;
+    auto r = Renderer::Create(setup, rs);
+    EXPECT_TRUE(r.ok()) << r.error().ToString();
+    return r.ok() ? (*r)->Render(f, cam) : Image{};
+  };
+  const Image aliased = frame(0), msaa4 = frame(4);
+  std::printf("PSNR against %d samples per pixel: no AA %.2f dB, 4x MSAA %.2f dB\n",
+              4 * kJitter * kJitter, Psnr(aliased, reference), Psnr(msaa4, reference));
+  EXPECT_GT(Psnr(msaa4, reference), Psnr(aliased, reference) + 3.0);
 }
 
 TEST(LeaderPath, LeaderFromSlotsInvertsSlotOf) {
