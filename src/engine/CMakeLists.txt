@@ -8,7 +8,8 @@ foreach(lib BulletDynamics BulletCollision LinearMath)
   find_library(TOCSIM_BULLET_${lib} ${lib}-float64 REQUIRED)
   list(APPEND TOCSIM_BULLET_LIBRARIES ${TOCSIM_BULLET_${lib}})
 endforeach()
-add_library(tocsim_engine_bullet bullet/bullet_engine.cpp bullet/island.cpp bullet/reach_groups.cpp
+add_library(tocsim_engine_bullet bullet/bullet_engine.cpp bullet/energy_audit.cpp bullet/island.cpp
+                                 bullet/reach_groups.cpp bullet/robot_builder.cpp
                                  bullet/round_plane_collision.cpp bullet/tip_torques.cpp
                                  bullet/traction_bound.cpp)
 target_include_directories(tocsim_engine_bullet SYSTEM PRIVATE ${TOCSIM_BULLET_INCLUDE_DIR})

@@ -17,14 +17,16 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <btBulletDynamicsCommon.h>
 
 #include "core/check.h"
 #include "core/worker_pool.h"
+#include "engine/bullet/bullet_math.h"
+#include "engine/bullet/energy_audit.h"
 #include "engine/bullet/island.h"
 #include "engine/bullet/reach_groups.h"
+#include "engine/bullet/robot_builder.h"
 #include "engine/bullet/round_plane_collision.h"
 #include "engine/bullet/tip_torques.h"
 #include "engine/bullet/traction_bound.h"
@@ -36,36 +38,13 @@
 namespace tocsim::engine {
 namespace {
 
-constexpr double kGravity_mps2 = 9.81;
-/// Collision margin of boxes and cylinders (m). Bullet's default 0.04 m is larger than a small
-/// robot's wheel; the margin sits inside the shape, so the outer surface stays where the URDF says.
-constexpr double kShapeMargin_m = 0.0005;
 /// A robot whose base link tilts more than this from vertical has tipped over.
 constexpr double kMaxTilt_deg = 30.0;
 /// A base origin farther than this fraction of the wheel radius from its rest height (one wheel
 /// radius above the ground) has left the ground or sunk into it.
 constexpr double kMaxHeightError_r = 0.5;
-/// Impulse cap per constraint row (N s): effectively none; Bullet's default of 1000 is harmless
-/// for small robots but an arbitrary ceiling.
-constexpr double kMaxAppliedImpulse_Ns = 1.0e9;
 /// Pitch or roll past this earns a warning (not a stop): the paper's flat model no longer holds.
 constexpr double kTiltWarning_deg = 5.0;
-/// An island whose tick gains more than this beyond the motor work (J) is re-run with
-/// refine_substeps: the bound on created energy is 1e-5 J per tick; rolling ticks gain
-/// ~1e-9 J per robot.
-constexpr double kRefineCreated_J = 1.0e-6;
-/// ... or more than this fraction of the energy its robots hold (kinetic plus potential above the
-/// ground), when that is larger: the audit's own noise (solver residual, rounding of each robot's
-/// energy) grows with the number of bodies and their energy, so an island of thousands of robots
-/// would cross a fixed 1e-6 J on every tick without any robot gaining energy. Measured on the
-/// first tick, where it is largest, with no robot gaining energy: 6e-10 of the energy held for
-/// 5,000 pioneers (4.1e-5 J over 68 kJ), about 3e-10 for 400 or 5,000 burgers; this is 3 to 7
-/// times that. Below 500 J held (about 37 pioneers in one island) the fixed 1e-6 J decides, as
-/// it did for the whole world before.
-constexpr double kRefineCreatedFraction = 2.0e-9;
-/// A tick gaining more than this beyond the motor work (J) is counted in the audit's
-/// created_ticks: the bound on created energy per tick.
-constexpr double kCreatedReport_J = 1.0e-5;
 /// Slip that changes sign within a tick and exceeds this at either end (m/s) re-runs the tick:
 /// friction then acts one way over a tick whose contact moved the other way part of the time.
 constexpr double kSlipReversal_mps = 1.0e-3;
@@ -105,92 +84,6 @@ bool RobotContactAdded(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, 
   }
   return true;
 }
-
-btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
-Eigen::Vector3d ToEigen(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
-btQuaternion ToBt(const Eigen::Matrix3d& R) {
-  const Eigen::Quaterniond q(R);
-  return btQuaternion(q.x(), q.y(), q.z(), q.w());
-}
-btTransform ToBt(const Eigen::Isometry3d& X) {
-  return btTransform(ToBt(Eigen::Matrix3d(X.linear())), ToBt(Eigen::Vector3d(X.translation())));
-}
-Eigen::Isometry3d ToEigen(const btTransform& X) {
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  const btQuaternion q = X.getRotation();
-  out.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).toRotationMatrix();
-  out.translation() = ToEigen(X.getOrigin());
-  return out;
-}
-
-/// A link's mass properties as Bullet wants them: principal moments and the principal frame P.
-struct PrincipalInertia {
-  Eigen::Vector3d moments_kgm2 = Eigen::Vector3d::Zero();
-  Eigen::Isometry3d X_LP = Eigen::Isometry3d::Identity();
-};
-
-// diagonalise the full URDF tensor: I_I = V D V^T, so the principal frame P has R_IP = V
-PrincipalInertia Diagonalise(const model::Link& link) {
-  PrincipalInertia out;
-  out.X_LP = link.X_LI;
-  const Eigen::Matrix3d I = 0.5 * (link.inertia_I + link.inertia_I.transpose());
-  if (I.isZero(0.0)) return out;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
-  Eigen::Matrix3d V = eig.eigenvectors();
-  if (V.determinant() < 0.0) V.col(2) = -V.col(2);  // a proper rotation, not a reflection
-  out.moments_kgm2 = eig.eigenvalues().cwiseMax(0.0);
-  out.X_LP.linear() = link.X_LI.linear() * V;
-  return out;
-}
-
-// the radius about the link origin of a sphere that holds every collision shape of `link`
-double LinkExtent(const model::Link& link) {
-  double extent = 0.0;
-  for (const model::Collision& c : link.collisions) {
-    const model::Geometry& g = c.geometry;
-    double r = g.radius_m;
-    if (g.type == model::GeometryType::kBox) r = 0.5 * g.box_size_m.norm();
-    if (g.type == model::GeometryType::kCylinder) r = std::hypot(g.radius_m, 0.5 * g.length_m);
-    extent = std::max(extent, c.X_LG.translation().norm() + r);
-  }
-  return extent;
-}
-
-// the radius about the base's centre of mass of a sphere that holds the robot in every joint
-// configuration: a link's origin lies on its joint's axis, so it stays within the sum of the joint
-// offsets down the tree from the base origin
-double RobotReach(const model::RobotDescription& robot, const Eigen::Isometry3d& X_BP) {
-  std::vector<double> origin_reach(robot.links.size(), 0.0);
-  double reach = LinkExtent(robot.links[0]);
-  for (std::size_t k = 1; k < robot.links.size(); ++k) {
-    const model::Joint& j = robot.joints[robot.links[k].parent_joint];
-    origin_reach[k] = origin_reach[j.parent_link] + j.X_PJ.translation().norm();
-    reach = std::max(reach, origin_reach[k] + LinkExtent(robot.links[k]));
-  }
-  return reach + X_BP.translation().norm();
-}
-
-/// One multibody's full state, to re-run a tick.
-struct BodyState {
-  btTransform X_WP;
-  btVector3 v, w;
-  std::vector<double> q, qd;  ///< per Bullet link (one dof each; fixed links hold 0)
-};
-
-/// The energy audit's view of the world at the start of a tick.
-struct TickStart {
-  std::vector<BodyState> bodies;
-  std::vector<double> energy_J, potential_J;  ///< kinetic + potential, and potential, per robot
-  std::vector<Eigen::Vector2d> wheel_angle, slip;
-};
-
-/// One tick's energy balance over all robots (J).
-struct TickEnergy {
-  double work_J = 0.0;           ///< motor work at the mid-step joint speed
-  double integrator_J = 0.0;     ///< tau h (w_end - w_start) / 2: the semi-implicit step's term
-  double energy_change_J = 0.0;  ///< kinetic + potential
-  double potential_change_J = 0.0;
-};
 
 /// What touched what in the last step, per robot (each island writes its own robots' entries).
 struct ContactState {
@@ -235,17 +128,6 @@ class BulletEngine final : public Engine {
   BulletStats stats() const;
 
  private:
-  // each link's principal inertia and compound collision shape; the URDF reader has rejected
-  // meshes already (model::GeometryType has none)
-  void BuildShapes();
-  // one robot at its initial state: its multibody, colliders and joint limits
-  RobotHandles BuildRobot(const model::InitialState& s);
-  // the robot's tree of links and joints, without pose or colliders
-  std::unique_ptr<btMultiBody> MakeMultiBody() const;
-  // resting on the ground at s's pose, base and wheels moving at s's (v, omega) without slip
-  void SetInitialState(const model::InitialState& s, const RobotHandles& h) const;
-  void AddColliders(RobotHandles* h);
-  void AddJointLimits(RobotHandles* h);
   core::Status CheckRobot(int i, const Eigen::Vector2d& tau);
   // one tick of island k: its steps, contact scans, energy audit and, when the audit asks, its
   // re-run in finer steps; touches only island k's robots and island_ticks_[k]
@@ -278,19 +160,7 @@ class BulletEngine final : public Engine {
   // [R, L] slip: minus the contact point's ground velocity along the robot's forward direction.
   // The contact geometry is the last step's start (the solver's view), velocities are now
   Eigen::Vector2d WheelSlip(int i) const;
-  // kinetic plus potential energy of one robot (J); its potential part in *potential_J
-  double Energy(const btMultiBody& mb, double* potential_J = nullptr) const;
-
-  // the energy audit and its re-run of ticks that create energy, per robot of an
-  // island (`robots`); *out is sized for every robot
-  void SaveTick(std::span<const int> robots, TickStart* out) const;
-  void RestoreTick(std::span<const int> robots, const TickStart& start);
-  // each robot's energy balance over the tick just stepped in steps of h into robot_energy_, and
-  // the energy the island gained beyond the motor work
-  double TickCreated(std::span<const int> robots, std::span<const Eigen::Vector2d> tau,
-                     const TickStart& start, double h);
-  // the created energy above which island k's tick is re-run
-  double RefineThreshold(std::span<const int> robots, const TickStart& start) const;
+  // whether a wheel's slip changed sign over the tick, beyond kSlipReversal_mps
   bool SlipReversed(std::span<const int> robots, const TickStart& start) const;
   // contacts of island k's last step (of h, ending at fraction `at` of the tick): its robots
   // touching and robot pairs with their impulses summed over the steps since the island's were
@@ -310,21 +180,15 @@ class BulletEngine final : public Engine {
   model::RobotDescription robot_;
   model::DiffDriveParams params_;
   model::BulletSpec bullet_;
-  model::GroundSpec ground_spec_;
-  std::vector<PrincipalInertia> inertia_;                  // per URDF link
-  std::vector<std::unique_ptr<btCollisionShape>> shapes_;  // children, then compounds
-  std::vector<btCompoundShape*> link_shape_;               // per URDF link, null when none
-  Eigen::Vector3d p_BR_ = Eigen::Vector3d::Zero();         // right wheel centre in B
-  Eigen::Vector3d p_BL_ = Eigen::Vector3d::Zero();         // left wheel centre in B
+  Eigen::Vector3d p_BR_ = Eigen::Vector3d::Zero();  // right wheel centre in B
+  Eigen::Vector3d p_BL_ = Eigen::Vector3d::Zero();  // left wheel centre in B
   double rest_height_m_ = 0.0;
   double reach_m_ = 0.0;  // bounding radius about the base's centre of mass (RobotReach)
 
   RoundPlaneCollision::CreateFunc round_plane_, plane_round_;
   std::unique_ptr<btCollisionShape> ground_shape_;
   IslandSetup island_setup_;
-  std::vector<std::unique_ptr<btMultiBody>> bodies_;
-  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
-  std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits_;
+  std::unique_ptr<RobotBuilder> builder_;  // owns the robots' multibodies, colliders and limits
   std::vector<RobotHandles> robots_;
   // declared after the robots' objects: the islands detach them when they go
   std::vector<std::unique_ptr<Island>> islands_;
@@ -344,195 +208,23 @@ class BulletEngine final : public Engine {
   std::vector<std::pair<int, int>> touching_;  // pairs touching after the last tick
   ContactState contacts_;
   std::vector<IslandTick> island_ticks_;  // per island, this tick
-  TickStart tick_start_;
-  std::vector<TickEnergy> robot_energy_;     // per robot, this tick
+  TickAudit audit_;
   std::vector<btTransform> last_step_pose_;  // base COM poses before the last step, for slip
 };
 
-void BulletEngine::BuildShapes() {
-  inertia_.reserve(robot_.links.size());
-  link_shape_.assign(robot_.links.size(), nullptr);
-  for (std::size_t li = 0; li < robot_.links.size(); ++li) {
-    const model::Link& link = robot_.links[li];
-    inertia_.push_back(Diagonalise(link));
-    if (link.collisions.empty()) continue;
-    auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
-    const Eigen::Isometry3d X_PL = inertia_[li].X_LP.inverse();
-    for (const model::Collision& c : link.collisions) {
-      const model::Geometry& g = c.geometry;
-      std::unique_ptr<btCollisionShape> shape;
-      switch (g.type) {
-        case model::GeometryType::kBox: {
-          const Eigen::Vector3d half = 0.5 * g.box_size_m;
-          shape = std::make_unique<btBoxShape>(ToBt(half));
-          shape->setMargin(std::min(kShapeMargin_m, 0.25 * half.minCoeff()));
-          break;
-        }
-        case model::GeometryType::kCylinder: {
-          // URDF's cylinder runs along its shape frame's z axis: Bullet's btCylinderShapeZ, not
-          // the default y-axis btCylinderShape
-          shape = std::make_unique<btCylinderShapeZ>(
-              btVector3(g.radius_m, g.radius_m, 0.5 * g.length_m));
-          shape->setMargin(std::min(kShapeMargin_m, 0.25 * std::min(g.radius_m, 0.5 * g.length_m)));
-          break;
-        }
-        case model::GeometryType::kSphere:
-          shape = std::make_unique<btSphereShape>(g.radius_m);  // margin = radius, exact
-          break;
-        case model::GeometryType::kMesh:
-          TOCSIM_CHECK(false && "the URDF reader refuses collision meshes");
-          break;
-      }
-      compound->addChildShape(ToBt(X_PL * c.X_LG), shape.get());
-      shapes_.push_back(std::move(shape));
-    }
-    link_shape_[li] = compound.get();
-    shapes_.push_back(std::move(compound));
-  }
-}
-
-RobotHandles BulletEngine::BuildRobot(const model::InitialState& s) {
-  std::unique_ptr<btMultiBody> mb = MakeMultiBody();
-  RobotHandles h;
-  h.body = mb.get();
-  h.right_link = robot_.joints[robot_.right_wheel_joint].child_link - 1;
-  h.left_link = robot_.joints[robot_.left_wheel_joint].child_link - 1;
-  SetInitialState(s, h);
-  // the robot's objects join a Bullet world when Regroup puts them into an island
-  AddColliders(&h);
-  AddJointLimits(&h);
-  bodies_.push_back(std::move(mb));
-  return h;
-}
-
-std::unique_ptr<btMultiBody> BulletEngine::MakeMultiBody() const {
-  const int n_links = static_cast<int>(robot_.links.size()) - 1;  // Bullet's links exclude the base
-  const PrincipalInertia& base = inertia_[0];
-  auto mb = std::make_unique<btMultiBody>(n_links, robot_.links[0].mass_kg, ToBt(base.moments_kgm2),
-                                          /*fixedBase=*/false, /*canSleep=*/false);
-  // the tree: URDF link k > 0 is Bullet link k - 1, and parents precede children in both
-  for (int k = 1; k <= n_links; ++k) {
-    const model::Link& link = robot_.links[k];
-    const model::Joint& j = robot_.joints[link.parent_joint];
-    const PrincipalInertia& child = inertia_[k];
-    const PrincipalInertia& parent = inertia_[j.parent_link];
-    // joint frame J in the parent's principal frame, and in the child's (child L = J at q = 0)
-    const Eigen::Isometry3d X_PpJ = parent.X_LP.inverse() * j.X_PJ;
-    const Eigen::Isometry3d X_PcJ = child.X_LP.inverse();
-    const Eigen::Matrix3d R_PcPp = X_PcJ.linear() * X_PpJ.linear().transpose();
-    const btQuaternion rot_parent_to_this = ToBt(R_PcPp);
-    const btVector3 parent_com_to_pivot = ToBt(Eigen::Vector3d(X_PpJ.translation()));
-    const btVector3 pivot_to_com = ToBt(Eigen::Vector3d(-X_PcJ.translation()));
-    const btVector3 axis = ToBt(Eigen::Vector3d(X_PcJ.linear() * j.axis_J.normalized()));
-    const int parent_index = j.parent_link - 1;
-    const double mass = link.mass_kg;
-    switch (j.type) {
-      case model::JointType::kFixed:
-        mb->setupFixed(k - 1, mass, ToBt(child.moments_kgm2), parent_index, rot_parent_to_this,
-                       parent_com_to_pivot, pivot_to_com);
-        break;
-      case model::JointType::kContinuous:
-      case model::JointType::kRevolute:
-        mb->setupRevolute(k - 1, mass, ToBt(child.moments_kgm2), parent_index, rot_parent_to_this,
-                          axis, parent_com_to_pivot, pivot_to_com, true);
-        break;
-    }
-    // no joint damping or friction: the paper's motors apply exactly tau
-    mb->getLink(k - 1).m_jointDamping = 0.0;
-    mb->getLink(k - 1).m_jointFriction = 0.0;
-  }
-  mb->finalizeMultiDof();
-  mb->setLinearDamping(0.0);
-  mb->setAngularDamping(0.0);
-  mb->setUseGyroTerm(true);
-  mb->setHasSelfCollision(false);
-  mb->setCanSleep(false);
-  mb->setMaxCoordinateVelocity(bullet_.max_joint_speed_radps);
-  mb->setMaxAppliedImpulse(kMaxAppliedImpulse_Ns);
-  return mb;
-}
-
-void BulletEngine::SetInitialState(const model::InitialState& s, const RobotHandles& h) const {
-  btMultiBody* mb = h.body;
-  // pose: base link resting on the ground (its origin, the axle midpoint, one wheel radius up)
-  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-  X_WB.translation() = Eigen::Vector3d(s.x_m, s.y_m, rest_height_m_);
-  X_WB.linear() = Eigen::AngleAxisd(s.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Isometry3d X_WP = X_WB * inertia_[0].X_LP;
-  mb->setBaseWorldTransform(ToBt(X_WP));
-
-  // velocity: the base moves at (v, omega) and the wheels roll without slip (eqs. 3, 4)
-  const Eigen::Vector3d w_W(0.0, 0.0, s.omega_radps);
-  const Eigen::Vector3d v_WBo = s.v_mps * X_WB.linear().col(0);
-  const Eigen::Vector3d p_BoPo_W = X_WP.translation() - X_WB.translation();
-  mb->setBaseVel(ToBt(Eigen::Vector3d(v_WBo + w_W.cross(p_BoPo_W))));
-  mb->setBaseOmega(ToBt(w_W));
-  const Eigen::Vector2d q = params_.WheelSpeeds(s.v_mps, s.omega_radps);
-  mb->setJointVel(h.right_link, robot_.right_sign * q[0]);
-  mb->setJointVel(h.left_link, robot_.left_sign * q[1]);
-}
-
-void BulletEngine::AddColliders(RobotHandles* h) {
-  btMultiBody* mb = h->body;
-  const int n_links = static_cast<int>(robot_.links.size()) - 1;
-  // colliders, one per link with shapes, each with its own friction (PyBullet's <contact>)
-  const model::GroundSpec& gs = ground_spec_;
-  const double restitution = std::sqrt(gs.restitution);  // the ground carries the other factor
-  for (int k = 0; k <= n_links; ++k) {
-    if (!link_shape_[k]) continue;
-    const model::Link& link = robot_.links[k];
-    auto col = std::make_unique<btMultiBodyLinkCollider>(mb, k - 1);
-    col->setCollisionShape(link_shape_[k]);
-    // Bullet multiplies the two bodies' friction; the ground's is 1, so the link's value rules
-    col->setFriction(link.contact.lateral.value_or(gs.friction));
-    col->setRollingFriction(link.contact.rolling.value_or(gs.rolling_friction));
-    col->setSpinningFriction(link.contact.spinning.value_or(gs.spinning_friction));
-    col->setRestitution(restitution);
-    // robot contacts: which robot and link, and the bumper friction (RobotContactAdded)
-    col->setUserIndex(static_cast<int>(bodies_.size()));
-    col->setUserIndex2(k);
-    col->setUserPointer(&bullet_.robot_friction);
-    col->setCollisionFlags(col->getCollisionFlags() |
-                           btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
-    h->colliders.push_back(col.get());
-    if (k == 0) {
-      mb->setBaseCollider(col.get());
-    } else {
-      mb->getLink(k - 1).m_collider = col.get();
-    }
-    colliders_.push_back(std::move(col));
-  }
-}
-
-// revolute limits of joints other than the wheels
-void BulletEngine::AddJointLimits(RobotHandles* h) {
-  for (int k = 1; k < static_cast<int>(robot_.links.size()); ++k) {
-    const model::Joint& j = robot_.joints[robot_.links[k].parent_joint];
-    if (j.type == model::JointType::kRevolute && j.lower < j.upper &&
-        robot_.links[k].parent_joint != robot_.left_wheel_joint &&
-        robot_.links[k].parent_joint != robot_.right_wheel_joint) {
-      auto limit =
-          std::make_unique<btMultiBodyJointLimitConstraint>(h->body, k - 1, j.lower, j.upper);
-      h->limits.push_back(limit.get());
-      limits_.push_back(std::move(limit));
-    }
-  }
-}
-
 core::Status BulletEngine::Build(const model::World& world) {
-  ground_spec_ = world.spec.ground;
-  BuildShapes();
+  builder_ = std::make_unique<RobotBuilder>(robot_, params_, bullet_, world.spec.ground);
 
   // rest height: the wheel centres sit one radius above the ground
   const model::Joint& jr = robot_.joints[robot_.right_wheel_joint];
   const model::Joint& jl = robot_.joints[robot_.left_wheel_joint];
   p_BR_ = (robot_.X_BL_zero[jr.parent_link] * jr.X_PJ).translation();
   p_BL_ = (robot_.X_BL_zero[jl.parent_link] * jl.X_PJ).translation();
-  rest_height_m_ = robot_.BaseRestHeight(params_.r_m);
+  rest_height_m_ = builder_->rest_height_m();
   a_BR_ = robot_.X_BL_zero[jr.parent_link].linear() * jr.X_PJ.linear() * jr.axis_J.normalized();
   a_BL_ = robot_.X_BL_zero[jl.parent_link].linear() * jl.X_PJ.linear() * jl.axis_J.normalized();
   gContactAddedCallback = &RobotContactAdded;
-  reach_m_ = RobotReach(robot_, inertia_[0].X_LP);
+  reach_m_ = RobotReach(robot_, builder_->X_BP());
 
   // what every island's world is made of (island.h): gravity, solver and contact parameters,
   // the ground, and the closed-form wheel and caster contact (round_plane_collision.h)
@@ -548,8 +240,8 @@ core::Status BulletEngine::Build(const model::World& world) {
 
   // the robots, then the islands of those that may touch in the first tick
   robots_.reserve(world.spec.robots.size());
-  bodies_.reserve(world.spec.robots.size());
-  for (const model::InitialState& s : world.spec.robots) robots_.push_back(BuildRobot(s));
+  builder_->Reserve(world.spec.robots.size());
+  for (const model::InitialState& s : world.spec.robots) robots_.push_back(builder_->Build(s));
   Regroup(world.spec.dt_s);
   // kinematics and collider transforms before the first step, once the colliders are in their
   // islands' worlds (the order in which Bullet then pairs them is the order its solver uses)
@@ -566,7 +258,7 @@ core::Status BulletEngine::Build(const model::World& world) {
 }
 
 Eigen::Isometry3d BulletEngine::BasePose(const btMultiBody& mb) const {
-  return ToEigen(mb.getBaseWorldTransform()) * inertia_[0].X_LP.inverse();
+  return ToEigen(mb.getBaseWorldTransform()) * builder_->X_BP().inverse();
 }
 
 void BulletEngine::BaseVelocity(const btMultiBody& mb, Eigen::Vector3d* v_WBo,
@@ -584,7 +276,7 @@ Eigen::Vector2d BulletEngine::WheelSlip(int i) const {
   // pose, a turning chassis would show an O(dt) slip that is not there
   const btTransform X_WP =
       last_step_pose_.empty() ? mb.getBaseWorldTransform() : last_step_pose_[i];
-  const Eigen::Isometry3d X_WB = ToEigen(X_WP) * inertia_[0].X_LP.inverse();
+  const Eigen::Isometry3d X_WB = ToEigen(X_WP) * builder_->X_BP().inverse();
   const Eigen::Vector3d w_W = ToEigen(mb.getBaseOmega());
   const Eigen::Vector3d v_WBo =
       ToEigen(mb.getBaseVel()) +
@@ -639,99 +331,6 @@ void BulletEngine::Sample(std::span<model::RobotSample> out) const {
   }
 }
 
-double BulletEngine::Energy(const btMultiBody& mb, double* potential_J) const {
-  const int n = mb.getNumLinks();
-  std::vector<btVector3> w(n + 1), v(n + 1);
-  mb.compTreeLinkVelocities(w.data(), v.data());  // in each link's principal frame
-  // base: kinetic about the centre of mass, potential of its height
-  double kinetic = 0.5 * mb.getBaseMass() * v[0].length2();
-  for (int a = 0; a < 3; ++a) kinetic += 0.5 * mb.getBaseInertia()[a] * w[0][a] * w[0][a];
-  double potential = mb.getBaseMass() * kGravity_mps2 * mb.getBasePos().z();
-  for (int k = 0; k < n; ++k) {
-    kinetic += 0.5 * mb.getLinkMass(k) * v[k + 1].length2();
-    for (int a = 0; a < 3; ++a)
-      kinetic += 0.5 * mb.getLinkInertia(k)[a] * w[k + 1][a] * w[k + 1][a];
-    potential += mb.getLinkMass(k) * kGravity_mps2 * mb.localPosToWorld(k, btVector3(0, 0, 0)).z();
-  }
-  if (potential_J != nullptr) *potential_J = potential;
-  return kinetic + potential;
-}
-
-void BulletEngine::SaveTick(std::span<const int> robots, TickStart* out) const {
-  for (const int i : robots) {
-    const btMultiBody& mb = *robots_[i].body;
-    BodyState& b = out->bodies[i];
-    b.X_WP = mb.getBaseWorldTransform();
-    b.v = mb.getBaseVel();
-    b.w = mb.getBaseOmega();
-    b.q.resize(mb.getNumLinks());
-    b.qd.resize(mb.getNumLinks());
-    for (int k = 0; k < mb.getNumLinks(); ++k) {
-      const bool moves = mb.getLink(k).m_jointType != btMultibodyLink::eFixed;
-      b.q[k] = moves ? mb.getJointPos(k) : 0.0;
-      b.qd[k] = moves ? mb.getJointVel(k) : 0.0;
-    }
-    out->energy_J[i] = Energy(mb, &out->potential_J[i]);
-    out->wheel_angle[i] = {mb.getJointPos(robots_[i].right_link),
-                           mb.getJointPos(robots_[i].left_link)};
-    out->slip[i] = WheelSlip(i);
-  }
-}
-
-void BulletEngine::RestoreTick(std::span<const int> robots, const TickStart& start) {
-  btAlignedObjectArray<btQuaternion> world_to_local;
-  btAlignedObjectArray<btVector3> local_origin;
-  for (const int i : robots) {
-    btMultiBody& mb = *robots_[i].body;
-    const BodyState& b = start.bodies[i];
-    mb.setBaseWorldTransform(b.X_WP);
-    mb.setBaseVel(b.v);
-    mb.setBaseOmega(b.w);
-    for (int k = 0; k < mb.getNumLinks(); ++k) {
-      if (mb.getLink(k).m_jointType == btMultibodyLink::eFixed) continue;
-      mb.setJointPos(k, b.q[k]);
-      mb.setJointVel(k, b.qd[k]);
-    }
-    mb.forwardKinematics(world_to_local, local_origin);
-    mb.updateCollisionObjectWorldTransforms(world_to_local, local_origin);
-  }
-}
-
-double BulletEngine::TickCreated(std::span<const int> robots, std::span<const Eigen::Vector2d> tau,
-                                 const TickStart& start, double h) {
-  // motor work at the mid-step speed: over a step of h semi-implicit Euler turns the joint by
-  // h w_new, while the torque's work on the discrete system (its share of 1/2 v'M v' - 1/2 v M v)
-  // is tau h (w_old + w_new) / 2. Summed over a tick's steps: tau (turn - h (w_end - w_start) / 2).
-  // The rest of tau times the turn, tau h (w_end - w_start) / 2, is the integrator's own term
-  // (1/2 dv M dv under the motor torque): neither work done nor energy lost
-  double work = 0.0, change = 0.0;  // over the island, in robot order
-  for (const int i : robots) {
-    const btMultiBody& mb = *robots_[i].body;
-    const RobotHandles& r = robots_[i];
-    const BodyState& b = start.bodies[i];
-    const double turn_R = mb.getJointPos(r.right_link) - start.wheel_angle[i][0];
-    const double turn_L = mb.getJointPos(r.left_link) - start.wheel_angle[i][1];
-    const double dw_R = mb.getJointVel(r.right_link) - b.qd[r.right_link];
-    const double dw_L = mb.getJointVel(r.left_link) - b.qd[r.left_link];
-    const double tau_R = robot_.right_sign * tau[i][0], tau_L = robot_.left_sign * tau[i][1];
-    TickEnergy& e = robot_energy_[i];
-    e.integrator_J = 0.5 * h * (tau_R * dw_R + tau_L * dw_L);
-    e.work_J = tau_R * turn_R + tau_L * turn_L - e.integrator_J;
-    double potential = 0.0;
-    e.energy_change_J = Energy(mb, &potential) - start.energy_J[i];
-    e.potential_change_J = potential - start.potential_J[i];
-    work += e.work_J;
-    change += e.energy_change_J;
-  }
-  return change - work;
-}
-
-double BulletEngine::RefineThreshold(std::span<const int> robots, const TickStart& start) const {
-  double held = 0.0;
-  for (const int i : robots) held += std::abs(start.energy_J[i]);
-  return std::max(kRefineCreated_J, kRefineCreatedFraction * held);
-}
-
 bool BulletEngine::SlipReversed(std::span<const int> robots, const TickStart& start) const {
   for (const int i : robots) {
     const Eigen::Vector2d now = WheelSlip(i);
@@ -767,17 +366,18 @@ void BulletEngine::TickIsland(int k, std::span<const Eigen::Vector2d> tau, doubl
   island_ticks_[k].refined = false;
   island_ticks_[k].refine_s = 0.0;
   const int substeps = bullet_.substeps;
-  SaveTick(robots, &tick_start_);
+  audit_.Save(robots, robots_, [this](int i) { return WheelSlip(i); });
   ClearIslandContacts(k);
   StepIsland(k, tau, dt_s / substeps, substeps);
-  const double created = TickCreated(robots, tau, tick_start_, dt_s / substeps);
+  const double created =
+      audit_.Created(robots, robots_, tau, robot_.right_sign, robot_.left_sign, dt_s / substeps);
   // the audit: an island where slip reversed, or that gained energy, is re-run in finer steps;
   // the other islands keep their tick
   const int refine = bullet_.refine_substeps;
   if (refine <= 1 || !std::isfinite(created)) return;
-  if (created <= RefineThreshold(robots, tick_start_) && !SlipReversed(robots, tick_start_)) return;
+  if (created <= audit_.RefineThreshold(robots) && !SlipReversed(robots, audit_.start())) return;
   const auto start = std::chrono::steady_clock::now();
-  RestoreTick(robots, tick_start_);
+  audit_.Restore(robots, robots_);
   ClearIslandContacts(k);
   // the contacts' position correction erp * depth / h must not grow as h shrinks: that would
   // push penetrating bodies apart `refine` times faster and create the energy we re-run for
@@ -785,7 +385,7 @@ void BulletEngine::TickIsland(int k, std::span<const Eigen::Vector2d> tau, doubl
   const int steps = substeps * refine;
   StepIsland(k, tau, dt_s / steps, steps);
   ScaleErp(k, 1.0);
-  TickCreated(robots, tau, tick_start_, dt_s / steps);
+  audit_.Created(robots, robots_, tau, robot_.right_sign, robot_.left_sign, dt_s / steps);
   island_ticks_[k].refined = true;
   island_ticks_[k].refine_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -824,12 +424,7 @@ void BulletEngine::TickIslands(std::span<const Eigen::Vector2d> tau, double dt_s
 
 void BulletEngine::PrepareTick() {
   const std::size_t n = robots_.size();
-  tick_start_.bodies.resize(n);
-  tick_start_.energy_J.resize(n);
-  tick_start_.potential_J.resize(n);
-  tick_start_.wheel_angle.resize(n);
-  tick_start_.slip.resize(n);
-  robot_energy_.resize(n);
+  audit_.Resize(n);
   // before any step (a new run, the support settled): slip is measured in the current pose
   if (last_step_pose_.size() != n) {
     last_step_pose_.resize(n);
@@ -842,15 +437,6 @@ void BulletEngine::PrepareTick() {
 }
 
 void BulletEngine::FinishAudit() {
-  // summed over all robots in their order, whichever island and thread computed each
-  TickEnergy tick;
-  for (const TickEnergy& e : robot_energy_) {
-    tick.integrator_J += e.integrator_J;
-    tick.work_J += e.work_J;
-    tick.energy_change_J += e.energy_change_J;
-    tick.potential_change_J += e.potential_change_J;
-  }
-  const double created = tick.energy_change_J - tick.work_J;
   model::EnergyAudit& audit = report_.energy;
   bool refined = false;
   for (const IslandTick& it : island_ticks_) {
@@ -858,16 +444,7 @@ void BulletEngine::FinishAudit() {
     audit.refine_wall_time_s += it.refine_s;  // summed over islands: thread time, not wall
   }
   if (refined) ++audit.refined_ticks;
-  audit.motor_work_J += tick.work_J;
-  audit.integrator_J += tick.integrator_J;
-  audit.kinetic_change_J += tick.energy_change_J - tick.potential_change_J;
-  audit.potential_change_J += tick.potential_change_J;
-  audit.dissipated_J = audit.motor_work_J - audit.kinetic_change_J - audit.potential_change_J;
-  if (created > audit.created_max_J) {
-    audit.created_max_J = created;
-    audit.created_max_t_s = t_s_;
-  }
-  if (created > kCreatedReport_J) ++audit.created_ticks;
+  audit_.Finish(t_s_, &audit);
 }
 
 core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_s) {
@@ -1032,8 +609,9 @@ void BulletEngine::MeasureSupport(const model::World& world) {
   PrepareTick();
   std::vector<int> all(robots_.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  TickStart start = tick_start_;
-  SaveTick(all, &start);
+  TickAudit start;  // the start, put back once settled
+  start.Resize(robots_.size());
+  start.Save(all, robots_, [this](int i) { return WheelSlip(i); });
   for (const RobotHandles& r : robots_) {
     btMultiBody& mb = *r.body;
     mb.setBaseVel(btVector3(0, 0, 0));
@@ -1053,7 +631,7 @@ void BulletEngine::MeasureSupport(const model::World& world) {
   const ContactState c = contacts_;
   ClearContacts(&contacts_);
   island_ticks_.clear();
-  RestoreTick(all, start);
+  start.Restore(all, robots_);
   last_step_pose_.clear();
   // no contact remembers the settle: every robot starts its first tick alike
   if (!robots_.empty()) {

@@ -1,0 +1,76 @@
+#pragma once
+/// \file The robot's Bullet model (private to src/engine/bullet/): each URDF link's principal
+/// inertia and compound collision shape, made once per world, and each robot's btMultiBody,
+/// colliders and joint limits made from them. The builder owns every object it makes; the engine
+/// keeps the handles (island.h) and moves them between islands.
+///
+/// Frames as in bullet_engine.cpp: B a robot's base link frame, L a link frame, I a link's URDF
+/// inertial frame, P the principal-axis frame at its centre of mass (Bullet's link frame).
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "engine/bullet/island.h"
+#include "model/diff_drive_params.h"
+#include "model/robot_description.h"
+#include "model/world_spec.h"
+
+namespace tocsim::engine {
+
+/// A link's mass properties as Bullet wants them: principal moments and the principal frame P.
+struct PrincipalInertia {
+  Eigen::Vector3d moments_kgm2 = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d X_LP = Eigen::Isometry3d::Identity();
+};
+
+/// The full URDF tensor diagonalised: I_I = V D V^T, so the principal frame P has R_IP = V.
+PrincipalInertia Diagonalise(const model::Link& link);
+
+/// The radius about the base's centre of mass of a sphere that holds the robot in every joint
+/// configuration (X_BP: the base's principal frame in B).
+double RobotReach(const model::RobotDescription& robot, const Eigen::Isometry3d& X_BP);
+
+class RobotBuilder {
+ public:
+  /// Diagonalises each link's inertia and makes its collision shapes. The URDF reader has
+  /// rejected collision meshes already.
+  RobotBuilder(const model::RobotDescription& robot, const model::DiffDriveParams& params,
+               const model::BulletSpec& bullet, const model::GroundSpec& ground);
+  RobotBuilder(const RobotBuilder&) = delete;
+  RobotBuilder& operator=(const RobotBuilder&) = delete;
+
+  /// One robot resting on the ground at s's pose, its base and wheels moving at s's (v, omega)
+  /// without slip, with its colliders (user index: the robot's number, the count built before)
+  /// and the limits of its revolute joints other than the wheels. It joins no world.
+  RobotHandles Build(const model::InitialState& s);
+  void Reserve(std::size_t robots) { bodies_.reserve(robots); }
+
+  /// The base's principal frame P in B (Bullet's base frame).
+  const Eigen::Isometry3d& X_BP() const { return inertia_[0].X_LP; }
+  /// The base origin's height at rest: the wheel centres one radius above the ground (m).
+  double rest_height_m() const { return rest_height_m_; }
+
+ private:
+  void BuildShapes();
+  // the robot's tree of links and joints, without pose or colliders
+  std::unique_ptr<btMultiBody> MakeMultiBody() const;
+  void SetInitialState(const model::InitialState& s, const RobotHandles& h) const;
+  void AddColliders(RobotHandles* h);
+  void AddJointLimits(RobotHandles* h);
+
+  model::RobotDescription robot_;
+  model::DiffDriveParams params_;
+  model::BulletSpec bullet_;  // the robot colliders point at its robot_friction
+  model::GroundSpec ground_;
+  double rest_height_m_ = 0.0;
+  std::vector<PrincipalInertia> inertia_;                  // per URDF link
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;  // children, then compounds
+  std::vector<btCompoundShape*> link_shape_;               // per URDF link, null when none
+  std::vector<std::unique_ptr<btMultiBody>> bodies_;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
+  std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits_;
+};
+
+}  // namespace tocsim::engine
