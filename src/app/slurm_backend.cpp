@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -175,6 +176,12 @@ void AddSlurmFlags(CLI::App& sweep, SlurmOptions* options) {
                   "scheduler once per batch")
       ->check(PositiveInteger());
   sweep
+      .add_option("--task-time", options->task_time_s,
+                  "slurm: batch runs so that each task takes about this many seconds, from the "
+                  "measured wall time of a run (the sweep's finished runs, or one run here first)")
+      ->check(Positive())
+      ->excludes("--runs-per-task");
+  sweep
       .add_option("--cpus-per-task", options->cpus_per_task,
                   "slurm: cores each task asks for; its batch runs that many runs at once "
                   "(default 1)")
@@ -206,6 +213,13 @@ void AddSlurmFlags(CLI::App& sweep, SlurmOptions* options) {
 
 std::filesystem::path SlurmDir(const std::filesystem::path& sweep_dir) {
   return sweep_dir / "slurm";
+}
+
+int RunsPerTask(double task_time_s, double run_cost_s, int cpus_per_task, std::size_t runs) {
+  const double cost = std::max(run_cost_s, 1e-6);
+  const double k = std::floor(task_time_s * std::max(cpus_per_task, 1) / cost);
+  const double most = static_cast<double>(std::max<std::size_t>(runs, 1));
+  return static_cast<int>(std::clamp(k, 1.0, std::min(most, 1e9)));
 }
 
 std::vector<std::vector<std::size_t>> BatchRuns(const std::vector<std::size_t>& runs,

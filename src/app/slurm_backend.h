@@ -27,6 +27,9 @@ struct SlurmOptions {
   double wait_timeout_s = 86400.0;    ///< --wait-timeout: give up waiting (not the jobs) after this
   std::filesystem::path task_binary;  ///< what the tasks run; empty: this binary (tests set it)
   int runs_per_task = 1;  ///< --runs-per-task: runs one array task does, one after another or -j
+  /// --task-time: the wall time a task should take (s); runs_per_task then follows from the
+  /// measured cost of a run (0: not given)
+  double task_time_s = 0.0;
   int cpus_per_task = 1;  ///< --cpus-per-task: cores of each task; its batch runs that many at once
   std::vector<std::string> setup;  ///< --setup: shell lines the task runs first (module load ...)
   std::string container;           ///< --container: an Apptainer image the tasks run `tocsim` in
@@ -54,6 +57,10 @@ struct ArrayJob {
 
 /// DIR/slurm/: the array script, the task map, the job ids and the tasks' logs.
 std::filesystem::path SlurmDir(const std::filesystem::path& sweep_dir);
+
+/// Runs per task for a task of `task_time_s` on `cpus_per_task` cores when a run takes
+/// `run_cost_s` of wall time on one: floor(task_time_s * cpus / cost), at least 1, at most `runs`.
+int RunsPerTask(double task_time_s, double run_cost_s, int cpus_per_task, std::size_t runs);
 
 /// The runs in batches of `runs_per_task` (the last one may be shorter), in run order: batch i is
 /// what task i of the arrays runs.

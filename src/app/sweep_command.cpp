@@ -22,9 +22,10 @@ struct SweepArgs {
 };
 
 // the flags of AddSlurmFlags, which mean nothing to the local backend
-constexpr const char* kSlurmFlags[] = {
-    "--partition",    "--time",          "--max-parallel",  "--sbatch-arg", "--no-wait",
-    "--wait-timeout", "--runs-per-task", "--cpus-per-task", "--setup",      "--container"};
+constexpr const char* kSlurmFlags[] = {"--partition",     "--time",          "--max-parallel",
+                                       "--sbatch-arg",    "--no-wait",       "--wait-timeout",
+                                       "--runs-per-task", "--cpus-per-task", "--setup",
+                                       "--container",     "--task-time"};
 
 int DefaultJobs() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
 

@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <tuple>
+
+#include <nlohmann/json.hpp>
 
 #include "app/slurm_backend.h"
 #include "app/sweep.h"
@@ -65,11 +68,69 @@ void RecordSlurmFailures(const SweepLaunch& launch, const ArrayJob& job,
   }
 }
 
+// the mean wall time of the sweep's finished runs that did not fail (their timing.json), and
+// how many there were
+std::pair<double, std::size_t> MeasuredRunCost(const SweepLaunch& launch) {
+  double sum_s = 0.0;
+  std::size_t n = 0;
+  for (std::uint64_t run = 0; run < launch.spec.run_count(); ++run) {
+    const fs::path folder = RunFolder(launch.dir, launch.spec, run);
+    std::ifstream in(io::In(folder, io::kSweepRunTimingFile));
+    if (!in || fs::exists(io::In(folder, io::kErrorFile))) continue;
+    try {
+      sum_s += nlohmann::json::parse(in).at("wall_s").get<double>();
+      ++n;
+    } catch (const std::exception&) {
+    }
+  }
+  return {n > 0 ? sum_s / static_cast<double>(n) : 0.0, n};
+}
+
+// --task-time: the runs per task from the cost of a run, measured on the finished runs or, when
+// there are none, on the first pending run, run here (it is then done, and not submitted)
+core::Result<SweepLaunch> BatchForTaskTime(const SweepLaunch& launch) {
+  SweepLaunch out = launch;
+  auto [cost_s, measured] = MeasuredRunCost(launch);
+  if (measured == 0) {
+    SweepLaunch probe = launch;
+    probe.runs = {launch.runs.front()};
+    probe.jobs = 1;
+    probe.quiet = true;
+    if (!launch.quiet)
+      std::fprintf(stderr, "slurm: timing run %llu here for --task-time\n",
+                   static_cast<unsigned long long>(probe.runs.front()));
+    if (auto s = RunLocal(probe); !s) return s.error();
+    out.runs.erase(out.runs.begin());
+    std::tie(cost_s, measured) = MeasuredRunCost(launch);
+    if (measured == 0) cost_s = 1.0;  // it failed: no cost known, one second assumed
+  }
+  out.slurm.runs_per_task =
+      RunsPerTask(launch.slurm.task_time_s, cost_s, launch.slurm.cpus_per_task, out.runs.size());
+  if (!launch.quiet) {
+    std::fprintf(stderr,
+                 "slurm: %.3g s per run (mean of %zu): %d runs per task for --task-time %g\n",
+                 cost_s, measured, out.slurm.runs_per_task, launch.slurm.task_time_s);
+  }
+  return out;
+}
+
+core::Status Submit(const SweepLaunch& launch);
+
 }  // namespace
 
 core::Status RunSlurm(const SweepLaunch& launch) {
   if (auto s = CheckSbatch(); !s) return s;
   if (launch.runs.empty()) return core::Ok{};
+  if (launch.slurm.task_time_s <= 0.0) return Submit(launch);
+  auto batched = BatchForTaskTime(launch);
+  if (!batched) return batched.error();
+  if (batched->runs.empty()) return core::Ok{};
+  return Submit(*batched);
+}
+
+namespace {
+
+core::Status Submit(const SweepLaunch& launch) {
   const SlurmOptions& options = launch.slurm;
   const fs::path binary = options.task_binary.empty() ? ThisBinary() : options.task_binary;
   const ArrayJob job{"tocsim-" + launch.spec.name, binary, fs::absolute(launch.dir),
@@ -105,4 +166,5 @@ core::Status RunSlurm(const SweepLaunch& launch) {
   return core::Ok{};
 }
 
+}  // namespace
 }  // namespace tocsim::app

@@ -100,6 +100,10 @@ TEST(Cli, SlurmFlagsAreChecked) {
   ExpectBadSweep("", "--backend slurm --sbatch-arg=--array=0-9",
                  "--sbatch-arg: '--array=0-9' is set by tocsim");
   ExpectBadSweep("", "--partition short", "--partition: applies to --backend slurm only");
+  ExpectBadSweep("", "--runs-per-task 4", "--runs-per-task: applies to --backend slurm only");
+  ExpectBadSweep("", "--backend slurm --runs-per-task 2 --task-time 60", "excludes");
+  ExpectBadSweep("", "--backend slurm --cpus-per-task 0",
+                 "--cpus-per-task: must be a positive integer");
 }
 
 TEST(Cli, MissingWorldFileIsBadInput) {

@@ -66,6 +66,14 @@ TEST(SlurmScript, EachIndexRunsItsRunFromTheTaskMap) {
   EXPECT_NE(run_index(2, 2).first, 0) << "an index past the map fails instead of running run 0";
 }
 
+TEST(SlurmSubmit, RunsPerTaskFollowFromTheTaskTimeAndTheCostOfARun) {
+  EXPECT_EQ(RunsPerTask(300.0, 1.2, 1, 10000), 250);
+  EXPECT_EQ(RunsPerTask(300.0, 1.2, 2, 10000), 500) << "two cores run two at once";
+  EXPECT_EQ(RunsPerTask(300.0, 1.2, 1, 40), 40) << "no more than there are runs";
+  EXPECT_EQ(RunsPerTask(10.0, 60.0, 1, 40), 1) << "a run longer than the task time: one each";
+  EXPECT_EQ(RunsPerTask(10.0, 0.0, 1, 40), 40);
+}
+
 TEST(SlurmScript, TaskMapHasOneBatchPerLine) {
   EXPECT_EQ(TaskMap(BatchRuns({0, 2, 10}, 1)), "0\n2\n10\n");
   EXPECT_EQ(TaskMap(BatchRuns({0, 2, 10, 11, 12}, 2)), "0 2\n10 11\n12\n");

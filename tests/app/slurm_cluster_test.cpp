@@ -236,6 +236,22 @@ TEST_F(SlurmSweep, BatchedTasksGiveTheLocalBackendsSweepCsv) {
   std::printf("4 runs in 2 batched tasks: %.2f s\n", wall_s);
 }
 
+// --task-time: no run is done yet, so one is timed here first; the other three then fit in one
+// task of a minute, and the sweep is the local backend's
+TEST_F(SlurmSweep, ATaskTimeBatchesFromARunTimedFirst) {
+  ASSERT_EQ(Tocsim("sweep " + sweep_file_ + " --out " + Out("local") + " -q --no-plots").first, 0)
+      << Log();
+  ASSERT_EQ(Tocsim("sweep " + sweep_file_ + " --out " + Out("timed") +
+                   " --backend slurm --task-time 60 --wait-timeout 120 --no-plots")
+                .first,
+            0)
+      << Log();
+  EXPECT_NE(Log().find("timing run 0 here"), std::string::npos) << Log();
+  EXPECT_EQ(testing::ReadFile(dir_.path() / "timed" / "slurm" / "tasks.txt"), "1 2 3\n");
+  EXPECT_EQ(testing::ReadFile(dir_.path() / "timed" / "sweep.csv"),
+            testing::ReadFile(dir_.path() / "local" / "sweep.csv"));
+}
+
 // a task cancelled in the middle of its batch: the runs it finished are whole run folders, the
 // one it was running leaves none, and the same sweep run again does only that one
 TEST_F(SlurmSweep, ATaskCancelledMidBatchLeavesWholeRunFoldersAndARerunFinishesIt) {

@@ -77,8 +77,7 @@ void TickAudit::Save(std::span<const int> robots, std::span<const RobotHandles> 
   }
 }
 
-void TickAudit::Restore(std::span<const int> robots,
-                        std::span<const RobotHandles> handles) const {
+void TickAudit::Restore(std::span<const int> robots, std::span<const RobotHandles> handles) const {
   const TickStart& start = start_;
   btAlignedObjectArray<btQuaternion> world_to_local;
   btAlignedObjectArray<btVector3> local_origin;
@@ -99,8 +98,8 @@ void TickAudit::Restore(std::span<const int> robots,
 }
 
 double TickAudit::Created(std::span<const int> robots, std::span<const RobotHandles> handles,
-                          std::span<const Eigen::Vector2d> tau, double right_sign,
-                          double left_sign, double h) {
+                          std::span<const Eigen::Vector2d> tau, double right_sign, double left_sign,
+                          double h) {
   const TickStart& start = start_;
   // motor work at the mid-step speed: over a step of h semi-implicit Euler turns the joint by
   // h w_new, while the torque's work on the discrete system (its share of 1/2 v'M v' - 1/2 v M v)

@@ -60,7 +60,6 @@ double RobotReach(const model::RobotDescription& robot, const Eigen::Isometry3d&
   return reach + X_BP.translation().norm();
 }
 
-
 RobotBuilder::RobotBuilder(const model::RobotDescription& robot,
                            const model::DiffDriveParams& params, const model::BulletSpec& bullet,
                            const model::GroundSpec& ground)
