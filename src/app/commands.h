@@ -50,8 +50,8 @@ inline CLI::Validator NonNegativeInteger() {
 /// or a power of two up to 16 (clamped to what OSMesa offers; llvmpipe has 4).
 inline void AddMsaaOption(CLI::App* cmd, int* samples) {
   cmd->add_option("--msaa", *samples,
-                  "Anti-aliasing samples per pixel: 0 (off, about 3x faster on llvmpipe), 2, 4 "
-                  "(default), 8 or 16")
+                  "Anti-aliasing samples per pixel: 0 (off, about 2x faster on llvmpipe), 2, 4 "
+                  "(default), 8 or 16; llvmpipe (OSMesa) draws every count above 0 as 4")
       ->check(CLI::IsMember({0, 2, 4, 8, 16}));
 }
 

@@ -344,9 +344,11 @@ core::Result<std::unique_ptr<FrameSink>> OpenVideo(const std::filesystem::path& 
                 width, height, fps);
   std::string cmd = Quote(ffmpeg->string()) + input;
   if (format == VideoFormat::kMp4) {
-    // veryfast: about 0.6x the CPU of x264's default preset for a file a few percent smaller here
-    // (bench/render_bench.cpp); libx264 picks its own thread count
-    cmd += " -c:v libx264 -preset veryfast -crf 20 -pix_fmt yuv420p -movflags +faststart -f mp4 ";
+    // superfast: 7.5 ms of CPU a 720p frame against veryfast's 13.6 (x264's default: more), and
+    // at CRF 20 no worse a picture (six_robots, PSNR of the decoded frames against the rendered
+    // ones 39.1 dB against 38.3) for a file twice the size (550 kB for 2 s); libx264 picks its
+    // own thread count
+    cmd += " -c:v libx264 -preset superfast -crf 20 -pix_fmt yuv420p -movflags +faststart -f mp4 ";
   } else {
     cmd +=
         " -vf \"split[a][b];[a]palettegen=stats_mode=diff[p];[b][p]paletteuse=dither=bayer:"

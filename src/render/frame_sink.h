@@ -32,7 +32,7 @@ VideoFormat FormatForPath(const std::filesystem::path& path);
 core::Result<std::unique_ptr<FrameSink>> OpenPngFrames(const std::filesystem::path& dir);
 
 /// An ffmpeg process fed raw RGB frames on its standard input from a worker thread (MakeAsync):
-/// H.264 (libx264 preset veryfast, CRF 20, yuv420p, +faststart) for MP4, a palette-optimised
+/// H.264 (libx264 preset superfast, CRF 20, yuv420p, +faststart) for MP4, a palette-optimised
 /// looping GIF otherwise. Fails (internal) when ffmpeg is not on PATH, naming the Debian package to
 /// install; fails (bad input) for an odd width or height in an MP4.
 core::Result<std::unique_ptr<FrameSink>> OpenVideo(const std::filesystem::path& path,
