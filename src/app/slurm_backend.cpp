@@ -141,6 +141,20 @@ std::string CheckSbatchArg(const std::string& arg) {
   return "";
 }
 
+namespace {
+
+// a value that is one non-empty line of a script, else `why`
+CLI::Validator OneLine(const std::string& why, const std::string& name) {
+  return CLI::Validator(
+      [why](std::string& text) {
+        return text.empty() || text.find_first_of("\n\r") != std::string::npos ? why
+                                                                               : std::string();
+      },
+      name);
+}
+
+}  // namespace
+
 void AddSlurmFlags(CLI::App& sweep, SlurmOptions* options) {
   const auto time_check = CLI::Validator(CheckTimeLimit, "HH:MM:SS");
   const auto arg_check = CLI::Validator(CheckSbatchArg, "SBATCH-OPTION");
@@ -190,25 +204,13 @@ void AddSlurmFlags(CLI::App& sweep, SlurmOptions* options) {
       .add_option("--setup", options->setup,
                   "slurm: a shell line each task runs before tocsim, such as 'module load gcc' "
                   "(repeatable)")
-      ->check(CLI::Validator(
-          [](std::string& line) {
-            return line.find_first_of("\n\r") != std::string::npos
-                       ? std::string("a --setup line cannot hold a line break")
-                       : std::string();
-          },
-          "SHELL-LINE"))
+      ->check(OneLine("a --setup line cannot hold a line break", "SHELL-LINE"))
       ->allow_extra_args(false);
   sweep
       .add_option("--container", options->container,
                   "slurm: an Apptainer image (.sif) the tasks run `tocsim` in, with the sweep "
                   "folder bound")
-      ->check(CLI::Validator(
-          [](std::string& image) {
-            return image.empty() || image.find_first_of("\n\r") != std::string::npos
-                       ? std::string("expected the path of an Apptainer image")
-                       : std::string();
-          },
-          "IMAGE"));
+      ->check(OneLine("expected the path of an Apptainer image", "IMAGE"));
 }
 
 std::filesystem::path SlurmDir(const std::filesystem::path& sweep_dir) {

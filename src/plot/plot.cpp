@@ -705,8 +705,13 @@ std::string KeyPlacement(std::size_t lines) {
                     : "set key below maxrows 4 noenhanced\n";
 }
 
-std::string AxisScales(const LinePlotLabels& labels) {
+// title, axis titles, grid, key and scales of a plot of `lines` lines
+std::string Axes(const LinePlotLabels& labels, std::size_t lines) {
   std::string b;
+  b += "set title " + Quote(labels.title) + " noenhanced\n";
+  b += "set xlabel " + Quote(labels.x_label) + " noenhanced\n";
+  b += "set ylabel " + Quote(labels.y_label) + " noenhanced\n";
+  b += "set grid\n" + KeyPlacement(lines);
   // a log axis autoscaled to whole decades wastes most of the plot: fixed to the data instead
   if (labels.log_x) b += "set logscale x\nset autoscale xfix\n";
   if (labels.log_y) b += "set logscale y\nset autoscale yfix\n";
@@ -734,11 +739,7 @@ core::Result<std::filesystem::path> WriteErrorBarPlot(const std::vector<ErrorBar
   }
   f.data_files.push_back({data_name, data});
   std::string& b = f.body;
-  b += LineStyles();
-  b += "set title " + Quote(labels.title) + " noenhanced\n";
-  b += "set xlabel " + Quote(labels.x_label) + " noenhanced\n";
-  b += "set ylabel " + Quote(labels.y_label) + " noenhanced\n";
-  b += "set grid\n" + KeyPlacement(series.size()) + AxisScales(labels);
+  b += LineStyles() + Axes(labels, series.size());
   b += "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n";
   b += "plot ";
   for (std::size_t k = 0; k < series.size(); ++k) {
@@ -789,11 +790,7 @@ core::Result<std::filesystem::path> WriteBandPlot(const std::vector<BandSeries>&
   }
   f.data_files.push_back({data_name, data});
   std::string& b = f.body;
-  b += LineStyles();
-  b += "set title " + Quote(labels.title) + " noenhanced\n";
-  b += "set xlabel " + Quote(labels.x_label) + " noenhanced\n";
-  b += "set ylabel " + Quote(labels.y_label) + " noenhanced\n";
-  b += "set grid\n" + KeyPlacement(series.size()) + AxisScales(labels);
+  b += LineStyles() + Axes(labels, series.size());
   if (labels.log_y) b += "set format y \"10^{%L}\"\n";
   b += "set style fill transparent solid 0.2 noborder\n";
   b += "plot ";
