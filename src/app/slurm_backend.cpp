@@ -284,7 +284,8 @@ std::string ArrayScript(const ArrayJob& job, const SlurmOptions& options, std::s
   // the job name and the log path are given on sbatch's command line (SbatchCommand), where a
   // space or a quote in them needs no #SBATCH-line quoting
   std::string s = "#!/bin/bash\n";
-  s += "# Written by `tocsim sweep --backend slurm`: one array task per run not yet done.\n";
+  s += "# Written by `tocsim sweep --backend slurm`: one array task per batch of runs not yet "
+       "done.\n";
   s += "# Resubmit by hand with: sbatch " + ShellQuote("--job-name=" + JobName(job.name)) + " " +
        ShellQuote("--output=" + OutputPattern(job.sweep_dir)) + " " +
        ShellQuote((dir / "array.sbatch").string()) + "\n";
@@ -313,7 +314,8 @@ std::string ArrayScript(const ArrayJob& job, const SlurmOptions& options, std::s
     s += "exec " + ShellQuote(job.tocsim.string()) + command + "\n";
   } else {
     // the image's own tocsim; the sweep folder is bound at the same path, so its run folders land
-    // where the gather reads them (a world outside it is read from the folder's copy in worlds/)
+    // where the gather reads them. The world and robot files must be visible in the container at
+    // their own paths too (Apptainer binds $HOME and the working folder; APPTAINER_BINDPATH more)
     s += "exec apptainer exec --bind " + ShellQuote(job.sweep_dir.string()) + " " +
          ShellQuote(options.container) + " tocsim" + command + "\n";
   }
@@ -481,6 +483,13 @@ core::Result<std::vector<std::string>> SubmitArray(const ArrayJob& job,
   const std::filesystem::path dir = SlurmDir(job.sweep_dir);
   if (const std::string why = CheckSlurmPath(job.sweep_dir); !why.empty())
     return core::BadInput("", 0, "--out", why);
+  if (!options.container.empty() &&
+      job.sweep_dir.string().find_first_of(",:") != std::string::npos) {
+    return core::BadInput("", 0, "--out",
+                          "the sweep folder " + job.sweep_dir.string() +
+                              " holds a ',' or ':', which apptainer --bind reads as a separator; "
+                              "choose another --out for --container");
+  }
   std::error_code ec;
   std::filesystem::create_directories(dir / "logs", ec);
   if (ec) return core::Internal("cannot create " + (dir / "logs").string() + ": " + ec.message());

@@ -83,7 +83,8 @@ int RunSweep(const SweepArgs& args) {
   }
   if (auto s = args.backend == "slurm" ? RunSlurm(launch) : RunLocal(launch); !s) {
     if (s.error().exit_code() == 2 && !fs::exists(SlurmDir(dir) / "job_ids.txt", ec)) {
-      // refused before anything ran or was submitted (sbatch said no): nothing is left behind
+      // refused before anything was submitted (sbatch said no): nothing is left behind, a
+      // --task-time timing run included
       if (!dir_existed) fs::remove_all(dir, ec);
       if (dir_existed && !slurm_dir_existed) fs::remove_all(SlurmDir(dir), ec);
       return Report(s.error());

@@ -124,9 +124,11 @@ void RecordLostRun(const fs::path& folder, int status, const fs::path& log) {
 }
 
 // what a task that died mid-run left in runs/: its .NNNN.tmp.PID folder, and the lock and staging
-// folder of the run it was writing in there (..NNNN.tmp.PID.lock, ..NNNN.tmp.PID.staging.PID)
-void RemoveTaskTemporaries(const fs::path& runs, pid_t pid) {
-  const std::string tag = ".tmp." + std::to_string(pid);
+// folder of the run it was writing in there (..NNNN.tmp.PID.lock, ..NNNN.tmp.PID.staging.PID).
+// Only those of its own run NNNN: batched Slurm tasks on other nodes share runs/, and a pid is
+// unique on one machine only (a run is in one batch, so no other task writes NNNN)
+void RemoveTaskTemporaries(const fs::path& runs, const std::string& run_name, pid_t pid) {
+  const std::string tag = "." + run_name + ".tmp." + std::to_string(pid);
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(runs, ec)) {
     const std::string n = e.path().filename().string();
@@ -222,7 +224,8 @@ core::Status RunLocal(const SweepLaunch& launch) {
     }
     std::error_code ec;
     fs::remove(task.log, ec);
-    RemoveTaskTemporaries(launch.dir / "runs", pid);
+    RemoveTaskTemporaries(launch.dir / "runs",
+                          RunFolder(launch.dir, launch.spec, task.run).filename().string(), pid);
     progress.Update(done, failed);
   }
   progress.Update(done, failed, true);
@@ -256,7 +259,10 @@ int RunSweepBatch(const fs::path& dir, const std::vector<std::uint64_t>& runs, i
   launch.jobs = std::max(jobs, 1);
   launch.quiet = quiet;
   // no SweepLock: the tasks of one sweep run side by side; the submitting sweep holds the lock
-  if (auto s = RunLocal(launch); !s) return Report(s.error());
+  if (auto s = RunLocal(launch); !s) {
+    const int code = Report(s.error());
+    return g_interrupted.load() ? 130 : code;
+  }
   for (const std::uint64_t run : runs) {
     if (fs::exists(io::In(RunFolder(dir, launch.spec, run), io::kErrorFile))) return 1;
   }

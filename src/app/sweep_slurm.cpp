@@ -87,7 +87,8 @@ std::pair<double, std::size_t> MeasuredRunCost(const SweepLaunch& launch) {
 }
 
 // --task-time: the runs per task from the cost of a run, measured on the finished runs or, when
-// there are none, on the first pending run, run here (it is then done, and not submitted)
+// there are none, on the first pending run, run here with this binary (it is then done and not
+// submitted; if it failed, it is submitted with the others)
 core::Result<SweepLaunch> BatchForTaskTime(const SweepLaunch& launch) {
   SweepLaunch out = launch;
   auto [cost_s, measured] = MeasuredRunCost(launch);
@@ -100,7 +101,8 @@ core::Result<SweepLaunch> BatchForTaskTime(const SweepLaunch& launch) {
       std::fprintf(stderr, "slurm: timing run %llu here for --task-time\n",
                    static_cast<unsigned long long>(probe.runs.front()));
     if (auto s = RunLocal(probe); !s) return s.error();
-    out.runs.erase(out.runs.begin());
+    const fs::path folder = RunFolder(launch.dir, launch.spec, probe.runs.front());
+    if (!fs::exists(io::In(folder, io::kErrorFile))) out.runs.erase(out.runs.begin());
     std::tie(cost_s, measured) = MeasuredRunCost(launch);
     if (measured == 0) cost_s = 1.0;  // it failed: no cost known, one second assumed
   }

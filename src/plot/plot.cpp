@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "core/check.h"
 #include "io/run_folder.h"
@@ -791,7 +792,20 @@ core::Result<std::filesystem::path> WriteBandPlot(const std::vector<BandSeries>&
   f.data_files.push_back({data_name, data});
   std::string& b = f.body;
   b += LineStyles() + Axes(labels, series.size());
-  if (labels.log_y) b += "set format y \"10^{%L}\"\n";
+  if (labels.log_y) {
+    // fitted to the means: a band whose lower edge is at or below zero (two seeds far apart: the
+    // t quantile is 12.7) runs off the bottom instead of stretching the axis down to kLogFloor
+    double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+    for (const BandSeries& s : series) {
+      for (const double m : s.mean) {
+        if (m <= kLogFloor) continue;
+        lo = std::min(lo, m);
+        hi = std::max(hi, m);
+      }
+    }
+    if (hi > 0.0) b += "set yrange [" + Num(0.5 * lo) + ":" + Num(2.0 * hi) + "]\n";
+    b += "set format y \"10^{%L}\"\n";
+  }
   b += "set style fill transparent solid 0.2 noborder\n";
   b += "plot ";
   for (std::size_t k = 0; k < series.size(); ++k) {

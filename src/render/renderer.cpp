@@ -373,9 +373,10 @@ struct Renderer::Impl {
   }
 
   // ground, the background: drawn first and kept out of the depth buffer, so the marks on it and
-  // the robots over it win without a depth test against it (the frames' bytes are the same as with
-  // the ground in depth and pushed back; on llvmpipe its per-sample depth work was a sixth of a
-  // 4x MSAA frame)
+  // the robots over it win without a depth test against it (on llvmpipe its per-sample depth work
+  // was a sixth of a 4x MSAA frame). The frames are those of the ground in depth wherever nothing
+  // reaches below z = 0 (six_robots: every byte); a visual that does (a wheel sunk into the ground,
+  // a mesh larger than its collision shape) now shows through the ground instead of being cut
   void DrawGroundLayer(const Camera& cam, const Eigen::Matrix4f& vp) {
     gl().Disable(GL_DEPTH_TEST);
     gl().DepthMask(GL_FALSE);

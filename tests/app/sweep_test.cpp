@@ -559,6 +559,10 @@ TEST(SweepPlots, AxesHaveUnitsBoundsAndTheErrorBandOverSeeds) {
   EXPECT_EQ(tc.find("duration ="), std::string::npos) << "an axis of one value is not in the key";
   const std::string ratio = testing::ReadFile(gp / "optimality_ratio_vs_tau_max.gp");
   EXPECT_NE(ratio.find("no law is faster"), std::string::npos) << ratio;
+  // the log axis fits the means, not band edges at or below zero lifted to 1e-16
+  const std::string band_gp = testing::ReadFile(gp / "relative_error.gp");
+  EXPECT_NE(band_gp.find("set yrange ["), std::string::npos) << band_gp;
+  EXPECT_EQ(band_gp.find("1e-16:"), std::string::npos) << band_gp;
   // the band: one block per point (4), rows "t mean lo hi" with lo <= mean <= hi, 1 1 1 at t = 0
   std::istringstream band(testing::ReadFile(gp / "relative_error.dat"));
   std::string line;
