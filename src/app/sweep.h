@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -103,6 +104,17 @@ class SweepLock {
 
 /// `tocsim sweep DIR --task I`: runs run I of DIR/sweep.json; returns the exit code.
 int RunSweepTask(const std::filesystem::path& dir, std::uint64_t run);
+
+/// Bad input naming --task when `run` is not a run of the sweep.
+core::Status CheckRunNumber(const io::SweepSpec& spec, std::uint64_t run);
+
+/// A run folder's timing.json, as RunSweepTask writes it.
+struct RunTiming {
+  double wall_s = 0.0;
+  std::optional<double> cpu_s;  ///< user and system; none in a run folder of an older sweep
+};
+/// The timing of the run folder `folder`; none when it has no (readable) timing.json.
+std::optional<RunTiming> ReadRunTiming(const std::filesystem::path& folder);
 
 /// `tocsim sweep DIR --task I J K... [-j N]`: a batch (a Slurm task with --runs-per-task), each
 /// run a child `tocsim sweep DIR --task I` as on the local backend, N at a time, progress one line

@@ -7,8 +7,6 @@
 #include <map>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
 #include "app/progress.h"
 #include "app/student_t.h"
 #include "app/sweep.h"
@@ -48,14 +46,9 @@ struct RunRow {
 
 RunRow ReadRun(const fs::path& folder) {
   RunRow row;
-  if (std::ifstream t(io::In(folder, io::kSweepRunTimingFile)); t) {
-    try {
-      const nlohmann::json timing = nlohmann::json::parse(t);
-      row.wall_s = timing.at("wall_s").get<double>();
-      // a run folder of an older sweep has no cpu_s
-      if (timing.contains("cpu_s")) row.cpu_s = timing.at("cpu_s").get<double>();
-    } catch (const std::exception&) {
-    }
+  if (const std::optional<RunTiming> timing = ReadRunTiming(folder)) {
+    row.wall_s = timing->wall_s;
+    row.cpu_s = timing->cpu_s;
   }
   // a run that stopped at run time has a summary up to the stop and an error: it failed
   if (std::ifstream in(io::In(folder, io::kErrorFile)); in) {

@@ -244,13 +244,7 @@ int RunSweepBatch(const fs::path& dir, const std::vector<std::uint64_t>& runs, i
   auto spec = io::ReadSweepJson(io::In(dir, io::kSweepSpecFile));
   if (!spec) return Report(spec.error());
   for (const std::uint64_t run : runs) {
-    if (run >= spec->run_count()) {
-      return Report(core::BadInput("", 0, "--task",
-                                   "run " + std::to_string(run) +
-                                       " does not exist (the sweep has " +
-                                       std::to_string(spec->run_count()) + " runs, 0 to " +
-                                       std::to_string(spec->run_count() - 1) + ")"));
-    }
+    if (auto s = CheckRunNumber(*spec, run); !s) return Report(s.error());
   }
   SweepLaunch launch;
   launch.dir = dir;

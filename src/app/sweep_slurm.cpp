@@ -7,8 +7,6 @@
 #include <map>
 #include <tuple>
 
-#include <nlohmann/json.hpp>
-
 #include "app/slurm_backend.h"
 #include "app/sweep.h"
 #include "core/atomic_file.h"
@@ -75,13 +73,10 @@ std::pair<double, std::size_t> MeasuredRunCost(const SweepLaunch& launch) {
   std::size_t n = 0;
   for (std::uint64_t run = 0; run < launch.spec.run_count(); ++run) {
     const fs::path folder = RunFolder(launch.dir, launch.spec, run);
-    std::ifstream in(io::In(folder, io::kSweepRunTimingFile));
-    if (!in || fs::exists(io::In(folder, io::kErrorFile))) continue;
-    try {
-      sum_s += nlohmann::json::parse(in).at("wall_s").get<double>();
-      ++n;
-    } catch (const std::exception&) {
-    }
+    const std::optional<RunTiming> timing = ReadRunTiming(folder);
+    if (!timing || fs::exists(io::In(folder, io::kErrorFile))) continue;
+    sum_s += timing->wall_s;
+    ++n;
   }
   return {n > 0 ? sum_s / static_cast<double>(n) : 0.0, n};
 }
@@ -116,22 +111,7 @@ core::Result<SweepLaunch> BatchForTaskTime(const SweepLaunch& launch) {
   return out;
 }
 
-core::Status Submit(const SweepLaunch& launch);
-
-}  // namespace
-
-core::Status RunSlurm(const SweepLaunch& launch) {
-  if (auto s = CheckSbatch(); !s) return s;
-  if (launch.runs.empty()) return core::Ok{};
-  if (launch.slurm.task_time_s <= 0.0) return Submit(launch);
-  auto batched = BatchForTaskTime(launch);
-  if (!batched) return batched.error();
-  if (batched->runs.empty()) return core::Ok{};
-  return Submit(*batched);
-}
-
-namespace {
-
+// submits the runs (batched as launch.slurm says) and, unless --no-wait, waits for them
 core::Status Submit(const SweepLaunch& launch) {
   const SlurmOptions& options = launch.slurm;
   const fs::path binary = options.task_binary.empty() ? ThisBinary() : options.task_binary;
@@ -144,7 +124,8 @@ core::Status Submit(const SweepLaunch& launch) {
   auto ids = SubmitArray(job, runs, options);
   if (!ids) return ids.error();
   const std::vector<std::string>& job_ids = ids.value();
-  const std::size_t tasks = BatchRuns(runs, options.runs_per_task).size();
+  const std::size_t per_task = static_cast<std::size_t>(std::max(options.runs_per_task, 1));
+  const std::size_t tasks = (runs.size() + per_task - 1) / per_task;
   if (!launch.quiet || !options.wait) {
     std::fprintf(stderr, "slurm: submitted %zu runs in %zu tasks as job %s%s (%s)\n", runs.size(),
                  tasks, job_ids.front().c_str(),
@@ -169,4 +150,15 @@ core::Status Submit(const SweepLaunch& launch) {
 }
 
 }  // namespace
+
+core::Status RunSlurm(const SweepLaunch& launch) {
+  if (auto s = CheckSbatch(); !s) return s;
+  if (launch.runs.empty()) return core::Ok{};
+  if (launch.slurm.task_time_s <= 0.0) return Submit(launch);
+  auto batched = BatchForTaskTime(launch);
+  if (!batched) return batched.error();
+  if (batched->runs.empty()) return core::Ok{};
+  return Submit(*batched);
+}
+
 }  // namespace tocsim::app

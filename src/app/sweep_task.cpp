@@ -422,15 +422,32 @@ core::Result<SweepLaunch> PrepareSweep(const io::SweepSpec& spec, const fs::path
   return launch;
 }
 
+core::Status CheckRunNumber(const io::SweepSpec& spec, std::uint64_t run) {
+  if (run < spec.run_count()) return core::Ok{};
+  return core::BadInput("", 0, "--task",
+                        "run " + std::to_string(run) + " does not exist (the sweep has " +
+                            std::to_string(spec.run_count()) + " runs, 0 to " +
+                            std::to_string(spec.run_count() - 1) + ")");
+}
+
+std::optional<RunTiming> ReadRunTiming(const fs::path& folder) {
+  std::ifstream in(io::In(folder, io::kSweepRunTimingFile));
+  if (!in) return std::nullopt;
+  try {
+    const nlohmann::json timing = nlohmann::json::parse(in);
+    RunTiming t;
+    t.wall_s = timing.at("wall_s").get<double>();
+    if (timing.contains("cpu_s")) t.cpu_s = timing.at("cpu_s").get<double>();
+    return t;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
 int RunSweepTask(const fs::path& dir, std::uint64_t run) {
   auto spec = io::ReadSweepJson(io::In(dir, io::kSweepSpecFile));
   if (!spec) return Report(spec.error());
-  if (run >= spec->run_count()) {
-    return Report(core::BadInput("", 0, "--task",
-                                 "run " + std::to_string(run) + " does not exist (the sweep has " +
-                                     std::to_string(spec->run_count()) + " runs, 0 to " +
-                                     std::to_string(spec->run_count() - 1) + ")"));
-  }
+  if (auto s = CheckRunNumber(*spec, run); !s) return Report(s.error());
   const fs::path final = RunFolder(dir, *spec, run);
   const fs::path tmp = final.parent_path() /
                        ("." + final.filename().string() + ".tmp." + std::to_string(::getpid()));
