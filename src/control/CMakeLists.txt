@@ -1,4 +1,4 @@
-add_library(tocsim_control nominal_torques.cpp formation.cpp consensus.cpp timeopt.cpp timeopt_local.cpp relay.cpp
+add_library(tocsim_control control_setup.cpp nominal_torques.cpp formation.cpp consensus.cpp timeopt.cpp timeopt_local.cpp relay.cpp
             controller_registry.cpp)
 target_link_libraries(tocsim_control PUBLIC tocsim_model)
 # the plugin loader (dlopen, and the isolated child process), apart from the laws: the tick loop

@@ -11,8 +11,7 @@ namespace {
 
 class Consensus final : public Controller {
  public:
-  explicit Consensus(const ControlSetup& setup)
-      : setup_(setup), C_(setup.params.C(setup.wheel_inertia)) {}
+  explicit Consensus(const ControlSetup& setup) : setup_(setup), C_(setup.LawC()) {}
   std::string name() const override { return std::string(model::LawName(model::Law::kConsensus)); }
   void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override {
@@ -24,13 +23,13 @@ class Consensus final : public Controller {
     // the inner loop of a formation: per-robot references, the feedforward unscaled
     FormationNominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_ref, tau);
     for (std::size_t i = 0; i < tau.size(); ++i) {
-      tau[i] = WithFeedforward(C_, in.qdot_ref[i], 1.0, tau[i]);
+      tau[i] = WithFeedforward(C_[i], in.qdot_ref[i], 1.0, tau[i]);
     }
   }
 
  private:
   ControlSetup setup_;
-  Eigen::Matrix2d C_;
+  model::PerRobot<Eigen::Matrix2d> C_;
 };
 
 }  // namespace

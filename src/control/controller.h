@@ -14,9 +14,21 @@
 #include "core/diagnostic.h"
 #include "model/diff_drive_params.h"
 #include "model/graph.h"
+#include "model/per_robot.h"
 #include "model/tip_onsets.h"
 
 namespace tocsim::control {
+
+/// One robot of a heterogeneous team as its law sees it (README, "Heterogeneous teams").
+struct RobotModel {
+  model::DiffDriveParams params;  ///< its own: the URDF's scaled by its variation
+  double tau_max_Nm = 1.0;        ///< its own torque limit
+  /// r_i / r: the law sees its wheel speeds times this (the speeds the URDF's wheels would turn
+  /// at at the same body velocity), so its C in the law's speeds is C_i / speed_scale
+  double speed_scale = 1.0;
+  model::TipTorques tip_onsets;  ///< relay on rigid bodies, as ControlSetup::tip_onsets
+  model::MassInBase body;        ///< relay on rigid bodies, as ControlSetup::body
+};
 
 /// Fixed for a run. The graph outlives the controller.
 struct ControlSetup {
@@ -43,6 +55,16 @@ struct ControlSetup {
   /// The run's formation, resolved (ALGORITHM.md section 9); empty without a `formation` block.
   /// With one, every law runs as the inner loop on the per-robot references TickInput::q_ref.
   std::shared_ptr<const Formation> formation;
+  /// A heterogeneous team: robot i's own model, one per robot; empty when every robot is
+  /// `params` with `tau_max_Nm` (then the fields above are every robot's).
+  std::vector<RobotModel> robots;
+
+  /// Robot i's model: its own, or the team's (params, tau_max, tip onsets and body above).
+  RobotModel RobotAt(int i) const;
+  /// Each robot's C (with Iw when wheel_inertia) in the speeds the law sees: C_i / speed_scale_i.
+  model::PerRobot<Eigen::Matrix2d> LawC() const;
+  /// Each robot's torque limit.
+  model::PerRobot<double> TauMax() const;
 };
 
 /// The most doubles a law may put in one robot's message.

@@ -61,10 +61,18 @@ Formation ResolveFormation(const model::World& world, double inner_rate_hz) {
   f.tol_m = spec.tol_m;
   f.r_m = p.r_m;
   f.b_m = p.b_m;
-  // what tau_max gives the body: both wheels forward, and both turning (model C, eq. 10)
-  const double tau = world.spec.tau_max_Nm;
-  const double a_max = p.r_m * tau / (p.c1(iw) + p.c2());
-  const double alpha_max = p.r_m * tau / (p.b_m * (p.c1(iw) - p.c2()));
+  // what tau_max gives the body: both wheels forward, and both turning (model C, eq. 10); in a
+  // heterogeneous team what its weakest robot can give
+  const auto accelerations = [&](const model::DiffDriveParams& q, double tau) {
+    return std::pair{q.r_m * tau / (q.c1(iw) + q.c2()),
+                     q.r_m * tau / (q.b_m * (q.c1(iw) - q.c2()))};
+  };
+  auto [a_max, alpha_max] = accelerations(p, world.spec.tau_max_Nm);
+  for (int i = 0; i < static_cast<int>(world.robot_params.size()); ++i) {
+    const auto [a, alpha] = accelerations(world.ParamsOf(i), world.TauMaxOf(i));
+    a_max = i == 0 ? a : std::min(a_max, a);
+    alpha_max = i == 0 ? alpha : std::min(alpha_max, alpha);
+  }
   f.bandwidth_radps =
       spec.bandwidth_auto
           ? std::min({2.0, 0.5 * inner_rate_hz, std::sqrt(a_max / ShapeSize(f.offsets))})

@@ -5,7 +5,7 @@
 
 namespace tocsim::control {
 
-void NominalTorques(const model::Graph& graph, const Eigen::Matrix2d& C, double k,
+void NominalTorques(const model::Graph& graph, const model::PerRobot<Eigen::Matrix2d>& C, double k,
                     std::span<const Eigen::Vector2d> q, const Eigen::Vector2d& q_r,
                     const Eigen::Vector2d& qdot_r, std::span<Eigen::Vector2d> tau0) {
   const int n = graph.size();
@@ -16,12 +16,12 @@ void NominalTorques(const model::Graph& graph, const Eigen::Matrix2d& C, double 
     for (int j : graph.in_neighbors(i)) s += q[i] - q[j];
     // desired wheel accelerations u_i (eq. 20), then torques through tau = C qdot (eq. 10)
     const Eigen::Vector2d u = qdot_r - k * s;
-    tau0[i] = C * u;
+    tau0[i] = C[static_cast<std::size_t>(i)] * u;
   }
 }
 
-void FormationNominalTorques(const model::Graph& graph, const Eigen::Matrix2d& C, double k,
-                             std::span<const Eigen::Vector2d> q,
+void FormationNominalTorques(const model::Graph& graph, const model::PerRobot<Eigen::Matrix2d>& C,
+                             double k, std::span<const Eigen::Vector2d> q,
                              std::span<const Eigen::Vector2d> q_ref,
                              std::span<Eigen::Vector2d> tau0) {
   const int n = graph.size();
@@ -30,7 +30,7 @@ void FormationNominalTorques(const model::Graph& graph, const Eigen::Matrix2d& C
     const Eigen::Vector2d e_i = q[i] - q_ref[i];
     Eigen::Vector2d s = graph.pinned(i) ? e_i : Eigen::Vector2d::Zero();
     for (int j : graph.in_neighbors(i)) s += e_i - (q[j] - q_ref[j]);
-    tau0[i] = C * (-k * s);
+    tau0[i] = C[static_cast<std::size_t>(i)] * (-k * s);
   }
 }
 

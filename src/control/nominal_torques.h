@@ -7,20 +7,22 @@
 #include <Eigen/Core>
 
 #include "model/graph.h"
+#include "model/per_robot.h"
 
 namespace tocsim::control {
 
 /// Nominal torques tau_i^0 = C u_i with u_i = qdot_r - k [p_i e_i + sum_{j in N_i} (e_i - e_j)],
-/// e_i = q_i - q_r (paper eq. 20, ALGORITHM.md section 4). One entry per robot.
-void NominalTorques(const model::Graph& graph, const Eigen::Matrix2d& C, double k,
+/// e_i = q_i - q_r (paper eq. 20, ALGORITHM.md section 4). One entry per robot; C[i] is robot
+/// i's C (one for the team of identical robots).
+void NominalTorques(const model::Graph& graph, const model::PerRobot<Eigen::Matrix2d>& C, double k,
                     std::span<const Eigen::Vector2d> q, const Eigen::Vector2d& q_r,
                     const Eigen::Vector2d& qdot_r, std::span<Eigen::Vector2d> tau0);
 
 /// The inner loop of a formation (ALGORITHM.md section 9): tau_i^0 = C (-k [p_i e_i + sum_{j in
 /// N_i} (e_i - e_j)]) with each robot's own reference, e_i = q_i - q_i*, and no feedforward (it is
 /// added unscaled by WithFeedforward).
-void FormationNominalTorques(const model::Graph& graph, const Eigen::Matrix2d& C, double k,
-                             std::span<const Eigen::Vector2d> q,
+void FormationNominalTorques(const model::Graph& graph, const model::PerRobot<Eigen::Matrix2d>& C,
+                             double k, std::span<const Eigen::Vector2d> q,
                              std::span<const Eigen::Vector2d> q_ref,
                              std::span<Eigen::Vector2d> tau0);
 

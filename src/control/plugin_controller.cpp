@@ -212,7 +212,7 @@ class PluginController final : public Controller {
  public:
   PluginController(Library lib, const PluginApi& api, void* handle, std::string name,
                    std::string path, int n, int message_size, double dt_s,
-                   std::vector<double> formation_offsets)
+                   std::vector<std::vector<double>> setup_arrays)
       : lib_(std::move(lib)),
         api_(api),
         handle_(handle),
@@ -221,7 +221,7 @@ class PluginController final : public Controller {
         tau_flat_(2 * static_cast<std::size_t>(n)),
         message_size_(message_size),
         dt_s_(dt_s),
-        formation_offsets_(std::move(formation_offsets)) {}
+        setup_arrays_(std::move(setup_arrays)) {}
   // before lib_ closes the library; a plugin that crashed is not called again
   ~PluginController() override {
     if (!faulted_) api_.destroy(handle_);
@@ -315,11 +315,30 @@ class PluginController final : public Controller {
   std::vector<double> tau_flat_;
   int message_size_;
   double dt_s_;
-  std::vector<double> formation_offsets_;  ///< what the setup's `offsets` points to, until destroy
+  /// what the setup's arrays (offsets, robot_c1, ...) point to, until destroy
+  std::vector<std::vector<double>> setup_arrays_;
   std::optional<std::string> failure_;
   int failure_robot_ = -1;
   bool faulted_ = false;  ///< a signal jumped out of its compute
 };
+
+// the setup's revision-4 fields: each robot's c1, c2 and tau_max in a heterogeneous team (in the
+// speeds the plugin sees), NULL for identical robots; `team` receives the 3n doubles they point to
+void FillTeam(const ControlSetup& setup, tocsim_plugin_setup* s, std::vector<double>* team) {
+  s->robot_c1 = s->robot_c2 = s->robot_tau_max = nullptr;
+  if (setup.robots.empty()) return;
+  const std::size_t n = setup.robots.size();
+  const model::PerRobot<Eigen::Matrix2d> C = setup.LawC();
+  team->resize(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    (*team)[i] = C[i](0, 0);
+    (*team)[n + i] = C[i](0, 1);
+    (*team)[2 * n + i] = setup.robots[i].tau_max_Nm;
+  }
+  s->robot_c1 = team->data();
+  s->robot_c2 = team->data() + n;
+  s->robot_tau_max = team->data() + 2 * n;
+}
 
 // the setup's revision-2 fields: the resolved formation, or 0 / NULL / NaN without one;
 // `offsets` receives the 2n flat offsets that s->offsets points to
@@ -485,8 +504,9 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
   s.dt = setup.dt_s;
   s.gain = setup.gain;
   s.alpha_max = setup.alpha_max;
-  std::vector<double> offsets;
+  std::vector<double> offsets, team;
   FillFormation(setup, &s, &offsets);
+  FillTeam(setup, &s, &team);
   void* handle = nullptr;
   {
     const InPlugin inside("the plugin '" + name + "' (" + path +
@@ -505,8 +525,12 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
                                  " (allowed: 0 to " + std::to_string(TOCSIM_PLUGIN_MAX_MESSAGE) +
                                  " doubles)");
   }
+  // moved, not copied: the plugin holds pointers into their buffers
+  std::vector<std::vector<double>> arrays;
+  arrays.push_back(std::move(offsets));
+  arrays.push_back(std::move(team));
   return std::unique_ptr<Controller>(std::make_unique<PluginController>(
-      std::move(lib), api, handle, name, path, s.n, message_size, s.dt, std::move(offsets)));
+      std::move(lib), api, handle, name, path, s.n, message_size, s.dt, std::move(arrays)));
 }
 
 void KeepDefaultFaultSignals() { g_fault_messages.store(false); }

@@ -56,29 +56,64 @@ struct RelayRobot {
   bool have_q_star = false;
 };
 
+/// What the law knows of one robot, fixed for the run: its model in the speeds the law sees
+/// (normalised in a team whose wheels differ, README "Heterogeneous teams") and its noise terms.
+struct RelayModel {
+  Eigen::Matrix2d C = Eigen::Matrix2d::Identity(), Cinv = Eigen::Matrix2d::Identity();
+  double tau_max_Nm = 1.0;
+  double r_m = 0.0;          ///< its own wheel radius
+  double speed_scale = 1.0;  ///< r_i / r: its speeds as the law sees them over its own
+  model::TipTorques tip_onsets;
+  model::MassInBase body;
+  Eigen::Vector2d Q = Eigen::Vector2d::Zero();            ///< process noise per wheel
+  double R = 0.0;                                         ///< measurement noise variance
+  Eigen::Vector2d slip_margin = Eigen::Vector2d::Zero();  ///< rad/s per tick
+};
+
+RelayModel MakeRelayModel(const ControlSetup& setup, const RobotModel& robot) {
+  RelayModel m;
+  m.C = robot.params.C(setup.wheel_inertia) / robot.speed_scale;
+  m.Cinv = robot.params.Cinv(setup.wheel_inertia) * robot.speed_scale;
+  m.tau_max_Nm = robot.tau_max_Nm;
+  m.r_m = robot.params.r_m;
+  m.speed_scale = robot.speed_scale;
+  m.tip_onsets = robot.tip_onsets;
+  m.body = robot.body;
+  // process noise per wheel: one tick of the torque disturbance (at least 1e-3 tau_max, the
+  // model's own uncertainty) through C^-1
+  const double w = setup.dt_s * std::max(setup.torque_std_Nm, 1e-3 * m.tau_max_Nm);
+  for (int c = 0; c < 2; ++c) m.Q[c] = w * w * m.Cinv.row(c).squaredNorm();
+  const double speed_std = setup.speed_std_radps * robot.speed_scale;
+  m.R = speed_std * speed_std;
+  // what a wheel's speed change may miss the prediction by without counting as slip
+  for (int c = 0; c < 2; ++c) {
+    const double gain = m.Cinv.row(c).cwiseAbs().sum();
+    m.slip_margin[c] = kSlipAbs * setup.dt_s * m.tau_max_Nm * gain +
+                       6.0 * std::sqrt(2.0) * speed_std +
+                       6.0 * setup.dt_s * setup.torque_std_Nm * gain;
+  }
+  return m;
+}
+
+model::PerRobot<RelayModel> MakeRelayModels(const ControlSetup& setup) {
+  if (setup.robots.empty())
+    return model::PerRobot<RelayModel>(MakeRelayModel(setup, setup.RobotAt(0)));
+  std::vector<RelayModel> each;
+  each.reserve(setup.robots.size());
+  for (const RobotModel& r : setup.robots) each.push_back(MakeRelayModel(setup, r));
+  return model::PerRobot<RelayModel>(std::move(each));
+}
+
 class Relay final : public Controller {
  public:
   explicit Relay(const ControlSetup& setup)
       : setup_(setup),
-        C_(setup.params.C(setup.wheel_inertia)),
-        Cinv_(setup.params.Cinv(setup.wheel_inertia)),
+        models_(MakeRelayModels(setup)),
         h_cap_(setup.graph->size()),
         robots_(static_cast<std::size_t>(setup.graph->size())) {
-    for (RelayRobot& r : robots_) {
-      r.h = h_cap_;
-      r.limit = Eigen::Vector2d::Constant(setup.tau_max_Nm);
-    }
-    // process noise per wheel: one tick of the torque disturbance (at least 1e-3 tau_max, the
-    // model's own uncertainty) through C^-1
-    const double w = setup.dt_s * std::max(setup.torque_std_Nm, 1e-3 * setup.tau_max_Nm);
-    for (int c = 0; c < 2; ++c) Q_[c] = w * w * Cinv_.row(c).squaredNorm();
-    R_ = setup.speed_std_radps * setup.speed_std_radps;
-    // what a wheel's speed change may miss the prediction by without counting as slip
-    for (int c = 0; c < 2; ++c) {
-      const double gain = Cinv_.row(c).cwiseAbs().sum();
-      slip_margin_[c] = kSlipAbs * setup.dt_s * setup.tau_max_Nm * gain +
-                        6.0 * std::sqrt(2.0) * setup.speed_std_radps +
-                        6.0 * setup.dt_s * setup.torque_std_Nm * gain;
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+      robots_[i].h = h_cap_;
+      robots_[i].limit = Eigen::Vector2d::Constant(models_[i].tau_max_Nm);
     }
   }
 
@@ -90,6 +125,7 @@ class Relay final : public Controller {
     TOCSIM_DCHECK(in.outbox.size() == robots_.size() * static_cast<std::size_t>(message_size()));
     for (int i = 0; i < static_cast<int>(robots_.size()); ++i) {
       RelayRobot& rb = robots_[static_cast<std::size_t>(i)];
+      const RelayModel& m = models_[static_cast<std::size_t>(i)];
       if (setup_.formation) {
         UpdateLeader(i, in, &rb);
         FormationTarget(i, in, &rb);
@@ -101,18 +137,19 @@ class Relay final : public Controller {
       }
       const Eigen::Vector2d& y = in.q[static_cast<std::size_t>(i)];
       // the wheels' spin about their axles: the encoders read it relative to the chassis, so a
-      // chassis pitching at p turns them by -p with no wheel slipping; the gyro adds p back
+      // chassis pitching at p turns them by -p with no wheel slipping; the gyro adds p back (in
+      // the speeds the law sees)
       const double p = in.pitch_rate.empty() ? 0.0 : in.pitch_rate[static_cast<std::size_t>(i)];
-      const Eigen::Vector2d spin = y + Eigen::Vector2d::Constant(p);
-      LearnTraction(spin, SwingTorque(p, rb.pitch_rate_prev), &rb);
-      Estimate(y, &rb);
+      const Eigen::Vector2d spin = y + Eigen::Vector2d::Constant(m.speed_scale * p);
+      LearnTraction(m, spin, SwingTorque(m, p, rb.pitch_rate_prev), &rb);
+      Estimate(m, y, &rb);
       // drive: nothing before the reference has arrived
       double a = 1.0;
-      tau[i] = rb.h == h_cap_ ? Eigen::Vector2d::Zero() : Drive(rb, &a);
-      tau[i] = tau[i].cwiseMax(-setup_.tau_max_Nm).cwiseMin(setup_.tau_max_Nm);
+      tau[i] = rb.h == h_cap_ ? Eigen::Vector2d::Zero() : Drive(m, rb, &a);
+      tau[i] = tau[i].cwiseMax(-m.tau_max_Nm).cwiseMin(m.tau_max_Nm);
       alpha[i] = a;
       // predict the next tick's speed from the torque just chosen (ZOH, ALGORITHM.md section 3)
-      rb.q_hat += setup_.dt_s * Cinv_ * tau[i];
+      rb.q_hat += setup_.dt_s * m.Cinv * tau[i];
       rb.spin_prev = spin;
       rb.pitch_rate_prev = p;
       rb.tau_prev = tau[i];
@@ -199,16 +236,16 @@ class Relay final : public Controller {
   }
 
   // step 2: q_hat = y without noise; with it, a per-wheel Kalman update against y
-  void Estimate(const Eigen::Vector2d& y, RelayRobot* rb) const {
-    if (R_ == 0.0 || !rb->sensed) {
+  void Estimate(const RelayModel& m, const Eigen::Vector2d& y, RelayRobot* rb) const {
+    if (m.R == 0.0 || !rb->sensed) {
       rb->q_hat = y;
-      rb->P = Eigen::Vector2d::Constant(R_);
+      rb->P = Eigen::Vector2d::Constant(m.R);
       rb->sensed = true;
       return;
     }
     for (int c = 0; c < 2; ++c) {
-      const double Pm = rb->P[c] + Q_[c];
-      const double L = Pm / (Pm + R_);
+      const double Pm = rb->P[c] + m.Q[c];
+      const double L = Pm / (Pm + m.R);
       rb->q_hat[c] += L * (y[c] - rb->q_hat[c]);
       rb->P[c] = (1.0 - L) * Pm;
     }
@@ -218,20 +255,21 @@ class Relay final : public Controller {
   // predicts for the torque applied; a wheel that missed it slips (its effective inertia is not
   // C's): back its limit off below the torque that slipped, so it grips again; while it responds,
   // let the limit rise
-  void LearnTraction(const Eigen::Vector2d& spin, double swing_Nm, RelayRobot* rb) const {
+  void LearnTraction(const RelayModel& m, const Eigen::Vector2d& spin, double swing_Nm,
+                     RelayRobot* rb) const {
     if (!rb->sensed || !setup_.slip_backoff) return;
     const Eigen::Vector2d predicted =
-        setup_.dt_s * Cinv_ * (rb->tau_prev + Eigen::Vector2d::Constant(swing_Nm));
+        setup_.dt_s * m.Cinv * (rb->tau_prev + Eigen::Vector2d::Constant(swing_Nm));
     const Eigen::Vector2d measured = spin - rb->spin_prev;
     for (int c = 0; c < 2; ++c) {
       // slip makes a wheel answer more than C predicts, in the direction of its torque; less
       // (load, the rigid body's own coupling) is not slip
       const double excess = (measured[c] - predicted[c]) * (rb->tau_prev[c] < 0.0 ? -1.0 : 1.0);
-      if (rb->tau_prev[c] != 0.0 && excess > kSlipRel * std::abs(predicted[c]) + slip_margin_[c]) {
-        rb->limit[c] = std::max(kFloor * setup_.tau_max_Nm,
+      if (rb->tau_prev[c] != 0.0 && excess > kSlipRel * std::abs(predicted[c]) + m.slip_margin[c]) {
+        rb->limit[c] = std::max(kFloor * m.tau_max_Nm,
                                 std::min(rb->limit[c], kBackOff * std::abs(rb->tau_prev[c])));
       } else {
-        rb->limit[c] = std::min(setup_.tau_max_Nm, rb->limit[c] + kRise * setup_.tau_max_Nm);
+        rb->limit[c] = std::min(m.tau_max_Nm, rb->limit[c] + kRise * m.tau_max_Nm);
       }
     }
   }
@@ -240,35 +278,32 @@ class Relay final : public Controller {
   // and the ground force that takes, M a_rel with a_rel = rho_z pdot - rho_x p^2 (rho: the centre
   // of mass from the axle, forward and up; p the gyro's pitch rate), comes from both wheels alike:
   // -M R a_rel / 2 of torque each that C's flat model does not see. 0 with no gyro or no body
-  double SwingTorque(double p, double p_prev) const {
-    const model::MassInBase& body = setup_.body;
+  double SwingTorque(const RelayModel& m, double p, double p_prev) const {
+    const model::MassInBase& body = m.body;
     if (body.mass_kg == 0.0) return 0.0;
-    const double rho_x = body.x_m, rho_z = body.z_ground_m - setup_.params.r_m;
+    const double rho_x = body.x_m, rho_z = body.z_ground_m - m.r_m;
     const double p_mid = 0.5 * (p + p_prev);
     const double a_rel = rho_z * (p - p_prev) / setup_.dt_s - rho_x * p_mid * p_mid;
-    return -0.5 * body.mass_kg * setup_.params.r_m * a_rel;
+    return -0.5 * body.mass_kg * m.r_m * a_rel;
   }
 
   // step 3: the busiest wheel (against its limit) at the limit on a straight line toward r; the
   // last tick deadbeat. Step 5: slower still if the mean torque would pass a tip onset
-  Eigen::Vector2d Drive(const RelayRobot& rb, double* share) const {
-    const Eigen::Vector2d e = C_ * (rb.r - rb.q_hat);
+  Eigen::Vector2d Drive(const RelayModel& m, const RelayRobot& rb, double* share) const {
+    const Eigen::Vector2d e = m.C * (rb.r - rb.q_hat);
     double x = e.cwiseAbs().cwiseQuotient(rb.limit).maxCoeff() / setup_.dt_s;
     if (x == 0.0) return Eigen::Vector2d::Zero();
     const double mean = 0.5 * (e[0] + e[1]);
     const std::optional<double>& onset =
-        mean > 0.0 ? setup_.tip_onsets.wheelie_Nm : setup_.tip_onsets.nose_dive_Nm;
+        mean > 0.0 ? m.tip_onsets.wheelie_Nm : m.tip_onsets.nose_dive_Nm;
     if (onset) x = std::max(x, std::abs(mean) / (kTipMargin * *onset * setup_.dt_s));
     *share = 1.0 / std::max(x, 1.0);
     return e / (std::max(x, 1.0) * setup_.dt_s);
   }
 
   ControlSetup setup_;
-  Eigen::Matrix2d C_, Cinv_;
+  model::PerRobot<RelayModel> models_;  // one per robot in a heterogeneous team
   int h_cap_;
-  Eigen::Vector2d Q_ = Eigen::Vector2d::Zero();
-  double R_ = 0.0;
-  Eigen::Vector2d slip_margin_ = Eigen::Vector2d::Zero();  ///< rad/s per tick
   std::vector<RelayRobot> robots_;
 };
 

@@ -14,7 +14,7 @@ namespace {
 class TimeOptLocal final : public Controller {
  public:
   explicit TimeOptLocal(const ControlSetup& setup)
-      : setup_(setup), C_(setup.params.C(setup.wheel_inertia)) {}
+      : setup_(setup), C_(setup.LawC()), tau_max_(setup.TauMax()) {}
   std::string name() const override {
     return std::string(model::LawName(model::Law::kTimeOptLocal));
   }
@@ -28,16 +28,16 @@ class TimeOptLocal final : public Controller {
     }
     // per robot: scale so this robot's busiest motor sits at tau_max, capped at alpha_max
     for (std::size_t i = 0; i < tau.size(); ++i) {
-      const double a =
-          SaturatingGain(tau[i].cwiseAbs().maxCoeff(), setup_.tau_max_Nm, setup_.alpha_max);
-      tau[i] = formation ? WithFeedforward(C_, in.qdot_ref[i], a, tau[i]) : Scaled(a, tau[i]);
+      const double a = SaturatingGain(tau[i].cwiseAbs().maxCoeff(), tau_max_[i], setup_.alpha_max);
+      tau[i] = formation ? WithFeedforward(C_[i], in.qdot_ref[i], a, tau[i]) : Scaled(a, tau[i]);
       alpha[i] = a;
     }
   }
 
  private:
   ControlSetup setup_;
-  Eigen::Matrix2d C_;
+  model::PerRobot<Eigen::Matrix2d> C_;
+  model::PerRobot<double> tau_max_;
 };
 
 }  // namespace

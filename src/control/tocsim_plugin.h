@@ -39,6 +39,15 @@
  * chassis's rotation as well as the wheels' (ALGORITHM.md section 8, step 4). A plugin built
  * before revision 3 never reads it and runs exactly as before.
  *
+ * Heterogeneous teams (revision 4, README "Heterogeneous teams"). In a world whose robots differ
+ * (robots[].mass_scale, wheel_radius_scale, tau_max), the setup also carries each robot's own c1,
+ * c2 and tau_max (the fields after w_bound in tocsim_plugin_setup); the c1, c2 and tau_max above
+ * stay the URDF's robot's. When wheel radii differ, q, q_ref and qdot_ref are each robot's wheel
+ * speeds times r_i / r (the speeds wheels of the radius r above would turn at at the same body
+ * velocity), and robot_c1, robot_c2 are robot i's divided by r_i / r, so tau = C_i qdot holds in
+ * those speeds. A plugin built before revision 4 sees the URDF's robot for every robot; the host
+ * still clamps each robot to its own tau_max.
+ *
  * The setup struct itself is valid only during create (copy what you need); the arrays it points
  * to stay valid until destroy returns. A tick and its arrays are valid only during that compute
  * call. The plugin owns nothing the host passes in. The torques the plugin returns are
@@ -52,8 +61,8 @@
 #define TOCSIM_PLUGIN_ABI_VERSION 1
 /* Append-only additions within version 1: 1 = messages between robots, 2 = poses and the
  * formation (the plan's per-robot references, the virtual leader and the tracker's parameters),
- * 3 = the chassis gyros' pitch rates. */
-#define TOCSIM_PLUGIN_ABI_REVISION 3
+ * 3 = the chassis gyros' pitch rates, 4 = each robot's own c1, c2 and tau_max. */
+#define TOCSIM_PLUGIN_ABI_REVISION 4
 /* The most doubles in one robot's message. */
 #define TOCSIM_PLUGIN_MAX_MESSAGE 64
 
@@ -101,6 +110,11 @@ typedef struct tocsim_plugin_setup {
   double v_min;     /* floor on the slot speed in the tracker's gains (m/s), > 0 */
   double v_bound;   /* bound on the tracker's forward correction (m/s), > 0 */
   double w_bound;   /* bound on the tracker's turn-rate correction (rad/s), > 0 */
+  /* revision 4: a heterogeneous team (read only when struct_size covers them). n doubles each,
+   * robot i's at i; all NULL when every robot is the one c1, c2 and tau_max above describe. */
+  const double* robot_c1;      /* kg m^2, in the speeds the plugin sees (see the file's top) */
+  const double* robot_c2;      /* kg m^2 */
+  const double* robot_tau_max; /* N m, > 0: the host clamps robot i's torques to it */
 } tocsim_plugin_setup;
 
 /* What the plugin sees at one control tick. */

@@ -28,9 +28,25 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
       world.spec.controller.assumed_torque_std_Nm.value_or(world.spec.noise.torque_std_Nm);
   setup.formation = sim::ResolveRunFormation(world);
   // the robot can pitch only where the engine simulates its support (rigid bodies)
-  if (model::FindEngine(world.spec.engine) == model::EngineKind::kBullet) {
+  const bool rigid = model::FindEngine(world.spec.engine) == model::EngineKind::kBullet;
+  if (rigid) {
     setup.tip_onsets = model::TipOnsets(world.robot, world.params);
     setup.body = model::WholeRobotMass(world.robot, world.robot.BaseRestHeight(world.params.r_m));
+  }
+  // a heterogeneous team: each robot's own model (README, "Heterogeneous teams")
+  for (int i = 0; i < static_cast<int>(world.spec.variations.size()); ++i) {
+    const model::RobotVariation& v = world.spec.variations[static_cast<std::size_t>(i)];
+    control::RobotModel r;
+    r.params = world.ParamsOf(i);
+    r.tau_max_Nm = world.TauMaxOf(i);
+    r.speed_scale = world.SpeedScaleOf(i);
+    if (rigid) {
+      const model::RobotDescription robot =
+          model::ScaleRobot(world.robot, v.mass_scale, v.wheel_radius_scale);
+      r.tip_onsets = model::TipOnsets(robot, r.params);
+      r.body = model::WholeRobotMass(robot, robot.BaseRestHeight(r.params.r_m));
+    }
+    setup.robots.push_back(r);
   }
   const bool plugin = !world.spec.controller.plugin_path.empty();
   const std::string world_dir = std::filesystem::path(world.spec.file).parent_path().string();

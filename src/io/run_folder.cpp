@@ -386,7 +386,8 @@ void ResolveDraws(const model::WorldSpec& spec, YAML::Node* root) {
   }
   if (!robots) return;
   YAML::Node list(YAML::NodeType::Sequence);
-  for (const model::InitialState& r : spec.robots) {
+  for (std::size_t i = 0; i < spec.robots.size(); ++i) {
+    const model::InitialState& r = spec.robots[i];
     YAML::Node item;
     item.SetStyle(YAML::EmitterStyle::Flow);
     item["x"] = Plain(r.x_m);
@@ -394,6 +395,14 @@ void ResolveDraws(const model::WorldSpec& spec, YAML::Node* root) {
     item["yaw"] = Plain(r.yaw_rad);
     item["v"] = Plain(r.v_mps);
     item["omega"] = Plain(r.omega_radps);
+    // a heterogeneous team: each robot's own parameters, as drawn
+    if (!spec.variations.empty()) {
+      const model::RobotVariation& v = spec.variations[i];
+      if (v.mass_scale != 1.0) item["mass_scale"] = Plain(v.mass_scale);
+      if (v.wheel_radius_scale != 1.0) item["wheel_radius_scale"] = Plain(v.wheel_radius_scale);
+      if (v.tau_max_Nm) item["tau_max"] = Plain(*v.tau_max_Nm);
+      if (v.friction) item["friction"] = Plain(*v.friction);
+    }
     list.push_back(item);
   }
   (*root)["robots"] = list;

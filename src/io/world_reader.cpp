@@ -376,6 +376,54 @@ bool ReadSpread(Reader& rd, const YAML::Node& node, const std::string& key, doub
   return true;
 }
 
+// a robot's variation keys (robots[].mass_scale, ...) at `path` of `map`, in that order; the
+// grid's map gives every robot the same value or draws one per robot
+model::RobotVariation ReadVariation(Reader& rd, const YAML::Node& map, const std::string& path,
+                                    const std::string& key_of_robot = "") {
+  model::RobotVariation v;
+  double tau = std::numeric_limits<double>::quiet_NaN(), friction = tau;
+  const auto key = [&](const char* name, double* out) {
+    if (key_of_robot.empty()) {
+      rd.Key(map, path, name, out);
+      return;
+    }
+    // a grid key: the written value, or a draw per robot under the robot's own key
+    const YAML::Node n = map[name];
+    if (!n || rd.failed()) return;
+    if (n.IsMap()) {
+      const std::optional<Distribution> d = rd.DistributionAt(n, path + "." + name);
+      double drawn = 0.0;
+      if (d && rd.Draw(n, key_of_robot + name, *d, &drawn) &&
+          rd.InRange(n, path + "." + name, drawn,
+                     Shortest(drawn) + " (drawn from " + d->Text() + ")")) {
+        *out = drawn;
+      }
+      return;
+    }
+    rd.Key(map, path, name, out);
+  };
+  key("mass_scale", &v.mass_scale);
+  key("wheel_radius_scale", &v.wheel_radius_scale);
+  key("tau_max", &tau);
+  key("friction", &friction);
+  if (!std::isnan(tau)) v.tau_max_Nm = tau;
+  if (!std::isnan(friction)) v.friction = friction;
+  return v;
+}
+
+// a variation that repeats the world's value is none, and a team without one is identical
+// robots: it runs, byte for byte, as the same world without the keys
+void KeepVariations(model::WorldSpec* spec) {
+  for (model::RobotVariation& v : spec->variations) {
+    if (v.tau_max_Nm == spec->tau_max_Nm) v.tau_max_Nm.reset();
+    if (v.friction == spec->ground.friction) v.friction.reset();
+  }
+  const bool any =
+      std::any_of(spec->variations.begin(), spec->variations.end(),
+                  [](const model::RobotVariation& v) { return v != model::RobotVariation{}; });
+  if (!any) spec->variations.clear();
+}
+
 // robots as a list of initial states
 void ReadRobotList(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   if (node.size() == 0) {
@@ -393,6 +441,7 @@ void ReadRobotList(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
     rd.Key(item, key, "v", &s.v_mps);
     rd.Key(item, key, "omega", &s.omega_radps);
     spec->robots.push_back(s);
+    spec->variations.push_back(ReadVariation(rd, item, key));
   }
 }
 
@@ -434,6 +483,7 @@ void ReadRobotGrid(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
     if (v_d) rd.Draw(node["v"], key + "v", *v_d, &s.v_mps);
     if (w_d) rd.Draw(node["omega"], key + "omega", *w_d, &s.omega_radps);
     spec->robots.push_back(s);
+    spec->variations.push_back(ReadVariation(rd, node, "robots", key));
   }
 }
 
@@ -951,6 +1001,7 @@ core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::
   if (!rd.failed()) ReadPoseStd(rd, root["noise"], &spec.noise);
   if (!rd.failed()) ReadFormation(rd, root, &spec);
   if (rd.failed()) return rd.error();
+  KeepVariations(&spec);
   return spec;
 }
 
@@ -1022,6 +1073,15 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text, const
   auto params = model::DeriveParams(world.robot);
   if (!params) return params.error();
   world.params = *params;
+  // a heterogeneous team: each robot's own parameters and torque limit
+  if (!s.variations.empty()) {
+    world.robot_params.reserve(s.variations.size());
+    world.robot_tau_max_Nm.reserve(s.variations.size());
+    for (const model::RobotVariation& v : s.variations) {
+      world.robot_params.push_back(world.params.Scaled(v.mass_scale, v.wheel_radius_scale));
+      world.robot_tau_max_Nm.push_back(v.tau_max_Nm.value_or(s.tau_max_Nm));
+    }
+  }
   if (auto st = CheckWorldScales(world); !st) return st.error();
   if (auto st = PlaceFormation(&world); !st) return model::Relocate(st.error(), s.overrides);
 

@@ -107,6 +107,14 @@ const std::vector<WorldKey> kKeys = {
     {"robots[].yaw", "number or distribution", "", false, "0.0", "initial heading (rad)"},
     {"robots[].v", "number or distribution", "", false, "0.0", "initial forward speed (m/s)"},
     {"robots[].omega", "number or distribution", "", false, "0.0", "initial turn rate (rad/s)"},
+    {"robots[].mass_scale", "number or distribution", "> 0", false, "1.0",
+     "heterogeneous team: every link's mass and inertia times this"},
+    {"robots[].wheel_radius_scale", "number or distribution", "> 0", false, "1.0",
+     "heterogeneous team: the wheels' radius times this (their mass kept)"},
+    {"robots[].tau_max", "number or distribution", "> 0", false, "(tau_max)",
+     "heterogeneous team: this robot's torque limit per wheel (N m)"},
+    {"robots[].friction", "number or distribution", ">= 0", false, "(ground.friction)",
+     "heterogeneous team, Bullet: its links' ground friction (a URDF <contact> still wins)"},
     {"robots.count", "integer", "1..1000000", true, "", "grid: number of robots"},
     {"robots.columns", "integer", ">= 1", false, "(ceil(sqrt(count)))", "grid: robots per row"},
     {"robots.spacing", "number", "> 0", false, "1.0", "grid: distance between neighbours (m)"},
@@ -116,6 +124,14 @@ const std::vector<WorldKey> kKeys = {
      "grid: forward speed, spread linearly over the robots (m/s)"},
     {"robots.omega", "number, [first, last] or distribution", "", false, "0.0",
      "grid: turn rate, spread linearly over the robots (rad/s)"},
+    {"robots.mass_scale", "number or distribution", "> 0", false, "1.0",
+     "grid: every robot's robots[].mass_scale, or drawn per robot"},
+    {"robots.wheel_radius_scale", "number or distribution", "> 0", false, "1.0",
+     "grid: every robot's robots[].wheel_radius_scale, or drawn per robot"},
+    {"robots.tau_max", "number or distribution", "> 0", false, "(tau_max)",
+     "grid: every robot's robots[].tau_max, or drawn per robot (N m)"},
+    {"robots.friction", "number or distribution", ">= 0", false, "(ground.friction)",
+     "grid: every robot's robots[].friction, or drawn per robot"},
     {"noise", "map", "", false, "", "sensor and actuator noise"},
     {"noise.seed", "integer", ">= 0", false, "1", "random seed"},
     {"noise.speed_std", "number", ">= 0", false, "0.0",
@@ -221,10 +237,25 @@ std::string DefaultText(const WorldKey& k, bool markdown) {
 const std::vector<WorldKey>& WorldKeys() { return kKeys; }
 
 namespace {
-// drawn per robot (initial states) or once per run (tau_max, ground.friction)
-constexpr std::string_view kRandomisable[] = {
-    "tau_max",        "robots[].x", "robots[].y", "robots[].yaw", "robots[].v",
-    "robots[].omega", "robots.yaw", "robots.v",   "robots.omega", "ground.friction"};
+// drawn per robot (initial states and variations) or once per run (tau_max, ground.friction)
+constexpr std::string_view kRandomisable[] = {"tau_max",
+                                              "robots[].x",
+                                              "robots[].y",
+                                              "robots[].yaw",
+                                              "robots[].v",
+                                              "robots[].omega",
+                                              "robots[].mass_scale",
+                                              "robots[].wheel_radius_scale",
+                                              "robots[].tau_max",
+                                              "robots[].friction",
+                                              "robots.yaw",
+                                              "robots.v",
+                                              "robots.omega",
+                                              "robots.mass_scale",
+                                              "robots.wheel_radius_scale",
+                                              "robots.tau_max",
+                                              "robots.friction",
+                                              "ground.friction"};
 }  // namespace
 
 bool IsRandomisable(const WorldKey& k) {

@@ -103,4 +103,33 @@ core::Result<DiffDriveParams> DeriveParams(const RobotDescription& robot) {
   return p;
 }
 
+DiffDriveParams DiffDriveParams::Scaled(double mass_scale, double wheel_radius_scale) const {
+  DiffDriveParams p = *this;
+  p.m_kg *= mass_scale;
+  p.J_kgm2 *= mass_scale;
+  p.Iw_kgm2 *= mass_scale;
+  p.r_m *= wheel_radius_scale;
+  return p;
+}
+
+RobotDescription ScaleRobot(const RobotDescription& robot, double mass_scale,
+                            double wheel_radius_scale) {
+  RobotDescription out = robot;
+  for (Link& link : out.links) {
+    link.mass_kg *= mass_scale;
+    link.inertia_I *= mass_scale;
+  }
+  for (const int j : {robot.left_wheel_joint, robot.right_wheel_joint}) {
+    Link& wheel = out.links[static_cast<std::size_t>(robot.joints[j].child_link)];
+    const auto widen = [&](Geometry& g) {
+      if (g.type == GeometryType::kCylinder || g.type == GeometryType::kSphere) {
+        g.radius_m *= wheel_radius_scale;
+      }
+    };
+    for (Collision& c : wheel.collisions) widen(c.geometry);
+    for (Visual& v : wheel.visuals) widen(v.geometry);
+  }
+  return out;
+}
+
 }  // namespace tocsim::model

@@ -37,11 +37,22 @@ struct DiffDriveParams {
   double V(const Eigen::Vector2d& q) const { return r_m * (q[0] + q[1]) / 2.0; }
   /// Yaw rate omega (rad/s) from wheel speeds (eq. 6).
   double Omega(const Eigen::Vector2d& q) const { return r_m * (q[0] - q[1]) / (2.0 * b_m); }
+
+  /// The parameters of this robot with every link's mass and inertia times `mass_scale` and the
+  /// wheels' radius times `wheel_radius_scale` (their mass kept): m, J and Iw scale with the mass,
+  /// r with the radius, b not at all. DeriveParams(ScaleRobot(robot, s, q)) gives the same.
+  DiffDriveParams Scaled(double mass_scale, double wheel_radius_scale) const;
 };
 
 /// Derives m, J, r, b and Iw from the robot description exactly as ALGORITHM.md section 1 says.
 /// Requires the wheel joints to be resolved. Fails (naming the URDF file and line) when a wheel has
 /// no cylinder or sphere collision, or the wheels coincide.
 core::Result<DiffDriveParams> DeriveParams(const RobotDescription& robot);
+
+/// `robot` with every link's mass and inertia tensor times `mass_scale` (centres of mass and
+/// principal axes kept) and the wheel links' cylinder and sphere shapes, collision and visual,
+/// `wheel_radius_scale` times as wide (README, "Heterogeneous teams").
+RobotDescription ScaleRobot(const RobotDescription& robot, double mass_scale,
+                            double wheel_radius_scale);
 
 }  // namespace tocsim::model

@@ -27,6 +27,26 @@ Eigen::Vector2d World::ReferenceWheelSpeeds(double t_s) const {
   return params.WheelSpeeds(seg.v_mps, seg.omega_radps);
 }
 
+const DiffDriveParams& World::ParamsOf(int i) const {
+  return robot_params.empty() ? params : robot_params[static_cast<std::size_t>(i)];
+}
+
+double World::TauMaxOf(int i) const {
+  return robot_tau_max_Nm.empty() ? spec.tau_max_Nm : robot_tau_max_Nm[static_cast<std::size_t>(i)];
+}
+
+double World::SpeedScaleOf(int i) const {
+  return spec.variations.empty() ? 1.0
+                                 : spec.variations[static_cast<std::size_t>(i)].wheel_radius_scale;
+}
+
+bool World::wheel_radii_differ() const {
+  for (const RobotVariation& v : spec.variations) {
+    if (v.wheel_radius_scale != 1.0) return true;
+  }
+  return false;
+}
+
 double RobotDescription::BaseRestHeight(double wheel_radius_m) const {
   // wheel centres: the wheel joints' origins in the base frame
   const Joint& jr = joints[right_wheel_joint];

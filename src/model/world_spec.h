@@ -14,6 +14,7 @@
 #include "model/diff_drive_params.h"
 #include "model/formation_spec.h"
 #include "model/graph.h"
+#include "model/per_robot.h"
 #include "model/robot_description.h"
 #include "model/world_override.h"
 
@@ -81,6 +82,16 @@ struct BulletSpec {
   int refine_substeps = 20;
 };
 
+/// One robot's departures from the team's URDF and limits (README, "Heterogeneous teams"): the
+/// keys robots[].mass_scale, wheel_radius_scale, tau_max and friction.
+struct RobotVariation {
+  double mass_scale = 1.0;           ///< every link's mass and inertia tensor times this
+  double wheel_radius_scale = 1.0;   ///< the wheels' collision radius times this (mass kept)
+  std::optional<double> tau_max_Nm;  ///< this robot's torque limit; unset: the world's tau_max
+  std::optional<double> friction;    ///< its links' ground friction; unset: ground.friction
+  bool operator==(const RobotVariation&) const = default;
+};
+
 /// A value the world file gave as a distribution, drawn for this run (io/world_random.h).
 struct DrawnValue {
   std::string key;  ///< the concrete key: "tau_max", "robots[3].v"
@@ -105,6 +116,9 @@ struct WorldSpec {
   std::vector<ReferenceSegment> reference;  ///< sorted by t_s, first at t = 0
   ControllerSpec controller;
   std::vector<InitialState> robots;
+  /// One per robot when some robot has a variation key, else empty: every robot is the URDF's
+  /// and has the world's tau_max and ground.friction.
+  std::vector<RobotVariation> variations;
   NoiseSpec noise;
   double tol = 0.02;  ///< convergence band, fraction of E0
   /// model.wheel_inertia: the model adds each wheel's spin inertia Iw to c1 (the law's C and the
@@ -141,13 +155,38 @@ struct WorldSpec {
 struct World {
   WorldSpec spec;
   RobotDescription robot;
-  DiffDriveParams params;
+  DiffDriveParams params;  ///< the URDF's robot: every robot's, unless the team is heterogeneous
   Graph graph;
+  /// A heterogeneous team (spec.variations): robot i's parameters (params scaled by its
+  /// variation) and torque limit, one per robot; empty when the robots are identical.
+  std::vector<DiffDriveParams> robot_params;
+  std::vector<double> robot_tau_max_Nm;
 
   int n_robots() const { return graph.size(); }
+  bool heterogeneous() const { return !robot_params.empty(); }
+  /// Robot i's parameters and torque limit: its own in a heterogeneous team, else the team's.
+  const DiffDriveParams& ParamsOf(int i) const;
+  double TauMaxOf(int i) const;
+  /// r_i / r: robot i's wheel radius over the URDF's. A robot's wheel speeds times it are the
+  /// speeds the URDF's wheels would turn at at the same body velocity ("normalised" wheel speeds:
+  /// what the laws and E compare, README "Heterogeneous teams"); 1 in a team of identical wheels.
+  double SpeedScaleOf(int i) const;
+  /// Whether some robot's wheels differ from the URDF's (then the loop normalises wheel speeds).
+  bool wheel_radii_differ() const;
   const std::string& robot_urdf_path() const { return spec.robot_urdf; }
   /// q_r at time t (rad/s), from the reference's (v, omega).
   Eigen::Vector2d ReferenceWheelSpeeds(double t_s) const;
 };
+
+/// fn(i) for every robot of a heterogeneous team, or fn(0) once for a team of identical robots.
+template <typename Fn>
+auto PerRobotOf(const World& world, const Fn& fn) -> PerRobot<decltype(fn(0))> {
+  using T = decltype(fn(0));
+  if (!world.heterogeneous()) return PerRobot<T>(fn(0));
+  std::vector<T> each;
+  each.reserve(world.robot_params.size());
+  for (int i = 0; i < static_cast<int>(world.robot_params.size()); ++i) each.push_back(fn(i));
+  return PerRobot<T>(std::move(each));
+}
 
 }  // namespace tocsim::model

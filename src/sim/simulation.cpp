@@ -60,25 +60,40 @@ std::shared_ptr<const control::Formation> ResolveRunFormation(const model::World
   return std::make_shared<const control::Formation>(control::ResolveFormation(world, rate));
 }
 
-double LowerBound(const model::World& world, const Eigen::Matrix2d& C) {
-  const Eigen::Vector2d q_r = world.ReferenceWheelSpeeds(0.0);
-  double worst = 0.0;
-  for (const model::InitialState& s : world.spec.robots) {
-    const Eigen::Vector2d q0 = world.params.WheelSpeeds(s.v_mps, s.omega_radps);
-    worst = std::max(worst, (C * (q_r - q0)).cwiseAbs().maxCoeff());
-  }
-  return worst / world.spec.tau_max_Nm;
+double RobotLowerBound(const model::World& world, int i, bool wheel_inertia) {
+  const model::DiffDriveParams& p = world.ParamsOf(i);
+  const model::ReferenceSegment& ref = world.spec.ReferenceAt(0.0);
+  const model::InitialState& s = world.spec.robots[static_cast<std::size_t>(i)];
+  const Eigen::Vector2d q_r = p.WheelSpeeds(ref.v_mps, ref.omega_radps);
+  const Eigen::Vector2d q0 = p.WheelSpeeds(s.v_mps, s.omega_radps);
+  return (p.C(wheel_inertia) * (q_r - q0)).cwiseAbs().maxCoeff() / world.TauMaxOf(i);
 }
 
-double InformationBound(const model::World& world, const Eigen::Matrix2d& C) {
-  const Eigen::Vector2d q_r = world.ReferenceWheelSpeeds(0.0);
+double LowerBound(const model::World& world, bool wheel_inertia) {
+  if (!world.heterogeneous()) {
+    // the team's C and tau_max: the largest torque over robots, divided once
+    const Eigen::Matrix2d C = world.params.C(wheel_inertia);
+    const Eigen::Vector2d q_r = world.ReferenceWheelSpeeds(0.0);
+    double worst = 0.0;
+    for (const model::InitialState& s : world.spec.robots) {
+      const Eigen::Vector2d q0 = world.params.WheelSpeeds(s.v_mps, s.omega_radps);
+      worst = std::max(worst, (C * (q_r - q0)).cwiseAbs().maxCoeff());
+    }
+    return worst / world.spec.tau_max_Nm;
+  }
+  double worst = 0.0;
+  for (int i = 0; i < world.n_robots(); ++i) {
+    worst = std::max(worst, RobotLowerBound(world, i, wheel_inertia));
+  }
+  return worst;
+}
+
+double InformationBound(const model::World& world, bool wheel_inertia) {
   const std::vector<int> hops = world.graph.HopsFromPinned();
   double worst = 0.0;
-  for (std::size_t i = 0; i < world.spec.robots.size(); ++i) {
-    const model::InitialState& s = world.spec.robots[i];
-    const Eigen::Vector2d q0 = world.params.WheelSpeeds(s.v_mps, s.omega_radps);
-    const double t_star = (C * (q_r - q0)).cwiseAbs().maxCoeff() / world.spec.tau_max_Nm;
-    worst = std::max(worst, hops[i] * world.spec.dt_s + t_star);
+  for (int i = 0; i < world.n_robots(); ++i) {
+    const double t_star = RobotLowerBound(world, i, wheel_inertia);
+    worst = std::max(worst, hops[static_cast<std::size_t>(i)] * world.spec.dt_s + t_star);
   }
   return worst;
 }
@@ -145,7 +160,9 @@ class TickLoop::Impl {
         n_(world.n_robots()),
         dt_(world.spec.dt_s),
         tau_max_(world.spec.tau_max_Nm),
-        saturated_level_(tau_max_ * (1.0 - 1e-9)),
+        robot_tau_max_(model::PerRobotOf(world, [&](int i) { return world.TauMaxOf(i); })),
+        speed_scale_(model::PerRobotOf(world, [&](int i) { return world.SpeedScaleOf(i); })),
+        normalise_(world.wheel_radii_differ()),
         msg_(controller.message_size()),
         // noise: one seeded stream, drawn in a fixed order (robot, then R before L)
         rng_(world.spec.noise.seed),
@@ -207,7 +224,12 @@ class TickLoop::Impl {
   control::Controller& controller_;
   const SimOptions& options_;
   const int n_;
-  const double dt_, tau_max_, saturated_level_;
+  const double dt_, tau_max_;
+  // a heterogeneous team: each robot's torque limit and the factor r_i / r that normalises its
+  // wheel speeds (model::World::SpeedScaleOf), applied when some robot's wheels differ
+  const model::PerRobot<double> robot_tau_max_, speed_scale_;
+  const bool normalise_;
+  std::vector<model::RobotSample> state_normalised_;  // state_ with normalised wheel speeds
   const int msg_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};
@@ -247,6 +269,14 @@ void TickLoop::Impl::Sense() {
     if (speed_std > 0.0) {
       q_meas_[i][0] += speed_std * gauss_(rng_);
       q_meas_[i][1] += speed_std * gauss_(rng_);
+    }
+  }
+  // wheels of different sizes: the law and E compare the speeds the URDF's wheels would turn at
+  if (normalise_) {
+    state_normalised_ = state_;
+    for (std::size_t i = 0; i < state_.size(); ++i) {
+      q_meas_[i] *= speed_scale_[i];
+      state_normalised_[i].q *= speed_scale_[i];
     }
   }
   // the pose a law sees: drawn after the speeds, so a world without pose noise keeps its stream
@@ -332,19 +362,20 @@ core::Status TickLoop::Impl::Clamp(std::int64_t k, std::int64_t end, double t) {
       stop_ = ControllerStop(why, i, k, t);
       return core::Internal(why);
     }
-    tau_[i] = tau_[i].cwiseMax(-tau_max_).cwiseMin(tau_max_);
+    const double limit = robot_tau_max_[static_cast<std::size_t>(i)];
+    tau_[i] = tau_[i].cwiseMax(-limit).cwiseMin(limit);
     const double a = tau_[i].cwiseAbs().maxCoeff();
     max_abs_tau = std::max(max_abs_tau, a);
-    saturated_ = saturated_ || a >= saturated_level_;
+    saturated_ = saturated_ || a >= limit * (1.0 - 1e-9);
   }
   if (k < end) max_abs_torque_ = std::max(max_abs_torque_, max_abs_tau);
   // chatter: some wheel's torque flips sign between two applied ticks, |tau| >= tau_max / 2 both
   bool reversed = false;
   for (int i = 0; i < n_ && k > 0 && k < end; ++i) {
     for (int w = 0; w < 2; ++w) {
-      reversed =
-          reversed || (tau_[i][w] * tau_prev_[i][w] < 0.0 &&
-                       std::min(std::abs(tau_[i][w]), std::abs(tau_prev_[i][w])) >= 0.5 * tau_max_);
+      reversed = reversed || (tau_[i][w] * tau_prev_[i][w] < 0.0 &&
+                              std::min(std::abs(tau_[i][w]), std::abs(tau_prev_[i][w])) >=
+                                  0.5 * robot_tau_max_[static_cast<std::size_t>(i)]);
     }
   }
   std::copy(tau_.begin(), tau_.end(), tau_prev_.begin());
@@ -358,20 +389,22 @@ void TickLoop::Impl::Measure(std::int64_t k, const Eigen::Vector2d& q_r) {
   const PhaseTimer timer(&profile_.measure_s);
   const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
   if (!formation_) std::fill(q_ref_.begin(), q_ref_.end(), q_r);
+  // E and the accelerations on the normalised speeds when the wheels differ (README,
+  // "Heterogeneous teams"); the trace keeps each robot's own
+  const std::vector<model::RobotSample>& state = normalise_ ? state_normalised_ : state_;
   double E = 0.0, accel_err = 0.0, slip_max = 0.0, slip_sq = 0.0;
   for (int i = 0; i < n_; ++i) {
-    E = std::max(E, (state_[i].q - q_ref_[i]).cwiseAbs().maxCoeff());
-    accel_[i] =
-        k == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d((state_[i].q - q_prev_[i]) / dt_);
+    E = std::max(E, (state[i].q - q_ref_[i]).cwiseAbs().maxCoeff());
+    accel_[i] = k == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d((state[i].q - q_prev_[i]) / dt_);
     const Eigen::Vector2d& qdot_ref = formation_ ? qdot_ref_[i] : zero;
     accel_err = std::max(accel_err, (accel_[i] - qdot_ref).cwiseAbs().maxCoeff());
     slip_max = std::max(slip_max, state_[i].slip_mps.cwiseAbs().maxCoeff());
     slip_sq += state_[i].slip_mps.squaredNorm() / (2.0 * n_);
-    q_prev_[i] = state_[i].q;
+    q_prev_[i] = state[i].q;
   }
   if (k == 0) E0_ = E;
   E_ = E;
-  metrics_.RecordWheelErrors(state_, q_ref_, E);
+  metrics_.RecordWheelErrors(state, q_ref_, E);
   metrics_.Record(E, saturated_, accel_err, slip_max, slip_sq);
   if (!formation_) return;
   // the formation error on the true poses
@@ -508,8 +541,8 @@ model::RunSummary TickLoop::Impl::Summary() {
   model::RunSummary summary;
   const bool iw = spec_.wheel_inertia;
   // the bound of the plant that runs: rigid bodies always have the wheels' spin inertia
-  const Eigen::Matrix2d C_plant = p.C(iw || engine_.simulates_wheel_inertia());
-  summary.lower_bound_s = LowerBound(world_, C_plant);
+  const bool plant_iw = iw || engine_.simulates_wheel_inertia();
+  summary.lower_bound_s = LowerBound(world_, plant_iw);
   summary.max_abs_torque_Nm = max_abs_torque_;
   summary.world = spec_.name;
   summary.engine = engine_.name();
@@ -532,7 +565,7 @@ model::RunSummary TickLoop::Impl::Summary() {
   summary.has_slip = engine_.reports_slip();
   metrics_.Finish(&summary);
   summary.max_hops = world_.graph.max_hops();
-  summary.relay_bound_s = InformationBound(world_, C_plant);
+  summary.relay_bound_s = InformationBound(world_, plant_iw);
   if (formation_) {
     // T* is a bound for a fixed target; a formation's targets move (ALGORITHM.md section 9)
     summary.formation.emplace();

@@ -90,12 +90,17 @@ core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engi
                                          control::Controller& controller,
                                          const SimOptions& options);
 
-/// T* = max_i ||C (q_r - q_i(0))||_inf / tau_max (ALGORITHM.md section 5).
-double LowerBound(const model::World& world, const Eigen::Matrix2d& C);
+/// Robot i's least time T*_i = ||C_i (q_r,i - q_i(0))||_inf / tau_max,i with its own C, wheel
+/// speeds and torque limit (ALGORITHM.md section 5; the team's in a team of identical robots).
+/// `wheel_inertia`: C_i includes the wheels' spin inertia (the plant's, for the bound).
+double RobotLowerBound(const model::World& world, int i, bool wheel_inertia);
 
-/// The information bound T_d = max_i (d_i dt + T*_i), T*_i = ||C (q_r - q_i(0))||_inf / tau_max
-/// and d_i robot i's hops from the nearest pinned robot (ALGORITHM.md section 8): no law whose
-/// information moves one hop per tick lands every robot sooner in the worst case over references.
-double InformationBound(const model::World& world, const Eigen::Matrix2d& C);
+/// T* = max_i T*_i (ALGORITHM.md section 5).
+double LowerBound(const model::World& world, bool wheel_inertia);
+
+/// The information bound T_d = max_i (d_i dt + T*_i), d_i robot i's hops from the nearest pinned
+/// robot (ALGORITHM.md section 8): no law whose information moves one hop per tick lands every
+/// robot sooner in the worst case over references.
+double InformationBound(const model::World& world, bool wheel_inertia);
 
 }  // namespace tocsim::sim

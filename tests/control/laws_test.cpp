@@ -33,7 +33,7 @@ TEST(ConsensusLaw, NominalTorqueIsEquation20) {
   const std::vector<Eigen::Vector2d> q = {{1.0, 2.0}, {3.0, -1.0}, {0.5, 0.5}};
   const Eigen::Vector2d q_r(2.0, 2.0), qdot_r(0.1, -0.2);
   std::vector<Eigen::Vector2d> tau0(3);
-  NominalTorques(g, s.params.C(), s.gain, q, q_r, qdot_r, tau0);
+  NominalTorques(g, model::PerRobot<Eigen::Matrix2d>(s.params.C()), s.gain, q, q_r, qdot_r, tau0);
   // u_0 = qdot_r - k (q_0 - q_r); u_1 = qdot_r - k (q_1 - q_0); u_2 = qdot_r - k (q_2 - q_1)
   const Eigen::Matrix2d C = s.params.C();
   EXPECT_TRUE(tau0[0].isApprox(C * (qdot_r - 2.0 * (q[0] - q_r)), kTol));
@@ -52,7 +52,8 @@ TEST(TimeOpt, BusiestMotorOfTheTeamSitsAtTauMax) {
   (*c)->Compute(TickInput{0.0, q, {2.0, 2.0}, {0.0, 0.0}, {}, {}}, tau, alpha);
   // tau = alpha tau0 with alpha = tau_max / max_j ||tau0_j||_inf, the same for every robot
   std::vector<Eigen::Vector2d> tau0(3);
-  NominalTorques(g, s.params.C(), s.gain, q, {2.0, 2.0}, {0.0, 0.0}, tau0);
+  NominalTorques(g, model::PerRobot<Eigen::Matrix2d>(s.params.C()), s.gain, q, {2.0, 2.0},
+                 {0.0, 0.0}, tau0);
   double peak0 = 0.0;
   for (const auto& t : tau0) peak0 = std::max(peak0, t.cwiseAbs().maxCoeff());
   for (int i = 0; i < 3; ++i) {
@@ -72,7 +73,8 @@ TEST(TimeOptLocal, EachRobotsBusiestMotorSitsAtTauMax) {
   (*c)->Compute(TickInput{0.0, q, {2.0, 2.0}, {0.0, 0.0}, {}, {}}, tau, alpha);
   // per robot: tau_i = alpha_i tau0_i with alpha_i = tau_max / ||tau0_i||_inf
   std::vector<Eigen::Vector2d> tau0(3);
-  NominalTorques(g, s.params.C(), s.gain, q, {2.0, 2.0}, {0.0, 0.0}, tau0);
+  NominalTorques(g, model::PerRobot<Eigen::Matrix2d>(s.params.C()), s.gain, q, {2.0, 2.0},
+                 {0.0, 0.0}, tau0);
   for (int i = 0; i < 3; ++i) {
     EXPECT_DOUBLE_EQ(alpha[i], s.tau_max_Nm / tau0[i].cwiseAbs().maxCoeff());
     EXPECT_TRUE(tau[i].isApprox(alpha[i] * tau0[i], kTol)) << i;

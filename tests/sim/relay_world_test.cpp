@@ -176,7 +176,7 @@ model::World RandomRelayWorld(std::mt19937_64& rng) {
   model::World w = MakeWorld(edges, pinned, vw, "relay", tau_max, dt, 1.0);
   w.spec.reference = {{0.0, -0.2 + 0.6 * u(rng), -1.0 + 2.0 * u(rng)}};
   // long enough to land and then sit still for a while
-  const double bound = LowerBound(w, w.params.C()) + (w.graph.max_hops() + 1) * dt;
+  const double bound = LowerBound(w, false) + (w.graph.max_hops() + 1) * dt;
   w.spec.duration_s = std::ceil((bound + 30 * dt) / dt) * dt;
   return w;
 }

@@ -106,7 +106,7 @@ class BulletEngine final : public Engine {
  public:
   BulletEngine(const model::World& world, const EngineOptions& options)
       : robot_(world.robot),
-        params_(world.params),
+        params_(model::PerRobotOf(world, [&](int i) { return world.ParamsOf(i); })),
         bullet_(world.spec.bullet),
         threads_(core::ResolveThreads(options.threads)) {}
 
@@ -175,14 +175,16 @@ class BulletEngine final : public Engine {
   // settles a copy of the start at rest and measures the support; restores the start
   void MeasureSupport(const model::World& world);
   // each robot's least time with its wheel force capped at mu times its load, and the team's
-  void ReportTractionBound(const model::World& world, const TractionModel& traction);
+  void ReportTractionBound(const model::World& world,
+                           const model::PerRobot<TractionModel>& traction);
 
   model::RobotDescription robot_;
-  model::DiffDriveParams params_;
+  // per robot in a heterogeneous team (README, "Heterogeneous teams"), else one for the team
+  model::PerRobot<model::DiffDriveParams> params_;
   model::BulletSpec bullet_;
   Eigen::Vector3d p_BR_ = Eigen::Vector3d::Zero();  // right wheel centre in B
   Eigen::Vector3d p_BL_ = Eigen::Vector3d::Zero();  // left wheel centre in B
-  double rest_height_m_ = 0.0;
+  model::PerRobot<double> rest_height_m_;
   double reach_m_ = 0.0;  // bounding radius about the base's centre of mass (RobotReach)
 
   RoundPlaneCollision::CreateFunc round_plane_, plane_round_;
@@ -201,7 +203,7 @@ class BulletEngine final : public Engine {
 
   // reporting
   Eigen::Vector3d a_BR_ = Eigen::Vector3d::UnitY(), a_BL_ = Eigen::Vector3d::UnitY();  // axes
-  TipTorques tips_;
+  model::PerRobot<TipTorques> tips_;  // each robot's onsets (one for identical robots)
   model::RigidReport report_;
   double t_s_ = 0.0;
   std::vector<unsigned char> tilt_warned_;
@@ -213,18 +215,25 @@ class BulletEngine final : public Engine {
 };
 
 core::Status BulletEngine::Build(const model::World& world) {
-  builder_ = std::make_unique<RobotBuilder>(robot_, params_, bullet_, world.spec.ground);
+  builder_ = std::make_unique<RobotBuilder>(robot_, bullet_, world.spec.ground);
 
   // rest height: the wheel centres sit one radius above the ground
   const model::Joint& jr = robot_.joints[robot_.right_wheel_joint];
   const model::Joint& jl = robot_.joints[robot_.left_wheel_joint];
   p_BR_ = (robot_.X_BL_zero[jr.parent_link] * jr.X_PJ).translation();
   p_BL_ = (robot_.X_BL_zero[jl.parent_link] * jl.X_PJ).translation();
-  rest_height_m_ = builder_->rest_height_m();
+  rest_height_m_ =
+      model::PerRobotOf(world, [&](int i) { return builder_->RestHeight(world.ParamsOf(i).r_m); });
   a_BR_ = robot_.X_BL_zero[jr.parent_link].linear() * jr.X_PJ.linear() * jr.axis_J.normalized();
   a_BL_ = robot_.X_BL_zero[jl.parent_link].linear() * jl.X_PJ.linear() * jl.axis_J.normalized();
   gContactAddedCallback = &RobotContactAdded;
-  reach_m_ = RobotReach(robot_, builder_->X_BP());
+  // the widest wheels of the team bound every robot's reach
+  double widest = 1.0;
+  for (const model::RobotVariation& v : world.spec.variations) {
+    widest = std::max(widest, v.wheel_radius_scale);
+  }
+  reach_m_ =
+      RobotReach(widest == 1.0 ? robot_ : model::ScaleRobot(robot_, 1.0, widest), builder_->X_BP());
 
   // what every island's world is made of (island.h): gravity, solver and contact parameters,
   // the ground, and the closed-form wheel and caster contact (round_plane_collision.h)
@@ -241,7 +250,13 @@ core::Status BulletEngine::Build(const model::World& world) {
   // the robots, then the islands of those that may touch in the first tick
   robots_.reserve(world.spec.robots.size());
   builder_->Reserve(world.spec.robots.size());
-  for (const model::InitialState& s : world.spec.robots) robots_.push_back(builder_->Build(s));
+  for (int i = 0; i < static_cast<int>(world.spec.robots.size()); ++i) {
+    const std::size_t u = static_cast<std::size_t>(i);
+    robots_.push_back(builder_->Build(
+        world.spec.robots[u],
+        world.spec.variations.empty() ? model::RobotVariation{} : world.spec.variations[u],
+        world.ParamsOf(i)));
+  }
   Regroup(world.spec.dt_s);
   // kinematics and collider transforms before the first step, once the colliders are in their
   // islands' worlds (the order in which Bullet then pairs them is the order its solver uses)
@@ -295,7 +310,7 @@ Eigen::Vector2d BulletEngine::WheelSlip(int i) const {
     // the rim's lowest point: straight down from the centre within the wheel's plane
     Eigen::Vector3d down = -(up - up.dot(a_W) * a_W);
     down.normalize();
-    const Eigen::Vector3d v_contact = v_centre + w_wheel.cross(params_.r_m * down);
+    const Eigen::Vector3d v_contact = v_centre + w_wheel.cross(params_[i].r_m * down);
     return -v_contact.dot(fwd);
   };
   return {slip(p_BR_, a_BR_, robots_[i].right_link), slip(p_BL_, a_BL_, robots_[i].left_link)};
@@ -601,7 +616,7 @@ void BulletEngine::RecordTilt(int i) {
   const double roll = std::atan2(R(2, 1), R(2, 2));
   if (std::max(std::abs(pitch), std::abs(roll)) * kRadToDeg <= kTiltWarning_deg) return;
   tilt_warned_[i] = 1;
-  report_.warnings.push_back({"tilt", TiltWarning(i, t_s_, roll, pitch, tips_)});
+  report_.warnings.push_back({"tilt", TiltWarning(i, t_s_, roll, pitch, tips_[i])});
 }
 
 void BulletEngine::MeasureSupport(const model::World& world) {
@@ -623,10 +638,14 @@ void BulletEngine::MeasureSupport(const model::World& world) {
   const std::vector<Eigen::Vector2d> zero(robots_.size(), Eigen::Vector2d::Zero());
   // the support is a measurement: the solver runs its full count of sweeps (a robot on more than
   // three contacts is statically indeterminate, and an early exit leaves its loads unconverged)
-  // The robots are identical: robot 0's island alone is settled (a cost that does not grow with
-  // the team), and its support is every robot's.
+  // Identical robots: robot 0's island alone is settled (a cost that does not grow with the
+  // team), and its support is every robot's. A heterogeneous team settles every island.
+  const bool alike = world.spec.variations.empty();
   SetSolverTolerance(0.0);
-  if (!robots_.empty()) StepIsland(robots_[0].island, zero, kSettleStep_s, kSettleSteps);
+  if (alike && !robots_.empty()) StepIsland(robots_[0].island, zero, kSettleStep_s, kSettleSteps);
+  for (int k = 0; !alike && k < static_cast<int>(islands_.size()); ++k) {
+    StepIsland(k, zero, kSettleStep_s, kSettleSteps);
+  }
   SetSolverTolerance(bullet_.solver_tolerance_mps);
   const ContactState c = contacts_;
   ClearContacts(&contacts_);
@@ -634,49 +653,57 @@ void BulletEngine::MeasureSupport(const model::World& world) {
   start.Restore(all, robots_);
   last_step_pose_.clear();
   // no contact remembers the settle: every robot starts its first tick alike
-  if (!robots_.empty()) {
-    btDispatcher& d = *islands_[robots_[0].island]->world().getDispatcher();
+  for (const auto& island : islands_) {
+    if (alike && island.get() != islands_[robots_[0].island].get()) continue;
+    btDispatcher& d = *island->world().getDispatcher();
     for (int m = 0; m < d.getNumManifolds(); ++m) d.getManifoldByIndexInternal(m)->clearManifold();
   }
 
-  const MassInBase mass = WholeRobotMass(robot_, rest_height_m_);
-  const double weight = mass.mass_kg * kGravity_mps2;
-  const model::Link& wr = robot_.links[robots_.empty() ? 0 : robots_[0].right_link + 1];
-  const model::Link& wl = robot_.links[robots_.empty() ? 0 : robots_[0].left_link + 1];
-  const double mu_r = wr.contact.lateral.value_or(world.spec.ground.friction);
-  const double mu_l = wl.contact.lateral.value_or(world.spec.ground.friction);
   report_.support.resize(robots_.size());
+  std::vector<TipTorques> tips;
+  std::vector<TractionModel> traction;
   for (std::size_t i = 0; i < robots_.size(); ++i) {
-    const std::size_t from = robots_[i].island == robots_[0].island ? i : 0;  // settled, or alike
+    // settled: the robot itself, or robot 0 for a robot of a team of identical robots
+    const std::size_t from = alike && robots_[i].island != robots_[0].island ? 0 : i;
+    const model::RobotVariation v = alike ? model::RobotVariation{} : world.spec.variations[i];
+    const model::DiffDriveParams& p = params_[i];
+    const MassInBase mass = WholeRobotMass(
+        alike ? robot_ : model::ScaleRobot(robot_, v.mass_scale, v.wheel_radius_scale),
+        rest_height_m_[i]);
+    const double ground_mu = v.friction.value_or(world.spec.ground.friction);
+    const double mu_r = robot_.links[robots_[i].right_link + 1].contact.lateral.value_or(ground_mu);
+    const double mu_l = robot_.links[robots_[i].left_link + 1].contact.lateral.value_or(ground_mu);
     const double n_r = c.ground_N[from][robots_[i].right_link + 1];
     const double n_l = c.ground_N[from][robots_[i].left_link + 1];
-    report_.support[i].wheel_load_fraction = (n_r + n_l) / weight;
-    report_.support[i].slip_torque_Nm = std::min(mu_r * n_r, mu_l * n_l) * params_.r_m;
-  }
-  // the closed-form onset torques from robot 0's casters
-  std::optional<double> rear, front;
-  if (!robots_.empty()) {
-    for (double x : c.support_x_B[0]) {
+    report_.support[i].wheel_load_fraction = (n_r + n_l) / (mass.mass_kg * kGravity_mps2);
+    report_.support[i].slip_torque_Nm = std::min(mu_r * n_r, mu_l * n_l) * p.r_m;
+    if (alike && i > 0) continue;
+    // the closed-form onset torques from its casters (robot 0's for identical robots)
+    std::optional<double> rear, front;
+    for (double x : c.support_x_B[i]) {
       if (x < 0.0) rear = std::min(rear.value_or(x), x);
       if (x > 0.0) front = std::max(front.value_or(x), x);
     }
+    tips.push_back(ComputeTipTorques(mass, p, rear, front));
+    TractionModel t;
+    t.mass = mass;
+    t.r_m = p.r_m;
+    t.Iw_kgm2 = p.Iw_kgm2;
+    t.mu = std::min(mu_r, mu_l);
+    t.rest_wheel_N =
+        c.ground_N[i][robots_[i].right_link + 1] + c.ground_N[i][robots_[i].left_link + 1];
+    t.rear_x_m = rear;
+    t.front_x_m = front;
+    t.tau_max_Nm = world.TauMaxOf(static_cast<int>(i));
+    traction.push_back(t);
   }
-  tips_ = ComputeTipTorques(mass, params_, rear, front);
-  TractionModel traction;
-  traction.mass = mass;
-  traction.r_m = params_.r_m;
-  traction.Iw_kgm2 = params_.Iw_kgm2;
-  traction.mu = std::min(mu_r, mu_l);
-  traction.rest_wheel_N = robots_.empty() ? 0.0
-                                          : c.ground_N[0][robots_[0].right_link + 1] +
-                                                c.ground_N[0][robots_[0].left_link + 1];
-  traction.rear_x_m = rear;
-  traction.front_x_m = front;
-  traction.tau_max_Nm = world.spec.tau_max_Nm;
-  ReportTractionBound(world, traction);
+  if (robots_.empty()) return;
+  tips_ = alike ? model::PerRobot<TipTorques>(tips[0]) : model::PerRobot<TipTorques>(tips);
+  ReportTractionBound(world, alike ? model::PerRobot<TractionModel>(traction[0])
+                                   : model::PerRobot<TractionModel>(traction));
   // a torque the wheels cannot hold at rest: they slip from the first tick
-  const double tau_max = world.spec.tau_max_Nm;
   for (std::size_t i = 0; i < report_.support.size(); ++i) {
+    const double tau_max = world.TauMaxOf(static_cast<int>(i));
     if (tau_max <= report_.support[i].slip_torque_Nm) continue;
     report_.warnings.push_back(
         {"slip_at_rest",
@@ -685,23 +712,26 @@ void BulletEngine::MeasureSupport(const model::World& world) {
              std::to_string(report_.support[i].slip_torque_Nm) + " N m = mu N r, with " +
              std::to_string(100.0 * report_.support[i].wheel_load_fraction) +
              " % of its weight on the driven wheels): expect slip"});
-    break;  // once: the robots are identical
+    break;  // once: the first robot that will
   }
 }
 
-void BulletEngine::ReportTractionBound(const model::World& world, const TractionModel& traction) {
+void BulletEngine::ReportTractionBound(const model::World& world,
+                                       const model::PerRobot<TractionModel>& traction) {
   // each robot's least time: the forward speed change at the traction limit, or T*_i (C + Iw, the
   // torque limit, which also holds the turn) if longer; the team's as T_d is: d_i dt + that
-  const Eigen::Vector2d q_r = world.ReferenceWheelSpeeds(0.0);
-  const double v_ref = 0.5 * params_.r_m * (q_r[0] + q_r[1]);
-  const Eigen::Matrix2d C = params_.C(true);
+  const model::ReferenceSegment& ref = world.spec.ReferenceAt(0.0);
   const std::vector<int> hops = world.graph.HopsFromPinned();
   double bound = 0.0;
   for (std::size_t i = 0; i < report_.support.size(); ++i) {
+    const model::DiffDriveParams& p = params_[i];
+    const Eigen::Vector2d q_r = p.WheelSpeeds(ref.v_mps, ref.omega_radps);
+    const double v_ref = 0.5 * p.r_m * (q_r[0] + q_r[1]);
     const model::InitialState& s = world.spec.robots[i];
-    const Eigen::Vector2d q0 = params_.WheelSpeeds(s.v_mps, s.omega_radps);
-    const double t_star = (C * (q_r - q0)).cwiseAbs().maxCoeff() / world.spec.tau_max_Nm;
-    const double t = std::max(t_star, TractionTime(traction, v_ref - s.v_mps));
+    const Eigen::Vector2d q0 = p.WheelSpeeds(s.v_mps, s.omega_radps);
+    const double t_star =
+        (p.C(true) * (q_r - q0)).cwiseAbs().maxCoeff() / world.TauMaxOf(static_cast<int>(i));
+    const double t = std::max(t_star, TractionTime(traction[i], v_ref - s.v_mps));
     report_.support[i].traction_time_s = t;
     bound = std::max(bound, hops[i] * world.spec.dt_s + t);
   }
@@ -809,7 +839,7 @@ BulletStats BulletEngine::stats() const {
 core::Status BulletEngine::CheckRobot(int i, const Eigen::Vector2d& tau) {
   const btMultiBody& mb = *robots_[i].body;
   const auto stop = [&](const StopState& st, const std::string& what) -> core::Status {
-    model::Anomaly a = ClassifyStop(st, tips_, what);
+    model::Anomaly a = ClassifyStop(st, tips_[i], what);
     a.robot = i;
     a.t_s = t_s_;
     const std::string message = "robot " + std::to_string(i) + " (link " + robot_.links[0].name +
@@ -849,9 +879,9 @@ core::Status BulletEngine::CheckRobot(int i, const Eigen::Vector2d& tau) {
     return stop(
         st, "tilt " + std::to_string(tilt_deg) + " deg > " + std::to_string(kMaxTilt_deg) + " deg");
   }
-  if (std::abs(st.z_m - rest_height_m_) > kMaxHeightError_r * params_.r_m) {
+  if (std::abs(st.z_m - rest_height_m_[i]) > kMaxHeightError_r * params_[i].r_m) {
     return stop(st, "base height " + std::to_string(st.z_m) + " m, at rest " +
-                        std::to_string(rest_height_m_) + " m");
+                        std::to_string(rest_height_m_[i]) + " m");
   }
   return core::Ok{};
 }

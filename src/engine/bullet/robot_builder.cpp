@@ -60,14 +60,9 @@ double RobotReach(const model::RobotDescription& robot, const Eigen::Isometry3d&
   return reach + X_BP.translation().norm();
 }
 
-RobotBuilder::RobotBuilder(const model::RobotDescription& robot,
-                           const model::DiffDriveParams& params, const model::BulletSpec& bullet,
+RobotBuilder::RobotBuilder(const model::RobotDescription& robot, const model::BulletSpec& bullet,
                            const model::GroundSpec& ground)
-    : robot_(robot),
-      params_(params),
-      bullet_(bullet),
-      ground_(ground),
-      rest_height_m_(robot.BaseRestHeight(params.r_m)) {
+    : robot_(robot), bullet_(bullet), ground_(ground) {
   BuildShapes();
 }
 
@@ -75,62 +70,80 @@ void RobotBuilder::BuildShapes() {
   inertia_.reserve(robot_.links.size());
   link_shape_.assign(robot_.links.size(), nullptr);
   for (std::size_t li = 0; li < robot_.links.size(); ++li) {
-    const model::Link& link = robot_.links[li];
-    inertia_.push_back(Diagonalise(link));
-    if (link.collisions.empty()) continue;
-    auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
-    const Eigen::Isometry3d X_PL = inertia_[li].X_LP.inverse();
-    for (const model::Collision& c : link.collisions) {
-      const model::Geometry& g = c.geometry;
-      std::unique_ptr<btCollisionShape> shape;
-      switch (g.type) {
-        case model::GeometryType::kBox: {
-          const Eigen::Vector3d half = 0.5 * g.box_size_m;
-          shape = std::make_unique<btBoxShape>(ToBt(half));
-          shape->setMargin(std::min(kShapeMargin_m, 0.25 * half.minCoeff()));
-          break;
-        }
-        case model::GeometryType::kCylinder: {
-          // URDF's cylinder runs along its shape frame's z axis: Bullet's btCylinderShapeZ, not
-          // the default y-axis btCylinderShape
-          shape = std::make_unique<btCylinderShapeZ>(
-              btVector3(g.radius_m, g.radius_m, 0.5 * g.length_m));
-          shape->setMargin(std::min(kShapeMargin_m, 0.25 * std::min(g.radius_m, 0.5 * g.length_m)));
-          break;
-        }
-        case model::GeometryType::kSphere:
-          shape = std::make_unique<btSphereShape>(g.radius_m);  // margin = radius, exact
-          break;
-        case model::GeometryType::kMesh:
-          TOCSIM_CHECK(false && "the URDF reader refuses collision meshes");
-          break;
-      }
-      compound->addChildShape(ToBt(X_PL * c.X_LG), shape.get());
-      shapes_.push_back(std::move(shape));
-    }
-    link_shape_[li] = compound.get();
-    shapes_.push_back(std::move(compound));
+    inertia_.push_back(Diagonalise(robot_.links[li]));
+    if (!robot_.links[li].collisions.empty()) link_shape_[li] = MakeLinkShape(li, 1.0);
   }
 }
 
-RobotHandles RobotBuilder::Build(const model::InitialState& s) {
-  std::unique_ptr<btMultiBody> mb = MakeMultiBody();
+btCompoundShape* RobotBuilder::MakeLinkShape(std::size_t li, double radius_scale) {
+  const model::Link& link = robot_.links[li];
+  auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
+  const Eigen::Isometry3d X_PL = inertia_[li].X_LP.inverse();
+  for (const model::Collision& c : link.collisions) {
+    const model::Geometry& g = c.geometry;
+    std::unique_ptr<btCollisionShape> shape;
+    switch (g.type) {
+      case model::GeometryType::kBox: {
+        const Eigen::Vector3d half = 0.5 * g.box_size_m;
+        shape = std::make_unique<btBoxShape>(ToBt(half));
+        shape->setMargin(std::min(kShapeMargin_m, 0.25 * half.minCoeff()));
+        break;
+      }
+      case model::GeometryType::kCylinder: {
+        // URDF's cylinder runs along its shape frame's z axis: Bullet's btCylinderShapeZ, not
+        // the default y-axis btCylinderShape
+        const double radius = radius_scale * g.radius_m;
+        shape = std::make_unique<btCylinderShapeZ>(btVector3(radius, radius, 0.5 * g.length_m));
+        shape->setMargin(std::min(kShapeMargin_m, 0.25 * std::min(radius, 0.5 * g.length_m)));
+        break;
+      }
+      case model::GeometryType::kSphere:
+        // margin = radius, exact
+        shape = std::make_unique<btSphereShape>(radius_scale * g.radius_m);
+        break;
+      case model::GeometryType::kMesh:
+        TOCSIM_CHECK(false && "the URDF reader refuses collision meshes");
+        break;
+    }
+    compound->addChildShape(ToBt(X_PL * c.X_LG), shape.get());
+    shapes_.push_back(std::move(shape));
+  }
+  btCompoundShape* out = compound.get();
+  shapes_.push_back(std::move(compound));
+  return out;
+}
+
+btCompoundShape* RobotBuilder::WheelShape(std::size_t li, double radius_scale) {
+  if (radius_scale == 1.0 || link_shape_[li] == nullptr) return link_shape_[li];
+  for (const auto& [key, shape] : wheel_shapes_) {
+    if (key.first == li && key.second == radius_scale) return shape;
+  }
+  btCompoundShape* shape = MakeLinkShape(li, radius_scale);
+  wheel_shapes_.push_back({{li, radius_scale}, shape});
+  return shape;
+}
+
+RobotHandles RobotBuilder::Build(const model::InitialState& s, const model::RobotVariation& v,
+                                 const model::DiffDriveParams& params) {
+  std::unique_ptr<btMultiBody> mb = MakeMultiBody(v.mass_scale);
   RobotHandles h;
   h.body = mb.get();
   h.right_link = robot_.joints[robot_.right_wheel_joint].child_link - 1;
   h.left_link = robot_.joints[robot_.left_wheel_joint].child_link - 1;
-  SetInitialState(s, h);
+  SetInitialState(s, params, h);
   // the robot's objects join a Bullet world when Regroup puts them into an island
-  AddColliders(&h);
+  AddColliders(v, &h);
   AddJointLimits(&h);
   bodies_.push_back(std::move(mb));
   return h;
 }
 
-std::unique_ptr<btMultiBody> RobotBuilder::MakeMultiBody() const {
+std::unique_ptr<btMultiBody> RobotBuilder::MakeMultiBody(double mass_scale) const {
   const int n_links = static_cast<int>(robot_.links.size()) - 1;  // Bullet's links exclude the base
   const PrincipalInertia& base = inertia_[0];
-  auto mb = std::make_unique<btMultiBody>(n_links, robot_.links[0].mass_kg, ToBt(base.moments_kgm2),
+  // a scaled robot keeps its principal frames: s I has the eigenvectors of I
+  auto mb = std::make_unique<btMultiBody>(n_links, mass_scale * robot_.links[0].mass_kg,
+                                          ToBt(Eigen::Vector3d(mass_scale * base.moments_kgm2)),
                                           /*fixedBase=*/false, /*canSleep=*/false);
   // the tree: URDF link k > 0 is Bullet link k - 1, and parents precede children in both
   for (int k = 1; k <= n_links; ++k) {
@@ -147,16 +160,17 @@ std::unique_ptr<btMultiBody> RobotBuilder::MakeMultiBody() const {
     const btVector3 pivot_to_com = ToBt(Eigen::Vector3d(-X_PcJ.translation()));
     const btVector3 axis = ToBt(Eigen::Vector3d(X_PcJ.linear() * j.axis_J.normalized()));
     const int parent_index = j.parent_link - 1;
-    const double mass = link.mass_kg;
+    const double mass = mass_scale * link.mass_kg;
+    const btVector3 moments = ToBt(Eigen::Vector3d(mass_scale * child.moments_kgm2));
     switch (j.type) {
       case model::JointType::kFixed:
-        mb->setupFixed(k - 1, mass, ToBt(child.moments_kgm2), parent_index, rot_parent_to_this,
-                       parent_com_to_pivot, pivot_to_com);
+        mb->setupFixed(k - 1, mass, moments, parent_index, rot_parent_to_this, parent_com_to_pivot,
+                       pivot_to_com);
         break;
       case model::JointType::kContinuous:
       case model::JointType::kRevolute:
-        mb->setupRevolute(k - 1, mass, ToBt(child.moments_kgm2), parent_index, rot_parent_to_this,
-                          axis, parent_com_to_pivot, pivot_to_com, true);
+        mb->setupRevolute(k - 1, mass, moments, parent_index, rot_parent_to_this, axis,
+                          parent_com_to_pivot, pivot_to_com, true);
         break;
     }
     // no joint damping or friction: the paper's motors apply exactly tau
@@ -174,11 +188,13 @@ std::unique_ptr<btMultiBody> RobotBuilder::MakeMultiBody() const {
   return mb;
 }
 
-void RobotBuilder::SetInitialState(const model::InitialState& s, const RobotHandles& h) const {
+void RobotBuilder::SetInitialState(const model::InitialState& s,
+                                   const model::DiffDriveParams& params,
+                                   const RobotHandles& h) const {
   btMultiBody* mb = h.body;
   // pose: base link resting on the ground (its origin, the axle midpoint, one wheel radius up)
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-  X_WB.translation() = Eigen::Vector3d(s.x_m, s.y_m, rest_height_m_);
+  X_WB.translation() = Eigen::Vector3d(s.x_m, s.y_m, RestHeight(params.r_m));
   X_WB.linear() = Eigen::AngleAxisd(s.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Isometry3d X_WP = X_WB * inertia_[0].X_LP;
   mb->setBaseWorldTransform(ToBt(X_WP));
@@ -189,24 +205,27 @@ void RobotBuilder::SetInitialState(const model::InitialState& s, const RobotHand
   const Eigen::Vector3d p_BoPo_W = X_WP.translation() - X_WB.translation();
   mb->setBaseVel(ToBt(Eigen::Vector3d(v_WBo + w_W.cross(p_BoPo_W))));
   mb->setBaseOmega(ToBt(w_W));
-  const Eigen::Vector2d q = params_.WheelSpeeds(s.v_mps, s.omega_radps);
+  const Eigen::Vector2d q = params.WheelSpeeds(s.v_mps, s.omega_radps);
   mb->setJointVel(h.right_link, robot_.right_sign * q[0]);
   mb->setJointVel(h.left_link, robot_.left_sign * q[1]);
 }
 
-void RobotBuilder::AddColliders(RobotHandles* h) {
+void RobotBuilder::AddColliders(const model::RobotVariation& v, RobotHandles* h) {
   btMultiBody* mb = h->body;
   const int n_links = static_cast<int>(robot_.links.size()) - 1;
   // colliders, one per link with shapes, each with its own friction (PyBullet's <contact>)
   const model::GroundSpec& gs = ground_;
+  const double friction = v.friction.value_or(gs.friction);
   const double restitution = std::sqrt(gs.restitution);  // the ground carries the other factor
   for (int k = 0; k <= n_links; ++k) {
     if (!link_shape_[k]) continue;
     const model::Link& link = robot_.links[k];
     auto col = std::make_unique<btMultiBodyLinkCollider>(mb, k - 1);
-    col->setCollisionShape(link_shape_[k]);
+    const bool wheel = k == h->right_link + 1 || k == h->left_link + 1;
+    col->setCollisionShape(wheel ? WheelShape(static_cast<std::size_t>(k), v.wheel_radius_scale)
+                                 : link_shape_[k]);
     // Bullet multiplies the two bodies' friction; the ground's is 1, so the link's value rules
-    col->setFriction(link.contact.lateral.value_or(gs.friction));
+    col->setFriction(link.contact.lateral.value_or(friction));
     col->setRollingFriction(link.contact.rolling.value_or(gs.rolling_friction));
     col->setSpinningFriction(link.contact.spinning.value_or(gs.spinning_friction));
     col->setRestitution(restitution);

@@ -36,38 +36,48 @@ class RobotBuilder {
  public:
   /// Diagonalises each link's inertia and makes its collision shapes. The URDF reader has
   /// rejected collision meshes already.
-  RobotBuilder(const model::RobotDescription& robot, const model::DiffDriveParams& params,
-               const model::BulletSpec& bullet, const model::GroundSpec& ground);
+  RobotBuilder(const model::RobotDescription& robot, const model::BulletSpec& bullet,
+               const model::GroundSpec& ground);
   RobotBuilder(const RobotBuilder&) = delete;
   RobotBuilder& operator=(const RobotBuilder&) = delete;
 
   /// One robot resting on the ground at s's pose, its base and wheels moving at s's (v, omega)
   /// without slip, with its colliders (user index: the robot's number, the count built before)
-  /// and the limits of its revolute joints other than the wheels. It joins no world.
-  RobotHandles Build(const model::InitialState& s);
+  /// and the limits of its revolute joints other than the wheels. It joins no world. `v`: its
+  /// departures from the URDF (a heterogeneous team: masses and inertias scaled, wider wheels,
+  /// its own ground friction); `params`, its parameters (the URDF's scaled by v).
+  RobotHandles Build(const model::InitialState& s, const model::RobotVariation& v,
+                     const model::DiffDriveParams& params);
   void Reserve(std::size_t robots) { bodies_.reserve(robots); }
 
   /// The base's principal frame P in B (Bullet's base frame).
   const Eigen::Isometry3d& X_BP() const { return inertia_[0].X_LP; }
-  /// The base origin's height at rest: the wheel centres one radius above the ground (m).
-  double rest_height_m() const { return rest_height_m_; }
+  /// The base origin's height at rest for wheels of radius r_m: the wheel centres one radius above
+  /// the ground (m).
+  double RestHeight(double r_m) const { return robot_.BaseRestHeight(r_m); }
 
  private:
   void BuildShapes();
-  // the robot's tree of links and joints, without pose or colliders
-  std::unique_ptr<btMultiBody> MakeMultiBody() const;
-  void SetInitialState(const model::InitialState& s, const RobotHandles& h) const;
-  void AddColliders(RobotHandles* h);
+  // link li's compound shape with its cylinders' and spheres' radii times radius_scale (owned by
+  // shapes_)
+  btCompoundShape* MakeLinkShape(std::size_t li, double radius_scale);
+  // a wheel link's shape for wheels radius_scale times as wide: made once per scale
+  btCompoundShape* WheelShape(std::size_t li, double radius_scale);
+  // the robot's tree of links and joints, masses and inertias times mass_scale, without pose or
+  // colliders
+  std::unique_ptr<btMultiBody> MakeMultiBody(double mass_scale) const;
+  void SetInitialState(const model::InitialState& s, const model::DiffDriveParams& params,
+                       const RobotHandles& h) const;
+  void AddColliders(const model::RobotVariation& v, RobotHandles* h);
   void AddJointLimits(RobotHandles* h);
 
   model::RobotDescription robot_;
-  model::DiffDriveParams params_;
   model::BulletSpec bullet_;  // the robot colliders point at its robot_friction
   model::GroundSpec ground_;
-  double rest_height_m_ = 0.0;
   std::vector<PrincipalInertia> inertia_;                  // per URDF link
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;  // children, then compounds
   std::vector<btCompoundShape*> link_shape_;               // per URDF link, null when none
+  std::vector<std::pair<std::pair<std::size_t, double>, btCompoundShape*>> wheel_shapes_;
   std::vector<std::unique_ptr<btMultiBody>> bodies_;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits_;

@@ -23,15 +23,17 @@ constexpr int kBlock = 16384;
 class IdealEngine final : public Engine {
  public:
   IdealEngine(const model::World& world, const EngineOptions& options)
-      : params_(world.params),
+      : params_(model::PerRobotOf(world, [&](int i) { return world.ParamsOf(i); })),
         wheel_inertia_(world.spec.wheel_inertia),
-        Cinv_(world.params.Cinv(wheel_inertia_)),
-        z_m_(world.robot.BaseRestHeight(world.params.r_m)) {
+        Cinv_(model::PerRobotOf(
+            world, [&](int i) { return world.ParamsOf(i).Cinv(world.spec.wheel_inertia); })),
+        z_m_(model::PerRobotOf(
+            world, [&](int i) { return world.robot.BaseRestHeight(world.ParamsOf(i).r_m); })) {
     const std::size_t n = world.spec.robots.size();
     for (std::vector<double>* a : {&x_, &y_, &yaw_, &qR_, &qL_}) a->resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       const model::InitialState& s = world.spec.robots[i];
-      const Eigen::Vector2d q = params_.WheelSpeeds(s.v_mps, s.omega_radps);
+      const Eigen::Vector2d q = params_[i].WheelSpeeds(s.v_mps, s.omega_radps);
       x_[i] = s.x_m;
       y_[i] = s.y_m;
       yaw_[i] = s.yaw_rad;
@@ -53,11 +55,12 @@ class IdealEngine final : public Engine {
         r.x_m = x_[i];
         r.y_m = y_[i];
         r.yaw_rad = yaw_[i];
-        r.z_m = z_m_;  // flat ground: no roll, no pitch
+        const model::DiffDriveParams& p = params_[static_cast<std::size_t>(i)];
+        r.z_m = z_m_[static_cast<std::size_t>(i)];  // flat ground: no roll, no pitch
         r.roll_rad = 0.0;
         r.pitch_rad = 0.0;
-        r.v_mps = params_.V(q);
-        r.omega_radps = params_.Omega(q);
+        r.v_mps = p.V(q);
+        r.omega_radps = p.Omega(q);
         r.q = q;
         r.slip_mps.setZero();
       }
@@ -104,12 +107,14 @@ class IdealEngine final : public Engine {
     for (int i = lo; i < hi; ++i) {
       // exact ZOH update: q_{k+1} = q_k + dt C^-1 tau_k (ALGORITHM.md section 3)
       const Eigen::Vector2d q0(qR_[i], qL_[i]);
-      const Eigen::Vector2d qdot = Cinv_ * tau[i];
+      const std::size_t u = static_cast<std::size_t>(i);
+      const model::DiffDriveParams& p = params_[u];
+      const Eigen::Vector2d qdot = Cinv_[u] * tau[i];
       const Eigen::Vector2d q1 = q0 + dt * qdot;
       // v and omega are linear over the tick, so yaw is quadratic and exact; the position
       // integrals of v cos(yaw), v sin(yaw) use Gauss-Legendre quadrature
-      const double v0 = params_.V(q0), w0 = params_.Omega(q0);
-      const double v1 = params_.V(q1), w1 = params_.Omega(q1);
+      const double v0 = p.V(q0), w0 = p.Omega(q0);
+      const double v1 = p.V(q1), w1 = p.Omega(q1);
       const double yaw = yaw_[i];
       double dx = 0.0, dy = 0.0;
       for (int g = 0; g < 3; ++g) {
@@ -129,10 +134,11 @@ class IdealEngine final : public Engine {
     return bad;
   }
 
-  model::DiffDriveParams params_;
+  // per robot in a heterogeneous team, else one for the team (model/per_robot.h)
+  model::PerRobot<model::DiffDriveParams> params_;
   bool wheel_inertia_;  // c1 includes Iw (the world's model.wheel_inertia)
-  Eigen::Matrix2d Cinv_;
-  double z_m_;  // base height at rest: the ideal robots never leave the plane
+  model::PerRobot<Eigen::Matrix2d> Cinv_;
+  model::PerRobot<double> z_m_;  // base height at rest: the ideal robots never leave the plane
   std::vector<double> x_, y_, yaw_, qR_, qL_;  // per robot (m, m, rad, rad/s, rad/s)
   std::unique_ptr<core::WorkerPool> pool_;
 };
