@@ -67,8 +67,7 @@ py::array ReadOnlyView(const double* data, py::ssize_t rows, py::ssize_t cols, p
   return a;
 }
 
-py::dict ParamsDict(const tocsim::World& w) {
-  const tocsim::RobotParams p = w.params();
+py::dict ParamsDict(const tocsim::RobotParams& p) {
   py::dict d;
   d["m"] = p.m_kg;
   d["J"] = p.J_kgm2;
@@ -274,7 +273,8 @@ PYBIND11_MODULE(_tocsim, m) {
       .def_property_readonly("name", &tocsim::World::name)
       .def_property_readonly("file", &tocsim::World::file)
       .def_property_readonly("n_robots", &tocsim::World::n_robots)
-      .def_property_readonly("tau_max", &tocsim::World::tau_max_Nm, "N m per wheel")
+      .def_property_readonly(
+          "tau_max", [](const tocsim::World& w) { return w.tau_max_Nm(); }, "N m per wheel")
       .def_property_readonly("dt", &tocsim::World::dt_s, "control tick (s)")
       .def_property_readonly("duration", &tocsim::World::duration_s, "s")
       .def_property_readonly("ticks", &tocsim::World::ticks,
@@ -283,7 +283,15 @@ PYBIND11_MODULE(_tocsim, m) {
       .def_property_readonly("law", &tocsim::World::law)
       .def_property_readonly("engine", &tocsim::World::engine)
       .def_property_readonly("tol", &tocsim::World::tol, "convergence band, fraction of E0")
-      .def_property_readonly("params", &ParamsDict, "m, J, r, b, c1, c2, Iw (SI)")
+      .def_property_readonly(
+          "params", [](const tocsim::World& w) { return ParamsDict(w.params()); },
+          "the URDF's robot: m, J, r, b, c1, c2, Iw (SI)")
+      .def(
+          "robot_params", [](const tocsim::World& w, int i) { return ParamsDict(w.params(i)); },
+          py::arg("robot"), "robot i's own m, J, r, b, c1, c2, Iw (a heterogeneous team)")
+      .def(
+          "robot_tau_max", [](const tocsim::World& w, int i) { return w.tau_max_Nm(i); },
+          py::arg("robot"), "robot i's own torque limit (N m)")
       .def_property_readonly("graph", &GraphDict,
                              "edges (E, 2) [i, j]: j receives i; pinned (n,) bool; H = L + diag(p)")
       .def(

@@ -93,7 +93,13 @@ class World {
   /// The world's law ("timeopt", ..., or "plugin") and engine ("ideal" or "bullet").
   std::string law() const;
   std::string engine() const;
+  /// The URDF's robot: every robot's, unless the team is heterogeneous.
   RobotParams params() const;
+  /// Robot i's own parameters and torque limit (README, "Heterogeneous teams"); the team's when
+  /// its robots are identical. With wheels that differ, a law's wheel speeds are normalised
+  /// (times r_i / r) and its c1, c2 for robot i are params(i)'s divided by r_i / r.
+  RobotParams params(int robot) const;
+  double tau_max_Nm(int robot) const;
   /// Directed edges {i, j}: robot j receives robot i's wheel speeds; sorted by j, then i.
   std::vector<std::pair<int, int>> edges() const;
   /// The robots that see the reference.

@@ -74,9 +74,32 @@ std::string World::law() const {
   return c.plugin_path.empty() ? c.law : "plugin";
 }
 
+namespace {
+RobotParams Params(const model::DiffDriveParams& p, bool wheel_inertia) {
+  return {p.m_kg, p.J_kgm2, p.r_m, p.b_m, p.c1(wheel_inertia), p.c2(), p.Iw_kgm2};
+}
+
+void CheckRobot(const model::World& w, int robot) {
+  if (robot < 0 || robot >= w.n_robots()) {
+    throw Error(Error::Kind::kBadInput, "", 0, "robot",
+                "robot " + std::to_string(robot) + " is not one of the " +
+                    std::to_string(w.n_robots()) + " robots");
+  }
+}
+}  // namespace
+
 RobotParams World::params() const {
-  const model::DiffDriveParams& p = impl_->world.params;
-  return {p.m_kg, p.J_kgm2, p.r_m, p.b_m, p.c1(impl_->world.spec.wheel_inertia), p.c2(), p.Iw_kgm2};
+  return Params(impl_->world.params, impl_->world.spec.wheel_inertia);
+}
+
+RobotParams World::params(int robot) const {
+  CheckRobot(impl_->world, robot);
+  return Params(impl_->world.ParamsOf(robot), impl_->world.spec.wheel_inertia);
+}
+
+double World::tau_max_Nm(int robot) const {
+  CheckRobot(impl_->world, robot);
+  return impl_->world.TauMaxOf(robot);
 }
 
 std::vector<std::pair<int, int>> World::edges() const { return impl_->world.graph.edges(); }

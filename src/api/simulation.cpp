@@ -170,9 +170,11 @@ int Simulation::Step(std::span<const double> tau, std::span<const double> alpha)
   if (auto bad = api::NonFiniteTorque(tau, tick(), t_s())) {
     throw Error(Error::Kind::kBadInput, "", 0, "tau", *bad);
   }
-  const double tau_max = m.model_world.spec.tau_max_Nm;
   int clamped = 0;
-  for (double t : tau) clamped += (t > tau_max || t < -tau_max) ? 1 : 0;
+  for (std::size_t k = 0; k < tau.size(); ++k) {
+    const double tau_max = m.model_world.TauMaxOf(static_cast<int>(k / 2));  // each robot's own
+    clamped += (tau[k] > tau_max || tau[k] < -tau_max) ? 1 : 0;
+  }
 
   m.controller->Give(tau, alpha);
   m.Advance();

@@ -366,6 +366,15 @@ void FillFormation(const ControlSetup& setup, tocsim_plugin_setup* s,
   s->w_bound = f.w_bound_radps;
 }
 
+// the setup's arrays (revisions 2 and 4), which the plugin may keep pointers into until destroy:
+// the buffers are moved into the result, never copied
+std::vector<std::vector<double>> FillArrays(const ControlSetup& setup, tocsim_plugin_setup* s) {
+  std::vector<std::vector<double>> arrays(2);
+  FillFormation(setup, s, &arrays[0]);
+  FillTeam(setup, s, &arrays[1]);
+  return arrays;
+}
+
 }  // namespace
 
 std::string BuiltPluginDir() { return TOCSIM_PLUGIN_DIR; }
@@ -504,9 +513,7 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
   s.dt = setup.dt_s;
   s.gain = setup.gain;
   s.alpha_max = setup.alpha_max;
-  std::vector<double> offsets, team;
-  FillFormation(setup, &s, &offsets);
-  FillTeam(setup, &s, &team);
+  std::vector<std::vector<double>> arrays = FillArrays(setup, &s);
   void* handle = nullptr;
   {
     const InPlugin inside("the plugin '" + name + "' (" + path +
@@ -525,10 +532,6 @@ core::Result<std::unique_ptr<Controller>> LoadPluginController(const std::string
                                  " (allowed: 0 to " + std::to_string(TOCSIM_PLUGIN_MAX_MESSAGE) +
                                  " doubles)");
   }
-  // moved, not copied: the plugin holds pointers into their buffers
-  std::vector<std::vector<double>> arrays;
-  arrays.push_back(std::move(offsets));
-  arrays.push_back(std::move(team));
   return std::unique_ptr<Controller>(std::make_unique<PluginController>(
       std::move(lib), api, handle, name, path, s.n, message_size, s.dt, std::move(arrays)));
 }

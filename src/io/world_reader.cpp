@@ -1073,15 +1073,7 @@ core::Result<model::World> LoadWorldFromText(const std::string& yaml_text, const
   auto params = model::DeriveParams(world.robot);
   if (!params) return params.error();
   world.params = *params;
-  // a heterogeneous team: each robot's own parameters and torque limit
-  if (!s.variations.empty()) {
-    world.robot_params.reserve(s.variations.size());
-    world.robot_tau_max_Nm.reserve(s.variations.size());
-    for (const model::RobotVariation& v : s.variations) {
-      world.robot_params.push_back(world.params.Scaled(v.mass_scale, v.wheel_radius_scale));
-      world.robot_tau_max_Nm.push_back(v.tau_max_Nm.value_or(s.tau_max_Nm));
-    }
-  }
+  model::ResolveVariations(&world);  // a heterogeneous team: each robot's own parameters
   if (auto st = CheckWorldScales(world); !st) return st.error();
   if (auto st = PlaceFormation(&world); !st) return model::Relocate(st.error(), s.overrides);
 

@@ -47,6 +47,15 @@ bool World::wheel_radii_differ() const {
   return false;
 }
 
+void ResolveVariations(World* world) {
+  world->robot_params.clear();
+  world->robot_tau_max_Nm.clear();
+  for (const RobotVariation& v : world->spec.variations) {
+    world->robot_params.push_back(world->params.Scaled(v.mass_scale, v.wheel_radius_scale));
+    world->robot_tau_max_Nm.push_back(v.tau_max_Nm.value_or(world->spec.tau_max_Nm));
+  }
+}
+
 double RobotDescription::BaseRestHeight(double wheel_radius_m) const {
   // wheel centres: the wheel joints' origins in the base frame
   const Joint& jr = joints[right_wheel_joint];

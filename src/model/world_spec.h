@@ -178,6 +178,10 @@ struct World {
   Eigen::Vector2d ReferenceWheelSpeeds(double t_s) const;
 };
 
+/// Fills world->robot_params and robot_tau_max_Nm from spec.variations (empty: identical robots,
+/// nothing to fill) and world->params.
+void ResolveVariations(World* world);
+
 /// fn(i) for every robot of a heterogeneous team, or fn(0) once for a team of identical robots.
 template <typename Fn>
 auto PerRobotOf(const World& world, const Fn& fn) -> PerRobot<decltype(fn(0))> {

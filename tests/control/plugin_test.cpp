@@ -611,4 +611,43 @@ TEST(FormationPlugin, ARevisionOnePluginGivesItsOldBytes) {
             ReadText(dir / "a" / "plugin" / "out" / "summary.json"));
 }
 
+// revision 4: a heterogeneous team. The example law reads each robot's c1, c2 and tau_max (in the
+// normalised speeds, with wheels that differ) and gives the built-in law's bytes; its copy built
+// against the revision-1 header sees one robot for all, and the host still clamps each robot to
+// its own limit
+TEST(HeterogeneousPlugin, ReadsEachRobotsModelAndGivesTheBuiltinBytes) {
+  const fs::path dir = TempDir("hetero");
+  const auto world = [&](const fs::path& d, const char* plugin) {
+    fs::create_directories(d);
+    const fs::path w = WriteWorld(d, Plugin(plugin));
+    std::string text = ReadText(w);
+    const std::string last = "  - {x: -1.0, y: 1.0, v: 0.22, omega: -0.5}\n";
+    text.replace(text.find(last), last.size(),
+                 "  - {x: -1.0, y: 1.0, v: 0.22, omega: -0.5, mass_scale: 1.5, tau_max: 0.03,\n"
+                 "     wheel_radius_scale: 1.2}\n");
+    const std::string second = "v: 0.05, omega: 1.0}";
+    text.replace(text.find(second), second.size(),
+                 "v: 0.05, omega: 1.0, mass_scale: 0.7, tau_max: 0.08}");
+    std::ofstream(w) << text;
+    return w;
+  };
+  const fs::path w = world(dir / "new", TIMEOPT_LOCAL_C_PLUGIN);
+  ExpectSameBytesAsBuiltin(dir / "new", w, w, "timeopt-local-c");
+  // the old plugin's torques come from the URDF's C and tau_max 0.05: the host's clamp holds
+  // robot 3 to its 0.03, and robot 1 never gets its 0.08
+  const RunResult old = TocsimRun(world(dir / "old", TIMEOPT_LOCAL_C_REV1_PLUGIN), dir / "old");
+  ASSERT_EQ(old.exit_code, 0) << old.err;
+  const Trace t = ReadTrace(old.out / "trace.csv");
+  const int robot = t.col("robot"), tauR = t.col("tauR"), tauL = t.col("tauL");
+  double peak3 = 0.0, peak1 = 0.0;
+  for (const std::vector<double>& row : t.rows) {
+    const double m = std::max(std::abs(row[tauR]), std::abs(row[tauL]));
+    if (row[robot] == 3) peak3 = std::max(peak3, m);
+    if (row[robot] == 1) peak1 = std::max(peak1, m);
+  }
+  EXPECT_EQ(peak3, 0.03);
+  EXPECT_GT(peak1, 0.0);
+  EXPECT_LE(peak1, 0.05 * (1.0 + 1e-12));  // tau_max / peak * peak: one rounding
+}
+
 }  // namespace

@@ -98,6 +98,40 @@ TEST(BulletEngine, EqualTorquesAccelerateAsTheClosedFormWithWheelInertia) {
   }
 }
 
+// a heterogeneous team (README, "Heterogeneous teams"): each robot rests on its own wheels and
+// accelerates as the closed form of its own mass and wheels says
+TEST(BulletEngine, EachRobotOfAHeterogeneousTeamAcceleratesAsItsOwnClosedForm) {
+  for (const Case& c : kRobots) {
+    SCOPED_TRACE(c.urdf);
+    const model::World w =
+        Load("name: test\nrobot: " + std::string(c.urdf) +
+             "\ntau_max: 0.5\nduration: 1.0\ndt: 0.001\nreference: {v: 0.2, omega: 0.0}\n"
+             "graph: {topology: complete, pinned: [0]}\nrobots:\n"
+             "  - {x: 0.0, y: 0.0}\n"
+             "  - {x: 0.0, y: 2.0, mass_scale: 1.6}\n"
+             "  - {x: 0.0, y: 4.0, wheel_radius_scale: 1.2, mass_scale: 0.7}\n");
+    ASSERT_TRUE(w.heterogeneous());
+    auto e = Make(w);
+    std::vector<model::RobotSample> at_rest(3);
+    e->Sample(at_rest);
+    std::vector<Eigen::Vector2d> tau(3, Eigen::Vector2d::Constant(c.tau_Nm));
+    for (int k = 0; k < 200; ++k) ASSERT_TRUE(e->Step(tau, 0.001));
+    std::vector<model::RobotSample> out(3);
+    e->Sample(out);
+    for (int i = 0; i < 3; ++i) {
+      const model::DiffDriveParams& p = w.ParamsOf(i);
+      const model::RobotSample& s = out[static_cast<std::size_t>(i)];
+      EXPECT_NEAR(at_rest[static_cast<std::size_t>(i)].z_m, w.robot.BaseRestHeight(p.r_m), 1e-4)
+          << "robot " << i;
+      const double expected = 2.0 * c.tau_Nm / (p.m_kg * p.r_m + 2.0 * p.Iw_kgm2 / p.r_m);
+      EXPECT_NEAR(s.v_mps / 0.2 / expected, 1.0, kForwardAccelRelTol) << "robot " << i;
+      EXPECT_NEAR(s.q[0] * p.r_m, s.v_mps, 1e-4 * s.v_mps) << "robot " << i;
+    }
+    // the heavier robot is slower by its mass, the one on wider wheels by its own closed form
+    EXPECT_LT(out[1].v_mps, out[0].v_mps);
+  }
+}
+
 TEST(BulletEngine, OppositeTorquesSpinInPlaceAsTheClosedForm) {
   for (const Case& c : kRobots) {
     SCOPED_TRACE(c.urdf);

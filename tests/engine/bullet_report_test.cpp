@@ -516,6 +516,31 @@ TEST(RigidSupport, ShippedRobotsReportTheirWheelShareAndSlipTorque) {
   }
 }
 
+// a heterogeneous team: each robot's support is its own, mu_i N_i r_i with its own mass and
+// friction (the share of weight on the wheels does not change with a uniform mass scale), and the
+// warning names the robot whose wheels cannot hold tau_max
+TEST(RigidSupport, EachRobotOfAHeterogeneousTeamReportsItsOwnSlipTorque) {
+  const model::World w = Load(World(Urdf("pioneer"), 0.5, 0.0, 0.0, 0.01,
+                                    "  - {x: 0, y: 2, mass_scale: 1.5}\n"
+                                    "  - {x: 0, y: 4, friction: 0.05}\n"));
+  const Outcome o = RunBullet(w);
+  ASSERT_TRUE(o.ok) << o.message;
+  ASSERT_EQ(o.summary.rigid->support.size(), 3u);
+  const double share = OneCasterWheelShare(w);
+  const double mass[3] = {1.0, 1.5, 1.0}, mu[3] = {1.0, 1.0, 0.05};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const model::Support& s = o.summary.rigid->support[i];
+    EXPECT_NEAR(s.wheel_load_fraction / share, 1.0, kSupportRelTol) << "robot " << i;
+    const double slip = 0.5 * share * mass[i] * w.params.m_kg * kG * w.params.r_m * mu[i];
+    EXPECT_NEAR(s.slip_torque_Nm / slip, 1.0, kSupportRelTol) << "robot " << i;
+  }
+  const auto warned =
+      std::find_if(o.summary.rigid->warnings.begin(), o.summary.rigid->warnings.end(),
+                   [](const model::Warning& x) { return x.kind == "slip_at_rest"; });
+  ASSERT_NE(warned, o.summary.rigid->warnings.end());
+  EXPECT_NE(warned->message.find("robot 2's wheels"), std::string::npos) << warned->message;
+}
+
 /// The pioneer with a second, frictionless caster 0.12 m ahead of the axle: statically
 /// indeterminate. `base_kg` replaces the base link's 7.6 kg (7.2: a 9 kg robot).
 std::string TwoCasterPioneer(double base_kg = 7.6) {

@@ -182,6 +182,78 @@ void ExpectError(const std::string& text, const std::string& where_and_what) {
       << spec.error().ToString();
 }
 
+// a heterogeneous team (README, "Heterogeneous teams"): each robot's variation keys, written or
+// drawn after its initial state, in reading order
+TEST(WorldRandom, EachRobotsParametersAreReadOrDrawnAfterItsState) {
+  auto spec = ParseWorldSpec(
+      World("  - {x: 0, y: 0, mass_scale: 1.2, tau_max: 0.4}\n"
+            "  - {x: 1, y: 0, v: {uniform: [0, 0.2]}, wheel_radius_scale: {uniform: [0.9, 1.1]},\n"
+            "     friction: {normal: {mean: 0.8, std: 0.1, lo: 0.5, hi: 1.1}}}\n"
+            "  - {x: 2, y: 0, tau_max: 0.5, friction: 1.0}\n"),
+      "w.yaml");
+  ASSERT_TRUE(spec) << spec.error().ToString();
+  ASSERT_EQ(spec->variations.size(), 3u);
+  EXPECT_EQ(spec->variations[0].mass_scale, 1.2);
+  EXPECT_EQ(spec->variations[0].tau_max_Nm, 0.4);
+  EXPECT_FALSE(spec->variations[0].friction);
+  ASSERT_EQ(spec->drawn.size(), 3u);
+  EXPECT_EQ(spec->drawn[0].key, "robots[1].v");
+  EXPECT_EQ(spec->drawn[1].key, "robots[1].wheel_radius_scale");
+  EXPECT_EQ(spec->drawn[2].key, "robots[1].friction");
+  EXPECT_EQ(spec->variations[1].wheel_radius_scale, spec->drawn[1].value);
+  EXPECT_EQ(spec->variations[1].friction, spec->drawn[2].value);
+  // the world's own tau_max and ground.friction are no variation
+  EXPECT_EQ(spec->variations[2], model::RobotVariation{});
+  // a team that only repeats the world's values is identical robots
+  auto same = ParseWorldSpec(World("  - {x: 0, y: 0, mass_scale: 1, tau_max: 0.5}\n"), "w.yaml");
+  ASSERT_TRUE(same) << same.error().ToString();
+  EXPECT_TRUE(same->variations.empty());
+}
+
+TEST(WorldRandom, AGridGivesEveryRobotItsParametersOrDrawsEachOnes) {
+  auto spec = ParseWorldSpec(
+      World("  {count: 200, mass_scale: {normal: {mean: 1, std: 0.1, lo: 0.7, hi: 1.3}},\n"
+            "   tau_max: 0.3}\n"),
+      "w.yaml");
+  ASSERT_TRUE(spec) << spec.error().ToString();
+  ASSERT_EQ(spec->variations.size(), 200u);
+  ASSERT_EQ(spec->drawn.size(), 200u);
+  EXPECT_EQ(spec->drawn[5].key, "robots[5].mass_scale");
+  double sum = 0.0, sq = 0.0;
+  for (const model::RobotVariation& v : spec->variations) {
+    EXPECT_EQ(v.tau_max_Nm, 0.3);
+    EXPECT_GE(v.mass_scale, 0.7);
+    EXPECT_LE(v.mass_scale, 1.3);
+    sum += v.mass_scale;
+    sq += v.mass_scale * v.mass_scale;
+  }
+  // mean 1 and std 0.1 (cut at 3 sigma: 0.986 of it): 5 standard errors
+  const double mean = sum / 200.0, var = sq / 200.0 - mean * mean;
+  EXPECT_NEAR(mean, 1.0, 5 * 0.1 / std::sqrt(200.0));
+  EXPECT_NEAR(std::sqrt(var), 0.0986, 0.02);
+}
+
+TEST(WorldRandom, ABadRobotParameterIsBadInputWithFileAndLine) {
+  ExpectError(World("  - {x: 0, y: 0, mass_scale: 0}\n"),
+              "w.yaml:8: error: robots[0].mass_scale: must be positive, got 0");
+  ExpectError(World("  {count: 3, wheel_radius_scale: -1}\n"),
+              "w.yaml:8: error: robots.wheel_radius_scale: must be positive, got -1");
+  ExpectError(World("  - {x: 0, y: 0, frition: 0.5}\n"),
+              "w.yaml:8: error: robots[0].frition: unknown key (did you mean 'friction'?)");
+  // a drawn value out of range says where it was drawn from
+  std::string error;
+  for (int seed = 1; seed < 50 && error.empty(); ++seed) {
+    auto spec = ParseWorldSpec(World("  {count: 20, tau_max: {normal: {mean: 0.01, std: 0.02}}}\n",
+                                     "noise: {seed: " + std::to_string(seed) + "}\n"),
+                               "w.yaml");
+    if (!spec) error = spec.error().ToString();
+  }
+  EXPECT_NE(error.find("w.yaml:8: error: robots.tau_max: must be positive, got -"),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("(drawn from normal(0.01, 0.02))"), std::string::npos) << error;
+}
+
 TEST(WorldRandom, BadDistributionsAreBadInputWithFileAndLine) {
   ExpectError(World("  - {x: 0, y: 0}\n  - {x: 1, y: {uniform: [0.5, 0.1]}}\n"),
               "w.yaml:9: error: robots[1].y.uniform: lo 0.5 is above hi 0.1");

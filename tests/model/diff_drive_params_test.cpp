@@ -79,6 +79,34 @@ TEST(DeriveParams, MatchesHandComputedValuesWithRotatedFrames) {
   EXPECT_NEAR(p->c1(true) - p->c1(), 0.000125, kTol);
 }
 
+// a heterogeneous team's robot (README, "Heterogeneous teams"): the URDF with every mass and
+// inertia scaled and wider wheels derives the parameters Scaled() gives, with m, J, Iw in
+// proportion to the mass, r to the wheels and b unchanged
+TEST(DeriveParams, AScaledRobotDerivesTheScaledParameters) {
+  auto robot = io::ParseUrdf(kUrdf, "hand.urdf");
+  ASSERT_TRUE(robot) << robot.error().ToString();
+  const DiffDriveParams p = *DeriveParams(*robot);
+  for (const auto& [mass, wheels] : {std::pair{1.0, 1.0}, {1.7, 1.0}, {1.0, 1.25}, {0.6, 0.9}}) {
+    const RobotDescription scaled = ScaleRobot(*robot, mass, wheels);
+    auto d = DeriveParams(scaled);
+    ASSERT_TRUE(d) << d.error().ToString();
+    const DiffDriveParams q = p.Scaled(mass, wheels);
+    EXPECT_NEAR(d->m_kg, q.m_kg, kTol * q.m_kg);
+    EXPECT_NEAR(d->J_kgm2, q.J_kgm2, kTol * q.J_kgm2);
+    EXPECT_NEAR(d->Iw_kgm2, q.Iw_kgm2, kTol * q.Iw_kgm2);
+    EXPECT_NEAR(d->r_m, q.r_m, kTol * q.r_m);
+    EXPECT_EQ(d->b_m, p.b_m);
+    EXPECT_NEAR(q.m_kg, mass * 2.25, kTol);  // 2 + 2 * 0.1 + 0.05
+    EXPECT_NEAR(q.r_m, wheels * 0.05, kTol);
+    // the wheels rest lower or higher by the radius change; the caster does not move
+    EXPECT_NEAR(scaled.BaseRestHeight(q.r_m) - robot->BaseRestHeight(p.r_m), q.r_m - p.r_m, kTol);
+    const std::size_t caster = static_cast<std::size_t>(robot->FindLink("caster"));
+    ASSERT_FALSE(robot->links[caster].collisions.empty());
+    EXPECT_EQ(scaled.links[caster].collisions[0].geometry.radius_m,
+              robot->links[caster].collisions[0].geometry.radius_m);
+  }
+}
+
 TEST(DeriveParams, WheelSpeedsInvertEquations5And6) {
   DiffDriveParams p;
   p.m_kg = 1.0;

@@ -28,6 +28,17 @@ def test_params_follow_paper_eq_10(six):
     assert p["c2"] == pytest.approx(r * r * m / 4 - r * r * J / (4 * b * b), rel=1e-12)
 
 
+def test_a_heterogeneous_team_gives_each_robots_own_parameters(six):
+    w = tocsim.load_world(six, set={"robots[1].mass_scale": 2.0, "robots[2].tau_max": 0.01})
+    base, p1 = w.params, w.robot_params(1)
+    assert p1["m"] == pytest.approx(2 * base["m"], rel=1e-15)
+    assert p1["c1"] == pytest.approx(2 * base["c1"], rel=1e-12)
+    assert w.robot_params(0) == base
+    assert (w.robot_tau_max(2), w.robot_tau_max(0)) == (0.01, w.tau_max)
+    with pytest.raises(tocsim.WorldError, match="robot 6 is not one of the 6 robots"):
+        w.robot_params(6)
+
+
 def test_run_in_memory_writes_nothing_and_matches_the_command_line(tmp_path, monkeypatch):
     world = write_world(tmp_path / "w.yaml", {"duration:": "duration: 0.3"})
     monkeypatch.chdir(tmp_path)

@@ -16,6 +16,8 @@ typedef struct {
   const int32_t* in_idx;
   const uint8_t* pinned;
   double c1, c2, tau_max, gain, alpha_max;
+  /* a heterogeneous team (revision 4): each robot's own c1, c2, tau_max; NULL when all alike */
+  const double *robot_c1, *robot_c2, *robot_tau_max;
 } Law;
 
 TOCSIM_PLUGIN_EXPORT int tocsim_plugin_abi_version(void) { return TOCSIM_PLUGIN_ABI_VERSION; }
@@ -38,6 +40,15 @@ TOCSIM_PLUGIN_EXPORT void* tocsim_plugin_create(const tocsim_plugin_setup* setup
   law->tau_max = setup->tau_max;
   law->gain = setup->gain;
   law->alpha_max = setup->alpha_max;
+  law->robot_c1 = law->robot_c2 = law->robot_tau_max = NULL;
+#if defined(TOCSIM_PLUGIN_ABI_REVISION) && TOCSIM_PLUGIN_ABI_REVISION >= 4
+  /* read only when the host's struct has them (a host before revision 4 does not) */
+  if (setup->struct_size >= offsetof(tocsim_plugin_setup, robot_tau_max) + sizeof(const double*)) {
+    law->robot_c1 = setup->robot_c1;
+    law->robot_c2 = setup->robot_c2;
+    law->robot_tau_max = setup->robot_tau_max;
+  }
+#endif
   return law;
 }
 
@@ -48,6 +59,10 @@ TOCSIM_PLUGIN_EXPORT int tocsim_plugin_compute(void* handle, const tocsim_plugin
   int i, k;
   for (i = 0; i < law->n; ++i) {
     const double qR = q[2 * i], qL = q[2 * i + 1];
+    /* this robot's own model in a heterogeneous team, else the team's */
+    const double c1 = law->robot_c1 ? law->robot_c1[i] : law->c1;
+    const double c2 = law->robot_c2 ? law->robot_c2[i] : law->c2;
+    const double tau_max = law->robot_tau_max ? law->robot_tau_max[i] : law->tau_max;
     double sR = 0.0, sL = 0.0, uR, uL, t0R, t0L, peak, a;
     /* pinning term p_i e_i with e_i = q_i - q_r, then the neighbour terms sum (q_i - q_j) */
     if (law->pinned[i]) {
@@ -62,11 +77,11 @@ TOCSIM_PLUGIN_EXPORT int tocsim_plugin_compute(void* handle, const tocsim_plugin
     /* desired wheel accelerations u_i (eq. 20), nominal torques C u_i (eq. 10) */
     uR = tick->qdot_r[0] - law->gain * sR;
     uL = tick->qdot_r[1] - law->gain * sL;
-    t0R = law->c1 * uR + law->c2 * uL;
-    t0L = law->c2 * uR + law->c1 * uL;
+    t0R = c1 * uR + c2 * uL;
+    t0L = c2 * uR + c1 * uL;
     /* this robot's busiest motor sits at tau_max, alpha capped; alpha_max when idle */
     peak = fmax(fabs(t0R), fabs(t0L));
-    a = peak > 0.0 ? fmin(law->tau_max / peak, law->alpha_max) : law->alpha_max;
+    a = peak > 0.0 ? fmin(tau_max / peak, law->alpha_max) : law->alpha_max;
     /* exactly zero where the nominal torque is zero, so an infinite alpha never makes NaN */
     tau[2 * i] = t0R == 0.0 ? 0.0 : a * t0R;
     tau[2 * i + 1] = t0L == 0.0 ? 0.0 : a * t0L;
