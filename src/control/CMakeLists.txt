@@ -1,5 +1,5 @@
 add_library(tocsim_control control_setup.cpp nominal_torques.cpp formation.cpp consensus.cpp timeopt.cpp timeopt_local.cpp relay.cpp
-            controller_registry.cpp)
+            law_table.cpp)
 target_link_libraries(tocsim_control PUBLIC tocsim_model)
 # the plugin loader (dlopen, and the isolated child process), apart from the laws: the tick loop
 # builds without it

@@ -2,7 +2,7 @@
 // the fair saturated-linear baseline of ALGORITHM.md section 7 (the loop's clamp saturates it).
 #include <algorithm>
 
-#include "control/laws.h"
+#include "control/law_table.h"
 #include "control/nominal_torques.h"
 #include "model/law.h"
 

@@ -10,7 +10,7 @@
 #include <optional>
 #include <vector>
 
-#include "control/laws.h"
+#include "control/law_table.h"
 #include "core/check.h"
 #include "model/law.h"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "control/laws.h"
+#include "control/law_table.h"
 #include "control/nominal_torques.h"
 #include "model/law.h"
 

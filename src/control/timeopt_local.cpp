@@ -4,7 +4,7 @@
 // positive diagonal scaling of a nonsingular M-matrix.
 #include <vector>
 
-#include "control/laws.h"
+#include "control/law_table.h"
 #include "control/nominal_torques.h"
 #include "model/law.h"
 

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "control/isolated_plugin.h"
+#include "control/law_table.h"
 #include "control/plugin_controller.h"
 #include "engine/bullet/bullet_engine.h"
 #include "model/engine_kind.h"
@@ -12,7 +13,7 @@
 namespace tocsim::factory {
 
 core::Result<std::unique_ptr<control::Controller>> MakeController(const model::World& world) {
-  const sim::ResolvedGains g = sim::ResolveGains(world);
+  const control::ResolvedGains g = control::ResolveGains(world);
   control::ControlSetup setup;
   setup.graph = &world.graph;
   setup.params = world.params;

@@ -1,8 +1,7 @@
 #pragma once
-/// \file The built-in laws: one table (name, plot dash, plot order). The world file, the summary,
-/// `--law`, the error messages and the plots all take their names from it; the factory
-/// (control::MakeBuiltinController) switches over the enum, so a law added here and not there
-/// does not compile.
+/// \file The built-in laws: one table (name, plot dash, overlay rank). The world file, the summary,
+/// `--law`, the error messages and the plots all take their names from it; control's law table
+/// (control/law_table.cpp) has one row per law here, checked when it compiles.
 
 #include <array>
 #include <optional>
@@ -20,15 +19,21 @@ struct LawInfo {
   /// gnuplot dash type of figure 8's overlay (dashed baseline, solid time-optimal); "" for the
   /// next free dash of the folder
   std::string_view plot_dash;
+  /// where an overlay lists its runs (baseline first); equal ranks keep the folder's order
+  int overlay_rank;
 };
 
-/// The laws in the order an overlay lists them (baseline first): docs/ALGORITHM.md section 4.
+/// The laws (docs/ALGORITHM.md section 4). Their factories and gain rules are control's
+/// (control/law_table.h), which the world reader and the plots do not link.
 inline constexpr std::array<LawInfo, 4> kLaws = {{
-    {Law::kConsensus, "consensus", "2"},
-    {Law::kTimeOpt, "timeopt", "1"},
-    {Law::kTimeOptLocal, "timeopt-local", "4"},
-    {Law::kRelay, "relay", ""},
+    {Law::kConsensus, "consensus", "2", 0},
+    {Law::kTimeOpt, "timeopt", "1", 1},
+    {Law::kTimeOptLocal, "timeopt-local", "4", 2},
+    {Law::kRelay, "relay", "", 3},
 }};
+
+/// A plugin's law in an overlay: with the last of the table's (relay), in the folder's order.
+inline constexpr int kPluginOverlayRank = 3;
 
 /// The law named `name`, or nothing (a plugin's name, a typo).
 inline std::optional<Law> FindLaw(std::string_view name) {

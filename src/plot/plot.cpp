@@ -455,11 +455,10 @@ std::string LawDash(const std::string& law, int fallback) {
   return std::to_string(5 + fallback % 4);
 }
 
-// the law table's order; relay and laws of plugins after the others (stable among themselves)
+// the law table's order (its overlay_rank); a plugin's law with the last rank
 int LawOrder(const std::string& law) {
   const model::LawInfo* row = model::FindByName(model::kLaws, law);
-  const int relay = static_cast<int>(model::Law::kRelay);
-  return row ? std::min(static_cast<int>(row - model::kLaws.data()), relay) : relay;
+  return row ? row->overlay_rank : model::kPluginOverlayRank;
 }
 
 bool IsRunDir(const std::filesystem::path& dir) {

@@ -7,32 +7,12 @@
 #include <optional>
 #include <random>
 
+#include "control/law_table.h"
 #include "core/check.h"
-#include "model/law.h"
 #include "sim/metrics.h"
 #include "sim/warnings.h"
 
 namespace tocsim::sim {
-
-ResolvedGains ResolveGains(const model::World& world) {
-  const model::ControllerSpec& c = world.spec.controller;
-  ResolvedGains g;
-  g.gain = c.gain_auto ? control::NoOvershootGain(world.graph, world.spec.dt_s) : c.gain;
-  switch (c.alpha_max_mode) {
-    case model::ControllerSpec::AlphaMax::kAuto:
-      // alpha_max = 1 / (dt k max_i H_ii): I - dt alpha k H has no overshoot (ALGORITHM.md 4)
-      g.alpha_max = control::NoOvershootGain(world.graph, world.spec.dt_s) / g.gain;
-      break;
-    case model::ControllerSpec::AlphaMax::kValue:
-      g.alpha_max = c.alpha_max_value;
-      break;
-    case model::ControllerSpec::AlphaMax::kInf:
-      g.alpha_max = std::numeric_limits<double>::infinity();
-      break;
-  }
-  if (model::FindLaw(c.law) == model::Law::kConsensus) g.alpha_max = 1.0;
-  return g;
-}
 
 std::shared_ptr<const control::Formation> ResolveRunFormation(const model::World& world) {
   if (!world.spec.formation.enabled) return nullptr;
@@ -40,23 +20,7 @@ std::shared_ptr<const control::Formation> ResolveRunFormation(const model::World
   // k), k alpha_max for the time-optimal laws, at most 1 / dt (relay and plugins: deadbeat as far
   // as the tracker can tell). With the feedforward unscaled the cascade is robust beyond it
   // (README, formations), so this bound is a margin, not a stability limit.
-  const ResolvedGains g = ResolveGains(world);
-  const double per_tick = 1.0 / world.spec.dt_s;
-  double rate = per_tick;
-  // a plugin's name is no law of the table: it keeps 1 / dt
-  if (const std::optional<model::Law> law = model::FindLaw(world.spec.controller.law)) {
-    switch (*law) {
-      case model::Law::kConsensus:
-        rate = std::min(g.gain, per_tick);
-        break;
-      case model::Law::kTimeOpt:
-      case model::Law::kTimeOptLocal:
-        rate = std::min(g.gain * g.alpha_max, per_tick);
-        break;
-      case model::Law::kRelay:
-        break;
-    }
-  }
+  const double rate = control::InnerRateOf(world, control::ResolveGains(world));
   return std::make_shared<const control::Formation>(control::ResolveFormation(world, rate));
 }
 
@@ -536,7 +500,7 @@ core::Result<model::RunSummary> TickLoop::Impl::Summarize() {
 
 // the summary: the world's constants, then what the metrics measured
 model::RunSummary TickLoop::Impl::Summary() {
-  const ResolvedGains g = ResolveGains(world_);
+  const control::ResolvedGains g = control::ResolveGains(world_);
   const model::DiffDriveParams& p = world_.params;
   model::RunSummary summary;
   const bool iw = spec_.wheel_inertia;

@@ -17,13 +17,6 @@
 
 namespace tocsim::sim {
 
-/// The gains a run uses once "auto" is resolved (ALGORITHM.md sections 4 and 7).
-struct ResolvedGains {
-  double gain = 1.0;
-  double alpha_max = 1.0;  ///< +inf for `alpha_max: inf`; 1 for the consensus law
-};
-ResolvedGains ResolveGains(const model::World& world);
-
 /// The world's formation resolved for its law (the auto bandwidth sits below the inner law's
 /// rate: ALGORITHM.md section 9); empty without a `formation` block.
 std::shared_ptr<const control::Formation> ResolveRunFormation(const model::World& world);

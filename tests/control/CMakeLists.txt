@@ -1,4 +1,4 @@
-add_executable(control_test laws_test.cpp relay_test.cpp)
+add_executable(control_test laws_test.cpp law_table_test.cpp relay_test.cpp)
 target_link_libraries(control_test PRIVATE tocsim_control GTest::gtest_main)
 gtest_discover_tests(control_test)
 

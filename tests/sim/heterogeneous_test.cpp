@@ -72,8 +72,8 @@ double LandingTime(const model::World& w, const PerRobotRecorder& rec, int i) {
 
 // three robots that each hear the reference and nobody else: each lands on its own T*_i
 const std::vector<model::RobotVariation> kTeam = {
-    {2.0, 1.0, std::nullopt, std::nullopt},  // twice the mass: twice the time
-    {1.0, 1.0, 0.05, std::nullopt},          // a quarter of the torque
+    {2.0, 1.0, std::nullopt, std::nullopt},    // twice the mass: twice the time
+    {1.0, 1.0, 0.05, std::nullopt},            // a quarter of the torque
     {0.5, 1.25, std::nullopt, std::nullopt}};  // half the mass on wider wheels
 
 TEST(HeterogeneousTeam, EachIndependentRobotLandsOnItsOwnLeastTime) {
@@ -129,10 +129,9 @@ TEST(HeterogeneousTeam, RobotsWithDifferentWheelsAgreeOnTheBodyVelocity) {
     model::World path = MakeWorld({{0, 1}, {1, 0}, {1, 2}, {2, 1}}, {0},
                                   {{0.0, 0.0}, {0.1, 0.3}, {0.4, -0.2}}, law, 0.2, 0.001, 3.0);
     path.spec.controller.gain_auto = true;  // k = 1 / (dt max H_ii): the baseline converges too
-    const model::World w = Vary(path,
-        {{1.0, 1.0, std::nullopt, std::nullopt},
-         {1.0, 1.3, std::nullopt, std::nullopt},
-         {1.2, 0.8, std::nullopt, std::nullopt}});
+    const model::World w = Vary(path, {{1.0, 1.0, std::nullopt, std::nullopt},
+                                       {1.0, 1.3, std::nullopt, std::nullopt},
+                                       {1.2, 0.8, std::nullopt, std::nullopt}});
     PerRobotRecorder rec;
     const model::RunSummary s = RunTeam(w, &rec);
     ASSERT_TRUE(s.convergence_time_s.has_value());
@@ -151,8 +150,8 @@ TEST(HeterogeneousTeam, RobotsWithDifferentWheelsAgreeOnTheBodyVelocity) {
 TEST(HeterogeneousTeam, IdenticalVariationsGiveTheSameRunAsNone) {
   // a variation of 1 everywhere is no variation: the reader drops it, and a world that keeps it
   // runs the same numbers (the per-robot path equals the shared one)
-  const model::World plain =
-      MakeWorld(Complete(3), {0}, {{0.0, 0.0}, {0.2, 1.0}, {0.1, -1.0}}, "timeopt", 0.2, 0.001, 0.5);
+  const model::World plain = MakeWorld(Complete(3), {0}, {{0.0, 0.0}, {0.2, 1.0}, {0.1, -1.0}},
+                                       "timeopt", 0.2, 0.001, 0.5);
   const model::World same = Vary(plain, std::vector<model::RobotVariation>(3));
   PerRobotRecorder a, b;
   const model::RunSummary sa = RunTeam(plain, &a), sb = RunTeam(same, &b);

@@ -41,23 +41,6 @@ TEST(Metrics, SaturatedFractionCountsTheTicksBeforeConvergence) {
   EXPECT_DOUBLE_EQ(s.steady.speed_error_max_rel, 0.01);
 }
 
-TEST(ResolveGains, AutoCapIsTheNoOvershootGainAndConsensusIsOne) {
-  // undirected path 0 - 1 - 2 pinned at 0: H diag (2, 2, 1), dt 1 ms, k = 2
-  model::World w =
-      MakeWorld({{0, 1}, {1, 0}, {1, 2}, {2, 1}}, {0}, {{0, 0}, {0, 0}, {0, 0}}, "timeopt");
-  w.spec.controller.gain = 2.0;
-  EXPECT_DOUBLE_EQ(ResolveGains(w).alpha_max, 1.0 / (0.001 * 2.0 * 2.0));
-  w.spec.controller.alpha_max_mode = model::ControllerSpec::AlphaMax::kInf;
-  EXPECT_TRUE(std::isinf(ResolveGains(w).alpha_max));
-  w.spec.controller.alpha_max_mode = model::ControllerSpec::AlphaMax::kValue;
-  w.spec.controller.alpha_max_value = 40.0;
-  EXPECT_DOUBLE_EQ(ResolveGains(w).alpha_max, 40.0);
-  w.spec.controller.law = "consensus";
-  w.spec.controller.gain_auto = true;
-  EXPECT_DOUBLE_EQ(ResolveGains(w).alpha_max, 1.0);
-  EXPECT_DOUBLE_EQ(ResolveGains(w).gain, 1.0 / (0.001 * 2.0));
-}
-
 TEST(Simulate, TorqueNoiseIsAddedAfterTheClampAndSpeedNoiseOnlyToTheMeasurement) {
   // one robot far from the reference: the law sits at tau_max, so a disturbance added after the
   // clamp shows as |C dq / dt| above tau_max, while the true speeds carry no measurement noise

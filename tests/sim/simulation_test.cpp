@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "control/controller.h"
+#include "control/law_table.h"
 #include "engine/engine.h"
 #include "sim_fixtures.h"
 
@@ -96,7 +97,7 @@ TEST(TimeOpt, SomeMotorSitsAtTauMaxOnEveryTickUntilTheCapTakesOver) {
   const model::World world = MakeWorld(
       Complete(6), {0}, {{0, 0}, {0.1, 1}, {0.2, -1}, {0.3, 0.5}, {0.4, -0.5}, {0.25, 1.5}},
       "timeopt", 0.1, 0.001, 2.0);
-  const double alpha_max = ResolveGains(world).alpha_max;
+  const double alpha_max = control::ResolveGains(world).alpha_max;
   Recorder rec;
   const model::RunSummary s = RunIdeal(world, &rec);
   int saturated_ticks = 0;
