@@ -96,7 +96,8 @@ class ConsensusEnv(_gym.Env if _gym is not None else _Env):
     one control tick.
 
     observation: the measured wheel speeds minus the reference, shape (n, 2) (rad/s), float64
-    action: torques (n, 2) [tauR, tauL] (N m); the loop clamps them to +-tau_max
+      (with wheels that differ, each robot's speeds times its r_i / r first)
+    action: torques (n, 2) [tauR, tauL] (N m); the loop clamps them to each robot's +-tau_max
     reward: -E/E0, E the largest wheel-speed error of the team (ALGORITHM.md section 5)
     terminated: E <= tol E0 (the team is in the convergence band)
     truncated: the world's duration is reached: an episode is world.ticks steps
@@ -130,9 +131,17 @@ class ConsensusEnv(_gym.Env if _gym is not None else _Env):
             self._path = str(world)
             self.world = _tocsim.load_world(self._path, set=self._set)
         self.engine = engine
-        n, tau_max = self.world.n_robots, self.world.tau_max
+        n = self.world.n_robots
+        # each robot's own limit, and the r_i / r its wheel speeds are normalised by (a
+        # heterogeneous team: README, "Heterogeneous teams"; all alike otherwise)
+        limits = [self.world.robot_tau_max(i) for i in range(n)]
+        # one bound for a team of one limit (the Box of every world before teams could differ)
+        self._tau_max = (limits[0] if all(t == limits[0] for t in limits)
+                         else np.array([[t, t] for t in limits], dtype=np.float64))
+        r = self.world.params["r"]
+        self._speed_scale = np.array([[self.world.robot_params(i)["r"] / r] for i in range(n)])
         self.observation_space = _box(-np.inf, np.inf, (n, 2))
-        self.action_space = _box(-tau_max, tau_max, (n, 2))
+        self.action_space = _box(-self._tau_max, self._tau_max, (n, 2))
         self._sim = None
         self._e0 = None
         self._frame_args = (width, height, camera)
@@ -141,7 +150,8 @@ class ConsensusEnv(_gym.Env if _gym is not None else _Env):
         self._terminated = False
 
     def _observation(self):
-        return np.array(self._sim.wheel_speeds, dtype=np.float64) - self._sim.reference
+        speeds = np.array(self._sim.wheel_speeds, dtype=np.float64)
+        return speeds * self._speed_scale - self._sim.reference
 
     def reset(self, *, seed=None, options=None):
         """Starts a new episode; see the class for seeding. options: unused (accepted, as the
@@ -165,7 +175,7 @@ class ConsensusEnv(_gym.Env if _gym is not None else _Env):
             raise RuntimeError("the episode is over (truncated): call reset()")
         action = np.asarray(action, dtype=np.float64)
         clamped = self._sim.step(action)
-        self._last_tau = float(np.minimum(np.abs(action), self.world.tau_max).max(initial=0.0))
+        self._last_tau = float(np.minimum(np.abs(action), self._tau_max).max(initial=0.0))
         info = {"t": self._sim.t, "clamped": clamped}
         truncated = self._sim.tick == self.world.ticks
         error = self._sim.error

@@ -46,8 +46,9 @@ class ConsensusParallelEnv(_ParallelEnv):
         self.agents = []
         self._index = {a: i for i, a in enumerate(self.possible_agents)}
         self._observation_spaces = {a: _box(-np.inf, np.inf, (3, 2)) for a in self.possible_agents}
-        self._action_spaces = {a: _box(-self.world.tau_max, self.world.tau_max, (2,))
-                               for a in self.possible_agents}
+        # each robot's own limit (a heterogeneous team)
+        self._action_spaces = {a: _box(-self.world.robot_tau_max(i), self.world.robot_tau_max(i), (2,))
+                               for i, a in enumerate(self.possible_agents)}
         self.state_space = _box(-np.inf, np.inf, (n, 2))
         graph = self.world.graph
         self._edges = np.asarray(graph["edges"], dtype=int).reshape(-1, 2)
@@ -69,7 +70,8 @@ class ConsensusParallelEnv(_ParallelEnv):
 
     def _observations(self):
         sim = self._env._sim
-        q = np.array(sim.wheel_speeds, dtype=np.float64)
+        # normalised speeds when the wheels differ (times r_i / r), as the laws compare them
+        q = np.array(sim.wheel_speeds, dtype=np.float64) * self._env._speed_scale
         received = np.zeros_like(q)
         # edge [i, j]: j receives i (summed in edge order, as a loop over the edges would)
         np.add.at(received, self._edges[:, 1], q[self._edges[:, 0]] - q[self._edges[:, 1]])

@@ -136,9 +136,12 @@ std::array<double, 5> Simulation::pose(int i) const {
 double Simulation::error() const {
   impl_->engine->Sample(impl_->samples);
   const Eigen::Vector2d q_r = impl_->model_world.ReferenceWheelSpeeds(t_s());
+  // on the normalised wheel speeds when the wheels differ, as the loop's E (README,
+  // "Heterogeneous teams")
   double E = 0.0;
-  for (const model::RobotSample& s : impl_->samples) {
-    E = std::max(E, (s.q - q_r).cwiseAbs().maxCoeff());
+  for (std::size_t i = 0; i < impl_->samples.size(); ++i) {
+    const double scale = impl_->model_world.SpeedScaleOf(static_cast<int>(i));
+    E = std::max(E, (scale * impl_->samples[i].q - q_r).cwiseAbs().maxCoeff());
   }
   return E;
 }

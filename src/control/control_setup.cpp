@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include "control/controller.h"
 
 namespace tocsim::control {
@@ -16,7 +18,11 @@ model::PerRobot<Eigen::Matrix2d> ControlSetup::LawC() const {
 }
 
 model::PerRobot<double> ControlSetup::TauMax() const {
-  if (robots.empty()) return model::PerRobot<double>(tau_max_Nm);
+  // one limit for the team when every robot has it (a team that differs only in friction): the
+  // laws then take their shared-limit path, the same numbers as a team of identical robots
+  const bool one = std::all_of(robots.begin(), robots.end(),
+                               [&](const RobotModel& r) { return r.tau_max_Nm == tau_max_Nm; });
+  if (one) return model::PerRobot<double>(tau_max_Nm);
   std::vector<double> each;
   each.reserve(robots.size());
   for (const RobotModel& r : robots) each.push_back(r.tau_max_Nm);

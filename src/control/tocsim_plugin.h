@@ -45,8 +45,9 @@
  * stay the URDF's robot's. When wheel radii differ, q, q_ref and qdot_ref are each robot's wheel
  * speeds times r_i / r (the speeds wheels of the radius r above would turn at at the same body
  * velocity), and robot_c1, robot_c2 are robot i's divided by r_i / r, so tau = C_i qdot holds in
- * those speeds. A plugin built before revision 4 sees the URDF's robot for every robot; the host
- * still clamps each robot to its own tau_max.
+ * those speeds; pitch_rate is not normalised (a law that adds it to the wheel speeds scales it
+ * by r_i / r first). A plugin built before revision 4 sees the URDF's robot for every robot; the
+ * host still clamps each robot to its own tau_max.
  *
  * The setup struct itself is valid only during create (copy what you need); the arrays it points
  * to stay valid until destroy returns. A tick and its arrays are valid only during that compute

@@ -44,7 +44,8 @@ core::Result<std::unique_ptr<control::Controller>> MakeController(const model::W
     if (rigid) {
       const model::RobotDescription robot =
           model::ScaleRobot(world.robot, v.mass_scale, v.wheel_radius_scale);
-      r.tip_onsets = model::TipOnsets(robot, r.params);
+      r.tip_onsets = model::TipOnsets(
+          robot, r.params, model::RestPitch(world.robot, world.params.r_m, r.speed_scale));
       r.body = model::WholeRobotMass(robot, robot.BaseRestHeight(r.params.r_m));
     }
     setup.robots.push_back(r);

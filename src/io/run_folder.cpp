@@ -161,6 +161,25 @@ Json WheelJoints(const model::World& w) {
           w.robot.joints[w.robot.right_wheel_joint].name};
 }
 
+bool LimitsDiffer(const model::World& w) {
+  for (int i = 0; i < static_cast<int>(w.robot_tau_max_Nm.size()); ++i) {
+    if (w.TauMaxOf(i) != w.spec.tau_max_Nm) return true;
+  }
+  return false;
+}
+
+Json RobotTauMax(const model::World& w) {
+  Json out = Json::array();
+  for (int i = 0; i < w.n_robots(); ++i) out.push_back(w.TauMaxOf(i));
+  return out;
+}
+
+Json SpeedScales(const model::World& w) {
+  Json out = Json::array();
+  for (int i = 0; i < w.n_robots(); ++i) out.push_back(w.SpeedScaleOf(i));
+  return out;
+}
+
 bool HasPoseNoise(const Source& c) {
   return c.world.spec.noise.pose_std_m > 0.0 || c.world.spec.noise.pose_std_rad > 0.0;
 }
@@ -184,6 +203,8 @@ const std::vector<Row>& Table() {
     {{"params.c2", "number", "kg m^2", "all", "off-diagonal of C"}, TOCSIM_ALL(c.s.c2)},
     {{"params.Iw", "number", "kg m^2", "all", "a wheel's spin inertia"}, TOCSIM_ALL(c.s.Iw)},
     {{"params.wheel_inertia", "boolean", "", "all", "the ideal model adds Iw to C (model.wheel_inertia)"}, TOCSIM_ALL(c.s.wheel_inertia)},
+    {{"robot_tau_max", "list of numbers", "N m", "limits that differ", "each robot's own torque limit (README, \"Heterogeneous teams\")"}, TOCSIM_IF(LimitsDiffer(c.world), RobotTauMax(c.world))},
+    {{"wheel_radius_scale", "list of numbers", "", "wheels that differ", "each robot's r_i / r: E compares its wheel speeds times it (README, \"Heterogeneous teams\")"}, TOCSIM_IF(c.world.wheel_radii_differ(), SpeedScales(c.world))},
     {{"gain", "number", "1/s", "all", "the consensus gain k as resolved"}, TOCSIM_ALL(Number(c.s.gain))},
     {{"alpha_max", "number or \"inf\"", "", "all", "the cap on the time-optimal scale alpha"}, TOCSIM_ALL(Number(c.s.alpha_max))},
     {{"E0", "number", "rad/s", "all", "the initial error E(0) (ALGORITHM.md section 5)"}, TOCSIM_ALL(c.s.E0)},

@@ -25,7 +25,7 @@ core::Status CheckWorldScales(const model::World& world) {
                             "starts at (" + Num(r.x_m) + ", " + Num(r.y_m) + ") m, farther than " +
                                 Num(kMaxStartDistance_m) + " m from the origin (check spacing)");
     }
-    if (!world.params.WheelSpeeds(r.v_mps, r.omega_radps).allFinite()) {
+    if (!world.ParamsOf(static_cast<int>(i)).WheelSpeeds(r.v_mps, r.omega_radps).allFinite()) {
       return core::BadInput(s.file, s.LineOf("robots"), key,
                             "v " + Num(r.v_mps) + " m/s, omega " + Num(r.omega_radps) +
                                 " rad/s overflow the wheel speeds");

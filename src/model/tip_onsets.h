@@ -53,11 +53,29 @@ struct GroundSupports {
   std::optional<double> front_x_m;
 };
 inline constexpr double kSupportContact_m = 1.0e-3;
-GroundSupports FindGroundSupports(const RobotDescription& robot, double wheel_radius_m);
+/// `pitch_rad`: the robot pitched about its axle by a rotation of that angle about B's y axis
+/// (RestPitch), the supports' x then taken in B.
+GroundSupports FindGroundSupports(const RobotDescription& robot, double wheel_radius_m,
+                                  double pitch_rad = 0.0);
+
+/// B's rotation about its axle (about B's y axis, the engines' pose convention) at which `robot`
+/// rests when its wheels are `wheel_radius_scale` times the URDF's `urdf_radius_m` (a
+/// heterogeneous team, README): the support on the centre of mass's side of the axle (the one
+/// farthest from it) as high above the ground as on the URDF's wheels. Wider wheels lift the
+/// casters and the robot tips onto them; narrower ones press them down and it tips off them.
+/// Exactly 0 for the URDF's wheels, or for a robot with no support on that side.
+double RestPitch(const RobotDescription& robot, double urdf_radius_m, double wheel_radius_scale);
+
+/// The pose of B in the frame of the ground under the base origin, with the wheels resting on
+/// the ground (radius wheel_radius_m) and B pitched by `pitch_rad` about the axle: the level pose
+/// (a translation up by BaseRestHeight) when pitch_rad is 0.
+Eigen::Isometry3d RestingBase(const RobotDescription& robot, double wheel_radius_m,
+                              double pitch_rad);
 
 /// The onsets of `robot` from its description alone: its mass, its supports at rest and `params`
 /// (r, Iw). The rigid-body engine settles the robot and takes the supports from its contacts;
 /// for casters that are spheres (the shipped robots) both give the same x.
-TipTorques TipOnsets(const RobotDescription& robot, const DiffDriveParams& params);
+TipTorques TipOnsets(const RobotDescription& robot, const DiffDriveParams& params,
+                     double pitch_rad = 0.0);
 
 }  // namespace tocsim::model

@@ -56,6 +56,14 @@ core::Status ReadSummary(const io::Summary& j, RunData* run) {
                           "must be a list of two numbers (right, left wheel, rad/s)");
   }
   run->q_r = {(*q)[0], (*q)[1]};
+  if (j.Has("wheel_radius_scale")) {
+    auto scale = j.Numbers("wheel_radius_scale");
+    if (!scale || scale->size() != static_cast<std::size_t>(run->n_robots)) {
+      return core::BadInput(file, 0, "wheel_radius_scale",
+                            "must be a list of one number per robot");
+    }
+    run->speed_scale = *scale;
+  }
   auto schedule = j.Rows("reference_schedule", {"t", "wR", "wL"});
   if (!schedule) return schedule.error();
   for (const std::vector<double>& seg : *schedule)
@@ -134,14 +142,18 @@ core::Result<RunData> LoadRun(const std::filesystem::path& dir) {
       }
       s.x.push_back(x[row]);
       s.y.push_back(y[row]);
+      // the robot's own reference; E on the normalised speeds when the wheels differ
+      const double rho =
+          run.speed_scale.empty() ? 1.0 : run.speed_scale[static_cast<std::size_t>(id)];
       std::array<double, 2> q_r = run.ReferenceAt(tick_t);
+      q_r = {q_r[0] / rho, q_r[1] / rho};
       if (formation) {
         s.sx.push_back(sx[row]);
         s.sy.push_back(sy[row]);
         q_r = {wR_ref[row], wL_ref[row]};
         f = std::max(f, std::hypot(x[row] - sx[row], y[row] - sy[row]));
       }
-      e = std::max({e, std::abs(wR[row] - q_r[0]), std::abs(wL[row] - q_r[1])});
+      e = std::max({e, rho * std::abs(wR[row] - q_r[0]), rho * std::abs(wL[row] - q_r[1])});
     }
     if (count != run.n_robots) {
       return core::BadInput(tr.file(), tr.line_of_row(row - 1), "",

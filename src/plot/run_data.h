@@ -40,6 +40,9 @@ struct RunData {
   std::vector<std::array<double, 3>> schedule;
   /// q_r in force at time t
   std::array<double, 2> ReferenceAt(double t_s) const;
+  /// each robot's r_i / r when the wheels differ (summary.json's wheel_radius_scale), else empty:
+  /// E compares its wheel speeds times it with q_r (README, "Heterogeneous teams")
+  std::vector<double> speed_scale;
   bool has_slip = false;
   std::vector<RobotSeries> robots;  ///< indexed by robot
   /// E(t) = max_i max(|wR_i - q_rR|, |wL_i - q_rL|) at each logged time (ALGORITHM.md section 5);

@@ -194,6 +194,7 @@ class TickLoop::Impl {
   const model::PerRobot<double> robot_tau_max_, speed_scale_;
   const bool normalise_;
   std::vector<model::RobotSample> state_normalised_;  // state_ with normalised wheel speeds
+  std::vector<Eigen::Vector2d> q_ref_own_;            // q_ref_ in each robot's own wheel speeds
   const int msg_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};
@@ -366,6 +367,15 @@ void TickLoop::Impl::Measure(std::int64_t k, const Eigen::Vector2d& q_r) {
     slip_sq += state_[i].slip_mps.squaredNorm() / (2.0 * n_);
     q_prev_[i] = state[i].q;
   }
+  // the trace and the observers get each robot's own wheel speeds: its accelerations, and with a
+  // formation its reference, turned back from the normalised ones
+  if (normalise_) {
+    q_ref_own_.resize(q_ref_.size());
+    for (std::size_t i = 0; i < accel_.size(); ++i) {
+      accel_[i] /= speed_scale_[i];
+      q_ref_own_[i] = q_ref_[i] / speed_scale_[i];
+    }
+  }
   if (k == 0) E0_ = E;
   E_ = E;
   metrics_.RecordWheelErrors(state, q_ref_, E);
@@ -390,7 +400,7 @@ void TickLoop::Impl::Log(std::int64_t k, double t) {
   model::TickView view{k, t, state_, tau_, alpha_, accel_, E_, E_ <= spec_.tol * E0_};
   if (formation_) {
     view.slots = slot_poses_;
-    view.q_ref = q_ref_;
+    view.q_ref = normalise_ ? q_ref_own_ : q_ref_;
     view.leader = leader_;
     view.formation_error = F_;
   }

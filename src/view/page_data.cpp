@@ -113,13 +113,15 @@ void TeamColumns(const RunFolderData& run, const std::vector<std::size_t>& kept,
     double e = 0, f = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t row = k * n + i;
-      std::array<double, 2> qi = q;
+      // the robot's own reference; E on the normalised speeds when the wheels differ
+      const double rho = run.speed_scale.empty() ? 1.0 : run.speed_scale[i];
+      std::array<double, 2> qi = {q[0] / rho, q[1] / rho};
       if (run.formation) {
         qi = {run.trace.column("wR_ref")[row], run.trace.column("wL_ref")[row]};
         f = std::max(f, std::hypot(x[row] - run.trace.column("sx")[row],
                                    y[row] - run.trace.column("sy")[row]));
       }
-      e = std::max({e, std::abs(wR[row] - qi[0]), std::abs(wL[row] - qi[1])});
+      e = std::max({e, rho * std::abs(wR[row] - qi[0]), rho * std::abs(wL[row] - qi[1])});
     }
     E.push_back(e);
     if (!run.formation) continue;

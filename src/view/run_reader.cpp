@@ -95,6 +95,13 @@ core::Status ReadSummaryFields(const io::Summary& s, RunFolderData* run) {
   if (!tau_max) return tau_max.error();
   if (!(*tau_max > 0)) return Bad(s, "tau_max", "must be positive");
   run->tau_max_Nm = *tau_max;
+  if (s.Has("wheel_radius_scale")) {
+    auto scale = s.Numbers("wheel_radius_scale");
+    if (!scale || scale->size() != static_cast<std::size_t>(run->n_robots)) {
+      return Bad(s, "wheel_radius_scale", "must be a list of one number per robot");
+    }
+    run->speed_scale = *scale;
+  }
   for (const char* key : {"dt", "E0", "tol"}) {
     if (auto x = s.RequireNumber(key); !x) return x.error();
   }

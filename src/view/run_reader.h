@@ -31,6 +31,8 @@ struct RunFolderData {
   bool formation = false;                      ///< summary.json has a formation block
   double formation_tol_m = 0;                  ///< its settle band on F(t)
   std::vector<std::array<double, 2>> offsets;  ///< each robot's slot offset [forward, left] (m)
+  /// each robot's r_i / r when the wheels differ (summary.json's wheel_radius_scale), else empty
+  std::vector<double> speed_scale;
 
   /// Simulated time of logged tick k.
   double t(std::size_t k) const { return trace.column("t")[k * n_robots]; }

@@ -39,8 +39,9 @@ TEST(LawTable, EveryLawHasARowAndItsFactoryMakesThatLaw) {
   setup.graph = &w.graph;
   auto bad = MakeBuiltinController("timeopt_local", setup);
   ASSERT_FALSE(bad);
-  EXPECT_NE(bad.error().ToString().find("unknown law 'timeopt_local' (did you mean 'timeopt-local'?)"),
-            std::string::npos)
+  EXPECT_NE(
+      bad.error().ToString().find("unknown law 'timeopt_local' (did you mean 'timeopt-local'?)"),
+      std::string::npos)
       << bad.error().ToString();
 }
 

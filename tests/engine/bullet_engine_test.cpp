@@ -132,6 +132,38 @@ TEST(BulletEngine, EachRobotOfAHeterogeneousTeamAcceleratesAsItsOwnClosedForm) {
   }
 }
 
+// a robot on wider (narrower) wheels than the URDF's starts tipped onto (off) its casters, at
+// rest: with no torque it stays where it is, its wheels still and its pitch what it started with
+// (level, the casters would float or sink, and the settle and the run would start from a fall)
+TEST(BulletEngine, ARobotOnWiderOrNarrowerWheelsStartsAtRestOnItsCasters) {
+  for (const Case& c : kRobots) {
+    for (const double scale : {0.9, 1.1}) {  // pioneer on 1.2 rests past the 5 deg tilt warning
+      SCOPED_TRACE(std::string(c.urdf) + " wheels x" + std::to_string(scale));
+      const model::World w =
+          Load("name: test\nrobot: " + std::string(c.urdf) +
+               "\ntau_max: 0.01\nduration: 1.0\ndt: 0.001\nreference: {v: 0.0, omega: 0.0}\n"
+               "graph: {topology: complete, pinned: [0]}\nrobots:\n"
+               "  - {x: 0.0, y: 0.0, wheel_radius_scale: " +
+               std::to_string(scale) + "}\n");
+      auto e = Make(w);
+      std::vector<model::RobotSample> start(1);
+      e->Sample(start);
+      EXPECT_GT(std::abs(start[0].pitch_rad), 1e-3);  // tipped, not level
+      const model::RobotSample s = Drive(*e, 0.0, 0.0, 300, 0.001);
+      EXPECT_LT(s.q.cwiseAbs().maxCoeff(), 1e-4);
+      EXPECT_NEAR(s.pitch_rad, start[0].pitch_rad, 1e-4);
+      EXPECT_NEAR(s.z_m, start[0].z_m, 1e-5);
+      EXPECT_LT(std::hypot(s.x_m, s.y_m), 1e-5);
+      const model::RigidReport* r = e->rigid_report();
+      ASSERT_NE(r, nullptr);
+      // the casters carry some of the weight, the wheels the rest
+      EXPECT_GT(r->support[0].wheel_load_fraction, 0.3);
+      EXPECT_LT(r->support[0].wheel_load_fraction, 0.95);
+      EXPECT_TRUE(r->warnings.empty()) << r->warnings.front().message;
+    }
+  }
+}
+
 TEST(BulletEngine, OppositeTorquesSpinInPlaceAsTheClosedForm) {
   for (const Case& c : kRobots) {
     SCOPED_TRACE(c.urdf);

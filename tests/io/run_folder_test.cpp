@@ -19,8 +19,12 @@ using testing::TempDir;
 
 // a formation world with pose noise: every conditional field of the table applies
 model::World FormationWorld() {
+  // with pose noise, and a heterogeneous team whose limits and wheels differ: every conditional
+  // field of the summary applies
   auto w = LoadWorld(std::string(TOCSIM_SOURCE_DIR) + "/worlds/formation/wedge_figure8.yaml",
-                     {{"noise.pose_std", "[0.001, 0.002]"}});
+                     {{"noise.pose_std", "[0.001, 0.002]"},
+                      {"robots[1].tau_max", "0.015"},
+                      {"robots[2].wheel_radius_scale", "1.05"}});
   EXPECT_TRUE(w.ok()) << w.error().ToString();
   return std::move(*w);
 }

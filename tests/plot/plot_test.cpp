@@ -13,6 +13,7 @@
 
 #include "app/run_pipeline.h"
 #include "plot/gnuplot.h"
+#include "plot/run_data.h"
 #include "png_util.h"
 
 namespace tocsim::plot {
@@ -152,6 +153,30 @@ std::map<double, double> FormationErrorOfTrace(const fs::path& trace) {
     f = std::max(f, d);
   }
   return F;
+}
+
+TEST_F(PlotTest, AHeterogeneousTeamsErrorCurveIsTheLoopsAndItsTraceIsInOwnWheelSpeeds) {
+  // robots on wheels 1.3 and 0.8 times the URDF's: the trace keeps each robot's own wheel speeds
+  // and accelerations, summary.json its r_i / r, and the error recomputed from them is the loop's
+  // E (README, "Heterogeneous teams"), from E0 to the final error
+  app::RunOverrides o;
+  o.set = {"robots[1].wheel_radius_scale=1.3", "robots[2].wheel_radius_scale=0.8",
+           "robots[2].mass_scale=1.4"};
+  const model::RunSummary summary = Run(dir_ / "run", o);
+  auto run = LoadRun(dir_ / "run");
+  ASSERT_TRUE(run.ok()) << run.error().ToString();
+  ASSERT_EQ(run->speed_scale.size(), static_cast<std::size_t>(run->n_robots));
+  EXPECT_EQ(run->speed_scale[1], 1.3);
+  ASSERT_FALSE(run->error.empty());
+  EXPECT_NEAR(run->error.front() / summary.E0, 1.0, 1e-12);
+  EXPECT_NEAR(run->error.back(), summary.final_error, 1e-9 * summary.E0);
+  // aR is the change of the robot's own wR over a tick
+  const RobotSeries& r1 = run->robots[1];
+  const double dt = r1.t_s[1] - r1.t_s[0];
+  for (std::size_t k = 1; k < 50; ++k) {
+    EXPECT_NEAR(r1.aR[k], (r1.wR[k] - r1.wR[k - 1]) / dt, 1e-6 * std::max(1.0, std::abs(r1.aR[k])))
+        << "tick " << k;
+  }
 }
 
 TEST_F(PlotTest, FormationRunGetsItsErrorAndPathPlots) {

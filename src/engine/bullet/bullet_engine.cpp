@@ -222,8 +222,16 @@ core::Status BulletEngine::Build(const model::World& world) {
   const model::Joint& jl = robot_.joints[robot_.left_wheel_joint];
   p_BR_ = (robot_.X_BL_zero[jr.parent_link] * jr.X_PJ).translation();
   p_BL_ = (robot_.X_BL_zero[jl.parent_link] * jl.X_PJ).translation();
-  rest_height_m_ =
-      model::PerRobotOf(world, [&](int i) { return builder_->RestHeight(world.ParamsOf(i).r_m); });
+  // each robot's resting pitch and base height: level on the URDF's wheels, tipped onto (or off)
+  // its casters on wider (narrower) ones
+  const model::PerRobot<double> pitch = model::PerRobotOf(world, [&](int i) {
+    return model::RestPitch(robot_, world.params.r_m, world.SpeedScaleOf(i));
+  });
+  rest_height_m_ = model::PerRobotOf(world, [&](int i) {
+    const double p = pitch[static_cast<std::size_t>(i)];
+    return p == 0.0 ? builder_->RestHeight(world.ParamsOf(i).r_m)
+                    : model::RestingBase(robot_, world.ParamsOf(i).r_m, p).translation().z();
+  });
   a_BR_ = robot_.X_BL_zero[jr.parent_link].linear() * jr.X_PJ.linear() * jr.axis_J.normalized();
   a_BL_ = robot_.X_BL_zero[jl.parent_link].linear() * jl.X_PJ.linear() * jl.axis_J.normalized();
   gContactAddedCallback = &RobotContactAdded;
@@ -255,7 +263,7 @@ core::Status BulletEngine::Build(const model::World& world) {
     robots_.push_back(builder_->Build(
         world.spec.robots[u],
         world.spec.variations.empty() ? model::RobotVariation{} : world.spec.variations[u],
-        world.ParamsOf(i)));
+        world.ParamsOf(i), pitch[u]));
   }
   Regroup(world.spec.dt_s);
   // kinematics and collider transforms before the first step, once the colliders are in their

@@ -7,6 +7,7 @@
 
 #include "core/check.h"
 #include "engine/bullet/bullet_math.h"
+#include "model/tip_onsets.h"
 
 namespace tocsim::engine {
 namespace {
@@ -124,13 +125,13 @@ btCompoundShape* RobotBuilder::WheelShape(std::size_t li, double radius_scale) {
 }
 
 RobotHandles RobotBuilder::Build(const model::InitialState& s, const model::RobotVariation& v,
-                                 const model::DiffDriveParams& params) {
+                                 const model::DiffDriveParams& params, double pitch_rad) {
   std::unique_ptr<btMultiBody> mb = MakeMultiBody(v.mass_scale);
   RobotHandles h;
   h.body = mb.get();
   h.right_link = robot_.joints[robot_.right_wheel_joint].child_link - 1;
   h.left_link = robot_.joints[robot_.left_wheel_joint].child_link - 1;
-  SetInitialState(s, params, h);
+  SetInitialState(s, params, pitch_rad, h);
   // the robot's objects join a Bullet world when Regroup puts them into an island
   AddColliders(v, &h);
   AddJointLimits(&h);
@@ -189,19 +190,28 @@ std::unique_ptr<btMultiBody> RobotBuilder::MakeMultiBody(double mass_scale) cons
 }
 
 void RobotBuilder::SetInitialState(const model::InitialState& s,
-                                   const model::DiffDriveParams& params,
+                                   const model::DiffDriveParams& params, double pitch_rad,
                                    const RobotHandles& h) const {
   btMultiBody* mb = h.body;
-  // pose: base link resting on the ground (its origin, the axle midpoint, one wheel radius up)
+  // pose: base link resting on the ground (its origin, the axle midpoint, one wheel radius up),
+  // pitched about the axle onto its casters when its wheels are not the URDF's
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-  X_WB.translation() = Eigen::Vector3d(s.x_m, s.y_m, RestHeight(params.r_m));
-  X_WB.linear() = Eigen::AngleAxisd(s.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d R_yaw =
+      Eigen::AngleAxisd(s.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  if (pitch_rad == 0.0) {
+    X_WB.translation() = Eigen::Vector3d(s.x_m, s.y_m, RestHeight(params.r_m));
+    X_WB.linear() = R_yaw;
+  } else {
+    X_WB.translation() = Eigen::Vector3d(s.x_m, s.y_m, 0.0);
+    X_WB.linear() = R_yaw;
+    X_WB = X_WB * model::RestingBase(robot_, params.r_m, pitch_rad);
+  }
   const Eigen::Isometry3d X_WP = X_WB * inertia_[0].X_LP;
   mb->setBaseWorldTransform(ToBt(X_WP));
 
   // velocity: the base moves at (v, omega) and the wheels roll without slip (eqs. 3, 4)
   const Eigen::Vector3d w_W(0.0, 0.0, s.omega_radps);
-  const Eigen::Vector3d v_WBo = s.v_mps * X_WB.linear().col(0);
+  const Eigen::Vector3d v_WBo = s.v_mps * R_yaw.col(0);
   const Eigen::Vector3d p_BoPo_W = X_WP.translation() - X_WB.translation();
   mb->setBaseVel(ToBt(Eigen::Vector3d(v_WBo + w_W.cross(p_BoPo_W))));
   mb->setBaseOmega(ToBt(w_W));

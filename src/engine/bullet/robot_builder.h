@@ -45,9 +45,10 @@ class RobotBuilder {
   /// without slip, with its colliders (user index: the robot's number, the count built before)
   /// and the limits of its revolute joints other than the wheels. It joins no world. `v`: its
   /// departures from the URDF (a heterogeneous team: masses and inertias scaled, wider wheels,
-  /// its own ground friction); `params`, its parameters (the URDF's scaled by v).
+  /// its own ground friction); `params`, its parameters (the URDF's scaled by v); `pitch_rad`,
+  /// its resting pitch about the axle (model::RestPitch: 0 on the URDF's wheels).
   RobotHandles Build(const model::InitialState& s, const model::RobotVariation& v,
-                     const model::DiffDriveParams& params);
+                     const model::DiffDriveParams& params, double pitch_rad);
   void Reserve(std::size_t robots) { bodies_.reserve(robots); }
 
   /// The base's principal frame P in B (Bullet's base frame).
@@ -67,7 +68,7 @@ class RobotBuilder {
   // colliders
   std::unique_ptr<btMultiBody> MakeMultiBody(double mass_scale) const;
   void SetInitialState(const model::InitialState& s, const model::DiffDriveParams& params,
-                       const RobotHandles& h) const;
+                       double pitch_rad, const RobotHandles& h) const;
   void AddColliders(const model::RobotVariation& v, RobotHandles* h);
   void AddJointLimits(RobotHandles* h);
 

@@ -68,9 +68,12 @@ function level(t, v) {
 export function robotPlots(parent, run, i, opts) {
   const t = Array.from(run.t);
   const plots = [];
-  const tauMax = run.summary.tau_max;
-  const refR = run.has('wR_ref') ? run.series('wR_ref', i) : Array.from(run.cols.qR);
-  const refL = run.has('wL_ref') ? run.series('wL_ref', i) : Array.from(run.cols.qL);
+  // a heterogeneous team: the robot's own limit and, with wheels that differ, its own reference
+  // wheel speeds (the team's over its r_i / r)
+  const tauMax = run.summary.robot_tau_max ? run.summary.robot_tau_max[i] : run.summary.tau_max;
+  const scale = run.summary.wheel_radius_scale ? run.summary.wheel_radius_scale[i] : 1;
+  const refR = run.has('wR_ref') ? run.series('wR_ref', i) : Array.from(run.cols.qR, (v) => v / scale);
+  const refL = run.has('wL_ref') ? run.series('wL_ref', i) : Array.from(run.cols.qL, (v) => v / scale);
   plots.push(new TimePlot(parent, {
     ...opts, title: `robot ${i}: wheel speeds`, unit: 'rad/s', t,
     series: [
