@@ -383,7 +383,8 @@ PYBIND11_MODULE(_tocsim, m) {
             const auto& s = self.cast<const tocsim::Simulation&>();
             return ReadOnlyView(s.wheel_speeds().data(), s.world().n_robots(), 2, self);
           },
-          "measured [wR, wL] per robot (rad/s): a read-only view that follows the run")
+          "measured [wR, wL] per robot (rad/s; times r_i / r when the wheels differ): a "
+          "read-only view that follows the run")
       .def_property_readonly(
           "reference",
           [](const tocsim::Simulation& s) {

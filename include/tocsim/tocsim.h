@@ -211,8 +211,9 @@ class Simulation {
   double t_s() const;
   /// True once the last tick has been stepped (the run is over).
   bool done() const;
-  /// 2n measured wheel speeds at this tick (rad/s, noise included): what a law sees. Stays at
-  /// the same address for the whole run; the values change with each Step().
+  /// 2n measured wheel speeds at this tick (rad/s, noise included): what a law sees (with wheels
+  /// that differ, each robot's times its r_i / r: README, "Heterogeneous teams"). Stays at the
+  /// same address for the whole run; the values change with each Step().
   std::span<const double> wheel_speeds() const;
   /// The true state of robot i at this tick: {x (m), y (m), yaw (rad), v (m/s), omega (rad/s)}.
   std::array<double, 5> pose(int i) const;

@@ -96,7 +96,7 @@ class ConsensusEnv(_gym.Env if _gym is not None else _Env):
     one control tick.
 
     observation: the measured wheel speeds minus the reference, shape (n, 2) (rad/s), float64
-      (with wheels that differ, each robot's speeds times its r_i / r first)
+      (with wheels that differ, each robot's speeds times its r_i / r: the speeds a law sees)
     action: torques (n, 2) [tauR, tauL] (N m); the loop clamps them to each robot's +-tau_max
     reward: -E/E0, E the largest wheel-speed error of the team (ALGORITHM.md section 5)
     terminated: E <= tol E0 (the team is in the convergence band)
@@ -132,14 +132,11 @@ class ConsensusEnv(_gym.Env if _gym is not None else _Env):
             self.world = _tocsim.load_world(self._path, set=self._set)
         self.engine = engine
         n = self.world.n_robots
-        # each robot's own limit, and the r_i / r its wheel speeds are normalised by (a
-        # heterogeneous team: README, "Heterogeneous teams"; all alike otherwise)
+        # each robot's own limit (a heterogeneous team: README, "Heterogeneous teams")
         limits = [self.world.robot_tau_max(i) for i in range(n)]
         # one bound for a team of one limit (the Box of every world before teams could differ)
         self._tau_max = (limits[0] if all(t == limits[0] for t in limits)
                          else np.array([[t, t] for t in limits], dtype=np.float64))
-        r = self.world.params["r"]
-        self._speed_scale = np.array([[self.world.robot_params(i)["r"] / r] for i in range(n)])
         self.observation_space = _box(-np.inf, np.inf, (n, 2))
         self.action_space = _box(-self._tau_max, self._tau_max, (n, 2))
         self._sim = None
@@ -150,8 +147,8 @@ class ConsensusEnv(_gym.Env if _gym is not None else _Env):
         self._terminated = False
 
     def _observation(self):
-        speeds = np.array(self._sim.wheel_speeds, dtype=np.float64)
-        return speeds * self._speed_scale - self._sim.reference
+        # the speeds a law sees: normalised (times r_i / r) when the wheels differ
+        return np.array(self._sim.wheel_speeds, dtype=np.float64) - self._sim.reference
 
     def reset(self, *, seed=None, options=None):
         """Starts a new episode; see the class for seeding. options: unused (accepted, as the

@@ -70,8 +70,8 @@ class ConsensusParallelEnv(_ParallelEnv):
 
     def _observations(self):
         sim = self._env._sim
-        # normalised speeds when the wheels differ (times r_i / r), as the laws compare them
-        q = np.array(sim.wheel_speeds, dtype=np.float64) * self._env._speed_scale
+        # the speeds a law sees (normalised, times r_i / r, when the wheels differ)
+        q = np.array(sim.wheel_speeds, dtype=np.float64)
         received = np.zeros_like(q)
         # edge [i, j]: j receives i (summed in edge order, as a loop over the edges would)
         np.add.at(received, self._edges[:, 1], q[self._edges[:, 0]] - q[self._edges[:, 1]])

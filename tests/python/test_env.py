@@ -41,6 +41,33 @@ def test_episode_terminates_in_the_band_and_truncates_at_the_duration():
     assert len(rewards) == env.world.ticks
 
 
+def test_a_heterogeneous_team_gets_each_robots_bounds_and_normalised_observations():
+    # robot 1's own limit, robot 2 on wheels 1.2 times the URDF's (README, "Heterogeneous teams")
+    env = tocsim.ConsensusEnv(SIX, set={**SHORT, "duration": 1.5, "robots[1].tau_max": 0.015,
+                                        "robots[2].wheel_radius_scale": 1.2})
+    w = env.world
+    assert env.action_space.high[1].tolist() == [0.015, 0.015]
+    assert env.action_space.high[0].tolist() == [w.tau_max, w.tau_max]
+    rho = [w.robot_params(i)["r"] / w.params["r"] for i in range(w.n_robots)]
+    assert rho[2] == pytest.approx(1.2, rel=1e-15)
+    obs, info = env.reset(seed=3)
+    # E on the normalised speeds is the observation's largest entry (measured: noise 0.001 rad/s,
+    # times rho, 6 sigma), as the loop measures it
+    assert info["error"] == pytest.approx(np.abs(obs).max(), abs=6 * 0.001 * 1.2)
+    # a P law on each robot's own C_i / rho_i reaches the band: the team agrees on (v, omega)
+    C = []
+    for i in range(w.n_robots):
+        p = w.robot_params(i)
+        C.append(np.array([[p["c1"], p["c2"]], [p["c2"], p["c1"]]]) / rho[i])
+    terminated = False
+    while not terminated:
+        tau = np.stack([-(C[i] @ obs[i]) / w.dt for i in range(w.n_robots)])
+        obs, _, terminated, truncated, info = env.step(tau)
+        if truncated:
+            break
+    assert terminated, info["error"]
+
+
 def test_reset_with_a_seed_repeats_the_noise():
     env = tocsim.ConsensusEnv(SIX, set=SHORT)
     runs = []
