@@ -54,9 +54,19 @@ double LowerBound(const model::World& world, bool wheel_inertia) {
 
 double InformationBound(const model::World& world, bool wheel_inertia) {
   const std::vector<int> hops = world.graph.HopsFromPinned();
+  // identical robots: the team's C and q_r once (a million robots are a pass over their starts)
+  const Eigen::Matrix2d C = world.params.C(wheel_inertia);
+  const Eigen::Vector2d q_r = world.ReferenceWheelSpeeds(0.0);
   double worst = 0.0;
   for (int i = 0; i < world.n_robots(); ++i) {
-    const double t_star = RobotLowerBound(world, i, wheel_inertia);
+    double t_star = 0.0;
+    if (world.heterogeneous()) {
+      t_star = RobotLowerBound(world, i, wheel_inertia);
+    } else {
+      const model::InitialState& s = world.spec.robots[static_cast<std::size_t>(i)];
+      const Eigen::Vector2d q0 = world.params.WheelSpeeds(s.v_mps, s.omega_radps);
+      t_star = (C * (q_r - q0)).cwiseAbs().maxCoeff() / world.spec.tau_max_Nm;
+    }
     worst = std::max(worst, hops[static_cast<std::size_t>(i)] * world.spec.dt_s + t_star);
   }
   return worst;

@@ -28,7 +28,10 @@ class IdealEngine final : public Engine {
         Cinv_(model::PerRobotOf(
             world, [&](int i) { return world.ParamsOf(i).Cinv(world.spec.wheel_inertia); })),
         z_m_(model::PerRobotOf(
-            world, [&](int i) { return world.robot.BaseRestHeight(world.ParamsOf(i).r_m); })) {
+            world, [&](int i) { return world.robot.BaseRestHeight(world.ParamsOf(i).r_m); })),
+        team_params_(world.params),
+        team_Cinv_(world.params.Cinv(wheel_inertia_)),
+        team_z_m_(world.robot.BaseRestHeight(world.params.r_m)) {
     const std::size_t n = world.spec.robots.size();
     for (std::vector<double>* a : {&x_, &y_, &yaw_, &qR_, &qL_}) a->resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -49,20 +52,10 @@ class IdealEngine final : public Engine {
 
   void Sample(std::span<model::RobotSample> out) const override {
     ForEachBlock([&](int lo, int hi) {
-      for (int i = lo; i < hi; ++i) {
-        const Eigen::Vector2d q(qR_[i], qL_[i]);
-        model::RobotSample& r = out[i];
-        r.x_m = x_[i];
-        r.y_m = y_[i];
-        r.yaw_rad = yaw_[i];
-        const model::DiffDriveParams& p = params_[static_cast<std::size_t>(i)];
-        r.z_m = z_m_[static_cast<std::size_t>(i)];  // flat ground: no roll, no pitch
-        r.roll_rad = 0.0;
-        r.pitch_rad = 0.0;
-        r.v_mps = p.V(q);
-        r.omega_radps = p.Omega(q);
-        r.q = q;
-        r.slip_mps.setZero();
+      if (params_.shared()) {
+        SampleRange<true>(out, lo, hi);
+      } else {
+        SampleRange<false>(out, lo, hi);
       }
     });
   }
@@ -97,8 +90,36 @@ class IdealEngine final : public Engine {
     }
   }
 
-  // one tick for robots [lo, hi); returns the first robot whose state is not finite, or -1
+  // robots [lo, hi) into out; kShared as StepRangeOf's
+  template <bool kShared>
+  void SampleRange(std::span<model::RobotSample> out, int lo, int hi) const {
+    for (int i = lo; i < hi; ++i) {
+      const Eigen::Vector2d q(qR_[i], qL_[i]);
+      model::RobotSample& r = out[i];
+      r.x_m = x_[i];
+      r.y_m = y_[i];
+      r.yaw_rad = yaw_[i];
+      const std::size_t u = static_cast<std::size_t>(i);
+      const model::DiffDriveParams& p = kShared ? team_params_ : params_[u];
+      r.z_m = kShared ? team_z_m_ : z_m_[u];  // flat ground: no roll, no pitch
+      r.roll_rad = 0.0;
+      r.pitch_rad = 0.0;
+      r.v_mps = p.V(q);
+      r.omega_radps = p.Omega(q);
+      r.q = q;
+      r.slip_mps.setZero();
+    }
+  }
+
+  // one tick for robots [lo, hi); returns the first robot whose state is not finite, or -1. A
+  // team of identical robots keeps its one C^-1 and parameters in registers (kShared)
   int StepRange(std::span<const Eigen::Vector2d> tau, double dt, int lo, int hi) {
+    return params_.shared() ? StepRangeOf<true>(tau, dt, lo, hi)
+                            : StepRangeOf<false>(tau, dt, lo, hi);
+  }
+
+  template <bool kShared>
+  int StepRangeOf(std::span<const Eigen::Vector2d> tau, double dt, int lo, int hi) {
     // 3-point Gauss-Legendre nodes and weights on [0, 1]: exact for polynomials of degree 5
     static const double kNode[3] = {0.5 - std::sqrt(15.0) / 10.0, 0.5,
                                     0.5 + std::sqrt(15.0) / 10.0};
@@ -108,8 +129,8 @@ class IdealEngine final : public Engine {
       // exact ZOH update: q_{k+1} = q_k + dt C^-1 tau_k (ALGORITHM.md section 3)
       const Eigen::Vector2d q0(qR_[i], qL_[i]);
       const std::size_t u = static_cast<std::size_t>(i);
-      const model::DiffDriveParams& p = params_[u];
-      const Eigen::Vector2d qdot = Cinv_[u] * tau[i];
+      const model::DiffDriveParams& p = kShared ? team_params_ : params_[u];
+      const Eigen::Vector2d qdot = (kShared ? team_Cinv_ : Cinv_[u]) * tau[i];
       const Eigen::Vector2d q1 = q0 + dt * qdot;
       // v and omega are linear over the tick, so yaw is quadratic and exact; the position
       // integrals of v cos(yaw), v sin(yaw) use Gauss-Legendre quadrature
@@ -139,6 +160,10 @@ class IdealEngine final : public Engine {
   bool wheel_inertia_;  // c1 includes Iw (the world's model.wheel_inertia)
   model::PerRobot<Eigen::Matrix2d> Cinv_;
   model::PerRobot<double> z_m_;  // base height at rest: the ideal robots never leave the plane
+  // a team of identical robots' one set, as members (what the shared path reads)
+  model::DiffDriveParams team_params_;
+  Eigen::Matrix2d team_Cinv_;
+  double team_z_m_;
   std::vector<double> x_, y_, yaw_, qR_, qL_;  // per robot (m, m, rad, rad/s, rad/s)
   std::unique_ptr<core::WorkerPool> pool_;
 };
