@@ -21,10 +21,11 @@ def leftovers(folder):
 
 
 def test_ctrl_c_stops_a_built_in_law_run_and_writes_nothing(tmp_path):
-    # a run of minutes; SIGINT after a second must stop it within a fraction of a second
+    # a run of a minute or more even on an idle machine (5e7 ticks); SIGINT after a second must stop
+    # it within a fraction of a second
     code = textwrap.dedent(f"""
         import sys, time, tocsim
-        w = tocsim.load_world({str(SIX)!r}, set={{"duration": 2000, "log_every": 1000}})
+        w = tocsim.load_world({str(SIX)!r}, set={{"duration": 50000, "log_every": 100000}})
         print("start", flush=True)
         t0 = time.monotonic()
         try:
