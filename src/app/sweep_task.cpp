@@ -276,8 +276,11 @@ core::Status ValidateSweep(const io::SweepSpec& spec, bool quiet) {
     if (!texts.count(path)) texts[path] = ReadText(path);
     auto world = io::LoadWorldFromText(texts[path], path, io::PointOverrides(spec, run));
     if (!world) return world.error();
-    auto controller = factory::MakeController(*world);
-    if (!controller) return controller.error();
+    // the reader checks a built-in law's name; a plugin is loaded to see that it loads
+    if (!world->spec.controller.plugin_path.empty()) {
+      auto controller = factory::MakeController(*world);
+      if (!controller) return controller.error();
+    }
     if (auto s = ValidateAttempts(spec, run, texts[path], *world, &attempts_checked); !s) return s;
     if (g_interrupted.load()) return core::Internal("interrupted while checking the sweep");
     progress.Update(static_cast<double>(point + 1) / static_cast<double>(spec.point_count()));

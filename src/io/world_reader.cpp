@@ -277,13 +277,31 @@ class Reader {
     return true;
   }
 
+  // a key whose range lists names ("ideal | bullet") takes one of them
   bool Read(const YAML::Node& n, const std::string& key, std::string* out) {
     if (failed()) return false;
     if (!n.IsScalar() || n.Scalar().empty()) {
       Fail(n, key, "expected a non-empty string");
       return false;
     }
+    const WorldKey* row = FindWorldKey(key);
+    const std::vector<std::string> names = row ? ChoicesOf(*row) : std::vector<std::string>{};
+    if (!names.empty() && std::find(names.begin(), names.end(), n.Scalar()) == names.end()) {
+      const ChoiceWords w = ChoiceWordsOf(*row);
+      Fail(n, key,
+           "unknown " + std::string(w.one) + " '" + n.Scalar() + "'; " + std::string(w.many) +
+               ": " + Join(names) + DidYouMean(n.Scalar(), names) + std::string(w.note));
+      return false;
+    }
     *out = n.Scalar();
+    return true;
+  }
+
+  // set only when the file gives the key: its default is computed by whoever reads the spec
+  bool Read(const YAML::Node& n, const std::string& key, std::optional<double>* out) {
+    double v = 0.0;
+    if (!Read(n, key, &v)) return false;
+    *out = v;
     return true;
   }
 
@@ -325,6 +343,19 @@ class Reader {
   std::vector<model::DrawnValue>* drawn_ = nullptr;
   std::optional<Diagnostic> error_;
 };
+
+// every key directly under `parent` whose row binds a member of the spec (WorldKey::field), in
+// the table's order: read as the member's type, checked against the row's range and choices, the
+// row's default when absent
+void ReadBound(Reader& rd, const YAML::Node& map, std::string_view parent, model::WorldSpec* spec) {
+  for (const WorldKey& k : WorldKeys()) {
+    if (k.field == nullptr || rd.failed()) continue;
+    const auto [p, name] = SplitKey(k.path);
+    if (p != parent) continue;
+    std::visit([&](auto* out) { rd.Key(map, std::string(p), std::string(name), out); },
+               k.field(*spec));
+  }
+}
 
 void ReadReference(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   if (node.IsMap()) {
@@ -529,16 +560,7 @@ bool ReadGraphKeys(Reader& rd, const YAML::Node& node, model::WorldSpec* spec, G
   const int n = static_cast<int>(spec->robots.size());
   spec->key_lines["graph"] = Reader::Line(node);
   if (!rd.Keys(node, "graph", Allowed("graph"), {})) return false;
-  if (const YAML::Node t = node["topology"]) {
-    const std::vector<std::string> options = ChoicesOf(Row("graph.topology"));
-    if (rd.Read(t, "graph.topology", &spec->topology) &&
-        std::find(options.begin(), options.end(), spec->topology) == options.end()) {
-      rd.Fail(t, "graph.topology",
-              "'" + spec->topology + "' is not one of: " + Join(options) +
-                  DidYouMean(spec->topology, options));
-    }
-  }
-  rd.Key(node, "graph", "directed", &spec->directed);
+  ReadBound(rd, node, "graph", spec);  // topology, directed
   if (node["center"]) rd.Robot(node["center"], "graph.center", n, &g->center);
   if (const YAML::Node p = node["pinned"]; p && !rd.failed()) {
     if (!p.IsSequence() || p.size() == 0) {
@@ -712,18 +734,11 @@ void ReadController(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) 
   if (rd.failed()) return;
   ReadIsolation(rd, node, &c);
   if (node["law"]) spec->key_lines["controller.law"] = Reader::Line(node["law"]);
-  rd.Key(node, "controller", "law", &c.law);
+  // law (a name of the law table) and the noise the law assumes (absent: the world's, factory)
+  ReadBound(rd, node, "controller", spec);
   if (node["plugin"] && !rd.failed()) ReadPlugin(rd, node, spec);
   if (!rd.failed()) ReadGain(rd, node, &c);
   if (!rd.failed()) ReadAlphaMax(rd, node, &c);
-  // the noise the law assumes: absent, the world's (factory)
-  double v = 0.0;
-  if (node["assumed_speed_std"] && rd.Key(node, "controller", "assumed_speed_std", &v)) {
-    c.assumed_speed_std_radps = v;
-  }
-  if (node["assumed_torque_std"] && rd.Key(node, "controller", "assumed_torque_std", &v)) {
-    c.assumed_torque_std_Nm = v;
-  }
 }
 
 core::Result<model::WorldSpec> ReadWorldTree(const YAML::Node& root, const std::string& source,
@@ -789,9 +804,7 @@ void ReadRobotFile(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
 // tau_max, duration, dt and log_every; dt no longer than duration, a whole and bounded number of
 // ticks
 core::Status ReadTiming(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
-  rd.Key(root, "", "tau_max", &spec->tau_max_Nm);
-  rd.Key(root, "", "duration", &spec->duration_s);
-  rd.Key(root, "", "dt", &spec->dt_s);
+  ReadBound(rd, root, "", spec);  // tau_max, duration, dt, log_every, engine
   if (!rd.failed() && spec->dt_s > spec->duration_s) {
     rd.Fail(root["dt"], "dt",
             "dt (" + root["dt"].Scalar() + " s) is longer than duration (" +
@@ -810,63 +823,23 @@ core::Status ReadTiming(Reader& rd, const YAML::Node& root, model::WorldSpec* sp
       return st;
     }
   }
-  rd.Key(root, "", "log_every", &spec->log_every);
   return core::Ok{};
 }
 
 // output.trace: one of the table's choices
 void ReadOutput(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
-  const YAML::Node out = rd.Block(root, "output");
-  const std::vector<std::string> formats = ChoicesOf(Row("output.trace"));
   std::string format;
-  if (!rd.Key(out, "output", "trace", &format)) return;
-  if (format == "csv")
-    spec->trace_format = model::TraceFormat::kCsv;
-  else if (format == "hdf5")
-    spec->trace_format = model::TraceFormat::kHdf5;
-  else if (format == "none")
-    spec->trace_format = model::TraceFormat::kNone;
-  else {
-    rd.Fail(out["trace"], "output.trace",
-            "unknown trace format '" + format + "'; formats: " + Join(formats) +
-                DidYouMean(format, formats));
-  }
+  if (!rd.Key(rd.Block(root, "output"), "output", "trace", &format)) return;
+  spec->trace_format = format == "hdf5"   ? model::TraceFormat::kHdf5
+                       : format == "none" ? model::TraceFormat::kNone
+                                          : model::TraceFormat::kCsv;
 }
 
-// engine: one of the table's choices
-void ReadEngine(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
-  const std::vector<std::string> engines = ChoicesOf(Row("engine"));
-  if (rd.Key(root, "", "engine", &spec->engine) &&
-      std::find(engines.begin(), engines.end(), spec->engine) == engines.end()) {
-    rd.Fail(root["engine"], "engine",
-            "unknown engine '" + spec->engine + "'; engines: " + Join(engines) +
-                DidYouMean(spec->engine, engines));
-  }
-}
-
-// the maps of plain keys: noise, convergence, model, ground and bullet
+// the maps whose keys are all bound to the spec's members (the table's defaults when absent)
 void ReadOptionBlocks(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
-  const YAML::Node nz = rd.Block(root, "noise");
-  rd.Key(nz, "noise", "seed", &spec->noise.seed);
-  rd.Key(nz, "noise", "speed_std", &spec->noise.speed_std_radps);
-  rd.Key(nz, "noise", "torque_std", &spec->noise.torque_std_Nm);
-  rd.Key(rd.Block(root, "convergence"), "convergence", "tol", &spec->tol);
-  rd.Key(rd.Block(root, "model"), "model", "wheel_inertia", &spec->wheel_inertia);
-  ReadEngine(rd, root, spec);
-  const YAML::Node g = rd.Block(root, "ground");
-  rd.Key(g, "ground", "friction", &spec->ground.friction);
-  rd.Key(g, "ground", "rolling_friction", &spec->ground.rolling_friction);
-  rd.Key(g, "ground", "spinning_friction", &spec->ground.spinning_friction);
-  rd.Key(g, "ground", "restitution", &spec->ground.restitution);
-  const YAML::Node bt = rd.Block(root, "bullet");
-  model::BulletSpec& b = spec->bullet;
-  rd.Key(bt, "bullet", "solver_iterations", &b.solver_iterations);
-  rd.Key(bt, "bullet", "solver_tolerance", &b.solver_tolerance_mps);
-  rd.Key(bt, "bullet", "substeps", &b.substeps);
-  rd.Key(bt, "bullet", "contact_erp", &b.contact_erp);
-  rd.Key(bt, "bullet", "max_joint_speed", &b.max_joint_speed_radps);
-  rd.Key(bt, "bullet", "robot_friction", &b.robot_friction);
-  rd.Key(bt, "bullet", "refine_substeps", &b.refine_substeps);
+  for (const char* block : {"noise", "convergence", "model", "ground", "bullet"}) {
+    ReadBound(rd, rd.Block(root, block), block, spec);
+  }
 }
 
 // noise.pose_std: [m, rad], both >= 0
@@ -886,7 +859,9 @@ void ReadPoseStd(Reader& rd, const YAML::Node& nz, model::NoiseSpec* noise) {
 }
 
 // formation.shape: explicit [forward, left] offsets, one per robot, or a generator
-void ReadShape(Reader& rd, const YAML::Node& node, int n, model::FormationSpec* f) {
+void ReadShape(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
+  const int n = static_cast<int>(spec->robots.size());
+  model::FormationSpec* f = &spec->formation;
   f->shape_line = Reader::Line(node);
   if (node.IsSequence()) {
     f->shape_kind = "offsets";
@@ -911,20 +886,11 @@ void ReadShape(Reader& rd, const YAML::Node& node, int n, model::FormationSpec* 
   }
   if (!rd.Keys(node, "formation.shape", Allowed("formation.shape"), Required("formation.shape")))
     return;
-  const std::vector<std::string> kinds = ChoicesOf(Row("formation.shape.kind"));
-  if (rd.Key(node, "formation.shape", "kind", &f->shape_kind) &&
-      std::find(kinds.begin(), kinds.end(), f->shape_kind) == kinds.end()) {
-    rd.Fail(node["kind"], "formation.shape.kind",
-            "unknown shape '" + f->shape_kind + "'; shapes: " + Join(kinds) +
-                DidYouMean(f->shape_kind, kinds));
-    return;
-  }
-  rd.Key(node, "formation.shape", "spacing", &f->spacing_m);
-  if (node["columns"] && f->shape_kind != "grid") {
+  if (node["columns"] && node["kind"].IsScalar() && node["kind"].Scalar() != "grid") {
     rd.Fail(node["columns"], "formation.shape.columns", "applies only to kind: grid");
     return;
   }
-  rd.Key(node, "formation.shape", "columns", &f->columns);
+  ReadBound(rd, node, "formation.shape", spec);  // kind, spacing, columns
   if (!rd.failed()) f->offsets = model::ShapeOffsets(f->shape_kind, n, f->spacing_m, f->columns);
 }
 
@@ -936,7 +902,7 @@ void ReadFormation(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
   model::FormationSpec& f = spec->formation;
   f.enabled = true;
   f.line = Reader::Line(root["formation"]);
-  ReadShape(rd, node["shape"], static_cast<int>(spec->robots.size()), &f);
+  ReadShape(rd, node["shape"], spec);
   if (rd.failed()) return;
   // the leader starts at the first pinned robot unless told otherwise
   const model::InitialState& first = spec->robots[static_cast<std::size_t>(spec->pinned.front())];
@@ -957,16 +923,9 @@ void ReadFormation(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
     return;
   }
   if (!f.bandwidth_auto) rd.Read(bw, "formation.bandwidth", &f.bandwidth_radps);
-  rd.Key(node, "formation", "damping", &f.damping);
-  rd.Key(node, "formation", "v_min", &f.v_min_mps);
-  rd.Key(node, "formation", "tol", &f.tol_m);
+  ReadBound(rd, node, "formation", spec);  // damping, v_min, tol
   std::string start;
-  const std::vector<std::string> starts = ChoicesOf(Row("formation.start"));
-  if (rd.Key(node, "formation", "start", &start) &&
-      std::find(starts.begin(), starts.end(), start) == starts.end()) {
-    rd.Fail(node["start"], "formation.start",
-            "unknown start '" + start + "'; expected " + Join(starts) + DidYouMean(start, starts));
-  }
+  rd.Key(node, "formation", "start", &start);
   f.start_at_slots = start == "slots";
 }
 

@@ -24,6 +24,9 @@ const std::string kShapeRange = [] {
   return out;
 }();
 
+// the spec member a plain key fills (WorldKey::field)
+#define TOCSIM_FIELD(member) [](model::WorldSpec& s) -> FieldRef { return &s.member; }
+
 // a default in parentheses is computed, not a value one could write
 const std::vector<WorldKey> kKeys = {
     {"name", "string", "no '/', '\\', '.' or '..'", false, "(the file name)",
@@ -34,11 +37,14 @@ const std::vector<WorldKey> kKeys = {
      "left wheel joint (default: the continuous joint named *left*)"},
     {"wheels.right_joint", "string", "", false, "(by name)",
      "right wheel joint (default: the continuous joint named *right*)"},
-    {"tau_max", "number or distribution", "> 0", true, "", "torque limit per wheel (N m)"},
-    {"duration", "number", "> 0", true, "", "simulated time (s), a whole number of ticks"},
+    {"tau_max", "number or distribution", "> 0", true, "", "torque limit per wheel (N m)",
+     TOCSIM_FIELD(tau_max_Nm)},
+    {"duration", "number", "> 0", true, "", "simulated time (s), a whole number of ticks",
+     TOCSIM_FIELD(duration_s)},
     {"dt", "number", "> 0, <= duration", true, "",
-     "control tick (s), torque held over it; at most 1e8 ticks"},
-    {"log_every", "integer", "1..1000000000", false, "1", "write every K-th tick to the trace"},
+     "control tick (s), torque held over it; at most 1e8 ticks", TOCSIM_FIELD(dt_s)},
+    {"log_every", "integer", "1..1000000000", false, "1", "write every K-th tick to the trace",
+     TOCSIM_FIELD(log_every)},
     {"output", "map", "", false, "", "what a run writes besides summary.json"},
     {"output.trace", "string", "csv | hdf5 | none", false, "csv",
      "the trace: trace.csv, trace.h5 (chunked, deflated; README, trace.h5) or none"},
@@ -51,15 +57,17 @@ const std::vector<WorldKey> kKeys = {
     {"reference[].omega", "number", "", true, "", "segment's turn rate (rad/s)"},
     {"controller", "map", "", false, "", "the law and its parameters"},
     {"controller.law", "string", kLawRange, false, "timeopt",
-     "built-in law (docs/ALGORITHM.md section 4)"},
+     "built-in law (docs/ALGORITHM.md section 4)", TOCSIM_FIELD(controller.law)},
     {"controller.gain", "number or auto", "> 0, <= 1e9", false, "1.0",
      "consensus gain k (1/s, eq. 20)"},
     {"controller.alpha_max", "number, auto or inf", "> 0", false, "auto",
      "cap on the law's scale alpha (auto: no overshoot)"},
     {"controller.assumed_speed_std", "number", ">= 0", false, "(noise.speed_std)",
-     "the wheel-speed noise the law assumes (rad/s): relay's filter and slip margin"},
+     "the wheel-speed noise the law assumes (rad/s): relay's filter and slip margin",
+     TOCSIM_FIELD(controller.assumed_speed_std_radps)},
     {"controller.assumed_torque_std", "number", ">= 0", false, "(noise.torque_std)",
-     "the torque noise the law assumes (N m): relay's filter and slip margin"},
+     "the torque noise the law assumes (N m): relay's filter and slip margin",
+     TOCSIM_FIELD(controller.assumed_torque_std_Nm)},
     {"controller.plugin", "string", "a .so path or a bare name", false, "(none)",
      "a law from a shared library, instead of law"},
     {"controller.isolate", "bool", "", false, "false", "plugin only: run it in a child process"},
@@ -67,8 +75,8 @@ const std::vector<WorldKey> kKeys = {
      "isolated plugin: longest a tick may take (s)"},
     {"graph", "map", "", false, "", "who hears whom"},
     {"graph.topology", "string", kTopologyRange, false, "complete",
-     "the edge pattern (custom: edges only)"},
-    {"graph.directed", "bool", "", false, "false", "edges one way only"},
+     "the edge pattern (custom: edges only)", TOCSIM_FIELD(topology)},
+    {"graph.directed", "bool", "", false, "false", "edges one way only", TOCSIM_FIELD(directed)},
     {"graph.pinned", "list of robots", "non-empty", false, "[0]", "robots that hear the leader"},
     {"graph.edges", "list of [i, j]", "i != j", false, "[]", "extra edges: robot j hears robot i"},
     {"graph.remove", "list of [i, j]", "i != j", false, "[]",
@@ -78,11 +86,12 @@ const std::vector<WorldKey> kKeys = {
      "a shape the team holds around a virtual leader (docs/ALGORITHM.md section 9)"},
     {"formation.shape", "list of [forward, left] or map", "one per robot", true, "",
      "slot offsets in the leader's frame (m), or a generator {kind, spacing}"},
-    {"formation.shape.kind", "string", kShapeRange, true, "", "generator: the pattern"},
+    {"formation.shape.kind", "string", kShapeRange, true, "", "generator: the pattern",
+     TOCSIM_FIELD(formation.shape_kind)},
     {"formation.shape.spacing", "number", "> 0, <= 1e6", false, "0.5",
-     "generator: distance between neighbouring slots (m)"},
+     "generator: distance between neighbouring slots (m)", TOCSIM_FIELD(formation.spacing_m)},
     {"formation.shape.columns", "integer", "1..1000000", false, "(ceil(sqrt(count)))",
-     "grid generator: slots per row"},
+     "grid generator: slots per row", TOCSIM_FIELD(formation.columns)},
     {"formation.origin", "map", "", false, "(the first pinned robot's start pose)",
      "the virtual leader's pose at t = 0"},
     {"formation.origin.x", "number", "", false, "(the first pinned robot's)",
@@ -93,11 +102,12 @@ const std::vector<WorldKey> kKeys = {
      "leader's start heading (rad)"},
     {"formation.bandwidth", "number or auto", "> 0, <= 1000", false, "auto",
      "tracker bandwidth w_n (1/s); auto: min(2, inner law rate / 2, sqrt(a_max / shape size))"},
-    {"formation.damping", "number", "> 0, <= 100", false, "0.7", "tracker damping zeta"},
+    {"formation.damping", "number", "> 0, <= 100", false, "0.7", "tracker damping zeta",
+     TOCSIM_FIELD(formation.damping)},
     {"formation.v_min", "number", "> 0, <= 1e3", false, "0.05",
-     "floor on the slot speed in the tracker's gains (m/s)"},
+     "floor on the slot speed in the tracker's gains (m/s)", TOCSIM_FIELD(formation.v_min_mps)},
     {"formation.tol", "number", "> 0, <= 1e6", false, "0.02",
-     "settle band on the formation error F (m)"},
+     "settle band on the formation error F (m)", TOCSIM_FIELD(formation.tol_m)},
     {"formation.start", "string", "robots | slots", false, "robots",
      "slots: every robot starts at its slot with its slot's heading and speed"},
     {"robots", "list or map", "", true, "",
@@ -133,44 +143,59 @@ const std::vector<WorldKey> kKeys = {
     {"robots.friction", "number or distribution", ">= 0", false, "(ground.friction)",
      "grid: every robot's robots[].friction, or drawn per robot"},
     {"noise", "map", "", false, "", "sensor and actuator noise"},
-    {"noise.seed", "integer", ">= 0", false, "1", "random seed"},
+    {"noise.seed", "integer", ">= 0", false, "1", "random seed", TOCSIM_FIELD(noise.seed)},
     {"noise.speed_std", "number", ">= 0", false, "0.0",
-     "std of the noise on measured wheel speeds (rad/s)"},
+     "std of the noise on measured wheel speeds (rad/s)", TOCSIM_FIELD(noise.speed_std_radps)},
     {"noise.torque_std", "number", ">= 0", false, "0.0",
-     "std of the noise added to the clamped torque (N m)"},
+     "std of the noise added to the clamped torque (N m)", TOCSIM_FIELD(noise.torque_std_Nm)},
     {"noise.pose_std", "[m, rad]", "each >= 0", false, "[0.0, 0.0]",
      "std of the noise on the measured pose a law sees: position (m), heading (rad)"},
     {"convergence", "map", "", false, "", "when the team counts as converged"},
     {"convergence.tol", "number", "> 0, < 1", false, "0.02",
-     "t_c: first time after which E <= tol E0 for good"},
+     "t_c: first time after which E <= tol E0 for good", TOCSIM_FIELD(tol)},
     {"model", "map", "", false, "", "the ideal model's options"},
-    {"model.wheel_inertia", "bool", "", false, "false", "add each wheel's spin inertia to c1"},
+    {"model.wheel_inertia", "bool", "", false, "false", "add each wheel's spin inertia to c1",
+     TOCSIM_FIELD(wheel_inertia)},
     {"engine", "string", kEngineRange, false, "ideal",
-     "the paper's equations or Bullet rigid bodies"},
+     "the paper's equations or Bullet rigid bodies", TOCSIM_FIELD(engine)},
     {"ground", "map", "", false, "", "Bullet: ground contact for links whose URDF gives none"},
     {"ground.friction", "number or distribution", ">= 0", false, "1.0",
-     "Coulomb mu: tangential force <= mu N"},
+     "Coulomb mu: tangential force <= mu N", TOCSIM_FIELD(ground.friction)},
     {"ground.rolling_friction", "number", ">= 0", false, "0.0",
-     "a length c (m): rolling resisted by a torque c N"},
+     "a length c (m): rolling resisted by a torque c N", TOCSIM_FIELD(ground.rolling_friction)},
     {"ground.spinning_friction", "number", ">= 0", false, "0.0",
-     "a length c (m): spinning about the normal resisted by c N"},
+     "a length c (m): spinning about the normal resisted by c N",
+     TOCSIM_FIELD(ground.spinning_friction)},
     {"ground.restitution", "number", ">= 0", false, "0.0",
-     "bounce: normal velocity after / before an impact"},
+     "bounce: normal velocity after / before an impact", TOCSIM_FIELD(ground.restitution)},
     {"bullet", "map", "", false, "", "Bullet solver settings (ignored by the ideal engine)"},
     {"bullet.solver_iterations", "integer", "1..10000", false, "50",
-     "cap on sequential-impulse iterations per step"},
+     "cap on sequential-impulse iterations per step", TOCSIM_FIELD(bullet.solver_iterations)},
     {"bullet.solver_tolerance", "number", ">= 0", false, "1.0e-6",
-     "stop early once no row changes a velocity by more (m/s); 0: always the cap"},
+     "stop early once no row changes a velocity by more (m/s); 0: always the cap",
+     TOCSIM_FIELD(bullet.solver_tolerance_mps)},
     {"bullet.substeps", "integer", "1..1000", false, "1",
-     "physics steps per control tick (torque held across them)"},
+     "physics steps per control tick (torque held across them)", TOCSIM_FIELD(bullet.substeps)},
     {"bullet.contact_erp", "number", "> 0", false, "0.2",
-     "share of a contact's penetration removed per step"},
+     "share of a contact's penetration removed per step", TOCSIM_FIELD(bullet.contact_erp)},
     {"bullet.max_joint_speed", "number", "> 0", false, "10000",
-     "Bullet's cap on any joint rate (rad/s)"},
+     "Bullet's cap on any joint rate (rad/s)", TOCSIM_FIELD(bullet.max_joint_speed_radps)},
     {"bullet.robot_friction", "number", ">= 0", false, "0.0",
-     "Coulomb mu between two robots' links; 0: frictionless"},
+     "Coulomb mu between two robots' links; 0: frictionless", TOCSIM_FIELD(bullet.robot_friction)},
     {"bullet.refine_substeps", "integer", "0..10000", false, "20",
-     "substeps per substep when a tick is re-run (slip reversal, energy gain); 0: never"},
+     "substeps per substep when a tick is re-run (slip reversal, energy gain); 0: never",
+     TOCSIM_FIELD(bullet.refine_substeps)},
+};
+#undef TOCSIM_FIELD
+
+// what an unknown name of a key with choices is called in its error
+const std::vector<ChoiceWords> kChoiceWords = {
+    {"controller.law", "law", "built-in laws", " (or controller: {plugin: path/to/lib.so})"},
+    {"graph.topology", "topology", "topologies", ""},
+    {"formation.shape.kind", "shape", "shapes", ""},
+    {"formation.start", "start", "starts", ""},
+    {"engine", "engine", "engines", ""},
+    {"output.trace", "trace format", "formats", ""},
 };
 
 // what a range error adds for the keys whose bound needs a word more
@@ -181,14 +206,6 @@ const std::vector<std::pair<std::string_view, std::string_view>> kRangeNotes = {
     {"formation.bandwidth", "1/s"},
     {"formation.tol", "m"},
 };
-
-// the key's parent path and own name: "graph.pinned" -> ("graph", "pinned"), "robots[].x" ->
-// ("robots[]", "x")
-std::pair<std::string_view, std::string_view> Split(std::string_view path) {
-  const std::size_t dot = path.rfind('.');
-  if (dot == std::string_view::npos) return {"", path};
-  return {path.substr(0, dot), path.substr(dot + 1)};
-}
 
 // the parts of `text` between the separators
 std::vector<std::string_view> SplitOn(std::string_view text, std::string_view sep) {
@@ -236,6 +253,12 @@ std::string DefaultText(const WorldKey& k, bool markdown) {
 
 const std::vector<WorldKey>& WorldKeys() { return kKeys; }
 
+std::pair<std::string_view, std::string_view> SplitKey(std::string_view path) {
+  const std::size_t dot = path.rfind('.');
+  if (dot == std::string_view::npos) return {"", path};
+  return {path.substr(0, dot), path.substr(dot + 1)};
+}
+
 namespace {
 // drawn per robot (initial states and variations) or once per run (tau_max, ground.friction)
 constexpr std::string_view kRandomisable[] = {"tau_max",
@@ -272,7 +295,7 @@ std::string RandomisableKeys() {
 std::vector<std::string> WorldChildKeys(std::string_view parent, bool required_only) {
   std::vector<std::string> out;
   for (const WorldKey& k : kKeys) {
-    const auto [p, name] = Split(k.path);
+    const auto [p, name] = SplitKey(k.path);
     if (p == parent && (!required_only || k.required)) out.emplace_back(name);
   }
   return out;
@@ -299,6 +322,14 @@ NumericRange RangeOf(const WorldKey& k) {
     if (op == "<" || op == "<=") r.hi = RangeBound{*v, op == "<=", number};
   }
   return r;
+}
+
+ChoiceWords ChoiceWordsOf(const WorldKey& k) {
+  for (const ChoiceWords& w : kChoiceWords) {
+    if (w.path == k.path) return w;
+  }
+  const std::string_view name = SplitKey(k.path).second;
+  return {k.path, name, "choices", ""};
 }
 
 std::string_view RangeNote(const WorldKey& k) {

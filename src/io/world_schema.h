@@ -1,16 +1,30 @@
 #pragma once
-/// \file The world file's keys as one table: path, type, range, required or default, and a one-line
-/// doc. The world reader takes from it the keys allowed and required under each map, the numeric
-/// ranges it enforces (RangeOf), the engine and topology choices and the defaults of absent keys;
-/// the README's key reference and `tocsim run --help`'s key list are generated from it
-/// (`tocsim schema`).
+/// \file The world file's keys as one table: path, type, range, required or default, a one-line
+/// doc and, for a plain key, the member of model::WorldSpec it fills. The world reader takes from
+/// it the keys allowed and required under each map, the numeric ranges it enforces (RangeOf), the
+/// names a string key may take (ChoicesOf: laws, engines, topologies from their own tables), the
+/// defaults of absent keys, and reads every bound key with no code of its own (a new plain key is
+/// its row and its field); the README's key reference and `tocsim run --help`'s key list are
+/// generated from it (`tocsim schema`).
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <variant>
 #include <vector>
 
+#include "model/world_spec.h"
+
 namespace tocsim::io {
+
+/// Where a plain key's value goes: a member of a model::WorldSpec, of the key's type. An optional
+/// member is set only when the file gives the key (its default is computed elsewhere).
+using FieldRef = std::variant<double*, std::optional<double>*, int*, long long*, std::uint64_t*,
+                              bool*, std::string*>;
+/// A row's binding: the member of `spec` the key fills.
+using FieldOf = FieldRef (*)(model::WorldSpec& spec);
 
 /// One key of the world file. `path` is dotted; `[]` stands for any item of a list
 /// (`robots[].x`). Map keys (`graph`) are listed too, before their children.
@@ -21,6 +35,10 @@ struct WorldKey {
   bool required = false;           ///< must be present when its parent is
   std::string_view default_value;  ///< when absent ("" with required, or when there is none)
   std::string_view doc;            ///< one line, SI units
+  /// The member a plain key fills (read as its type, checked against its range and choices, its
+  /// default when absent); null for a key the reader reads with code of its own (maps, lists,
+  /// per-robot keys, keys that depend on others).
+  FieldOf field = nullptr;
 };
 
 /// One numeric bound of a key's range.
@@ -47,6 +65,13 @@ std::string_view RangeNote(const WorldKey& k);
 /// "m/s" for robots[].v); "" for a key without one (a count, a fraction, a name).
 std::string_view UnitOf(const WorldKey& k);
 
+/// How the error about a name not among a key's choices words it: "unknown <one> 'x'; <many>:
+/// a, b, c<note>" ("unknown topology 'torus'; topologies: complete, ...").
+struct ChoiceWords {
+  std::string_view path, one, many, note;
+};
+ChoiceWords ChoiceWordsOf(const WorldKey& k);
+
 /// The names a key's range lists as "a | b | c" (empty when the range is not such a list).
 std::vector<std::string> ChoicesOf(const WorldKey& k);
 
@@ -61,6 +86,10 @@ bool HasValueDefault(const WorldKey& k);
 bool IsRandomisable(const WorldKey& k);
 /// The randomisable keys, comma-separated (for messages).
 std::string RandomisableKeys();
+
+/// A key's parent path and own name: "graph.pinned" -> ("graph", "pinned"), "robots[].x" ->
+/// ("robots[]", "x"), "engine" -> ("", "engine").
+std::pair<std::string_view, std::string_view> SplitKey(std::string_view path);
 
 /// Every key of the world file, in the order of the README (parents before children).
 const std::vector<WorldKey>& WorldKeys();

@@ -149,8 +149,10 @@ TEST_F(Fixture, UnreachableRobotsAreNamed) {
 }
 
 TEST_F(Fixture, BadChoiceSuggestsTheNearest) {
-  ExpectError(World("", "{topology: rnig}"), 7,
-              "'rnig' is not one of: complete, ring, path, star, custom (did you mean 'ring'?)");
+  ExpectError(
+      World("", "{topology: rnig}"), 7,
+      "unknown topology 'rnig'; topologies: complete, ring, path, star, custom (did you mean "
+      "'ring'?)");
 }
 
 TEST_F(Fixture, YamlSyntaxErrorHasALine) {

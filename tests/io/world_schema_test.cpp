@@ -4,11 +4,14 @@
 #include "io/world_schema.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include "io/world_reader.h"
 
@@ -122,6 +125,143 @@ TEST(WorldSchema, WorldSpecInitializersAreTheTableDefaults) {
   built.robots = read->robots;
   built.edges = read->edges;
   EXPECT_EQ(Fingerprint(built), Fingerprint(*read));
+}
+
+// a bound key's value as text, for the messages below
+std::string Shown(const FieldRef& f) {
+  std::ostringstream o;
+  o.precision(17);
+  std::visit(
+      [&](auto* p) {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, std::optional<double>>) {
+          o << (p->has_value() ? std::to_string(**p) : "unset");
+        } else {
+          o << *p;
+        }
+      },
+      f);
+  return o.str();
+}
+
+// the member a row binds starts, in a spec built in code, at the row's default: what the reader
+// gives an absent key
+TEST(WorldSchema, EveryBoundMemberStartsAtItsRowsDefault) {
+  int tried = 0;
+  for (const WorldKey& k : WorldKeys()) {
+    if (k.field == nullptr || !HasValueDefault(k)) continue;
+    model::WorldSpec built;
+    const FieldRef f = k.field(built);
+    const YAML::Node d = YAML::Load(std::string(k.default_value));
+    const bool same = std::visit(
+        [&](auto* p) {
+          using T = std::remove_pointer_t<decltype(p)>;
+          if constexpr (std::is_same_v<T, std::optional<double>>) {
+            return false;  // an optional's default is computed
+          } else {
+            return d.as<T>() == *p;
+          }
+        },
+        f);
+    EXPECT_TRUE(same) << k.path << ": model::WorldSpec starts at " << Shown(f)
+                      << ", the table's default is " << k.default_value;
+    ++tried;
+  }
+  EXPECT_GE(tried, 25);
+}
+
+// no two rows fill one member
+TEST(WorldSchema, EveryRowBindsItsOwnMember) {
+  model::WorldSpec spec;
+  std::map<const void*, std::string_view> seen;
+  for (const WorldKey& k : WorldKeys()) {
+    if (k.field == nullptr) continue;
+    const void* at = std::visit([](auto* p) -> const void* { return p; }, k.field(spec));
+    const auto [it, fresh] = seen.emplace(at, k.path);
+    EXPECT_TRUE(fresh) << k.path << " and " << it->second << " fill the same member";
+  }
+}
+
+// a value of the key's type in its range and choices, other than `now` ("" when none of the
+// candidates is)
+std::string OtherValue(const WorldKey& k, const FieldRef& now) {
+  if (std::holds_alternative<bool*>(now)) return *std::get<bool*>(now) ? "false" : "true";
+  if (std::holds_alternative<std::string*>(now)) {
+    for (const std::string& c : ChoicesOf(k)) {
+      if (c != *std::get<std::string*>(now)) return c;
+    }
+    return "";
+  }
+  const NumericRange r = RangeOf(k);
+  for (double v : {0.25, 0.5, 2.0, 3.0, 7.0, 0.75}) {
+    if ((r.lo && (r.lo->inclusive ? v < r.lo->value : v <= r.lo->value)) ||
+        (r.hi && (r.hi->inclusive ? v > r.hi->value : v >= r.hi->value))) {
+      continue;
+    }
+    const bool integral = !std::holds_alternative<double*>(now) &&
+                          !std::holds_alternative<std::optional<double>*>(now);
+    if (integral && v != std::floor(v)) continue;
+    std::ostringstream o;
+    o << v;
+    if (o.str() != Shown(now)) return o.str();
+  }
+  return "";
+}
+
+// every bound key written in the file lands in its member: the binding, not a hand-written read,
+// fills the spec
+TEST(WorldSchema, EveryBoundKeyFillsItsMember) {
+  int tried = 0;
+  for (const WorldKey& k : WorldKeys()) {
+    if (k.field == nullptr) continue;
+    auto base = Parse(Base(k.path));
+    ASSERT_TRUE(base.ok()) << k.path << ": " << base.error().ToString();
+    const std::string value = OtherValue(k, k.field(*base));
+    if (value.empty()) continue;
+    model::WorldOverrides o = Base(k.path);
+    o.emplace_back(Concrete(k.path), value);
+    // dt also has to divide the duration
+    if (k.path == "dt") o.emplace_back("duration", "1.0");
+    auto spec = Parse(o);
+    if (!spec.ok()) {
+      ADD_FAILURE() << k.path << " = " << value << ": " << spec.error().ToString();
+      continue;
+    }
+    model::WorldSpec expect = *base;
+    std::visit(
+        [&](auto* p) {
+          using T = std::remove_pointer_t<decltype(p)>;
+          if constexpr (std::is_same_v<T, std::optional<double>>) {
+            *p = YAML::Load(value).as<double>();
+          } else {
+            *p = YAML::Load(value).as<T>();
+          }
+        },
+        k.field(expect));
+    EXPECT_EQ(Shown(k.field(*spec)), Shown(k.field(expect))) << k.path << " = " << value;
+    EXPECT_NE(Shown(k.field(*spec)), Shown(k.field(*base))) << k.path << " = " << value;
+    ++tried;
+  }
+  EXPECT_GE(tried, 28);
+}
+
+// a bound string key with choices refuses any other name, and says which it takes
+TEST(WorldSchema, EveryChoiceKeyRefusesAnUnknownName) {
+  int tried = 0;
+  for (const WorldKey& k : WorldKeys()) {
+    if (ChoicesOf(k).empty()) continue;
+    model::WorldOverrides o = Base(k.path);
+    o.emplace_back(Concrete(k.path), "no_such_name");
+    auto spec = Parse(o);
+    ASSERT_FALSE(spec.ok()) << k.path;
+    const std::string msg = spec.error().ToString();
+    EXPECT_NE(msg.find("unknown " + std::string(ChoiceWordsOf(k).one) + " 'no_such_name'; "),
+              std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find(ChoicesOf(k).back()), std::string::npos) << msg;
+    ++tried;
+  }
+  EXPECT_GE(tried, 6);
 }
 
 TEST(WorldSchema, EveryRequiredKeyIsRequired) {
