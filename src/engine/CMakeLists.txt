@@ -9,7 +9,7 @@ foreach(lib BulletDynamics BulletCollision LinearMath)
   list(APPEND TOCSIM_BULLET_LIBRARIES ${TOCSIM_BULLET_${lib}})
 endforeach()
 add_library(tocsim_engine_bullet bullet/bullet_engine.cpp bullet/energy_audit.cpp bullet/island.cpp
-                                 bullet/reach_groups.cpp bullet/robot_builder.cpp
+                                 bullet/reach_groups.cpp bullet/robot_builder.cpp bullet/robot_contacts.cpp bullet/support.cpp
                                  bullet/round_plane_collision.cpp bullet/tip_torques.cpp
                                  bullet/traction_bound.cpp)
 target_include_directories(tocsim_engine_bullet SYSTEM PRIVATE ${TOCSIM_BULLET_INCLUDE_DIR})

@@ -27,9 +27,10 @@
 #include "engine/bullet/island.h"
 #include "engine/bullet/reach_groups.h"
 #include "engine/bullet/robot_builder.h"
+#include "engine/bullet/robot_contacts.h"
 #include "engine/bullet/round_plane_collision.h"
+#include "engine/bullet/support.h"
 #include "engine/bullet/tip_torques.h"
-#include "engine/bullet/traction_bound.h"
 
 #ifndef BT_USE_DOUBLE_PRECISION
 #error "the Bullet engine must be built with BT_USE_DOUBLE_PRECISION and the -float64 libraries"
@@ -51,8 +52,6 @@ constexpr double kSlipReversal_mps = 1.0e-3;
 /// Settling before the first tick (support at rest): steps of kSettleStep_s with zero torque.
 constexpr int kSettleSteps = 60;
 constexpr double kSettleStep_s = 0.001;
-/// A manifold point counts as a contact when it pushes with more than this impulse (N s).
-constexpr double kContactImpulse_Ns = 1.0e-12;
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 /// Constraint-force mixing (1/kg: m/s per N s) on every contact of an island whose robots touch
 /// each other. A robot on more than three supports is statically indeterminate, and Gauss-Seidel
@@ -85,21 +84,11 @@ bool RobotContactAdded(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, 
   return true;
 }
 
-/// What touched what in the last step, per robot (each island writes its own robots' entries).
-struct ContactState {
-  std::vector<unsigned char> touches;            ///< any contact at all
-  std::vector<std::vector<double>> ground_N;     ///< ground normal force per URDF link
-  std::vector<std::vector<double>> support_x_B;  ///< ground contact x in B, non-wheel links
-};
-
-/// One island's tick: its robot pairs in contact and the audit's decision. Written only by the
-/// thread running the island, read once all islands are done.
+/// One island's tick: the audit's decision. Written only by the thread running the island, read
+/// once all islands are done.
 struct IslandTick {
-  std::vector<std::pair<int, int>> pairs;  ///< robot pairs touching, {i < j}
-  std::vector<double> pair_impulse_Ns;     ///< their normal impulse over the tick
-  std::vector<double> pair_first;          ///< the fraction of the tick when each first touched
-  bool refined = false;                    ///< re-run with refine_substeps
-  double refine_s = 0.0;                   ///< time the re-run took
+  bool refined = false;   ///< re-run with refine_substeps
+  double refine_s = 0.0;  ///< time the re-run took
 };
 
 class BulletEngine final : public Engine {
@@ -130,7 +119,7 @@ class BulletEngine final : public Engine {
  private:
   core::Status CheckRobot(int i, const Eigen::Vector2d& tau);
   // one tick of island k: its steps, contact scans, energy audit and, when the audit asks, its
-  // re-run in finer steps; touches only island k's robots and island_ticks_[k]
+  // re-run in finer steps; touches only island k's robots, island_ticks_[k] and island_pairs_[k]
   void TickIsland(int k, std::span<const Eigen::Vector2d> tau, double dt_s);
   // `steps` steps of h on island k, its contacts scanned after each
   void StepIsland(int k, std::span<const Eigen::Vector2d> tau, double h, int steps);
@@ -162,21 +151,11 @@ class BulletEngine final : public Engine {
   Eigen::Vector2d WheelSlip(int i) const;
   // whether a wheel's slip changed sign over the tick, beyond kSlipReversal_mps
   bool SlipReversed(std::span<const int> robots, const TickStart& start) const;
-  // contacts of island k's last step (of h, ending at fraction `at` of the tick): its robots
-  // touching and robot pairs with their impulses summed over the steps since the island's were
-  // cleared, into island_ticks_[k]; ground loads (impulse over h) of the last step
-  void ScanIslandContacts(int k, double h, double at);
+  // island k's robots touching nothing, and its pairs cleared
   void ClearIslandContacts(int k);
-  void ClearContacts(ContactState* out) const;
-  // the tick's robot pairs into the report, in the order they first touched: impulse over the tick
-  // and the force averaged over it
-  void RecordContacts(double dt_s);
   void RecordTilt(int i);
-  // settles a copy of the start at rest and measures the support; restores the start
-  void MeasureSupport(const model::World& world);
-  // each robot's least time with its wheel force capped at mu times its load, and the team's
-  void ReportTractionBound(const model::World& world,
-                           const model::PerRobot<TractionModel>& traction);
+  // settles a copy of the start at rest and measures the support (support.h); restores the start
+  void SettleSupport(const model::World& world);
 
   model::RobotDescription robot_;
   // per robot in a heterogeneous team (README, "Heterogeneous teams"), else one for the team
@@ -207,9 +186,11 @@ class BulletEngine final : public Engine {
   model::RigidReport report_;
   double t_s_ = 0.0;
   std::vector<unsigned char> tilt_warned_;
-  std::vector<std::pair<int, int>> touching_;  // pairs touching after the last tick
+  ContactRecord contact_record_;  // robot-robot contacts over the run
   ContactState contacts_;
-  std::vector<IslandTick> island_ticks_;  // per island, this tick
+  std::vector<IslandTick> island_ticks_;                    // per island, this tick
+  std::vector<PairContacts> island_pairs_;                  // per island, this tick's robot pairs
+  Eigen::Isometry3d X_PB_ = Eigen::Isometry3d::Identity();  // B in Bullet's base frame
   TickAudit audit_;
   std::vector<btTransform> last_step_pose_;  // base COM poses before the last step, for slip
 };
@@ -234,6 +215,7 @@ core::Status BulletEngine::Build(const model::World& world) {
   });
   a_BR_ = robot_.X_BL_zero[jr.parent_link].linear() * jr.X_PJ.linear() * jr.axis_J.normalized();
   a_BL_ = robot_.X_BL_zero[jl.parent_link].linear() * jl.X_PJ.linear() * jl.axis_J.normalized();
+  X_PB_ = builder_->X_BP().inverse();
   gContactAddedCallback = &RobotContactAdded;
   // the widest wheels of the team bound every robot's reach
   double widest = 1.0;
@@ -276,12 +258,12 @@ core::Status BulletEngine::Build(const model::World& world) {
   }
   if (threads_ > 1) pool_ = std::make_unique<core::WorkerPool>(threads_);
   tilt_warned_.assign(robots_.size(), 0);
-  MeasureSupport(world);
+  SettleSupport(world);
   return core::Ok{};
 }
 
 Eigen::Isometry3d BulletEngine::BasePose(const btMultiBody& mb) const {
-  return ToEigen(mb.getBaseWorldTransform()) * builder_->X_BP().inverse();
+  return ToEigen(mb.getBaseWorldTransform()) * X_PB_;
 }
 
 void BulletEngine::BaseVelocity(const btMultiBody& mb, Eigen::Vector3d* v_WBo,
@@ -299,7 +281,7 @@ Eigen::Vector2d BulletEngine::WheelSlip(int i) const {
   // pose, a turning chassis would show an O(dt) slip that is not there
   const btTransform X_WP =
       last_step_pose_.empty() ? mb.getBaseWorldTransform() : last_step_pose_[i];
-  const Eigen::Isometry3d X_WB = ToEigen(X_WP) * builder_->X_BP().inverse();
+  const Eigen::Isometry3d X_WB = ToEigen(X_WP) * X_PB_;
   const Eigen::Vector3d w_W = ToEigen(mb.getBaseOmega());
   const Eigen::Vector3d v_WBo =
       ToEigen(mb.getBaseVel()) +
@@ -380,7 +362,9 @@ void BulletEngine::StepIsland(int k, std::span<const Eigen::Vector2d> tau, doubl
       mb.addJointTorque(robots_[i].left_link, robot_.left_sign * tau[i][1]);
     }
     island.Step(h);
-    ScanIslandContacts(k, h, static_cast<double>(sub + 1) / steps);
+    ScanContacts(*island.world().getDispatcher(), island.robots(), robots_, X_PB_,
+                 robot_.links.size(), h, static_cast<double>(sub + 1) / steps, &contacts_,
+                 &island_pairs_[k]);
   }
 }
 
@@ -455,8 +439,9 @@ void BulletEngine::PrepareTick() {
       last_step_pose_[i] = robots_[i].body->getBaseWorldTransform();
   }
   // each island clears its own robots' contacts and its IslandTick when its tick starts
-  if (contacts_.touches.size() != n) ClearContacts(&contacts_);
+  if (contacts_.touches.size() != n) contacts_.Reset(n, robot_.links.size());
   island_ticks_.resize(islands_.size());
+  island_pairs_.resize(islands_.size());
 }
 
 void BulletEngine::FinishAudit() {
@@ -477,7 +462,7 @@ core::Status BulletEngine::Step(std::span<const Eigen::Vector2d> tau, double dt_
   TickIslands(tau, dt_s);
   FinishAudit();
   t_s_ += dt_s;
-  RecordContacts(dt_s);
+  contact_record_.Record(island_pairs_, t_s_, dt_s, &report_);
   for (int i = 0; i < size(); ++i) {
     if (auto s = CheckRobot(i, tau[i]); !s) return s;
     RecordTilt(i);
@@ -495,7 +480,7 @@ void BulletEngine::SetSolverTolerance(double tolerance_mps) {
 
 void BulletEngine::SetContactCompliance() {
   std::vector<unsigned char> touching(islands_.size(), 0);
-  for (const auto& [a, b] : touching_) touching[robots_[a].island] = 1;
+  for (const auto& [a, b] : contact_record_.touching()) touching[robots_[a].island] = 1;
   for (std::size_t k = 0; k < islands_.size(); ++k) {
     islands_[k]->world().getSolverInfo().m_globalCfm = touching[k] ? kTouchingCfm : 0.0;
   }
@@ -508,113 +493,9 @@ void BulletEngine::ScaleErp(int k, double divisor) {
   info.m_frictionERP = bullet_.contact_erp / divisor;
 }
 
-void BulletEngine::ClearContacts(ContactState* out) const {
-  const std::size_t n = robots_.size();
-  out->touches.assign(n, 0);
-  out->ground_N.resize(n);
-  for (std::vector<double>& g : out->ground_N) g.assign(robot_.links.size(), 0.0);
-  out->support_x_B.resize(n);
-  for (std::vector<double>& x : out->support_x_B) x.clear();
-}
-
 void BulletEngine::ClearIslandContacts(int k) {
   for (const int i : islands_[k]->robots()) contacts_.touches[i] = 0;
-  IslandTick& t = island_ticks_[k];
-  t.pairs.clear();
-  t.pair_impulse_Ns.clear();
-  t.pair_first.clear();
-}
-
-void BulletEngine::ScanIslandContacts(int k, double h, double at) {
-  for (const int i : islands_[k]->robots()) {
-    contacts_.ground_N[i].assign(robot_.links.size(), 0.0);
-    contacts_.support_x_B[i].clear();
-  }
-  const btDispatcher& d = *islands_[k]->world().getDispatcher();
-  IslandTick& tick = island_ticks_[k];
-  const int right = robots_.empty() ? -1 : robots_[0].right_link + 1;
-  const int left = robots_.empty() ? -1 : robots_[0].left_link + 1;
-  for (int m = 0; m < d.getNumManifolds(); ++m) {
-    const btPersistentManifold* pm = const_cast<btDispatcher&>(d).getManifoldByIndexInternal(m);
-    const int a = pm->getBody0()->getUserIndex(), b = pm->getBody1()->getUserIndex();
-    double impulse = 0.0;  // over this step
-    for (int c = 0; c < pm->getNumContacts(); ++c) {
-      const double p = pm->getContactPoint(c).getAppliedImpulse();
-      if (p > kContactImpulse_Ns) impulse += p;
-    }
-    if (impulse <= 0.0) continue;
-    if (a >= 0) contacts_.touches[a] = 1;
-    if (b >= 0) contacts_.touches[b] = 1;
-    if (a >= 0 && b >= 0 && a != b) {
-      const std::pair<int, int> pair(std::min(a, b), std::max(a, b));
-      const auto it = std::find(tick.pairs.begin(), tick.pairs.end(), pair);
-      if (it == tick.pairs.end()) {
-        tick.pairs.push_back(pair);
-        tick.pair_impulse_Ns.push_back(impulse);
-        tick.pair_first.push_back(at);
-      } else {
-        tick.pair_impulse_Ns[it - tick.pairs.begin()] += impulse;
-      }
-      continue;
-    }
-    // the ground against one robot's link: its load, and where a caster touches
-    const bool robot_is_0 = a >= 0;
-    const btCollisionObject* body = robot_is_0 ? pm->getBody0() : pm->getBody1();
-    const int robot = robot_is_0 ? a : b;
-    if (robot < 0) continue;
-    const int link = body->getUserIndex2();
-    contacts_.ground_N[robot][link] += impulse / h;
-    if (link == right || link == left) continue;
-    const Eigen::Isometry3d X_BW = BasePose(*robots_[robot].body).inverse();
-    for (int c = 0; c < pm->getNumContacts(); ++c) {
-      const btManifoldPoint& p = pm->getContactPoint(c);
-      if (p.getAppliedImpulse() <= kContactImpulse_Ns) continue;
-      const btVector3 p_W = robot_is_0 ? p.getPositionWorldOnA() : p.getPositionWorldOnB();
-      contacts_.support_x_B[robot].push_back((X_BW * ToEigen(p_W)).x());
-    }
-  }
-}
-
-void BulletEngine::RecordContacts(double dt_s) {
-  // every island's pairs, in the order they first touched within the tick, then by island: the
-  // order one scan over all islands after each step would find them in
-  struct Touch {
-    double first;
-    std::size_t island, index;
-  };
-  std::vector<Touch> order;
-  for (std::size_t k = 0; k < island_ticks_.size(); ++k) {
-    for (std::size_t j = 0; j < island_ticks_[k].pairs.size(); ++j) {
-      order.push_back({island_ticks_[k].pair_first[j], k, j});
-    }
-  }
-  std::stable_sort(order.begin(), order.end(),
-                   [](const Touch& a, const Touch& b) { return a.first < b.first; });
-  model::RobotContacts& rc = report_.contacts;
-  std::vector<std::pair<int, int>> now;
-  for (const Touch& t : order) {
-    const auto& pair = island_ticks_[t.island].pairs[t.index];
-    const double impulse = island_ticks_[t.island].pair_impulse_Ns[t.index];
-    rc.max_impulse_Ns = std::max(rc.max_impulse_Ns, impulse);
-    rc.max_force_N = std::max(rc.max_force_N, impulse / dt_s);
-    if (std::find(now.begin(), now.end(), pair) != now.end()) continue;
-    now.push_back(pair);
-    // a new touch: a pair that was apart after the last tick
-    if (std::find(touching_.begin(), touching_.end(), pair) != touching_.end()) continue;
-    ++rc.count;
-    if (std::find(rc.pairs.begin(), rc.pairs.end(), pair) == rc.pairs.end())
-      rc.pairs.push_back(pair);
-    if (!rc.first_t_s) {
-      rc.first_t_s = t_s_;
-      report_.warnings.push_back(
-          {"robot_contact",
-           "robots " + std::to_string(pair.first) + " and " + std::to_string(pair.second) +
-               " touched at t = " + std::to_string(t_s_) +
-               " s: contact forces between robots are outside the paper's model (summary.json "
-               "robot_contacts counts them)"});
-    }
-  }
-  touching_ = std::move(now);
+  island_pairs_[k].Clear();
 }
 
 void BulletEngine::RecordTilt(int i) {
@@ -627,7 +508,7 @@ void BulletEngine::RecordTilt(int i) {
   report_.warnings.push_back({"tilt", TiltWarning(i, t_s_, roll, pitch, tips_[i])});
 }
 
-void BulletEngine::MeasureSupport(const model::World& world) {
+void BulletEngine::SettleSupport(const model::World& world) {
   // settle from the start pose at rest, zero torque; then put the start back exactly
   PrepareTick();
   std::vector<int> all(robots_.size());
@@ -656,8 +537,9 @@ void BulletEngine::MeasureSupport(const model::World& world) {
   }
   SetSolverTolerance(bullet_.solver_tolerance_mps);
   const ContactState c = contacts_;
-  ClearContacts(&contacts_);
+  contacts_.Reset(robots_.size(), robot_.links.size());
   island_ticks_.clear();
+  island_pairs_.clear();
   start.Restore(all, robots_);
   last_step_pose_.clear();
   // no contact remembers the settle: every robot starts its first tick alike
@@ -667,83 +549,12 @@ void BulletEngine::MeasureSupport(const model::World& world) {
     for (int m = 0; m < d.getNumManifolds(); ++m) d.getManifoldByIndexInternal(m)->clearManifold();
   }
 
-  report_.support.resize(robots_.size());
-  std::vector<TipTorques> tips;
-  std::vector<TractionModel> traction;
-  for (std::size_t i = 0; i < robots_.size(); ++i) {
-    // settled: the robot itself, or robot 0 for a robot of a team of identical robots
-    const std::size_t from = alike && robots_[i].island != robots_[0].island ? 0 : i;
-    const model::RobotVariation v = alike ? model::RobotVariation{} : world.spec.variations[i];
-    const model::DiffDriveParams& p = params_[i];
-    const MassInBase mass = WholeRobotMass(
-        alike ? robot_ : model::ScaleRobot(robot_, v.mass_scale, v.wheel_radius_scale),
-        rest_height_m_[i]);
-    const double ground_mu = v.friction.value_or(world.spec.ground.friction);
-    const double mu_r = robot_.links[robots_[i].right_link + 1].contact.lateral.value_or(ground_mu);
-    const double mu_l = robot_.links[robots_[i].left_link + 1].contact.lateral.value_or(ground_mu);
-    const double n_r = c.ground_N[from][robots_[i].right_link + 1];
-    const double n_l = c.ground_N[from][robots_[i].left_link + 1];
-    report_.support[i].wheel_load_fraction = (n_r + n_l) / (mass.mass_kg * kGravity_mps2);
-    report_.support[i].slip_torque_Nm = std::min(mu_r * n_r, mu_l * n_l) * p.r_m;
-    if (alike && i > 0) continue;
-    // the closed-form onset torques from its casters (robot 0's for identical robots)
-    std::optional<double> rear, front;
-    for (double x : c.support_x_B[i]) {
-      if (x < 0.0) rear = std::min(rear.value_or(x), x);
-      if (x > 0.0) front = std::max(front.value_or(x), x);
-    }
-    tips.push_back(ComputeTipTorques(mass, p, rear, front));
-    TractionModel t;
-    t.mass = mass;
-    t.r_m = p.r_m;
-    t.Iw_kgm2 = p.Iw_kgm2;
-    t.mu = std::min(mu_r, mu_l);
-    t.rest_wheel_N =
-        c.ground_N[i][robots_[i].right_link + 1] + c.ground_N[i][robots_[i].left_link + 1];
-    t.rear_x_m = rear;
-    t.front_x_m = front;
-    t.tau_max_Nm = world.TauMaxOf(static_cast<int>(i));
-    traction.push_back(t);
-  }
+  MeasuredSupport m = MeasureSupport(world, robots_, params_, rest_height_m_, c);
+  report_.support = std::move(m.support);
+  report_.traction_bound_s = m.traction_bound_s;
   if (robots_.empty()) return;
-  tips_ = alike ? model::PerRobot<TipTorques>(tips[0]) : model::PerRobot<TipTorques>(tips);
-  ReportTractionBound(world, alike ? model::PerRobot<TractionModel>(traction[0])
-                                   : model::PerRobot<TractionModel>(traction));
-  // a torque the wheels cannot hold at rest: they slip from the first tick
-  for (std::size_t i = 0; i < report_.support.size(); ++i) {
-    const double tau_max = world.TauMaxOf(static_cast<int>(i));
-    if (tau_max <= report_.support[i].slip_torque_Nm) continue;
-    report_.warnings.push_back(
-        {"slip_at_rest",
-         "tau_max " + std::to_string(tau_max) + " N m is above the torque at which robot " +
-             std::to_string(i) + "'s wheels slip at rest (" +
-             std::to_string(report_.support[i].slip_torque_Nm) + " N m = mu N r, with " +
-             std::to_string(100.0 * report_.support[i].wheel_load_fraction) +
-             " % of its weight on the driven wheels): expect slip"});
-    break;  // once: the first robot that will
-  }
-}
-
-void BulletEngine::ReportTractionBound(const model::World& world,
-                                       const model::PerRobot<TractionModel>& traction) {
-  // each robot's least time: the forward speed change at the traction limit, or T*_i (C + Iw, the
-  // torque limit, which also holds the turn) if longer; the team's as T_d is: d_i dt + that
-  const model::ReferenceSegment& ref = world.spec.ReferenceAt(0.0);
-  const std::vector<int> hops = world.graph.HopsFromPinned();
-  double bound = 0.0;
-  for (std::size_t i = 0; i < report_.support.size(); ++i) {
-    const model::DiffDriveParams& p = params_[i];
-    const Eigen::Vector2d q_r = p.WheelSpeeds(ref.v_mps, ref.omega_radps);
-    const double v_ref = 0.5 * p.r_m * (q_r[0] + q_r[1]);
-    const model::InitialState& s = world.spec.robots[i];
-    const Eigen::Vector2d q0 = p.WheelSpeeds(s.v_mps, s.omega_radps);
-    const double t_star =
-        (p.C(true) * (q_r - q0)).cwiseAbs().maxCoeff() / world.TauMaxOf(static_cast<int>(i));
-    const double t = std::max(t_star, TractionTime(traction[i], v_ref - s.v_mps));
-    report_.support[i].traction_time_s = t;
-    bound = std::max(bound, hops[i] * world.spec.dt_s + t);
-  }
-  report_.traction_bound_s = bound;
+  tips_ = std::move(m.tips);
+  if (m.slip_at_rest) report_.warnings.push_back(std::move(*m.slip_at_rest));
 }
 
 std::vector<ReachSphere> BulletEngine::ReachSpheres(double dt_s, double gap_m) const {
