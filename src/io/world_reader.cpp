@@ -695,7 +695,7 @@ void ReadPlugin(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   c.plugin_path = fs::path(path).is_absolute() || path.find('/') == std::string::npos
                       ? path
                       : (fs::path(spec->file).parent_path() / path).lexically_normal().string();
-  c.law = "plugin";
+  c.law.clear();  // the plugin is the law
   if (node["law"]) rd.Fail(node["law"], "controller.law", "give either law or plugin, not both");
 }
 

@@ -35,7 +35,7 @@ struct InitialState {
 
 /// The controller block of the world. gain and alpha_max "auto" are resolved by the sim.
 struct ControllerSpec {
-  std::string law = "timeopt";  ///< built-in law name, or "plugin" when plugin_path is set
+  std::string law = "timeopt";  ///< the built-in law (model/law.h); empty when plugin_path is set
   std::string plugin_path;      ///< shared library (resolved against the world file), or a bare
                                 ///< plugin name (no '/') that the loader looks up
   bool plugin_isolate = false;  ///< run the plugin in a child process (control/isolated_plugin.h)

@@ -13,7 +13,7 @@ SceneSetup SetupFromWorld(const model::World& world) {
   s.edges = world.graph.edges();
   s.pinned = world.graph.pinned_list();
   s.title = world.spec.name;
-  s.law = world.spec.controller.law;
+  s.law = world.spec.controller.plugin_path.empty() ? world.spec.controller.law : "plugin";
   s.tau_max_Nm = world.spec.tau_max_Nm;
   // formation: the leader's whole path is known ahead from the origin and the reference
   s.formation = world.spec.formation.enabled;

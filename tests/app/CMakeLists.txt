@@ -1,6 +1,6 @@
 add_executable(app_test cli_test.cpp run_pipeline_test.cpp run_folder_test.cpp trace_h5_test.cpp
-                        random_world_test.cpp)
-target_link_libraries(app_test PRIVATE tocsim_io GTest::gtest_main)
+                        random_world_test.cpp compare_test.cpp)
+target_link_libraries(app_test PRIVATE tocsim_io nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(app_test PRIVATE TOCSIM_BINARY="$<TARGET_FILE:tocsim>")
 add_dependencies(app_test tocsim)
 gtest_discover_tests(app_test)

@@ -2,6 +2,13 @@ add_executable(control_test laws_test.cpp law_table_test.cpp relay_test.cpp)
 target_link_libraries(control_test PRIVATE tocsim_control GTest::gtest_main)
 gtest_discover_tests(control_test)
 
+# the laws in the whole loop (the factory, the engines, the worlds): relay on the paper's worlds
+# and on rigid bodies
+add_executable(control_loop_test relay_world_test.cpp relay_rigid_test.cpp)
+target_link_libraries(control_loop_test PRIVATE tocsim_factory tocsim_io GTest::gtest_main)
+target_include_directories(control_loop_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/sim)
+gtest_discover_tests(control_loop_test)
+
 # plugins: loaded by the real `tocsim run`; a plain-C law from examples/ and a broken plugin built
 # once per failure mode
 foreach(mode WRONG_ABI MISSING_SYMBOL CREATE_FAILS COMPUTE_FAILS HUGE_MESSAGE INF_TORQUE NAN_ALPHA

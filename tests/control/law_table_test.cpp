@@ -65,7 +65,9 @@ TEST(LawTable, TheInnerRateIsTheRowsAndNeverFasterThanATick) {
   EXPECT_DOUBLE_EQ(InnerRateOf(PathWorld("timeopt"), g), 200.0);
   EXPECT_DOUBLE_EQ(InnerRateOf(PathWorld("timeopt-local"), g), 200.0);
   EXPECT_DOUBLE_EQ(InnerRateOf(PathWorld("relay"), g), 1000.0);
-  EXPECT_DOUBLE_EQ(InnerRateOf(PathWorld("plugin"), g), 1000.0);  // a plugin: deadbeat
+  model::World plugin = PathWorld("");  // a plugin: deadbeat
+  plugin.spec.controller.plugin_path = "libmy_law.so";
+  EXPECT_DOUBLE_EQ(InnerRateOf(plugin, g), 1000.0);
   EXPECT_DOUBLE_EQ(InnerRateOf(PathWorld("timeopt"), {2.0, 1e6}), 1000.0);
 }
 

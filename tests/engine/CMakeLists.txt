@@ -1,4 +1,4 @@
-add_executable(engine_test ideal_engine_test.cpp bullet_engine_test.cpp bullet_compare_test.cpp bullet_report_test.cpp
+add_executable(engine_test ideal_engine_test.cpp bullet_engine_test.cpp bullet_vs_ideal_test.cpp bullet_report_test.cpp
                bullet_islands_test.cpp reach_groups_test.cpp)
 target_link_libraries(engine_test PRIVATE tocsim_factory tocsim_io nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(engine_test PRIVATE TOCSIM_BINARY="$<TARGET_FILE:tocsim>")

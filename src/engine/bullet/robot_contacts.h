@@ -47,8 +47,7 @@ struct PairContacts {
 /// base link frame in Bullet's base frame (RobotBuilder::X_BP's inverse).
 void ScanContacts(const btDispatcher& dispatcher, std::span<const int> robots,
                   std::span<const RobotHandles> handles, const Eigen::Isometry3d& X_PB,
-                  std::size_t links, double h, double at, ContactState* state,
-                  PairContacts* pairs);
+                  std::size_t links, double h, double at, ContactState* state, PairContacts* pairs);
 
 /// Robot-robot contacts over the run: which pairs touch now, and the report's counts.
 class ContactRecord {

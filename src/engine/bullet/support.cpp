@@ -52,9 +52,9 @@ MeasuredSupport MeasureSupport(const model::World& world, std::span<const RobotH
     const std::size_t from = alike && robots[i].island != robots[0].island ? 0 : i;
     const model::RobotVariation v = alike ? model::RobotVariation{} : world.spec.variations[i];
     const model::DiffDriveParams& p = params[i];
-    const MassInBase mass = WholeRobotMass(
-        alike ? robot : model::ScaleRobot(robot, v.mass_scale, v.wheel_radius_scale),
-        rest_height_m[i]);
+    const MassInBase mass =
+        WholeRobotMass(alike ? robot : model::ScaleRobot(robot, v.mass_scale, v.wheel_radius_scale),
+                       rest_height_m[i]);
     const double ground_mu = v.friction.value_or(world.spec.ground.friction);
     const double mu_r = robot.links[robots[i].right_link + 1].contact.lateral.value_or(ground_mu);
     const double mu_l = robot.links[robots[i].left_link + 1].contact.lateral.value_or(ground_mu);
@@ -84,22 +84,21 @@ MeasuredSupport MeasureSupport(const model::World& world, std::span<const RobotH
   }
   if (robots.empty()) return out;
   out.tips = alike ? model::PerRobot<TipTorques>(tips[0]) : model::PerRobot<TipTorques>(tips);
-  out.traction_bound_s =
-      TractionBound(world, params,
-                    alike ? model::PerRobot<TractionModel>(traction[0])
-                          : model::PerRobot<TractionModel>(traction),
-                    &out.support);
+  out.traction_bound_s = TractionBound(world, params,
+                                       alike ? model::PerRobot<TractionModel>(traction[0])
+                                             : model::PerRobot<TractionModel>(traction),
+                                       &out.support);
   // a torque the wheels cannot hold at rest: they slip from the first tick
   for (std::size_t i = 0; i < out.support.size(); ++i) {
     const double tau_max = world.TauMaxOf(static_cast<int>(i));
     if (tau_max <= out.support[i].slip_torque_Nm) continue;
     out.slip_at_rest = model::Warning{
-        "slip_at_rest",
-        "tau_max " + std::to_string(tau_max) + " N m is above the torque at which robot " +
-            std::to_string(i) + "'s wheels slip at rest (" +
-            std::to_string(out.support[i].slip_torque_Nm) + " N m = mu N r, with " +
-            std::to_string(100.0 * out.support[i].wheel_load_fraction) +
-            " % of its weight on the driven wheels): expect slip"};
+        "slip_at_rest", "tau_max " + std::to_string(tau_max) +
+                            " N m is above the torque at which robot " + std::to_string(i) +
+                            "'s wheels slip at rest (" +
+                            std::to_string(out.support[i].slip_torque_Nm) + " N m = mu N r, with " +
+                            std::to_string(100.0 * out.support[i].wheel_load_fraction) +
+                            " % of its weight on the driven wheels): expect slip"};
     break;  // once: the first robot that will
   }
   return out;

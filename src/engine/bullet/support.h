@@ -19,9 +19,9 @@ namespace tocsim::engine {
 
 /// What the settled start says.
 struct MeasuredSupport {
-  std::vector<model::Support> support;   ///< one per robot
-  model::PerRobot<TipTorques> tips;      ///< one shared by identical robots
-  double traction_bound_s = 0.0;         ///< max_i (d_i dt + traction_time_i)
+  std::vector<model::Support> support;         ///< one per robot
+  model::PerRobot<TipTorques> tips;            ///< one shared by identical robots
+  double traction_bound_s = 0.0;               ///< max_i (d_i dt + traction_time_i)
   std::optional<model::Warning> slip_at_rest;  ///< the first robot whose wheels slip at rest
 };
 
