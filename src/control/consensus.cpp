@@ -13,15 +13,17 @@ class Consensus final : public Controller {
  public:
   explicit Consensus(const ControlSetup& setup) : setup_(setup), C_(setup.LawC()) {}
   std::string name() const override { return std::string(model::LawName(model::Law::kConsensus)); }
+  bool reads_pose() const override { return false; }
+  bool reads_pitch_rate() const override { return false; }
   void Compute(const TickInput& in, std::span<Eigen::Vector2d> tau,
                std::span<double> alpha) override {
     std::fill(alpha.begin(), alpha.end(), 1.0);
     if (in.q_ref.empty()) {
-      NominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_r, in.qdot_r, tau);
+      NominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_r, in.qdot_r, tau, in.workers);
       return;
     }
     // the inner loop of a formation: per-robot references, the feedforward unscaled
-    FormationNominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_ref, tau);
+    FormationNominalTorques(*setup_.graph, C_, setup_.gain, in.q, in.q_ref, tau, in.workers);
     for (std::size_t i = 0; i < tau.size(); ++i) {
       tau[i] = WithFeedforward(C_[i], in.qdot_ref[i], 1.0, tau[i]);
     }

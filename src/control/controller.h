@@ -17,6 +17,10 @@
 #include "model/per_robot.h"
 #include "model/tip_onsets.h"
 
+namespace tocsim::core {
+class WorkerPool;
+}
+
 namespace tocsim::control {
 
 /// One robot of a heterogeneous team as its law sees it (README, "Heterogeneous teams").
@@ -98,6 +102,10 @@ struct TickInput {
   std::span<const Eigen::Vector2d> qdot_ref{};
   /// With a formation: the virtual leader at this tick (what a pinned robot knows); else nullptr.
   const model::LeaderState* leader = nullptr;
+  /// Threads a law may share its per-robot work on during Compute (the engine's, lent by the tick
+  /// loop), or nullptr for the caller's thread alone. A law's result must not depend on them
+  /// (kLawBlock, control/nominal_torques.h).
+  core::WorkerPool* workers = nullptr;
 };
 
 class Controller {
@@ -112,6 +120,11 @@ class Controller {
   /// Why the last Compute failed (a plugin's non-zero status), or nothing; the tick loop checks it
   /// after every Compute and stops the run with an internal error. Built-in laws never fail.
   virtual std::optional<std::string> failure() const { return std::nullopt; }
+  /// False when Compute never reads TickInput::pose (pitch_rate): the loop then leaves it empty
+  /// and skips measuring it (at a million robots, copying both costs about a tenth of a tick).
+  /// Plugins and the API's laws read both.
+  virtual bool reads_pose() const { return true; }
+  virtual bool reads_pitch_rate() const { return true; }
   /// The robot the failure is about (a non-finite value it returned), or -1 when it is none in
   /// particular (a status, a crash, a hang).
   virtual int failure_robot() const { return -1; }

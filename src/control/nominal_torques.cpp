@@ -3,35 +3,40 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/worker_pool.h"
+
 namespace tocsim::control {
 
 void NominalTorques(const model::Graph& graph, const model::PerRobot<Eigen::Matrix2d>& C, double k,
                     std::span<const Eigen::Vector2d> q, const Eigen::Vector2d& q_r,
-                    const Eigen::Vector2d& qdot_r, std::span<Eigen::Vector2d> tau0) {
-  const int n = graph.size();
-  for (int i = 0; i < n; ++i) {
-    // pinning term p_i e_i, then the neighbour terms sum (e_i - e_j) = sum (q_i - q_j)
-    const Eigen::Vector2d e_i = q[i] - q_r;
-    Eigen::Vector2d s = graph.pinned(i) ? e_i : Eigen::Vector2d::Zero();
-    for (int j : graph.in_neighbors(i)) s += q[i] - q[j];
-    // desired wheel accelerations u_i (eq. 20), then torques through tau = C qdot (eq. 10)
-    const Eigen::Vector2d u = qdot_r - k * s;
-    tau0[i] = C[static_cast<std::size_t>(i)] * u;
-  }
+                    const Eigen::Vector2d& qdot_r, std::span<Eigen::Vector2d> tau0,
+                    core::WorkerPool* workers) {
+  core::ForEachBlock(workers, graph.size(), kLawBlock, [&](int, int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      // pinning term p_i e_i, then the neighbour terms sum (e_i - e_j) = sum (q_i - q_j)
+      const Eigen::Vector2d e_i = q[i] - q_r;
+      Eigen::Vector2d s = graph.pinned(i) ? e_i : Eigen::Vector2d::Zero();
+      for (int j : graph.in_neighbors(i)) s += q[i] - q[j];
+      // desired wheel accelerations u_i (eq. 20), then torques through tau = C qdot (eq. 10)
+      const Eigen::Vector2d u = qdot_r - k * s;
+      tau0[i] = C[static_cast<std::size_t>(i)] * u;
+    }
+  });
 }
 
 void FormationNominalTorques(const model::Graph& graph, const model::PerRobot<Eigen::Matrix2d>& C,
                              double k, std::span<const Eigen::Vector2d> q,
                              std::span<const Eigen::Vector2d> q_ref,
-                             std::span<Eigen::Vector2d> tau0) {
-  const int n = graph.size();
-  for (int i = 0; i < n; ++i) {
-    // the pinning and neighbour terms on each robot's error against its own reference
-    const Eigen::Vector2d e_i = q[i] - q_ref[i];
-    Eigen::Vector2d s = graph.pinned(i) ? e_i : Eigen::Vector2d::Zero();
-    for (int j : graph.in_neighbors(i)) s += e_i - (q[j] - q_ref[j]);
-    tau0[i] = C[static_cast<std::size_t>(i)] * (-k * s);
-  }
+                             std::span<Eigen::Vector2d> tau0, core::WorkerPool* workers) {
+  core::ForEachBlock(workers, graph.size(), kLawBlock, [&](int, int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      // the pinning and neighbour terms on each robot's error against its own reference
+      const Eigen::Vector2d e_i = q[i] - q_ref[i];
+      Eigen::Vector2d s = graph.pinned(i) ? e_i : Eigen::Vector2d::Zero();
+      for (int j : graph.in_neighbors(i)) s += e_i - (q[j] - q_ref[j]);
+      tau0[i] = C[static_cast<std::size_t>(i)] * (-k * s);
+    }
+  });
 }
 
 Eigen::Vector2d WithFeedforward(const Eigen::Matrix2d& C, const Eigen::Vector2d& qdot_ref,

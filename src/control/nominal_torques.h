@@ -9,14 +9,24 @@
 #include "model/graph.h"
 #include "model/per_robot.h"
 
+namespace tocsim::core {
+class WorkerPool;
+}
+
 namespace tocsim::control {
+
+/// The built-in laws' per-robot loops run over blocks of this many robots, on the tick loop's
+/// threads when it lends them (TickInput::workers); a reduction over the team is combined block by
+/// block in order, so no result depends on the thread count.
+inline constexpr int kLawBlock = 16384;
 
 /// Nominal torques tau_i^0 = C u_i with u_i = qdot_r - k [p_i e_i + sum_{j in N_i} (e_i - e_j)],
 /// e_i = q_i - q_r (paper eq. 20, ALGORITHM.md section 4). One entry per robot; C[i] is robot
 /// i's C (one for the team of identical robots).
 void NominalTorques(const model::Graph& graph, const model::PerRobot<Eigen::Matrix2d>& C, double k,
                     std::span<const Eigen::Vector2d> q, const Eigen::Vector2d& q_r,
-                    const Eigen::Vector2d& qdot_r, std::span<Eigen::Vector2d> tau0);
+                    const Eigen::Vector2d& qdot_r, std::span<Eigen::Vector2d> tau0,
+                    core::WorkerPool* workers = nullptr);
 
 /// The inner loop of a formation (ALGORITHM.md section 9): tau_i^0 = C (-k [p_i e_i + sum_{j in
 /// N_i} (e_i - e_j)]) with each robot's own reference, e_i = q_i - q_i*, and no feedforward (it is
@@ -24,7 +34,7 @@ void NominalTorques(const model::Graph& graph, const model::PerRobot<Eigen::Matr
 void FormationNominalTorques(const model::Graph& graph, const model::PerRobot<Eigen::Matrix2d>& C,
                              double k, std::span<const Eigen::Vector2d> q,
                              std::span<const Eigen::Vector2d> q_ref,
-                             std::span<Eigen::Vector2d> tau0);
+                             std::span<Eigen::Vector2d> tau0, core::WorkerPool* workers = nullptr);
 
 /// C qdot_i* + alpha tau_i^0: the formation's feedforward enters unscaled (ALGORITHM.md section 9).
 Eigen::Vector2d WithFeedforward(const Eigen::Matrix2d& C, const Eigen::Vector2d& qdot_ref,

@@ -58,4 +58,19 @@ class WorkerPool {
   std::atomic<int> next_{0};
 };
 
+/// fn(block, begin, end) for each block [begin, end) of `block` items out of n (the last block may
+/// be shorter), on `pool`'s threads, or in order on the caller's when `pool` is null or there is
+/// one block. A block's results kept apart and combined in block order do not depend on the
+/// thread count.
+template <typename Fn>
+void ForEachBlock(WorkerPool* pool, int n, int block, const Fn& fn) {
+  const int blocks = (n + block - 1) / block;
+  const auto run = [&](int b) { fn(b, b * block, b * block + block < n ? b * block + block : n); };
+  if (pool == nullptr || blocks <= 1) {
+    for (int b = 0; b < blocks; ++b) run(b);
+    return;
+  }
+  pool->ParallelFor(blocks, run);
+}
+
 }  // namespace tocsim::core

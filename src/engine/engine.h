@@ -13,6 +13,10 @@
 #include "model/tick_view.h"
 #include "model/world_spec.h"
 
+namespace tocsim::core {
+class WorkerPool;
+}
+
 namespace tocsim::engine {
 
 /// How an engine runs, as opposed to what it simulates: nothing here changes a result.
@@ -42,6 +46,9 @@ class Engine {
   /// What a rigid-body engine measured so far (anomaly, energy, support, contacts, warnings);
   /// nullptr for the ideal model. After Step() fails, anomaly says why.
   virtual const model::RigidReport* rigid_report() const { return nullptr; }
+  /// The engine's threads (nullptr for one), which the tick loop borrows for its own per-robot
+  /// work between the engine's calls (never during one).
+  virtual core::WorkerPool* workers() const { return nullptr; }
 };
 
 /// The paper's model (ALGORITHM.md sections 1 and 3): exact zero-order-hold wheel-speed update and

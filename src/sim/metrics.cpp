@@ -33,28 +33,51 @@ void Metrics::Record(double error, bool saturated, double accel_error, double sl
 
 void Metrics::RecordWheelErrors(const std::vector<model::RobotSample>& state,
                                 std::span<const Eigen::Vector2d> q_ref, double E) {
+  BeginWheelErrors(state, q_ref, E);
+  AddWheelErrors(WheelErrorsOf(state, q_ref, 0, state.size()));
+}
+
+void Metrics::BeginWheelErrors(const std::vector<model::RobotSample>& state,
+                               std::span<const Eigen::Vector2d> q_ref, double E) {
+  if (have_e0_) return;
   const std::size_t n = state.size();
-  if (!have_e0_) {
-    have_e0_ = true;
-    wheel_e0_ = E;
-    e0_sign_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) e0_sign_[i] = (state[i].q - q_ref[i]).cwiseSign();
-    side_.assign(2 * n, 0);
-    crossings_.assign(2 * n, 0);
-  }
+  have_e0_ = true;
+  wheel_e0_ = E;
+  e0_sign_.resize(n);
+  const bool one = q_ref.size() == 1;
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d e = state[i].q - q_ref[i];
-    overshoot_ = std::max(overshoot_, (-e.cwiseProduct(e0_sign_[i])).maxCoeff());
+    const Eigen::Vector2d s = (state[i].q - q_ref[one ? 0 : i]).cwiseSign();
+    e0_sign_[i] = {static_cast<signed char>(s[0]), static_cast<signed char>(s[1])};
+  }
+  side_.assign(2 * n, 0);
+  crossings_.assign(2 * n, 0);
+}
+
+Metrics::WheelErrors Metrics::WheelErrorsOf(const std::vector<model::RobotSample>& state,
+                                            std::span<const Eigen::Vector2d> q_ref,
+                                            std::size_t begin, std::size_t end) {
+  WheelErrors out;
+  const double band = tol_ * wheel_e0_;
+  const bool one = q_ref.size() == 1;
+  for (std::size_t i = begin; i < end; ++i) {
+    const Eigen::Vector2d e = state[i].q - q_ref[one ? 0 : i];
+    const Eigen::Vector2d sign(e0_sign_[i][0], e0_sign_[i][1]);
+    out.overshoot = std::max(out.overshoot, (-e.cwiseProduct(sign)).maxCoeff());
     for (std::size_t w = 0; w < 2; ++w) {
-      const double band = tol_ * wheel_e0_;
       const int now = e[w] > band ? 1 : (e[w] < -band ? -1 : 0);
-      int& side = side_[2 * i + w];
+      signed char& side = side_[2 * i + w];
       if (now != 0 && side != 0 && now != side) {
-        max_crossings_ = std::max(max_crossings_, ++crossings_[2 * i + w]);
+        out.max_crossings = std::max(out.max_crossings, ++crossings_[2 * i + w]);
       }
-      if (now != 0) side = now;
+      if (now != 0) side = static_cast<signed char>(now);
     }
   }
+  return out;
+}
+
+void Metrics::AddWheelErrors(const WheelErrors& w) {
+  overshoot_ = std::max(overshoot_, w.overshoot);
+  max_crossings_ = std::max(max_crossings_, w.max_crossings);
 }
 
 void Metrics::RecordFormation(double error_m, double heading_error_rad) {

@@ -1,6 +1,7 @@
 #pragma once
 /// \file Per-tick records and what they add up to (ALGORITHM.md section 5).
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -37,6 +38,22 @@ class Metrics {
   /// (swings from one side of the tol E0 band to the other, per wheel).
   void RecordWheelErrors(const std::vector<model::RobotSample>& state,
                          std::span<const Eigen::Vector2d> q_ref, double E);
+  // (q_ref may hold one entry for the whole team)
+
+  /// RecordWheelErrors in pieces, for a loop that measures the robots in blocks on several
+  /// threads: BeginWheelErrors once per tick (serial), WheelErrorsOf for each block of robots
+  /// [begin, end) (blocks may run at once: each touches only its robots' state), then
+  /// AddWheelErrors with every block's result (serial; maxima, so their order does not matter).
+  struct WheelErrors {
+    double overshoot = 0.0;
+    int max_crossings = 0;
+  };
+  void BeginWheelErrors(const std::vector<model::RobotSample>& state,
+                        std::span<const Eigen::Vector2d> q_ref, double E);
+  WheelErrors WheelErrorsOf(const std::vector<model::RobotSample>& state,
+                            std::span<const Eigen::Vector2d> q_ref, std::size_t begin,
+                            std::size_t end);
+  void AddWheelErrors(const WheelErrors& w);
 
   /// Records tick k's formation error F = max_i ||p_i - s_i|| (m) and heading error
   /// max_i |wrap(yaw_i - yaw_i*)| (rad) on the true poses (ALGORITHM.md section 9).
@@ -63,8 +80,9 @@ class Metrics {
   // was last seen on (+-1; 0 before it left the band) and its crossing count
   bool have_e0_ = false;
   double wheel_e0_ = 0.0, overshoot_ = 0.0;
-  std::vector<Eigen::Vector2d> e0_sign_;
-  std::vector<int> side_, crossings_;
+  std::vector<std::array<signed char, 2>> e0_sign_;  // -1, 0 or 1 per wheel
+  std::vector<signed char> side_;
+  std::vector<int> crossings_;
   int max_crossings_ = 0;
   std::vector<double> formation_errors_;  // F per tick (m), formation only
   double heading_error_max_ = 0.0;

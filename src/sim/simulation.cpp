@@ -9,6 +9,7 @@
 
 #include "control/law_table.h"
 #include "core/check.h"
+#include "core/worker_pool.h"
 #include "sim/metrics.h"
 #include "sim/warnings.h"
 
@@ -91,6 +92,25 @@ class PhaseTimer {
 
 constexpr double kNothing = std::numeric_limits<double>::quiet_NaN();
 
+/// The loop's per-robot phases (sense, clamp, measure) run over blocks of this many robots, on
+/// the engine's threads when it has them. A block's partial results are combined in block order,
+/// so they do not depend on the thread count, and a team of one block sums as one serial loop.
+constexpr int kLoopBlock = 16384;
+
+/// One block's share of the clamp phase.
+struct ClampBlock {
+  int first_bad = -1;  ///< the block's first robot with a non-finite torque or alpha
+  double max_abs_tau = 0.0;
+  bool saturated = false, reversed = false;
+};
+
+/// One block's share of the measure phase.
+struct MeasureBlock {
+  double E = 0.0, accel_err = 0.0, slip_max = 0.0, slip_sq = 0.0;
+  double F_sq = 0.0, heading = 0.0;  // formation
+  Metrics::WheelErrors wheel;
+};
+
 // a stop that is not physics: the controller failed, or returned what nothing may use
 model::Anomaly ControllerStop(std::string detail, int robot, std::int64_t tick, double t_s) {
   model::Anomaly a;
@@ -163,10 +183,10 @@ class TickLoop::Impl {
       q_ref_.resize(n_);
       q_ref_prev_.resize(n_);
       qdot_ref_.assign(n_, Eigen::Vector2d::Zero());
-    } else {
-      q_ref_.resize(n_);  // q_r for every robot: the metrics' per-robot reference
     }
     TOCSIM_CHECK(engine.size() == n_);
+    clamp_blocks_.resize(static_cast<std::size_t>(Blocks()));
+    measure_blocks_.resize(static_cast<std::size_t>(Blocks()));
     TOCSIM_CHECK(msg_ >= 0 && msg_ <= control::kMaxMessageSize);
     ticks_ = spec_.tick_count();
     end_ = ticks_;
@@ -182,11 +202,19 @@ class TickLoop::Impl {
   bool begun_ = false, done_ = false;
   std::optional<core::Diagnostic> stopped_;  ///< a stop that still gives a summary
 
+  int Blocks() const { return (n_ + kLoopBlock - 1) / kLoopBlock; }
+  // fn(block, begin, end) for each block of robots, on the engine's threads when it has them
+  template <typename Fn>
+  void ForEachBlock(const Fn& fn) {
+    core::ForEachBlock(pool_, n_, kLoopBlock, fn);
+  }
+
   void Sense();
   void Plan(std::int64_t k, double t);
   core::Status Control(std::int64_t k, double t);
   core::Status Clamp(std::int64_t k, std::int64_t end, double t);
   void Measure(std::int64_t k, const Eigen::Vector2d& q_r);
+  void MeasureBlockOf(std::int64_t k, int begin, int end, bool wheel, MeasureBlock* out);
   void Log(std::int64_t k, double t);
   core::Status ActuateAndStep(double t);
   model::RunSummary Summary();
@@ -195,7 +223,12 @@ class TickLoop::Impl {
   const model::World& world_;
   const model::WorldSpec& spec_;
   engine::Engine& engine_;
+  core::WorkerPool* pool_ = engine_.workers();  // the engine's threads, between its calls
   control::Controller& controller_;
+  // what Sense measures besides the speeds: the poses for the law or the formation's tracker, the
+  // gyros for the law
+  const bool reads_pose_ = controller_.reads_pose() || world_.spec.formation.enabled;
+  const bool reads_pitch_rate_ = controller_.reads_pitch_rate();
   const SimOptions& options_;
   const int n_;
   const double dt_, tau_max_;
@@ -216,7 +249,7 @@ class TickLoop::Impl {
   Metrics metrics_;
   model::PhaseProfile profile_;
   // formation (ALGORITHM.md section 9): measured poses, the virtual leader, each robot's slot and
-  // wheel-speed reference; without a formation q_ref_ holds q_r for every robot
+  // wheel-speed reference (only with a formation; without, q_r is every robot's: RefSpan)
   std::vector<model::Pose2> pose_meas_;
   std::shared_ptr<const control::Formation> formation_;
   model::Pose2 leader_;
@@ -231,20 +264,35 @@ class TickLoop::Impl {
   double max_abs_torque_ = 0.0;         // over the applied ticks (N m)
   double E_ = 0.0, E0_ = 0.0;           // this tick's E and the first tick's (rad/s)
   bool saturated_ = false;              // some motor of this tick at tau_max
+  std::vector<ClampBlock> clamp_blocks_;
+  std::vector<MeasureBlock> measure_blocks_;
+  Eigen::Vector2d q_r_ = Eigen::Vector2d::Zero();  // this tick's q_r
+  // each robot's reference: q_ref_ with a formation, else q_r_ alone (every robot's)
+  std::span<const Eigen::Vector2d> RefSpan() const {
+    return formation_ ? std::span<const Eigen::Vector2d>(q_ref_)
+                      : std::span<const Eigen::Vector2d>(&q_r_, 1);
+  }
+  bool wheel_errors_begun_ = false;
 };
 
 // sense: the true state, and the wheel speeds the controller sees (with noise)
 void TickLoop::Impl::Sense() {
   const PhaseTimer timer(&profile_.sense_s);
   engine_.Sample(state_);
-  const double speed_std = spec_.noise.speed_std_radps;
-  for (int i = 0; i < n_; ++i) {
-    q_meas_[i] = state_[i].q;
-    pitch_rate_meas_[i] = state_[i].pitch_rate_radps;
-    if (speed_std > 0.0) {
-      q_meas_[i][0] += speed_std * gauss_(rng_);
-      q_meas_[i][1] += speed_std * gauss_(rng_);
+  ForEachBlock([&](int, int begin, int end) {
+    for (int i = begin; i < end; ++i) q_meas_[i] = state_[i].q;
+    for (int i = begin; i < end && reads_pitch_rate_; ++i) {
+      pitch_rate_meas_[i] = state_[i].pitch_rate_radps;
     }
+    for (int i = begin; i < end && reads_pose_; ++i) {
+      pose_meas_[i] = {state_[i].x_m, state_[i].y_m, state_[i].yaw_rad};
+    }
+  });
+  // the noise: one stream, robot by robot, so serial
+  const double speed_std = spec_.noise.speed_std_radps;
+  for (int i = 0; i < n_ && speed_std > 0.0; ++i) {
+    q_meas_[i][0] += speed_std * gauss_(rng_);
+    q_meas_[i][1] += speed_std * gauss_(rng_);
   }
   // wheels of different sizes: the law and E compare the speeds the URDF's wheels would turn at
   if (normalise_) {
@@ -256,9 +304,9 @@ void TickLoop::Impl::Sense() {
   }
   // the pose a law sees: drawn after the speeds, so a world without pose noise keeps its stream
   const double pos_std = spec_.noise.pose_std_m, yaw_std = spec_.noise.pose_std_rad;
-  for (int i = 0; i < n_; ++i) {
-    model::Pose2& p = pose_meas_[i];
-    p = {state_[i].x_m, state_[i].y_m, state_[i].yaw_rad};
+  model::Pose2 unread;  // a law that reads no pose: the draws still happen, for the stream's sake
+  for (int i = 0; i < n_ && (pos_std > 0.0 || yaw_std > 0.0); ++i) {
+    model::Pose2& p = reads_pose_ ? pose_meas_[i] : unread;
     if (pos_std > 0.0) {
       p.x_m += pos_std * gauss_(rng_);
       p.y_m += pos_std * gauss_(rng_);
@@ -300,8 +348,9 @@ core::Status TickLoop::Impl::Control(std::int64_t k, double t) {
   const Eigen::Vector2d qdot_r = Eigen::Vector2d::Zero();  // piecewise-constant reference
   std::fill(outbox_.begin(), outbox_.end(), kNothing);
   control::TickInput in{t, q_meas_, q_r, qdot_r, inbox_, outbox_};
-  in.pose = pose_meas_;
-  in.pitch_rate = pitch_rate_meas_;
+  if (controller_.reads_pose()) in.pose = pose_meas_;
+  if (reads_pitch_rate_) in.pitch_rate = pitch_rate_meas_;
+  in.workers = pool_;
   if (formation_) {
     in.q_ref = q_ref_;
     in.qdot_ref = qdot_ref_;
@@ -325,11 +374,36 @@ core::Status TickLoop::Impl::Control(std::int64_t k, double t) {
 // clamp to +-tau_max (eq. 14); saturation, the largest torque and chatter on the clamped torques
 core::Status TickLoop::Impl::Clamp(std::int64_t k, std::int64_t end, double t) {
   const PhaseTimer timer(&profile_.clamp_s);
+  const bool applied = k > 0 && k < end;  // chatter is counted between two applied ticks
+  ForEachBlock([&](int b, int begin, int stop) {
+    ClampBlock o;  // a local: the blocks' results share cache lines
+    for (int i = begin; i < stop; ++i) {
+      // checked before the clamp, which would turn inf into tau_max
+      if (!tau_[i].allFinite() || !std::isfinite(alpha_[i])) {
+        o.first_bad = i;
+        break;
+      }
+      const double limit = robot_tau_max_[static_cast<std::size_t>(i)];
+      tau_[i] = tau_[i].cwiseMax(-limit).cwiseMin(limit);
+      const double a = tau_[i].cwiseAbs().maxCoeff();
+      o.max_abs_tau = std::max(o.max_abs_tau, a);
+      o.saturated = o.saturated || a >= limit * (1.0 - 1e-9);
+      // chatter: a wheel's torque flips sign between two applied ticks, |tau| >= tau_max / 2 both
+      for (int w = 0; w < 2 && applied; ++w) {
+        o.reversed = o.reversed ||
+                     (tau_[i][w] * tau_prev_[i][w] < 0.0 &&
+                      std::min(std::abs(tau_[i][w]), std::abs(tau_prev_[i][w])) >= 0.5 * limit);
+      }
+      tau_prev_[i] = tau_[i];
+    }
+    clamp_blocks_[static_cast<std::size_t>(b)] = o;
+  });
   saturated_ = false;
   double max_abs_tau = 0.0;
-  for (int i = 0; i < n_; ++i) {
-    // checked before the clamp, which would turn inf into tau_max
-    if (!tau_[i].allFinite() || !std::isfinite(alpha_[i])) {
+  bool reversed = false;
+  for (const ClampBlock& o : clamp_blocks_) {
+    if (o.first_bad >= 0) {
+      const int i = o.first_bad;
       const std::string why = "robot " + std::to_string(i) + ": the controller '" +
                               controller_.name() +
                               "' returned a non-finite torque or alpha at tick " +
@@ -337,23 +411,11 @@ core::Status TickLoop::Impl::Clamp(std::int64_t k, std::int64_t end, double t) {
       stop_ = ControllerStop(why, i, k, t);
       return core::Internal(why);
     }
-    const double limit = robot_tau_max_[static_cast<std::size_t>(i)];
-    tau_[i] = tau_[i].cwiseMax(-limit).cwiseMin(limit);
-    const double a = tau_[i].cwiseAbs().maxCoeff();
-    max_abs_tau = std::max(max_abs_tau, a);
-    saturated_ = saturated_ || a >= limit * (1.0 - 1e-9);
+    max_abs_tau = std::max(max_abs_tau, o.max_abs_tau);
+    saturated_ = saturated_ || o.saturated;
+    reversed = reversed || o.reversed;
   }
   if (k < end) max_abs_torque_ = std::max(max_abs_torque_, max_abs_tau);
-  // chatter: some wheel's torque flips sign between two applied ticks, |tau| >= tau_max / 2 both
-  bool reversed = false;
-  for (int i = 0; i < n_ && k > 0 && k < end; ++i) {
-    for (int w = 0; w < 2; ++w) {
-      reversed = reversed || (tau_[i][w] * tau_prev_[i][w] < 0.0 &&
-                              std::min(std::abs(tau_[i][w]), std::abs(tau_prev_[i][w])) >=
-                                  0.5 * robot_tau_max_[static_cast<std::size_t>(i)]);
-    }
-  }
-  std::copy(tau_.begin(), tau_.end(), tau_prev_.begin());
   metrics_.RecordReversal(reversed);
   return core::Ok{};
 }
@@ -362,46 +424,77 @@ core::Status TickLoop::Impl::Clamp(std::int64_t k, std::int64_t end, double t) {
 // overshoot and crossings
 void TickLoop::Impl::Measure(std::int64_t k, const Eigen::Vector2d& q_r) {
   const PhaseTimer timer(&profile_.measure_s);
-  const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
-  if (!formation_) std::fill(q_ref_.begin(), q_ref_.end(), q_r);
-  // E and the accelerations on the normalised speeds when the wheels differ (README,
-  // "Heterogeneous teams"); the trace keeps each robot's own
+  // every robot's reference: its own with a formation, else q_r for all (one entry)
+  q_r_ = q_r;
+  const std::span<const Eigen::Vector2d> ref = RefSpan();
+  // the crossings' band is tol E0: on the first tick E0 is this tick's E, so the wheel errors wait
+  // for the whole team's E
+  const bool wheel_now = wheel_errors_begun_;
+  ForEachBlock([&](int b, int begin, int end) {
+    MeasureBlockOf(k, begin, end, wheel_now, &measure_blocks_[static_cast<std::size_t>(b)]);
+  });
   const std::vector<model::RobotSample>& state = normalise_ ? state_normalised_ : state_;
-  double E = 0.0, accel_err = 0.0, slip_max = 0.0, slip_sq = 0.0;
-  for (int i = 0; i < n_; ++i) {
-    E = std::max(E, (state[i].q - q_ref_[i]).cwiseAbs().maxCoeff());
-    accel_[i] = k == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d((state[i].q - q_prev_[i]) / dt_);
-    const Eigen::Vector2d& qdot_ref = formation_ ? qdot_ref_[i] : zero;
-    accel_err = std::max(accel_err, (accel_[i] - qdot_ref).cwiseAbs().maxCoeff());
-    slip_max = std::max(slip_max, state_[i].slip_mps.cwiseAbs().maxCoeff());
-    slip_sq += state_[i].slip_mps.squaredNorm() / (2.0 * n_);
-    q_prev_[i] = state[i].q;
+  MeasureBlock all;
+  for (const MeasureBlock& o : measure_blocks_) {
+    all.E = std::max(all.E, o.E);
+    all.accel_err = std::max(all.accel_err, o.accel_err);
+    all.slip_max = std::max(all.slip_max, o.slip_max);
+    all.slip_sq += o.slip_sq;
+    all.F_sq = std::max(all.F_sq, o.F_sq);
+    all.heading = std::max(all.heading, o.heading);
   }
+  if (!wheel_now) {
+    metrics_.BeginWheelErrors(state, ref, all.E);
+    wheel_errors_begun_ = true;
+    ForEachBlock([&](int b, int begin, int end) {
+      measure_blocks_[static_cast<std::size_t>(b)].wheel =
+          metrics_.WheelErrorsOf(state, ref, begin, end);
+    });
+  }
+  for (const MeasureBlock& o : measure_blocks_) metrics_.AddWheelErrors(o.wheel);
   // the trace and the observers get each robot's own wheel speeds: its accelerations, and with a
   // formation its reference, turned back from the normalised ones
   if (normalise_) {
     q_ref_own_.resize(q_ref_.size());
-    for (std::size_t i = 0; i < accel_.size(); ++i) {
-      accel_[i] /= speed_scale_[i];
-      q_ref_own_[i] = q_ref_[i] / speed_scale_[i];
-    }
+    for (std::size_t i = 0; i < accel_.size(); ++i) accel_[i] /= speed_scale_[i];
+    for (std::size_t i = 0; i < q_ref_.size(); ++i) q_ref_own_[i] = q_ref_[i] / speed_scale_[i];
   }
-  if (k == 0) E0_ = E;
-  E_ = E;
-  metrics_.RecordWheelErrors(state, q_ref_, E);
-  metrics_.Record(E, saturated_, accel_err, slip_max, slip_sq);
+  if (k == 0) E0_ = all.E;
+  E_ = all.E;
+  metrics_.Record(all.E, saturated_, all.accel_err, all.slip_max, all.slip_sq);
   if (!formation_) return;
-  // the formation error on the true poses
-  double F_sq = 0.0, heading = 0.0;
-  for (int i = 0; i < n_; ++i) {
+  F_ = std::sqrt(all.F_sq);
+  metrics_.RecordFormation(F_, all.heading);
+}
+
+// one block of the measure phase: E, the accelerations and their error, slip, and with a formation
+// the error of each pose to its slot, on the true state; the wheel errors too when `wheel`
+void TickLoop::Impl::MeasureBlockOf(std::int64_t k, int begin, int end, bool wheel,
+                                    MeasureBlock* out) {
+  const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
+  // E and the accelerations on the normalised speeds when the wheels differ (README,
+  // "Heterogeneous teams"); the trace keeps each robot's own
+  const std::vector<model::RobotSample>& state = normalise_ ? state_normalised_ : state_;
+  const std::span<const Eigen::Vector2d> ref = RefSpan();
+  const bool one = ref.size() == 1 && n_ > 1;
+  MeasureBlock o;
+  for (int i = begin; i < end; ++i) {
+    o.E = std::max(o.E, (state[i].q - ref[one ? 0 : i]).cwiseAbs().maxCoeff());
+    accel_[i] = k == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d((state[i].q - q_prev_[i]) / dt_);
+    const Eigen::Vector2d& qdot_ref = formation_ ? qdot_ref_[i] : zero;
+    o.accel_err = std::max(o.accel_err, (accel_[i] - qdot_ref).cwiseAbs().maxCoeff());
+    o.slip_max = std::max(o.slip_max, state_[i].slip_mps.cwiseAbs().maxCoeff());
+    o.slip_sq += state_[i].slip_mps.squaredNorm() / (2.0 * n_);
+    q_prev_[i] = state[i].q;
+  }
+  if (wheel) o.wheel = metrics_.WheelErrorsOf(state, ref, begin, end);
+  for (int i = begin; i < end && formation_; ++i) {
     const model::Pose2& sl = slot_poses_[i];
     const double dx = state_[i].x_m - sl.x_m, dy = state_[i].y_m - sl.y_m;
-    F_sq = std::max(F_sq, dx * dx + dy * dy);
-    heading = std::max(heading, std::abs(model::WrapAngle(state_[i].yaw_rad - sl.yaw_rad)));
+    o.F_sq = std::max(o.F_sq, dx * dx + dy * dy);
+    o.heading = std::max(o.heading, std::abs(model::WrapAngle(state_[i].yaw_rad - sl.yaw_rad)));
   }
-  const double F = std::sqrt(F_sq);
-  F_ = F;
-  metrics_.RecordFormation(F, heading);
+  *out = o;
 }
 
 // log: every observer sees every tick
@@ -580,7 +673,10 @@ bool TickLoop::begun() const { return impl_->begun_; }
 std::int64_t TickLoop::tick() const { return impl_->k_; }
 double TickLoop::t_s() const { return static_cast<double>(impl_->k_) * impl_->dt_; }
 std::span<const Eigen::Vector2d> TickLoop::measured_speeds() const { return impl_->q_meas_; }
-std::span<const model::Pose2> TickLoop::measured_poses() const { return impl_->pose_meas_; }
+std::span<const model::Pose2> TickLoop::measured_poses() const {
+  return impl_->reads_pose_ ? std::span<const model::Pose2>(impl_->pose_meas_)
+                            : std::span<const model::Pose2>();
+}
 std::span<const model::RobotSample> TickLoop::state() const { return impl_->state_; }
 
 core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engine& engine,

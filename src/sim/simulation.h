@@ -67,6 +67,7 @@ class TickLoop {
   double t_s() const;
   /// After Begin(): what the law sees (noise included) and the true state, one entry per robot.
   std::span<const Eigen::Vector2d> measured_speeds() const;
+  /// Empty when neither the law (Controller::reads_pose) nor a formation reads the poses.
   std::span<const model::Pose2> measured_poses() const;
   std::span<const model::RobotSample> state() const;
 

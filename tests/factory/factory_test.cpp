@@ -76,8 +76,8 @@ TEST(Factory, APluginThatDoesNotLoadIsAnErrorWhereItWasNamed) {
 
 // the engine's threads step islands on more cores, never change a bit of the state
 TEST(Factory, BulletOnTwoThreadsSamplesWhatOneThreadDoes) {
-  const model::World w = SixRobots(
-      {{"robots", "{count: 8, columns: 4, spacing: 0.6, v: [0, 0.2], omega: [-1, 1]}"}});
+  const model::World w =
+      SixRobots({{"robots", "{count: 8, columns: 4, spacing: 0.6, v: [0, 0.2], omega: [-1, 1]}"}});
   auto one = MakeEngine(w, "bullet", {.threads = 1});
   auto two = MakeEngine(w, "bullet", {.threads = 2});
   ASSERT_TRUE(one && two);

@@ -111,6 +111,7 @@ class BulletEngine final : public Engine {
   bool reports_slip() const override { return true; }
   bool simulates_wheel_inertia() const override { return true; }
   const model::RigidReport* rigid_report() const override { return &report_; }
+  core::WorkerPool* workers() const override { return pool_.get(); }
   void Sample(std::span<model::RobotSample> out) const override;
   core::Status Step(std::span<const Eigen::Vector2d> tau, double dt_s) override;
 

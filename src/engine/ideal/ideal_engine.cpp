@@ -49,6 +49,7 @@ class IdealEngine final : public Engine {
 
   std::string name() const override { return wheel_inertia_ ? "ideal+Iw" : "ideal"; }
   int size() const override { return static_cast<int>(x_.size()); }
+  core::WorkerPool* workers() const override { return pool_.get(); }
 
   void Sample(std::span<model::RobotSample> out) const override {
     ForEachBlock([&](int lo, int hi) {
