@@ -170,5 +170,36 @@ TEST(BulletIslands, AnIslandReRunsItsTickAloneAndTheOthersKeepTheirs) {
   EXPECT_GT(alone[0].v_mps, 0.01);
 }
 
+// Two burgers side by side, their wheels' outer faces 0.08 + 0.018 / 2 m either side of the base
+// origin (models/burger/burger.urdf): closer than 2 x 0.089 m, the wheels interpenetrate by the
+// difference. More than a millimetre of that is the world's error, named at its robots key.
+constexpr double kWheelOuterFace_m = 0.08 + 0.018 / 2.0;
+
+TEST(BulletStart, RobotsThatOverlapAtTheStartAreAWorldErrorWithTheDepth) {
+  const double d = 2.0 * kWheelOuterFace_m - 0.008;  // 8 mm of overlap
+  const model::World w =
+      Load("  - {x: 0.0, y: 0.0}\n  - {x: 0.0, y: " + std::to_string(d) + "}\n", 0.01);
+  auto e = MakeBulletEngine(w, {});
+  ASSERT_FALSE(e);
+  EXPECT_EQ(e.error().kind, core::ErrorKind::kBadInput);
+  EXPECT_EQ(e.error().key, "robots");
+  EXPECT_GT(e.error().line, 0);
+  EXPECT_NE(e.error().message.find("robots 0 and 1 overlap at the start by 8.0 mm"),
+            std::string::npos)
+      << e.error().message;
+  EXPECT_NE(e.error().message.find("wheel_left_link and wheel_right_link"), std::string::npos)
+      << e.error().message;
+}
+
+TEST(BulletStart, RobotsHalfAMillimetreApartRun) {
+  const double d = 2.0 * kWheelOuterFace_m + 0.0005;
+  const model::World w =
+      Load("  - {x: 0.0, y: 0.0}\n  - {x: 0.0, y: " + std::to_string(d) + "}\n", 0.01);
+  auto e = MakeBulletEngine(w, {});
+  ASSERT_TRUE(e) << e.error().ToString();
+  // and they share an island, the only place two robots can overlap
+  EXPECT_EQ(GetBulletStats(**e)->islands, 1);
+}
+
 }  // namespace
 }  // namespace tocsim::engine

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@
 #include "engine/bullet/round_plane_collision.h"
 #include "engine/bullet/support.h"
 #include "engine/bullet/tip_torques.h"
+#include "model/world_override.h"
 
 #ifndef BT_USE_DOUBLE_PRECISION
 #error "the Bullet engine must be built with BT_USE_DOUBLE_PRECISION and the -float64 libraries"
@@ -53,6 +55,10 @@ constexpr double kSlipReversal_mps = 1.0e-3;
 constexpr int kSettleSteps = 60;
 constexpr double kSettleStep_s = 0.001;
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+/// Two robots whose links interpenetrate by more than this at the start (m) are a world error: the
+/// solver would push them apart with an impulse outside any model (1 mm: far above a resting
+/// contact's depth, far below any real overlap).
+constexpr double kStartOverlap_m = 1.0e-3;
 /// Constraint-force mixing (1/kg: m/s per N s) on every contact of an island whose robots touch
 /// each other. A robot on more than three supports is statically indeterminate, and Gauss-Seidel
 /// in a fixed order then picks the split of its weight by the order of the robots' rows: robot 0
@@ -119,6 +125,9 @@ class BulletEngine final : public Engine {
 
  private:
   core::Status CheckRobot(int i, const Eigen::Vector2d& tau);
+  // robots whose links interpenetrate at the start (only robots of one island can): the world's
+  // mistake, named at its robots key
+  core::Status CheckStartOverlaps(const model::World& world);
   // one tick of island k: its steps, contact scans, energy audit and, when the audit asks, its
   // re-run in finer steps; touches only island k's robots, island_ticks_[k] and island_pairs_[k]
   void TickIsland(int k, std::span<const Eigen::Vector2d> tau, double dt_s);
@@ -257,6 +266,7 @@ core::Status BulletEngine::Build(const model::World& world) {
     r.body->forwardKinematics(world_to_local, local_origin);
     r.body->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
   }
+  if (auto s = CheckStartOverlaps(world); !s) return s;
   if (threads_ > 1) pool_ = std::make_unique<core::WorkerPool>(threads_);
   tilt_warned_.assign(robots_.size(), 0);
   SettleSupport(world);
@@ -640,6 +650,48 @@ void BulletEngine::Regroup(double dt_s) {
   }
   islands_.resize(kept);
   for (RobotHandles& r : robots_) r.island = renumber[r.island];
+}
+
+core::Status BulletEngine::CheckStartOverlaps(const model::World& world) {
+  // the deepest penetration between two robots' links, by a narrow-phase test of each pair of
+  // colliders (contactPairTest: no manifold or pair cache of the island is touched)
+  struct Deepest final : btCollisionWorld::ContactResultCallback {
+    double depth_m = 0.0;
+    btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int,
+                             const btCollisionObjectWrapper*, int, int) override {
+      depth_m = std::max(depth_m, -static_cast<double>(cp.getDistance()));
+      return 0;
+    }
+  };
+  double worst = kStartOverlap_m;
+  int worst_a = -1, worst_b = -1, link_a = -1, link_b = -1;
+  for (const auto& island : islands_) {
+    const std::vector<int>& members = island->robots();
+    for (std::size_t p = 0; p < members.size(); ++p) {
+      for (std::size_t q = p + 1; q < members.size(); ++q) {
+        for (btMultiBodyLinkCollider* a : robots_[members[p]].colliders) {
+          for (btMultiBodyLinkCollider* b : robots_[members[q]].colliders) {
+            Deepest d;
+            island->world().contactPairTest(a, b, d);
+            if (d.depth_m <= worst) continue;
+            worst = d.depth_m;
+            worst_a = members[p], worst_b = members[q];
+            link_a = a->getUserIndex2(), link_b = b->getUserIndex2();
+          }
+        }
+      }
+    }
+  }
+  if (worst_a < 0) return core::Ok{};
+  char depth[32];
+  std::snprintf(depth, sizeof depth, "%.1f", 1e3 * worst);
+  return model::Relocate(
+      core::BadInput(world.spec.file, world.spec.LineOf("robots"), "robots",
+                     "robots " + std::to_string(worst_a) + " and " + std::to_string(worst_b) +
+                         " overlap at the start by " + depth + " mm (links " +
+                         robot_.links[link_a].name + " and " + robot_.links[link_b].name +
+                         "): place them farther apart (robots.spacing, or their x and y)"),
+      world.spec.overrides);
 }
 
 BulletStats BulletEngine::stats() const {
