@@ -219,7 +219,8 @@ class Simulation {
   std::array<double, 5> pose(int i) const;
   /// pose(i) of every robot, 5n doubles (robot i at 5i); the same address for the whole run.
   std::span<const double> poses() const;
-  /// E at this tick: max_i ||q_i - q_r||_inf on the true wheel speeds (rad/s).
+  /// E at this tick: max_i ||q_i - q_i*||_inf on the true wheel speeds (rad/s), q_i* each robot's
+  /// reference (its slot's with a formation, else q_r): the trace's E for this tick.
   double error() const;
   /// Holds 2n torques (N m) over this tick and advances; `alpha` (n values, empty: 1) is logged.
   /// Returns how many of the 2n torques were clamped to +-tau_max. Throws Error for a NaN or

@@ -135,13 +135,14 @@ std::array<double, 5> Simulation::pose(int i) const {
 
 double Simulation::error() const {
   impl_->engine->Sample(impl_->samples);
-  const Eigen::Vector2d q_r = impl_->model_world.ReferenceWheelSpeeds(t_s());
-  // on the normalised wheel speeds when the wheels differ, as the loop's E (README,
-  // "Heterogeneous teams")
+  // against each robot's reference (q_i* with a formation, else q_r), on the normalised wheel
+  // speeds when the wheels differ, as the loop's E (README, "Heterogeneous teams")
+  const std::span<const Eigen::Vector2d> ref = impl_->loop->reference_speeds();
   double E = 0.0;
   for (std::size_t i = 0; i < impl_->samples.size(); ++i) {
     const double scale = impl_->model_world.SpeedScaleOf(static_cast<int>(i));
-    E = std::max(E, (scale * impl_->samples[i].q - q_r).cwiseAbs().maxCoeff());
+    const Eigen::Vector2d& r = ref[ref.size() == 1 ? 0 : i];
+    E = std::max(E, (scale * impl_->samples[i].q - r).cwiseAbs().maxCoeff());
   }
   return E;
 }

@@ -343,7 +343,6 @@ void TickLoop::Impl::Plan(std::int64_t k, double t) {
 // control: the law (or plugin) on the measured speeds; its broadcasts go out for the next tick
 core::Status TickLoop::Impl::Control(std::int64_t k, double t) {
   const PhaseTimer timer(&profile_.control_s);
-  Plan(k, t);
   const Eigen::Vector2d q_r = world_.ReferenceWheelSpeeds(t);
   const Eigen::Vector2d qdot_r = Eigen::Vector2d::Zero();  // piecewise-constant reference
   std::fill(outbox_.begin(), outbox_.end(), kNothing);
@@ -539,6 +538,12 @@ core::Status TickLoop::Impl::Begin() {
   TOCSIM_CHECK(!done_ && !begun_);
   const double t = static_cast<double>(k_) * dt_;
   Sense();
+  {
+    // the formation's plan needs only what was sensed: made here, so that a caller between
+    // Begin and Finish sees this tick's references (timed as control, where the law uses them)
+    const PhaseTimer timer(&profile_.control_s);
+    Plan(k_, t);
+  }
   begun_ = true;
   if ((options_.stop != nullptr && options_.stop->load(std::memory_order_relaxed)) ||
       (options_.poll_stop && options_.poll_stop())) {
@@ -678,6 +683,11 @@ std::span<const model::Pose2> TickLoop::measured_poses() const {
                             : std::span<const model::Pose2>();
 }
 std::span<const model::RobotSample> TickLoop::state() const { return impl_->state_; }
+std::span<const Eigen::Vector2d> TickLoop::reference_speeds() const {
+  if (impl_->formation_) return impl_->q_ref_;
+  impl_->q_r_ = impl_->world_.ReferenceWheelSpeeds(t_s());
+  return std::span<const Eigen::Vector2d>(&impl_->q_r_, 1);
+}
 
 core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engine& engine,
                                          control::Controller& controller,

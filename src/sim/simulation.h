@@ -70,6 +70,9 @@ class TickLoop {
   /// Empty when neither the law (Controller::reads_pose) nor a formation reads the poses.
   std::span<const model::Pose2> measured_poses() const;
   std::span<const model::RobotSample> state() const;
+  /// After Begin(): each robot's wheel-speed reference this tick (rad/s, normalised as the law's
+  /// speeds): its q_i* with a formation, else one entry, q_r, every robot's.
+  std::span<const Eigen::Vector2d> reference_speeds() const;
 
   class Impl;
 

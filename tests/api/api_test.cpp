@@ -77,6 +77,37 @@ TEST(Api, SteppingTheLoggedTorquesRepeatsTheRun) {
   EXPECT_EQ(sim.result().summary_json, run.summary_json);
 }
 
+// with a formation, E is against each robot's own reference q_i*, as the loop's: at every tick
+// Simulation::error() is max_i |q_i - q_i*| of the trace's wR, wL, wR_ref and wL_ref
+TEST(Api, ErrorWithAFormationIsAgainstEachRobotsReference) {
+  const tocsim::World w =
+      tocsim::World::Load(std::string(TOCSIM_SOURCE_DIR) + "/worlds/formation/wedge_figure8.yaml",
+                          {{"duration", "0.05"}, {"log_every", "1"}});
+  const tocsim::RunResult run = tocsim::Run(w);
+  tocsim::Simulation::Options options;
+  options.controller_name = "timeopt-local";
+  tocsim::Simulation sim(w, options);
+  const int n = w.n_robots();
+  const auto &tauR = run.trace.column("tauR"), &tauL = run.trace.column("tauL");
+  const auto &wR = run.trace.column("wR"), &wL = run.trace.column("wL");
+  const auto &rR = run.trace.column("wR_ref"), &rL = run.trace.column("wL_ref");
+  std::vector<double> tau(2 * n);
+  bool differs_from_q_r = false;
+  for (std::int64_t k = 0; !sim.done(); ++k) {
+    double E = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const std::int64_t r = k * n + i;
+      E = std::max({E, std::abs(wR[r] - rR[r]), std::abs(wL[r] - rL[r])});
+      tau[2 * i] = tauR[r];
+      tau[2 * i + 1] = tauL[r];
+      differs_from_q_r = differs_from_q_r || rR[r] != rR[k * n];
+    }
+    EXPECT_DOUBLE_EQ(sim.error(), E) << "tick " << k;
+    sim.Step(tau);
+  }
+  EXPECT_TRUE(differs_from_q_r);  // the slots' references are not one q_r
+}
+
 TEST(Api, OwnLawSeesThePosesAndWithAFormationThePlanAndTheLeader) {
   // wedge_figure8.yaml: robot 1 starts at (-0.6, 0.45, 0.3); the leader at the first pinned
   // robot's start (0, 0, 0) with the first reference segment {v: 0.25, omega: 0.25}
