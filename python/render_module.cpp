@@ -65,7 +65,8 @@ class FrameRenderer {
     }
     render::FrameState f;
     f.t_s = t_s;
-    f.max_abs_tau_Nm = max_abs_tau_Nm;
+    // the HUD's ratio against the world's limit (a torque given in N m for the whole team)
+    f.max_tau_ratio = setup_.tau_max_Nm > 0.0 ? max_abs_tau_Nm / setup_.tau_max_Nm : 0.0;
     f.converged = converged;
     f.robots.resize(n);
     f.trails.resize(n);

@@ -61,6 +61,11 @@ core::Result<RunFolder> ReadRunFolder(const std::filesystem::path& dir) {
   f.setup.law = *law;
   f.setup.n_robots = static_cast<int>(*n);
   f.setup.tau_max_Nm = *tau_max;
+  if (j->Has("robot_tau_max")) {
+    auto each = j->Numbers("robot_tau_max");
+    if (!each) return each.error();
+    f.setup.robot_tau_max_Nm = *each;
+  }
   f.dt_s = *dt;
   f.convergence_time_s = j->Number("convergence_time");
   for (const double p : *pinned) f.setup.pinned.push_back(static_cast<int>(p));

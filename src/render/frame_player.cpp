@@ -140,9 +140,14 @@ core::Status FramePlayer::Emit(double t_s, double u) {
     frame_.alpha_max = std::max(frame_.alpha_max, a);
   }
   if (held.alpha.empty()) frame_.alpha_min = frame_.alpha_max = 0.0;
-  frame_.max_abs_tau_Nm = 0.0;
-  for (const Eigen::Vector2d& tau : held.tau) {
-    frame_.max_abs_tau_Nm = std::max(frame_.max_abs_tau_Nm, tau.cwiseAbs().maxCoeff());
+  frame_.max_tau_ratio = 0.0;
+  for (std::size_t i = 0; i < held.tau.size(); ++i) {
+    const double limit =
+        setup_.robot_tau_max_Nm.empty() ? setup_.tau_max_Nm : setup_.robot_tau_max_Nm[i];
+    if (limit > 0.0) {
+      frame_.max_tau_ratio =
+          std::max(frame_.max_tau_ratio, held.tau[i].cwiseAbs().maxCoeff() / limit);
+    }
   }
   frame_.converged = held.converged;
   if (setup_.formation) {

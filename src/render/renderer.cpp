@@ -591,7 +591,7 @@ struct Renderer::Impl {
         frame.alpha_min == frame.alpha_max
             ? Format("%.3g", frame.alpha_min)
             : Format("%.3g", frame.alpha_min) + ".." + Format("%.3g", frame.alpha_max);
-    const double tau_ratio = setup.tau_max_Nm > 0 ? frame.max_abs_tau_Nm / setup.tau_max_Nm : 0.0;
+    const double tau_ratio = frame.max_tau_ratio;
     std::vector<std::string> lines = {
         setup.title + "  " + std::to_string(setup.n_robots) + " robots",
         "t = " + Format("%.3f", frame.t_s) + " s", "law " + setup.law + "   alpha " + alpha,

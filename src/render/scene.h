@@ -29,6 +29,9 @@ struct SceneSetup {
   std::string title;               ///< the world's name, shown in the HUD
   std::string law;                 ///< the control law's name, shown in the HUD
   double tau_max_Nm = 0.0;
+  /// A heterogeneous team's torque limits, one per robot (summary.json robot_tau_max); empty when
+  /// every robot has tau_max_Nm.
+  std::vector<double> robot_tau_max_Nm;
   /// Formation runs only (ALGORITHM.md section 9): the frames carry each robot's slot and the
   /// virtual leader, drawn as rings and a path on the ground, and F(t) in the HUD. False: the
   /// frames are drawn exactly as without the formation layer.
@@ -64,8 +67,10 @@ struct FrameState {
   double trail_s = 2.0;    ///< trail points older than this (simulated s) are invisible
   double alpha_min = 0.0;  ///< smallest and largest torque scale alpha over the team
   double alpha_max = 0.0;
-  double max_abs_tau_Nm = 0.0;  ///< busiest motor of the team at this instant
-  bool converged = false;       ///< the team is within the convergence band
+  /// The busiest motor of the team at this instant, against its own robot's limit: max_i
+  /// |tau_i| / tau_max,i (the HUD's max |tau| / tau_max).
+  double max_tau_ratio = 0.0;
+  bool converged = false;  ///< the team is within the convergence band
   // formation runs only (SceneSetup::formation); ignored otherwise
   std::vector<model::Pose2> slots;  ///< each robot's slot s_i with its heading yaw_i*
   model::Pose2 leader;              ///< the virtual leader at this frame

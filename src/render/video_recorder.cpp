@@ -15,6 +15,9 @@ SceneSetup SetupFromWorld(const model::World& world) {
   s.title = world.spec.name;
   s.law = world.spec.controller.plugin_path.empty() ? world.spec.controller.law : "plugin";
   s.tau_max_Nm = world.spec.tau_max_Nm;
+  if (!world.spec.variations.empty()) {
+    for (int i = 0; i < world.n_robots(); ++i) s.robot_tau_max_Nm.push_back(world.TauMaxOf(i));
+  }
   // formation: the leader's whole path is known ahead from the origin and the reference
   s.formation = world.spec.formation.enabled;
   if (s.formation) {

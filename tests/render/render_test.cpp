@@ -72,7 +72,7 @@ FrameState Frame(const std::vector<RobotPose>& poses) {
     }
   }
   f.alpha_min = f.alpha_max = 0.5;
-  f.max_abs_tau_Nm = 0.05;
+  f.max_tau_ratio = 1.0;  // the busiest motor at its limit
   return f;
 }
 

@@ -262,12 +262,14 @@ export class RunPage {
     const run = this.run;
     const s = run.summary;
     const n = run.n;
+    // the busiest motor against its own robot's limit (a heterogeneous team's differ)
     let aMin = Infinity, aMax = -Infinity, tau = 0;
     for (let i = 0; i < n; ++i) {
       const a = run.cols.alpha[k * n + i];
       aMin = Math.min(aMin, a);
       aMax = Math.max(aMax, a);
-      tau = Math.max(tau, Math.abs(run.cols.tauR[k * n + i]), Math.abs(run.cols.tauL[k * n + i]));
+      const limit = s.robot_tau_max ? s.robot_tau_max[i] : s.tau_max;
+      tau = Math.max(tau, Math.abs(run.cols.tauR[k * n + i]) / limit, Math.abs(run.cols.tauL[k * n + i]) / limit);
     }
     const e = run.cols.E[k];
     const lines = [
@@ -275,7 +277,7 @@ export class RunPage {
       `t        ${this.time.toFixed(3)} s`,
       s.E0 > 0 ? `E/E0     ${fmt(e / s.E0, 3)}` : `E        ${fmt(e, 3)} rad/s`,
       `alpha    ${fmt(aMin, 3)}${aMax !== aMin ? ' .. ' + fmt(aMax, 3) : ''}`,
-      `|tau|max ${fmt(tau / s.tau_max, 3)} tau_max`,
+      `|tau|max ${fmt(tau, 3)} tau_max`,
     ];
     if (run.has('F')) lines.push(`F        ${fmt(run.cols.F[k], 3)} m`);
     if (s.convergence_time !== null && this.time >= s.convergence_time) lines.push('converged');
