@@ -862,7 +862,7 @@ void ReadPoseStd(Reader& rd, const YAML::Node& nz, model::NoiseSpec* noise) {
 void ReadShape(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   const int n = static_cast<int>(spec->robots.size());
   model::FormationSpec* f = &spec->formation;
-  f->shape_line = Reader::Line(node);
+  spec->key_lines["formation.shape"] = Reader::Line(node);
   if (node.IsSequence()) {
     f->shape_kind = "offsets";
     if (static_cast<int>(node.size()) != n) {
@@ -901,7 +901,7 @@ void ReadFormation(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
   if (rd.failed()) return;
   model::FormationSpec& f = spec->formation;
   f.enabled = true;
-  f.line = Reader::Line(root["formation"]);
+  spec->key_lines["formation"] = Reader::Line(root["formation"]);
   ReadShape(rd, node["shape"], spec);
   if (rd.failed()) return;
   // the leader starts at the first pinned robot unless told otherwise
@@ -982,7 +982,7 @@ core::Status PlaceFormation(model::World* world) {
     for (std::size_t j = i + 1; j < f.offsets.size(); ++j) {
       const double d = (f.offsets[i] - f.offsets[j]).norm();
       if (d >= track) continue;
-      return BadInput(s.file, f.shape_line, "formation.shape",
+      return BadInput(s.file, s.LineOf("formation.shape"), "formation.shape",
                       "the slots of robots " + std::to_string(i) + " and " + std::to_string(j) +
                           " are " + Meters(d) + " m apart, closer than the robot's wheel track (" +
                           Meters(track) + " m): the robots would collide");

@@ -30,8 +30,6 @@ struct FormationSpec {
   double v_min_mps = 0.05;       ///< floor on the slot speed in the gains (m/s)
   double tol_m = 0.02;           ///< settle band on F(t) (m)
   bool start_at_slots = false;   ///< `start: slots`: robots begin at their slots
-  int line = 0;                  ///< line of the `formation:` key (0: none)
-  int shape_line = 0;            ///< line of `formation.shape`
 };
 
 /// The leader's pose and the reference twist in force (m/s, rad/s): what the relay passes on.
