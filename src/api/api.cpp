@@ -69,10 +69,7 @@ int World::log_every() const { return impl_->world.spec.log_every; }
 std::string World::engine() const { return impl_->world.spec.engine; }
 double World::tol() const { return impl_->world.spec.tol; }
 
-std::string World::law() const {
-  const model::ControllerSpec& c = impl_->world.spec.controller;
-  return c.plugin_path.empty() ? c.law : "plugin";
-}
+std::string World::law() const { return impl_->world.spec.controller.label(); }
 
 namespace {
 RobotParams Params(const model::DiffDriveParams& p, bool wheel_inertia) {

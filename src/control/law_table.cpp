@@ -49,9 +49,8 @@ core::Result<std::unique_ptr<Controller>> MakeBuiltinController(const std::strin
   const LawRow* row = FindLawRow(law);
   if (row == nullptr) {
     return core::BadInput("", 0, "controller.law",
-                          "unknown law '" + law + "'" + core::DidYouMean(law, BuiltinLaws()) +
-                              "; built-in laws: " + model::JoinNames(model::kLaws, ", ") +
-                              " (or controller: {plugin: path/to/lib.so})");
+                          core::UnknownName("law", law, "built-in laws", BuiltinLaws(),
+                                            std::string(model::kPluginHint)));
   }
   return row->make(setup);
 }

@@ -33,4 +33,12 @@ std::string DidYouMean(const std::string& word, const std::vector<std::string>& 
   return best.empty() ? "" : " (did you mean '" + best + "'?)";
 }
 
+std::string UnknownName(const std::string& one, const std::string& name, const std::string& many,
+                        const std::vector<std::string>& names, const std::string& note) {
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  return "unknown " + one + " '" + name + "'; " + many + ": " + list + DidYouMean(name, names) +
+         note;
+}
+
 }  // namespace tocsim::core

@@ -5,6 +5,7 @@
 #include "control/isolated_plugin.h"
 #include "control/law_table.h"
 #include "control/plugin_controller.h"
+#include "core/text.h"
 #include "engine/bullet/bullet_engine.h"
 #include "model/engine_kind.h"
 #include "model/tip_onsets.h"
@@ -73,7 +74,7 @@ core::Result<std::unique_ptr<engine::Engine>> MakeEngine(const model::World& wor
   if (!kind) {
     return core::BadInput(
         "", 0, "engine",
-        "unknown engine '" + name + "'; engines: " + model::JoinNames(model::kEngines, ", "));
+        core::UnknownName("engine", name, "engines", model::Names(model::kEngines)));
   }
   switch (*kind) {
     case model::EngineKind::kIdeal:

@@ -210,7 +210,8 @@ bool Hdf5TraceWriter::File::WriteIdentity(const model::World& world, bool with_s
   const std::int64_t log_every_value = log_every;
   const hid_t root = file.get();
   const bool ok = WriteText(root, "columns", header) && WriteText(root, "name", s.name) &&
-                  WriteText(root, "engine", s.engine) && WriteText(root, "law", s.controller.law) &&
+                  WriteText(root, "engine", s.engine) &&
+                  WriteText(root, "law", s.controller.label()) &&
                   WriteAttribute(root, "seed", H5T_NATIVE_UINT64, &s.noise.seed) &&
                   WriteAttribute(root, "robots", H5T_NATIVE_INT64, &robots) &&
                   WriteAttribute(root, "dt", H5T_NATIVE_DOUBLE, &s.dt_s) &&

@@ -289,8 +289,8 @@ class Reader {
     if (!names.empty() && std::find(names.begin(), names.end(), n.Scalar()) == names.end()) {
       const ChoiceWords w = ChoiceWordsOf(*row);
       Fail(n, key,
-           "unknown " + std::string(w.one) + " '" + n.Scalar() + "'; " + std::string(w.many) +
-               ": " + Join(names) + DidYouMean(n.Scalar(), names) + std::string(w.note));
+           core::UnknownName(std::string(w.one), n.Scalar(), std::string(w.many), names,
+                             std::string(w.note)));
       return false;
     }
     *out = n.Scalar();
@@ -696,7 +696,6 @@ void ReadPlugin(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
                       ? path
                       : (fs::path(spec->file).parent_path() / path).lexically_normal().string();
   c.law.clear();  // the plugin is the law
-  if (node["law"]) rd.Fail(node["law"], "controller.law", "give either law or plugin, not both");
 }
 
 // controller.gain: auto or a number in the table's range
@@ -734,6 +733,10 @@ void ReadController(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) 
   if (rd.failed()) return;
   ReadIsolation(rd, node, &c);
   if (node["law"]) spec->key_lines["controller.law"] = Reader::Line(node["law"]);
+  if (node["law"] && node["plugin"]) {
+    rd.Fail(node["law"], "controller.law", "give either law or plugin, not both");
+    return;
+  }
   // law (a name of the law table) and the noise the law assumes (absent: the world's, factory)
   ReadBound(rd, node, "controller", spec);
   if (node["plugin"] && !rd.failed()) ReadPlugin(rd, node, spec);
@@ -804,7 +807,9 @@ void ReadRobotFile(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
 // tau_max, duration, dt and log_every; dt no longer than duration, a whole and bounded number of
 // ticks
 core::Status ReadTiming(Reader& rd, const YAML::Node& root, model::WorldSpec* spec) {
-  ReadBound(rd, root, "", spec);  // tau_max, duration, dt, log_every, engine
+  // every bound top-level key: tau_max, duration, dt, log_every and engine (its name checked
+  // against the engines); then what ties dt to duration
+  ReadBound(rd, root, "", spec);
   if (!rd.failed() && spec->dt_s > spec->duration_s) {
     rd.Fail(root["dt"], "dt",
             "dt (" + root["dt"].Scalar() + " s) is longer than duration (" +
@@ -886,11 +891,11 @@ void ReadShape(Reader& rd, const YAML::Node& node, model::WorldSpec* spec) {
   }
   if (!rd.Keys(node, "formation.shape", Allowed("formation.shape"), Required("formation.shape")))
     return;
-  if (node["columns"] && node["kind"].IsScalar() && node["kind"].Scalar() != "grid") {
+  ReadBound(rd, node, "formation.shape", spec);  // kind (one of the shapes), spacing, columns
+  if (!rd.failed() && node["columns"] && f->shape_kind != "grid") {
     rd.Fail(node["columns"], "formation.shape.columns", "applies only to kind: grid");
     return;
   }
-  ReadBound(rd, node, "formation.shape", spec);  // kind, spacing, columns
   if (!rd.failed()) f->offsets = model::ShapeOffsets(f->shape_kind, n, f->spacing_m, f->columns);
 }
 

@@ -190,7 +190,7 @@ const std::vector<WorldKey> kKeys = {
 
 // what an unknown name of a key with choices is called in its error
 const std::vector<ChoiceWords> kChoiceWords = {
-    {"controller.law", "law", "built-in laws", " (or controller: {plugin: path/to/lib.so})"},
+    {"controller.law", "law", "built-in laws", model::kPluginHint},
     {"graph.topology", "topology", "topologies", ""},
     {"formation.shape.kind", "shape", "shapes", ""},
     {"formation.start", "start", "starts", ""},

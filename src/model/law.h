@@ -43,4 +43,8 @@ inline std::optional<Law> FindLaw(std::string_view name) {
 
 inline std::string_view LawName(Law law) { return RowOf(kLaws, law).name; }
 
+/// What an unknown law's message ends with: where a law that is not built in comes from.
+inline constexpr std::string_view kPluginHint =
+    "; or a law of your own: controller: {plugin: path/to/lib.so}";
+
 }  // namespace tocsim::model

@@ -36,6 +36,9 @@ struct InitialState {
 /// The controller block of the world. gain and alpha_max "auto" are resolved by the sim.
 struct ControllerSpec {
   std::string law = "timeopt";  ///< the built-in law (model/law.h); empty when plugin_path is set
+  /// The law as the world names it: law, or "plugin" when a plugin is the law (the API's
+  /// World::law(), trace.h5's law attribute, the HUD of run --video).
+  std::string label() const { return plugin_path.empty() ? law : "plugin"; }
   std::string plugin_path;      ///< shared library (resolved against the world file), or a bare
                                 ///< plugin name (no '/') that the loader looks up
   bool plugin_isolate = false;  ///< run the plugin in a child process (control/isolated_plugin.h)

@@ -13,7 +13,7 @@ SceneSetup SetupFromWorld(const model::World& world) {
   s.edges = world.graph.edges();
   s.pinned = world.graph.pinned_list();
   s.title = world.spec.name;
-  s.law = world.spec.controller.plugin_path.empty() ? world.spec.controller.law : "plugin";
+  s.law = world.spec.controller.label();
   s.tau_max_Nm = world.spec.tau_max_Nm;
   if (!world.spec.variations.empty()) {
     for (int i = 0; i < world.n_robots(); ++i) s.robot_tau_max_Nm.push_back(world.TauMaxOf(i));

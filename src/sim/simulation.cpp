@@ -93,8 +93,9 @@ class PhaseTimer {
 constexpr double kNothing = std::numeric_limits<double>::quiet_NaN();
 
 /// The loop's per-robot phases (sense, clamp, measure) run over blocks of this many robots, on
-/// the engine's threads when it has them. A block's partial results are combined in block order,
-/// so they do not depend on the thread count, and a team of one block sums as one serial loop.
+/// the engine's threads when it has them. The blocks' results are maxima and flags, combined in
+/// block order, so they do not depend on the thread count; the one sum (slip's mean square) runs
+/// in robot order after them, so every result has the bits of one serial pass.
 constexpr int kLoopBlock = 16384;
 
 /// One block's share of the clamp phase.
@@ -106,7 +107,8 @@ struct ClampBlock {
 
 /// One block's share of the measure phase.
 struct MeasureBlock {
-  double E = 0.0, accel_err = 0.0, slip_max = 0.0, slip_sq = 0.0;
+  double E = 0.0, accel_err = 0.0, slip_max = 0.0;
+  double slip_sq = 0.0;              // summed over the team in robot order, not by block
   double F_sq = 0.0, heading = 0.0;  // formation
   Metrics::WheelErrors wheel;
 };
@@ -438,9 +440,13 @@ void TickLoop::Impl::Measure(std::int64_t k, const Eigen::Vector2d& q_r) {
     all.E = std::max(all.E, o.E);
     all.accel_err = std::max(all.accel_err, o.accel_err);
     all.slip_max = std::max(all.slip_max, o.slip_max);
-    all.slip_sq += o.slip_sq;
     all.F_sq = std::max(all.F_sq, o.F_sq);
     all.heading = std::max(all.heading, o.heading);
+  }
+  // slip's mean square in robot order, as one pass always summed it (a sum's rounding depends on
+  // its order; only a rigid-body engine has slip)
+  for (int i = 0; i < n_ && engine_.reports_slip(); ++i) {
+    all.slip_sq += state_[i].slip_mps.squaredNorm() / (2.0 * n_);
   }
   if (!wheel_now) {
     metrics_.BeginWheelErrors(state, ref, all.E);
@@ -483,7 +489,6 @@ void TickLoop::Impl::MeasureBlockOf(std::int64_t k, int begin, int end, bool whe
     const Eigen::Vector2d& qdot_ref = formation_ ? qdot_ref_[i] : zero;
     o.accel_err = std::max(o.accel_err, (accel_[i] - qdot_ref).cwiseAbs().maxCoeff());
     o.slip_max = std::max(o.slip_max, state_[i].slip_mps.cwiseAbs().maxCoeff());
-    o.slip_sq += state_[i].slip_mps.squaredNorm() / (2.0 * n_);
     q_prev_[i] = state[i].q;
   }
   if (wheel) o.wheel = metrics_.WheelErrorsOf(state, ref, begin, end);

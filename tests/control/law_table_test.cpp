@@ -39,9 +39,10 @@ TEST(LawTable, EveryLawHasARowAndItsFactoryMakesThatLaw) {
   setup.graph = &w.graph;
   auto bad = MakeBuiltinController("timeopt_local", setup);
   ASSERT_FALSE(bad);
-  EXPECT_NE(
-      bad.error().ToString().find("unknown law 'timeopt_local' (did you mean 'timeopt-local'?)"),
-      std::string::npos)
+  EXPECT_NE(bad.error().ToString().find("unknown law 'timeopt_local'; built-in laws: consensus, "
+                                        "timeopt, timeopt-local, relay (did "
+                                        "you mean 'timeopt-local'?); or a law of your own"),
+            std::string::npos)
       << bad.error().ToString();
 }
 

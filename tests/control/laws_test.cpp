@@ -115,9 +115,10 @@ TEST(Registry, UnknownLawIsBadInput) {
   // a near miss gets the nearest name
   auto near = MakeBuiltinController("timeopt_local", MakeSetup(g));
   ASSERT_FALSE(near.ok());
-  EXPECT_NE(
-      near.error().message.find("unknown law 'timeopt_local' (did you mean 'timeopt-local'?)"),
-      std::string::npos)
+  EXPECT_NE(near.error().message.find("unknown law 'timeopt_local'; built-in laws: consensus, "
+                                      "timeopt, timeopt-local, relay (did "
+                                      "you mean 'timeopt-local'?); or a law of your own"),
+            std::string::npos)
       << near.error().message;
 }
 

@@ -361,6 +361,20 @@ TEST_F(Fixture, FormationUnknownShapeKind) {
               "'wedge'?)");
 }
 
+// a misspelt kind is named as such, not as a columns error
+TEST_F(Fixture, FormationMisspeltKindWithColumnsIsTheKindsError) {
+  ExpectError(
+      World("formation: {shape: {kind: gird, columns: 3}}\n"), 12,
+      "formation.shape.kind: unknown shape 'gird'; shapes: line, column, wedge, circle, grid "
+      "(did you mean 'grid'?)");
+}
+
+// law and plugin together: that is the error, whatever the law's name
+TEST_F(Fixture, LawAndPluginTogetherIsTheError) {
+  ExpectError(World("controller: {law: timeop, plugin: libmy_law.so}\n"), 12,
+              "controller.law: give either law or plugin, not both");
+}
+
 TEST_F(Fixture, FormationColumnsOnlyForAGrid) {
   ExpectError(World("formation: {shape: {kind: line, columns: 2}}\n"), 12,
               "formation.shape.columns: applies only to kind: grid");

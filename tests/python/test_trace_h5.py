@@ -4,7 +4,7 @@ import h5py
 import numpy as np
 
 import tocsim
-from conftest import tocsim_run, write_world
+from conftest import SOURCE_DIR, tocsim_run, write_world
 
 NOISE = "noise: {seed: 3, speed_std: 0.01, torque_std: 0.001}"
 
@@ -74,3 +74,16 @@ def test_pandas_can_frame_a_column_from_h5py(tmp_path):
     with h5py.File(h5_dir / "trace.h5", "r") as f:
         frame = pd.DataFrame(f["v"][()], index=f["t"][()], columns=f["robot"][()])
     assert frame.shape[1] == 6 and frame.index[0] == 0.0
+
+
+
+def test_a_plugin_worlds_law_attribute_says_plugin(tmp_path):
+    # a world whose law is a plugin names no built-in law: the attribute says plugin, as the
+    # API's World.law does
+    world = SOURCE_DIR / "worlds" / "plugin_example.yaml"
+    done = tocsim_run("run", world, "--out", tmp_path / "run", "-q", "--duration", "0.05",
+                      "--set", "output.trace=hdf5")
+    assert done.returncode == 0, done.stderr
+    with h5py.File(tmp_path / "run" / "trace.h5", "r") as f:
+        assert f.attrs["law"] == "plugin"
+    assert tocsim.load_world(world).law == "plugin"
