@@ -216,8 +216,38 @@ async function runCase(browser) {
   await page.waitForFunction(() => window.tocsimView.frameStats().work_ms.count >= 3, { timeout: 60000 });
   const stats = await page.evaluate(() => window.tocsimView.frameStats());
   check(await page.evaluate(() => window.tocsimView.time()) > 0, `run page: playing moves time forward (${stats.work_ms.count} frames)`);
+  await checkAdaptiveResolution(page);
   checkClean(p, 'run page');
   await page.close();
+}
+
+// the page's adaptive resolution, fed frame intervals by hand: frames over budget step the drawing
+// buffer down, a still frame is drawn at full resolution, playing again resumes the reduced one,
+// and frames within budget for 5 s step it back up
+async function checkAdaptiveResolution(page) {
+  const r = await page.evaluate(() => {
+    const a = window.tocsimView.adaptiveResolution();
+    const gl = window.tocsimView.three().renderer;
+    const out = {};
+    a.playing();
+    for (let k = 0; k < 30; ++k) a.onFrame(33.3, 1000 + 33.3 * k);  // every frame dropped
+    out.down = a.scale;
+    out.downRatio = gl.getPixelRatio() / (window.devicePixelRatio || 1);
+    a.still();
+    out.still = gl.getPixelRatio() / (window.devicePixelRatio || 1);
+    a.playing();
+    out.resumed = a.scale;
+    for (let k = 0; k < 30; ++k) a.onFrame(16.7, 3000 + 16.7 * k);  // within budget, too soon
+    out.soon = a.scale;
+    for (let k = 0; k < 30; ++k) a.onFrame(16.7, 7000 + 16.7 * k);  // 5 s after the step down
+    out.up = a.scale;
+    a.still();
+    return out;
+  });
+  check(Math.abs(r.down - 0.85) < 1e-12 && Math.abs(r.downRatio - 0.85) < 1e-12, `adaptive resolution: dropped frames step the buffer to 0.85 (${r.down}, pixel ratio ${r.downRatio})`);
+  check(r.still === 1, `adaptive resolution: a still frame is drawn at full resolution (${r.still})`);
+  check(Math.abs(r.resumed - 0.85) < 1e-12 && Math.abs(r.soon - 0.85) < 1e-12, `adaptive resolution: playing resumes 0.85 and holds it before 5 s (${r.resumed}, ${r.soon})`);
+  check(r.up === 1, `adaptive resolution: 5 s within budget step back to full (${r.up})`);
 }
 
 // a robot drawn from visual meshes: the page holds the body's triangles as the STL file has them,

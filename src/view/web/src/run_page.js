@@ -1,6 +1,7 @@
 // A run or compare page: the scene, a timeline (play/pause, speed 0.1x-10x, scrub, step a sample),
 // the camera modes, a HUD, the summary with any anomaly, the selected robot's plots and the team's
 // error. Exposes a small test hook on window.tocsimView.
+import { AdaptiveResolution } from './adaptive_resolution.js';
 import { SceneView } from './scene.js';
 import { robotPlots, teamPlots } from './plots.js';
 import { robotColorBytes } from './robot_model.js';
@@ -56,6 +57,7 @@ export class RunPage {
     this.build(root);
     this.scene = new SceneView(this.view, this.runs, this.primaryIndex);
     this.scene.onModeChange = (m) => { this.cameraSelect.value = m; };
+    this.resolution = new AdaptiveResolution(this.scene.renderer, () => this.redraw());
     this.scene.onResize = () => this.redraw();
     // what the ground shows; a large graph's edges start hidden (a complete graph of 100 robots
     // has 4950, which cost more to draw than the robots in a software-rendered browser)
@@ -216,11 +218,13 @@ export class RunPage {
     if (this.time >= this.tEnd) this.time = this.tStart;
     this.playing = true;
     this.playButton.textContent = 'pause';
+    this.resolution?.playing();
   }
 
   pause() {
     this.playing = false;
     this.playButton.textContent = 'play';
+    this.resolution?.still();
   }
 
   // one sample (or d samples) of the primary run forward or back
@@ -281,6 +285,8 @@ export class RunPage {
     ];
     if (run.has('F')) lines.push(`F        ${fmt(run.cols.F[k], 3)} m`);
     if (s.convergence_time !== null && this.time >= s.convergence_time) lines.push('converged');
+    const scale = this.resolution ? this.resolution.scale : 1;
+    if (scale < 1) lines.push(`drawn at ${Math.round(100 * scale)} % resolution while playing`);
     this.hud.textContent = lines.join('\n');
   }
 
@@ -294,6 +300,7 @@ export class RunPage {
     const t0 = performance.now();
     if (this.lastFrame !== null) {
       this.frameGaps.push(ts - this.lastFrame);
+      this.resolution.onFrame(ts - this.lastFrame, ts);
       this.time += ((ts - this.lastFrame) / 1000) * this.speed;
       if (this.time >= this.tEnd) { this.time = this.tEnd; this.pause(); }
     }
@@ -340,7 +347,8 @@ export class RunPage {
       resetFrameStats: () => { this.frameWork = []; this.frameGaps = []; },
       // work_ms: the page's own work per frame (a GL call that waits for the GPU included);
       // interval_ms: from one animation frame to the next while playing
-      frameStats: () => ({ work_ms: stats(this.frameWork), interval_ms: stats(this.frameGaps) }),
+      adaptiveResolution: () => this.resolution,
+      frameStats: () => ({ work_ms: stats(this.frameWork), interval_ms: stats(this.frameGaps), resolution: this.resolution.scale }),
       trailPoints: (i) => this.scene.marks.trailLines.points(i),
     };
   }
