@@ -96,7 +96,8 @@ TEST(TickLoop, ALawThatReadsPosesGetsThem) {
   auto controller = factory::MakeController(w);
   ASSERT_TRUE(engine.ok() && controller.ok());
   ASSERT_TRUE((*controller)->reads_pose());
-  TickLoop loop(w, **engine, **controller, {});
+  const SimOptions opt;  // the loop keeps a reference: it must outlive the loop
+  TickLoop loop(w, **engine, **controller, opt);
   ASSERT_TRUE(loop.Begin().ok());
   ASSERT_EQ(loop.measured_poses().size(), 2u);
   for (int i = 0; i < 2; ++i) {

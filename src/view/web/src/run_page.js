@@ -8,6 +8,7 @@ import { robotColorBytes } from './robot_model.js';
 
 const kSpeeds = [0.1, 0.25, 0.5, 1, 2, 5, 10];
 const kMaxEdgesShown = 600;  // more edges start hidden (the graph toggle shows them)
+const kTextHz = 20;         // while playing: how often the HUD, the time and the plots' lines move
 
 function el(tag, attrs = {}, ...children) {
   const e = document.createElement(tag);
@@ -252,10 +253,14 @@ export class RunPage {
     this.redraw();
   }
 
-  // draws the scene at this.time and updates the HUD, the slider and the plots' time lines
-  redraw() {
+  // draws the scene at this.time and updates the HUD, the slider and the plots' time lines; while
+  // playing, the text and the time lines at most kTextHz times a second (each update repaints
+  // them, which a software GL's compositor pays for on the CPU: 2 to 10 ms of a frame)
+  redraw(ts = null) {
     const at = this.scene.update(this.time);
     this.scene.render();
+    if (ts !== null && this.lastText !== undefined && ts - this.lastText < 1000 / kTextHz) return;
+    this.lastText = ts === null ? undefined : ts;
     this.updateHud(at.k);
     this.slider.value = String(this.time);
     this.timeLabel.textContent = `${this.time.toFixed(3)} / ${this.tEnd.toFixed(3)} s`;
@@ -305,7 +310,7 @@ export class RunPage {
       if (this.time >= this.tEnd) { this.time = this.tEnd; this.pause(); }
     }
     this.lastFrame = ts;
-    this.redraw();
+    this.redraw(this.playing ? ts : null);
     this.frameWork.push(performance.now() - t0);
     if (this.frameGaps.length > 4000) this.frameGaps.splice(0, 2000);
     if (this.frameWork.length > 4000) this.frameWork.splice(0, 2000);
