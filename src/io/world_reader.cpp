@@ -350,10 +350,11 @@ class Reader {
 void ReadBound(Reader& rd, const YAML::Node& map, std::string_view parent, model::WorldSpec* spec) {
   for (const WorldKey& k : WorldKeys()) {
     if (k.field == nullptr || rd.failed()) continue;
-    const auto [p, name] = SplitKey(k.path);
-    if (p != parent) continue;
-    std::visit([&](auto* out) { rd.Key(map, std::string(p), std::string(name), out); },
-               k.field(*spec));
+    const std::pair<std::string_view, std::string_view> split = SplitKey(k.path);
+    if (split.first != parent) continue;
+    const std::string path(split.first), name(split.second);  // (a lambda cannot capture a
+                                                              // structured binding in clang 14)
+    std::visit([&](auto* out) { rd.Key(map, path, name, out); }, k.field(*spec));
   }
 }
 
