@@ -131,11 +131,14 @@ void BM_EngineSoa(benchmark::State& state) {
   state.counters["bytes_per_robot_tick"] = 16 + 80 + 144;
 }
 
-// the whole tick loop (timeopt on a ring, clamp, metrics), as tocsim run does it without a trace
+// the whole tick loop (timeopt on a ring, clamp, metrics), as tocsim run does it without a trace:
+// kLoopTicks ticks a run, so that the loop's set-up and summary (about 85 ms at a million robots)
+// weigh as they do in a run of some length, not as in one of five ticks
+constexpr int kLoopTicks = 50;
 void BM_TickLoop(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
-  const model::World w = RingWorld(n, kTicks);
+  const model::World w = RingWorld(n, kLoopTicks);
   double total_s = 0.0;
   for (auto _ : state) {
     auto e = factory::MakeEngine(w, "ideal", {.threads = threads});
@@ -145,7 +148,7 @@ void BM_TickLoop(benchmark::State& state) {
     total_s += summary->wall_time_s;
   }
   state.counters["robot_ticks_per_s"] =
-      static_cast<double>(n) * (kTicks + 1) * static_cast<double>(state.iterations()) / total_s;
+      static_cast<double>(n) * (kLoopTicks + 1) * static_cast<double>(state.iterations()) / total_s;
 }
 
 // the formation layer's cost (docs/ALGORITHM.md section 9): the tick loop under timeopt-local on a

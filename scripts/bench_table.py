@@ -121,6 +121,8 @@ def main():
     tl2 = get(ideal, "BM_TickLoop/1000000/2", "robot_ticks_per_s")
     tl1 = get(ideal, "BM_TickLoop/1000000/1", "robot_ticks_per_s")
     row("4d", "whole tick loop, 1 M robots, 2 threads", fmt(tl2), "1 thread", fmt(tl1), ratio(tl2, tl1))
+    row("4e", "whole tick loop against its engine, 1 M robots, 2 threads", fmt(tl2), "the engine alone (sample + step), 2 threads", fmt(soa2), ratio(tl2, soa2))
+    row("4f", "same, 1 thread", fmt(tl1), "the engine alone, 1 thread", fmt(soa1), ratio(tl1, soa1))
 
     vid = get(render, "BM_SimulateAndRenderMp4SixRobots", "realtime_x")
     cmd4 = get(render, "BM_RenderCommandSixRobots/4", "realtime_x")
