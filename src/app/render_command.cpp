@@ -64,6 +64,11 @@ core::Result<RunFolder> ReadRunFolder(const std::filesystem::path& dir) {
   if (j->Has("robot_tau_max")) {
     auto each = j->Numbers("robot_tau_max");
     if (!each) return each.error();
+    if (each->size() != static_cast<std::size_t>(*n)) {
+      return core::BadInput((dir / "summary.json").string(), 0, "robot_tau_max",
+                            "has " + std::to_string(each->size()) + " limits for " +
+                                std::to_string(static_cast<long long>(*n)) + " robots");
+    }
     f.setup.robot_tau_max_Nm = *each;
   }
   f.dt_s = *dt;

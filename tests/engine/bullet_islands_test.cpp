@@ -184,7 +184,7 @@ TEST(BulletStart, RobotsThatOverlapAtTheStartAreAWorldErrorWithTheDepth) {
   EXPECT_EQ(e.error().kind, core::ErrorKind::kBadInput);
   EXPECT_EQ(e.error().key, "robots");
   EXPECT_GT(e.error().line, 0);
-  EXPECT_NE(e.error().message.find("robots 0 and 1 overlap at the start by 8.0 mm"),
+  EXPECT_NE(e.error().message.find("robots 0 and 1 overlap at the start by 8.00 mm"),
             std::string::npos)
       << e.error().message;
   EXPECT_NE(e.error().message.find("wheel_left_link and wheel_right_link"), std::string::npos)

@@ -221,33 +221,53 @@ async function runCase(browser) {
   await page.close();
 }
 
-// the page's adaptive resolution, fed frame intervals by hand: frames over budget step the drawing
-// buffer down, a still frame is drawn at full resolution, playing again resumes the reduced one,
-// and frames within budget for 5 s step it back up
+// the page's adaptive resolution: its own instance on a stand-in renderer, fed frame intervals by
+// hand (frames over budget step the buffer down, 5 s of windows within budget step it back up, a
+// window over budget restarts that wait, a stall is not a frame rate, pause gives full
+// resolution, playing again the reduced one); then the page's wiring: after playing and a pause,
+// the canvas is at full resolution and the HUD shows the paused time
 async function checkAdaptiveResolution(page) {
   const r = await page.evaluate(() => {
-    const a = window.tocsimView.adaptiveResolution();
-    const gl = window.tocsimView.three().renderer;
+    const gl = { ratio: 1, setPixelRatio(x) { this.ratio = x; } };
+    const base = window.devicePixelRatio || 1;
+    const a = new window.tocsimView.AdaptiveResolution(gl);
+    const feed = (ms, t0) => { for (let k = 0; k < 30; ++k) a.onFrame(ms, t0 + ms * k); };
     const out = {};
     a.playing();
-    for (let k = 0; k < 30; ++k) a.onFrame(33.3, 1000 + 33.3 * k);  // every frame dropped
+    feed(33.3, 1000);  // every frame dropped
     out.down = a.scale;
-    out.downRatio = gl.getPixelRatio() / (window.devicePixelRatio || 1);
-    a.still();
-    out.still = gl.getPixelRatio() / (window.devicePixelRatio || 1);
-    a.playing();
-    out.resumed = a.scale;
-    for (let k = 0; k < 30; ++k) a.onFrame(16.7, 3000 + 16.7 * k);  // within budget, too soon
+    out.downRatio = gl.ratio / base;
+    feed(16.7, 2000);  // within budget, too soon
     out.soon = a.scale;
-    for (let k = 0; k < 30; ++k) a.onFrame(16.7, 7000 + 16.7 * k);  // 5 s after the step down
+    feed(20.0, 4000);  // over budget again at 4 s: one more step down, and the wait starts again
+    out.down2 = a.scale;
+    feed(16.7, 8000);  // 4 s after that: still too soon
+    out.held = a.scale;
+    a.onFrame(5000, 9000);  // a stall
+    feed(16.7, 9600);  // 5.6 s after the last window over budget
     out.up = a.scale;
     a.still();
+    out.still = gl.ratio / base;
+    a.playing();
+    out.resumed = a.scale;
     return out;
   });
-  check(Math.abs(r.down - 0.85) < 1e-12 && Math.abs(r.downRatio - 0.85) < 1e-12, `adaptive resolution: dropped frames step the buffer to 0.85 (${r.down}, pixel ratio ${r.downRatio})`);
-  check(r.still === 1, `adaptive resolution: a still frame is drawn at full resolution (${r.still})`);
-  check(Math.abs(r.resumed - 0.85) < 1e-12 && Math.abs(r.soon - 0.85) < 1e-12, `adaptive resolution: playing resumes 0.85 and holds it before 5 s (${r.resumed}, ${r.soon})`);
-  check(r.up === 1, `adaptive resolution: 5 s within budget step back to full (${r.up})`);
+  const near = (x, y) => Math.abs(x - y) < 1e-12;
+  check(near(r.down, 0.85) && near(r.downRatio, 0.85), `adaptive resolution: dropped frames step the buffer to 0.85 (${r.down}, pixel ratio ${r.downRatio})`);
+  check(near(r.soon, 0.85), `adaptive resolution: no step up within 5 s (${r.soon})`);
+  check(near(r.down2, 0.85 * 0.85) && near(r.held, 0.85 * 0.85), `adaptive resolution: a window over budget steps down and restarts the wait (${r.down2}, ${r.held})`);
+  check(near(r.up, 0.85), `adaptive resolution: 5 s within budget, a stall ignored, step back up (${r.up})`);
+  check(r.still === 1 && near(r.resumed, 0.85), `adaptive resolution: paused at full, playing resumes the reduced scale (${r.still}, ${r.resumed})`);
+  // the page: play, pause, and the frame drawn at full resolution with its HUD current
+  await page.evaluate(() => { window.tocsimView.seek(0); window.tocsimView.setSpeed(1); window.tocsimView.play(); });
+  await new Promise((res) => setTimeout(res, 700));
+  const w = await page.evaluate(() => {
+    window.tocsimView.pause();
+    return { ratio: window.tocsimView.three().renderer.getPixelRatio() / (window.devicePixelRatio || 1),
+      time: window.tocsimView.time(), hud: document.querySelector('.hud').textContent };
+  });
+  check(w.ratio === 1, `adaptive resolution: paused, the page draws at full resolution (${w.ratio})`);
+  check(w.hud.includes(`t        ${w.time.toFixed(3)} s`), `paused, the HUD shows the paused time ${w.time.toFixed(3)} (${w.hud.split('\n')[1]})`);
 }
 
 // a robot drawn from visual meshes: the page holds the body's triangles as the STL file has them,

@@ -654,7 +654,8 @@ void BulletEngine::Regroup(double dt_s) {
 
 core::Status BulletEngine::CheckStartOverlaps(const model::World& world) {
   // the deepest penetration between two robots' links, by a narrow-phase test of each pair of
-  // colliders (contactPairTest: no manifold or pair cache of the island is touched)
+  // colliders whose bounding boxes meet (contactPairTest: the islands' manifolds and pair caches
+  // are left as they were; its scratch memory comes from the island's pools and goes back)
   struct Deepest final : btCollisionWorld::ContactResultCallback {
     double depth_m = 0.0;
     btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int,
@@ -663,14 +664,40 @@ core::Status BulletEngine::CheckStartOverlaps(const model::World& world) {
       return 0;
     }
   };
+  struct Box {
+    btVector3 lo, hi;
+    bool Meets(const Box& o) const {
+      return lo.x() <= o.hi.x() && o.lo.x() <= hi.x() && lo.y() <= o.hi.y() && o.lo.y() <= hi.y() &&
+             lo.z() <= o.hi.z() && o.lo.z() <= hi.z();
+    }
+  };
+  const auto box_of = [](const btCollisionObject* c) {
+    Box b;
+    c->getCollisionShape()->getAabb(c->getWorldTransform(), b.lo, b.hi);
+    return b;
+  };
+  std::vector<Box> robot_box(robots_.size());
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    for (std::size_t c = 0; c < robots_[i].colliders.size(); ++c) {
+      const Box b = box_of(robots_[i].colliders[c]);
+      if (c == 0) {
+        robot_box[i] = b;
+        continue;
+      }
+      robot_box[i].lo.setMin(b.lo);
+      robot_box[i].hi.setMax(b.hi);
+    }
+  }
   double worst = kStartOverlap_m;
   int worst_a = -1, worst_b = -1, link_a = -1, link_b = -1;
   for (const auto& island : islands_) {
     const std::vector<int>& members = island->robots();
     for (std::size_t p = 0; p < members.size(); ++p) {
       for (std::size_t q = p + 1; q < members.size(); ++q) {
+        if (!robot_box[members[p]].Meets(robot_box[members[q]])) continue;
         for (btMultiBodyLinkCollider* a : robots_[members[p]].colliders) {
           for (btMultiBodyLinkCollider* b : robots_[members[q]].colliders) {
+            if (!box_of(a).Meets(box_of(b))) continue;
             Deepest d;
             island->world().contactPairTest(a, b, d);
             if (d.depth_m <= worst) continue;
@@ -683,14 +710,27 @@ core::Status BulletEngine::CheckStartOverlaps(const model::World& world) {
     }
   }
   if (worst_a < 0) return core::Ok{};
+  // who placed them: the formation's slots with start: slots, else the robots key; the error is
+  // told at the override that set it, or a key under it, when one did
+  const bool slots = world.spec.formation.enabled && world.spec.formation.start_at_slots;
+  const std::string placed = slots ? "formation.shape" : "robots";
+  std::string key = placed;
+  for (auto it = world.spec.overrides.rbegin(); it != world.spec.overrides.rend(); ++it) {
+    const std::string& k = it->key;
+    if (k == placed || k.rfind(placed + ".", 0) == 0 || k.rfind(placed + "[", 0) == 0) {
+      key = k;
+      break;
+    }
+  }
   char depth[32];
-  std::snprintf(depth, sizeof depth, "%.1f", 1e3 * worst);
+  std::snprintf(depth, sizeof depth, "%.2f", 1e3 * worst);
   return model::Relocate(
-      core::BadInput(world.spec.file, world.spec.LineOf("robots"), "robots",
+      core::BadInput(world.spec.file, world.spec.LineOf(placed), key,
                      "robots " + std::to_string(worst_a) + " and " + std::to_string(worst_b) +
                          " overlap at the start by " + depth + " mm (links " +
-                         robot_.links[link_a].name + " and " + robot_.links[link_b].name +
-                         "): place them farther apart (robots.spacing, or their x and y)"),
+                         robot_.links[link_a].name + " and " + robot_.links[link_b].name + "): " +
+                         (slots ? "their slots are too close; widen formation.shape.spacing"
+                                : "place them farther apart (robots.spacing, or their x and y)")),
       world.spec.overrides);
 }
 

@@ -4,25 +4,25 @@
 // steps while the mean frame interval of the last kWindow frames is over budget (a mean, so that
 // one frame in four dropped counts; a median would not see it), and tried one
 // step up again once frames have kept the budget for a while (a step up that misses it waits twice
-// as long for the next try). The canvas keeps its size on the page. A still frame (paused, a seek,
-// a selection) is always drawn at full resolution, so what one inspects or screenshots is sharp.
+// as long for the next try). The canvas keeps its size on the page. Paused, the page is drawn at
+// full resolution, so what one inspects or screenshots is sharp.
 const kBudgetMs = 1000 / 60;
 const kWindow = 30;        // frames per decision
 const kOverBudget = 1.05;  // a mean above this many budgets steps down
 const kStep = 0.85;        // each step scales the buffer's width and height by this
 const kMinScale = 0.5;     // never below half the width and height (a quarter of the pixels)
 const kHoldMs = 5000;      // frames within budget this long before a step up
+const kNotAFrameMs = 250;  // a longer interval is a hidden tab or a stall, not the frame rate
 
 export class AdaptiveResolution {
-  // renderer: a THREE.WebGLRenderer; redraw() draws the frame again after a change
-  constructor(renderer, redraw) {
+  // renderer: a THREE.WebGLRenderer
+  constructor(renderer) {
     this.renderer = renderer;
-    this.redraw = redraw;
     this.base = window.devicePixelRatio || 1;
     this.scale = 1;      // in force now
     this.playScale = 1;  // what playing had reached, restored when play resumes
     this.intervals = [];
-    this.since = 0;      // when the last change was made (ms)
+    this.since = 0;      // since when every window has kept the budget (ms)
     this.hold = kHoldMs;
     this.lastUp = -Infinity;
   }
@@ -35,6 +35,7 @@ export class AdaptiveResolution {
 
   // one frame interval while playing (ms), at time `now` (ms)
   onFrame(intervalMs, now) {
+    if (intervalMs > kNotAFrameMs) return;
     this.intervals.push(intervalMs);
     if (this.intervals.length < kWindow) return;
     const mean = this.intervals.reduce((a, b) => a + b, 0) / this.intervals.length;
@@ -44,7 +45,9 @@ export class AdaptiveResolution {
       if (now - this.lastUp < 2 * kWindow * kBudgetMs + this.hold) this.hold = Math.min(8 * kHoldMs, 2 * this.hold);
       this.set(Math.max(kMinScale, this.scale * kStep));
       this.since = now;
-    } else if (mean <= kOverBudget * kBudgetMs && this.scale < 1 && now - this.since >= this.hold) {
+    } else if (mean > kOverBudget * kBudgetMs) {
+      this.since = now;  // over budget at the lowest scale: the budget was not kept
+    } else if (this.scale < 1 && now - this.since >= this.hold) {
       this.set(Math.min(1, this.scale / kStep));
       this.since = now;
       this.lastUp = now;
@@ -58,11 +61,9 @@ export class AdaptiveResolution {
     this.set(this.playScale);
   }
 
-  // a still frame: full resolution, drawn again if it was lower
+  // paused: full resolution (the caller draws the frame again)
   still() {
     this.intervals = [];
-    if (this.scale === 1) return;
     this.set(1);
-    this.redraw();
   }
 }

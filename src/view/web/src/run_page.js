@@ -58,7 +58,7 @@ export class RunPage {
     this.build(root);
     this.scene = new SceneView(this.view, this.runs, this.primaryIndex);
     this.scene.onModeChange = (m) => { this.cameraSelect.value = m; };
-    this.resolution = new AdaptiveResolution(this.scene.renderer, () => this.redraw());
+    this.resolution = new AdaptiveResolution(this.scene.renderer);
     this.scene.onResize = () => this.redraw();
     // what the ground shows; a large graph's edges start hidden (a complete graph of 100 robots
     // has 4950, which cost more to draw than the robots in a software-rendered browser)
@@ -222,10 +222,14 @@ export class RunPage {
     this.resolution?.playing();
   }
 
+  // stops playing; the frame is drawn again at full resolution with its HUD, time and plot lines
+  // current (while playing, they move at most kTextHz times a second)
   pause() {
     this.playing = false;
     this.playButton.textContent = 'play';
-    this.resolution?.still();
+    if (!this.resolution) return;
+    this.resolution.still();
+    this.redraw();
   }
 
   // one sample (or d samples) of the primary run forward or back
@@ -310,7 +314,7 @@ export class RunPage {
       if (this.time >= this.tEnd) { this.time = this.tEnd; this.pause(); }
     }
     this.lastFrame = ts;
-    this.redraw(this.playing ? ts : null);
+    if (this.playing) this.redraw(ts);  // else pause() has drawn it
     this.frameWork.push(performance.now() - t0);
     if (this.frameGaps.length > 4000) this.frameGaps.splice(0, 2000);
     if (this.frameWork.length > 4000) this.frameWork.splice(0, 2000);
@@ -353,6 +357,7 @@ export class RunPage {
       // work_ms: the page's own work per frame (a GL call that waits for the GPU included);
       // interval_ms: from one animation frame to the next while playing
       adaptiveResolution: () => this.resolution,
+      AdaptiveResolution,  // the class, for a test that drives its own
       frameStats: () => ({ work_ms: stats(this.frameWork), interval_ms: stats(this.frameGaps), resolution: this.resolution.scale }),
       trailPoints: (i) => this.scene.marks.trailLines.points(i),
     };
