@@ -402,6 +402,14 @@ PYBIND11_MODULE(_tocsim, m) {
             return ReadOnlyView(s.poses().data(), s.world().n_robots(), 5, self);
           },
           "true x, y, yaw, v, omega per robot (n, 5): a read-only view that follows the run")
+      .def_property_readonly(
+          "references",
+          [](py::object self) {
+            const auto& s = self.cast<const tocsim::Simulation&>();
+            return ReadOnlyView(s.references().data(), s.world().n_robots(), 2, self);
+          },
+          "each robot's wheel-speed reference [wR*, wL*] (n, 2; rad/s): its slot's with a "
+          "formation, else the reference for all; error is against it. A read-only view")
       .def_property_readonly("error", &tocsim::Simulation::error, "E now (rad/s), true speeds")
       .def(
           "step",

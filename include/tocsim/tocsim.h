@@ -219,6 +219,10 @@ class Simulation {
   std::array<double, 5> pose(int i) const;
   /// pose(i) of every robot, 5n doubles (robot i at 5i); the same address for the whole run.
   std::span<const double> poses() const;
+  /// Each robot's wheel-speed reference at this tick, 2n doubles [wR*, wL*] at 2i (rad/s, as the
+  /// law's speeds): its slot's q_i* with a formation, else q_r for every robot; error() is
+  /// measured against it. The same address for the whole run.
+  std::span<const double> references() const;
   /// E at this tick: max_i ||q_i - q_i*||_inf on the true wheel speeds (rad/s), q_i* each robot's
   /// reference (its slot's with a formation, else q_r): the trace's E for this tick.
   double error() const;

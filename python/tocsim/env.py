@@ -95,7 +95,8 @@ class ConsensusEnv(_gym.Env if _gym is not None else _Env):
     """Drive a team to the leader's velocity: each step holds wheel torques on every robot for
     one control tick.
 
-    observation: the measured wheel speeds minus the reference, shape (n, 2) (rad/s), float64
+    observation: the measured wheel speeds minus each robot's reference (its slot's with a
+    formation: Simulation.references), shape (n, 2) (rad/s), float64
       (with wheels that differ, each robot's speeds times its r_i / r: the speeds a law sees)
     action: torques (n, 2) [tauR, tauL] (N m); the loop clamps them to each robot's +-tau_max
     reward: -E/E0, E the largest wheel-speed error of the team (ALGORITHM.md section 5)
@@ -148,7 +149,8 @@ class ConsensusEnv(_gym.Env if _gym is not None else _Env):
 
     def _observation(self):
         # the speeds a law sees: normalised (times r_i / r) when the wheels differ
-        return np.array(self._sim.wheel_speeds, dtype=np.float64) - self._sim.reference
+        # against each robot's own reference (its slot's with a formation), as the reward's error
+        return np.array(self._sim.wheel_speeds, dtype=np.float64) - self._sim.references
 
     def reset(self, *, seed=None, options=None):
         """Starts a new episode; see the class for seeding. options: unused (accepted, as the

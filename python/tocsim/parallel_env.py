@@ -21,7 +21,8 @@ class ConsensusParallelEnv(_ParallelEnv):
     observation (3, 2) float64 (rad/s), rows [wR, wL]:
       0: q_i, its own measured wheel speeds
       1: sum over the robots j it receives from of (q_j - q_i)
-      2: q_r - q_i if robot i is pinned (sees the reference), else zeros
+      2: q_i* - q_i if robot i is pinned (sees the reference; q_i* = q_r without a formation),
+         else zeros
     so rows 1 + 2 are the local consensus error -(H q - p q_r)_i (ALGORITHM.md section 2).
     action (2,) [tauR, tauL] (N m), clamped by the loop to +-tau_max.
     reward: the team's -E/E0, the same for every agent (a cooperative task).
@@ -75,7 +76,7 @@ class ConsensusParallelEnv(_ParallelEnv):
         received = np.zeros_like(q)
         # edge [i, j]: j receives i (summed in edge order, as a loop over the edges would)
         np.add.at(received, self._edges[:, 1], q[self._edges[:, 0]] - q[self._edges[:, 1]])
-        reference = np.where(self._pinned[:, None], sim.reference - q, 0.0)
+        reference = np.where(self._pinned[:, None], sim.references - q, 0.0)
         obs = np.stack([q, received, reference], axis=1)
         return {a: obs[self._index[a]] for a in self.agents}
 
@@ -114,7 +115,7 @@ class ConsensusParallelEnv(_ParallelEnv):
 
     def state(self):
         sim = self._env._sim
-        return np.array(sim.wheel_speeds, dtype=np.float64) - sim.reference
+        return np.array(sim.wheel_speeds, dtype=np.float64) - sim.references
 
     def render(self):
         """As ConsensusEnv.render: a (height, width, 3) uint8 frame with "rgb_array", else None."""

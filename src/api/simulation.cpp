@@ -30,6 +30,7 @@ struct Simulation::Impl {
   std::unique_ptr<sim::TickLoop> loop;
   std::vector<double> q;      ///< the measured speeds of the tick begun, flat
   std::vector<double> poses;  ///< the true x, y, yaw, v, omega of the tick begun, 5 per robot
+  std::vector<double> references;  ///< each robot's q_i* of the tick begun, 2 per robot
   bool done = false;
   std::optional<Error> failed;
   RunResult result;
@@ -49,6 +50,7 @@ struct Simulation::Impl {
     samples.resize(n);
     q.resize(2 * static_cast<std::size_t>(n));
     poses.resize(5 * static_cast<std::size_t>(n));
+    references.resize(2 * static_cast<std::size_t>(n));
     if (o.keep_trace) request.extra_observers.push_back(recorder.get());
     if (!o.out.empty()) {
       // as run::RunWorld: the trace writer first, then the recorder; a stop writes the folder
@@ -77,6 +79,12 @@ struct Simulation::Impl {
       const model::RobotSample& r = state[i];
       std::copy_n(std::array<double, 5>{r.x_m, r.y_m, r.yaw_rad, r.v_mps, r.omega_radps}.begin(), 5,
                   poses.begin() + 5 * static_cast<std::ptrdiff_t>(i));
+    }
+    const std::span<const Eigen::Vector2d> ref = loop->reference_speeds();
+    for (std::size_t i = 0; i < q_meas.size(); ++i) {
+      const Eigen::Vector2d& r = ref[ref.size() == 1 ? 0 : i];
+      references[2 * i] = r[0];
+      references[2 * i + 1] = r[1];
     }
   }
 
@@ -121,6 +129,7 @@ bool Simulation::done() const { return impl_->done; }
 std::span<const double> Simulation::wheel_speeds() const { return impl_->q; }
 
 std::span<const double> Simulation::poses() const { return impl_->poses; }
+std::span<const double> Simulation::references() const { return impl_->references; }
 
 std::array<double, 5> Simulation::pose(int i) const {
   if (i < 0 || i >= impl_->model_world.n_robots()) {

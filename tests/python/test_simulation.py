@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 import tocsim
-from conftest import tocsim_run, write_world
+from conftest import SOURCE_DIR, tocsim_run, write_world
 
 NOISY = {"duration:": "duration: 0.3",
          "graph:": "graph: {topology: ring, pinned: [0]}\nnoise: {seed: 7, speed_std: 0.01, torque_std: 0.001}"}
@@ -114,3 +114,21 @@ def test_a_simulation_dropped_mid_run_ends_cleanly(six, tmp_path):
     del sim  # the worker is told to stop; nothing is written
     assert not (tmp_path / "r" / "summary.json").exists()
     assert not (tmp_path / "r" / "trace.csv").exists()
+
+
+def test_with_a_formation_references_are_each_robots_and_error_and_observation_use_them():
+    # wedge_figure8: every slot's reference differs from q_r and from the others'
+    path = str(SOURCE_DIR / "worlds" / "formation" / "wedge_figure8.yaml")
+    sim = tocsim.Simulation(tocsim.load_world(path, set={"duration": 0.02}))
+    n = 6
+    for _ in range(10):
+        refs = np.array(sim.references)
+        assert refs.shape == (n, 2)
+        assert not np.allclose(refs, sim.reference)  # not q_r for all
+        # no noise in this world: the measured speeds are the true ones error() uses
+        assert sim.error == pytest.approx(np.abs(np.array(sim.wheel_speeds) - refs).max(),
+                                          rel=1e-12)
+        sim.step(np.zeros((n, 2)))
+    env = tocsim.ConsensusEnv(path, set={"duration": 0.02})
+    obs, _ = env.reset(seed=1)
+    assert np.array_equal(obs, np.array(env._sim.wheel_speeds) - np.array(env._sim.references))
