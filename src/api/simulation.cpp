@@ -28,8 +28,8 @@ struct Simulation::Impl {
   sim::SimOptions sim_options;
   model::RunSummary stopped;
   std::unique_ptr<sim::TickLoop> loop;
-  std::vector<double> q;      ///< the measured speeds of the tick begun, flat
-  std::vector<double> poses;  ///< the true x, y, yaw, v, omega of the tick begun, 5 per robot
+  std::vector<double> q;           ///< the measured speeds of the tick begun, flat
+  std::vector<double> poses;       ///< the true x, y, yaw, v, omega of the tick begun, 5 per robot
   std::vector<double> references;  ///< each robot's q_i* of the tick begun, 2 per robot
   bool done = false;
   std::optional<Error> failed;
@@ -82,7 +82,7 @@ struct Simulation::Impl {
     }
     const std::span<const Eigen::Vector2d> ref = loop->reference_speeds();
     for (std::size_t i = 0; i < q_meas.size(); ++i) {
-      const Eigen::Vector2d& r = ref[ref.size() == 1 ? 0 : i];
+      const Eigen::Vector2d& r = model::ReferenceOf(ref, i);
       references[2 * i] = r[0];
       references[2 * i + 1] = r[1];
     }
@@ -150,7 +150,7 @@ double Simulation::error() const {
   double E = 0.0;
   for (std::size_t i = 0; i < impl_->samples.size(); ++i) {
     const double scale = impl_->model_world.SpeedScaleOf(static_cast<int>(i));
-    const Eigen::Vector2d& r = ref[ref.size() == 1 ? 0 : i];
+    const Eigen::Vector2d& r = model::ReferenceOf(ref, i);
     E = std::max(E, (scale * impl_->samples[i].q - r).cwiseAbs().maxCoeff());
   }
   return E;

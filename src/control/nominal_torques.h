@@ -6,19 +6,16 @@
 
 #include <Eigen/Core>
 
+#include "core/worker_pool.h"
 #include "model/graph.h"
 #include "model/per_robot.h"
 
-namespace tocsim::core {
-class WorkerPool;
-}
-
 namespace tocsim::control {
 
-/// The built-in laws' per-robot loops run over blocks of this many robots, on the tick loop's
-/// threads when it lends them (TickInput::workers); a reduction over the team is combined block by
-/// block in order, so no result depends on the thread count.
-inline constexpr int kLawBlock = 16384;
+/// The built-in laws' per-robot loops run over blocks of robots (core::kRobotBlock), on the tick
+/// loop's threads when it lends them (TickInput::workers); a reduction over the team is combined
+/// block by block in order, so no result depends on the thread count.
+inline constexpr int kLawBlock = core::kRobotBlock;
 
 /// Nominal torques tau_i^0 = C u_i with u_i = qdot_r - k [p_i e_i + sum_{j in N_i} (e_i - e_j)],
 /// e_i = q_i - q_r (paper eq. 20, ALGORITHM.md section 4). One entry per robot; C[i] is robot

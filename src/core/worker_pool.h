@@ -58,6 +58,11 @@ class WorkerPool {
   std::atomic<int> next_{0};
 };
 
+/// The block of robots a team is split into for work on several threads: the ideal engine's
+/// steps, the tick loop's phases and the built-in laws' loops. A block's results kept apart and
+/// combined in block order, or a sum taken in robot order, do not depend on the thread count.
+inline constexpr int kRobotBlock = 16384;
+
 /// fn(block, begin, end) for each block [begin, end) of `block` items out of n (the last block may
 /// be shorter), on `pool`'s threads, or in order on the caller's when `pool` is null or there is
 /// one block. A block's results kept apart and combined in block order do not depend on the

@@ -2,6 +2,7 @@
 /// \file One robot's sampled state, and the per-tick view that the loop hands to its observers
 /// (trace writer, video recorder, comparisons).
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 
@@ -10,6 +11,12 @@
 #include "model/formation_spec.h"
 
 namespace tocsim::model {
+
+/// Robot i's wheel-speed reference among a team's: `refs` holds one per robot (a formation's
+/// q_i*), or a single one that is every robot's (q_r).
+inline const Eigen::Vector2d& ReferenceOf(std::span<const Eigen::Vector2d> refs, std::size_t i) {
+  return refs[refs.size() == 1 ? 0 : i];
+}
 
 /// The true state of one robot at a tick, in the world frame (z up).
 struct RobotSample {

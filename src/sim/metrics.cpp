@@ -44,9 +44,8 @@ void Metrics::BeginWheelErrors(const std::vector<model::RobotSample>& state,
   have_e0_ = true;
   wheel_e0_ = E;
   e0_sign_.resize(n);
-  const bool one = q_ref.size() == 1;
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d s = (state[i].q - q_ref[one ? 0 : i]).cwiseSign();
+    const Eigen::Vector2d s = (state[i].q - model::ReferenceOf(q_ref, i)).cwiseSign();
     e0_sign_[i] = {static_cast<signed char>(s[0]), static_cast<signed char>(s[1])};
   }
   side_.assign(2 * n, 0);
@@ -58,9 +57,8 @@ Metrics::WheelErrors Metrics::WheelErrorsOf(const std::vector<model::RobotSample
                                             std::size_t begin, std::size_t end) {
   WheelErrors out;
   const double band = tol_ * wheel_e0_;
-  const bool one = q_ref.size() == 1;
   for (std::size_t i = begin; i < end; ++i) {
-    const Eigen::Vector2d e = state[i].q - q_ref[one ? 0 : i];
+    const Eigen::Vector2d e = state[i].q - model::ReferenceOf(q_ref, i);
     const Eigen::Vector2d sign(e0_sign_[i][0], e0_sign_[i][1]);
     out.overshoot = std::max(out.overshoot, (-e.cwiseProduct(sign)).maxCoeff());
     for (std::size_t w = 0; w < 2; ++w) {

@@ -92,11 +92,11 @@ class PhaseTimer {
 
 constexpr double kNothing = std::numeric_limits<double>::quiet_NaN();
 
-/// The loop's per-robot phases (sense, clamp, measure) run over blocks of this many robots, on
-/// the engine's threads when it has them. The blocks' results are maxima and flags, combined in
-/// block order, so they do not depend on the thread count; the one sum (slip's mean square) runs
-/// in robot order after them, so every result has the bits of one serial pass.
-constexpr int kLoopBlock = 16384;
+/// The loop's per-robot phases (sense, clamp, measure) run over blocks of robots, on the engine's
+/// threads when it has them. The blocks' results are maxima and flags, combined in block order,
+/// so they do not depend on the thread count; the one sum (slip's mean square) runs in robot
+/// order after them, so every result has the bits of one serial pass.
+constexpr int kLoopBlock = core::kRobotBlock;
 
 /// One block's share of the clamp phase.
 struct ClampBlock {
@@ -108,7 +108,6 @@ struct ClampBlock {
 /// One block's share of the measure phase.
 struct MeasureBlock {
   double E = 0.0, accel_err = 0.0, slip_max = 0.0;
-  double slip_sq = 0.0;              // summed over the team in robot order, not by block
   double F_sq = 0.0, heading = 0.0;  // formation
   Metrics::WheelErrors wheel;
 };
@@ -215,7 +214,7 @@ class TickLoop::Impl {
   void Plan(std::int64_t k, double t);
   core::Status Control(std::int64_t k, double t);
   core::Status Clamp(std::int64_t k, std::int64_t end, double t);
-  void Measure(std::int64_t k, const Eigen::Vector2d& q_r);
+  void Measure(std::int64_t k);
   void MeasureBlockOf(std::int64_t k, int begin, int end, bool wheel, MeasureBlock* out);
   void Log(std::int64_t k, double t);
   core::Status ActuateAndStep(double t);
@@ -268,7 +267,7 @@ class TickLoop::Impl {
   bool saturated_ = false;              // some motor of this tick at tau_max
   std::vector<ClampBlock> clamp_blocks_;
   std::vector<MeasureBlock> measure_blocks_;
-  Eigen::Vector2d q_r_ = Eigen::Vector2d::Zero();  // this tick's q_r
+  Eigen::Vector2d q_r_ = Eigen::Vector2d::Zero();  // the tick's q_r, from Begin
   // each robot's reference: q_ref_ with a formation, else q_r_ alone (every robot's)
   std::span<const Eigen::Vector2d> RefSpan() const {
     return formation_ ? std::span<const Eigen::Vector2d>(q_ref_)
@@ -345,7 +344,7 @@ void TickLoop::Impl::Plan(std::int64_t k, double t) {
 // control: the law (or plugin) on the measured speeds; its broadcasts go out for the next tick
 core::Status TickLoop::Impl::Control(std::int64_t k, double t) {
   const PhaseTimer timer(&profile_.control_s);
-  const Eigen::Vector2d q_r = world_.ReferenceWheelSpeeds(t);
+  const Eigen::Vector2d& q_r = q_r_;                       // Begin's
   const Eigen::Vector2d qdot_r = Eigen::Vector2d::Zero();  // piecewise-constant reference
   std::fill(outbox_.begin(), outbox_.end(), kNothing);
   control::TickInput in{t, q_meas_, q_r, qdot_r, inbox_, outbox_};
@@ -423,10 +422,9 @@ core::Status TickLoop::Impl::Clamp(std::int64_t k, std::int64_t end, double t) {
 
 // measure on the true speeds: E, the wheel-acceleration error over the last tick, slip,
 // overshoot and crossings
-void TickLoop::Impl::Measure(std::int64_t k, const Eigen::Vector2d& q_r) {
+void TickLoop::Impl::Measure(std::int64_t k) {
   const PhaseTimer timer(&profile_.measure_s);
   // every robot's reference: its own with a formation, else q_r for all (one entry)
-  q_r_ = q_r;
   const std::span<const Eigen::Vector2d> ref = RefSpan();
   // the crossings' band is tol E0: on the first tick E0 is this tick's E, so the wheel errors wait
   // for the whole team's E
@@ -445,8 +443,9 @@ void TickLoop::Impl::Measure(std::int64_t k, const Eigen::Vector2d& q_r) {
   }
   // slip's mean square in robot order, as one pass always summed it (a sum's rounding depends on
   // its order; only a rigid-body engine has slip)
+  double slip_sq = 0.0;
   for (int i = 0; i < n_ && engine_.reports_slip(); ++i) {
-    all.slip_sq += state_[i].slip_mps.squaredNorm() / (2.0 * n_);
+    slip_sq += state_[i].slip_mps.squaredNorm() / (2.0 * n_);
   }
   if (!wheel_now) {
     metrics_.BeginWheelErrors(state, ref, all.E);
@@ -466,7 +465,7 @@ void TickLoop::Impl::Measure(std::int64_t k, const Eigen::Vector2d& q_r) {
   }
   if (k == 0) E0_ = all.E;
   E_ = all.E;
-  metrics_.Record(all.E, saturated_, all.accel_err, all.slip_max, all.slip_sq);
+  metrics_.Record(all.E, saturated_, all.accel_err, all.slip_max, slip_sq);
   if (!formation_) return;
   F_ = std::sqrt(all.F_sq);
   metrics_.RecordFormation(F_, all.heading);
@@ -481,10 +480,10 @@ void TickLoop::Impl::MeasureBlockOf(std::int64_t k, int begin, int end, bool whe
   // "Heterogeneous teams"); the trace keeps each robot's own
   const std::vector<model::RobotSample>& state = normalise_ ? state_normalised_ : state_;
   const std::span<const Eigen::Vector2d> ref = RefSpan();
-  const bool one = ref.size() == 1 && n_ > 1;
   MeasureBlock o;
   for (int i = begin; i < end; ++i) {
-    o.E = std::max(o.E, (state[i].q - ref[one ? 0 : i]).cwiseAbs().maxCoeff());
+    const Eigen::Vector2d& r = model::ReferenceOf(ref, static_cast<std::size_t>(i));
+    o.E = std::max(o.E, (state[i].q - r).cwiseAbs().maxCoeff());
     accel_[i] = k == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d((state[i].q - q_prev_[i]) / dt_);
     const Eigen::Vector2d& qdot_ref = formation_ ? qdot_ref_[i] : zero;
     o.accel_err = std::max(o.accel_err, (accel_[i] - qdot_ref).cwiseAbs().maxCoeff());
@@ -543,6 +542,7 @@ core::Status TickLoop::Impl::Begin() {
   TOCSIM_CHECK(!done_ && !begun_);
   const double t = static_cast<double>(k_) * dt_;
   Sense();
+  q_r_ = world_.ReferenceWheelSpeeds(t);
   {
     // the formation's plan needs only what was sensed: made here, so that a caller between
     // Begin and Finish sees this tick's references (timed as control, where the law uses them)
@@ -574,7 +574,7 @@ core::Status TickLoop::Impl::Finish() {
   // a controller stop: the trace ends with the tick before (this one's torques are unusable)
   if (core::Status s = Control(k, t); !s) return end_with(s.error());
   if (core::Status s = Clamp(k, end_, t); !s) return end_with(s.error());
-  Measure(k, world_.ReferenceWheelSpeeds(t));
+  Measure(k);
   Log(k, t);
   if (k == end_) {
     done_ = true;
@@ -688,11 +688,7 @@ std::span<const model::Pose2> TickLoop::measured_poses() const {
                             : std::span<const model::Pose2>();
 }
 std::span<const model::RobotSample> TickLoop::state() const { return impl_->state_; }
-std::span<const Eigen::Vector2d> TickLoop::reference_speeds() const {
-  if (impl_->formation_) return impl_->q_ref_;
-  impl_->q_r_ = impl_->world_.ReferenceWheelSpeeds(t_s());
-  return std::span<const Eigen::Vector2d>(&impl_->q_r_, 1);
-}
+std::span<const Eigen::Vector2d> TickLoop::reference_speeds() const { return impl_->RefSpan(); }
 
 core::Result<model::RunSummary> Simulate(const model::World& world, engine::Engine& engine,
                                          control::Controller& controller,

@@ -671,21 +671,17 @@ core::Status BulletEngine::CheckStartOverlaps(const model::World& world) {
              lo.z() <= o.hi.z() && o.lo.z() <= hi.z();
     }
   };
-  const auto box_of = [](const btCollisionObject* c) {
-    Box b;
-    c->getCollisionShape()->getAabb(c->getWorldTransform(), b.lo, b.hi);
-    return b;
-  };
+  // each collider's box, and each robot's around them
+  std::vector<std::vector<Box>> link_box(robots_.size());
   std::vector<Box> robot_box(robots_.size());
   for (std::size_t i = 0; i < robots_.size(); ++i) {
-    for (std::size_t c = 0; c < robots_[i].colliders.size(); ++c) {
-      const Box b = box_of(robots_[i].colliders[c]);
-      if (c == 0) {
-        robot_box[i] = b;
-        continue;
-      }
+    for (const btMultiBodyLinkCollider* c : robots_[i].colliders) {
+      Box b;
+      c->getCollisionShape()->getAabb(c->getWorldTransform(), b.lo, b.hi);
+      if (link_box[i].empty()) robot_box[i] = b;
       robot_box[i].lo.setMin(b.lo);
       robot_box[i].hi.setMax(b.hi);
+      link_box[i].push_back(b);
     }
   }
   double worst = kStartOverlap_m;
@@ -694,15 +690,18 @@ core::Status BulletEngine::CheckStartOverlaps(const model::World& world) {
     const std::vector<int>& members = island->robots();
     for (std::size_t p = 0; p < members.size(); ++p) {
       for (std::size_t q = p + 1; q < members.size(); ++q) {
-        if (!robot_box[members[p]].Meets(robot_box[members[q]])) continue;
-        for (btMultiBodyLinkCollider* a : robots_[members[p]].colliders) {
-          for (btMultiBodyLinkCollider* b : robots_[members[q]].colliders) {
-            if (!box_of(a).Meets(box_of(b))) continue;
+        const int i = members[p], j = members[q];
+        if (!robot_box[i].Meets(robot_box[j])) continue;
+        for (std::size_t ca = 0; ca < robots_[i].colliders.size(); ++ca) {
+          for (std::size_t cb = 0; cb < robots_[j].colliders.size(); ++cb) {
+            if (!link_box[i][ca].Meets(link_box[j][cb])) continue;
+            btMultiBodyLinkCollider* a = robots_[i].colliders[ca];
+            btMultiBodyLinkCollider* b = robots_[j].colliders[cb];
             Deepest d;
             island->world().contactPairTest(a, b, d);
             if (d.depth_m <= worst) continue;
             worst = d.depth_m;
-            worst_a = members[p], worst_b = members[q];
+            worst_a = i, worst_b = j;
             link_a = a->getUserIndex2(), link_b = b->getUserIndex2();
           }
         }

@@ -16,9 +16,9 @@
 namespace tocsim::engine {
 namespace {
 
-/// Robots per block handed to one thread: big enough that the hand-off costs nothing, small
-/// enough that two threads share a million robots evenly.
-constexpr int kBlock = 16384;
+/// Robots per block handed to one thread (core::kRobotBlock): big enough that the hand-off costs
+/// nothing, small enough that two threads share a million robots evenly.
+constexpr int kBlock = core::kRobotBlock;
 
 class IdealEngine final : public Engine {
  public:
@@ -52,7 +52,7 @@ class IdealEngine final : public Engine {
   core::WorkerPool* workers() const override { return pool_.get(); }
 
   void Sample(std::span<model::RobotSample> out) const override {
-    ForEachBlock([&](int lo, int hi) {
+    ForEachBlock([&](int, int lo, int hi) {
       if (params_.shared()) {
         SampleRange<true>(out, lo, hi);
       } else {
@@ -63,9 +63,9 @@ class IdealEngine final : public Engine {
 
   core::Status Step(std::span<const Eigen::Vector2d> tau, double dt) override {
     std::vector<int> first_bad(Blocks(), -1);
-    ForEachBlock([&](int lo, int hi) {
+    ForEachBlock([&](int b, int lo, int hi) {
       const int bad = StepRange(tau, dt, lo, hi);
-      if (bad >= 0) first_bad[lo / kBlock] = bad;
+      if (bad >= 0) first_bad[b] = bad;
     });
     for (const int i : first_bad) {
       if (i < 0) continue;
@@ -79,16 +79,10 @@ class IdealEngine final : public Engine {
  private:
   int Blocks() const { return static_cast<int>((x_.size() + kBlock - 1) / kBlock); }
 
-  // fn(lo, hi) for every block of robots, on the pool's threads
+  // fn(block, lo, hi) for every block of robots, on the pool's threads
   template <typename Fn>
   void ForEachBlock(const Fn& fn) const {
-    const int n = size();
-    const auto block = [&](int b) { fn(b * kBlock, std::min(n, (b + 1) * kBlock)); };
-    if (pool_) {
-      pool_->ParallelFor(Blocks(), block);
-    } else {
-      for (int b = 0; b < Blocks(); ++b) block(b);
-    }
+    core::ForEachBlock(pool_.get(), size(), kBlock, fn);
   }
 
   // robots [lo, hi) into out; kShared as StepRangeOf's

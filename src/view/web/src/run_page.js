@@ -356,7 +356,6 @@ export class RunPage {
       resetFrameStats: () => { this.frameWork = []; this.frameGaps = []; },
       // work_ms: the page's own work per frame (a GL call that waits for the GPU included);
       // interval_ms: from one animation frame to the next while playing
-      adaptiveResolution: () => this.resolution,
       AdaptiveResolution,  // the class, for a test that drives its own
       frameStats: () => ({ work_ms: stats(this.frameWork), interval_ms: stats(this.frameGaps), resolution: this.resolution.scale }),
       trailPoints: (i) => this.scene.marks.trailLines.points(i),
